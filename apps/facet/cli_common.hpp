@@ -1,0 +1,56 @@
+#pragma once
+// Shared conventions of every `facet` subcommand: exit codes, --json output, errors, progress.
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace facet::cli {
+
+/// Exit codes: 0 success, 1 runtime failure, 2 bad usage or bad input.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntime = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Thrown by subcommands for bad usage (wrong combination of flags, unknown value).
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What a subcommand returns: the JSON object printed under --json, and the human summary.
+struct CommandOutput {
+  nlohmann::json json = nlohmann::json::object();
+  std::string summary;  ///< printed without --json; may be multi-line
+};
+
+/// A subcommand: registers its options on `sub` and returns the action to run once parsed.
+using Action = std::function<CommandOutput()>;
+
+/// Registers every subcommand (one Register* per cmd_*.cpp file).
+void RegisterInfo(CLI::App& app, Action& action);
+void RegisterConvert(CLI::App& app, Action& action);
+void RegisterSimulate(CLI::App& app, Action& action);
+void RegisterPlanes(CLI::App& app, Action& action);
+void RegisterEval(CLI::App& app, Action& action);
+
+/// Milliseconds elapsed since `start`.
+inline double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal. Update(done, total).
+class Progress {
+ public:
+  explicit Progress(std::string label);
+  ~Progress();
+  void Update(std::size_t done, std::size_t total);
+
+ private:
+  std::string label_;
+  bool enabled_;
+  int last_percent_ = -1;
+};
+
+}  // namespace facet::cli

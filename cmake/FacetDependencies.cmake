@@ -1,0 +1,27 @@
+# Every third-party dependency comes from Debian's archive (scripts/install-deps.sh).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+# liblzf ships no CMake or pkg-config file.
+find_path(LZF_INCLUDE_DIR lzf.h PATH_SUFFIXES liblzf)
+find_library(LZF_LIBRARY NAMES lzf)
+if(NOT LZF_INCLUDE_DIR OR NOT LZF_LIBRARY)
+  message(FATAL_ERROR "liblzf not found: run scripts/install-deps.sh (Debian package liblzf-dev)")
+endif()
+add_library(facet_lzf INTERFACE)
+target_include_directories(facet_lzf SYSTEM INTERFACE ${LZF_INCLUDE_DIR})
+target_link_libraries(facet_lzf INTERFACE ${LZF_LIBRARY})
+
+if(FACET_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(FACET_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

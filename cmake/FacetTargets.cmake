@@ -1,0 +1,44 @@
+# Warnings are errors on our own targets only.
+function(facet_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Werror)
+endfunction()
+
+function(facet_sanitize target)
+  if(FACET_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
+      -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# facet_add_module(NAME DEPS a b c): one static library per folder src/NAME, named facet_NAME,
+# alias facet::NAME. Sources are every .cpp of the folder.
+function(facet_add_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+  add_library(facet_${name} STATIC ${sources})
+  add_library(facet::${name} ALIAS facet_${name})
+  target_include_directories(facet_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(facet_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_features(facet_${name} PUBLIC cxx_std_20)
+  set_target_properties(facet_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  facet_warnings(facet_${name})
+  facet_sanitize(facet_${name})
+  if(FACET_BUILD_FUZZERS)
+    target_compile_options(facet_${name} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+  endif()
+endfunction()
+
+# facet_add_test_suite(MODULE DEPS ...): tests/MODULE/*.cpp -> facet_MODULE_tests, discovered by ctest.
+function(facet_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+  add_executable(facet_${name}_tests ${sources})
+  target_link_libraries(facet_${name}_tests PRIVATE ${ARG_DEPS} facet_test_support GTest::gtest_main GTest::gmock)
+  facet_warnings(facet_${name}_tests)
+  facet_sanitize(facet_${name}_tests)
+  gtest_discover_tests(facet_${name}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "FACET_SHARED_DATA_DIR=${FACET_SHARED_DATA_DIR}")
+endfunction()

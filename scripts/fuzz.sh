@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang and runs one (or all) of them.
+#   scripts/fuzz.sh list                 names of the targets
+#   scripts/fuzz.sh NAME [SECONDS]       run one target (default 300 s) on fuzz/corpus/NAME
+#   scripts/fuzz.sh all [SECONDS]        run every target in turn
+# New inputs go to build-fuzz/corpus/NAME (the seed corpus in the repository is never modified);
+# crashes are written to fuzz/findings/NAME/ (ignored by git).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=build-fuzz
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DFACET_BUILD_FUZZERS=ON -DFACET_BUILD_TESTS=OFF >/dev/null
+ninja -C "$build" >/dev/null
+targets=$(cd "$build/fuzz" && ls facet_fuzz_* | sed 's/^facet_fuzz_//')
+run_one() {
+  local name=$1 seconds=$2
+  mkdir -p "$build/corpus/$name" "fuzz/findings/$name"
+  echo "== fuzzing $name for $seconds s"
+  "$build/fuzz/facet_fuzz_$name" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 \
+    -artifact_prefix="fuzz/findings/$name/" -print_final_stats=1 \
+    "$build/corpus/$name" "fuzz/corpus/$name"
+}
+case "${1:-list}" in
+  list) echo "$targets" ;;
+  all) for t in $targets; do run_one "$t" "${2:-300}"; done ;;
+  *) run_one "$1" "${2:-300}" ;;
+esac

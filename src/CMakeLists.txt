@@ -1,0 +1,4 @@
+# Modules bottom to top; a module may only depend on modules listed before it.
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(sensor)

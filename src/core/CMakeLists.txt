@@ -1,0 +1,1 @@
+facet_add_module(core DEPS Eigen3::Eigen)

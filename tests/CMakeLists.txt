@@ -1,0 +1,12 @@
+include(GoogleTest)
+add_library(facet_test_support STATIC support/test_data.cpp)
+target_include_directories(facet_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(facet_test_support PUBLIC facet::core GTest::gtest)
+target_compile_definitions(facet_test_support PRIVATE FACET_DEFAULT_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_test_support)
+facet_sanitize(facet_test_support)
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(sensor)
+add_subdirectory(cli)
