@@ -8,5 +8,7 @@ facet_sanitize(facet_test_support)
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(search)
 add_subdirectory(sensor)
+add_subdirectory(segmentation)
 add_subdirectory(cli)

@@ -1,1 +1,1 @@
-facet_add_test_suite(cli DEPS facet::io facet::sensor)
+facet_add_test_suite(cli DEPS facet::io facet::sensor facet::segmentation)

@@ -1,0 +1,1 @@
+facet_add_module(search DEPS facet::core PRIVATE_DEPS nanoflann::nanoflann)

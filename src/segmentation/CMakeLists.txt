@@ -1,0 +1,1 @@
+facet_add_module(segmentation DEPS facet::core facet::search)

@@ -1,0 +1,1 @@
+facet_add_test_suite(segmentation DEPS facet::segmentation facet::sensor facet::io)
