@@ -18,6 +18,8 @@ int Run(int argc, char** argv) {
   RegisterSimulate(app, action);
   RegisterPlanes(app, action);
   RegisterEval(app, action);
+  RegisterModel(app, action);
+  RegisterMesh(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
