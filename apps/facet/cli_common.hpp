@@ -2,6 +2,7 @@
 // Shared conventions of every `facet` subcommand: exit codes, --json output, errors, progress.
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -34,6 +35,15 @@ void RegisterConvert(CLI::App& app, Action& action);
 void RegisterSimulate(CLI::App& app, Action& action);
 void RegisterPlanes(CLI::App& app, Action& action);
 void RegisterEval(CLI::App& app, Action& action);
+void RegisterModel(CLI::App& app, Action& action);
+void RegisterMesh(CLI::App& app, Action& action);
+
+/// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
+inline void RequireInputFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw UsageError(path + ": no such file");
+  if (std::filesystem::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a file");
+}
 
 /// Milliseconds elapsed since `start`.
 inline double MillisecondsSince(std::chrono::steady_clock::time_point start) {
