@@ -5,10 +5,14 @@
 /// Sidecar: `IMAGE.json` (e.g. depth_0.png.json), else the image path with its extension
 /// replaced by `.json`. Keys: "fx", "fy", "cx", "cy" [px] (required), "k1" "k2" "k3" "p1" "p2"
 /// (optional, 0), "depth_scale" [m per unit] (optional, 0.001), "depth_type": "z" (along the
-/// optical axis, default) or "range" (radial, ToF). A depth of 0 is "no depth" and becomes NaN.
+/// optical axis, default) or "range" (radial, ToF), "width" "height" [px] (optional; when present
+/// the image must have that size). A depth of 0 is "no depth" and becomes NaN. The cloud's
+/// frame_id is "camera" (x right, y down, z forward).
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "facet/core/intrinsics.hpp"
 #include "facet/core/point_cloud.hpp"
@@ -42,7 +46,19 @@ struct Raster16 {
   std::uint32_t width = 0, height = 0;
   std::vector<std::uint16_t> pixels;  ///< row-major
 };
+/// Throw FormatError naming `name` for a corrupt or truncated file, a raster that is not 16-bit
+/// single-channel, or a declared size the bytes cannot hold (checked before allocating).
 Raster16 DecodePng16(std::string_view bytes, const std::string& name);
 Raster16 DecodeTiff16(std::string_view bytes, const std::string& name);
+/// PNG or TIFF by the signature bytes; FormatError at byte 0 for anything else.
+Raster16 DecodeDepthRaster(std::string_view bytes, const std::string& name);
+/// Encoders (PNG: 16-bit grey; TIFF: 16-bit minisblack, Deflate + horizontal predictor).
+/// std::invalid_argument when pixels.size() != width·height or the raster is empty.
+std::string EncodePng16(const Raster16& raster);
+std::string EncodeTiff16(const Raster16& raster);
+
+/// Back-projects a raster with `meta` (intrinsics width/height 0 = take the raster's; otherwise
+/// they must match, else FormatError naming `name`). Pixel (u, v) → point index v·W + u.
+PointCloud DepthRasterToCloud(const Raster16& raster, const DepthImageMeta& meta, const std::string& name);
 
 }  // namespace facet::io
