@@ -1,5 +1,6 @@
 #include "intersect.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace facet::sensor::detail {
@@ -11,6 +12,21 @@ void Accept(double t, const Eigen::Vector3d& normal, const Labels& labels, doubl
   hit.normal = normal;
   hit.labels = labels;
 }
+
+// True when p lies within `tolerance` of an edge of the ring.
+bool NearRing(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d& p, double tolerance) {
+  for (std::size_t i = 0, j = ring.size() - 1; i < ring.size(); j = i++) {
+    const Eigen::Vector2d e = ring[i] - ring[j];
+    const double len2 = e.squaredNorm();
+    const double s = len2 > 0.0 ? std::clamp((p - ring[j]).dot(e) / len2, 0.0, 1.0) : 0.0;
+    if ((ring[j] + s * e - p).squaredNorm() <= tolerance * tolerance) return true;
+  }
+  return false;
+}
+
+// Points this close to an outer edge count as inside, so that polygons sharing an edge (tiled
+// ground, wall corners) leave no crack for a ray to slip through.
+constexpr double kEdgeTolerance_m = 1e-9;
 
 }  // namespace
 
@@ -36,7 +52,7 @@ bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal, con
   const Eigen::Vector3d q = o + t * d - polygon.origin;
   const Eigen::Vector2d uv(q.dot(polygon.axis_u), q.dot(polygon.axis_v));
   if (!bounds_uv.contains(uv)) return false;
-  bool inside = InsideRing(polygon.outer, uv);
+  bool inside = InsideRing(polygon.outer, uv) || NearRing(polygon.outer, uv, kEdgeTolerance_m);
   for (const auto& hole : polygon.holes)
     if (InsideRing(hole, uv)) inside = !inside;
   if (!inside) return false;

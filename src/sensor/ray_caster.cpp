@@ -17,6 +17,7 @@ namespace facet::sensor {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 4;
+constexpr double kMargin_m = 1e-7;  // bounds inflation [m]
 
 Eigen::AlignedBox3d PolygonBounds(const Polygon& p) {
   Eigen::AlignedBox3d b;
@@ -69,7 +70,8 @@ RayCaster::RayCaster(Scene scene) : scene_(std::move(scene)) {
     const Polygon& p = scene_.polygons[i];
     Eigen::AlignedBox2d uv;
     for (const auto& q : p.outer) uv.extend(q);
-    polygon_cache_.push_back({p.Normal().normalized(), uv});
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(kMargin_m);
+    polygon_cache_.push_back({p.Normal().normalized(), Eigen::AlignedBox2d(uv.min() - margin, uv.max() + margin)});
     refs_.push_back({Kind::kPolygon, i});
     boxes.push_back(PolygonBounds(p));
   }
@@ -87,6 +89,8 @@ RayCaster::RayCaster(Scene scene) : scene_(std::move(scene)) {
     refs_.push_back({Kind::kSphere, i});
     boxes.push_back(Eigen::AlignedBox3d(s.center - r, s.center + r));
   }
+  // Inflated bounds: flat polygons have zero-thickness boxes that rounding must not cull.
+  for (auto& b : boxes) b = Eigen::AlignedBox3d(b.min().array() - kMargin_m, b.max().array() + kMargin_m);
   if (refs_.empty()) return;
   std::vector<std::uint32_t> order(refs_.size());
   for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;

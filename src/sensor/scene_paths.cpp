@@ -23,8 +23,9 @@ std::vector<Pose3> SwayPath(const Eigen::Vector3d& start, const Eigen::Vector3d&
   const double omega = 2.0 * std::numbers::pi * sway_periods;
   for (std::size_t i = 0; i < frames; ++i) {
     const double s = frames > 1 ? static_cast<double>(i) / static_cast<double>(frames - 1) : 0.0;
-    const Eigen::Vector3d position = start + s * along + sway_m * std::sin(omega * s) * left;
-    const Eigen::Vector3d tangent = along + sway_m * omega * std::cos(omega * s) * left;
+    // Lateral offset sway·(1 − cos ωs): zero, with zero slope, at the start (frame 0 looks along the line).
+    const Eigen::Vector3d position = start + s * along + sway_m * (1.0 - std::cos(omega * s)) * left;
+    const Eigen::Vector3d tangent = along + sway_m * omega * std::sin(omega * s) * left;
     const double yaw = std::atan2(tangent.y(), tangent.x());
     const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())) *
                                  Eigen::Quaterniond(Eigen::AngleAxisd(pitch_rad, Eigen::Vector3d::UnitY()));
@@ -35,19 +36,19 @@ std::vector<Pose3> SwayPath(const Eigen::Vector3d& start, const Eigen::Vector3d&
 
 std::vector<Pose3> ThreeWallsPath(const ThreeWallsConfig& c, std::size_t frames) {
   Validate(c);
-  return SwayPath(Eigen::Vector3d::Zero(), Eigen::Vector3d(c.travel_m, 0, 0), 0.05 * c.travel_m, 1.0, 0.0, frames);
+  return SwayPath(Eigen::Vector3d::Zero(), Eigen::Vector3d(c.travel_m, 0, 0), 0.05 * c.travel_m, 0.5, 0.0, frames);
 }
 
 std::vector<Pose3> RoomPath(const RoomConfig& c, std::size_t frames) {
   Validate(c);
   return SwayPath(Eigen::Vector3d(1.0, 0.5 * c.width_m, c.sensor_height_m),
-                  Eigen::Vector3d(c.length_m - 1.5, 0.5 * c.width_m, c.sensor_height_m), 0.4, 1.0, 0.0, frames);
+                  Eigen::Vector3d(c.length_m - 1.5, 0.5 * c.width_m, c.sensor_height_m), -0.25, 1.0, 0.0, frames);
 }
 
 std::vector<Pose3> CorridorPath(const CorridorConfig& c, std::size_t frames) {
   Validate(c);
   return SwayPath(Eigen::Vector3d(1.0, 0.0, c.sensor_height_m),
-                  Eigen::Vector3d(c.length_m - 3.0, 0.0, c.sensor_height_m), 0.3, 1.5, 0.0, frames);
+                  Eigen::Vector3d(c.length_m - 3.0, 0.0, c.sensor_height_m), 0.2, 1.5, 0.0, frames);
 }
 
 std::vector<Pose3> FieldRowsPath(const FieldRowsConfig& c, std::size_t frames) {

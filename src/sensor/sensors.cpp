@@ -54,8 +54,8 @@ CameraIntrinsics IntrinsicsOf(const RangeCameraConfig& c) {
 
 void Validate(const RangeCameraConfig& c) {
   const std::string n = "RangeCameraConfig";
-  Require(c.width > 0, n, "width", c.width, "> 0");
-  Require(c.height > 0, n, "height", c.height, "> 0");
+  Require(c.width > 0 && c.width <= 100000, n, "width", c.width, "in 1..100000");
+  Require(c.height > 0 && c.height <= 100000, n, "height", c.height, "in 1..100000");
   Require(c.horizontal_fov_deg > 0.0 && c.horizontal_fov_deg < 180.0, n, "horizontal_fov_deg",
           c.horizontal_fov_deg, "in (0, 180)");
   Require(c.vertical_fov_deg > 0.0 && c.vertical_fov_deg < 180.0, n, "vertical_fov_deg", c.vertical_fov_deg,
@@ -70,7 +70,7 @@ void Validate(const RangeCameraConfig& c) {
 
 void Validate(const Laser2DConfig& c) {
   const std::string n = "Laser2DConfig";
-  Require(c.beams >= 2, n, "beams", c.beams, ">= 2");
+  Require(c.beams >= 2 && c.beams <= 100000, n, "beams", c.beams, "in 2..100000");
   Require(c.fov_deg > 0.0 && c.fov_deg <= 360.0, n, "fov_deg", c.fov_deg, "in (0, 360]");
   Require(c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), n, "min_range_m", c.min_range_m, ">= 0");
   Require(c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), n, "max_range_m", c.max_range_m,
@@ -83,7 +83,8 @@ void Validate(const Laser2DConfig& c) {
 void Validate(const Laser3DConfig& c) {
   const std::string n = "Laser3DConfig";
   Validate(c.scan);
-  Require(c.tilt_steps >= 2, n, "tilt_steps", c.tilt_steps, ">= 2");
+  Require(c.tilt_steps >= 2 && c.tilt_steps <= 65535 && TiltRows(c) <= 65535, n, "tilt_steps", c.tilt_steps,
+          ">= 2, with (tilt_steps - 1)·density + 1 <= 65535 rows (ring is 16-bit)");
   Require(c.tilt_min_deg > -90.0 && c.tilt_min_deg < c.tilt_max_deg, n, "tilt_min_deg", c.tilt_min_deg,
           "in (-90, tilt_max_deg)");
   Require(c.tilt_max_deg < 90.0, n, "tilt_max_deg", c.tilt_max_deg, "< 90");

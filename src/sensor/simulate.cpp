@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "facet/sensor/odometry.hpp"
 #include "measure_grid.hpp"
 
 namespace facet::sensor {
@@ -78,9 +79,7 @@ Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& confi
   for (std::size_t i = 0; i < spec.width; ++i)
     scan.ranges_m[i] = std::isfinite(result.range_m[i]) ? static_cast<float>(result.range_m[i])
                                                        : static_cast<float>(config.max_range_m);
-  const Eigen::Vector3d forward = T_world_sensor.rotation * Eigen::Vector3d::UnitX();
-  scan.robot_pose = Pose2(T_world_sensor.translation.x(), T_world_sensor.translation.y(),
-                          std::atan2(forward.y(), forward.x()));
+  scan.robot_pose = PlanarPose(T_world_sensor);
   scan.odometry_pose = scan.robot_pose;
   return frame;
 }

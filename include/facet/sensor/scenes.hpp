@@ -91,8 +91,9 @@ void Validate(const FieldRowsConfig& config);
 /// along body +x.
 Pose3 CameraPose(const Pose3& T_world_body);
 
-/// Body poses along a straight line from `start` to `end` with a lateral sinusoidal sway of
-/// `sway_m` (sway_periods over the path), heading along the path's tangent, pitched down by
+/// Body poses along a straight line from `start` to `end` with a lateral offset
+/// sway_m·(1 − cos(2π·sway_periods·s)) towards the left (zero with zero slope at s = 0, so frame
+/// 0 looks straight along the line), heading along the path's tangent, pitched down by
 /// pitch_rad. Frame i at s = i / (frames − 1).
 std::vector<Pose3> SwayPath(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double sway_m,
                             double sway_periods, double pitch_rad, std::size_t frames);
