@@ -88,13 +88,13 @@ struct TiffCloser {
 };
 using TiffHandle = std::unique_ptr<TIFF, TiffCloser>;
 
-TiffHandle Open(TiffMemory& m, const char* mode, std::uint64_t max_alloc) {
+TiffHandle Open(TiffMemory& m, const char* name, const char* mode, std::uint64_t max_alloc) {
   TIFFOpenOptions* opts = TIFFOpenOptionsAlloc();
   if (opts == nullptr) return nullptr;
   TIFFOpenOptionsSetErrorHandlerExtR(opts, TiffOnError, &m);
   TIFFOpenOptionsSetWarningHandlerExtR(opts, TiffOnWarning, &m);
   TIFFOpenOptionsSetMaxSingleMemAlloc(opts, static_cast<tmsize_t>(max_alloc));
-  TIFF* t = TIFFClientOpenExt("memory", mode, &m, TiffRead, TiffWrite, TiffSeek, TiffClose, TiffSize, TiffMap,
+  TIFF* t = TIFFClientOpenExt(name, mode, &m, TiffRead, TiffWrite, TiffSeek, TiffClose, TiffSize, TiffMap,
                               TiffUnmap, opts);
   TIFFOpenOptionsFree(opts);
   return TiffHandle(t);
@@ -109,7 +109,7 @@ Raster16 DecodeTiff16(std::string_view bytes, const std::string& name) {
     return FormatError::InFile(name, "TIFF: " + what + (m.first_error.empty() ? "" : " (" + m.first_error + ")"));
   };
   // No strip of a real file decompresses beyond ~4096:1 (LZW); cap libtiff's buffers accordingly.
-  TiffHandle tif = Open(m, "rm", std::max<std::uint64_t>(1u << 20, 4096ull * bytes.size()));
+  TiffHandle tif = Open(m, name.c_str(), "rm", std::max<std::uint64_t>(1u << 20, 4096ull * bytes.size()));
   if (!tif) throw fail("not a readable TIFF");
   std::uint32_t w = 0, h = 0;
   std::uint16_t bits = 0, samples = 1, format = SAMPLEFORMAT_UINT;
@@ -147,7 +147,7 @@ std::string EncodeTiff16(const Raster16& raster) {
   TiffMemory m;
   m.writing = true;
   {
-    TiffHandle tif = Open(m, "wl", std::numeric_limits<std::uint32_t>::max());
+    TiffHandle tif = Open(m, "encoder", "wl", std::numeric_limits<std::uint32_t>::max());
     if (!tif) throw IoError("TIFF encoder: cannot open (" + m.first_error + ")");
     TIFF* t = tif.get();
     TIFFSetField(t, TIFFTAG_IMAGEWIDTH, raster.width);
