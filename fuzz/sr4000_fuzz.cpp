@@ -1,0 +1,15 @@
+// libFuzzer target: ParseSr4000Frame on arbitrary bytes; only FormatError is an expected outcome.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "facet/core/error.hpp"
+#include "facet/io/text_formats.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  try {
+    (void)facet::io::ParseSr4000Frame(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz");
+  } catch (const facet::FormatError&) {
+  }
+  return 0;
+}
