@@ -1,1 +1,1 @@
-facet_add_module(polygon DEPS facet::core)
+facet_add_module(polygon DEPS facet::core facet::io)

@@ -1,0 +1,102 @@
+#pragma once
+/// \file Outlines of planar regions: a polygon (with holes) per connected part of each region.
+///
+/// Input contract: a cloud (organized or not), one label per point (0 = unexplained, k = plane k)
+/// and the planes (planes[k − 1] for label k, n·p + d = 0).
+///
+/// Concave (default):
+/// - Organized clouds: the region boundaries are traced on the label grid by marching squares over
+///   pixel centres (4-connected regions, vertices at the midpoints between a region pixel and its
+///   non-region neighbour), which gives simple, mutually disjoint rings by construction. Each
+///   vertex is lifted onto the plane along the viewing ray through that image position (the
+///   camera rays when the cloud carries matching intrinsics, else the directions of the two
+///   pixels' points, interpolated), so the outline runs halfway between the last region point and
+///   the first other one. A region whose lifted rings are not valid falls back to the grid method.
+/// - Unorganized clouds: the points, in the plane frame, fill an occupancy grid whose cell is
+///   `grid_cell_factor` × the mean point spacing (estimated from the occupied area); one closing
+///   step bridges sampling gaps; the grid is traced like the label grid.
+/// Rings are then simplified by Douglas–Peucker with tolerance
+///   τ = max(min_tolerance_m, simplify_spacing · s, simplify_sigmas · rms)
+/// where s is the mean spacing of the boundary vertices (the sampling step: the boundary is only
+/// known to that step) and rms the region's RMS point-to-plane distance (the noise). A
+/// simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp).
+///
+/// Convex (seed 000 §III): the region's points in the plane frame, Graham's scan.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "facet/core/plane.hpp"
+#include "facet/core/point_cloud.hpp"
+#include "facet/polygon/plane_frame.hpp"
+#include "facet/polygon/polygon2d.hpp"
+
+namespace facet::polygon {
+
+enum class OutlineMethod : std::uint8_t { kConcave, kConvex };
+
+struct OutlineConfig {
+  OutlineMethod method = OutlineMethod::kConcave;
+  double simplify_spacing = 1.0;      ///< [-], >= 0: τ term in units of the boundary vertex spacing
+  double simplify_sigmas = 2.0;       ///< [-], >= 0: τ term in units of the region's RMS plane distance
+  double min_tolerance_m = 0.0;       ///< [m], >= 0: lower bound of τ
+  double min_polygon_area_m2 = 1e-3;  ///< [m²], >= 0: smaller connected parts are dropped
+  double min_hole_area_m2 = 1e-3;     ///< [m²], >= 0: smaller holes are filled (noise, dropouts)
+  double grid_cell_factor = 1.5;      ///< [-], >= 1: unorganized grid cell in units of the point spacing
+  double grid_cell_m = 0.0;           ///< [m], >= 0: fixed unorganized grid cell (0 = automatic)
+  std::size_t max_grid_cells = 4'000'000;  ///< [cells], >= 16: the automatic cell grows to stay below
+};
+/// Throws std::invalid_argument naming the field and value.
+void Validate(const OutlineConfig& config);
+
+/// One polygon on its plane. Rings are in the seed 000 frame of `plane` (plane_frame.hpp).
+struct PlanarPolygon {
+  std::uint32_t plane_id = 0;  ///< the region's label
+  Plane plane;
+  PlaneFrame frame;            ///< PlaneFrame::Of(plane)
+  Polygon2 polygon;            ///< [m] in frame coordinates; valid
+};
+/// The 3D vertices of a ring of `p` (on the plane).
+std::vector<Eigen::Vector3d> RingToWorld(const PlanarPolygon& p, const Ring2& ring);
+
+enum class OutlineStatus : std::uint8_t {
+  kOk,            ///< at least one polygon
+  kNoPoints,      ///< no valid point carries the label
+  kTooFewPoints,  ///< fewer than 3 distinct points
+  kCollinear,     ///< the points are on one line: no area
+  kTooSmall,      ///< every part was below min_polygon_area_m2
+  kBadPlane,      ///< the plane is not finite or its normal not unit length
+};
+/// "ok", "no_points", "too_few_points", "collinear", "too_small", "bad_plane".
+std::string ToString(OutlineStatus status);
+
+struct RegionOutline {
+  std::uint32_t plane_id = 0;
+  OutlineStatus status = OutlineStatus::kOk;
+  std::size_t point_count = 0;           ///< valid points of the region
+  double rms_plane_distance_m = 0.0;     ///< [m] RMS of n·p + d over the region's points
+  double tolerance_m = 0.0;              ///< [m] Douglas–Peucker tolerance used (largest over parts)
+  bool used_grid_fallback = false;       ///< organized tracing gave invalid rings: grid method used
+  std::vector<PlanarPolygon> polygons;   ///< one per connected part, largest first
+};
+
+struct OutlineResult {
+  std::vector<RegionOutline> regions;  ///< regions[k − 1] for label k
+  /// Every polygon of every region, in region order.
+  std::vector<PlanarPolygon> AllPolygons() const;
+};
+
+/// Throws std::invalid_argument when labels.size() != cloud.size() or a label exceeds
+/// planes.size(); degenerate regions get a status instead (never an invalid polygon).
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const OutlineConfig& config = {});
+
+/// The concave outline of one region from its points in the plane frame (the grid method).
+struct PointSetOutline {
+  std::vector<Polygon2> polygons;  ///< valid, largest first
+  OutlineStatus status = OutlineStatus::kOk;
+  double cell_m = 0.0;             ///< [m] grid cell used
+};
+PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config = {});
+
+}  // namespace facet::polygon

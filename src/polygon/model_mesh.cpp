@@ -1,0 +1,53 @@
+// BuildModelMesh and PlaneColor (model.hpp).
+#include <cmath>
+
+#include "facet/polygon/model.hpp"
+#include "facet/polygon/triangulate.hpp"
+
+namespace facet::polygon {
+
+std::uint32_t PlaneColor(std::uint32_t plane_id) {
+  if (plane_id == 0) return 0xFF808080u;
+  // Golden-ratio hue steps, full saturation, value 0.9: neighbours in id get distant hues.
+  const double hue = std::fmod(static_cast<double>(plane_id) * 0.618033988749895, 1.0) * 6.0;
+  const int sector = static_cast<int>(hue);
+  const double f = hue - sector, v = 0.9, p = 0.15, q = v - (v - p) * f, t = p + (v - p) * f;
+  double r = v, g = t, b = p;
+  switch (sector) {
+    case 0: r = v; g = t; b = p; break;
+    case 1: r = q; g = v; b = p; break;
+    case 2: r = p; g = v; b = t; break;
+    case 3: r = p; g = q; b = v; break;
+    case 4: r = t; g = p; b = v; break;
+    default: r = v; g = p; b = q; break;
+  }
+  auto byte = [](double x) { return static_cast<std::uint32_t>(x * 255.0 + 0.5); };
+  return 0xFF000000u | (byte(r) << 16) | (byte(g) << 8) | byte(b);
+}
+
+TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config) {
+  TriangleMesh mesh;
+  auto add = [&](const PlanarPolygon& p, const std::vector<Eigen::Vector2d>& v2,
+                 const std::vector<std::array<std::uint32_t, 3>>& tris) {
+    const auto base = static_cast<std::uint32_t>(mesh.vertices.points.size());
+    for (const Eigen::Vector2d& uv : v2) mesh.vertices.points.push_back(p.frame.ToWorld(uv).cast<float>());
+    for (const auto& t : tris) {
+      mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+      mesh.triangle_labels.push_back(p.plane_id);
+      mesh.triangle_rgba.push_back(PlaneColor(p.plane_id));
+    }
+  };
+  for (const PlanarPolygon& p : polygons) {
+    if (config.surface == SurfaceKind::kQuadtree) {
+      const QuadtreeSurface q = BuildQuadtreeSurface(p.polygon, config.quadtree);
+      add(p, q.vertices, q.triangles);
+    } else {
+      add(p, FlattenVertices(p.polygon), Triangulate(p.polygon).triangles);
+    }
+  }
+  mesh.vertices.width = static_cast<std::uint32_t>(mesh.vertices.points.size());
+  mesh.vertices.height = 1;
+  return mesh;
+}
+
+}  // namespace facet::polygon

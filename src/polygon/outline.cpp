@@ -1,0 +1,148 @@
+// ExtractOutlines: per-region statistics, method dispatch, degenerate regions (outline.hpp).
+#include "facet/polygon/outline.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "detail/outline_internal.hpp"
+#include "facet/polygon/convex_hull.hpp"
+
+namespace facet::polygon {
+namespace {
+
+void Require(bool ok, const std::string& field, double value, const std::string& range) {
+  if (!ok) throw std::invalid_argument("OutlineConfig." + field + " = " + std::to_string(value) + ": must be " + range);
+}
+
+bool UsablePlane(const Plane& plane) {
+  return plane.normal.allFinite() && std::isfinite(plane.d) && std::abs(plane.normal.norm() - 1.0) < 1e-6;
+}
+
+std::vector<Eigen::Vector2d> RegionPoints(const PointCloud& cloud, const std::vector<std::size_t>& idx,
+                                          const PlaneFrame& frame) {
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(idx.size());
+  for (const std::size_t i : idx) pts.push_back(frame.ToPlane(cloud.points[i].cast<double>()));
+  return pts;
+}
+
+void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, const Plane& plane,
+                  const OutlineConfig& config, std::uint32_t label, RegionOutline& region) {
+  const PlaneFrame frame = PlaneFrame::Of(plane);
+  const std::vector<Eigen::Vector2d> pts = RegionPoints(cloud, idx, frame);
+  std::vector<Polygon2> polygons;
+  if (config.method == OutlineMethod::kConvex) {
+    ConvexHullResult hull = GrahamScan(pts);
+    if (hull.status != HullStatus::kOk) {
+      region.status = hull.status == HullStatus::kCollinear ? OutlineStatus::kCollinear : OutlineStatus::kTooFewPoints;
+      return;
+    }
+    Polygon2 p{std::move(hull.hull), {}};
+    if (!IsValid(p)) {
+      region.status = OutlineStatus::kCollinear;
+      return;
+    }
+    if (Area(p) < config.min_polygon_area_m2) {
+      region.status = OutlineStatus::kTooSmall;
+      return;
+    }
+    polygons.push_back(std::move(p));
+  } else {
+    PointSetOutline o = OutlinePointSet(pts, config);
+    if (o.status != OutlineStatus::kOk) {
+      region.status = o.status;
+      return;
+    }
+    polygons = std::move(o.polygons);
+  }
+  for (Polygon2& p : polygons) region.polygons.push_back({label, plane, frame, std::move(p)});
+}
+
+}  // namespace
+
+void Validate(const OutlineConfig& c) {
+  Require(c.simplify_spacing >= 0.0, "simplify_spacing", c.simplify_spacing, ">= 0");
+  Require(c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
+  Require(c.min_tolerance_m >= 0.0, "min_tolerance_m", c.min_tolerance_m, ">= 0");
+  Require(c.min_polygon_area_m2 >= 0.0, "min_polygon_area_m2", c.min_polygon_area_m2, ">= 0");
+  Require(c.min_hole_area_m2 >= 0.0, "min_hole_area_m2", c.min_hole_area_m2, ">= 0");
+  Require(c.grid_cell_factor >= 1.0, "grid_cell_factor", c.grid_cell_factor, ">= 1");
+  Require(c.grid_cell_m >= 0.0, "grid_cell_m", c.grid_cell_m, ">= 0");
+  Require(c.max_grid_cells >= 16, "max_grid_cells", static_cast<double>(c.max_grid_cells), ">= 16");
+}
+
+std::string ToString(OutlineStatus status) {
+  switch (status) {
+    case OutlineStatus::kOk: return "ok";
+    case OutlineStatus::kNoPoints: return "no_points";
+    case OutlineStatus::kTooFewPoints: return "too_few_points";
+    case OutlineStatus::kCollinear: return "collinear";
+    case OutlineStatus::kTooSmall: return "too_small";
+    case OutlineStatus::kBadPlane: return "bad_plane";
+  }
+  return "unknown";
+}
+
+std::vector<Eigen::Vector3d> RingToWorld(const PlanarPolygon& p, const Ring2& ring) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(ring.size());
+  for (const Eigen::Vector2d& uv : ring) out.push_back(p.frame.ToWorld(uv));
+  return out;
+}
+
+std::vector<PlanarPolygon> OutlineResult::AllPolygons() const {
+  std::vector<PlanarPolygon> all;
+  for (const RegionOutline& r : regions) all.insert(all.end(), r.polygons.begin(), r.polygons.end());
+  return all;
+}
+
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const OutlineConfig& config) {
+  Validate(config);
+  if (labels.size() != cloud.size())
+    throw std::invalid_argument("ExtractOutlines: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(cloud.size()) + " points");
+  OutlineResult result;
+  result.regions.resize(planes.size());
+  std::vector<std::vector<std::size_t>> members(planes.size() + 1);
+  std::vector<std::uint32_t> usable(labels.size(), 0);  // labels of valid points on usable planes
+  std::vector<char> plane_ok(planes.size() + 1, 0);
+  for (std::size_t k = 1; k <= planes.size(); ++k) plane_ok[k] = UsablePlane(planes[k - 1]) ? 1 : 0;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const std::uint32_t l = labels[i];
+    if (l > planes.size())
+      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(l) + " of point " + std::to_string(i) +
+                                  " exceeds the " + std::to_string(planes.size()) + " planes");
+    if (l == 0 || !cloud.IsValid(i)) continue;
+    members[l].push_back(i);
+    if (plane_ok[l]) usable[i] = l;
+  }
+  for (std::size_t k = 1; k <= planes.size(); ++k) {
+    RegionOutline& region = result.regions[k - 1];
+    region.plane_id = static_cast<std::uint32_t>(k);
+    region.point_count = members[k].size();
+    if (!plane_ok[k]) {
+      region.status = OutlineStatus::kBadPlane;
+      continue;
+    }
+    double sum2 = 0.0;
+    for (const std::size_t i : members[k]) {
+      const double e = planes[k - 1].SignedDistance(cloud.points[i].cast<double>());
+      sum2 += e * e;
+    }
+    region.rms_plane_distance_m = members[k].empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(members[k].size()));
+    if (members[k].empty()) region.status = OutlineStatus::kNoPoints;
+    else if (members[k].size() < 3) region.status = OutlineStatus::kTooFewPoints;
+  }
+  const bool trace = config.method == OutlineMethod::kConcave && cloud.organized();
+  if (trace) detail::OutlineOrganized(cloud, usable, planes, config, result.regions);
+  for (std::size_t k = 1; k <= planes.size(); ++k) {
+    RegionOutline& region = result.regions[k - 1];
+    if (region.status != OutlineStatus::kOk) continue;
+    if (trace && !region.used_grid_fallback) continue;
+    FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), region);
+  }
+  return result;
+}
+
+}  // namespace facet::polygon

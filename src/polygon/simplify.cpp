@@ -1,0 +1,129 @@
+// Douglas–Peucker on closed rings, and the validity-preserving polygon simplification.
+#include "facet/polygon/simplify.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace facet::polygon {
+namespace {
+
+double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  if (len2 == 0.0) return (p - a).norm();
+  const double t = (p - a).dot(ab) / len2;
+  if (t <= 0.0) return (p - a).norm();
+  if (t >= 1.0) return (p - b).norm();
+  return std::abs(ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x())) / std::sqrt(len2);
+}
+
+// Marks the vertices kept between ring indices first and last (last may exceed n: wraps).
+void SimplifyPiece(const Ring2& ring, std::size_t first, std::size_t last, double tolerance,
+                   std::vector<char>& keep) {
+  const std::size_t n = ring.size();
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{first, last}};
+  while (!stack.empty()) {
+    const auto [i, j] = stack.back();
+    stack.pop_back();
+    if (j <= i + 1) continue;
+    const Eigen::Vector2d& a = ring[i % n];
+    const Eigen::Vector2d& b = ring[j % n];
+    double worst = -1.0;
+    std::size_t worst_k = i;
+    for (std::size_t k = i + 1; k < j; ++k) {
+      const double dist = DistanceToChord(ring[k % n], a, b);
+      if (dist > worst) {
+        worst = dist;
+        worst_k = k;
+      }
+    }
+    if (worst > tolerance) {
+      keep[worst_k % n] = 1;
+      stack.emplace_back(i, worst_k);
+      stack.emplace_back(worst_k, j);
+    }
+  }
+}
+
+}  // namespace
+
+Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {
+  const std::size_t n = ring.size();
+  if (n <= 3) return ring;
+  // Anchors: vertex 0 and the vertex farthest from it.
+  std::size_t far = 0;
+  double far_d = -1.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double d = (ring[k] - ring[0]).squaredNorm();
+    if (d > far_d) {
+      far_d = d;
+      far = k;
+    }
+  }
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[far] = 1;
+  SimplifyPiece(ring, 0, far, tolerance_m, keep);
+  SimplifyPiece(ring, far, n, tolerance_m, keep);
+  Ring2 out;
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) out.push_back(ring[k]);
+  if (out.size() < 3) {  // keep a third vertex: the one farthest from the anchor chord
+    std::size_t best = 0;
+    double best_d = -1.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = DistanceToChord(ring[k], ring[0], ring[far]);
+      if (d > best_d) {
+        best_d = d;
+        best = k;
+      }
+    }
+    keep[best] = 1;
+    out.clear();
+    for (std::size_t k = 0; k < n; ++k)
+      if (keep[k]) out.push_back(ring[k]);
+  }
+  return out;
+}
+
+Ring2 RemoveCollinear(const Ring2& ring, double eps) {
+  Ring2 out = ring;
+  bool changed = true;
+  while (changed && out.size() > 3) {
+    changed = false;
+    Ring2 next;
+    next.reserve(out.size());
+    const std::size_t n = out.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& prev = next.empty() ? out[n - 1] : next.back();
+      const Eigen::Vector2d& cur = out[i];
+      const Eigen::Vector2d& nxt = out[(i + 1) % n];
+      const Eigen::Vector2d e1 = cur - prev, e2 = nxt - cur;
+      const double cross = e1.x() * e2.y() - e1.y() * e2.x();
+      if (std::abs(cross) <= eps * e1.norm() * e2.norm() || cur == prev) {
+        changed = true;
+        continue;
+      }
+      next.push_back(cur);
+    }
+    if (next.size() < 3) break;
+    out = std::move(next);
+  }
+  return out;
+}
+
+SimplifyResult SimplifyPolygon(const Polygon2& polygon, double tolerance_m, int max_attempts) {
+  double tolerance = tolerance_m;
+  for (int attempt = 0; attempt < max_attempts && tolerance > 0.0; ++attempt, tolerance *= 0.5) {
+    Polygon2 candidate;
+    candidate.outer = SimplifyRing(polygon.outer, tolerance);
+    if (candidate.outer.size() < 3 || SignedArea(candidate.outer) <= 0.0) continue;
+    for (const Ring2& hole : polygon.holes) {
+      Ring2 h = SimplifyRing(hole, tolerance);
+      if (h.size() >= 3 && SignedArea(h) < 0.0) candidate.holes.push_back(std::move(h));
+    }
+    if (IsValid(candidate)) return {std::move(candidate), tolerance};
+  }
+  return {polygon, 0.0};
+}
+
+}  // namespace facet::polygon

@@ -1,0 +1,214 @@
+// Ear clipping with hole bridging (triangulate.hpp).
+#include "facet/polygon/triangulate.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+namespace facet::polygon {
+namespace {
+
+using Vec = Eigen::Vector2d;
+
+double Orient(const Vec& a, const Vec& b, const Vec& c) {
+  return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+struct Node {
+  std::uint32_t vertex;
+  std::uint32_t prev, next;
+};
+
+class Clipper {
+ public:
+  explicit Clipper(const std::vector<Vec>& v) : v_(v) {}
+
+  // Appends a ring (vertex indices first..first+count−1) as a circular list; returns one node.
+  std::uint32_t AddRing(std::uint32_t first, std::uint32_t count) {
+    const auto base = static_cast<std::uint32_t>(nodes_.size());
+    for (std::uint32_t k = 0; k < count; ++k)
+      nodes_.push_back({first + k, base + (k + count - 1) % count, base + (k + 1) % count});
+    return base;
+  }
+
+  // Eberly's bridge: from the hole's rightmost vertex along +x to the nearest outer edge, then to
+  // the visible vertex of that edge (or a reflex vertex inside the triangle that hides it).
+  bool Bridge(std::uint32_t outer, std::uint32_t hole_node) {
+    std::uint32_t m = hole_node;
+    for (std::uint32_t k = nodes_[hole_node].next; k != hole_node; k = nodes_[k].next)
+      if (P(k).x() > P(m).x()) m = k;
+    const Vec& mp = P(m);
+    double best_x = std::numeric_limits<double>::infinity();
+    std::uint32_t candidate = kNone;
+    std::uint32_t k = outer;
+    do {
+      const Vec& a = P(k);
+      const Vec& b = P(nodes_[k].next);
+      if (a.y() != b.y() && (a.y() <= mp.y()) != (b.y() <= mp.y())) {
+        const double x = a.x() + (mp.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+        if (x >= mp.x() && x < best_x) {
+          best_x = x;
+          if (a.y() == mp.y())
+            candidate = k;
+          else if (b.y() == mp.y())
+            candidate = nodes_[k].next;
+          else
+            candidate = a.x() > b.x() ? k : nodes_[k].next;
+        }
+      } else if (a.y() == mp.y() && a.x() >= mp.x() && a.x() < best_x) {
+        best_x = a.x();
+        candidate = k;
+      }
+      k = nodes_[k].next;
+    } while (k != outer);
+    if (candidate == kNone) return false;
+    // A reflex vertex inside triangle (M, I, P) hides P: take the one nearest the ray's direction.
+    const Vec i_pt(best_x, mp.y());
+    const Vec& cp = P(candidate);
+    std::uint32_t chosen = candidate;
+    double best_tan = std::numeric_limits<double>::infinity();
+    k = outer;
+    // When the ray meets P itself (I == P) nothing can hide it.
+    if (cp != i_pt) do {
+      const Vec& q = P(k);
+      if (k != candidate && q != cp && q.x() >= mp.x() && InTriangleClosed(mp, i_pt, cp, q) && IsReflex(k)) {
+        const double tan = std::abs(q.y() - mp.y()) / std::max(q.x() - mp.x(), 1e-300);
+        if (tan < best_tan || (tan == best_tan && q.x() < P(chosen).x())) {
+          best_tan = tan;
+          chosen = k;
+        }
+      }
+      k = nodes_[k].next;
+    } while (k != outer);
+    // Of several nodes on the same point (earlier bridges), use one whose wedge contains M.
+    k = outer;
+    do {
+      if (P(k) == P(chosen) && LocallyInside(k, mp)) {
+        chosen = k;
+        break;
+      }
+      k = nodes_[k].next;
+    } while (k != outer);
+    Split(chosen, m);
+    return true;
+  }
+
+  void Clip(std::uint32_t start, std::size_t count, Triangulation& out) {
+    std::uint32_t ear = start;
+    std::size_t remaining = count;
+    std::size_t stall = 0;
+    while (remaining > 3) {
+      const std::uint32_t a = nodes_[ear].prev, c = nodes_[ear].next;
+      const double o = Orient(P(a), P(ear), P(c));
+      if (o == 0.0) {  // collinear or spike: drop without a triangle
+        Unlink(ear);
+        --remaining;
+        ear = c;
+        stall = 0;
+        continue;
+      }
+      if (o > 0.0 && IsEar(ear)) {
+        out.triangles.push_back({nodes_[a].vertex, nodes_[ear].vertex, nodes_[c].vertex});
+        Unlink(ear);
+        --remaining;
+        ear = nodes_[c].next;
+        stall = 0;
+        continue;
+      }
+      ear = c;
+      if (++stall > remaining) return;  // no ear in a full pass: invalid input
+    }
+    const std::uint32_t a = nodes_[ear].prev, c = nodes_[ear].next;
+    if (Orient(P(a), P(ear), P(c)) > 0.0) out.triangles.push_back({nodes_[a].vertex, nodes_[ear].vertex, nodes_[c].vertex});
+    out.complete = true;
+  }
+
+  std::size_t size() const { return nodes_.size(); }
+
+ private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  const Vec& P(std::uint32_t node) const { return v_[nodes_[node].vertex]; }
+
+  static bool InTriangleClosed(const Vec& a, const Vec& b, const Vec& c, const Vec& p) {
+    const double o1 = Orient(a, b, p), o2 = Orient(b, c, p), o3 = Orient(c, a, p);
+    return (o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0);
+  }
+  bool IsReflex(std::uint32_t k) const { return Orient(P(nodes_[k].prev), P(k), P(nodes_[k].next)) < 0.0; }
+  // The diagonal from node k towards p starts inside the polygon's wedge at k.
+  bool LocallyInside(std::uint32_t k, const Vec& p) const {
+    const Vec& a = P(nodes_[k].prev);
+    const Vec& b = P(k);
+    const Vec& c = P(nodes_[k].next);
+    if (Orient(a, b, c) >= 0.0) return Orient(b, c, p) >= 0.0 && Orient(a, b, p) >= 0.0;
+    return Orient(b, c, p) >= 0.0 || Orient(a, b, p) >= 0.0;
+  }
+  bool IsEar(std::uint32_t b) const {
+    const std::uint32_t a = nodes_[b].prev, c = nodes_[b].next;
+    const Vec &pa = P(a), &pb = P(b), &pc = P(c);
+    for (std::uint32_t k = nodes_[c].next; k != a; k = nodes_[k].next) {
+      const Vec& q = P(k);
+      if (q == pa || q == pb || q == pc) continue;
+      if (Orient(pa, pb, q) >= 0.0 && Orient(pb, pc, q) >= 0.0 && Orient(pc, pa, q) >= 0.0) return false;
+    }
+    return true;
+  }
+  void Unlink(std::uint32_t k) {
+    nodes_[nodes_[k].prev].next = nodes_[k].next;
+    nodes_[nodes_[k].next].prev = nodes_[k].prev;
+  }
+  // a (outer) → b (hole) ... hole ... → b2 → a2 → a's old next.
+  void Split(std::uint32_t a, std::uint32_t b) {
+    const auto a2 = static_cast<std::uint32_t>(nodes_.size());
+    const std::uint32_t b2 = a2 + 1;
+    nodes_.push_back({nodes_[a].vertex, kNone, kNone});
+    nodes_.push_back({nodes_[b].vertex, kNone, kNone});
+    const std::uint32_t an = nodes_[a].next, bp = nodes_[b].prev;
+    nodes_[a].next = b;
+    nodes_[b].prev = a;
+    nodes_[a2].next = an;
+    nodes_[an].prev = a2;
+    nodes_[b2].next = a2;
+    nodes_[a2].prev = b2;
+    nodes_[bp].next = b2;
+    nodes_[b2].prev = bp;
+  }
+
+  const std::vector<Vec>& v_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> FlattenVertices(const Polygon2& polygon) {
+  std::vector<Eigen::Vector2d> v(polygon.outer);
+  for (const Ring2& hole : polygon.holes) v.insert(v.end(), hole.begin(), hole.end());
+  return v;
+}
+
+Triangulation Triangulate(const Polygon2& polygon) {
+  Triangulation out;
+  if (polygon.outer.size() < 3) return out;
+  const std::vector<Eigen::Vector2d> v = FlattenVertices(polygon);
+  Clipper clipper(v);
+  const std::uint32_t outer = clipper.AddRing(0, static_cast<std::uint32_t>(polygon.outer.size()));
+  std::vector<std::uint32_t> hole_nodes;
+  std::vector<double> hole_max_x;
+  auto first = static_cast<std::uint32_t>(polygon.outer.size());
+  for (const Ring2& hole : polygon.holes) {
+    if (hole.size() < 3) return out;
+    hole_nodes.push_back(clipper.AddRing(first, static_cast<std::uint32_t>(hole.size())));
+    double mx = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector2d& p : hole) mx = std::max(mx, p.x());
+    hole_max_x.push_back(mx);
+    first += static_cast<std::uint32_t>(hole.size());
+  }
+  std::vector<std::size_t> order(hole_nodes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t l, std::size_t r) { return hole_max_x[l] > hole_max_x[r]; });
+  for (const std::size_t h : order)
+    if (!clipper.Bridge(outer, hole_nodes[h])) return out;
+  clipper.Clip(outer, v.size() + 2 * polygon.holes.size(), out);
+  return out;
+}
+
+}  // namespace facet::polygon

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "facet/polygon/convex_hull.hpp"
+#include "facet/polygon/outline.hpp"
+#include "synthetic.hpp"
+
+namespace facet::polygon {
+namespace {
+
+std::size_t CountLabel(const std::vector<std::uint32_t>& labels, std::uint32_t l) {
+  return static_cast<std::size_t>(std::count(labels.begin(), labels.end(), l));
+}
+
+TEST(PlaneFrame, Seed000RotationIsRightHandedAndInvertible) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int t = 0; t < 200; ++t) {
+    Eigen::Vector3d normal(n(rng), n(rng), n(rng));
+    if (t == 0) normal = Eigen::Vector3d::UnitZ();
+    if (t == 1) normal = -Eigen::Vector3d::UnitZ();
+    const Plane plane = Plane::FromPointNormal(Eigen::Vector3d(n(rng), n(rng), n(rng)), normal);
+    const PlaneFrame f = PlaneFrame::Of(plane);
+    EXPECT_NEAR(f.axis_u.cross(f.axis_v).dot(plane.normal), 1.0, 1e-12);
+    EXPECT_NEAR(f.axis_u.dot(plane.normal), 0.0, 1e-12);
+    EXPECT_NEAR(plane.SignedDistance(f.origin), 0.0, 1e-12);
+    const Eigen::Vector2d uv(n(rng), n(rng));
+    EXPECT_NEAR((f.ToPlane(f.ToWorld(uv)) - uv).norm(), 0.0, 1e-12);
+  }
+}
+
+// A fronto-parallel plane: pixel footprints are squares of side distance / f.
+TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
+  const Plane plane{Eigen::Vector3d(0, 0, -1), 3.0};
+  const PointCloud cloud = testing::PlaneCloud(80, 60, plane);
+  std::vector<std::uint32_t> labels(cloud.size(), 0);
+  for (std::uint32_t v = 10; v < 40; ++v)
+    for (std::uint32_t u = 20; u < 70; ++u) labels[cloud.Index(u, v)] = 1;
+  OutlineConfig exact;
+  exact.simplify_spacing = 0.0;
+  exact.simplify_sigmas = 0.0;
+  const OutlineResult r = ExtractOutlines(cloud, labels, {plane}, exact);
+  ASSERT_EQ(r.regions.size(), 1u);
+  ASSERT_EQ(r.regions[0].status, OutlineStatus::kOk);
+  ASSERT_EQ(r.regions[0].polygons.size(), 1u);
+  const Polygon2& p = r.regions[0].polygons[0].polygon;
+  const double px2 = 9.0 / (cloud.intrinsics->fx * cloud.intrinsics->fy);
+  // Marching squares cuts the four corners by 1/8 pixel each; collinear vertices are dropped.
+  EXPECT_NEAR(Area(p), (50.0 * 30.0 - 0.5) * px2, 1e-6);
+  EXPECT_EQ(p.outer.size(), 8u);
+  EXPECT_TRUE(p.holes.empty());
+  // Default simplification (τ = one vertex spacing) stays within 3 % on this small region.
+  const OutlineResult simplified = ExtractOutlines(cloud, labels, {plane});
+  const Polygon2& s = simplified.regions[0].polygons[0].polygon;
+  EXPECT_LE(s.outer.size(), 8u);
+  EXPECT_NEAR(Area(s), Area(p), 0.03 * Area(p));
+}
+
+// Thousands of random regions with holes, with and without a camera model, with noise: every
+// output polygon is valid and the total area matches the pixels' footprint.
+TEST(Outline, RandomBlobsGiveValidPolygons) {
+  std::mt19937_64 rng(1);
+  const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.3, -0.2, -1.0));
+  std::size_t polygons = 0, holes = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const bool intrinsics = trial % 2 == 0;
+    const double noise = trial % 4 < 2 ? 0.0 : 0.01;
+    const PointCloud cloud = testing::PlaneCloud(60, 40, plane, intrinsics, noise, trial);
+    const auto labels = testing::RandomBlobs(60, 40, 4, rng);
+    OutlineConfig config;
+    config.min_polygon_area_m2 = 0.0;
+    config.min_hole_area_m2 = 0.0;
+    const OutlineResult r = ExtractOutlines(cloud, labels, {plane, plane, plane, plane}, config);
+    for (const RegionOutline& region : r.regions) {
+      for (const PlanarPolygon& p : region.polygons) {
+        ++polygons;
+        holes += p.polygon.holes.size();
+        ASSERT_TRUE(IsValid(p.polygon)) << ToString(FindDefect(p.polygon)) << " trial " << trial;
+      }
+      const std::size_t n = CountLabel(labels, region.plane_id);
+      if (n == 0) {
+        EXPECT_EQ(region.status, OutlineStatus::kNoPoints);
+      } else if (n >= 3) {
+        EXPECT_EQ(region.status, OutlineStatus::kOk) << ToString(region.status);
+      }
+    }
+  }
+  EXPECT_GT(polygons, 2000u);
+  EXPECT_GT(holes, 300u);
+}
+
+TEST(Outline, RandomPointSetsGiveValidPolygons) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t polygons = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    std::vector<Eigen::Vector2d> pts;
+    const int n = 3 + trial % 400;
+    const double hole_r = trial % 3 == 0 ? 0.5 : 0.0;
+    while (static_cast<int>(pts.size()) < n) {
+      const Eigen::Vector2d p(u(rng) * (1 + trial % 5), u(rng));
+      if (p.norm() >= hole_r) pts.push_back(p + Eigen::Vector2d(1e3 * (trial % 7), 0));
+    }
+    OutlineConfig config;
+    config.min_polygon_area_m2 = 0.0;
+    config.min_hole_area_m2 = 0.0;
+    const PointSetOutline o = OutlinePointSet(pts, config);
+    for (const Polygon2& p : o.polygons) {
+      ++polygons;
+      ASSERT_TRUE(IsValid(p)) << ToString(FindDefect(p));
+    }
+  }
+  EXPECT_GT(polygons, 1000u);
+}
+
+TEST(Outline, UnorganizedRectangleAreaIsClose) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector2d> pts;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector2d p(2.0 * u(rng), 1.0 * u(rng));
+    if ((p - Eigen::Vector2d(1.0, 0.5)).norm() > 0.25) pts.push_back(p);  // a round hole
+  }
+  const PointSetOutline o = OutlinePointSet(pts);
+  ASSERT_EQ(o.status, OutlineStatus::kOk);
+  ASSERT_EQ(o.polygons.size(), 1u);
+  EXPECT_EQ(o.polygons[0].holes.size(), 1u);
+  const double truth = 2.0 - M_PI * 0.25 * 0.25;
+  EXPECT_NEAR(Area(o.polygons[0]), truth, 0.03 * truth);
+}
+
+TEST(Outline, DegenerateRegionsGiveAStatus) {
+  const Plane plane{Eigen::Vector3d(0, 0, 1), 0.0};
+  PointCloud cloud = PointCloud::Unorganized(9);
+  std::vector<std::uint32_t> labels(9, 0);
+  // Region 1: all on a line; 2: one point; 3: two points; 4: duplicates of one point; 5: no
+  // points; 6: huge coordinates; 7: a NaN plane.
+  for (int i = 0; i < 3; ++i) {
+    cloud.points[i] = Eigen::Vector3f(static_cast<float>(i), static_cast<float>(i), 0.0f);
+    labels[i] = 1;
+  }
+  cloud.points[3] = {1, 2, 0};
+  labels[3] = 2;
+  cloud.points[4] = {5, 5, 0};
+  cloud.points[5] = {5, 5, 0};
+  labels[4] = labels[5] = 4;
+  cloud.points[6] = {3e38f, 3e38f, 0};
+  cloud.points[7] = {-3e38f, 3e38f, 0};
+  cloud.points[8] = {0, -3e38f, 0};
+  labels[6] = labels[7] = labels[8] = 6;
+  std::vector<Plane> planes(7, plane);
+  planes[6].normal = Eigen::Vector3d(NAN, 0, 0);
+  for (const OutlineMethod m : {OutlineMethod::kConcave, OutlineMethod::kConvex}) {
+    OutlineConfig config;
+    config.method = m;
+    const OutlineResult r = ExtractOutlines(cloud, labels, planes, config);
+    EXPECT_EQ(r.regions[0].status, OutlineStatus::kCollinear);
+    EXPECT_EQ(r.regions[1].status, OutlineStatus::kTooFewPoints);
+    EXPECT_EQ(r.regions[2].status, OutlineStatus::kNoPoints);
+    EXPECT_EQ(r.regions[3].status, OutlineStatus::kTooFewPoints);
+    EXPECT_EQ(r.regions[4].status, OutlineStatus::kNoPoints);
+    // Huge coordinates: a valid polygon or a status, never an invalid polygon.
+    for (const PlanarPolygon& p : r.regions[5].polygons) EXPECT_TRUE(IsValid(p.polygon));
+    EXPECT_EQ(r.regions[6].status, OutlineStatus::kBadPlane);
+    for (int k : {0, 1, 2, 3, 4, 6}) EXPECT_TRUE(r.regions[k].polygons.empty());
+  }
+  // Many duplicates of three points, far from the origin: a valid (tiny) triangle or a status.
+  PointCloud dup = PointCloud::Unorganized(300);
+  for (std::size_t i = 0; i < 300; ++i) dup.points[i] = Eigen::Vector3f(1e6f + static_cast<float>(i % 3), 2e6f + static_cast<float>(i % 3 == 1), 0);
+  const OutlineResult r = ExtractOutlines(dup, std::vector<std::uint32_t>(300, 1), {plane});
+  for (const PlanarPolygon& p : r.AllPolygons()) EXPECT_TRUE(IsValid(p.polygon));
+  EXPECT_THROW(ExtractOutlines(dup, std::vector<std::uint32_t>(3, 1), {plane}), std::invalid_argument);
+  EXPECT_THROW(ExtractOutlines(dup, std::vector<std::uint32_t>(300, 2), {plane}), std::invalid_argument);
+  OutlineConfig bad;
+  bad.grid_cell_factor = 0.5;
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::polygon
