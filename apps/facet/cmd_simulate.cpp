@@ -1,11 +1,188 @@
+// facet simulate: frames of a simulated range sensor over a synthetic scene, with ground truth.
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
 #include "cli_common.hpp"
+#include "facet/core/error.hpp"
+#include "facet/io/atomic_file.hpp"
+#include "facet/io/carmen.hpp"
+#include "facet/io/pcd.hpp"
+#include "facet/sensor/odometry.hpp"
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/simulate.hpp"
 
 namespace facet::cli {
+namespace {
 
-// Placeholder until the subcommand lands: registered so that --help lists it.
+constexpr std::array<const char*, 5> kSensors{"sr3000", "camcube", "kinect", "laser2d", "laser3d"};
+constexpr std::array<const char*, 4> kScenes{"three-walls", "room", "corridor", "field-rows"};
+
+struct SimulateOptions {
+  std::string sensor;
+  std::string scene;
+  long long frames = 1;
+  std::uint64_t seed = 1;
+  long long density = 1;
+  std::string output_dir;
+  bool noiseless = false;
+  bool json = false;  // read by main.cpp through the option itself
+};
+
+template <std::size_t N>
+void RequireOneOf(const std::string& value, const std::array<const char*, N>& valid, const char* what) {
+  std::string list;
+  for (const char* v : valid) {
+    if (value == v) return;
+    list += list.empty() ? v : std::string(", ") + v;
+  }
+  throw UsageError("simulate: unknown " + std::string(what) + " '" + value + "' (valid: " + list + ")");
+}
+
+struct SceneAndPath {
+  sensor::Scene scene;
+  std::vector<Pose3> body_poses;  // T_world_body per frame
+};
+
+SceneAndPath BuildScene(const SimulateOptions& o) {
+  const auto n = static_cast<std::size_t>(o.frames);
+  if (o.scene == "three-walls") {
+    const sensor::ThreeWallsConfig c;
+    return {sensor::MakeThreeWalls(c), sensor::ThreeWallsPath(c, n)};
+  }
+  if (o.scene == "room") {
+    const sensor::RoomConfig c;
+    return {sensor::MakeRoom(c), sensor::RoomPath(c, n)};
+  }
+  if (o.scene == "corridor") {
+    const sensor::CorridorConfig c;
+    return {sensor::MakeCorridor(c), sensor::CorridorPath(c, n)};
+  }
+  sensor::FieldRowsConfig c;
+  c.layout_seed = o.seed;
+  return {sensor::MakeFieldRows(c), sensor::FieldRowsPath(c, n)};
+}
+
+std::string FrameName(std::size_t i) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%06zu.pcd", i);
+  return name;
+}
+
+void AppendPoseLine(std::ostringstream& out, double t, const Pose3& p) {
+  const Eigen::Quaterniond& q = p.rotation;
+  out << t << ' ' << p.translation.x() << ' ' << p.translation.y() << ' ' << p.translation.z() << ' ' << q.x()
+      << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+}
+
+CommandOutput RunSimulate(const SimulateOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  RequireOneOf(o.sensor, kSensors, "sensor");
+  RequireOneOf(o.scene, kScenes, "scene");
+  if (o.frames < 1 || o.frames > 100000)
+    throw UsageError("simulate: --frames " + std::to_string(o.frames) + " is out of range 1..100000");
+  if (o.density < 1 || o.density > 64)
+    throw UsageError("simulate: --density " + std::to_string(o.density) + " is out of range 1..64");
+  const std::filesystem::path dir(o.output_dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw IoError(o.output_dir + ": cannot create the output folder");
+
+  const auto density = static_cast<std::uint32_t>(o.density);
+  sensor::RangeCameraConfig camera = o.sensor == "camcube"  ? sensor::CamCube2Camera()
+                                     : o.sensor == "kinect" ? sensor::KinectCamera()
+                                                            : sensor::Sr3000Camera();
+  camera.density = density;
+  sensor::Laser3DConfig laser3d;
+  laser3d.scan.density = density;
+  sensor::Laser2DConfig laser2d = laser3d.scan;
+  if (o.noiseless) {
+    camera.noise = sensor::Noiseless();
+    laser2d.noise = laser3d.scan.noise = sensor::Noiseless();
+  }
+  const bool is_camera = o.sensor != "laser2d" && o.sensor != "laser3d";
+  const double rate_hz = is_camera               ? camera.frame_rate_hz
+                         : o.sensor == "laser2d" ? laser2d.scan_rate_hz
+                                                 : laser3d.scan_rate_hz;
+
+  SceneAndPath setup = BuildScene(o);
+  const sensor::RayCaster caster(std::move(setup.scene));
+  std::vector<std::string> files;
+  std::ostringstream poses;
+  poses.precision(9);
+  io::CarmenLog log;
+  std::vector<Pose2> planar;
+  std::vector<double> times;
+  std::size_t points = 0, valid = 0;
+  Progress progress("simulate");
+  for (std::size_t i = 0; i < setup.body_poses.size(); ++i) {
+    const double t = static_cast<double>(i) / rate_hz;
+    const Pose3 T_world_sensor = is_camera ? sensor::CameraPose(setup.body_poses[i]) : setup.body_poses[i];
+    const std::uint64_t frame_seed = sensor::FrameSeed(o.seed, i);
+    PointCloud cloud;
+    if (is_camera) {
+      cloud = sensor::SimulateRangeCamera(caster, camera, T_world_sensor, frame_seed);
+    } else if (o.sensor == "laser3d") {
+      cloud = sensor::SimulateLaser3D(caster, laser3d, T_world_sensor, frame_seed);
+    } else {
+      sensor::Laser2DFrame frame = sensor::SimulateLaser2D(caster, laser2d, T_world_sensor, frame_seed);
+      frame.scan.timestamp_s = t;
+      log.scans.push_back(std::move(frame.scan));
+      planar.push_back(log.scans.back().robot_pose);
+      times.push_back(t);
+      cloud = std::move(frame.cloud);
+    }
+    const std::filesystem::path file = dir / FrameName(i);
+    io::WritePcd(file, cloud, io::PcdEncoding::kBinaryCompressed);
+    files.push_back(file.string());
+    points += cloud.size();
+    valid += cloud.CountValid();
+    AppendPoseLine(poses, t, T_world_sensor);
+    progress.Update(i + 1, setup.body_poses.size());
+  }
+  const std::filesystem::path poses_file = dir / "poses.txt";
+  io::WriteFileAtomically(poses_file, poses.str());
+  files.push_back(poses_file.string());
+  if (o.sensor == "laser2d") {
+    // Odometry drifts from the true poses (FLASER carries both); seeded apart from the frames.
+    log.odometry = sensor::SimulateOdometry(planar, times, sensor::OdometryNoiseConfig{},
+                                            sensor::FrameSeed(o.seed, 0xFFFFFFFFull));
+    for (std::size_t i = 0; i < log.scans.size(); ++i) log.scans[i].odometry_pose = log.odometry[i].pose;
+    const std::filesystem::path log_file = dir / "scans.log";
+    io::WriteCarmenLog(log_file, log);
+    files.push_back(log_file.string());
+  }
+
+  CommandOutput out;
+  const double ms = MillisecondsSince(start);
+  out.json = {{"sensor", o.sensor}, {"scene", o.scene}, {"frames", o.frames}, {"points", points},
+              {"valid", valid},     {"files", files},   {"time_ms", ms}};
+  std::ostringstream summary;
+  summary << "simulated " << o.frames << " frame(s) of " << o.sensor << " in " << o.scene << ": " << points
+          << " points (" << valid << " valid) -> " << o.output_dir << " in " << static_cast<long long>(ms)
+          << " ms";
+  out.summary = summary.str();
+  return out;
+}
+
+}  // namespace
+
 void RegisterSimulate(CLI::App& app, Action& action) {
-  CLI::App* sub = app.add_subcommand("simulate", "(not yet available)");
-  sub->callback([&action] { action = [] () -> CommandOutput { throw UsageError("simulate: not implemented yet"); }; });
+  CLI::App* sub =
+      app.add_subcommand("simulate", "simulate a range sensor over a synthetic scene (with ground truth)");
+  auto o = std::make_shared<SimulateOptions>();
+  sub->add_option("--sensor", o->sensor, "sr3000 | camcube | kinect | laser2d | laser3d")->required();
+  sub->add_option("--scene", o->scene, "three-walls | room | corridor | field-rows")->required();
+  sub->add_option("--frames", o->frames, "frames along the scene's path, 1..100000 (default 1)");
+  sub->add_option("--seed", o->seed, "seed of all randomness (default 1)");
+  sub->add_option("--density", o->density, "K: K×K rays per nominal pixel (K× beams and tilt rows), 1..64");
+  sub->add_option("-o,--output", o->output_dir, "output folder (created if missing)")->required();
+  sub->add_flag("--noiseless", o->noiseless, "no range noise, outliers, mixed pixels or amplitude noise");
+  sub->add_flag("--json", o->json, "print one JSON object");
+  sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunSimulate(*o); }; });
 }
 
 }  // namespace facet::cli

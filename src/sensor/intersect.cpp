@@ -43,8 +43,9 @@ bool InsideRing(const std::vector<Eigen::Vector2d>& ring, const Eigen::Vector2d&
   return inside;
 }
 
-bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal, const Eigen::AlignedBox2d& bounds_uv,
-                      const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double& t_best, Hit& hit) {
+bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal,
+                      const Eigen::AlignedBox2d& bounds_uv, const Eigen::Vector3d& o,
+                      const Eigen::Vector3d& d, double t_min, double& t_best, Hit& hit) {
   const double denom = normal.dot(d);
   if (std::abs(denom) < 1e-12) return false;
   const double t = normal.dot(polygon.origin - o) / denom;
@@ -60,8 +61,8 @@ bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal, con
   return true;
 }
 
-bool IntersectBox(const Box& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double& t_best,
-                  Hit& hit) {
+bool IntersectBox(const Box& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                  double& t_best, Hit& hit) {
   const Eigen::Matrix3d R = box.T_world_box.rotation.toRotationMatrix();
   const Eigen::Vector3d ol = R.transpose() * (o - box.T_world_box.translation);
   const Eigen::Vector3d dl = R.transpose() * d;

@@ -10,12 +10,13 @@
 namespace facet::sensor::detail {
 
 /// `normal` is the polygon's unit normal, `bounds_uv` the 2D bounds of its outer ring.
-bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal, const Eigen::AlignedBox2d& bounds_uv,
-                      const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double& t_best, Hit& hit);
-bool IntersectBox(const Box& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min, double& t_best,
-                  Hit& hit);
-bool IntersectCylinder(const Cylinder& cylinder, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
-                       double& t_best, Hit& hit);
+bool IntersectPolygon(const Polygon& polygon, const Eigen::Vector3d& normal,
+                      const Eigen::AlignedBox2d& bounds_uv, const Eigen::Vector3d& o,
+                      const Eigen::Vector3d& d, double t_min, double& t_best, Hit& hit);
+bool IntersectBox(const Box& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
+                  double& t_best, Hit& hit);
+bool IntersectCylinder(const Cylinder& cylinder, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                       double t_min, double& t_best, Hit& hit);
 bool IntersectSphere(const Sphere& sphere, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double t_min,
                      double& t_best, Hit& hit);
 

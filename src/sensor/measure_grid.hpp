@@ -17,16 +17,16 @@ struct GridSpec {
   std::uint32_t width = 0;
   std::uint32_t height = 1;
   std::vector<Eigen::Vector3d> directions;  ///< sensor frame, unit, row-major (v·width + u)
-  bool along_z = false;     ///< the measured value is the depth z of the sensor frame, else the range
-  double min_value_m = 0.0; ///< valid interval of the measured value
+  bool along_z = false;      ///< the measured value is the depth z of the sensor frame, else the range
+  double min_value_m = 0.0;  ///< valid interval of the measured value
   double max_value_m = 0.0;
   bool amplitude = false;
 };
 
 struct GridResult {
-  std::vector<double> range_m;  ///< measured range along each ray; NaN = invalid
-  std::vector<Labels> labels;   ///< zero labels where invalid, mixed or outlier
-  std::vector<float> amplitude; ///< empty unless spec.amplitude
+  std::vector<double> range_m;   ///< measured range along each ray; NaN = invalid
+  std::vector<Labels> labels;    ///< zero labels where invalid, mixed or outlier
+  std::vector<float> amplitude;  ///< empty unless spec.amplitude
 };
 
 GridResult MeasureGrid(const RayCaster& caster, const GridSpec& spec, const NoiseConfig& noise,

@@ -10,8 +10,8 @@ namespace {
 
 void Require(bool ok, const char* field, double value, const char* rule) {
   if (!ok)
-    throw std::invalid_argument(std::string("NoiseConfig.") + field + " = " + std::to_string(value) + " must be " +
-                                rule);
+    throw std::invalid_argument(std::string("NoiseConfig.") + field + " = " + std::to_string(value) +
+                                " must be " + rule);
 }
 
 }  // namespace
@@ -24,8 +24,8 @@ void Validate(const NoiseConfig& c) {
           "> range_near_m");
   Require(c.kinect_sigma0_m >= 0.0 && std::isfinite(c.kinect_sigma0_m), "kinect_sigma0_m", c.kinect_sigma0_m,
           ">= 0");
-  Require(c.kinect_quadratic_per_m >= 0.0 && std::isfinite(c.kinect_quadratic_per_m), "kinect_quadratic_per_m",
-          c.kinect_quadratic_per_m, ">= 0");
+  Require(c.kinect_quadratic_per_m >= 0.0 && std::isfinite(c.kinect_quadratic_per_m),
+          "kinect_quadratic_per_m", c.kinect_quadratic_per_m, ">= 0");
   Require(std::isfinite(c.kinect_z0_m), "kinect_z0_m", c.kinect_z0_m, "finite");
   Require(c.outlier_fraction >= 0.0 && c.outlier_fraction <= 1.0, "outlier_fraction", c.outlier_fraction,
           "in [0, 1]");
@@ -40,7 +40,8 @@ void Validate(const NoiseConfig& c) {
 
 double NoiseSigma(const NoiseConfig& c, double value_m) {
   switch (c.model) {
-    case RangeNoiseModel::kNone: return 0.0;
+    case RangeNoiseModel::kNone:
+      return 0.0;
     case RangeNoiseModel::kLinearRange: {
       const double slope = (c.sigma_far_m - c.sigma_near_m) / (c.range_far_m - c.range_near_m);
       return std::max(0.0, c.sigma_near_m + slope * (value_m - c.range_near_m));

@@ -10,15 +10,16 @@ namespace facet::sensor {
 void Validate(const OdometryNoiseConfig& c) {
   auto require = [](double value, const char* field) {
     if (!(value >= 0.0) || !std::isfinite(value))
-      throw std::invalid_argument(std::string("OdometryNoiseConfig.") + field + " = " + std::to_string(value) +
-                                  " must be >= 0");
+      throw std::invalid_argument(std::string("OdometryNoiseConfig.") + field + " = " +
+                                  std::to_string(value) + " must be >= 0");
   };
   require(c.translation_sigma_per_m, "translation_sigma_per_m");
   require(c.rotation_sigma_rad_per_m, "rotation_sigma_rad_per_m");
   require(c.rotation_sigma_per_rad, "rotation_sigma_per_rad");
 }
 
-std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth, const std::vector<double>& timestamps_s,
+std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth,
+                                              const std::vector<double>& timestamps_s,
                                               const OdometryNoiseConfig& config, std::uint64_t seed) {
   Validate(config);
   if (truth.size() != timestamps_s.size())
@@ -39,8 +40,10 @@ std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth, c
     const Pose2 step = truth[i - 1].Inverse() * truth[i];
     const double length = std::hypot(step.x, step.y);
     const double sigma_t = config.translation_sigma_per_m * length;
-    const double sigma_r = config.rotation_sigma_rad_per_m * length + config.rotation_sigma_per_rad * std::abs(step.theta);
-    const Pose2 noisy(step.x + sigma_t * gauss(rng), step.y + sigma_t * gauss(rng), step.theta + sigma_r * gauss(rng));
+    const double sigma_r =
+        config.rotation_sigma_rad_per_m * length + config.rotation_sigma_per_rad * std::abs(step.theta);
+    const Pose2 noisy(step.x + sigma_t * gauss(rng), step.y + sigma_t * gauss(rng),
+                      step.theta + sigma_r * gauss(rng));
     r.pose = readings.back().pose * noisy;
     const double dt = timestamps_s[i] - timestamps_s[i - 1];
     if (dt > 0.0) {

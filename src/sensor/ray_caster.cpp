@@ -7,14 +7,12 @@
 #include "intersect.hpp"
 
 namespace facet::sensor {
+namespace {
+
 using detail::IntersectBox;
 using detail::IntersectCylinder;
 using detail::IntersectPolygon;
 using detail::IntersectSphere;
-}  // namespace facet::sensor
-
-namespace facet::sensor {
-namespace {
 
 constexpr std::uint32_t kLeafSize = 4;
 constexpr double kMargin_m = 1e-7;  // bounds inflation [m]
@@ -43,8 +41,8 @@ Eigen::AlignedBox3d CylinderBounds(const Cylinder& c) {
 }
 
 /// Slab test: true when the ray enters the box before t_max and leaves it after t_min.
-bool RayHitsBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& inv_d, double t_min,
-                double t_max) {
+bool RayHitsBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& o, const Eigen::Vector3d& inv_d,
+                double t_min, double t_max) {
   for (int k = 0; k < 3; ++k) {
     if (std::isinf(inv_d[k])) {
       if (o[k] < box.min()[k] || o[k] > box.max()[k]) return false;
@@ -71,7 +69,8 @@ RayCaster::RayCaster(Scene scene) : scene_(std::move(scene)) {
     Eigen::AlignedBox2d uv;
     for (const auto& q : p.outer) uv.extend(q);
     const Eigen::Vector2d margin = Eigen::Vector2d::Constant(kMargin_m);
-    polygon_cache_.push_back({p.Normal().normalized(), Eigen::AlignedBox2d(uv.min() - margin, uv.max() + margin)});
+    polygon_cache_.push_back(
+        {p.Normal().normalized(), Eigen::AlignedBox2d(uv.min() - margin, uv.max() + margin)});
     refs_.push_back({Kind::kPolygon, i});
     boxes.push_back(PolygonBounds(p));
   }
@@ -141,9 +140,12 @@ bool RayCaster::IntersectRef(const Ref& ref, const Eigen::Vector3d& o, const Eig
     case Kind::kPolygon:
       return IntersectPolygon(scene_.polygons[ref.index], polygon_cache_[ref.index].normal,
                               polygon_cache_[ref.index].bounds_uv, o, d, t_min, t_best, hit);
-    case Kind::kBox: return IntersectBox(scene_.boxes[ref.index], o, d, t_min, t_best, hit);
-    case Kind::kCylinder: return IntersectCylinder(scene_.cylinders[ref.index], o, d, t_min, t_best, hit);
-    case Kind::kSphere: return IntersectSphere(scene_.spheres[ref.index], o, d, t_min, t_best, hit);
+    case Kind::kBox:
+      return IntersectBox(scene_.boxes[ref.index], o, d, t_min, t_best, hit);
+    case Kind::kCylinder:
+      return IntersectCylinder(scene_.cylinders[ref.index], o, d, t_min, t_best, hit);
+    case Kind::kSphere:
+      return IntersectSphere(scene_.spheres[ref.index], o, d, t_min, t_best, hit);
   }
   return false;
 }

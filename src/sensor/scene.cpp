@@ -14,7 +14,8 @@ namespace {
 bool Finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 void CheckRing(const std::vector<Eigen::Vector2d>& ring, const std::string& name, std::size_t index) {
-  if (ring.size() < 3) Fail("polygons", index, name + " has " + std::to_string(ring.size()) + " vertices (< 3)");
+  if (ring.size() < 3)
+    Fail("polygons", index, name + " has " + std::to_string(ring.size()) + " vertices (< 3)");
   for (const auto& p : ring)
     if (!p.allFinite()) Fail("polygons", index, name + " has a non-finite vertex");
 }
@@ -24,7 +25,8 @@ void CheckRing(const std::vector<Eigen::Vector2d>& ring, const std::string& name
 Polygon MakePolygon(const std::vector<Eigen::Vector3d>& outer, const Labels& labels,
                     const std::vector<std::vector<Eigen::Vector3d>>& holes) {
   if (outer.size() < 3)
-    throw std::invalid_argument("MakePolygon: outer ring has " + std::to_string(outer.size()) + " vertices (< 3)");
+    throw std::invalid_argument("MakePolygon: outer ring has " + std::to_string(outer.size()) +
+                                " vertices (< 3)");
   // Newell's method: robust normal of a (possibly concave) planar ring.
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -57,8 +59,8 @@ Polygon MakePolygon(const std::vector<Eigen::Vector3d>& outer, const Labels& lab
   return poly;
 }
 
-Polygon MakeRectangle(const Eigen::Vector3d& corner, const Eigen::Vector3d& edge_u, const Eigen::Vector3d& edge_v,
-                      const Labels& labels) {
+Polygon MakeRectangle(const Eigen::Vector3d& corner, const Eigen::Vector3d& edge_u,
+                      const Eigen::Vector3d& edge_v, const Labels& labels) {
   return MakePolygon({corner, corner + edge_u, corner + edge_u + edge_v, corner + edge_v}, labels);
 }
 
@@ -73,7 +75,8 @@ Box MakeAlignedBox(const Eigen::Vector3d& min, const Eigen::Vector3d& max, const
 void Validate(const Scene& scene) {
   for (std::size_t i = 0; i < scene.polygons.size(); ++i) {
     const Polygon& p = scene.polygons[i];
-    if (!Finite(p.origin) || !Finite(p.axis_u) || !Finite(p.axis_v)) Fail("polygons", i, "non-finite plane frame");
+    if (!Finite(p.origin) || !Finite(p.axis_u) || !Finite(p.axis_v))
+      Fail("polygons", i, "non-finite plane frame");
     if (std::abs(p.axis_u.norm() - 1.0) > 1e-6 || std::abs(p.axis_v.norm() - 1.0) > 1e-6 ||
         std::abs(p.axis_u.dot(p.axis_v)) > 1e-6)
       Fail("polygons", i, "axis_u, axis_v are not orthonormal");

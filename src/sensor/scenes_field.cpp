@@ -62,9 +62,11 @@ void Validate(const FieldRowsConfig& c) {
   Require(c.ground_wavelength_m > 0 && std::isfinite(c.ground_wavelength_m), "ground_wavelength_m",
           c.ground_wavelength_m, "> 0");
   Require(c.tile_m >= 0.05 && std::isfinite(c.tile_m), "tile_m", c.tile_m, ">= 0.05");
-  Require(c.sensor_height_m > 0 && std::isfinite(c.sensor_height_m), "sensor_height_m", c.sensor_height_m, "> 0");
+  Require(c.sensor_height_m > 0 && std::isfinite(c.sensor_height_m), "sensor_height_m", c.sensor_height_m,
+          "> 0");
   Require(c.sensor_pitch_deg > -90 && c.sensor_pitch_deg < 90, "sensor_pitch_deg", c.sensor_pitch_deg,
           "in (-90, 90)");
+  Require(c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m", c.max_step_m, "> 0");
 }
 
 double FieldGroundHeight(const FieldRowsConfig& c, double x, double y) {

@@ -12,7 +12,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr std::uint32_t kMaxDensity = 64;
 
 void Require(bool ok, const std::string& config, const char* field, double value, const char* rule) {
-  if (!ok) throw std::invalid_argument(config + "." + field + " = " + std::to_string(value) + " must be " + rule);
+  if (!ok)
+    throw std::invalid_argument(config + "." + field + " = " + std::to_string(value) + " must be " + rule);
 }
 
 }  // namespace
@@ -63,7 +64,8 @@ void Validate(const RangeCameraConfig& c) {
   Require(c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), n, "min_range_m", c.min_range_m, ">= 0");
   Require(c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), n, "max_range_m", c.max_range_m,
           "> min_range_m and finite");
-  Require(c.frame_rate_hz > 0.0 && std::isfinite(c.frame_rate_hz), n, "frame_rate_hz", c.frame_rate_hz, "> 0");
+  Require(c.frame_rate_hz > 0.0 && std::isfinite(c.frame_rate_hz), n, "frame_rate_hz", c.frame_rate_hz,
+          "> 0");
   Require(c.density >= 1 && c.density <= kMaxDensity, n, "density", c.density, "in 1..64");
   Validate(c.noise);
 }

@@ -62,8 +62,8 @@ detail::GridSpec LaserSpec(const Laser2DConfig& scan, std::uint32_t rows, const 
 
 }  // namespace
 
-Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& config, const Pose3& T_world_sensor,
-                             std::uint64_t seed) {
+Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& config,
+                             const Pose3& T_world_sensor, std::uint64_t seed) {
   Validate(config);
   const detail::GridSpec spec = LaserSpec(config, 1, {0.0});
   std::mt19937_64 rng(seed);
@@ -78,7 +78,7 @@ Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& confi
   scan.ranges_m.resize(spec.width);
   for (std::size_t i = 0; i < spec.width; ++i)
     scan.ranges_m[i] = std::isfinite(result.range_m[i]) ? static_cast<float>(result.range_m[i])
-                                                       : static_cast<float>(config.max_range_m);
+                                                        : static_cast<float>(config.max_range_m);
   scan.robot_pose = PlanarPose(T_world_sensor);
   scan.odometry_pose = scan.robot_pose;
   return frame;
@@ -97,7 +97,8 @@ PointCloud SimulateLaser3D(const RayCaster& caster, const Laser3DConfig& config,
   detail::FillCloud(spec, result, cloud);
   cloud.ring.resize(cloud.size());
   for (std::uint32_t v = 0; v < rows; ++v)
-    for (std::uint32_t u = 0; u < spec.width; ++u) cloud.ring[cloud.Index(u, v)] = static_cast<std::uint16_t>(v);
+    for (std::uint32_t u = 0; u < spec.width; ++u)
+      cloud.ring[cloud.Index(u, v)] = static_cast<std::uint16_t>(v);
   return cloud;
 }
 

@@ -52,8 +52,10 @@ TEST(Laser2D, NoReturnReadsMaxRangeAndPoseIsPlanar) {
   Laser2DConfig config;
   config.noise = Noiseless();
   // Facing the open door from inside: the middle beams leave the room.
-  const Pose3 pose(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, V3::UnitZ())), V3(4.5, room.door_center_y_m, 1.0));
-  const Laser2DFrame frame = SimulateLaser2D(caster, config, Pose3(Eigen::Quaterniond::Identity(), pose.translation), 1);
+  const Pose3 pose(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, V3::UnitZ())),
+                   V3(4.5, room.door_center_y_m, 1.0));
+  const Laser2DFrame frame =
+      SimulateLaser2D(caster, config, Pose3(Eigen::Quaterniond::Identity(), pose.translation), 1);
   EXPECT_FALSE(frame.scan.IsReturn(90));
   EXPECT_EQ(frame.scan.ranges_m[90], 30.0f);
   EXPECT_FALSE(frame.cloud.IsValid(90));
@@ -73,8 +75,8 @@ TEST(Laser2D, RangeNoiseMatchesTheLinearModel) {
   config.fov_deg = 60;
   for (const double d : {2.0, 10.0, 25.0}) {
     Scene scene;
-    scene.polygons.push_back(MakeRectangle(V3(d, -50, -5), V3(0, 100, 0), V3(0, 0, 10), Labels{1, 1,
-                                                                                          SurfaceClass::kSurface}));
+    scene.polygons.push_back(
+        MakeRectangle(V3(d, -50, -5), V3(0, 100, 0), V3(0, 0, 10), Labels{1, 1, SurfaceClass::kSurface}));
     const Laser2DFrame frame = SimulateLaser2D(RayCaster(scene), config, Pose3(), 17);
     double sum2 = 0.0, sigma2 = 0.0;
     for (std::size_t i = 0; i < frame.scan.size(); ++i) {
@@ -145,7 +147,8 @@ TEST(Odometry, StartsAtTruthAndDriftsWithDistance) {
   const auto odom = SimulateOdometry(truth, times, OdometryNoiseConfig{}, 3);
   ASSERT_EQ(odom.size(), truth.size());
   EXPECT_EQ(odom.front().pose.x, truth.front().x);
-  const double final_error = std::hypot(odom.back().pose.x - truth.back().x, odom.back().pose.y - truth.back().y);
+  const double final_error =
+      std::hypot(odom.back().pose.x - truth.back().x, odom.back().pose.y - truth.back().y);
   EXPECT_GT(final_error, 1e-3);  // drifted ...
   EXPECT_LT(final_error, 3.0);   // ... but stays plausible over 26 m
   EXPECT_NEAR(odom[5].velocity_mps, (26.0 / 199) / 0.1, 0.3);

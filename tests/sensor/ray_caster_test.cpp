@@ -1,8 +1,9 @@
+#include "facet/sensor/ray_caster.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "facet/sensor/ray_caster.hpp"
 #include "facet/sensor/scenes.hpp"
 
 namespace facet::sensor {
@@ -37,7 +38,8 @@ TEST(RayCaster, BoxFacesCarryTheirOwnPlaneIds) {
   scene.boxes.push_back(box);
   // A rotated box: 90° about z maps its local +x face onto world +y.
   Box turned = MakeAlignedBox(V3(-1, 5, -1), V3(1, 7, 1), Labels{20, 4, SurfaceClass::kSurface});
-  turned.T_world_box.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * 3.14159265358979323846, V3::UnitZ()));
+  turned.T_world_box.rotation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * 3.14159265358979323846, V3::UnitZ()));
   scene.boxes.push_back(turned);
   const RayCaster caster(scene);
   const Hit front = caster.Cast(V3::Zero(), V3::UnitX());
@@ -47,7 +49,7 @@ TEST(RayCaster, BoxFacesCarryTheirOwnPlaneIds) {
   const Hit top = caster.Cast(V3(3, 0, 5), -V3::UnitZ());
   ASSERT_TRUE(top.hit);
   EXPECT_NEAR(top.range_m, 4.0, 1e-12);
-  EXPECT_EQ(top.labels.plane_id, 15u);  // face 5: +z
+  EXPECT_EQ(top.labels.plane_id, 15u);                       // face 5: +z
   const Hit inside = caster.Cast(V3(3, 0, 0), V3::UnitX());  // from within: the exit face
   ASSERT_TRUE(inside.hit);
   EXPECT_NEAR(inside.range_m, 1.0, 1e-12);
@@ -64,7 +66,8 @@ TEST(RayCaster, BoxFacesCarryTheirOwnPlaneIds) {
 
 TEST(RayCaster, CylinderSphereAndPolygonHole) {
   Scene scene;
-  scene.cylinders.push_back(Cylinder{V3(5, 0, -1), V3(5, 0, 1), 0.5, true, Labels{0, 1, SurfaceClass::kLinear}});
+  scene.cylinders.push_back(
+      Cylinder{V3(5, 0, -1), V3(5, 0, 1), 0.5, true, Labels{0, 1, SurfaceClass::kLinear}});
   scene.spheres.push_back(Sphere{V3(0, 5, 0), 1.0, Labels{0, 2, SurfaceClass::kVegetation}});
   scene.polygons.push_back(MakePolygon({V3(-2, -2, 3), V3(2, -2, 3), V3(2, 2, 3), V3(-2, 2, 3)},
                                        Labels{7, 3, SurfaceClass::kSurface},

@@ -1,7 +1,8 @@
+#include "facet/sensor/scenes.hpp"
+
 #include <gtest/gtest.h>
 
 #include "facet/sensor/ray_caster.hpp"
-#include "facet/sensor/scenes.hpp"
 
 namespace facet::sensor {
 namespace {
@@ -100,13 +101,16 @@ TEST(FieldRowsScene, GroundFollowsTheHeightFieldAndPlantsAreVegetation) {
 }
 
 TEST(ScenePaths, SmoothLookingAheadAndCameraAxes) {
-  const auto poses = CorridorPath(CorridorConfig{}, 50);
-  ASSERT_EQ(poses.size(), 50u);
+  const auto poses = CorridorPath(CorridorConfig{}, 300);
+  ASSERT_EQ(poses.size(), 300u);
   EXPECT_NEAR(poses.front().translation.x(), 1.0, 1e-12);
-  EXPECT_NEAR(poses.back().translation.x(), 27.0, 1e-12);
+  EXPECT_NEAR(poses.back().translation.x(), 27.0, 1e-12);  // 26 m in 299 steps < max_step_m
+  // Few frames: consecutive views stay max_step_m apart along the corridor.
+  const auto short_run = CorridorPath(CorridorConfig{}, 11);
+  EXPECT_NEAR(short_run.back().translation.x(), 2.0, 1e-12);
   for (std::size_t i = 1; i < poses.size(); ++i) {
-    EXPECT_LT(TranslationDistanceBetween(poses[i - 1], poses[i]), 0.7);
-    EXPECT_LT(RotationAngleBetween(poses[i - 1], poses[i]), 0.15);
+    EXPECT_LT(TranslationDistanceBetween(poses[i - 1], poses[i]), 0.11);
+    EXPECT_LT(RotationAngleBetween(poses[i - 1], poses[i]), 0.05);
     // Looking ahead: the body x axis points down the corridor.
     EXPECT_GT((poses[i].rotation * V3::UnitX()).x(), 0.9);
   }

@@ -1,3 +1,5 @@
+#include "facet/sensor/simulate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 #include <numbers>
 
 #include "facet/sensor/scenes.hpp"
-#include "facet/sensor/simulate.hpp"
 
 namespace facet::sensor {
 namespace {
@@ -155,12 +156,14 @@ TEST(RangeCamera, AmplitudeFallsWithSquaredRange) {
   const double a1 = centre_amplitude(1.0), a2 = centre_amplitude(2.0);
   EXPECT_NEAR(a1, config.noise.amplitude_at_1m, 0.01 * config.noise.amplitude_at_1m);
   EXPECT_NEAR(a1 / a2, 4.0, 0.05);
-  EXPECT_TRUE(SimulateRangeCamera(RayCaster(WallAt(2.0)), KinectCamera(), CameraPose(Pose3()), 1).intensity.empty());
+  EXPECT_TRUE(
+      SimulateRangeCamera(RayCaster(WallAt(2.0)), KinectCamera(), CameraPose(Pose3()), 1).intensity.empty());
 }
 
 TEST(RangeCamera, MixedPixelsAppearOnlyAtDepthEdges) {
   Scene scene = WallAt(4.0);
-  scene.boxes.push_back(MakeAlignedBox(V3(2, -0.5, -0.5), V3(2.5, 0.5, 0.5), Labels{2, 2, SurfaceClass::kSurface}));
+  scene.boxes.push_back(
+      MakeAlignedBox(V3(2, -0.5, -0.5), V3(2.5, 0.5, 0.5), Labels{2, 2, SurfaceClass::kSurface}));
   const RayCaster caster(scene);
   RangeCameraConfig config = NoiselessSr3000();
   config.noise.mixed_pixel_probability = 1.0;
@@ -172,7 +175,7 @@ TEST(RangeCamera, MixedPixelsAppearOnlyAtDepthEdges) {
     ++mixed;
     const double z = cloud.points[i].z();
     EXPECT_GT(z, 2.0 - 1e-6);  // between the box front and the wall
-    EXPECT_LT(z, 4.01);  // the neighbour's range put on this pixel's ray
+    EXPECT_LT(z, 4.01);        // the neighbour's range put on this pixel's ray
   }
   // fx = 200 px: the 1 m box front at 2 m is a 100 × 100 px square; its outline mixes on both sides.
   EXPECT_GT(mixed, 700u);

@@ -23,18 +23,18 @@ enum class RangeNoiseModel : std::uint8_t { kNone, kLinearRange, kKinectAxial };
 
 struct NoiseConfig {
   RangeNoiseModel model = RangeNoiseModel::kLinearRange;  ///< see the file comment
-  double sigma_near_m = 0.0037;   ///< [m], >= 0, σ at range_near_m (seed 002 §4.3.1)
-  double range_near_m = 1.0;      ///< [m], > 0
-  double sigma_far_m = 0.0125;    ///< [m], >= 0, σ at range_far_m (seed 002 §4.3.1)
-  double range_far_m = 60.0;      ///< [m], > range_near_m
-  double kinect_sigma0_m = 0.0012;          ///< [m], >= 0, Nguyen et al. 2012
-  double kinect_quadratic_per_m = 0.0019;   ///< [1/m], >= 0, Nguyen et al. 2012
-  double kinect_z0_m = 0.4;                 ///< [m], Nguyen et al. 2012
-  double outlier_fraction = 0.001;          ///< [-], [0, 1]
-  double mixed_pixel_probability = 0.5;     ///< [-], [0, 1]
-  double depth_edge_m = 0.05;               ///< [m], > 0, off-tangent-plane distance of an edge
-  double amplitude_at_1m = 10000.0;         ///< [sensor units], >= 0, facing surface at 1 m
-  double amplitude_noise = 50.0;            ///< [sensor units], >= 0, σ of the additive noise
+  double sigma_near_m = 0.0037;            ///< [m], >= 0, σ at range_near_m (seed 002 §4.3.1)
+  double range_near_m = 1.0;               ///< [m], > 0
+  double sigma_far_m = 0.0125;             ///< [m], >= 0, σ at range_far_m (seed 002 §4.3.1)
+  double range_far_m = 60.0;               ///< [m], > range_near_m
+  double kinect_sigma0_m = 0.0012;         ///< [m], >= 0, Nguyen et al. 2012
+  double kinect_quadratic_per_m = 0.0019;  ///< [1/m], >= 0, Nguyen et al. 2012
+  double kinect_z0_m = 0.4;                ///< [m], Nguyen et al. 2012
+  double outlier_fraction = 0.001;         ///< [-], [0, 1]
+  double mixed_pixel_probability = 0.5;    ///< [-], [0, 1]
+  double depth_edge_m = 0.05;              ///< [m], > 0, off-tangent-plane distance of an edge
+  double amplitude_at_1m = 10000.0;        ///< [sensor units], >= 0, facing surface at 1 m
+  double amplitude_noise = 50.0;           ///< [sensor units], >= 0, σ of the additive noise
 };
 
 /// Throws std::invalid_argument naming the field and value.

@@ -23,7 +23,8 @@ void Validate(const OdometryNoiseConfig& config);
 /// equals truth[0]; each later reading composes the previous one with the true relative motion
 /// plus Gaussian noise (std::mt19937_64 seeded with `seed`). Velocities are the noisy step
 /// length and turn over the time step (0 for the first reading or a zero time step).
-std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth, const std::vector<double>& timestamps_s,
+std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth,
+                                              const std::vector<double>& timestamps_s,
                                               const OdometryNoiseConfig& config, std::uint64_t seed);
 
 /// The planar pose (x, y, yaw of the body x axis) of a 3D pose.

@@ -16,10 +16,10 @@ namespace facet::sensor {
 /// The nearest intersection of a ray, or hit == false.
 struct Hit {
   bool hit = false;
-  double range_m = 0.0;                             ///< [m] distance along the unit ray
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< [m] world frame
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero(); ///< unit surface normal, facing the ray origin
-  Labels labels;                                    ///< of the face hit (box faces: per face)
+  double range_m = 0.0;                              ///< [m] distance along the unit ray
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< [m] world frame
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit surface normal, facing the ray origin
+  Labels labels;                                     ///< of the face hit (box faces: per face)
 };
 
 class RayCaster {

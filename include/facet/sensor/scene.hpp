@@ -25,7 +25,7 @@ struct Labels {
 /// inside when it is inside the outer ring and inside no hole (even-odd rule over all rings,
 /// so rings must not cross). Either side is hit.
 struct Polygon {
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< [m] plane coordinate (0, 0)
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();   ///< [m] plane coordinate (0, 0)
   Eigen::Vector3d axis_u = Eigen::Vector3d::UnitX();  ///< unit, in-plane
   Eigen::Vector3d axis_v = Eigen::Vector3d::UnitY();  ///< unit, in-plane, ⟂ axis_u
   std::vector<Eigen::Vector2d> outer;                 ///< [m] >= 3 vertices, either winding
@@ -33,7 +33,9 @@ struct Polygon {
   Labels labels;
 
   Eigen::Vector3d Normal() const { return axis_u.cross(axis_v); }
-  Eigen::Vector3d ToWorld(const Eigen::Vector2d& uv) const { return origin + uv.x() * axis_u + uv.y() * axis_v; }
+  Eigen::Vector3d ToWorld(const Eigen::Vector2d& uv) const {
+    return origin + uv.x() * axis_u + uv.y() * axis_v;
+  }
 };
 
 /// A box of half extents `half_extents` centred on the origin of frame `box`, placed by

@@ -1,8 +1,9 @@
 #pragma once
 /// \file The synthetic scenes of the simulator, each with its Config and a smooth default path.
 ///
-/// Paths are T_world_body poses (body: x forward, y left, z up, at the sensor's centre); frame i
-/// of n sits at path parameter s = i / (n − 1) (s = 0 for one frame), looking along the path.
+/// Paths are T_world_body poses (body: x forward, y left, z up, at the sensor's centre), looking
+/// along the path. Frames are evenly spaced over the whole path, but never more than
+/// max_step_m apart: a short sequence covers the start of the path with overlapping views.
 /// Use CameraPose() to turn a body pose into a camera pose (x right, y down, z forward); lasers
 /// use the body pose as it is.
 #include <cstdint>
@@ -21,7 +22,8 @@ struct ThreeWallsConfig {
   double distance_m = 4.0;  ///< [m], > 0, sensor to back wall
   double width_m = 3.0;     ///< [m], > 0, between the side walls
   double height_m = 4.0;    ///< [m], > 0, walls span z in [−height/2, height/2] around the sensor
-  double travel_m = 1.0;    ///< [m], >= 0, forward motion over a sequence
+  double travel_m = 1.0;    ///< [m], >= 0, length of the path (forward)
+  double max_step_m = 0.1;  ///< [m], > 0, most distance between consecutive frames
 };
 Scene MakeThreeWalls(const ThreeWallsConfig& config);
 std::vector<Pose3> ThreeWallsPath(const ThreeWallsConfig& config, std::size_t frames);
@@ -31,13 +33,14 @@ std::vector<Pose3> ThreeWallsPath(const ThreeWallsConfig& config, std::size_t fr
 /// y = 0 (5), y = width (6, with a window hole). A box on the floor (object 7, planes 7..12) and a
 /// table (object 8: top = planes 13..18, class 1; four cylindrical legs, plane 0, class 2).
 struct RoomConfig {
-  double length_m = 6.0;        ///< [m], > 3
-  double width_m = 4.0;         ///< [m], > 2.5
-  double height_m = 2.6;        ///< [m], > door_height_m
-  double door_center_y_m = 2.0; ///< [m], door centre along the x = length wall
-  double door_width_m = 0.9;    ///< [m], > 0
-  double door_height_m = 2.0;   ///< [m], > 0
-  double sensor_height_m = 1.2; ///< [m], height of the path
+  double length_m = 6.0;         ///< [m], > 3
+  double width_m = 4.0;          ///< [m], > 2.5
+  double height_m = 2.6;         ///< [m], > door_height_m
+  double door_center_y_m = 2.0;  ///< [m], door centre along the x = length wall
+  double door_width_m = 0.9;     ///< [m], > 0
+  double door_height_m = 2.0;    ///< [m], > 0
+  double sensor_height_m = 1.2;  ///< [m], height of the path
+  double max_step_m = 0.1;       ///< [m], > 0, most distance between consecutive frames
 };
 Scene MakeRoom(const RoomConfig& config);
 std::vector<Pose3> RoomPath(const RoomConfig& config, std::size_t frames);
@@ -55,6 +58,7 @@ struct CorridorConfig {
   double door_height_m = 2.0;    ///< [m], > 0
   double door_recess_m = 0.1;    ///< [m], > 0
   double sensor_height_m = 1.2;  ///< [m]
+  double max_step_m = 0.1;       ///< [m], > 0, most distance between consecutive frames
 };
 Scene MakeCorridor(const CorridorConfig& config);
 std::vector<Pose3> CorridorPath(const CorridorConfig& config, std::size_t frames);
@@ -74,6 +78,7 @@ struct FieldRowsConfig {
   double tile_m = 0.5;               ///< [m], > 0, edge of the ground triangles' grid
   double sensor_height_m = 1.0;      ///< [m], above the ground at the path
   double sensor_pitch_deg = 30.0;    ///< [deg], downward tilt of the sensor
+  double max_step_m = 0.1;           ///< [m], > 0, most distance between consecutive frames
   std::uint64_t layout_seed = 1;     ///< plant positions and shapes
 };
 Scene MakeFieldRows(const FieldRowsConfig& config);
@@ -94,8 +99,8 @@ Pose3 CameraPose(const Pose3& T_world_body);
 /// Body poses along a straight line from `start` to `end` with a lateral offset
 /// sway_m·(1 − cos(2π·sway_periods·s)) towards the left (zero with zero slope at s = 0, so frame
 /// 0 looks straight along the line), heading along the path's tangent, pitched down by
-/// pitch_rad. Frame i at s = i / (frames − 1).
+/// pitch_rad. Frame i at s = i·min(1 / (frames − 1), max_step_m / |end − start|).
 std::vector<Pose3> SwayPath(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double sway_m,
-                            double sway_periods, double pitch_rad, std::size_t frames);
+                            double sway_periods, double pitch_rad, std::size_t frames, double max_step_m);
 
 }  // namespace facet::sensor

@@ -19,16 +19,16 @@ enum class DepthKind : std::uint8_t {
 /// An ideal pinhole range camera. Defaults: SwissRanger SR-3000 (seed 000 table I: 176×144
 /// pixels, 47.5°×39.6°; 7.5 m non-ambiguous range at 20 MHz modulation).
 struct RangeCameraConfig {
-  std::uint32_t width = 176;           ///< [px], > 0, nominal columns
-  std::uint32_t height = 144;          ///< [px], > 0, nominal rows
-  double horizontal_fov_deg = 47.5;    ///< [deg], (0, 180)
-  double vertical_fov_deg = 39.6;      ///< [deg], (0, 180)
-  double min_range_m = 0.3;            ///< [m], >= 0, nearer readings are invalid
-  double max_range_m = 7.5;            ///< [m], > min_range_m, farther readings are invalid
-  DepthKind depth = DepthKind::kRadial;///< what min/max range and the noise apply to
-  bool amplitude = true;               ///< fill cloud.intensity with a ToF amplitude image
-  double frame_rate_hz = 25.0;         ///< [Hz], > 0, for time stamps of sequences
-  std::uint32_t density = 1;           ///< [-], 1..64: K, K×K rays per nominal pixel (seed 000 §V)
+  std::uint32_t width = 176;             ///< [px], > 0, nominal columns
+  std::uint32_t height = 144;            ///< [px], > 0, nominal rows
+  double horizontal_fov_deg = 47.5;      ///< [deg], (0, 180)
+  double vertical_fov_deg = 39.6;        ///< [deg], (0, 180)
+  double min_range_m = 0.3;              ///< [m], >= 0, nearer readings are invalid
+  double max_range_m = 7.5;              ///< [m], > min_range_m, farther readings are invalid
+  DepthKind depth = DepthKind::kRadial;  ///< what min/max range and the noise apply to
+  bool amplitude = true;                 ///< fill cloud.intensity with a ToF amplitude image
+  double frame_rate_hz = 25.0;           ///< [Hz], > 0, for time stamps of sequences
+  std::uint32_t density = 1;             ///< [-], 1..64: K, K×K rays per nominal pixel (seed 000 §V)
   NoiseConfig noise;
 };
 
@@ -46,23 +46,23 @@ CameraIntrinsics IntrinsicsOf(const RangeCameraConfig& config);
 /// A 2D laser scanner (SICK LMS class). Beam i has bearing −fov/2 + i·fov/(n − 1), n = beams·K
 /// spacing (for 181 or 361 beams over 180° this is the CARMEN FLASER convention).
 struct Laser2DConfig {
-  std::uint32_t beams = 181;       ///< [-], >= 2, nominal beams
-  double fov_deg = 180.0;          ///< [deg], (0, 360]
-  double min_range_m = 0.02;       ///< [m], >= 0
-  double max_range_m = 30.0;       ///< [m], > min_range_m, no return beyond
-  double scan_rate_hz = 10.0;      ///< [Hz], > 0
-  std::uint32_t density = 1;       ///< [-], 1..64: (beams − 1)·K + 1 beams
+  std::uint32_t beams = 181;   ///< [-], >= 2, nominal beams
+  double fov_deg = 180.0;      ///< [deg], (0, 360]
+  double min_range_m = 0.02;   ///< [m], >= 0
+  double max_range_m = 30.0;   ///< [m], > min_range_m, no return beyond
+  double scan_rate_hz = 10.0;  ///< [Hz], > 0
+  std::uint32_t density = 1;   ///< [-], 1..64: (beams − 1)·K + 1 beams
   NoiseConfig noise;
 };
 
 /// A 2D laser pitched through tilt angles (seed 003's 3D scanner): row v is the scan taken at
 /// elevation tilt_min + v·(tilt_max − tilt_min)/(rows − 1) of the forward beam, column u is beam u.
 struct Laser3DConfig {
-  Laser2DConfig scan;              ///< the 2D laser that is tilted
-  std::uint32_t tilt_steps = 91;   ///< [-], >= 2, nominal rows (times K with scan.density)
-  double tilt_min_deg = -45.0;     ///< [deg], (-90, tilt_max_deg)
-  double tilt_max_deg = 45.0;      ///< [deg], (tilt_min_deg, 90)
-  double scan_rate_hz = 0.5;       ///< [Hz], > 0, full 3D scans per second
+  Laser2DConfig scan;             ///< the 2D laser that is tilted
+  std::uint32_t tilt_steps = 91;  ///< [-], >= 2, nominal rows (times K with scan.density)
+  double tilt_min_deg = -45.0;    ///< [deg], (-90, tilt_max_deg)
+  double tilt_max_deg = 45.0;     ///< [deg], (tilt_min_deg, 90)
+  double scan_rate_hz = 0.5;      ///< [Hz], > 0, full 3D scans per second
 };
 
 /// Each throws std::invalid_argument naming the field and value.

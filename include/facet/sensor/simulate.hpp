@@ -31,8 +31,8 @@ struct Laser2DFrame {
   LaserScan2D scan;  ///< ranges (max_range_m for no return); robot_pose = x, y, yaw of the sensor
   PointCloud cloud;
 };
-Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& config, const Pose3& T_world_sensor,
-                             std::uint64_t seed);
+Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& config,
+                             const Pose3& T_world_sensor, std::uint64_t seed);
 
 /// An organized cloud of TiltRows(config) rows × BeamCount(config.scan) columns; ring = row.
 PointCloud SimulateLaser3D(const RayCaster& caster, const Laser3DConfig& config, const Pose3& T_world_sensor,
