@@ -1,0 +1,63 @@
+#pragma once
+/// \file Plane segmentation by incremental region growing (seed 000 algorithm 1, §IV).
+///
+/// A region starts at an unassigned seed point and grows by the candidate nearest to it (a
+/// priority queue on the distance to the region point that proposed it). A candidate p' joins when
+///   ‖p' − q‖ < δ (q: the proposing region point),  MSE(R ∪ {p'}) < ε,  dist(p', plane(R)) < γ.
+/// Moments are updated in O(1) per point (PlaneAccumulator). Regions of more than θ points are
+/// kept, the others are dissolved (their points stay unexplained but may join later regions).
+///
+/// Speed: a cell-level planarity pre-pass (after CAPE / PEAC), see GrowConfig::cell_size_px.
+/// Exactness: the MSE test is exact (an O(1) upper bound from the current plane is tried first,
+/// the eigen solve only when that bound does not already decide). The γ test uses the region's
+/// plane refitted whenever the region grew by `refit_fraction` (0 = after every point, as in the
+/// paper).
+#include <cstdint>
+
+#include "facet/core/point_cloud.hpp"
+#include "facet/segmentation/noise_model.hpp"
+#include "facet/segmentation/segmentation_result.hpp"
+
+namespace facet {
+
+/// The acceptance thresholds of seed 000 (defaults: its SR-3000 values) and the noise-aware mode.
+struct GrowThresholds {
+  double delta_m = 0.1;        ///< δ [m], > 0: max distance of a candidate to the region point proposing it
+  double epsilon_m2 = 0.001;   ///< ε [m²], > 0: max plane MSE of R ∪ {p'} (fixed mode)
+  double gamma_m = 0.05;       ///< γ [m], > 0: max distance of p' to the region's plane (fixed mode)
+  std::size_t theta = 100;     ///< θ [points], >= 2: only regions of more than θ points are kept
+  /// Noise-aware mode: γ(p') = gamma_sigmas·σ(r(p')) and ε(R) = epsilon_sigmas²·mean σ²(r) over
+  /// R ∪ {p'}, with r the distance to the sensor origin; gamma_m and epsilon_m2 are then unused.
+  bool noise_aware = false;
+  RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
+  double gamma_sigmas = 3.0;    ///< k_γ [-], > 0
+  double epsilon_sigmas = 2.0;  ///< k_ε [-], > 0
+  double refit_fraction = 0.05; ///< [-], >= 0: refit the plane after the region grew by this fraction
+};
+void Validate(const GrowThresholds& thresholds);
+
+struct GrowConfig {
+  GrowThresholds thresholds;
+  bool share_intersection_points = false;  ///< points of an earlier plane may join a later one too
+  std::uint64_t seed = 0;                  ///< seeds the random choice of start points
+  /// Organized clouds only: side of the cells of the planarity pre-pass [px], 0 or 2..8. A cell is
+  /// "flat" when at least half its pixels are inliers (valid, within γ of the cell's plane,
+  /// δ-connected) with MSE < ε. Seeds are taken from flat cells first (lowest MSE first), then
+  /// in random order, and the inliers of a flat cell join a region in one step when a bound
+  /// proves that each of them passes the γ and ε tests. 0 disables this: the paper's
+  /// point-by-point growing from random seeds.
+  std::uint32_t cell_size_px = 8;
+  /// Unorganized clouds only: candidates of a point are its k nearest neighbours (kd-tree) that
+  /// lie within δ; a large k gives the radius-δ neighbourhood.
+  std::size_t max_neighbors = 8;           ///< k [points], 1..64
+};
+/// Throws std::invalid_argument naming the field and value.
+void Validate(const GrowConfig& config);
+
+/// Organized cloud (height > 1): candidates are the 8-neighbourhood in the range image. An
+/// unorganized cloud is handed to GrowRegionsUnorganized.
+SegmentationResult GrowRegionsOrganized(const PointCloud& cloud, const GrowConfig& config = {});
+/// Any cloud (organization ignored): candidates from a kd-tree, see max_neighbors.
+SegmentationResult GrowRegionsUnorganized(const PointCloud& cloud, const GrowConfig& config = {});
+
+}  // namespace facet

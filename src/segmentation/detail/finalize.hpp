@@ -1,0 +1,29 @@
+#pragma once
+// Steps every segmentation shares: check the input, then turn committed regions into the result.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "facet/core/plane_accumulator.hpp"
+#include "facet/core/point_cloud.hpp"
+#include "facet/segmentation/segmentation_result.hpp"
+
+namespace facet::detail {
+
+/// Fills `labels` with 0 for valid and kInvalidLabel for invalid points and returns the valid
+/// count in `valid`; returns a status when the input cannot hold a region of more than θ points.
+std::optional<SegmentationStatus> PrepareLabels(const PointCloud& cloud, std::size_t theta,
+                                                std::vector<std::uint32_t>& labels, std::size_t& valid);
+
+/// An empty result of the given status (labels all 0, every valid point unexplained).
+SegmentationResult EmptyResult(const PointCloud& cloud, SegmentationStatus status);
+
+/// Builds the result from `labels` (ids 1..regions.size(), kInvalidLabel, 0) and the moments of
+/// each region: planes are sorted by size (largest first) and relabelled; kInvalidLabel -> 0.
+SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels,
+                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared);
+
+/// The sensor origin of the cloud (PCD VIEWPOINT translation).
+inline Eigen::Vector3d SensorOrigin(const PointCloud& cloud) { return cloud.sensor_pose.translation; }
+
+}  // namespace facet::detail

@@ -1,0 +1,83 @@
+#include "detail/finalize.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "detail/region_grower.hpp"
+
+namespace facet::detail {
+
+std::optional<SegmentationStatus> PrepareLabels(const PointCloud& cloud, std::size_t theta,
+                                                std::vector<std::uint32_t>& labels, std::size_t& valid) {
+  valid = 0;
+  if (cloud.empty()) return SegmentationStatus::kEmptyCloud;
+  if (cloud.size() >= kCellFlag) throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
+  labels.assign(cloud.size(), 0);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.points[i].allFinite())
+      ++valid;
+    else
+      labels[i] = kInvalidLabel;
+  }
+  if (valid == 0) return SegmentationStatus::kNoValidPoints;
+  if (valid <= theta) return SegmentationStatus::kTooFewPoints;
+  return std::nullopt;
+}
+
+SegmentationResult EmptyResult(const PointCloud& cloud, SegmentationStatus status) {
+  SegmentationResult r;
+  r.status = status;
+  r.labels.assign(cloud.size(), 0);
+  r.unexplained_count = cloud.CountValid();
+  return r;
+}
+
+namespace {
+// No plane at all: tell a degenerate point set (identical or collinear) from one without a large plane.
+SegmentationStatus NoPlaneStatus(const PointCloud& cloud) {
+  PlaneAccumulator all;
+  bool first = true;
+  for (const auto& p : cloud.points) {
+    if (!p.allFinite()) continue;
+    if (first) all = PlaneAccumulator(p.cast<double>());
+    first = false;
+    all.Add(p.cast<double>());
+  }
+  return all.Fit().valid ? SegmentationStatus::kNoPlaneFound : SegmentationStatus::kDegenerate;
+}
+}  // namespace
+
+SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels,
+                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared) {
+  SegmentationResult r;
+  const Eigen::Vector3d viewpoint = SensorOrigin(cloud);
+  std::vector<std::uint32_t> order(regions.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return regions[a].count() > regions[b].count(); });
+  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
+  r.planes.reserve(regions.size());
+  for (std::uint32_t rank = 0; rank < order.size(); ++rank) {
+    new_id[order[rank] + 1] = rank + 1;
+    r.planes.push_back(DescribePlane(regions[order[rank]], viewpoint));
+  }
+  std::size_t unexplained = 0;
+  for (auto& l : labels) {
+    if (l == kInvalidLabel) {
+      l = 0;
+    } else if (l == 0) {
+      ++unexplained;
+    } else {
+      l = new_id[l];
+    }
+  }
+  for (auto& s : shared) s.plane_id = new_id[s.plane_id];
+  r.labels = std::move(labels);
+  r.shared = std::move(shared);
+  r.unexplained_count = unexplained;
+  r.status = r.planes.empty() ? NoPlaneStatus(cloud) : SegmentationStatus::kOk;
+  return r;
+}
+
+}  // namespace facet::detail

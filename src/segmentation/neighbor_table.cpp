@@ -1,0 +1,24 @@
+#include "detail/seed_order.hpp"
+#include "facet/search/kd_tree.hpp"
+
+namespace facet::detail {
+
+std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius) {
+  std::vector<std::uint32_t> table(cloud.size() * k, kNoNeighbor);
+  const search::KdTree tree(cloud);
+  std::vector<search::Neighbor> found;
+  const float r2 = radius * radius;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) continue;
+    tree.Nearest(cloud.points[i], k + 1, found);
+    std::size_t t = 0;
+    for (const auto& nb : found) {
+      if (nb.index == i) continue;
+      if (t == k || !(nb.squared_distance < r2)) break;
+      table[i * k + t++] = nb.index;
+    }
+  }
+  return table;
+}
+
+}  // namespace facet::detail

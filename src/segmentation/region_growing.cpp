@@ -1,0 +1,134 @@
+// Seed 000 algorithm 1: the outer loop (random seeds, keep regions of more than θ points) over
+// the organized 8-neighbourhood or kd-tree neighbours.
+#include "facet/segmentation/region_growing.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "detail/finalize.hpp"
+#include "detail/region_grower.hpp"
+#include "detail/seed_order.hpp"
+#include "facet/search/kd_tree.hpp"
+
+namespace facet {
+
+namespace {
+void RequirePositive(double value, const char* field) {
+  if (!(value > 0.0) || !std::isfinite(value))
+    throw std::invalid_argument(std::string(field) + " must be finite and > 0, got " + std::to_string(value));
+}
+}  // namespace
+
+void Validate(const GrowThresholds& t) {
+  RequirePositive(t.delta_m, "GrowThresholds.delta_m");
+  RequirePositive(t.epsilon_m2, "GrowThresholds.epsilon_m2");
+  RequirePositive(t.gamma_m, "GrowThresholds.gamma_m");
+  if (t.theta < 2) throw std::invalid_argument("GrowThresholds.theta must be >= 2, got " + std::to_string(t.theta));
+  RequirePositive(t.gamma_sigmas, "GrowThresholds.gamma_sigmas");
+  RequirePositive(t.epsilon_sigmas, "GrowThresholds.epsilon_sigmas");
+  if (!(t.refit_fraction >= 0.0) || !std::isfinite(t.refit_fraction))
+    throw std::invalid_argument("GrowThresholds.refit_fraction must be finite and >= 0, got " +
+                                std::to_string(t.refit_fraction));
+  if (t.noise_aware) Validate(t.noise);
+}
+
+void Validate(const GrowConfig& config) {
+  Validate(config.thresholds);
+  if (config.cell_size_px == 1 || config.cell_size_px > 8)
+    throw std::invalid_argument("GrowConfig.cell_size_px must be 0 or in 2..8, got " +
+                                std::to_string(config.cell_size_px));
+  if (config.max_neighbors < 1 || config.max_neighbors > 64)
+    throw std::invalid_argument("GrowConfig.max_neighbors must be in 1..64, got " +
+                                std::to_string(config.max_neighbors));
+}
+
+namespace {
+
+/// The outer loop: seeds in random order; grown regions of more than θ points are committed.
+template <class ForEachNeighbor>
+SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config, std::vector<std::uint32_t>&& labels,
+                           ForEachNeighbor&& for_each_neighbor) {
+  const detail::GrowRule rule =
+      detail::GrowRule::From(config.thresholds, config.share_intersection_points, detail::SensorOrigin(cloud));
+  const detail::CellGrid cells(cloud, cloud.organized() ? config.cell_size_px : 0, rule);
+  detail::RegionGrower grower(cloud.points, labels, rule, cells);
+  std::vector<std::uint8_t> tried(cloud.size(), 0);  // seeds of dissolved regions are not retried
+  std::vector<PlaneAccumulator> regions;
+  std::vector<SharedPoint> shared;
+  auto grow_from = [&](std::uint32_t seed) {
+    if (labels[seed] != 0 || tried[seed]) return;
+    const std::size_t size = grower.Grow(seed, for_each_neighbor);
+    if (size > config.thresholds.theta && grower.moments().Fit().valid) {
+      regions.push_back(grower.moments());
+      const auto id = static_cast<std::uint32_t>(regions.size());
+      for (std::uint32_t m : grower.members()) {
+        if (labels[m] == 0)
+          labels[m] = id;
+        else
+          shared.push_back({m, id});
+      }
+      grower.BlockCurrentCells();
+    } else {
+      for (std::uint32_t m : grower.members()) tried[m] = 1;
+    }
+  };
+  // Flattest cells first, then every point in random order (seed 000: a random unassigned point).
+  for (std::uint32_t c : cells.FlatOrder()) grow_from(cells.FirstInlier(c));
+  std::mt19937_64 rng(config.seed);
+  detail::ForEachInRandomOrder(cloud.size(), rng, grow_from);
+  return detail::Finalize(cloud, std::move(labels), regions, std::move(shared));
+}
+
+}  // namespace
+
+SegmentationResult GrowRegionsOrganized(const PointCloud& cloud, const GrowConfig& config) {
+  Validate(config);
+  if (!cloud.organized()) return GrowRegionsUnorganized(cloud, config);
+  cloud.CheckConsistent();
+  std::vector<std::uint32_t> labels;
+  std::size_t valid = 0;
+  if (auto status = detail::PrepareLabels(cloud, config.thresholds.theta, labels, valid))
+    return detail::EmptyResult(cloud, *status);
+  const std::uint32_t w = cloud.width;
+  const std::uint32_t h = cloud.height;
+  // 8-neighbourhood in the range image (seed 000 §IV), found in constant time.
+  auto neighbors = [w, h](std::uint32_t i, auto&& f) {
+    const std::uint32_t u = i % w;
+    const std::uint32_t v = i / w;
+    const bool left = u > 0, right = u + 1 < w;
+    if (v > 0) {
+      if (left) f(i - w - 1);
+      f(i - w);
+      if (right) f(i - w + 1);
+    }
+    if (left) f(i - 1);
+    if (right) f(i + 1);
+    if (v + 1 < h) {
+      if (left) f(i + w - 1);
+      f(i + w);
+      if (right) f(i + w + 1);
+    }
+  };
+  return GrowAll(cloud, config, std::move(labels), neighbors);
+}
+
+SegmentationResult GrowRegionsUnorganized(const PointCloud& cloud, const GrowConfig& config) {
+  Validate(config);
+  cloud.CheckConsistent();
+  std::vector<std::uint32_t> labels;
+  std::size_t valid = 0;
+  if (auto status = detail::PrepareLabels(cloud, config.thresholds.theta, labels, valid))
+    return detail::EmptyResult(cloud, *status);
+  const std::size_t k = config.max_neighbors;
+  const auto table = detail::NeighborTable(cloud, k, static_cast<float>(config.thresholds.delta_m));
+  auto neighbors = [&table, k](std::uint32_t i, auto&& f) {
+    const std::uint32_t* row = table.data() + static_cast<std::size_t>(i) * k;
+    for (std::size_t t = 0; t < k && row[t] != detail::kNoNeighbor; ++t) f(row[t]);
+  };
+  return GrowAll(cloud, config, std::move(labels), neighbors);
+}
+
+}  // namespace facet
