@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libnanoflann-dev libtbb-dev liblzf-dev libcli11-dev nlohmann-json3-dev
   libpng-dev libtiff-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libmeshoptimizer-dev
 )
 
 missing=()
