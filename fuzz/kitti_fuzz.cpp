@@ -14,7 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (size == 0) return 0;
   try {
-    (void)facet::io::ParseKittiBinOrganized(bytes.substr(1), "fuzz", static_cast<std::uint32_t>(data[0] % 64) + 1);
+    (void)facet::io::ParseKittiBinOrganized(bytes.substr(1), "fuzz",
+                                            static_cast<std::uint32_t>(data[0] % 64) + 1);
   } catch (const facet::FormatError&) {
   }
   return 0;

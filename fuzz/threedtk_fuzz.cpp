@@ -11,9 +11,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
     switch (data[0] % 3) {
-      case 0: (void)facet::io::Parse3dtkScan(text, "fuzz.3d"); break;
-      case 1: (void)facet::io::Parse3dtkPose(text, "fuzz.pose"); break;
-      default: (void)facet::io::Parse3dtkFrames(text, "fuzz.frames"); break;
+      case 0:
+        (void)facet::io::Parse3dtkScan(text, "fuzz.3d");
+        break;
+      case 1:
+        (void)facet::io::Parse3dtkPose(text, "fuzz.pose");
+        break;
+      default:
+        (void)facet::io::Parse3dtkFrames(text, "fuzz.frames");
+        break;
     }
   } catch (const facet::FormatError&) {
   }

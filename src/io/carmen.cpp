@@ -18,7 +18,8 @@ using Tokens = std::vector<std::string_view>;
 
 double Number(const TextCursor& cur, const Tokens& t, std::size_t i, const char* what) {
   double v = 0.0;
-  if (!detail::ParseDouble(t[i], v)) cur.FailLine(std::string(what) + " is not a number: '" + std::string(t[i]) + "'");
+  if (!detail::ParseDouble(t[i], v))
+    cur.FailLine(std::string(what) + " is not a number: '" + std::string(t[i]) + "'");
   return v;
 }
 
@@ -35,15 +36,18 @@ Pose2 PoseAt(const TextCursor& cur, const Tokens& t, std::size_t i, const char* 
 /// A beam count at t[i] that the line can actually hold (checked before allocating).
 std::size_t BeamCount(const TextCursor& cur, const Tokens& t, std::size_t i, std::size_t fields_after) {
   std::int64_t n = 0;
-  if (!detail::ParseInt(t[i], n) || n < 0) cur.FailLine("beam count is not a non-negative integer: '" + std::string(t[i]) + "'");
+  if (!detail::ParseInt(t[i], n) || n < 0)
+    cur.FailLine("beam count is not a non-negative integer: '" + std::string(t[i]) + "'");
   if (static_cast<std::uint64_t>(n) + i + 1 + fields_after > t.size())
-    cur.FailLine("line declares " + std::to_string(n) + " readings but holds only " + std::to_string(t.size()) + " fields");
+    cur.FailLine("line declares " + std::to_string(n) + " readings but holds only " +
+                 std::to_string(t.size()) + " fields");
   return static_cast<std::size_t>(n);
 }
 
 void NeedFields(const TextCursor& cur, const Tokens& t, std::size_t n, const char* message) {
   if (t.size() < n)
-    cur.FailLine(std::string(message) + " needs at least " + std::to_string(n) + " fields, found " + std::to_string(t.size()));
+    cur.FailLine(std::string(message) + " needs at least " + std::to_string(n) + " fields, found " +
+                 std::to_string(t.size()));
 }
 
 std::vector<float> Ranges(const TextCursor& cur, const Tokens& t, std::size_t first, std::size_t n) {
@@ -100,8 +104,8 @@ OdometryReading ParseOdom(const TextCursor& cur, const Tokens& t) {
 }
 
 /// A PARAM value as a positive finite number, or a FormatError naming the parameter.
-double ParamNumber(const std::map<std::string, std::string>& params, const std::string& key, const std::string& name,
-                   bool positive) {
+double ParamNumber(const std::map<std::string, std::string>& params, const std::string& key,
+                   const std::string& name, bool positive) {
   double v = 0.0;
   const std::string& text = params.at(key);
   if (!detail::ParseDouble(text, v) || !std::isfinite(v) || (positive && !(v > 0.0)))
@@ -145,8 +149,9 @@ CarmenLog ParseCarmenLog(std::string_view text, const std::string& name) {
         for (float r : log.scans[i].ranges_m)
           if (std::isfinite(r)) max_range = std::max(max_range, static_cast<double>(r));
   }
-  const double offset_x =
-      log.params.count("robot_frontlaser_offset") != 0 ? ParamNumber(log.params, "robot_frontlaser_offset", name, false) : 0.0;
+  const double offset_x = log.params.count("robot_frontlaser_offset") != 0
+                              ? ParamNumber(log.params, "robot_frontlaser_offset", name, false)
+                              : 0.0;
   for (std::size_t i = 0; i < log.scans.size(); ++i) {
     if (!is_flaser[i]) continue;
     log.scans[i].max_range_m = max_range;

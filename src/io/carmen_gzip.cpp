@@ -11,7 +11,8 @@
 namespace facet::io {
 
 bool IsGzip(std::string_view bytes) {
-  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f && static_cast<unsigned char>(bytes[1]) == 0x8b;
+  return bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
+         static_cast<unsigned char>(bytes[1]) == 0x8b;
 }
 
 std::string DecompressGzip(std::string_view bytes, const std::string& name, std::size_t max_bytes) {
@@ -25,13 +26,15 @@ std::string DecompressGzip(std::string_view bytes, const std::string& name, std:
   try {
     while (true) {
       if (zs.avail_in == 0 && consumed < bytes.size()) {
-        const std::size_t take = std::min<std::size_t>(bytes.size() - consumed, std::numeric_limits<uInt>::max());
+        const std::size_t take =
+            std::min<std::size_t>(bytes.size() - consumed, std::numeric_limits<uInt>::max());
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data() + consumed));
         zs.avail_in = static_cast<uInt>(take);
         consumed += take;
       }
       if (out.size() >= max_bytes)
-        throw FormatError::InFile(name, "gzip stream expands beyond the limit of " + std::to_string(max_bytes) + " bytes");
+        throw FormatError::InFile(
+            name, "gzip stream expands beyond the limit of " + std::to_string(max_bytes) + " bytes");
       const std::size_t room = std::min(kChunk, max_bytes - out.size());
       const std::size_t before = out.size();
       out.resize(before + room);
@@ -54,8 +57,9 @@ std::string DecompressGzip(std::string_view bytes, const std::string& name, std:
       if (rc == Z_BUF_ERROR && zs.avail_in == 0 && consumed == bytes.size())
         throw FormatError::AtByte(name, bytes.size(), "gzip stream is truncated");
       if (rc != Z_OK && rc != Z_BUF_ERROR)
-        throw FormatError::AtByte(name, consumed - zs.avail_in,
-                                  std::string("corrupt gzip data: ") + (zs.msg != nullptr ? zs.msg : "zlib error"));
+        throw FormatError::AtByte(
+            name, consumed - zs.avail_in,
+            std::string("corrupt gzip data: ") + (zs.msg != nullptr ? zs.msg : "zlib error"));
     }
   } catch (...) {
     inflateEnd(&zs);

@@ -1,8 +1,11 @@
 // CARMEN log writer: PARAM, FLASER (or ROBOTLASER1 for scans FLASER cannot describe) and ODOM.
 #include <charconv>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/carmen.hpp"
@@ -40,7 +43,8 @@ bool FlaserGeometry(const LaserScan2D& s) {
   const std::size_t n = s.size();
   if (n != 180 && n != 181 && n != 360 && n != 361) return false;
   const double inc = std::numbers::pi / static_cast<double>((n == 181 || n == 361) ? n - 1 : n);
-  return std::abs(s.angle_min_rad + std::numbers::pi / 2.0) < 1e-9 && std::abs(s.angle_increment_rad - inc) < 1e-12;
+  return std::abs(s.angle_min_rad + std::numbers::pi / 2.0) < 1e-9 &&
+         std::abs(s.angle_increment_rad - inc) < 1e-12;
 }
 
 bool SamePose(const Pose2& a, const Pose2& b) { return a.x == b.x && a.y == b.y && a.theta == b.theta; }
@@ -67,15 +71,18 @@ std::string EncodeCarmenLog(const CarmenLog& log) {
   }
   double v = 0.0;
   if (auto it = params.find("robot_front_laser_max"); it != params.end())
-    if (std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec == std::errc()) max_range = v;
+    if (std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec == std::errc())
+      max_range = v;
   if (auto it = params.find("robot_frontlaser_offset"); it != params.end())
-    if (std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec == std::errc()) offset_x = v;
+    if (std::from_chars(it->second.data(), it->second.data() + it->second.size(), v).ec == std::errc())
+      offset_x = v;
 
   std::string text = "# CARMEN log written by Facet\n# message formats: PARAM ODOM FLASER ROBOTLASER1\n";
   for (const auto& [key, value] : params) {
     if (key.empty() || value.empty() || key.find_first_of(" \t\r\n") != std::string::npos ||
         value.find_first_of(" \t\r\n") != std::string::npos)
-      throw std::invalid_argument("WriteCarmenLog: PARAM '" + key + "' = '" + value + "' is empty or has whitespace");
+      throw std::invalid_argument("WriteCarmenLog: PARAM '" + key + "' = '" + value +
+                                  "' is empty or has whitespace");
     text += "PARAM " + key + " " + value + " nohost 0\n";
   }
   std::size_t next_odom = 0;
@@ -94,7 +101,8 @@ std::string EncodeCarmenLog(const CarmenLog& log) {
   for (const LaserScan2D& s : log.scans) {
     while (next_odom < log.odometry.size() && log.odometry[next_odom].timestamp_s < s.timestamp_s)
       emit_odom(log.odometry[next_odom++]);
-    const bool flaser = FlaserGeometry(s) && s.max_range_m == max_range && SamePose(s.laser_offset, Pose2(offset_x, 0, 0));
+    const bool flaser =
+        FlaserGeometry(s) && s.max_range_m == max_range && SamePose(s.laser_offset, Pose2(offset_x, 0, 0));
     if (flaser) {
       line = "FLASER " + std::to_string(s.size());
       PutRanges(line, s.ranges_m);

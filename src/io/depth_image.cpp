@@ -15,9 +15,12 @@ namespace {
 constexpr std::uint64_t kMaxSidecarBytes = 1u << 20;
 constexpr std::uint64_t kMaxImageBytes = 1ull << 30;
 
-bool IsPng(std::string_view b) { return b.size() >= 8 && b.substr(0, 8) == std::string_view("\x89PNG\r\n\x1a\n", 8); }
+bool IsPng(std::string_view b) {
+  return b.size() >= 8 && b.substr(0, 8) == std::string_view("\x89PNG\r\n\x1a\n", 8);
+}
 bool IsTiff(std::string_view b) {
-  return b.size() >= 4 && (b.substr(0, 4) == std::string_view("II*\0", 4) || b.substr(0, 4) == std::string_view("MM\0*", 4));
+  return b.size() >= 4 &&
+         (b.substr(0, 4) == std::string_view("II*\0", 4) || b.substr(0, 4) == std::string_view("MM\0*", 4));
 }
 
 std::string LowerExtension(const std::filesystem::path& p) {
@@ -26,7 +29,8 @@ std::string LowerExtension(const std::filesystem::path& p) {
   return e;
 }
 
-double NumberKey(const nlohmann::json& j, const char* key, const std::string& file, bool required, double fallback) {
+double NumberKey(const nlohmann::json& j, const char* key, const std::string& file, bool required,
+                 double fallback) {
   const auto it = j.find(key);
   if (it == j.end()) {
     if (required) throw FormatError::InFile(file, std::string("missing required key \"") + key + "\"");
@@ -98,14 +102,15 @@ std::filesystem::path DepthSidecarPath(const std::filesystem::path& image_path) 
 PointCloud DepthRasterToCloud(const Raster16& raster, const DepthImageMeta& meta, const std::string& name) {
   CameraIntrinsics k = meta.intrinsics;
   if ((k.width != 0 && k.width != raster.width) || (k.height != 0 && k.height != raster.height))
-    throw FormatError::InFile(name, "image is " + std::to_string(raster.width) + "x" + std::to_string(raster.height) +
-                                        " but the intrinsics are for " + std::to_string(k.width) + "x" +
-                                        std::to_string(k.height));
+    throw FormatError::InFile(name, "image is " + std::to_string(raster.width) + "x" +
+                                        std::to_string(raster.height) + " but the intrinsics are for " +
+                                        std::to_string(k.width) + "x" + std::to_string(k.height));
   k.width = raster.width;
   k.height = raster.height;
   Validate(k);
   if (!(meta.depth_scale_m > 0.0 && std::isfinite(meta.depth_scale_m)))
-    throw std::invalid_argument("DepthImageMeta.depth_scale_m = " + std::to_string(meta.depth_scale_m) + " must be > 0");
+    throw std::invalid_argument("DepthImageMeta.depth_scale_m = " + std::to_string(meta.depth_scale_m) +
+                                " must be > 0");
   PointCloud cloud = PointCloud::Organized(raster.width, raster.height);
   cloud.intrinsics = k;
   cloud.frame_id = "camera";
@@ -115,7 +120,8 @@ PointCloud DepthRasterToCloud(const Raster16& raster, const DepthImageMeta& meta
       const std::uint16_t d = raster.pixels[i];
       if (d == 0) continue;  // no depth
       const double depth = static_cast<double>(d) * meta.depth_scale_m;
-      const Eigen::Vector3d p = meta.radial ? k.BackProjectRange(u, v, depth) : k.BackProjectDepth(u, v, depth);
+      const Eigen::Vector3d p =
+          meta.radial ? k.BackProjectRange(u, v, depth) : k.BackProjectDepth(u, v, depth);
       cloud.points[i] = p.cast<float>();
     }
   }
@@ -133,17 +139,19 @@ PointCloud ReadDepthImage(const std::filesystem::path& image_path) {
 
 void WriteDepthImage(const std::filesystem::path& image_path, const PointCloud& cloud, double depth_scale_m) {
   if (!(depth_scale_m > 0.0 && std::isfinite(depth_scale_m)))
-    throw std::invalid_argument("WriteDepthImage: depth_scale_m = " + std::to_string(depth_scale_m) + " must be > 0");
+    throw std::invalid_argument("WriteDepthImage: depth_scale_m = " + std::to_string(depth_scale_m) +
+                                " must be > 0");
   if (!cloud.intrinsics) throw std::invalid_argument("WriteDepthImage: the cloud carries no intrinsics");
   cloud.CheckConsistent();
   const CameraIntrinsics& k = *cloud.intrinsics;
   if (k.width != cloud.width || k.height != cloud.height)
     throw std::invalid_argument("WriteDepthImage: cloud is " + std::to_string(cloud.width) + "x" +
-                                std::to_string(cloud.height) + ", intrinsics " + std::to_string(k.width) + "x" +
-                                std::to_string(k.height));
+                                std::to_string(cloud.height) + ", intrinsics " + std::to_string(k.width) +
+                                "x" + std::to_string(k.height));
   const std::string ext = LowerExtension(image_path);
   const bool tiff = ext == ".tif" || ext == ".tiff";
-  if (!tiff && ext != ".png") throw std::invalid_argument("WriteDepthImage: extension '" + ext + "' is not .png/.tif/.tiff");
+  if (!tiff && ext != ".png")
+    throw std::invalid_argument("WriteDepthImage: extension '" + ext + "' is not .png/.tif/.tiff");
   Raster16 raster;
   raster.width = cloud.width;
   raster.height = cloud.height;
@@ -154,9 +162,10 @@ void WriteDepthImage(const std::filesystem::path& image_path, const PointCloud& 
     if (units >= 1.0 && units <= 65535.0) raster.pixels[i] = static_cast<std::uint16_t>(units);
   }
   WriteFileAtomically(image_path, tiff ? EncodeTiff16(raster) : EncodePng16(raster));
-  nlohmann::json j = {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx},
-                      {"cy", k.cy},       {"k1", k.k1},         {"k2", k.k2}, {"k3", k.k3}, {"p1", k.p1},
-                      {"p2", k.p2},       {"depth_scale", depth_scale_m},   {"depth_type", "z"}};
+  nlohmann::json j = {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy},
+                      {"cx", k.cx},       {"cy", k.cy},         {"k1", k.k1}, {"k2", k.k2},
+                      {"k3", k.k3},       {"p1", k.p1},         {"p2", k.p2}, {"depth_scale", depth_scale_m},
+                      {"depth_type", "z"}};
   std::filesystem::path sidecar = image_path;
   sidecar += ".json";
   WriteFileAtomically(sidecar, j.dump(2) + "\n");

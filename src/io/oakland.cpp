@@ -56,25 +56,34 @@ PointCloud ParseOakland(std::string_view bytes, const std::string& name) {
     const std::size_t n = ScanNumbers(line, 5, more, [&](std::size_t i, std::string_view tok) {
       const bool ok = i < 3 ? detail::ParseDouble(tok, xyz[i]) : detail::ParseInt(tok, ints[i - 3]);
       if (!ok)
-        cur.FailLine(std::string(i < 3 ? "coordinate" : i == 3 ? "label" : "confidence") + " is not a" +
-                     (i < 3 ? " number" : "n integer") + ": '" + std::string(tok) + "'");
+        cur.FailLine(std::string(i < 3    ? "coordinate"
+                                 : i == 3 ? "label"
+                                          : "confidence") +
+                     " is not a" + (i < 3 ? " number" : "n integer") + ": '" + std::string(tok) + "'");
     });
-    if (n != 5 || more) cur.FailLine("expected 5 columns (x y z label confidence), found " + std::string(more ? "more" : std::to_string(n)));
+    if (n != 5 || more)
+      cur.FailLine("expected 5 columns (x y z label confidence), found " +
+                   std::string(more ? "more" : std::to_string(n)));
     if (ints[0] < 0 || ints[0] > std::numeric_limits<std::uint32_t>::max())
       cur.FailLine("label " + std::to_string(ints[0]) + " is out of range");
-    if (ints[1] < std::numeric_limits<std::int32_t>::min() || ints[1] > std::numeric_limits<std::int32_t>::max())
+    if (ints[1] < std::numeric_limits<std::int32_t>::min() ||
+        ints[1] > std::numeric_limits<std::int32_t>::max())
       cur.FailLine("confidence " + std::to_string(ints[1]) + " is out of range");
-    cloud.points.emplace_back(static_cast<float>(xyz[0]), static_cast<float>(xyz[1]), static_cast<float>(xyz[2]));
+    cloud.points.emplace_back(static_cast<float>(xyz[0]), static_cast<float>(xyz[1]),
+                              static_cast<float>(xyz[2]));
     cloud.labels.push_back(static_cast<std::uint32_t>(ints[0]));
     confidence.values.push_back(static_cast<double>(ints[1]));
   }
-  if (cloud.points.size() > std::numeric_limits<std::uint32_t>::max()) throw FormatError::InFile(name, "more than 2^32-1 points");
+  if (cloud.points.size() > std::numeric_limits<std::uint32_t>::max())
+    throw FormatError::InFile(name, "more than 2^32-1 points");
   cloud.width = static_cast<std::uint32_t>(cloud.points.size());
   cloud.height = 1;
   cloud.extra.push_back(std::move(confidence));
   return cloud;
 }
 
-PointCloud ReadOakland(const std::filesystem::path& path) { return ParseOakland(ReadWholeFile(path), path.string()); }
+PointCloud ReadOakland(const std::filesystem::path& path) {
+  return ParseOakland(ReadWholeFile(path), path.string());
+}
 
 }  // namespace facet::io

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 
 #include "facet/core/error.hpp"
@@ -109,7 +110,8 @@ bool DecodePngC(const unsigned char* data, std::size_t size, std::uint32_t* widt
   buffer = static_cast<std::uint16_t*>(std::malloc(static_cast<std::size_t>(w) * h * 2 + 2));
   rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * (h + 1)));
   if (buffer == nullptr || rows == nullptr) png_error(png, "out of memory");
-  for (png_uint_32 y = 0; y < h; ++y) rows[y] = reinterpret_cast<png_bytep>(buffer + static_cast<std::size_t>(y) * w);
+  for (png_uint_32 y = 0; y < h; ++y)
+    rows[y] = reinterpret_cast<png_bytep>(buffer + static_cast<std::size_t>(y) * w);
   png_read_image(png, rows);
   std::free(rows);
   png_destroy_read_struct(&png, &info, nullptr);
@@ -138,14 +140,15 @@ bool EncodePngC(const std::uint16_t* pixels, std::uint32_t width, std::uint32_t 
   }
   if (info == nullptr) png_error(png, "cannot create libpng info");
   png_set_write_fn(png, &writer, PngWriteToMemory, PngFlush);
-  png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   png_set_swap(png);
   rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * (height + 1)));
   if (rows == nullptr) png_error(png, "out of memory");
   for (std::uint32_t y = 0; y < height; ++y)
-    rows[y] = reinterpret_cast<png_bytep>(const_cast<std::uint16_t*>(pixels + static_cast<std::size_t>(y) * width));
+    rows[y] =
+        reinterpret_cast<png_bytep>(const_cast<std::uint16_t*>(pixels + static_cast<std::size_t>(y) * width));
   png_write_image(png, rows);
   png_write_end(png, nullptr);
   std::free(rows);
@@ -161,7 +164,8 @@ Raster16 DecodePng16(std::string_view bytes, const std::string& name) {
   PngStatus status{};
   std::uint32_t w = 0, h = 0;
   std::uint16_t* pixels = nullptr;
-  if (!DecodePngC(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w, &h, &pixels, &status))
+  if (!DecodePngC(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), &w, &h, &pixels,
+                  &status))
     throw FormatError::InFile(name, std::string("PNG: ") + status.message);
   Raster16 r;
   r.width = w;
@@ -180,14 +184,20 @@ std::string EncodePng16(const Raster16& raster) {
   if (raster.pixels.size() != static_cast<std::size_t>(raster.width) * raster.height || raster.width == 0 ||
       raster.height == 0)
     throw std::invalid_argument("EncodePng16: raster of " + std::to_string(raster.width) + "x" +
-                                std::to_string(raster.height) + " with " + std::to_string(raster.pixels.size()) +
-                                " pixels");
+                                std::to_string(raster.height) + " with " +
+                                std::to_string(raster.pixels.size()) + " pixels");
   PngStatus status{};
   unsigned char* out = nullptr;
   std::size_t size = 0;
   if (!EncodePngC(raster.pixels.data(), raster.width, raster.height, &out, &size, &status))
     throw IoError(std::string("PNG encoder: ") + status.message);
-  std::string bytes(reinterpret_cast<const char*>(out), size);
+  std::string bytes;
+  try {
+    bytes.assign(reinterpret_cast<const char*>(out), size);
+  } catch (...) {
+    std::free(out);
+    throw;
+  }
   std::free(out);
   return bytes;
 }

@@ -13,8 +13,9 @@ namespace facet::io {
 namespace {
 
 enum Section { kDistance, kX, kY, kAmplitude, kConfidence, kTimeStamp, kSectionCount };
-constexpr const char* kSectionNames[kSectionCount] = {"Calibrated Distance", "Calibrated xVector", "Calibrated yVector",
-                                                      "Amplitude", "Confidence map", "time stamp"};
+constexpr const char* kSectionNames[kSectionCount] = {"Calibrated Distance", "Calibrated xVector",
+                                                      "Calibrated yVector",  "Amplitude",
+                                                      "Confidence map",      "time stamp"};
 
 /// Which section a `%` header line opens (by the keyword MESA writes), or kSectionCount.
 Section Classify(std::string_view header) {
@@ -53,8 +54,9 @@ Sr4000Frame ParseSr4000Frame(std::string_view bytes, const std::string& name) {
       height = rows[current];
       height_known = true;
     } else if (rows[current] != height) {
-      throw FormatError::AtLine(name, line, what + " has " + std::to_string(rows[current]) + " rows, expected " +
-                                                std::to_string(height));
+      throw FormatError::AtLine(
+          name, line,
+          what + " has " + std::to_string(rows[current]) + " rows, expected " + std::to_string(height));
     }
   };
   while (!cur.AtEnd()) {
@@ -76,10 +78,11 @@ Sr4000Frame ParseSr4000Frame(std::string_view bytes, const std::string& name) {
     } else {
       if (width == 0) width = tokens.size();
       if (tokens.size() != width)
-        cur.FailLine("row has " + std::to_string(tokens.size()) + " values, expected " + std::to_string(width));
+        cur.FailLine("row has " + std::to_string(tokens.size()) + " values, expected " +
+                     std::to_string(width));
       if (height_known && rows[current] >= height)
-        cur.FailLine("section '" + std::string(kSectionNames[current]) + "' has more than " + std::to_string(height) +
-                     " rows");
+        cur.FailLine("section '" + std::string(kSectionNames[current]) + "' has more than " +
+                     std::to_string(height) + " rows");
     }
     for (std::string_view t : tokens) {
       double v = 0.0;
@@ -90,13 +93,16 @@ Sr4000Frame ParseSr4000Frame(std::string_view bytes, const std::string& name) {
   }
   close_section(cur.last_line());
   for (int s = 0; s < kSectionCount; ++s)
-    if (!seen[s]) throw FormatError::AtLine(name, cur.last_line(), "missing section '" + std::string(kSectionNames[s]) + "'");
+    if (!seen[s])
+      throw FormatError::AtLine(name, cur.last_line(),
+                                "missing section '" + std::string(kSectionNames[s]) + "'");
   if (width == 0 || height == 0) throw FormatError::InFile(name, "no pixel rows");
   if (width > std::numeric_limits<std::uint32_t>::max() || height > std::numeric_limits<std::uint32_t>::max())
     throw FormatError::InFile(name, "image too large");
 
   Sr4000Frame frame;
-  frame.timestamp_ms = values[kTimeStamp].empty() ? std::numeric_limits<double>::quiet_NaN() : values[kTimeStamp][0];
+  frame.timestamp_ms =
+      values[kTimeStamp].empty() ? std::numeric_limits<double>::quiet_NaN() : values[kTimeStamp][0];
   PointCloud& cloud = frame.cloud;
   cloud = PointCloud::Organized(static_cast<std::uint32_t>(width), static_cast<std::uint32_t>(height));
   const std::size_t n = cloud.size();
@@ -112,7 +118,9 @@ Sr4000Frame ParseSr4000Frame(std::string_view bytes, const std::string& name) {
   return frame;
 }
 
-PointCloud ParseSr4000(std::string_view bytes, const std::string& name) { return ParseSr4000Frame(bytes, name).cloud; }
+PointCloud ParseSr4000(std::string_view bytes, const std::string& name) {
+  return ParseSr4000Frame(bytes, name).cloud;
+}
 
 Sr4000Frame ReadSr4000Frame(const std::filesystem::path& path) {
   return ParseSr4000Frame(ReadWholeFile(path), path.string());

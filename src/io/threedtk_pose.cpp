@@ -39,15 +39,18 @@ void ToThreeDtk(const Pose3& pose, Eigen::Matrix3d& r_3dtk, Eigen::Vector3d& t_c
 /// slam6d's EulerToMatrix4: R = Rx(rx)·Ry(ry)·Rz(rz) (checked against the sample data: the
 /// .pose of scan001/scan002 agrees with the last .frames line to < 1°, the other sign to ~2.7°).
 Eigen::Matrix3d EulerToRotation(const Eigen::Vector3d& rad) {
-  return (Eigen::AngleAxisd(rad.x(), Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(rad.y(), Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(rad.x(), Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(rad.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rad.z(), Eigen::Vector3d::UnitZ()))
       .toRotationMatrix();
 }
 
 Eigen::Vector3d RotationToEuler(const Eigen::Matrix3d& r) {
-  // R = Rx(a)·Ry(b)·Rz(c): r02 = sin b, r12 = −sin a cos b, r22 = cos a cos b, r01 = −cos b sin c, r00 = cos b cos c.
+  // R = Rx(a)·Ry(b)·Rz(c): r02 = sin b, r12 = −sin a cos b, r22 = cos a cos b, r01 = −cos b sin c, r00 = cos
+  // b cos c.
   const double b = std::asin(std::clamp(r(0, 2), -1.0, 1.0));
-  if (std::abs(r(0, 2)) < 1.0 - 1e-12) return {std::atan2(-r(1, 2), r(2, 2)), b, std::atan2(-r(0, 1), r(0, 0))};
+  if (std::abs(r(0, 2)) < 1.0 - 1e-12)
+    return {std::atan2(-r(1, 2), r(2, 2)), b, std::atan2(-r(0, 1), r(0, 0))};
   // Gimbal lock: only a ± c is defined; put it all into a.
   return {std::atan2(r(2, 1), r(1, 1)), b, 0.0};
 }
@@ -83,20 +86,25 @@ Pose3 Parse3dtkPose(std::string_view bytes, const std::string& name) {
     v.insert(v.end(), nums.begin(), nums.end());
   }
   if (v.size() != 6)
-    throw FormatError::AtLine(name, cur.last_line(), "a pose file holds 6 numbers (x y z rx ry rz), found " + std::to_string(v.size()));
+    throw FormatError::AtLine(
+        name, cur.last_line(),
+        "a pose file holds 6 numbers (x y z rx ry rz), found " + std::to_string(v.size()));
   const double deg = std::numbers::pi / 180.0;
-  return FromThreeDtk(EulerToRotation(Eigen::Vector3d(v[3], v[4], v[5]) * deg), Eigen::Vector3d(v[0], v[1], v[2]));
+  return FromThreeDtk(EulerToRotation(Eigen::Vector3d(v[3], v[4], v[5]) * deg),
+                      Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
-Pose3 Read3dtkPose(const std::filesystem::path& path) { return Parse3dtkPose(ReadWholeFile(path), path.string()); }
+Pose3 Read3dtkPose(const std::filesystem::path& path) {
+  return Parse3dtkPose(ReadWholeFile(path), path.string());
+}
 
 void Write3dtkPose(const std::filesystem::path& path, const Pose3& pose) {
   Eigen::Matrix3d r;
   Eigen::Vector3d t;
   ToThreeDtk(pose, r, t);
   const Eigen::Vector3d e = RotationToEuler(r) * (180.0 / std::numbers::pi);
-  const std::string text = Format(t.x()) + " " + Format(t.y()) + " " + Format(t.z()) + "\n" + Format(e.x()) + " " +
-                           Format(e.y()) + " " + Format(e.z()) + "\n";
+  const std::string text = Format(t.x()) + " " + Format(t.y()) + " " + Format(t.z()) + "\n" + Format(e.x()) +
+                           " " + Format(e.y()) + " " + Format(e.z()) + "\n";
   WriteFileAtomically(path, text);
 }
 
@@ -109,14 +117,16 @@ std::vector<Pose3> Parse3dtkFrames(std::string_view bytes, const std::string& na
     if (first == std::string_view::npos || line[first] == '#') continue;
     const std::vector<double> v = ParseLineNumbers(cur, line);
     if (v.size() != 16 && v.size() != 17)
-      cur.FailLine("a frames line holds 16 matrix entries and a type flag, found " + std::to_string(v.size()) + " numbers");
+      cur.FailLine("a frames line holds 16 matrix entries and a type flag, found " +
+                   std::to_string(v.size()) + " numbers");
     Eigen::Matrix4d m;
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r) m(r, c) = v[static_cast<std::size_t>(c * 4 + r)];  // column-major (OpenGL)
     if (m(3, 0) != 0.0 || m(3, 1) != 0.0 || m(3, 2) != 0.0 || m(3, 3) != 1.0)
       cur.FailLine("matrix is not rigid (last row must be 0 0 0 1)");
     const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-    if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-2) || !(r.determinant() > 0.0))
+    if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-2) ||
+        !(r.determinant() > 0.0))
       cur.FailLine("rotation part is not a rotation matrix");
     poses.push_back(FromThreeDtk(r, m.topRightCorner<3, 1>()));
   }

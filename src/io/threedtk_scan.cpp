@@ -16,7 +16,8 @@ namespace {
 /// `W x H` (the optional first line of old .3d files).
 bool IsSizeLine(const std::vector<std::string_view>& t) {
   std::int64_t a = 0, b = 0;
-  return t.size() == 3 && (t[1] == "x" || t[1] == "X") && detail::ParseInt(t[0], a) && detail::ParseInt(t[2], b);
+  return t.size() == 3 && (t[1] == "x" || t[1] == "X") && detail::ParseInt(t[0], a) &&
+         detail::ParseInt(t[2], b);
 }
 
 }  // namespace
@@ -36,7 +37,8 @@ PointCloud Parse3dtkScan(std::string_view bytes, const std::string& name) {
     }
     if (columns == 0) {
       if (t.size() != 3 && t.size() != 4)
-        cur.FailLine("expected 3 (x y z) or 4 (x y z reflectance) columns, found " + std::to_string(t.size()));
+        cur.FailLine("expected 3 (x y z) or 4 (x y z reflectance) columns, found " +
+                     std::to_string(t.size()));
       columns = t.size();
     } else if (t.size() != columns) {
       cur.FailLine("expected " + std::to_string(columns) + " columns, found " + std::to_string(t.size()));
@@ -49,13 +51,16 @@ PointCloud Parse3dtkScan(std::string_view bytes, const std::string& name) {
                               static_cast<float>(v[1] / 100.0));
     if (columns == 4) cloud.intensity.push_back(static_cast<float>(v[3]));
   }
-  if (cloud.points.size() > std::numeric_limits<std::uint32_t>::max()) throw FormatError::InFile(name, "more than 2^32-1 points");
+  if (cloud.points.size() > std::numeric_limits<std::uint32_t>::max())
+    throw FormatError::InFile(name, "more than 2^32-1 points");
   cloud.width = static_cast<std::uint32_t>(cloud.points.size());
   cloud.height = 1;
   return cloud;
 }
 
-PointCloud Read3dtkScan(const std::filesystem::path& path) { return Parse3dtkScan(ReadWholeFile(path), path.string()); }
+PointCloud Read3dtkScan(const std::filesystem::path& path) {
+  return Parse3dtkScan(ReadWholeFile(path), path.string());
+}
 
 void Write3dtkScan(const std::filesystem::path& path, const PointCloud& cloud) {
   cloud.CheckConsistent();

@@ -3,12 +3,15 @@
 // handler is touched.
 #include <tiffio.h>
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "facet/core/error.hpp"
 #include "facet/io/depth_image.hpp"
@@ -18,8 +21,8 @@ namespace {
 
 /// Bytes libtiff reads from (decode) or writes to (encode); pos may run past size when seeking.
 struct TiffMemory {
-  std::string data;          // encode: the growing file
-  std::string_view input;    // decode: the file
+  std::string data;        // encode: the growing file
+  std::string_view input;  // decode: the file
   bool writing = false;
   std::uint64_t pos = 0;
   std::string first_error;
@@ -106,21 +109,23 @@ Raster16 DecodeTiff16(std::string_view bytes, const std::string& name) {
   TiffMemory m;
   m.input = bytes;
   auto fail = [&](const std::string& what) -> FormatError {
-    return FormatError::InFile(name, "TIFF: " + what + (m.first_error.empty() ? "" : " (" + m.first_error + ")"));
+    return FormatError::InFile(name,
+                               "TIFF: " + what + (m.first_error.empty() ? "" : " (" + m.first_error + ")"));
   };
   // No strip of a real file decompresses beyond ~4096:1 (LZW); cap libtiff's buffers accordingly.
   TiffHandle tif = Open(m, name.c_str(), "rm", std::max<std::uint64_t>(1u << 20, 4096ull * bytes.size()));
   if (!tif) throw fail("not a readable TIFF");
   std::uint32_t w = 0, h = 0;
   std::uint16_t bits = 0, samples = 1, format = SAMPLEFORMAT_UINT;
-  if (TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &w) != 1 || TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &h) != 1)
+  if (TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &w) != 1 ||
+      TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &h) != 1)
     throw fail("missing image size");
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_BITSPERSAMPLE, &bits);
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLESPERPIXEL, &samples);
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLEFORMAT, &format);
   if (bits != 16 || samples != 1)
-    throw fail("not a 16-bit single-sample image (" + std::to_string(bits) + " bits, " + std::to_string(samples) +
-               " samples)");
+    throw fail("not a 16-bit single-sample image (" + std::to_string(bits) + " bits, " +
+               std::to_string(samples) + " samples)");
   if (format != SAMPLEFORMAT_UINT) throw fail("16-bit samples are not unsigned integers");
   if (TIFFIsTiled(tif.get())) throw fail("tiled images are not supported");
   if (w == 0 || h == 0) throw fail("empty image");
@@ -142,8 +147,8 @@ std::string EncodeTiff16(const Raster16& raster) {
   if (raster.pixels.size() != static_cast<std::size_t>(raster.width) * raster.height || raster.width == 0 ||
       raster.height == 0)
     throw std::invalid_argument("EncodeTiff16: raster of " + std::to_string(raster.width) + "x" +
-                                std::to_string(raster.height) + " with " + std::to_string(raster.pixels.size()) +
-                                " pixels");
+                                std::to_string(raster.height) + " with " +
+                                std::to_string(raster.pixels.size()) + " pixels");
   TiffMemory m;
   m.writing = true;
   {
@@ -162,7 +167,8 @@ std::string EncodeTiff16(const Raster16& raster) {
     TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, TIFFDefaultStripSize(t, 0));
     std::vector<std::uint16_t> row(raster.width);  // libtiff may modify the row (predictor)
     for (std::uint32_t y = 0; y < raster.height; ++y) {
-      std::memcpy(row.data(), raster.pixels.data() + static_cast<std::size_t>(y) * raster.width, raster.width * 2ull);
+      std::memcpy(row.data(), raster.pixels.data() + static_cast<std::size_t>(y) * raster.width,
+                  raster.width * 2ull);
       if (TIFFWriteScanline(t, row.data(), y, 0) != 1) throw IoError("TIFF encoder: " + m.first_error);
     }
     if (TIFFWriteDirectory(t) != 1) throw IoError("TIFF encoder: " + m.first_error);

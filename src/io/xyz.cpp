@@ -18,7 +18,8 @@ using detail::ParseDouble;
 using detail::TextCursor;
 
 bool IsBlank(std::string_view line) {
-  return std::all_of(line.begin(), line.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
+  return std::all_of(line.begin(), line.end(),
+                     [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
 }
 
 std::string_view Trim(std::string_view s) {
@@ -38,7 +39,8 @@ void SplitColumns(std::string_view line, std::vector<std::string_view>& out) {
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = line.find(',', start);
-    out.push_back(Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    out.push_back(
+        Trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }
@@ -60,10 +62,17 @@ struct Column {
 };
 
 Sink SinkForName(const std::string& lower) {
-  static constexpr std::pair<const char*, Sink> kNames[] = {
-      {"x", Sink::kX},           {"y", Sink::kY},         {"z", Sink::kZ},         {"intensity", Sink::kIntensity},
-      {"normal_x", Sink::kNormalX}, {"normal_y", Sink::kNormalY}, {"normal_z", Sink::kNormalZ}, {"label", Sink::kLabel},
-      {"rgba", Sink::kRgba},     {"ring", Sink::kRing},   {"time", Sink::kTime}};
+  static constexpr std::pair<const char*, Sink> kNames[] = {{"x", Sink::kX},
+                                                            {"y", Sink::kY},
+                                                            {"z", Sink::kZ},
+                                                            {"intensity", Sink::kIntensity},
+                                                            {"normal_x", Sink::kNormalX},
+                                                            {"normal_y", Sink::kNormalY},
+                                                            {"normal_z", Sink::kNormalZ},
+                                                            {"label", Sink::kLabel},
+                                                            {"rgba", Sink::kRgba},
+                                                            {"ring", Sink::kRing},
+                                                            {"time", Sink::kTime}};
   for (const auto& [n, s] : kNames)
     if (lower == n) return s;
   return Sink::kExtra;
@@ -89,7 +98,8 @@ std::vector<Column> ColumnsFromNames(const std::vector<std::string_view>& names,
 std::vector<Column> DefaultColumns(std::size_t n) {
   std::vector<Column> cols{{Sink::kX, "x", 0}, {Sink::kY, "y", 0}, {Sink::kZ, "z", 0}};
   for (std::size_t i = 3; i < n; ++i)
-    cols.push_back(i == 3 ? Column{Sink::kIntensity, "intensity", 0} : Column{Sink::kExtra, "col" + std::to_string(i), 0});
+    cols.push_back(i == 3 ? Column{Sink::kIntensity, "intensity", 0}
+                          : Column{Sink::kExtra, "col" + std::to_string(i), 0});
   return cols;
 }
 
@@ -101,7 +111,8 @@ bool HasSink(const std::vector<Column>& cols, Sink s) {
 template <typename T>
 T ToUnsigned(double v, double max, const TextCursor& cur, const std::string& column) {
   if (!(v >= 0.0 && v <= max && std::floor(v) == v))
-    cur.FailLine("column '" + column + "' needs an integer in [0, " + std::to_string(static_cast<std::uint64_t>(max)) + "]");
+    cur.FailLine("column '" + column + "' needs an integer in [0, " +
+                 std::to_string(static_cast<std::uint64_t>(max)) + "]");
   return static_cast<T>(v);
 }
 
@@ -122,7 +133,8 @@ PointCloud ParseXyz(std::string_view bytes, const std::string& name) {
       // A `# x y z ...` comment before the data names the columns (what WriteXyz emits).
       if (!have_columns && cloud.empty()) {
         SplitColumns(trimmed.substr(1), tokens);
-        if (tokens.size() >= 3 && Lower(tokens[0]) == "x" && Lower(tokens[1]) == "y" && Lower(tokens[2]) == "z") {
+        if (tokens.size() >= 3 && Lower(tokens[0]) == "x" && Lower(tokens[1]) == "y" &&
+            Lower(tokens[2]) == "z") {
           cols = ColumnsFromNames(tokens, cur);
           have_columns = true;
         }
@@ -138,7 +150,8 @@ PointCloud ParseXyz(std::string_view bytes, const std::string& name) {
       continue;
     }
     if (!have_columns) {
-      if (tokens.size() < 3) cur.FailLine("expected at least 3 columns (x y z), found " + std::to_string(tokens.size()));
+      if (tokens.size() < 3)
+        cur.FailLine("expected at least 3 columns (x y z), found " + std::to_string(tokens.size()));
       cols = DefaultColumns(tokens.size());
       have_columns = true;
     }
@@ -150,25 +163,51 @@ PointCloud ParseXyz(std::string_view bytes, const std::string& name) {
         }
     }
     if (tokens.size() != cols.size())
-      cur.FailLine("expected " + std::to_string(cols.size()) + " columns, found " + std::to_string(tokens.size()));
+      cur.FailLine("expected " + std::to_string(cols.size()) + " columns, found " +
+                   std::to_string(tokens.size()));
     Eigen::Vector3f p = Eigen::Vector3f::Zero();
     Eigen::Vector3f n = Eigen::Vector3f::Zero();
     for (std::size_t i = 0; i < cols.size(); ++i) {
       double v = 0.0;
-      if (!ParseDouble(tokens[i], v)) cur.FailLine("column '" + cols[i].name + "': not a number: '" + std::string(tokens[i]) + "'");
+      if (!ParseDouble(tokens[i], v))
+        cur.FailLine("column '" + cols[i].name + "': not a number: '" + std::string(tokens[i]) + "'");
       switch (cols[i].sink) {
-        case Sink::kX: p.x() = static_cast<float>(v); break;
-        case Sink::kY: p.y() = static_cast<float>(v); break;
-        case Sink::kZ: p.z() = static_cast<float>(v); break;
-        case Sink::kIntensity: cloud.intensity.push_back(static_cast<float>(v)); break;
-        case Sink::kNormalX: n.x() = static_cast<float>(v); break;
-        case Sink::kNormalY: n.y() = static_cast<float>(v); break;
-        case Sink::kNormalZ: n.z() = static_cast<float>(v); break;
-        case Sink::kLabel: cloud.labels.push_back(ToUnsigned<std::uint32_t>(v, 4294967295.0, cur, cols[i].name)); break;
-        case Sink::kRgba: cloud.rgba.push_back(ToUnsigned<std::uint32_t>(v, 4294967295.0, cur, cols[i].name)); break;
-        case Sink::kRing: cloud.ring.push_back(ToUnsigned<std::uint16_t>(v, 65535.0, cur, cols[i].name)); break;
-        case Sink::kTime: cloud.time.push_back(static_cast<float>(v)); break;
-        case Sink::kExtra: cloud.extra[cols[i].extra_index].values.push_back(v); break;
+        case Sink::kX:
+          p.x() = static_cast<float>(v);
+          break;
+        case Sink::kY:
+          p.y() = static_cast<float>(v);
+          break;
+        case Sink::kZ:
+          p.z() = static_cast<float>(v);
+          break;
+        case Sink::kIntensity:
+          cloud.intensity.push_back(static_cast<float>(v));
+          break;
+        case Sink::kNormalX:
+          n.x() = static_cast<float>(v);
+          break;
+        case Sink::kNormalY:
+          n.y() = static_cast<float>(v);
+          break;
+        case Sink::kNormalZ:
+          n.z() = static_cast<float>(v);
+          break;
+        case Sink::kLabel:
+          cloud.labels.push_back(ToUnsigned<std::uint32_t>(v, 4294967295.0, cur, cols[i].name));
+          break;
+        case Sink::kRgba:
+          cloud.rgba.push_back(ToUnsigned<std::uint32_t>(v, 4294967295.0, cur, cols[i].name));
+          break;
+        case Sink::kRing:
+          cloud.ring.push_back(ToUnsigned<std::uint16_t>(v, 65535.0, cur, cols[i].name));
+          break;
+        case Sink::kTime:
+          cloud.time.push_back(static_cast<float>(v));
+          break;
+        case Sink::kExtra:
+          cloud.extra[cols[i].extra_index].values.push_back(v);
+          break;
       }
     }
     if (HasSink(cols, Sink::kNormalX) || HasSink(cols, Sink::kNormalY) || HasSink(cols, Sink::kNormalZ))
@@ -208,8 +247,14 @@ void WriteXyz(const std::filesystem::path& path, const PointCloud& cloud) {
     auto put = [&](auto value, bool first) {
       if (!first) line.push_back(sep);
       if constexpr (std::is_floating_point_v<decltype(value)>) {
-        if (std::isnan(value)) { line += "nan"; return; }
-        if (std::isinf(value)) { line += value > 0 ? "inf" : "-inf"; return; }
+        if (std::isnan(value)) {
+          line += "nan";
+          return;
+        }
+        if (std::isinf(value)) {
+          line += value > 0 ? "inf" : "-inf";
+          return;
+        }
       }
       const auto res = std::to_chars(buf, buf + sizeof(buf), value);
       line.append(buf, res.ptr);

@@ -1,3 +1,5 @@
+#include "facet/io/carmen.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/atomic_file.hpp"
-#include "facet/io/carmen.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::io {
@@ -42,7 +43,8 @@ constexpr LogFacts kLogs[] = {
 
 TEST(Carmen, RealLogsMatchProvenance) {
   for (const LogFacts& f : kLogs) {
-    FACET_REQUIRE_SHARED(path, std::string("radish-carmen-corrected-2d-laser/data/carmen/") + f.log + "-corrected.log.gz");
+    FACET_REQUIRE_SHARED(
+        path, std::string("radish-carmen-corrected-2d-laser/data/carmen/") + f.log + "-corrected.log.gz");
     const CarmenLog log = ReadCarmenLog(path);
     ASSERT_EQ(log.scans.size(), f.scans) << f.log;
     const LaserScan2D& s = log.scans.front();
@@ -53,7 +55,8 @@ TEST(Carmen, RealLogsMatchProvenance) {
     EXPECT_NEAR(s.timestamp_s, f.stamp, 1e-4 * std::max(1.0, f.stamp)) << f.log;
     EXPECT_NEAR(s.max_range_m, f.max_range, 1e-4) << f.log;
     EXPECT_NEAR(s.angle_min_rad, -std::numbers::pi / 2, 1e-12);
-    const double fov = s.angle_increment_rad * static_cast<double>(f.beams == 181 || f.beams == 361 ? f.beams - 1 : f.beams);
+    const double fov =
+        s.angle_increment_rad * static_cast<double>(f.beams == 181 || f.beams == 361 ? f.beams - 1 : f.beams);
     EXPECT_NEAR(fov, std::numbers::pi, 1e-12);
     std::size_t returns = 0, beams = 0;
     for (const LaserScan2D& scan : log.scans) {
@@ -80,7 +83,8 @@ TEST(Carmen, IntelOdometryAndParams) {
 
 TEST(Carmen, FlaserConventionsAndOffset) {
   const CarmenLog log = ParseCarmenLog(
-      "# c\nPARAM robot_frontlaser_offset -0.04 nohost 0\nFLASER 3 1 2 50 1 2 0.5 1.1 2.1 0.6 7.5 h 7.5\nNEFF 3\n",
+      "# c\nPARAM robot_frontlaser_offset -0.04 nohost 0\nFLASER 3 1 2 50 1 2 0.5 1.1 2.1 0.6 7.5 h "
+      "7.5\nNEFF 3\n",
       "mem.log");
   ASSERT_EQ(log.scans.size(), 1u);
   const LaserScan2D& s = log.scans[0];
@@ -104,7 +108,9 @@ CarmenLog SyntheticLog() {
     s.angle_min_rad = k == 2 ? -1.0 : -std::numbers::pi / 2;
     s.angle_increment_rad = k == 2 ? 0.02 : std::numbers::pi / 360;
     s.max_range_m = k == 2 ? 30.0 : 81.91;
-    for (std::size_t i = 0; i < n; ++i) s.ranges_m.push_back(i % 17 == 0 ? static_cast<float>(s.max_range_m) : 0.01f * static_cast<float>(i + k));
+    for (std::size_t i = 0; i < n; ++i)
+      s.ranges_m.push_back(i % 17 == 0 ? static_cast<float>(s.max_range_m)
+                                       : 0.01f * static_cast<float>(i + k));
     s.robot_pose = Pose2(1.5 * k, -0.25 * k, 0.1 * k);
     s.odometry_pose = k == 2 ? s.robot_pose : Pose2(1.5 * k + 0.01, 0, 0.2);
     s.laser_offset = k == 2 ? Pose2(0.1, 0.05, 0.02) : Pose2();
@@ -153,15 +159,16 @@ TEST(Carmen, WriteReadRoundTripPlainAndGzip) {
 }
 
 TEST(Carmen, BadLinesNameFileAndLine) {
-  ExpectFormatError([] { ParseCarmenLog("ODOM 0 0 0 0 0 0 1 h 1\nFLASER 1000 1 2 3\n", "bad.log"); }, "bad.log",
-                    ":2: line declares 1000 readings");
+  ExpectFormatError([] { ParseCarmenLog("ODOM 0 0 0 0 0 0 1 h 1\nFLASER 1000 1 2 3\n", "bad.log"); },
+                    "bad.log", ":2: line declares 1000 readings");
   ExpectFormatError([] { ParseCarmenLog("FLASER -3 1 2 3 4 5 6 7 8 9 10\n", "bad.log"); }, "bad.log", ":1:");
   ExpectFormatError([] { ParseCarmenLog("FLASER 2 1 x 0 0 0 0 0 0 1 h 1\n", "bad.log"); }, "bad.log", "'x'");
-  ExpectFormatError([] { ParseCarmenLog("FLASER 2 1 1 0 nan 0 0 0 0 1 h 1\n", "bad.log"); }, "bad.log", "not finite");
+  ExpectFormatError([] { ParseCarmenLog("FLASER 2 1 1 0 nan 0 0 0 0 1 h 1\n", "bad.log"); }, "bad.log",
+                    "not finite");
   ExpectFormatError([] { ParseCarmenLog("\n\nODOM 1 2 3\n", "bad.log"); }, "bad.log", ":3: ODOM");
   ExpectFormatError([] { ParseCarmenLog("PARAM lonely\n", "bad.log"); }, "bad.log", ":1: PARAM");
-  ExpectFormatError([] { ParseCarmenLog("ROBOTLASER1 0 -1 2 0.1 30 0.01 0 2 1 1 5 1 2\n", "bad.log"); }, "bad.log",
-                    "readings");
+  ExpectFormatError([] { ParseCarmenLog("ROBOTLASER1 0 -1 2 0.1 30 0.01 0 2 1 1 5 1 2\n", "bad.log"); },
+                    "bad.log", "readings");
   ExpectFormatError([] { ParseCarmenLog("PARAM robot_front_laser_max -5 h 0\n", "bad.log"); }, "bad.log",
                     "robot_front_laser_max");
 }
@@ -171,7 +178,8 @@ TEST(Carmen, BrokenGzipAndZipBomb) {
   const std::string gz = CompressGzip(text);
   EXPECT_EQ(DecompressGzip(gz, "ok.gz"), text);
   EXPECT_EQ(DecompressGzip(gz + gz, "two.gz"), text + text);  // concatenated members
-  ExpectFormatError([&] { DecodeCarmenLog(gz.substr(0, gz.size() / 2), "cut.log.gz"); }, "cut.log.gz", "truncated");
+  ExpectFormatError([&] { DecodeCarmenLog(gz.substr(0, gz.size() / 2), "cut.log.gz"); }, "cut.log.gz",
+                    "truncated");
   std::string corrupt = gz;
   for (std::size_t i = 20; i < 40; ++i) corrupt[i] = static_cast<char>(~corrupt[i]);
   ExpectFormatError([&] { DecodeCarmenLog(corrupt, "corrupt.log.gz"); }, "corrupt.log.gz", "gzip");

@@ -16,7 +16,8 @@ std::int64_t UlpDistance(float a, float b) {
   std::int32_t ia, ib;
   std::memcpy(&ia, &a, 4);
   std::memcpy(&ib, &b, 4);
-  if ((ia < 0) != (ib < 0)) return a == b ? 0 : std::abs(static_cast<std::int64_t>(ia & 0x7fffffff)) + (ib & 0x7fffffff);
+  if ((ia < 0) != (ib < 0))
+    return a == b ? 0 : std::abs(static_cast<std::int64_t>(ia & 0x7fffffff)) + (ib & 0x7fffffff);
   return std::abs(static_cast<std::int64_t>(ia) - ib);
 }
 
@@ -45,7 +46,8 @@ TEST(DepthImagePcd, PclTiffBackProjectionReproducesThePcd) {
         // PCL computes in float; ours in double then rounds: a few ulp apart at most.
         const std::int64_t d = UlpDistance(mine.points[i][k], theirs.points[i][k]);
         worst_ulp = std::max(worst_ulp, std::abs(mine.points[i][k]) < 1e-6f ? 0 : d);
-        ASSERT_LE(std::abs(mine.points[i][k] - theirs.points[i][k]), 1e-6f * std::max(1.0f, std::abs(theirs.points[i][k])))
+        ASSERT_LE(std::abs(mine.points[i][k] - theirs.points[i][k]),
+                  1e-6f * std::max(1.0f, std::abs(theirs.points[i][k])))
             << stamp << " pixel " << i << " axis " << k;
       }
     }

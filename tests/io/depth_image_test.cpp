@@ -1,3 +1,5 @@
+#include "facet/io/depth_image.hpp"
+
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -6,7 +8,6 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/atomic_file.hpp"
-#include "facet/io/depth_image.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::io {
@@ -76,11 +77,13 @@ TEST(DepthImage, PclTiffsHaveTheProvenanceCounts) {
                                                         {"frame_20121214T142256.068683", 271395},
                                                         {"frame_20121214T142256.332395", 271328}};
   for (const auto& [stamp, count] : frames) {
-    FACET_REQUIRE_SHARED(path, std::string("pcl-organized-frames/test/grabber_sequences/tiff/") + stamp + "_depth.tiff");
+    FACET_REQUIRE_SHARED(
+        path, std::string("pcl-organized-frames/test/grabber_sequences/tiff/") + stamp + "_depth.tiff");
     const Raster16 r = DecodeTiff16(ReadWholeFile(path), path.string());
     ASSERT_EQ(r.width, 640u);
     ASSERT_EQ(r.height, 480u);
-    const std::size_t nonzero = r.pixels.size() - static_cast<std::size_t>(std::count(r.pixels.begin(), r.pixels.end(), 0));
+    const std::size_t nonzero =
+        r.pixels.size() - static_cast<std::size_t>(std::count(r.pixels.begin(), r.pixels.end(), 0));
     EXPECT_EQ(nonzero, count) << stamp;
     std::uint16_t lo = 65535, hi = 0;
     for (std::uint16_t d : r.pixels)
@@ -95,7 +98,9 @@ Raster16 Ramp(std::uint32_t w, std::uint32_t h) {
   r.width = w;
   r.height = h;
   for (std::uint32_t v = 0; v < h; ++v)
-    for (std::uint32_t u = 0; u < w; ++u) r.pixels.push_back(static_cast<std::uint16_t>((u * 977 + v * 131 + (u == v ? 0 : 500)) % 65536 * ((u + v) % 7 != 0)));
+    for (std::uint32_t u = 0; u < w; ++u)
+      r.pixels.push_back(
+          static_cast<std::uint16_t>((u * 977 + v * 131 + (u == v ? 0 : 500)) % 65536 * ((u + v) % 7 != 0)));
   return r;
 }
 
@@ -193,15 +198,24 @@ TEST(DepthImage, SidecarErrorsNameFileAndKey) {
 /// Sets byte `at` of a PNG to `value` and fixes the CRC of the chunk holding it (IHDR here).
 std::string PatchIhdr(std::string png, std::size_t at, std::uint8_t value) {
   png[at] = static_cast<char>(value);
-  const std::uint32_t crc = static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(png.data() + 12), 17));
+  const std::uint32_t crc =
+      static_cast<std::uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(png.data() + 12), 17));
   for (int k = 0; k < 4; ++k) png[29 + k] = static_cast<char>((crc >> (24 - 8 * k)) & 0xff);
   return png;
 }
 
 /// Sets the SHORT value of `tag` in the first IFD of a little-endian TIFF.
 std::string PatchTiffTag(std::string tiff, std::uint16_t tag, std::uint16_t value) {
-  auto u32 = [&](std::size_t o) { std::uint32_t v; std::memcpy(&v, tiff.data() + o, 4); return v; };
-  auto u16 = [&](std::size_t o) { std::uint16_t v; std::memcpy(&v, tiff.data() + o, 2); return v; };
+  auto u32 = [&](std::size_t o) {
+    std::uint32_t v;
+    std::memcpy(&v, tiff.data() + o, 4);
+    return v;
+  };
+  auto u16 = [&](std::size_t o) {
+    std::uint16_t v;
+    std::memcpy(&v, tiff.data() + o, 2);
+    return v;
+  };
   const std::size_t ifd = u32(4);
   for (std::size_t e = 0; e < u16(ifd); ++e) {
     const std::size_t entry = ifd + 2 + 12 * e;

@@ -117,7 +117,8 @@ TEST(KittiBinOrganized, BadShapes) {
   const std::string three(16 * 3, '\0');
   ExpectFormatError([&] { ParseKittiBinOrganized(three, "odd.bin", 2); }, "odd.bin", "multiple of 2");
   ExpectFormatError([&] { ParseKittiBinOrganized("", "none.bin", 2); }, "none.bin", "no records");
-  ExpectFormatError([&] { ParseKittiBinOrganized(std::string(17, '\0'), "cut.bin", 1); }, "cut.bin", "byte 16");
+  ExpectFormatError([&] { ParseKittiBinOrganized(std::string(17, '\0'), "cut.bin", 1); }, "cut.bin",
+                    "byte 16");
   EXPECT_THROW(ParseKittiBinOrganized(three, "x.bin", 0), std::invalid_argument);
   const PointCloud c = ParseKittiBinOrganized(three, "zeros.bin", 3);
   EXPECT_EQ(c.width, 1u);

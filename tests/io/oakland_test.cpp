@@ -65,8 +65,9 @@ TEST(Oakland, RealFileMatchesProvenanceAndStats) {
 }
 
 TEST(Oakland, ParsesCommentsAndColumns) {
-  const PointCloud c = ParseOakland("#File format: x y z label_id confidence\n#  1000 -- to_label\n1.5 2 3 1203 2\n\n-4 5 6e1 1001 -1\n",
-                                    "mem.xyz_label_conf");
+  const PointCloud c = ParseOakland(
+      "#File format: x y z label_id confidence\n#  1000 -- to_label\n1.5 2 3 1203 2\n\n-4 5 6e1 1001 -1\n",
+      "mem.xyz_label_conf");
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.points[1], Eigen::Vector3f(-4, 5, 60));
   EXPECT_EQ(c.labels, (std::vector<std::uint32_t>{1203, 1001}));

@@ -56,15 +56,19 @@ TEST(Sr4000, TimeStampsWithinAGroup) {
 
 /// A W×H export with the given values per section (distance, x, y, amplitude, confidence).
 std::string Synthetic(int w, int h, double distance = 1.0) {
-  const char* headers[] = {"% Calibrated Distance", "% Calibrated xVector", "% Calibrated yVector", "% Amplitude",
-                           "% Confidence map"};
+  const char* headers[] = {"% Calibrated Distance", "% Calibrated xVector", "% Calibrated yVector",
+                           "% Amplitude", "% Confidence map"};
   std::string s;
   for (int k = 0; k < 5; ++k) {
     s += headers[k];
     s += '\n';
     for (int r = 0; r < h; ++r) {
       for (int c = 0; c < w; ++c) {
-        const double v = k == 0 ? (r == 0 && c == 1 ? 0.0 : distance) : k == 1 ? 0.1 * c : k == 2 ? 0.2 * r : k == 3 ? 100 + c : 3;
+        const double v = k == 0   ? (r == 0 && c == 1 ? 0.0 : distance)
+                         : k == 1 ? 0.1 * c
+                         : k == 2 ? 0.2 * r
+                         : k == 3 ? 100 + c
+                                  : 3;
         if (c) s += '\t';
         s += std::to_string(v);
       }

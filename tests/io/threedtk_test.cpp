@@ -1,3 +1,5 @@
+#include "facet/io/threedtk.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -5,7 +7,6 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/atomic_file.hpp"
-#include "facet/io/threedtk.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::io {
@@ -79,7 +80,8 @@ TEST(ThreeDtkPose, PoseAgreesWithSlam6dFramesOnRealData) {
     // The frames are slam6d's ICP refinement of the .pose: a few cm and < 3° apart.
     EXPECT_LT(TranslationDistanceBetween(pose, frames.back()), 0.05) << scan;
     EXPECT_LT(RotationAngleBetween(pose, frames.back()), 3.0 * kDeg) << scan;
-    EXPECT_LT(RotationAngleBetween(pose, frames.back()), 1.0 * kDeg) << scan;  // Rx·Ry·Rz; the other sign gives ~2.7°
+    EXPECT_LT(RotationAngleBetween(pose, frames.back()), 1.0 * kDeg)
+        << scan;  // Rx·Ry·Rz; the other sign gives ~2.7°
   }
   FACET_REQUIRE_SHARED(frames1, "3dtk-kurt3d-scans/dat/scan001.frames");
   // Last line translation (-3.6331, -9.08315, 156.796) cm → (1.56796, 0.036331, -0.0908315) m.
@@ -97,13 +99,15 @@ TEST(ThreeDtkPose, PointsAndPosesConvertConsistently) {
   // A pose that maps a 3DTK point p to q (in cm, left-handed) must map the converted p to the converted q.
   const Pose3 pose = Parse3dtkPose("10 -20 30\n5 -10 15\n", "mem.pose");
   const double rx = 5 * kDeg, ry = -10 * kDeg, rz = 15 * kDeg;
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
-                             Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()))
-                                .toRotationMatrix();
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(rx, Eigen::Vector3d::UnitX()) * Eigen::AngleAxisd(ry, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(rz, Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   const Eigen::Vector3d p3(100, 50, 400);
   const Eigen::Vector3d q3 = r * p3 + Eigen::Vector3d(10, -20, 30);
   const PointCloud pc = Parse3dtkScan("100 50 400\n", "p.3d");
-  const PointCloud qc = Parse3dtkScan(std::to_string(q3.x()) + " " + std::to_string(q3.y()) + " " + std::to_string(q3.z()) + "\n", "q.3d");
+  const PointCloud qc = Parse3dtkScan(
+      std::to_string(q3.x()) + " " + std::to_string(q3.y()) + " " + std::to_string(q3.z()) + "\n", "q.3d");
   EXPECT_LT((pose * pc.points[0].cast<double>() - qc.points[0].cast<double>()).norm(), 1e-5);
 }
 
@@ -130,13 +134,18 @@ TEST(ThreeDtkPose, BadPoseAndFramesFiles) {
   ExpectFormatError([] { Parse3dtkPose("1 2 3\n4 5 6\n7\n", "bad.pose"); }, "bad.pose", ":3:");
   ExpectFormatError([] { Parse3dtkPose("1 nan 3\n4 5 6\n", "bad.pose"); }, "bad.pose", "not finite");
   ExpectFormatError([] { Parse3dtkPose("1 2 3\n4 5 x\n", "bad.pose"); }, "bad.pose", ":2:");
-  ExpectFormatError([] { Parse3dtkFrames("1 0 0 0 0 1 0 0 0 0 1 0 0 0 0\n", "bad.frames"); }, "bad.frames", ":1:");
-  ExpectFormatError([] { Parse3dtkFrames("1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n1 0 0 5 0 1 0 0 0 0 1 0 0 0 0 1 2\n", "bad.frames"); },
-                    "bad.frames", ":2: matrix is not rigid");
-  ExpectFormatError([] { Parse3dtkFrames("2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n", "bad.frames"); }, "bad.frames",
-                    "not a rotation");
-  ExpectFormatError([] { Parse3dtkFrames("-1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n", "bad.frames"); }, "bad.frames",
-                    "not a rotation");
+  ExpectFormatError([] { Parse3dtkFrames("1 0 0 0 0 1 0 0 0 0 1 0 0 0 0\n", "bad.frames"); }, "bad.frames",
+                    ":1:");
+  ExpectFormatError(
+      [] {
+        Parse3dtkFrames("1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n1 0 0 5 0 1 0 0 0 0 1 0 0 0 0 1 2\n",
+                        "bad.frames");
+      },
+      "bad.frames", ":2: matrix is not rigid");
+  ExpectFormatError([] { Parse3dtkFrames("2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n", "bad.frames"); },
+                    "bad.frames", "not a rotation");
+  ExpectFormatError([] { Parse3dtkFrames("-1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 2\n", "bad.frames"); },
+                    "bad.frames", "not a rotation");
   EXPECT_TRUE(Parse3dtkFrames("", "empty.frames").empty());
 }
 

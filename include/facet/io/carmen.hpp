@@ -38,7 +38,8 @@ CarmenLog ReadCarmenLog(const std::filesystem::path& path);
 CarmenLog ParseCarmenLog(std::string_view text, const std::string& name);
 /// Bytes of a log file in memory: gzip (by magic bytes) is inflated first, to at most
 /// `max_text_bytes`.
-CarmenLog DecodeCarmenLog(std::string_view bytes, const std::string& name, std::size_t max_text_bytes = kMaxCarmenBytes);
+CarmenLog DecodeCarmenLog(std::string_view bytes, const std::string& name,
+                          std::size_t max_text_bytes = kMaxCarmenBytes);
 
 /// Writes FLASER (+ ODOM) lines for the scans, atomically; gzip when the path ends in `.gz`.
 /// Scans whose geometry FLASER cannot express (other beam counts or angles, a laser offset off
@@ -51,7 +52,8 @@ std::string EncodeCarmenLog(const CarmenLog& log);
 /// throws FormatError naming `name` (and the byte offset) for corrupt or truncated data or when
 /// the output would exceed max_bytes (no zip bomb can exhaust memory).
 bool IsGzip(std::string_view bytes);
-std::string DecompressGzip(std::string_view bytes, const std::string& name, std::size_t max_bytes = kMaxCarmenBytes);
+std::string DecompressGzip(std::string_view bytes, const std::string& name,
+                           std::size_t max_bytes = kMaxCarmenBytes);
 std::string CompressGzip(std::string_view bytes);
 
 }  // namespace facet::io
