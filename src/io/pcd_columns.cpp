@@ -1,4 +1,5 @@
 // Scalar type tables and the name → member binding shared by the PCD and PLY readers.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -158,46 +159,60 @@ bool Claim(std::array<bool, 32>& used, Target t) {
 
 }  // namespace
 
+// Names the writers emit for dedicated members. When a file has both such a name and an alias
+// of it (rgb and rgba, t and time, scalar_intensity and intensity), the written name wins and
+// the alias becomes an extra field, so a written file never holds the same name twice.
+bool IsWrittenName(const std::string& n, Naming naming) {
+  static constexpr std::array<const char*, 11> kCommon{"x", "y", "z", "intensity", "label", "ring", "time",
+                                                       "normal_x", "normal_y", "normal_z", "rgba"};
+  static constexpr std::array<const char*, 7> kPly{"nx", "ny", "nz", "red", "green", "blue", "alpha"};
+  for (const char* w : kCommon)
+    if (n == w) return naming == Naming::kPcd || n.rfind("normal_", 0) != 0;
+  if (naming == Naming::kPly)
+    for (const char* w : kPly)
+      if (n == w) return true;
+  return false;
+}
+
 void BindColumns(std::vector<Column>& columns, Naming naming, std::size_t n, PointCloud& cloud) {
   std::array<bool, 32> used{};
-  bool has_x = false, has_y = false, has_z = false;
-  bool has_normals = false, has_channels = false, has_packed = false;
-  for (Column& c : columns) {
-    if (c.name == "_") {
-      c.target = Target::kSkip;
-      continue;
+  for (int pass = 0; pass < 2; ++pass)
+    for (Column& c : columns) {
+      if (IsWrittenName(c.name, naming) != (pass == 0)) continue;
+      Target t = c.name == "_" ? Target::kSkip : TargetOf(c, naming);
+      if (t != Target::kExtra && t != Target::kSkip && !Claim(used, t)) t = Target::kExtra;
+      c.target = t;
     }
-    Target t = TargetOf(c, naming);
-    if (t != Target::kExtra && !Claim(used, t)) t = Target::kExtra;
-    c.target = t;
-    has_x |= t == Target::kX;
-    has_y |= t == Target::kY;
-    has_z |= t == Target::kZ;
-    has_normals |= t == Target::kNormalX || t == Target::kNormalY || t == Target::kNormalZ;
-    has_channels |= t == Target::kRed || t == Target::kGreen || t == Target::kBlue || t == Target::kAlpha;
-    has_packed |= t == Target::kRgb || t == Target::kRgba;
-    if (t == Target::kIntensity) cloud.intensity.assign(n, 0.0f);
-    if (t == Target::kLabel) cloud.labels.assign(n, 0u);
-    if (t == Target::kRing) cloud.ring.assign(n, std::uint16_t{0});
-    if (t == Target::kTime) cloud.time.assign(n, 0.0f);
-    if (t == Target::kExtra) {
+  auto has = [&used](Target t) { return used[static_cast<std::size_t>(t)]; };
+  for (Column& c : columns)
+    if (c.target == Target::kExtra) {
       c.extra_index = cloud.extra.size();
       cloud.extra.push_back(ExtraField{c.name, ToFieldType(c.type), c.count, std::vector<double>(n * c.count)});
     }
-  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  cloud.points.assign(n, (has_x && has_y && has_z) ? Eigen::Vector3f::Zero() : Eigen::Vector3f::Constant(nan));
-  if (has_normals) cloud.normals.assign(n, Eigen::Vector3f::Constant(nan));
-  // Channels OR their byte into an opaque black; a packed column overwrites the whole word.
-  if (has_channels && !has_packed) {
-    const bool alpha_column = used[static_cast<std::size_t>(Target::kAlpha)];
-    cloud.rgba.assign(n, alpha_column ? 0u : 0xFF000000u);
-  } else if (has_packed) {
-    cloud.rgba.assign(n, 0u);
-    for (Column& c : columns)
-      if (c.target == Target::kRed || c.target == Target::kGreen || c.target == Target::kBlue ||
-          c.target == Target::kAlpha)
-        c.target = Target::kSkip;  // unreachable for PCD naming; keeps PLY files with both sane
+  const bool xyz = has(Target::kX) && has(Target::kY) && has(Target::kZ);
+  cloud.points.assign(n, xyz ? Eigen::Vector3f::Zero() : Eigen::Vector3f(nan, nan, nan));
+  if (has(Target::kNormalX) || has(Target::kNormalY) || has(Target::kNormalZ))
+    cloud.normals.assign(n, Eigen::Vector3f(nan, nan, nan));
+  if (has(Target::kIntensity)) cloud.intensity.assign(n, 0.0f);
+  if (has(Target::kLabel)) cloud.labels.assign(n, 0u);
+  if (has(Target::kRing)) cloud.ring.assign(n, std::uint16_t{0});
+  if (has(Target::kTime)) cloud.time.assign(n, 0.0f);
+  // Packed columns (PCD) overwrite the word; channels (PLY) OR their byte into opaque black.
+  if (has(Target::kRgb) || has(Target::kRgba)) cloud.rgba.assign(n, 0u);
+  else if (has(Target::kRed) || has(Target::kGreen) || has(Target::kBlue) || has(Target::kAlpha))
+    cloud.rgba.assign(n, has(Target::kAlpha) ? 0u : 0xFF000000u);
+}
+
+void MakeNamesUnique(std::vector<std::string>& names) {
+  for (std::size_t i = 1; i < names.size(); ++i) {
+    auto taken = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) ==
+        names.begin() + static_cast<std::ptrdiff_t>(i))
+      continue;
+    std::string candidate;
+    for (int k = 1; candidate.empty() || taken(candidate); ++k) candidate = names[i] + "_" + std::to_string(k);
+    names[i] = candidate;
   }
 }
 

@@ -69,6 +69,10 @@ void EncodeColumn(const Column& column, std::uint32_t k, const PointCloud& cloud
 /// Appends element `k` of `column` for point i as text (shortest round-trip form, "nan").
 void EncodeToken(const Column& column, std::uint32_t k, std::size_t i, const PointCloud& cloud, std::string& out);
 
+/// Appends "_1", "_2", ... to names already used earlier in the list, so that a written file
+/// never declares a field twice (an extra field may carry the name of a dedicated one).
+void MakeNamesUnique(std::vector<std::string>& names);
+
 /// Loads one scalar of the given type (for PLY lists and face properties).
 double LoadAsDouble(ScalarType type, const char* p, bool big_endian);
 /// Loads an integer scalar; values beyond the int64 range saturate. Floats are truncated.

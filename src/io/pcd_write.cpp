@@ -50,8 +50,13 @@ std::vector<Column> OutputColumns(const PointCloud& cloud) {
     c.extra_index = e;
     cols.push_back(std::move(c));
   }
+  std::vector<std::string> names;
+  for (const Column& c : cols) names.push_back(c.name);
+  detail::MakeNamesUnique(names);
   std::size_t offset = 0;
-  for (Column& c : cols) {
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    Column& c = cols[i];
+    c.name = names[i];
     c.offset = offset;
     offset += detail::ScalarSize(c.type) * c.count;
   }

@@ -71,6 +71,10 @@ std::vector<Property> Properties(const std::vector<Column>& cols, std::size_t& r
       props.push_back({c.count == 1 ? c.name : c.name + "_" + std::to_string(k), &c, k, record_size});
       record_size += detail::ScalarSize(c.type);
     }
+  std::vector<std::string> names;
+  for (const Property& p : props) names.push_back(p.name);
+  detail::MakeNamesUnique(names);
+  for (std::size_t i = 0; i < props.size(); ++i) props[i].name = names[i];
   return props;
 }
 

@@ -140,5 +140,29 @@ TEST(PcdRead, SixtyFourBitIntegersBecomeDoubles) {
   EXPECT_EQ(c.FindExtra("stamp")->values[0], 9007199254740992.0);
 }
 
+TEST(PcdRead, WrittenNameWinsOverAlias) {
+  // rgb comes first, but rgba is the name the writer uses: rgba fills the colour, rgb stays extra.
+  const std::string s = "VERSION 0.7\nFIELDS x y z rgb rgba\nSIZE 4 4 4 4 4\nTYPE F F F F U\nWIDTH 1\nPOINTS 1\n"
+                        "DATA ascii\n1 2 3 0.5 4278190335\n";
+  const PointCloud c = ParsePcd(s, "alias.pcd");
+  ASSERT_TRUE(c.HasRgba());
+  EXPECT_EQ(c.rgba[0], 4278190335u);
+  ASSERT_NE(c.FindExtra("rgb"), nullptr);
+  EXPECT_EQ(c.FindExtra("rgb")->values[0], 0.5);
+  ExpectSameCloud(c, ParsePcd(EncodePcd(c), "again.pcd"));
+}
+
+TEST(PcdWrite, CollidingExtraNamesAreRenamed) {
+  PointCloud c = PointCloud::Unorganized(1);
+  c.time = {0.25f};
+  c.AddExtra("time", FieldType::kUInt32).values = {7};
+  const std::string s = EncodePcd(c, PcdEncoding::kAscii);
+  EXPECT_NE(s.find("FIELDS x y z time time_1\n"), std::string::npos) << s;
+  const PointCloud back = ParsePcd(s, "renamed.pcd");
+  EXPECT_EQ(back.time[0], 0.25f);
+  ASSERT_NE(back.FindExtra("time_1"), nullptr);
+  EXPECT_EQ(back.FindExtra("time_1")->values[0], 7.0);
+}
+
 }  // namespace
 }  // namespace facet::io

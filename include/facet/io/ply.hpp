@@ -1,8 +1,21 @@
 #pragma once
-/// \file PLY 1.0: ascii, binary_little_endian and binary_big_endian. Vertex properties map like
-/// PCD fields (x y z, nx ny nz / normal_x.., intensity / scalar_intensity, red green blue [alpha],
-/// label, others → extra); faces (vertex_indices / vertex_index lists) are read as triangles
-/// (polygons fan-triangulated). Other elements are skipped.
+/// \file PLY 1.0: ascii, binary_little_endian and binary_big_endian.
+///
+/// Vertex properties (any scalar type, names char..double or int8..float64) map like PCD fields:
+/// x y z; nx ny nz (or normal_x..); intensity / scalar_intensity; red green blue [alpha] (or
+/// diffuse_*; integer 0..255, float 0..1; alpha 255 when absent) → rgba; label → labels; ring;
+/// time / t; others → extra with their type; list properties of vertices are skipped. Faces:
+/// the list `vertex_indices` / `vertex_index` (any integer count and index types) is
+/// fan-triangulated (polygons with fewer than 3 vertices give no triangle); red green blue
+/// [alpha] → triangle_rgba and label / plane_id → triangle_labels, repeated for each triangle of
+/// the polygon. Other elements are skipped. Element counts are checked against the remaining
+/// bytes, list lengths against the file, indices against the vertex count (FormatError naming the
+/// byte offset or ascii line).
+///
+/// Writers: vertex x y z, nx ny nz, intensity (float), red green blue alpha (uchar, from rgba),
+/// label (uint), ring (ushort), time (float), extras with their type (an extra of count c becomes
+/// name_0 .. name_{c-1}); faces as `list uchar int vertex_indices` with optional red green blue
+/// (alpha only when some face is not opaque) and uint label. The cloud's rows are not kept.
 #include <filesystem>
 #include <string>
 #include <string_view>
