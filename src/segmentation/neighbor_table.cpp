@@ -1,7 +1,15 @@
-#include "detail/seed_order.hpp"
+#include "detail/neighborhoods.hpp"
+#include <Eigen/Eigenvalues>
+
 #include "facet/search/kd_tree.hpp"
 
 namespace facet::detail {
+
+double LowestEigenvalue(const PlaneAccumulator& moments) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(moments.Covariance(), Eigen::EigenvaluesOnly);
+  return std::max(0.0, es.eigenvalues()(0));
+}
 
 std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius) {
   std::vector<std::uint32_t> table(cloud.size() * k, kNoNeighbor);

@@ -9,8 +9,9 @@
 #include <string>
 
 #include "detail/finalize.hpp"
+#include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
-#include "detail/seed_order.hpp"
+#include "detail/neighborhoods.hpp"
 #include "facet/search/kd_tree.hpp"
 
 namespace facet {
@@ -75,10 +76,18 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config, st
       for (std::uint32_t m : grower.members()) tried[m] = 1;
     }
   };
-  // Flattest cells first, then every point in random order (seed 000: a random unassigned point).
-  for (std::uint32_t c : cells.FlatOrder()) grow_from(cells.FirstInlier(c));
+  // Flattest first, then every point in random order (seed 000: a random unassigned point).
+  if (config.seed_order == SeedOrder::kFlattestFirst) {
+    if (cells.enabled()) {
+      for (std::uint32_t c : cells.FlatOrder()) grow_from(cells.FirstInlier(c));
+    } else if (!cloud.organized()) {
+      for (std::uint32_t i : detail::FlattestFirst(cloud, for_each_neighbor)) grow_from(i);
+    }
+  }
   std::mt19937_64 rng(config.seed);
   detail::ForEachInRandomOrder(cloud.size(), rng, grow_from);
+  if (config.refine_boundaries && !config.share_intersection_points)
+    detail::RefineBoundaries(cloud.points, labels, regions, rule, for_each_neighbor);
   return detail::Finalize(cloud, std::move(labels), regions, std::move(shared));
 }
 
@@ -92,26 +101,7 @@ SegmentationResult GrowRegionsOrganized(const PointCloud& cloud, const GrowConfi
   std::size_t valid = 0;
   if (auto status = detail::PrepareLabels(cloud, config.thresholds.theta, labels, valid))
     return detail::EmptyResult(cloud, *status);
-  const std::uint32_t w = cloud.width;
-  const std::uint32_t h = cloud.height;
-  // 8-neighbourhood in the range image (seed 000 §IV), found in constant time.
-  auto neighbors = [w, h](std::uint32_t i, auto&& f) {
-    const std::uint32_t u = i % w;
-    const std::uint32_t v = i / w;
-    const bool left = u > 0, right = u + 1 < w;
-    if (v > 0) {
-      if (left) f(i - w - 1);
-      f(i - w);
-      if (right) f(i - w + 1);
-    }
-    if (left) f(i - 1);
-    if (right) f(i + 1);
-    if (v + 1 < h) {
-      if (left) f(i + w - 1);
-      f(i + w);
-      if (right) f(i + w + 1);
-    }
-  };
+  detail::ImageNeighbors neighbors{cloud.width, cloud.height};
   return GrowAll(cloud, config, std::move(labels), neighbors);
 }
 
@@ -124,10 +114,7 @@ SegmentationResult GrowRegionsUnorganized(const PointCloud& cloud, const GrowCon
     return detail::EmptyResult(cloud, *status);
   const std::size_t k = config.max_neighbors;
   const auto table = detail::NeighborTable(cloud, k, static_cast<float>(config.thresholds.delta_m));
-  auto neighbors = [&table, k](std::uint32_t i, auto&& f) {
-    const std::uint32_t* row = table.data() + static_cast<std::size_t>(i) * k;
-    for (std::size_t t = 0; t < k && row[t] != detail::kNoNeighbor; ++t) f(row[t]);
-  };
+  detail::TableNeighbors neighbors{&table, k};
   return GrowAll(cloud, config, std::move(labels), neighbors);
 }
 

@@ -36,16 +36,27 @@ struct GrowThresholds {
 };
 void Validate(const GrowThresholds& thresholds);
 
+/// Order in which start points (seeds) are tried.
+enum class SeedOrder : std::uint8_t {
+  kRandom,         ///< seed 000: a random unassigned point
+  kFlattestFirst,  ///< lowest local plane MSE first (flat cells, or a point's k neighbours), then random
+};
+
 struct GrowConfig {
   GrowThresholds thresholds;
   bool share_intersection_points = false;  ///< points of an earlier plane may join a later one too
+  /// After growing, a point where two planes meet moves to the plane it is nearer to (within γ
+  /// and δ of that plane's points); the strip along an intersection otherwise goes to whichever
+  /// region grew first. Not applied with share_intersection_points (shared points are the
+  /// intersection strip then).
+  bool refine_boundaries = true;
   std::uint64_t seed = 0;                  ///< seeds the random choice of start points
+  SeedOrder seed_order = SeedOrder::kFlattestFirst;
   /// Organized clouds only: side of the cells of the planarity pre-pass [px], 0 or 2..8. A cell is
   /// "flat" when at least half its pixels are inliers (valid, within γ of the cell's plane,
-  /// δ-connected) with MSE < ε. Seeds are taken from flat cells first (lowest MSE first), then
-  /// in random order, and the inliers of a flat cell join a region in one step when a bound
-  /// proves that each of them passes the γ and ε tests. 0 disables this: the paper's
-  /// point-by-point growing from random seeds.
+  /// δ-connected) with MSE < ε. With kFlattestFirst seeds come from flat cells first (lowest MSE
+  /// first); the inliers of a flat cell join a region in one step when a bound proves that each
+  /// of them passes the γ and ε tests. 0 disables this (with kRandom: the paper's algorithm).
   std::uint32_t cell_size_px = 8;
   /// Unorganized clouds only: candidates of a point are its k nearest neighbours (kd-tree) that
   /// lie within δ; a large k gives the radius-δ neighbourhood.

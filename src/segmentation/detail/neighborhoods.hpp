@@ -1,10 +1,13 @@
 #pragma once
-// Random visiting order of the points (seeds) and the kd-tree neighbour table of unorganized clouds.
+// Candidate neighbourhoods (the range image's 8-neighbourhood, a kd-tree table for unorganized
+// clouds) and the random visiting order of seed points.
+#include <algorithm>
 #include <cstdint>
 #include <numeric>
 #include <random>
 #include <vector>
 
+#include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
 
 namespace facet::detail {
@@ -30,8 +33,66 @@ void ForEachInRandomOrder(std::size_t n, std::mt19937_64& rng, F&& f) {
 
 inline constexpr std::uint32_t kNoNeighbor = 0xFFFFFFFFu;
 
+/// λ1 of the moments' covariance (the plane MSE), eigenvalues only.
+double LowestEigenvalue(const PlaneAccumulator& moments);
+
 /// For each valid point the k nearest other points within `radius` (row of k entries, padded
 /// with kNoNeighbor). Invalid points get empty rows.
 std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius);
+
+/// The 8-neighbourhood of a W×H range image (seed 000 §IV), in constant time.
+struct ImageNeighbors {
+  std::uint32_t width = 0;
+  std::uint32_t height = 0;
+  template <class F>
+  void operator()(std::uint32_t i, F&& f) const {
+    const std::uint32_t u = i % width;
+    const std::uint32_t v = i / width;
+    const bool left = u > 0, right = u + 1 < width;
+    if (v > 0) {
+      if (left) f(i - width - 1);
+      f(i - width);
+      if (right) f(i - width + 1);
+    }
+    if (left) f(i - 1);
+    if (right) f(i + 1);
+    if (v + 1 < height) {
+      if (left) f(i + width - 1);
+      f(i + width);
+      if (right) f(i + width + 1);
+    }
+  }
+};
+
+/// Rows of a NeighborTable.
+struct TableNeighbors {
+  const std::vector<std::uint32_t>* table = nullptr;
+  std::size_t k = 0;
+  template <class F>
+  void operator()(std::uint32_t i, F&& f) const {
+    const std::uint32_t* row = table->data() + static_cast<std::size_t>(i) * k;
+    for (std::size_t t = 0; t < k && row[t] != kNoNeighbor; ++t) f(row[t]);
+  }
+};
+
+/// Valid points ordered by the plane MSE of themselves and their neighbours, lowest first
+/// (points with fewer than 2 neighbours are left out).
+template <class ForEachNeighbor>
+std::vector<std::uint32_t> FlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor) {
+  std::vector<std::pair<float, std::uint32_t>> scored;
+  scored.reserve(cloud.size());
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) continue;
+    PlaneAccumulator local(cloud.points[i].cast<double>());
+    local.Add(cloud.points[i].cast<double>());
+    for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j].cast<double>()); });
+    if (local.count() < 3) continue;
+    scored.emplace_back(static_cast<float>(LowestEigenvalue(local)), i);
+  }
+  std::sort(scored.begin(), scored.end());
+  std::vector<std::uint32_t> order(scored.size());
+  for (std::size_t k = 0; k < scored.size(); ++k) order[k] = scored[k].second;
+  return order;
+}
 
 }  // namespace facet::detail

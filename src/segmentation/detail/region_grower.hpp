@@ -83,6 +83,11 @@ class RegionGrower {
   void BlockCurrentCells() {
     for (std::uint32_t c : touched_cells_) cell_blocked_[c] = 1;
   }
+  /// Same for a region grown earlier (grow-largest commits the best of several trials).
+  void BlockCellsOf(const std::vector<std::uint32_t>& members) {
+    if (!cells_.enabled()) return;
+    for (std::uint32_t m : members) cell_blocked_[cells_.CellOf(m)] = 1;
+  }
 
  private:
   struct PointState {

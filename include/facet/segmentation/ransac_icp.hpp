@@ -1,0 +1,36 @@
+#pragma once
+/// \file Seed 003 §2 (Nüchter, Surmann, Hertzberg 2003): plane extraction mixing RANSAC and ICP.
+/// A random untested point and two of its neighbours define a plane; every remaining point within
+/// ε of it (eq. 2) is collected; above a limit (50 in the paper) the plane is refined by
+/// point-to-plane ICP (fit the plane to the collected points, collect again, repeat), and its
+/// points are marked and removed. This repeats until every point has been tested.
+///
+/// Planes are unbounded, as in the paper: a plane collects every remaining point near it,
+/// wherever it lies. A local pre-check (most of the seed's neighbours within ε of the hypothesis)
+/// skips the global collection for seeds that are evidently not on a plane.
+#include <cstdint>
+
+#include "facet/core/point_cloud.hpp"
+#include "facet/segmentation/noise_model.hpp"
+#include "facet/segmentation/segmentation_result.hpp"
+
+namespace facet {
+
+struct RansacIcpConfig {
+  double epsilon_m = 0.03;           ///< ε [m], > 0: max point-to-plane distance (eq. 2), fixed mode
+  std::size_t min_points = 50;       ///< the limit [points], >= 3: planes need more points than this
+  std::size_t icp_iterations = 10;   ///< [-], >= 1: max fit / collect rounds of the refinement
+  std::size_t neighbors = 8;         ///< [points], 2..64: unorganized clouds, the seed's kd-tree neighbours
+  std::uint32_t pixel_step = 2;      ///< [px], 1..16: organized clouds, neighbours sit this far away
+  double min_local_support = 0.5;    ///< [-], [0, 1]: share of the seed's neighbours within ε
+  bool noise_aware = false;          ///< ε(p) = epsilon_sigmas·σ(r(p)) instead of epsilon_m
+  RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
+  double epsilon_sigmas = 3.0;       ///< k [-], > 0
+  std::uint64_t seed = 0;            ///< seeds the order in which points are tested
+};
+/// Throws std::invalid_argument naming the field and value.
+void Validate(const RansacIcpConfig& config);
+
+SegmentationResult ExtractPlanesRansacIcp(const PointCloud& cloud, const RansacIcpConfig& config = {});
+
+}  // namespace facet

@@ -1,0 +1,68 @@
+#pragma once
+// Boundary refinement after growing: a point where two regions meet joins the region whose plane
+// is nearer (γ and δ still hold), with the planes fixed during the pass. Region growing hands
+// a plane-intersection strip (width ≈ γ) to whichever region arrived first; this returns it.
+// Each move lowers Σ |distance to own plane|, so the worklist empties.
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "region_grower.hpp"
+#include "facet/core/plane_accumulator.hpp"
+
+namespace facet::detail {
+
+template <class ForEachNeighbor>
+void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                      std::vector<PlaneAccumulator>& regions, const GrowRule& rule, ForEachNeighbor&& neighbors) {
+  if (regions.size() < 2) return;
+  std::vector<Plane> planes(regions.size() + 1);
+  for (std::size_t k = 0; k < regions.size(); ++k) planes[k + 1] = regions[k].Fit().plane;
+  auto is_plane = [&](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
+  std::vector<std::uint32_t> work;
+  std::vector<std::uint8_t> queued(points.size(), 0);
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    if (!is_plane(labels[i])) continue;
+    neighbors(i, [&](std::uint32_t j) {
+      if (j > i && is_plane(labels[j]) && labels[j] != labels[i]) {
+        if (!queued[i]) work.push_back(i);
+        if (!queued[j]) work.push_back(j);
+        queued[i] = queued[j] = 1;
+      }
+    });
+  }
+  while (!work.empty()) {
+    const std::uint32_t i = work.back();
+    work.pop_back();
+    queued[i] = 0;
+    const std::uint32_t a = labels[i];
+    const Eigen::Vector3d p = points[i].cast<double>();
+    double best = std::abs(planes[a].SignedDistance(p));
+    std::uint32_t best_label = a;
+    neighbors(i, [&](std::uint32_t j) {
+      const std::uint32_t b = labels[j];
+      if (!is_plane(b) || b == best_label || b == a) return;
+      if (!((points[j] - points[i]).squaredNorm() < rule.delta_sq)) return;
+      const double d = std::abs(planes[b].SignedDistance(p));
+      if (d < best) {
+        best = d;
+        best_label = b;
+      }
+    });
+    if (best_label == a) continue;
+    const double gamma =
+        rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p - rule.sensor).norm()) : rule.gamma;
+    if (!(best < gamma)) continue;
+    labels[i] = best_label;
+    regions[a - 1].Remove(p);
+    regions[best_label - 1].Add(p);
+    neighbors(i, [&](std::uint32_t j) {  // a's points next to i may now be nearer to best_label
+      if (labels[j] == a && !queued[j]) {
+        queued[j] = 1;
+        work.push_back(j);
+      }
+    });
+  }
+}
+
+}  // namespace facet::detail
