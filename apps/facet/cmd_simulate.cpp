@@ -19,6 +19,7 @@ namespace {
 
 constexpr std::array<const char*, 5> kSensors{"sr3000", "camcube", "kinect", "laser2d", "laser3d"};
 constexpr std::array<const char*, 4> kScenes{"three-walls", "room", "corridor", "field-rows"};
+constexpr std::uint64_t kMaxRaysPerFrame = 110'000'000;  // SR-3000 at density 64: 103.8 M
 
 struct SimulateOptions {
   std::string sensor;
@@ -108,6 +109,16 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
                          : o.sensor == "laser2d" ? laser2d.scan_rate_hz
                                                  : laser3d.scan_rate_hz;
 
+  // About 140 bytes of memory per ray (simulation buffers, cloud, PCD encoding): refuse frames
+  // that cannot fit rather than be killed by the OOM killer half-way.
+  const std::uint64_t rays = is_camera ? std::uint64_t{camera.width} * camera.height * density * density
+                             : o.sensor == "laser2d"
+                                 ? std::uint64_t{sensor::BeamCount(laser2d)}
+                                 : std::uint64_t{sensor::BeamCount(laser3d.scan)} * sensor::TiltRows(laser3d);
+  if (rays > kMaxRaysPerFrame)
+    throw UsageError("simulate: --density " + std::to_string(o.density) + " gives " + std::to_string(rays) +
+                     " rays per frame for " + o.sensor + ", above the limit of " +
+                     std::to_string(kMaxRaysPerFrame));
   SceneAndPath setup = BuildScene(o);
   const sensor::RayCaster caster(std::move(setup.scene));
   std::vector<std::string> files;

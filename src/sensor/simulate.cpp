@@ -30,11 +30,9 @@ PointCloud SimulateRangeCamera(const RayCaster& caster, const RangeCameraConfig&
   spec.directions.reserve(static_cast<std::size_t>(spec.width) * spec.height);
   for (std::uint32_t v = 0; v < spec.height; ++v)
     for (std::uint32_t u = 0; u < spec.width; ++u)
-      spec.directions.push_back(intrinsics.RayThroughPixel(u, v).normalized());
+      spec.directions.push_back(intrinsics.RayThroughPixel(u, v).normalized().cast<float>());
   std::mt19937_64 rng(seed);
-  const detail::GridResult result = detail::MeasureGrid(caster, spec, config.noise, T_world_sensor, rng);
-  PointCloud cloud = PointCloud::Organized(spec.width, spec.height);
-  detail::FillCloud(spec, result, cloud);
+  PointCloud cloud = detail::MeasureGrid(caster, spec, config.noise, T_world_sensor, rng);
   cloud.intrinsics = intrinsics;
   return cloud;
 }
@@ -54,7 +52,8 @@ detail::GridSpec LaserSpec(const Laser2DConfig& scan, std::uint32_t rows, const 
     for (std::uint32_t u = 0; u < spec.width; ++u) {
       const double b = first + step * u;
       // The scan plane pitched about the sensor y axis: elevation of the forward beam = tilt.
-      spec.directions.emplace_back(std::cos(b) * ct, std::sin(b), std::cos(b) * st);
+      spec.directions.push_back(
+          Eigen::Vector3d(std::cos(b) * ct, std::sin(b), std::cos(b) * st).cast<float>());
     }
   }
   return spec;
@@ -67,18 +66,16 @@ Laser2DFrame SimulateLaser2D(const RayCaster& caster, const Laser2DConfig& confi
   Validate(config);
   const detail::GridSpec spec = LaserSpec(config, 1, {0.0});
   std::mt19937_64 rng(seed);
-  const detail::GridResult result = detail::MeasureGrid(caster, spec, config.noise, T_world_sensor, rng);
   Laser2DFrame frame;
-  frame.cloud = PointCloud::Organized(spec.width, 1);
-  detail::FillCloud(spec, result, frame.cloud);
+  frame.cloud = detail::MeasureGrid(caster, spec, config.noise, T_world_sensor, rng);
   LaserScan2D& scan = frame.scan;
   scan.angle_min_rad = FirstBearingRad(config);
   scan.angle_increment_rad = BearingIncrementRad(config);
   scan.max_range_m = config.max_range_m;
   scan.ranges_m.resize(spec.width);
   for (std::size_t i = 0; i < spec.width; ++i)
-    scan.ranges_m[i] = std::isfinite(result.range_m[i]) ? static_cast<float>(result.range_m[i])
-                                                        : static_cast<float>(config.max_range_m);
+    scan.ranges_m[i] =
+        frame.cloud.IsValid(i) ? frame.cloud.points[i].norm() : static_cast<float>(config.max_range_m);
   scan.robot_pose = PlanarPose(T_world_sensor);
   scan.odometry_pose = scan.robot_pose;
   return frame;
@@ -92,9 +89,7 @@ PointCloud SimulateLaser3D(const RayCaster& caster, const Laser3DConfig& config,
   for (std::uint32_t v = 0; v < rows; ++v) tilts[v] = TiltRad(config, v);
   const detail::GridSpec spec = LaserSpec(config.scan, rows, tilts);
   std::mt19937_64 rng(seed);
-  const detail::GridResult result = detail::MeasureGrid(caster, spec, config.scan.noise, T_world_sensor, rng);
-  PointCloud cloud = PointCloud::Organized(spec.width, rows);
-  detail::FillCloud(spec, result, cloud);
+  PointCloud cloud = detail::MeasureGrid(caster, spec, config.scan.noise, T_world_sensor, rng);
   cloud.ring.resize(cloud.size());
   for (std::uint32_t v = 0; v < rows; ++v)
     for (std::uint32_t u = 0; u < spec.width; ++u)

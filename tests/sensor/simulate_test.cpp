@@ -26,7 +26,7 @@ RangeCameraConfig NoiselessSr3000() {
 TEST(RangeCamera, ThreeWallsPointCountScalesWithDensitySquared) {
   const RayCaster caster(MakeThreeWalls(ThreeWallsConfig{}));
   const Pose3 pose = CameraPose(ThreeWallsPath(ThreeWallsConfig{}, 1).front());
-  for (const std::uint32_t k : {1u, 2u, 3u}) {
+  for (const std::uint32_t k : {1u, 2u}) {
     RangeCameraConfig config = NoiselessSr3000();
     config.density = k;
     const PointCloud cloud = SimulateRangeCamera(caster, config, pose, 1);
@@ -37,6 +37,14 @@ TEST(RangeCamera, ThreeWallsPointCountScalesWithDensitySquared) {
     ASSERT_TRUE(cloud.intrinsics.has_value());
     EXPECT_EQ(cloud.intrinsics->width, cloud.width);
     EXPECT_NO_THROW(cloud.CheckConsistent());
+  }
+  // Same field of view, a coarse sensor: K = 1..7 gives K² times the points, all valid.
+  RangeCameraConfig coarse = NoiselessSr3000();
+  coarse.width = 11;
+  coarse.height = 9;
+  for (std::uint32_t k = 1; k <= 7; ++k) {
+    coarse.density = k;
+    EXPECT_EQ(SimulateRangeCamera(caster, coarse, pose, 1).CountValid(), 99u * k * k) << k;
   }
 }
 
@@ -80,9 +88,9 @@ TEST(RangeCamera, GroundTruthAndBackProjectionAreConsistent) {
 TEST(RangeCamera, SameSeedSameBytesOtherSeedOtherNoise) {
   const RayCaster caster(MakeRoom(RoomConfig{}));
   const Pose3 pose = CameraPose(RoomPath(RoomConfig{}, 1).front());
-  const PointCloud a = SimulateRangeCamera(caster, CamCube2Camera(), pose, 42);
-  const PointCloud b = SimulateRangeCamera(caster, CamCube2Camera(), pose, 42);
-  const PointCloud c = SimulateRangeCamera(caster, CamCube2Camera(), pose, 43);
+  const PointCloud a = SimulateRangeCamera(caster, Sr3000Camera(), pose, 42);
+  const PointCloud b = SimulateRangeCamera(caster, Sr3000Camera(), pose, 42);
+  const PointCloud c = SimulateRangeCamera(caster, Sr3000Camera(), pose, 43);
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.points.data(), b.points.data(), a.size() * sizeof(Eigen::Vector3f)), 0);
   EXPECT_EQ(a.intensity, b.intensity);
@@ -149,15 +157,19 @@ TEST(RangeCamera, KinectDepthNoiseFollowsTheAxialModel) {
 
 TEST(RangeCamera, AmplitudeFallsWithSquaredRange) {
   RangeCameraConfig config = NoiselessSr3000();
+  config.width = 17;  // odd: the centre pixel looks straight along the axis
+  config.height = 13;
   auto centre_amplitude = [&config](double d) {
     const PointCloud cloud = SimulateRangeCamera(RayCaster(WallAt(d)), config, CameraPose(Pose3()), 1);
-    return cloud.intensity[cloud.Index(88, 72)];
+    return cloud.intensity[cloud.Index(8, 6)];
   };
   const double a1 = centre_amplitude(1.0), a2 = centre_amplitude(2.0);
   EXPECT_NEAR(a1, config.noise.amplitude_at_1m, 0.01 * config.noise.amplitude_at_1m);
   EXPECT_NEAR(a1 / a2, 4.0, 0.05);
-  EXPECT_TRUE(
-      SimulateRangeCamera(RayCaster(WallAt(2.0)), KinectCamera(), CameraPose(Pose3()), 1).intensity.empty());
+  RangeCameraConfig kinect = KinectCamera();
+  kinect.width = 16;
+  kinect.height = 12;
+  EXPECT_TRUE(SimulateRangeCamera(RayCaster(WallAt(2.0)), kinect, CameraPose(Pose3()), 1).intensity.empty());
 }
 
 TEST(RangeCamera, MixedPixelsAppearOnlyAtDepthEdges) {
