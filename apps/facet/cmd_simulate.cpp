@@ -171,6 +171,13 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
   const double ms = MillisecondsSince(start);
   out.json = {{"sensor", o.sensor}, {"scene", o.scene}, {"frames", o.frames}, {"points", points},
               {"valid", valid},     {"files", files},   {"time_ms", ms}};
+  out.json["seed"] = o.seed;
+  out.json["density"] = o.density;
+  if (is_camera) {  // PCD cannot carry intrinsics: report those of every frame here
+    const CameraIntrinsics k = sensor::IntrinsicsOf(camera);
+    out.json["intrinsics"] = {{"width", k.width}, {"height", k.height}, {"fx", k.fx},
+                              {"fy", k.fy},       {"cx", k.cx},         {"cy", k.cy}};
+  }
   std::ostringstream summary;
   summary << "simulated " << o.frames << " frame(s) of " << o.sensor << " in " << o.scene << ": " << points
           << " points (" << valid << " valid) -> " << o.output_dir << " in " << static_cast<long long>(ms)
