@@ -1,11 +1,126 @@
+// facet model IN: plane segmentation, then outlines, triangles and the model's statistics.
+#include <map>
+#include <sstream>
+
 #include "cli_common.hpp"
+#include "facet/io/cloud_io.hpp"
+#include "facet/io/ply.hpp"
+#include "facet/polygon/merge.hpp"
+#include "facet/polygon/model.hpp"
+#include "facet/polygon/model_io.hpp"
+#include "facet/segmentation/region_growing.hpp"
 
 namespace facet::cli {
+namespace {
 
-// Placeholder until the subcommand lands: registered so that --help lists it.
+struct ModelOptions {
+  std::string input, output, polygons_path;
+  std::string outline = "concave";
+  std::string surface = "polygons";
+  bool merge = false;
+  bool json = false;
+};
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+void WriteMesh(const std::string& path, const TriangleMesh& mesh) {
+  const std::string ext = Extension(path);
+  if (ext == ".ply")
+    io::WritePly(path, mesh);
+  else if (ext == ".obj")
+    polygon::WriteObj(path, mesh);
+  else
+    throw UsageError(path + ": the mesh is written as .ply or .obj");
+}
+
+CommandOutput RunModel(const ModelOptions& o) {
+  RequireInputFile(o.input);
+  if (Extension(o.output) != ".ply" && Extension(o.output) != ".obj")
+    throw UsageError(o.output + ": the mesh is written as .ply or .obj");
+  const PointCloud cloud = io::ReadCloud(o.input);
+  const auto start = std::chrono::steady_clock::now();
+  const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
+  const double segmentation_ms = MillisecondsSince(start);
+  std::vector<Plane> planes;
+  for (const SegmentedPlane& p : seg.planes) planes.push_back(p.plane);
+  std::vector<std::uint32_t> labels = seg.labels;
+  std::size_t merges = 0;
+  const auto polygon_start = std::chrono::steady_clock::now();
+  if (o.merge) {
+    polygon::RegionMergeResult m = polygon::MergeCoplanarRegions(cloud, labels, planes);
+    labels = std::move(m.labels);
+    planes = std::move(m.planes);
+    merges = m.merges;
+  }
+  polygon::OutlineConfig outline;
+  outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
+  const polygon::OutlineResult outlines = polygon::ExtractOutlines(cloud, labels, planes, outline);
+  const std::vector<polygon::PlanarPolygon> polygons = outlines.AllPolygons();
+  polygon::ModelMeshConfig mesh_config;
+  mesh_config.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
+  const TriangleMesh mesh = polygon::BuildModelMesh(polygons, mesh_config);
+  const double polygon_ms = MillisecondsSince(polygon_start);
+  const double time_ms = MillisecondsSince(start);
+  const polygon::ModelStatistics s = polygon::ComputeModelStatistics(cloud, labels, polygons, mesh);
+  WriteMesh(o.output, mesh);
+  if (!o.polygons_path.empty()) polygon::WritePolygonsJson(o.polygons_path, polygons);
+
+  std::map<std::string, std::size_t> statuses;
+  for (const polygon::RegionOutline& r : outlines.regions) ++statuses[polygon::ToString(r.status)];
+  CommandOutput out;
+  out.json = {{"input", o.input},
+              {"output", o.output},
+              {"outline", o.outline},
+              {"surface", o.surface},
+              {"segmentation_status", ToString(seg.status)},
+              {"planes", planes.size()},
+              {"merges", merges},
+              {"regions", s.regions},
+              {"polygons", s.polygons},
+              {"vertices", s.vertices},
+              {"triangles", s.triangles},
+              {"input_points", s.input_points},
+              {"modelled_points", s.modelled_points},
+              {"compression_rate", s.compression_rate},
+              {"rms_error_m", s.rms_distance_m},
+              {"mean_error_m", s.mean_distance_m},
+              {"max_error_m", s.max_distance_m},
+              {"region_status", statuses},
+              {"segmentation_ms", segmentation_ms},
+              {"polygon_ms", polygon_ms},
+              {"time_ms", time_ms}};
+  if (!o.polygons_path.empty()) out.json["polygons_file"] = o.polygons_path;
+  std::ostringstream m;
+  m << o.input << ": " << planes.size() << " planes (" << ToString(seg.status) << ")";
+  if (o.merge) m << ", " << merges << " merged";
+  m << " -> " << s.polygons << " polygons, " << s.vertices << " vertices, " << s.triangles << " triangles\n"
+    << "  compression rate " << s.compression_rate << " (1 - 3*triangles/" << s.input_points << " points), rms "
+    << s.rms_distance_m * 1000.0 << " mm, max " << s.max_distance_m * 1000.0 << " mm over " << s.modelled_points
+    << " points\n  " << time_ms << " ms (segmentation " << segmentation_ms << " ms), wrote " << o.output;
+  if (!o.polygons_path.empty()) m << " and " << o.polygons_path;
+  out.summary = m.str();
+  return out;
+}
+
+}  // namespace
+
 void RegisterModel(CLI::App& app, Action& action) {
-  CLI::App* sub = app.add_subcommand("model", "(not yet available)");
-  sub->callback([&action] { action = [] () -> CommandOutput { throw UsageError("model: not implemented yet"); }; });
+  CLI::App* sub = app.add_subcommand("model", "plane segmentation, then polygons: a compact labelled mesh model");
+  auto o = std::make_shared<ModelOptions>();
+  sub->add_option("IN", o->input, "point file")->required();
+  sub->add_option("-o,--output", o->output, "model mesh (.ply with per-face colour and plane id, or .obj)")->required();
+  sub->add_option("--outline", o->outline, "concave (default: outlines with holes) or convex (seed 000: Graham scan)")
+      ->check(CLI::IsMember({"concave", "convex"}));
+  sub->add_option("--surface", o->surface, "polygons (default: triangulated outlines) or quadtree (seed 003)")
+      ->check(CLI::IsMember({"polygons", "quadtree"}));
+  sub->add_flag("--merge", o->merge, "merge neighbouring coplanar regions first (seed 001 §3.2; organized input)");
+  sub->add_option("--polygons", o->polygons_path, "also write the polygons as JSON");
+  sub->add_flag("--json", o->json, "print one JSON object");
+  sub->callback([&action, o] { action = [o]() { return RunModel(*o); }; });
 }
 
 }  // namespace facet::cli

@@ -48,7 +48,8 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
     }
     polygons.push_back(std::move(p));
   } else {
-    PointSetOutline o = OutlinePointSet(pts, config);
+    PointSetOutline o = OutlinePointSet(pts, config, region.rms_plane_distance_m);
+    region.tolerance = o.cell_m * config.simplify_pixels;
     if (o.status != OutlineStatus::kOk) {
       region.status = o.status;
       return;
@@ -61,7 +62,7 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
 }  // namespace
 
 void Validate(const OutlineConfig& c) {
-  Require(c.simplify_spacing >= 0.0, "simplify_spacing", c.simplify_spacing, ">= 0");
+  Require(c.simplify_pixels >= 0.0, "simplify_pixels", c.simplify_pixels, ">= 0");
   Require(c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
   Require(c.min_tolerance_m >= 0.0, "min_tolerance_m", c.min_tolerance_m, ">= 0");
   Require(c.min_polygon_area_m2 >= 0.0, "min_polygon_area_m2", c.min_polygon_area_m2, ">= 0");
@@ -104,44 +105,57 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
                                 std::to_string(cloud.size()) + " points");
   OutlineResult result;
   result.regions.resize(planes.size());
-  std::vector<std::vector<std::size_t>> members(planes.size() + 1);
+  const std::size_t k_max = planes.size();
+  std::vector<std::size_t> count(k_max + 1, 0);
+  std::vector<double> sum2(k_max + 1, 0.0);
   std::vector<std::uint32_t> usable(labels.size(), 0);  // labels of valid points on usable planes
-  std::vector<char> plane_ok(planes.size() + 1, 0);
-  for (std::size_t k = 1; k <= planes.size(); ++k) plane_ok[k] = UsablePlane(planes[k - 1]) ? 1 : 0;
+  std::vector<char> plane_ok(k_max + 1, 0);
+  for (std::size_t k = 1; k <= k_max; ++k) plane_ok[k] = UsablePlane(planes[k - 1]) ? 1 : 0;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const std::uint32_t l = labels[i];
-    if (l > planes.size())
+    if (l == 0) continue;
+    if (l > k_max)
       throw std::invalid_argument("ExtractOutlines: label " + std::to_string(l) + " of point " + std::to_string(i) +
-                                  " exceeds the " + std::to_string(planes.size()) + " planes");
-    if (l == 0 || !cloud.IsValid(i)) continue;
-    members[l].push_back(i);
-    if (plane_ok[l]) usable[i] = l;
+                                  " exceeds the " + std::to_string(k_max) + " planes");
+    if (!cloud.IsValid(i)) continue;
+    ++count[l];
+    if (!plane_ok[l]) continue;
+    usable[i] = l;
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    const double e = planes[l - 1].SignedDistance(p);
+    sum2[l] += e * e;
   }
-  for (std::size_t k = 1; k <= planes.size(); ++k) {
+  for (std::size_t k = 1; k <= k_max; ++k) {
     RegionOutline& region = result.regions[k - 1];
     region.plane_id = static_cast<std::uint32_t>(k);
-    region.point_count = members[k].size();
+    region.point_count = count[k];
     if (!plane_ok[k]) {
       region.status = OutlineStatus::kBadPlane;
       continue;
     }
-    double sum2 = 0.0;
-    for (const std::size_t i : members[k]) {
-      const double e = planes[k - 1].SignedDistance(cloud.points[i].cast<double>());
-      sum2 += e * e;
-    }
-    region.rms_plane_distance_m = members[k].empty() ? 0.0 : std::sqrt(sum2 / static_cast<double>(members[k].size()));
-    if (members[k].empty()) region.status = OutlineStatus::kNoPoints;
-    else if (members[k].size() < 3) region.status = OutlineStatus::kTooFewPoints;
+    region.rms_plane_distance_m = count[k] == 0 ? 0.0 : std::sqrt(sum2[k] / static_cast<double>(count[k]));
+    if (count[k] == 0) region.status = OutlineStatus::kNoPoints;
+    else if (count[k] < 3) region.status = OutlineStatus::kTooFewPoints;
   }
   const bool trace = config.method == OutlineMethod::kConcave && cloud.organized();
   if (trace) detail::OutlineOrganized(cloud, usable, planes, config, result.regions);
-  for (std::size_t k = 1; k <= planes.size(); ++k) {
-    RegionOutline& region = result.regions[k - 1];
-    if (region.status != OutlineStatus::kOk) continue;
-    if (trace && !region.used_grid_fallback) continue;
-    FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), region);
+  // The point sets of the regions that need them (convex, unorganized, traced rings invalid).
+  std::vector<char> wanted(k_max + 1, 0);
+  bool any = false;
+  for (std::size_t k = 1; k <= k_max; ++k) {
+    const RegionOutline& region = result.regions[k - 1];
+    wanted[k] = region.status == OutlineStatus::kOk && (!trace || region.used_grid_fallback) ? 1 : 0;
+    any = any || wanted[k];
   }
+  if (!any) return result;
+  std::vector<std::vector<std::size_t>> members(k_max + 1);
+  for (std::size_t k = 1; k <= k_max; ++k)
+    if (wanted[k]) members[k].reserve(count[k]);
+  for (std::size_t i = 0; i < usable.size(); ++i)
+    if (wanted[usable[i]]) members[usable[i]].push_back(i);
+  for (std::size_t k = 1; k <= k_max; ++k)
+    if (wanted[k])
+      FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), result.regions[k - 1]);
   return result;
 }
 

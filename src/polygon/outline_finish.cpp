@@ -17,7 +17,7 @@ FinishedPolygons FinishPolygons(std::vector<RawPolygon> raw, double rms_m, const
       if (std::abs(SignedArea(hole)) >= config.min_hole_area_m2) holes.push_back(std::move(hole));
     r.polygon.holes = std::move(holes);
     if (Area(r.polygon) < config.min_polygon_area_m2) continue;
-    const double tolerance = std::max({config.min_tolerance_m, config.simplify_spacing * r.spacing_m,
+    const double tolerance = std::max({config.min_tolerance_m, config.simplify_pixels * r.cell_m,
                                        config.simplify_sigmas * rms_m});
     SimplifyResult s = SimplifyPolygon(r.polygon, tolerance);
     out.tolerance_m = std::max(out.tolerance_m, s.tolerance_used_m);

@@ -65,7 +65,7 @@ void Close(std::vector<std::uint32_t>& grid, std::uint32_t w, std::uint32_t h) {
 
 }  // namespace
 
-PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config) {
+PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config, double rms_m) {
   Validate(config);
   PointSetOutline out;
   std::vector<Eigen::Vector2d> pts;
@@ -136,9 +136,7 @@ PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, cons
       cells.push_back(detail::ImagePosition(v, g.width));
       plane.push_back(to_plane(cells.back()));
     }
-    double perimeter = 0.0;
-    for (std::size_t k = 0; k < plane.size(); ++k) perimeter += (plane[(k + 1) % plane.size()] - plane[k]).norm();
-    raw.push_back({Polygon2{std::move(plane), {}}, perimeter / static_cast<double>(ring.vertices.size())});
+    raw.push_back({Polygon2{std::move(plane), {}}, g.cell});
     outer_cells.push_back(std::move(cells));
   }
   for (const detail::ContourRing* hole : holes) {
@@ -161,7 +159,7 @@ PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, cons
   std::vector<detail::RawPolygon> valid;
   for (detail::RawPolygon& r : raw)
     if (IsValid(r.polygon)) valid.push_back(std::move(r));
-  detail::FinishedPolygons done = detail::FinishPolygons(std::move(valid), 0.0, config);
+  detail::FinishedPolygons done = detail::FinishPolygons(std::move(valid), rms_m, config);
   out.polygons = std::move(done.polygons);
   if (out.polygons.empty()) out.status = OutlineStatus::kTooSmall;
   return out;

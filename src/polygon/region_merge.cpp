@@ -25,7 +25,10 @@ struct Shared {
 std::map<std::pair<std::uint32_t, std::uint32_t>, Shared> SharedSequences(const std::vector<std::uint32_t>& labels,
                                                                           std::uint32_t w, std::uint32_t h) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, Shared> shared;
-  for (const detail::ContourRing& ring : detail::TraceLabelContours(labels, w, h)) {
+  for (const detail::ContourRing& traced : detail::TraceLabelContours(labels, w, h)) {
+    detail::ContourRing ring{traced.label, {}, traced.signed_area_px};
+    for (const detail::ContourVertex& v : traced.vertices)
+      if (!v.corner()) ring.vertices.push_back(v);  // corners border nothing
     const std::size_t n = ring.vertices.size();
     auto other = [&](std::size_t k) {
       const Eigen::Vector2i g = detail::OtherPixel(ring.vertices[k % n], w);

@@ -47,9 +47,13 @@ void SimplifyPiece(const Ring2& ring, std::size_t first, std::size_t last, doubl
 
 }  // namespace
 
-Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {
+std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m) {
   const std::size_t n = ring.size();
-  if (n <= 3) return ring;
+  std::vector<std::size_t> out;
+  if (n <= 3) {
+    for (std::size_t k = 0; k < n; ++k) out.push_back(k);
+    return out;
+  }
   // Anchors: vertex 0 and the vertex farthest from it.
   std::size_t far = 0;
   double far_d = -1.0;
@@ -64,10 +68,9 @@ Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {
   keep[0] = keep[far] = 1;
   SimplifyPiece(ring, 0, far, tolerance_m, keep);
   SimplifyPiece(ring, far, n, tolerance_m, keep);
-  Ring2 out;
-  for (std::size_t k = 0; k < n; ++k)
-    if (keep[k]) out.push_back(ring[k]);
-  if (out.size() < 3) {  // keep a third vertex: the one farthest from the anchor chord
+  std::size_t kept = 0;
+  for (const char k : keep) kept += k ? 1 : 0;
+  if (kept < 3) {  // keep a third vertex: the one farthest from the anchor chord
     std::size_t best = 0;
     double best_d = -1.0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -78,10 +81,15 @@ Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {
       }
     }
     keep[best] = 1;
-    out.clear();
-    for (std::size_t k = 0; k < n; ++k)
-      if (keep[k]) out.push_back(ring[k]);
   }
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) out.push_back(k);
+  return out;
+}
+
+Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {
+  Ring2 out;
+  for (const std::size_t k : SimplifyRingIndices(ring, tolerance_m)) out.push_back(ring[k]);
   return out;
 }
 

@@ -38,7 +38,7 @@ TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
   for (std::uint32_t v = 10; v < 40; ++v)
     for (std::uint32_t u = 20; u < 70; ++u) labels[cloud.Index(u, v)] = 1;
   OutlineConfig exact;
-  exact.simplify_spacing = 0.0;
+  exact.simplify_pixels = 0.0;
   exact.simplify_sigmas = 0.0;
   const OutlineResult r = ExtractOutlines(cloud, labels, {plane}, exact);
   ASSERT_EQ(r.regions.size(), 1u);
@@ -50,7 +50,7 @@ TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
   EXPECT_NEAR(Area(p), (50.0 * 30.0 - 0.5) * px2, 1e-6);
   EXPECT_EQ(p.outer.size(), 8u);
   EXPECT_TRUE(p.holes.empty());
-  // Default simplification (τ = one vertex spacing) stays within 3 % on this small region.
+  // Default simplification (τ = 1 px, edges refitted) stays within 3 % on this small region.
   const OutlineResult simplified = ExtractOutlines(cloud, labels, {plane});
   const Polygon2& s = simplified.regions[0].polygons[0].polygon;
   EXPECT_LE(s.outer.size(), 8u);

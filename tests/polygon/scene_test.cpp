@@ -84,6 +84,10 @@ TEST(SceneOutlines, RoomAreasMatchThePixelFootprintsAndTheDoorStaysOpen) {
     const testing::GroundTruthFrame f = testing::Simulate(scene, sensor::RoomPath(config, 1)[0], camera);
     const OutlineResult r = ExtractOutlines(f.cloud, f.labels, f.planes);
     const auto areas = OutlineAreas(r);
+    // Nearly unsimplified outlines (τ = 0.3 px keeps every staircase step).
+    OutlineConfig fine;
+    fine.simplify_pixels = 0.3;
+    const auto fine_areas = OutlineAreas(ExtractOutlines(f.cloud, f.labels, f.planes, fine));
     const auto truth = testing::PixelFootprintAreas(f);
     std::size_t checked = 0;
     for (const auto& [id, t] : truth) {
@@ -91,7 +95,9 @@ TEST(SceneOutlines, RoomAreasMatchThePixelFootprintsAndTheDoorStaysOpen) {
       if (pixels < 500) continue;  // small faces: pixel quantisation dominates
       ++checked;
       ASSERT_TRUE(areas.count(id)) << id;
-      EXPECT_NEAR(areas.at(id), t, 0.02 * t) << "plane " << id << " noisy " << noisy;
+      EXPECT_NEAR(fine_areas.at(id), t, 0.02 * t) << "plane " << id << " noisy " << noisy;
+      // The default τ = 1 px: 2 % on the large planes, 5 % on thin grazing ones.
+      EXPECT_NEAR(areas.at(id), t, (pixels >= 2000 ? 0.02 : 0.05) * t) << "plane " << id << " noisy " << noisy;
     }
     EXPECT_GE(checked, 5u);
     // The door (plane 4, x = length): its centre is outside the outline, inside the convex hull.

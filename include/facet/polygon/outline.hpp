@@ -15,11 +15,15 @@
 /// - Unorganized clouds: the points, in the plane frame, fill an occupancy grid whose cell is
 ///   `grid_cell_factor` × the mean point spacing (estimated from the occupied area); one closing
 ///   step bridges sampling gaps; the grid is traced like the label grid.
-/// Rings are then simplified by Douglas–Peucker with tolerance
-///   τ = max(min_tolerance_m, simplify_spacing · s, simplify_sigmas · rms)
-/// where s is the mean spacing of the boundary vertices (the sampling step: the boundary is only
-/// known to that step) and rms the region's RMS point-to-plane distance (the noise). A
-/// simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp).
+/// Rings are then simplified by Douglas–Peucker, with a tolerance tied to what the boundary is
+/// known to: the sampling step (a label boundary is only known to ±½ pixel, and segmentation
+/// noise makes it ragged by about a pixel) and the range noise:
+/// - organized: in the image, τ = simplify_pixels [px]; the simplified rings are lifted as above
+///   (a perspective map keeps them simple);
+/// - grid: in the plane, τ = max(min_tolerance_m, simplify_pixels · cell, simplify_sigmas · rms)
+///   with rms the region's RMS point-to-plane distance.
+/// A simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp), down
+/// to the unsimplified polygon.
 ///
 /// Convex (seed 000 §III): the region's points in the plane frame, Graham's scan.
 #include <cstdint>
@@ -37,9 +41,9 @@ enum class OutlineMethod : std::uint8_t { kConcave, kConvex };
 
 struct OutlineConfig {
   OutlineMethod method = OutlineMethod::kConcave;
-  double simplify_spacing = 1.0;      ///< [-], >= 0: τ term in units of the boundary vertex spacing
-  double simplify_sigmas = 2.0;       ///< [-], >= 0: τ term in units of the region's RMS plane distance
-  double min_tolerance_m = 0.0;       ///< [m], >= 0: lower bound of τ
+  double simplify_pixels = 1.0;       ///< [px or grid cells], >= 0: Douglas–Peucker τ (0: no simplification)
+  double simplify_sigmas = 2.0;       ///< [-], >= 0: grid method: τ term in units of the region's RMS plane distance
+  double min_tolerance_m = 0.0;       ///< [m], >= 0: grid method: lower bound of τ
   double min_polygon_area_m2 = 1e-3;  ///< [m²], >= 0: smaller connected parts are dropped
   double min_hole_area_m2 = 1e-3;     ///< [m²], >= 0: smaller holes are filled (noise, dropouts)
   double grid_cell_factor = 1.5;      ///< [-], >= 1: unorganized grid cell in units of the point spacing
@@ -75,7 +79,7 @@ struct RegionOutline {
   OutlineStatus status = OutlineStatus::kOk;
   std::size_t point_count = 0;           ///< valid points of the region
   double rms_plane_distance_m = 0.0;     ///< [m] RMS of n·p + d over the region's points
-  double tolerance_m = 0.0;              ///< [m] Douglas–Peucker tolerance used (largest over parts)
+  double tolerance = 0.0;                ///< Douglas–Peucker τ used, largest over parts ([px] traced, [m] grid)
   bool used_grid_fallback = false;       ///< organized tracing gave invalid rings: grid method used
   std::vector<PlanarPolygon> polygons;   ///< one per connected part, largest first
 };
@@ -97,6 +101,8 @@ struct PointSetOutline {
   OutlineStatus status = OutlineStatus::kOk;
   double cell_m = 0.0;             ///< [m] grid cell used
 };
-PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config = {});
+/// `rms_m`: the points' RMS distance to their plane [m], the noise term of τ.
+PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config = {},
+                                double rms_m = 0.0);
 
 }  // namespace facet::polygon

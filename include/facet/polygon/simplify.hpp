@@ -10,6 +10,8 @@ namespace facet::polygon {
 /// bounding diagonal as anchors, then recursively every vertex farther than `tolerance_m` from
 /// the chord of its piece. Returns at least 3 vertices when the input has them.
 Ring2 SimplifyRing(const Ring2& ring, double tolerance_m);
+/// The same, as the ascending indices of the kept vertices.
+std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m);
 
 /// Removes vertices whose two edges are collinear within |cross| <= eps·|e1|·|e2| (also spikes).
 Ring2 RemoveCollinear(const Ring2& ring, double eps = 1e-12);

@@ -16,6 +16,7 @@ namespace facet::polygon::detail {
 struct ContourVertex {
   std::uint32_t pixel = 0;  ///< F, index v·W + u
   std::uint8_t dir = 0;     ///< 0: +u, 1: +v, 2: −u, 3: −v (G = F + dir)
+  bool corner() const { return false; }  ///< vertices are edge midpoints only
 };
 
 struct ContourRing {

@@ -6,14 +6,14 @@
 
 namespace facet::polygon::detail {
 
-/// A valid, unsimplified polygon and the mean spacing of its boundary samples [m].
+/// A valid, unsimplified polygon of the grid method and its cell size [m].
 struct RawPolygon {
   Polygon2 polygon;
-  double spacing_m = 0.0;
+  double cell_m = 0.0;
 };
 
 /// Drops holes below min_hole_area_m2 and polygons below min_polygon_area_m2, then simplifies with
-/// τ = max(min_tolerance_m, simplify_spacing·spacing, simplify_sigmas·rms). Largest first.
+/// τ = max(min_tolerance_m, simplify_pixels·cell, simplify_sigmas·rms). Largest first.
 struct FinishedPolygons {
   std::vector<Polygon2> polygons;
   double tolerance_m = 0.0;  ///< largest τ used
