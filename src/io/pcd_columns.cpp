@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 #include "pcd_columns.hpp"
 #include "pcd_scalar.hpp"
@@ -205,14 +206,15 @@ void BindColumns(std::vector<Column>& columns, Naming naming, std::size_t n, Poi
 }
 
 void MakeNamesUnique(std::vector<std::string>& names) {
-  for (std::size_t i = 1; i < names.size(); ++i) {
-    auto taken = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
-    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) ==
-        names.begin() + static_cast<std::ptrdiff_t>(i))
-      continue;
+  std::unordered_set<std::string> taken(names.begin(), names.end());
+  std::unordered_set<std::string> used;
+  for (std::string& n : names) {
+    if (used.insert(n).second) continue;
     std::string candidate;
-    for (int k = 1; candidate.empty() || taken(candidate); ++k) candidate = names[i] + "_" + std::to_string(k);
-    names[i] = candidate;
+    for (int k = 1; candidate.empty() || taken.count(candidate) != 0; ++k) candidate = n + "_" + std::to_string(k);
+    taken.insert(candidate);
+    used.insert(candidate);
+    n = candidate;
   }
 }
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <unordered_set>
 
 #include "detail/text_cursor.hpp"
 #include "pcd_internal.hpp"
@@ -71,6 +72,7 @@ PcdHeader ParsePcdHeader(std::string_view bytes, const std::string& name) {
 
   // COUNT and POINTS are bounded by the file size later; here by what keeps the arithmetic exact.
   constexpr std::uint64_t kMaxCount = std::numeric_limits<std::uint32_t>::max();
+  std::unordered_set<std::string> seen;
   for (std::size_t f = 0; f < nf; ++f) {
     Column c;
     c.name = std::string(fields->tokens[f]);
@@ -91,9 +93,8 @@ PcdHeader ParsePcdHeader(std::string_view bytes, const std::string& name) {
              "COUNT '" + std::string(counts->tokens[f].substr(0, 40)) + "' of field " + c.name + " is not > 0");
       c.count = static_cast<std::uint32_t>(count);
     }
-    if (c.name != "_")
-      for (const Column& other : h.columns)
-        if (other.name == c.name) Fail(name, fields->number, "duplicate field name '" + c.name + "'");
+    if (c.name != "_" && !seen.insert(c.name).second)
+      Fail(name, fields->number, "duplicate field name '" + c.name.substr(0, 40) + "'");
     c.offset = static_cast<std::size_t>(h.point_size);
     h.point_size += static_cast<std::uint64_t>(size) * c.count;  // < 2^35 per field, no overflow
     h.values_per_point += c.count;

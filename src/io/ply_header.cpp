@@ -1,5 +1,6 @@
 // PLY header: magic, format, element / property declarations up to end_header.
 #include <limits>
+#include <unordered_set>
 
 #include "detail/text_cursor.hpp"
 #include "ply_internal.hpp"
@@ -36,6 +37,7 @@ PlyHeader ParsePlyHeader(std::string_view bytes, const std::string& name) {
   TextCursor cur(bytes, name);
   if (cur.AtEnd() || cur.NextLine() != "ply") throw FormatError::AtLine(name, 1, "not a PLY file (first line is not 'ply')");
   PlyHeader h;
+  std::vector<std::unordered_set<std::string>> property_names;  // per element, for duplicates
   bool have_format = false;
   while (true) {
     if (cur.AtEnd()) throw FormatError::AtLine(name, cur.line(), "header ends without end_header");
@@ -62,6 +64,7 @@ PlyHeader ParsePlyHeader(std::string_view bytes, const std::string& name) {
       e.count = static_cast<std::uint64_t>(count);
       e.line = cur.last_line();
       h.elements.push_back(std::move(e));
+      property_names.emplace_back();
     } else if (key == "property") {
       if (h.elements.empty()) cur.FailLine("property before any element");
       PlyProperty p;
@@ -78,8 +81,7 @@ PlyHeader ParsePlyHeader(std::string_view bytes, const std::string& name) {
         cur.FailLine("property needs 'TYPE NAME' or 'list COUNT_TYPE ITEM_TYPE NAME'");
       }
       PlyElement& e = h.elements.back();
-      for (const PlyProperty& other : e.properties)
-        if (other.name == p.name) cur.FailLine("duplicate property '" + p.name + "'");
+      if (!property_names.back().insert(p.name).second) cur.FailLine("duplicate property '" + p.name.substr(0, 40) + "'");
       if (e.name == "face") {
         p.role = RoleOf(p);
         if (p.role == FaceRole::kIndices && IsFloat(p.type)) cur.FailLine("vertex indices must have an integer type");
