@@ -24,7 +24,9 @@ namespace facet::io {
 PointCloud ReadXyz(const std::filesystem::path& path);
 PointCloud ParseXyz(std::string_view bytes, const std::string& name);
 /// Writes x y z and every scalar field, with a `# x y z ...` header comment line; `.csv` paths
-/// get commas and a plain header line.
+/// get commas and a plain header line. Every point is written (invalid ones as `nan`), each
+/// value as the shortest text that reads back to the same float / double; extra fields with
+/// count > 1 are left out. Reading gives an unorganized cloud.
 void WriteXyz(const std::filesystem::path& path, const PointCloud& cloud);
 
 PointCloud ReadKittiBin(const std::filesystem::path& path);
