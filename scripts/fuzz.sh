@@ -8,9 +8,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DFACET_BUILD_FUZZERS=ON -DFACET_BUILD_TESTS=OFF >/dev/null
-ninja -C "$build" >/dev/null
+log="$build/build.log"
+mkdir -p "$build"
+if ! { CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+         -DFACET_BUILD_FUZZERS=ON -DFACET_BUILD_TESTS=OFF && ninja -C "$build"; } >"$log" 2>&1; then
+  echo "fuzz.sh: the fuzz build failed; the end of $log:" >&2
+  tail -n 40 "$log" >&2
+  exit 1
+fi
 targets=$(cd "$build/fuzz" && ls facet_fuzz_* | sed 's/^facet_fuzz_//')
 run_one() {
   local name=$1 seconds=$2
