@@ -7,6 +7,7 @@
 
 #include "detail/finalize.hpp"
 #include "detail/neighborhoods.hpp"
+#include "detail/merge.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
 
@@ -69,6 +70,7 @@ SegmentationResult Rounds(const PointCloud& cloud, const GrowLargestConfig& conf
     grower.BlockCellsOf(best_members);
     refresh = true;
   }
+  if (config.merge_coplanar) detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, neighbors);
   if (config.refine_boundaries) detail::RefineBoundaries(cloud.points, labels, regions, rule, neighbors);
   return detail::Finalize(cloud, std::move(labels), regions, {});
 }

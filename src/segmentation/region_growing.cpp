@@ -9,6 +9,7 @@
 #include <string>
 
 #include "detail/finalize.hpp"
+#include "detail/merge.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
 #include "detail/neighborhoods.hpp"
@@ -86,6 +87,8 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config, st
   }
   std::mt19937_64 rng(config.seed);
   detail::ForEachInRandomOrder(cloud.size(), rng, grow_from);
+  if (config.merge_coplanar && !config.share_intersection_points)
+    detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
   if (config.refine_boundaries && !config.share_intersection_points)
     detail::RefineBoundaries(cloud.points, labels, regions, rule, for_each_neighbor);
   return detail::Finalize(cloud, std::move(labels), regions, std::move(shared));

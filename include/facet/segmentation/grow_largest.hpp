@@ -18,6 +18,7 @@ struct GrowLargestConfig {
   std::size_t max_neighbors = 8;      ///< unorganized clouds: see GrowConfig::max_neighbors
   std::uint64_t seed = 0;             ///< seeds the random seed points
   bool refine_boundaries = true;      ///< see GrowConfig::refine_boundaries
+  bool merge_coplanar = true;         ///< see GrowConfig::merge_coplanar
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const GrowLargestConfig& config);

@@ -50,6 +50,10 @@ struct GrowConfig {
   /// region grew first. Not applied with share_intersection_points (shared points are the
   /// intersection strip then).
   bool refine_boundaries = true;
+  /// After growing, two regions merge when the plane MSE of their union is below ε (parts of one
+  /// surface cut apart by an object in front, or split where it curves slightly). Not applied
+  /// with share_intersection_points.
+  bool merge_coplanar = true;
   std::uint64_t seed = 0;                  ///< seeds the random choice of start points
   SeedOrder seed_order = SeedOrder::kFlattestFirst;
   /// Organized clouds only: side of the cells of the planarity pre-pass [px], 0 or 2..8. A cell is

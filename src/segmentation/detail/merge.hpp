@@ -1,0 +1,91 @@
+#pragma once
+// Merging of regions that are one plane: an object in front cuts a surface apart in the image, or
+// growing stops where a slightly curved surface leaves γ and a second seed grows the rest. Two
+// regions merge when the plane MSE of their union stays below ε (exact, from the moments), best
+// pairs first.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "facet/core/plane_accumulator.hpp"
+#include "region_grower.hpp"
+
+namespace facet::detail {
+
+/// Mean squared distance of the moments' points to `plane` [m²], from the moments.
+inline double MeanSquaredDistance(const PlaneAccumulator& m, const Plane& plane) {
+  const double offset = plane.SignedDistance(m.Centroid());
+  return plane.normal.dot(m.Covariance() * plane.normal) + offset * offset;
+}
+
+template <class ForEachNeighbor>
+void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                          std::vector<PlaneAccumulator>& regions, const GrowRule& rule, ForEachNeighbor&& neighbors) {
+  if (regions.size() < 2) return;
+  auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
+  // Every pair: parts of one surface may be cut apart in the image by an object in front.
+  std::vector<std::uint64_t> pairs;  // (a << 32 | b), a < b, region ids 1-based
+  for (std::uint32_t a = 1; a <= regions.size(); ++a)
+    for (std::uint32_t b = a + 1; b <= regions.size(); ++b) pairs.push_back(std::uint64_t{a} << 32 | b);
+  (void)points;
+  (void)neighbors;
+  auto epsilon_of = [&](const PlaneAccumulator& m) {
+    if (!rule.noise_aware) return rule.epsilon;
+    const double s = rule.noise.Sigma((m.Centroid() - rule.sensor).norm());
+    return rule.k_epsilon_sq * s * s;
+  };
+  auto merged_mse = [](const PlaneAccumulator& a, const PlaneAccumulator& b) {
+    PlaneAccumulator m = a;
+    m += b;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(m.Covariance(), Eigen::EigenvaluesOnly);
+    return es.eigenvalues()(0);
+  };
+  std::vector<std::pair<double, std::uint64_t>> ranked;
+  for (std::uint64_t p : pairs) {
+    const auto a = static_cast<std::uint32_t>(p >> 32), b = static_cast<std::uint32_t>(p & 0xFFFFFFFFu);
+    ranked.emplace_back(merged_mse(regions[a - 1], regions[b - 1]), p);
+  }
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<std::uint32_t> root(regions.size() + 1);
+  std::iota(root.begin(), root.end(), 0u);
+  auto find = [&](std::uint32_t x) {
+    while (root[x] != x) x = root[x] = root[root[x]];
+    return x;
+  };
+  bool any = false;
+  for (const auto& [mse_hint, p] : ranked) {
+    const std::uint32_t a = find(static_cast<std::uint32_t>(p >> 32));
+    const std::uint32_t b = find(static_cast<std::uint32_t>(p & 0xFFFFFFFFu));
+    if (a == b) continue;
+    PlaneAccumulator m = regions[a - 1];
+    m += regions[b - 1];
+    // Each part must fit the union's plane within ε on its own: the union MSE alone hardly moves
+    // when a small region joins a large one.
+    const PlaneFit fit = m.Fit();
+    if (!fit.valid) continue;
+    const double epsilon = epsilon_of(m);
+    if (!(MeanSquaredDistance(regions[a - 1], fit.plane) < epsilon) ||
+        !(MeanSquaredDistance(regions[b - 1], fit.plane) < epsilon))
+      continue;
+    regions[a - 1] = m;
+    root[b] = a;
+    any = true;
+  }
+  if (!any) return;
+  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
+  std::vector<PlaneAccumulator> kept;
+  for (std::uint32_t k = 1; k <= regions.size(); ++k)
+    if (find(k) == k) {
+      kept.push_back(regions[k - 1]);
+      new_id[k] = static_cast<std::uint32_t>(kept.size());
+    }
+  for (auto& l : labels)
+    if (is_plane(l)) l = new_id[find(l)];
+  regions = std::move(kept);
+}
+
+}  // namespace facet::detail
