@@ -21,7 +21,9 @@ include(FacetDependencies)
 include(FacetTargets)
 
 add_subdirectory(src)
-add_subdirectory(apps)
+if(NOT FACET_BUILD_FUZZERS)  # fuzz builds instrument the libraries for libFuzzer only
+  add_subdirectory(apps)
+endif()
 if(FACET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
