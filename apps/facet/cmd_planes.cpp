@@ -64,7 +64,8 @@ SegmentationResult Segment(const PointCloud& cloud, const PlanesOptions& o) {
     return GrowLargestPlanes(cloud, c);
   }
   if (o.method == "ransac-icp") {
-    if (o.delta || o.gamma) throw UsageError("planes: --delta and --gamma do not apply to --method ransac-icp");
+    if (o.delta || o.gamma)
+      throw UsageError("planes: --delta and --gamma do not apply to --method ransac-icp");
     RansacIcpConfig c;
     if (o.epsilon) c.epsilon_m = *o.epsilon;
     if (o.theta) c.min_points = *o.theta;
@@ -80,7 +81,10 @@ SegmentationResult Segment(const PointCloud& cloud, const PlanesOptions& o) {
 
 nlohmann::json PlaneJson(std::size_t id, const SegmentedPlane& p, bool full) {
   const Eigen::Vector3d& n = p.plane.normal;
-  nlohmann::json j = {{"id", id}, {"normal", {n.x(), n.y(), n.z()}}, {"d", p.plane.d}, {"points", p.point_count},
+  nlohmann::json j = {{"id", id},
+                      {"normal", {n.x(), n.y(), n.z()}},
+                      {"d", p.plane.d},
+                      {"points", p.point_count},
                       {"mse", p.mse}};
   if (full) {
     j["centroid"] = {p.centroid.x(), p.centroid.y(), p.centroid.z()};
@@ -96,7 +100,9 @@ nlohmann::json PlaneJson(std::size_t id, const SegmentedPlane& p, bool full) {
 nlohmann::json ResultJson(const SegmentationResult& r, double time_ms, bool full) {
   nlohmann::json planes = nlohmann::json::array();
   for (std::size_t k = 0; k < r.planes.size(); ++k) planes.push_back(PlaneJson(k + 1, r.planes[k], full));
-  return {{"planes", planes}, {"unexplained", r.unexplained_count}, {"time_ms", time_ms},
+  return {{"planes", planes},
+          {"unexplained", r.unexplained_count},
+          {"time_ms", time_ms},
           {"status", ToString(r.status)}};
 }
 
@@ -116,7 +122,8 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
     labelled.sensor_pose = cloud.sensor_pose;
     io::WritePcd(o.labels_out, labelled);
   }
-  if (!o.planes_out.empty()) io::WriteFileAtomically(o.planes_out, ResultJson(result, time_ms, true).dump(2) + "\n");
+  if (!o.planes_out.empty())
+    io::WriteFileAtomically(o.planes_out, ResultJson(result, time_ms, true).dump(2) + "\n");
   CommandOutput out;
   out.json = ResultJson(result, time_ms, false);
   std::ostringstream s;
@@ -135,7 +142,8 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
 }  // namespace
 
 void RegisterPlanes(CLI::App& app, Action& action) {
-  CLI::App* sub = app.add_subcommand("planes", "plane segmentation: planes (JSON) and per-point labels (PCD)");
+  CLI::App* sub =
+      app.add_subcommand("planes", "plane segmentation: planes (JSON) and per-point labels (PCD)");
   auto o = std::make_shared<PlanesOptions>();
   sub->add_option("IN", o->input, "point file (any format facet reads)")->required();
   sub->add_option("--method", o->method, "grow (seed 000), grow-largest (seed 001) or ransac-icp (seed 003)");
@@ -145,10 +153,12 @@ void RegisterPlanes(CLI::App& app, Action& action) {
                   "ransac-icp (default 0.03)");
   sub->add_option("--gamma", o->gamma, "γ [m]: max point-plane distance (grow methods; default 0.05)");
   sub->add_option("--theta", o->theta, "θ [points]: planes need more points (default 100; ransac-icp 50)");
-  sub->add_option("--noise", o->noise,
-                  "noise-aware thresholds from σ(range): none (default), tof, kinect, laser; replaces ε and γ");
+  sub->add_option(
+      "--noise", o->noise,
+      "noise-aware thresholds from σ(range): none (default), tof, kinect, laser; replaces ε and γ");
   sub->add_option("--seed", o->seed, "random seed (results are deterministic for a seed)");
-  sub->add_option("--labels-out", o->labels_out, "write x y z label (uint32, 0 = unexplained) as PCD, same layout as IN");
+  sub->add_option("--labels-out", o->labels_out,
+                  "write x y z label (uint32, 0 = unexplained) as PCD, same layout as IN");
   sub->add_option("-o,--output", o->planes_out, "write the planes (with centroid and covariance) as JSON");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunPlanes(*o); }; });

@@ -19,21 +19,23 @@ namespace {
 struct PointsAdaptor {
   const std::vector<Eigen::Vector3f>* points = nullptr;
   std::size_t kdtree_get_point_count() const { return points->size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][static_cast<Eigen::Index>(dim)]; }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const {
+    return (*points)[i][static_cast<Eigen::Index>(dim)];
+  }
   template <class Bbox>
   bool kdtree_get_bbox(Bbox&) const {
     return false;
   }
 };
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>, PointsAdaptor,
-                                                 3, std::uint32_t>;
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
+                                                 PointsAdaptor, 3, std::uint32_t>;
 
 }  // namespace
 
 struct KdTree::Impl {
-  std::vector<Eigen::Vector3f> points;       ///< valid points, compacted
-  std::vector<std::uint32_t> original;       ///< compacted index -> cloud index
+  std::vector<Eigen::Vector3f> points;  ///< valid points, compacted
+  std::vector<std::uint32_t> original;  ///< compacted index -> cloud index
   PointsAdaptor adaptor;
   std::unique_ptr<Tree> tree;
   // Scratch for knnSearch's output arrays is per call (queries stay const and thread-safe).
@@ -51,7 +53,8 @@ KdTree::KdTree(const PointCloud& cloud, const KdTreeConfig& config) : impl_(std:
     impl_->original.push_back(static_cast<std::uint32_t>(i));
   }
   impl_->adaptor.points = &impl_->points;
-  impl_->tree = std::make_unique<Tree>(3, impl_->adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(config.leaf_size));
+  impl_->tree =
+      std::make_unique<Tree>(3, impl_->adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(config.leaf_size));
 }
 
 KdTree::~KdTree() = default;

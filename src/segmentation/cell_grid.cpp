@@ -13,7 +13,8 @@ namespace facet::detail {
 namespace {
 
 // Fills `cell` and returns whether it is flat under `rule` (see the file comment).
-bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c, const GrowRule& rule, Cell& cell) {
+bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c, const GrowRule& rule,
+                 Cell& cell) {
   const auto& pts = cloud.points;
   const std::uint32_t w = cloud.width;
   const std::uint32_t s = grid.size();
@@ -46,7 +47,8 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
       const std::uint32_t bu = bit % s, bv = bit / s;
       bool linked = false;
       auto link = [&](bool inside, std::uint32_t nbit, std::uint32_t nidx) {
-        if (!linked && inside && ((mask >> nbit) & 1u) && (pts[nidx] - p).squaredNorm() < rule.delta_sq) linked = true;
+        if (!linked && inside && ((mask >> nbit) & 1u) && (pts[nidx] - p).squaredNorm() < rule.delta_sq)
+          linked = true;
       };
       link(bu > 0, bit - 1, i - 1);
       link(bv > 0 && bu > 0, bit - s - 1, i - w - 1);

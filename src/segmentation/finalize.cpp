@@ -12,7 +12,8 @@ std::optional<SegmentationStatus> PrepareLabels(const PointCloud& cloud, std::si
                                                 std::vector<std::uint32_t>& labels, std::size_t& valid) {
   valid = 0;
   if (cloud.empty()) return SegmentationStatus::kEmptyCloud;
-  if (cloud.size() >= kCellFlag) throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
+  if (cloud.size() >= kCellFlag)
+    throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
   labels.assign(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].allFinite())

@@ -6,8 +6,8 @@
 #include <string>
 
 #include "detail/finalize.hpp"
-#include "detail/neighborhoods.hpp"
 #include "detail/merge.hpp"
+#include "detail/neighborhoods.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
 
@@ -84,8 +84,10 @@ SegmentationResult GrowLargestPlanes(const PointCloud& cloud, const GrowLargestC
   std::size_t valid = 0;
   if (auto status = detail::PrepareLabels(cloud, config.thresholds.theta, labels, valid))
     return detail::EmptyResult(cloud, *status);
-  if (cloud.organized()) return Rounds(cloud, config, std::move(labels), detail::ImageNeighbors{cloud.width, cloud.height});
-  const auto table = detail::NeighborTable(cloud, config.max_neighbors, static_cast<float>(config.thresholds.delta_m));
+  if (cloud.organized())
+    return Rounds(cloud, config, std::move(labels), detail::ImageNeighbors{cloud.width, cloud.height});
+  const auto table =
+      detail::NeighborTable(cloud, config.max_neighbors, static_cast<float>(config.thresholds.delta_m));
   return Rounds(cloud, config, std::move(labels), detail::TableNeighbors{&table, config.max_neighbors});
 }
 

@@ -1,6 +1,6 @@
-#include "detail/neighborhoods.hpp"
 #include <Eigen/Eigenvalues>
 
+#include "detail/neighborhoods.hpp"
 #include "facet/search/kd_tree.hpp"
 
 namespace facet::detail {

@@ -15,7 +15,8 @@ namespace facet {
 
 void Validate(const RansacIcpConfig& c) {
   auto fail = [](const std::string& field, const std::string& rule, double value) {
-    throw std::invalid_argument("RansacIcpConfig." + field + " must be " + rule + ", got " + std::to_string(value));
+    throw std::invalid_argument("RansacIcpConfig." + field + " must be " + rule + ", got " +
+                                std::to_string(value));
   };
   if (!(c.epsilon_m > 0.0) || !std::isfinite(c.epsilon_m)) fail("epsilon_m", "finite and > 0", c.epsilon_m);
   if (c.min_points < 3) fail("min_points", ">= 3", static_cast<double>(c.min_points));
@@ -42,8 +43,8 @@ class Extractor {
     if (config.noise_aware) {  // ε per point, once
       tolerance_.assign(cloud.size(), 0.0f);
       for (std::uint32_t i : remaining_)
-        tolerance_[i] = static_cast<float>(config.epsilon_sigmas *
-                                           config.noise.Sigma((Point(i) - sensor_).norm()));
+        tolerance_[i] =
+            static_cast<float>(config.epsilon_sigmas * config.noise.Sigma((Point(i) - sensor_).norm()));
     }
   }
 
@@ -98,7 +99,8 @@ class Extractor {
       const std::int64_t u = seed % cloud_.width, v = seed / cloud_.width;
       for (std::int64_t dv = -s; dv <= s; dv += s)
         for (std::int64_t du = -s; du <= s; du += s) {
-          if ((du == 0 && dv == 0) || u + du < 0 || v + dv < 0 || u + du >= cloud_.width || v + dv >= cloud_.height)
+          if ((du == 0 && dv == 0) || u + du < 0 || v + dv < 0 || u + du >= cloud_.width ||
+              v + dv >= cloud_.height)
             continue;
           const auto j = static_cast<std::uint32_t>((v + dv) * cloud_.width + u + du);
           if (labels_[j] == 0) ring_.push_back(j);

@@ -76,7 +76,8 @@ bool RegionGrower::TryAdd(std::uint32_t j) {
     if (!(dist_sq < gamma * gamma)) return false;
     // ε test: the mean squared distance to any plane bounds the optimal plane's MSE from above,
     // so the O(1) bound decides whenever it is below ε; otherwise solve exactly.
-    const double epsilon = rule_.noise_aware ? rule_.k_epsilon_sq * (sigma_sq_sum_ + s2) / (n + 1.0) : rule_.epsilon;
+    const double epsilon =
+        rule_.noise_aware ? rule_.k_epsilon_sq * (sigma_sq_sum_ + s2) / (n + 1.0) : rule_.epsilon;
     const double bound = (sq_dist_sum_ + dist_sq) / (n + 1.0);
     if (!(bound < epsilon) && !(moments_.MseWith(p) < epsilon)) return false;
   }
@@ -138,7 +139,8 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
       const std::uint32_t bu = bit % s, bv = bit / s;
       bool linked = false;
       auto link = [&](bool inside, std::uint32_t nbit, std::uint32_t q) {
-        if (!linked && inside && ((mask >> nbit) & 1u) && (points_[q] - p).squaredNorm() < rule_.delta_sq) linked = true;
+        if (!linked && inside && ((mask >> nbit) & 1u) && (points_[q] - p).squaredNorm() < rule_.delta_sq)
+          linked = true;
       };
       link(bu > 0, bit - 1, i - 1);
       if (bv > 0) {
@@ -161,7 +163,8 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
     cells_.ForEachBorderPixel(c, [&](std::uint32_t b) {
       if (touches || !((mask >> cells_.BitOf(b)) & 1u)) return;
       cells_.ForEachImageNeighbor(b, [&](std::uint32_t q) {
-        if (!touches && state_[q].member == stamp_ && (points_[q] - points_[b]).squaredNorm() < rule_.delta_sq)
+        if (!touches && state_[q].member == stamp_ &&
+            (points_[q] - points_[b]).squaredNorm() < rule_.delta_sq)
           touches = true;
       });
     });
@@ -169,8 +172,10 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
   if (!touches) return 0;
   const double nc = static_cast<double>(sub.count());
   const double total = static_cast<double>(moments_.count()) + nc;
-  const double sigma_sq = rule_.noise_aware ? cell.sigma_sq_sum * nc / static_cast<double>(cell.moments.count()) : 0.0;
-  const double epsilon = rule_.noise_aware ? rule_.k_epsilon_sq * (sigma_sq_sum_ + sigma_sq) / total : rule_.epsilon;
+  const double sigma_sq =
+      rule_.noise_aware ? cell.sigma_sq_sum * nc / static_cast<double>(cell.moments.count()) : 0.0;
+  const double epsilon =
+      rule_.noise_aware ? rule_.k_epsilon_sq * (sigma_sq_sum_ + sigma_sq) / total : rule_.epsilon;
   if (!((sq_dist_sum_ + sq_dist) / total < epsilon)) {
     PlaneAccumulator merged = moments_;
     merged += sub;

@@ -10,9 +10,9 @@
 
 #include "detail/finalize.hpp"
 #include "detail/merge.hpp"
+#include "detail/neighborhoods.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
-#include "detail/neighborhoods.hpp"
 #include "facet/search/kd_tree.hpp"
 
 namespace facet {
@@ -28,7 +28,8 @@ void Validate(const GrowThresholds& t) {
   RequirePositive(t.delta_m, "GrowThresholds.delta_m");
   RequirePositive(t.epsilon_m2, "GrowThresholds.epsilon_m2");
   RequirePositive(t.gamma_m, "GrowThresholds.gamma_m");
-  if (t.theta < 2) throw std::invalid_argument("GrowThresholds.theta must be >= 2, got " + std::to_string(t.theta));
+  if (t.theta < 2)
+    throw std::invalid_argument("GrowThresholds.theta must be >= 2, got " + std::to_string(t.theta));
   RequirePositive(t.gamma_sigmas, "GrowThresholds.gamma_sigmas");
   RequirePositive(t.epsilon_sigmas, "GrowThresholds.epsilon_sigmas");
   if (!(t.refit_fraction >= 0.0) || !std::isfinite(t.refit_fraction))
@@ -51,10 +52,10 @@ namespace {
 
 /// The outer loop: seeds in random order; grown regions of more than θ points are committed.
 template <class ForEachNeighbor>
-SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config, std::vector<std::uint32_t>&& labels,
-                           ForEachNeighbor&& for_each_neighbor) {
-  const detail::GrowRule rule =
-      detail::GrowRule::From(config.thresholds, config.share_intersection_points, detail::SensorOrigin(cloud));
+SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
+                           std::vector<std::uint32_t>&& labels, ForEachNeighbor&& for_each_neighbor) {
+  const detail::GrowRule rule = detail::GrowRule::From(config.thresholds, config.share_intersection_points,
+                                                       detail::SensorOrigin(cloud));
   const detail::CellGrid cells(cloud, cloud.organized() ? config.cell_size_px : 0, rule);
   detail::RegionGrower grower(cloud.points, labels, rule, cells);
   std::vector<std::uint8_t> tried(cloud.size(), 0);  // seeds of dissolved regions are not retried

@@ -6,12 +6,18 @@ namespace facet {
 
 std::string ToString(SegmentationStatus status) {
   switch (status) {
-    case SegmentationStatus::kOk: return "ok";
-    case SegmentationStatus::kEmptyCloud: return "empty_cloud";
-    case SegmentationStatus::kNoValidPoints: return "no_valid_points";
-    case SegmentationStatus::kTooFewPoints: return "too_few_points";
-    case SegmentationStatus::kDegenerate: return "degenerate";
-    case SegmentationStatus::kNoPlaneFound: return "no_plane_found";
+    case SegmentationStatus::kOk:
+      return "ok";
+    case SegmentationStatus::kEmptyCloud:
+      return "empty_cloud";
+    case SegmentationStatus::kNoValidPoints:
+      return "no_valid_points";
+    case SegmentationStatus::kTooFewPoints:
+      return "too_few_points";
+    case SegmentationStatus::kDegenerate:
+      return "degenerate";
+    case SegmentationStatus::kNoPlaneFound:
+      return "no_plane_found";
   }
   return "unknown";
 }

@@ -61,8 +61,8 @@ TEST(KdTree, RadiusMatchesBruteForce) {
     const Eigen::Vector3f q(u(rng), u(rng), u(rng));
     const float r = 0.05f + 0.004f * static_cast<float>(trial);
     const std::vector<float> all = BruteDistances(cloud, q);
-    const auto expected = static_cast<std::size_t>(
-        std::upper_bound(all.begin(), all.end(), r * r) - all.begin());
+    const auto expected =
+        static_cast<std::size_t>(std::upper_bound(all.begin(), all.end(), r * r) - all.begin());
     const auto found = tree.Radius(q, r);
     ASSERT_EQ(found.size(), expected) << "radius " << r;
     for (std::size_t i = 0; i < found.size(); ++i) {

@@ -32,7 +32,8 @@ void ExpectEmpty(const PointCloud& cloud, SegmentationStatus status) {
   }
 }
 
-PointCloud Grid(std::uint32_t w, std::uint32_t h, const std::function<Eigen::Vector3f(std::uint32_t, std::uint32_t)>& f) {
+PointCloud Grid(std::uint32_t w, std::uint32_t h,
+                const std::function<Eigen::Vector3f(std::uint32_t, std::uint32_t)>& f) {
   PointCloud c = PointCloud::Organized(w, h);
   for (std::uint32_t v = 0; v < h; ++v)
     for (std::uint32_t u = 0; u < w; ++u) c.points[c.Index(u, v)] = f(u, v);
@@ -41,10 +42,16 @@ PointCloud Grid(std::uint32_t w, std::uint32_t h, const std::function<Eigen::Vec
 
 TEST(SegmentationBadInput, EmptyCloud) { ExpectEmpty(PointCloud{}, SegmentationStatus::kEmptyCloud); }
 
-TEST(SegmentationBadInput, AllNan) { ExpectEmpty(PointCloud::Organized(40, 30), SegmentationStatus::kNoValidPoints); }
+TEST(SegmentationBadInput, AllNan) {
+  ExpectEmpty(PointCloud::Organized(40, 30), SegmentationStatus::kNoValidPoints);
+}
 
 TEST(SegmentationBadInput, FewerPointsThanTheta) {
-  ExpectEmpty(Grid(7, 7, [](std::uint32_t u, std::uint32_t v) { return Eigen::Vector3f(0.01f * static_cast<float>(u), 0.01f * static_cast<float>(v), 1.0f); }),
+  ExpectEmpty(Grid(7, 7,
+                   [](std::uint32_t u, std::uint32_t v) {
+                     return Eigen::Vector3f(0.01f * static_cast<float>(u), 0.01f * static_cast<float>(v),
+                                            1.0f);
+                   }),
               SegmentationStatus::kTooFewPoints);
 }
 

@@ -53,7 +53,8 @@ void CheckFrame(const std::filesystem::path& path) {
     if (r.labels[i] == best) ++object_on_table[cloud.labels[i] / 10];
   }
   for (const auto& [k, n] : object)
-    EXPECT_LE(static_cast<double>(object_on_table[k]) / static_cast<double>(n), 0.25) << "object " << k << " merged";
+    EXPECT_LE(static_cast<double>(object_on_table[k]) / static_cast<double>(n), 0.25)
+        << "object " << k << " merged";
 }
 
 TEST(MosdKinectFrames, TableFoundAndObjectsKeptApart) {

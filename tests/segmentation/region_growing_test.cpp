@@ -16,7 +16,8 @@ using testing::RoomWithBox;
 
 constexpr double kHfov = 1.0;  // ~57°
 
-void ExpectAllPlanesFound(const testing::SyntheticFrame& frame, const SegmentationResult& r, std::size_t theta) {
+void ExpectAllPlanesFound(const testing::SyntheticFrame& frame, const SegmentationResult& r,
+                          std::size_t theta) {
   ASSERT_EQ(r.status, SegmentationStatus::kOk) << ToString(r.status);
   const auto overlaps = BestOverlaps(frame.truth, r, theta + 1);
   ASSERT_FALSE(overlaps.empty());

@@ -33,8 +33,8 @@ std::vector<std::uint32_t> Truth(const PointCloud& cloud) {
   return t;
 }
 
-void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_world_camera, std::size_t min_points,
-           bool with_ransac, bool with_kinect = true) {
+void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_world_camera,
+           std::size_t min_points, bool with_ransac, bool with_kinect = true) {
   const sensor::RayCaster caster(scene);
   for (const Case& c : Sensors()) {
     if (!with_kinect && std::string(c.sensor) == "kinect") continue;
@@ -59,8 +59,8 @@ void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_wo
 
 TEST(SimulatedScenes, ThreeWallsEverySensor) {
   const sensor::ThreeWallsConfig config;
-  Check("three-walls", sensor::MakeThreeWalls(config), sensor::CameraPose(sensor::ThreeWallsPath(config, 1)[0]), 101,
-        false);
+  Check("three-walls", sensor::MakeThreeWalls(config),
+        sensor::CameraPose(sensor::ThreeWallsPath(config, 1)[0]), 101, false);
 }
 
 TEST(SimulatedScenes, RoomEverySensor) {

@@ -6,9 +6,9 @@
 
 namespace facet::testing {
 
-SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::uint32_t height, double hfov_rad,
-                      const RangeNoiseModel& noise, double outlier_fraction, double dropout_fraction,
-                      std::uint64_t seed) {
+SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::uint32_t height,
+                      double hfov_rad, const RangeNoiseModel& noise, double outlier_fraction,
+                      double dropout_fraction, std::uint64_t seed) {
   SyntheticFrame f;
   f.cloud = PointCloud::Organized(width, height);
   f.truth.assign(f.cloud.size(), 0);
@@ -18,8 +18,9 @@ SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::
   const double focal = 0.5 * width / std::tan(0.5 * hfov_rad);
   for (std::uint32_t v = 0; v < height; ++v) {
     for (std::uint32_t u = 0; u < width; ++u) {
-      const Eigen::Vector3d ray = Eigen::Vector3d((u + 0.5 - 0.5 * width) / focal, (v + 0.5 - 0.5 * height) / focal, 1.0)
-                                      .normalized();
+      const Eigen::Vector3d ray =
+          Eigen::Vector3d((u + 0.5 - 0.5 * width) / focal, (v + 0.5 - 0.5 * height) / focal, 1.0)
+              .normalized();
       double best = std::numeric_limits<double>::infinity();
       std::uint32_t label = 0;
       for (std::size_t k = 0; k < rects.size(); ++k) {
@@ -56,11 +57,11 @@ SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::
 
 std::vector<Rect> RoomWithBox(double scale) {
   std::vector<Rect> rects;
-  rects.push_back({2, 4.0, {-3.0, -2.0}, {3.0, 1.2}});    // back wall z = 4 (x, y)
-  rects.push_back({0, -1.6, {-2.0, 0.0}, {1.2, 4.0}});    // left wall x = -1.6 (y, z)
-  rects.push_back({1, 1.2, {-3.0, 0.0}, {3.0, 4.0}});     // floor y = 1.2 (x, z)
-  rects.push_back({2, 3.0, {0.1, 0.6}, {0.9, 1.2}});      // box front z = 3 (x, y)
-  rects.push_back({1, 0.6, {0.1, 3.0}, {0.9, 3.6}});      // box top y = 0.6 (x, z)
+  rects.push_back({2, 4.0, {-3.0, -2.0}, {3.0, 1.2}});  // back wall z = 4 (x, y)
+  rects.push_back({0, -1.6, {-2.0, 0.0}, {1.2, 4.0}});  // left wall x = -1.6 (y, z)
+  rects.push_back({1, 1.2, {-3.0, 0.0}, {3.0, 4.0}});   // floor y = 1.2 (x, z)
+  rects.push_back({2, 3.0, {0.1, 0.6}, {0.9, 1.2}});    // box front z = 3 (x, y)
+  rects.push_back({1, 0.6, {0.1, 3.0}, {0.9, 3.6}});    // box top y = 0.6 (x, z)
   for (Rect& r : rects) {
     r.value *= scale;
     for (int k = 0; k < 2; ++k) {

@@ -26,9 +26,9 @@ struct SyntheticFrame {
 /// Pinhole camera at the origin looking along +z (x right, y down), horizontal field of view
 /// `hfov_rad`; range noise σ(r) along the ray, `outlier_fraction` of the pixels replaced by
 /// uniform random depths, `dropout_fraction` set to NaN.
-SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::uint32_t height, double hfov_rad,
-                      const RangeNoiseModel& noise, double outlier_fraction, double dropout_fraction,
-                      std::uint64_t seed);
+SyntheticFrame Render(const std::vector<Rect>& rects, std::uint32_t width, std::uint32_t height,
+                      double hfov_rad, const RangeNoiseModel& noise, double outlier_fraction,
+                      double dropout_fraction, std::uint64_t seed);
 
 /// A room corner: back wall (at 4 m·scale), left wall, floor, and a box (front face and top).
 std::vector<Rect> RoomWithBox(double scale = 1.0);

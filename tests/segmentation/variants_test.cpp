@@ -22,7 +22,8 @@ void ExpectAllFound(const testing::SyntheticFrame& frame, const SegmentationResu
   ASSERT_EQ(r.status, SegmentationStatus::kOk) << ToString(r.status);
   const auto overlaps = BestOverlaps(frame.truth, r, min_points);
   ASSERT_FALSE(overlaps.empty());
-  for (std::size_t k = 0; k < overlaps.size(); ++k) EXPECT_GE(overlaps[k], min_overlap) << "truth plane #" << k;
+  for (std::size_t k = 0; k < overlaps.size(); ++k)
+    EXPECT_GE(overlaps[k], min_overlap) << "truth plane #" << k;
 }
 
 TEST(GrowLargestPlanes, FindsEveryPlaneOfNoisyRoom) {
@@ -64,7 +65,8 @@ TEST(ExtractPlanesRansacIcp, DeterministicForAGivenSeed) {
   const auto frame = Room(15);
   RansacIcpConfig config;
   config.seed = 9;
-  EXPECT_EQ(ExtractPlanesRansacIcp(frame.cloud, config).labels, ExtractPlanesRansacIcp(frame.cloud, config).labels);
+  EXPECT_EQ(ExtractPlanesRansacIcp(frame.cloud, config).labels,
+            ExtractPlanesRansacIcp(frame.cloud, config).labels);
 }
 
 TEST(GrowRegionsUnorganized, FindsEveryPlaneOfShuffledRoom) {

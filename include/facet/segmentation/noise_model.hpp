@@ -5,9 +5,9 @@
 namespace facet {
 
 struct RangeNoiseModel {
-  double a_m = 0.004;       ///< a [m], >= 0: constant term
-  double b = 0.002;         ///< b [m/m], >= 0: linear term
-  double c_per_m = 0.0;     ///< c [1/m], >= 0: quadratic term
+  double a_m = 0.004;    ///< a [m], >= 0: constant term
+  double b = 0.002;      ///< b [m/m], >= 0: linear term
+  double c_per_m = 0.0;  ///< c [1/m], >= 0: quadratic term
 
   /// σ(r) [m] for a range r [m] (r < 0 is treated as 0).
   double Sigma(double range_m) const {

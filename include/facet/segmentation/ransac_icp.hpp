@@ -17,16 +17,16 @@
 namespace facet {
 
 struct RansacIcpConfig {
-  double epsilon_m = 0.03;           ///< ε [m], > 0: max point-to-plane distance (eq. 2), fixed mode
-  std::size_t min_points = 50;       ///< the limit [points], >= 3: planes need more points than this
-  std::size_t icp_iterations = 10;   ///< [-], >= 1: max fit / collect rounds of the refinement
-  std::size_t neighbors = 8;         ///< [points], 2..64: unorganized clouds, the seed's kd-tree neighbours
-  std::uint32_t pixel_step = 2;      ///< [px], 1..16: organized clouds, neighbours sit this far away
-  double min_local_support = 0.5;    ///< [-], [0, 1]: share of the seed's neighbours within ε
-  bool noise_aware = false;          ///< ε(p) = epsilon_sigmas·σ(r(p)) instead of epsilon_m
+  double epsilon_m = 0.03;          ///< ε [m], > 0: max point-to-plane distance (eq. 2), fixed mode
+  std::size_t min_points = 50;      ///< the limit [points], >= 3: planes need more points than this
+  std::size_t icp_iterations = 10;  ///< [-], >= 1: max fit / collect rounds of the refinement
+  std::size_t neighbors = 8;        ///< [points], 2..64: unorganized clouds, the seed's kd-tree neighbours
+  std::uint32_t pixel_step = 2;     ///< [px], 1..16: organized clouds, neighbours sit this far away
+  double min_local_support = 0.5;   ///< [-], [0, 1]: share of the seed's neighbours within ε
+  bool noise_aware = false;         ///< ε(p) = epsilon_sigmas·σ(r(p)) instead of epsilon_m
   RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
-  double epsilon_sigmas = 3.0;       ///< k [-], > 0
-  std::uint64_t seed = 0;            ///< seeds the order in which points are tested
+  double epsilon_sigmas = 3.0;                              ///< k [-], > 0
+  std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const RansacIcpConfig& config);

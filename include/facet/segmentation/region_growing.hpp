@@ -22,17 +22,17 @@ namespace facet {
 
 /// The acceptance thresholds of seed 000 (defaults: its SR-3000 values) and the noise-aware mode.
 struct GrowThresholds {
-  double delta_m = 0.1;        ///< δ [m], > 0: max distance of a candidate to the region point proposing it
-  double epsilon_m2 = 0.001;   ///< ε [m²], > 0: max plane MSE of R ∪ {p'} (fixed mode)
-  double gamma_m = 0.05;       ///< γ [m], > 0: max distance of p' to the region's plane (fixed mode)
-  std::size_t theta = 100;     ///< θ [points], >= 2: only regions of more than θ points are kept
+  double delta_m = 0.1;       ///< δ [m], > 0: max distance of a candidate to the region point proposing it
+  double epsilon_m2 = 0.001;  ///< ε [m²], > 0: max plane MSE of R ∪ {p'} (fixed mode)
+  double gamma_m = 0.05;      ///< γ [m], > 0: max distance of p' to the region's plane (fixed mode)
+  std::size_t theta = 100;    ///< θ [points], >= 2: only regions of more than θ points are kept
   /// Noise-aware mode: γ(p') = gamma_sigmas·σ(r(p')) and ε(R) = epsilon_sigmas²·mean σ²(r) over
   /// R ∪ {p'}, with r the distance to the sensor origin; gamma_m and epsilon_m2 are then unused.
   bool noise_aware = false;
   RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
-  double gamma_sigmas = 3.0;    ///< k_γ [-], > 0
-  double epsilon_sigmas = 2.0;  ///< k_ε [-], > 0
-  double refit_fraction = 0.05; ///< [-], >= 0: refit the plane after the region grew by this fraction
+  double gamma_sigmas = 3.0;                                ///< k_γ [-], > 0
+  double epsilon_sigmas = 2.0;                              ///< k_ε [-], > 0
+  double refit_fraction = 0.05;  ///< [-], >= 0: refit the plane after the region grew by this fraction
 };
 void Validate(const GrowThresholds& thresholds);
 
@@ -54,7 +54,7 @@ struct GrowConfig {
   /// surface cut apart by an object in front, or split where it curves slightly). Not applied
   /// with share_intersection_points.
   bool merge_coplanar = true;
-  std::uint64_t seed = 0;                  ///< seeds the random choice of start points
+  std::uint64_t seed = 0;  ///< seeds the random choice of start points
   SeedOrder seed_order = SeedOrder::kFlattestFirst;
   /// Organized clouds only: side of the cells of the planarity pre-pass [px], 0 or 2..8. A cell is
   /// "flat" when at least half its pixels are inliers (valid, within γ of the cell's plane,
@@ -64,7 +64,7 @@ struct GrowConfig {
   std::uint32_t cell_size_px = 8;
   /// Unorganized clouds only: candidates of a point are its k nearest neighbours (kd-tree) that
   /// lie within δ; a large k gives the radius-δ neighbourhood.
-  std::size_t max_neighbors = 8;           ///< k [points], 1..64
+  std::size_t max_neighbors = 8;  ///< k [points], 1..64
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const GrowConfig& config);

@@ -13,10 +13,10 @@ namespace facet {
 
 /// One extracted plane.
 struct SegmentedPlane {
-  Plane plane;                   ///< n·p + d = 0, normal turned towards the sensor origin
+  Plane plane;  ///< n·p + d = 0, normal turned towards the sensor origin
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< [m]
-  std::size_t point_count = 0;   ///< points labelled with this plane
-  double mse = 0.0;              ///< [m²] mean squared point-to-plane distance (λ1)
+  std::size_t point_count = 0;                         ///< points labelled with this plane
+  double mse = 0.0;                                    ///< [m²] mean squared point-to-plane distance (λ1)
   /// In-plane principal axes (unit, ⟂ normal): axis_major along the largest spread.
   Eigen::Vector3d axis_minor = Eigen::Vector3d::UnitX();
   Eigen::Vector3d axis_major = Eigen::Vector3d::UnitY();
@@ -27,12 +27,12 @@ struct SegmentedPlane {
 };
 
 enum class SegmentationStatus : std::uint8_t {
-  kOk,              ///< ran normally (planes may still be empty: kNoPlaneFound is then set)
-  kEmptyCloud,      ///< the cloud has no points
-  kNoValidPoints,   ///< every point is NaN / infinite
-  kTooFewPoints,    ///< at most θ valid points: no region can exceed θ
-  kDegenerate,      ///< the valid points are identical or collinear: no plane is defined
-  kNoPlaneFound,    ///< valid input, but no region of more than θ points
+  kOk,             ///< ran normally (planes may still be empty: kNoPlaneFound is then set)
+  kEmptyCloud,     ///< the cloud has no points
+  kNoValidPoints,  ///< every point is NaN / infinite
+  kTooFewPoints,   ///< at most θ valid points: no region can exceed θ
+  kDegenerate,     ///< the valid points are identical or collinear: no plane is defined
+  kNoPlaneFound,   ///< valid input, but no region of more than θ points
 };
 /// "ok", "empty_cloud", "no_valid_points", "too_few_points", "degenerate", "no_plane_found".
 std::string ToString(SegmentationStatus status);
@@ -44,10 +44,10 @@ struct SharedPoint {
 };
 
 struct SegmentationResult {
-  std::vector<SegmentedPlane> planes;   ///< plane id k (1-based) is planes[k-1]; largest first
-  std::vector<std::uint32_t> labels;    ///< one per cloud point: 0 = unexplained or invalid, else plane id
-  std::vector<SharedPoint> shared;      ///< extra memberships (empty unless enabled)
-  std::size_t unexplained_count = 0;    ///< valid points with label 0
+  std::vector<SegmentedPlane> planes;  ///< plane id k (1-based) is planes[k-1]; largest first
+  std::vector<std::uint32_t> labels;   ///< one per cloud point: 0 = unexplained or invalid, else plane id
+  std::vector<SharedPoint> shared;     ///< extra memberships (empty unless enabled)
+  std::size_t unexplained_count = 0;   ///< valid points with label 0
   SegmentationStatus status = SegmentationStatus::kOk;
 };
 

@@ -76,10 +76,14 @@ class CellGrid {
   std::uint32_t Across(std::uint32_t c, int side) const {
     const std::uint32_t cu = c % cols_, cv = c / cols_;
     switch (side) {
-      case 0: return cu > 0 ? c - 1 : kNoCell;
-      case 1: return cu + 1 < cols_ ? c + 1 : kNoCell;
-      case 2: return cv > 0 ? c - cols_ : kNoCell;
-      default: return cv + 1 < rows_ ? c + cols_ : kNoCell;
+      case 0:
+        return cu > 0 ? c - 1 : kNoCell;
+      case 1:
+        return cu + 1 < cols_ ? c + 1 : kNoCell;
+      case 2:
+        return cv > 0 ? c - cols_ : kNoCell;
+      default:
+        return cv + 1 < rows_ ? c + cols_ : kNoCell;
     }
   }
   /// Calls f(a, b, a_bit, b_inlier) for each pixel a of cell c on side s and its 4-neighbour b
@@ -94,13 +98,15 @@ class CellGrid {
       const std::uint32_t ub = side == 0 ? u0 - 1 : u1;
       const std::uint32_t ub0 = (ub / size_) * size_;
       for (std::uint32_t v = v0; v < v1; ++v)
-        f(v * width_ + u, v * width_ + ub, (v - v0) * size_ + (u - u0), IsInlier(c2, (v - v0) * size_ + (ub - ub0)));
+        f(v * width_ + u, v * width_ + ub, (v - v0) * size_ + (u - u0),
+          IsInlier(c2, (v - v0) * size_ + (ub - ub0)));
     } else {
       const std::uint32_t v = side == 2 ? v0 : v1 - 1;
       const std::uint32_t vb = side == 2 ? v0 - 1 : v1;
       const std::uint32_t vb0 = (vb / size_) * size_;
       for (std::uint32_t u = u0; u < u1; ++u)
-        f(v * width_ + u, vb * width_ + u, (v - v0) * size_ + (u - u0), IsInlier(c2, (vb - vb0) * size_ + (u - u0)));
+        f(v * width_ + u, vb * width_ + u, (v - v0) * size_ + (u - u0),
+          IsInlier(c2, (vb - vb0) * size_ + (u - u0)));
     }
   }
   /// Calls f(q) for each 8-neighbour q of `pixel` in the image.
@@ -111,7 +117,8 @@ class CellGrid {
       if ((dv < 0 && v == 0) || (dv > 0 && v + 1 >= height_)) continue;
       for (int du = -1; du <= 1; ++du) {
         if ((du == 0 && dv == 0) || (du < 0 && u == 0) || (du > 0 && u + 1 >= width_)) continue;
-        f(static_cast<std::uint32_t>(static_cast<std::int64_t>(pixel) + dv * static_cast<std::int64_t>(width_) + du));
+        f(static_cast<std::uint32_t>(static_cast<std::int64_t>(pixel) +
+                                     dv * static_cast<std::int64_t>(width_) + du));
       }
     }
   }

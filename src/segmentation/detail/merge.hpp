@@ -23,7 +23,8 @@ inline double MeanSquaredDistance(const PlaneAccumulator& m, const Plane& plane)
 
 template <class ForEachNeighbor>
 void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
-                          std::vector<PlaneAccumulator>& regions, const GrowRule& rule, ForEachNeighbor&& neighbors) {
+                          std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
+                          ForEachNeighbor&& neighbors) {
   if (regions.size() < 2) return;
   auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
   // Every pair: parts of one surface may be cut apart in the image by an object in front.

@@ -7,14 +7,15 @@
 #include <cstdint>
 #include <vector>
 
-#include "region_grower.hpp"
 #include "facet/core/plane_accumulator.hpp"
+#include "region_grower.hpp"
 
 namespace facet::detail {
 
 template <class ForEachNeighbor>
 void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
-                      std::vector<PlaneAccumulator>& regions, const GrowRule& rule, ForEachNeighbor&& neighbors) {
+                      std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
+                      ForEachNeighbor&& neighbors) {
   if (regions.size() < 2) return;
   std::vector<Plane> planes(regions.size() + 1);
   for (std::size_t k = 0; k < regions.size(); ++k) planes[k + 1] = regions[k].Fit().plane;

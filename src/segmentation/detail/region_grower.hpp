@@ -22,15 +22,15 @@ inline constexpr std::uint32_t kInvalidLabel = 0xFFFFFFFFu;
 
 /// Thresholds resolved for one run.
 struct GrowRule {
-  float delta_sq = 0.0f;     ///< δ² [m²]
-  double epsilon = 0.0;      ///< ε [m²] (fixed mode)
-  double gamma = 0.0;        ///< γ [m] (fixed mode)
+  float delta_sq = 0.0f;  ///< δ² [m²]
+  double epsilon = 0.0;   ///< ε [m²] (fixed mode)
+  double gamma = 0.0;     ///< γ [m] (fixed mode)
   bool noise_aware = false;
   RangeNoiseModel noise;
   double k_gamma = 0.0;
   double k_epsilon_sq = 0.0;
   double refit_fraction = 0.0;
-  bool share = false;        ///< committed points may join again
+  bool share = false;  ///< committed points may join again
   Eigen::Vector3d sensor = Eigen::Vector3d::Zero();
 
   static GrowRule From(const GrowThresholds& t, bool share, const Eigen::Vector3d& sensor_origin);
@@ -48,8 +48,8 @@ class RegionGrower {
  public:
   /// `labels`: 0 = free, kInvalidLabel = NaN, else the id of a committed plane. `cells` may be
   /// disabled. Both must outlive the grower.
-  RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels, const GrowRule& rule,
-               const CellGrid& cells);
+  RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+               const GrowRule& rule, const CellGrid& cells);
 
   /// Grows one region from `seed`; `for_each_neighbor(i, f)` calls f(j) for each neighbour j of i.
   /// Afterwards members() lists the region (seed first), moments() holds its sums.
@@ -181,9 +181,11 @@ class RegionGrower {
       if (c2 == CellGrid::kNoCell || cell_state_[c2].joined == stamp_) continue;
       if (Free(c2) && cell_state_[c2].tried != stamp_) {
         float best = rule_.delta_sq;
-        cells_.ForEachSidePair(c, side, [&](std::uint32_t a, std::uint32_t b, std::uint32_t a_bit, bool b_in) {
-          if (b_in && ((mask >> a_bit) & 1u)) best = std::min(best, (points_[a] - points_[b]).squaredNorm());
-        });
+        cells_.ForEachSidePair(c, side,
+                               [&](std::uint32_t a, std::uint32_t b, std::uint32_t a_bit, bool b_in) {
+                                 if (b_in && ((mask >> a_bit) & 1u))
+                                   best = std::min(best, (points_[a] - points_[b]).squaredNorm());
+                               });
         if (best < rule_.delta_sq) Push(best, c2 | kCellFlag);
         cells_.ForEachSidePair(c, side, [&](std::uint32_t, std::uint32_t b, std::uint32_t, bool b_in) {
           if (!b_in) PushFromMembers(b, for_each_neighbor);  // the side cell's outliers
