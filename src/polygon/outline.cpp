@@ -117,11 +117,12 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
     if (l > k_max)
       throw std::invalid_argument("ExtractOutlines: label " + std::to_string(l) + " of point " + std::to_string(i) +
                                   " exceeds the " + std::to_string(k_max) + " planes");
-    if (!cloud.IsValid(i)) continue;
+    const Eigen::Vector3f& pf = cloud.points[i];
+    if (!std::isfinite(pf.x() + pf.y() + pf.z())) continue;  // NaN or ±inf in any coordinate
     ++count[l];
     if (!plane_ok[l]) continue;
     usable[i] = l;
-    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    const Eigen::Vector3d p = pf.cast<double>();
     const double e = planes[l - 1].SignedDistance(p);
     sum2[l] += e * e;
   }
