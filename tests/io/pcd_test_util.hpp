@@ -87,13 +87,21 @@ inline PointCloud RichCloud(bool organized, unsigned seed = 7) {
     c.time[i] = u(rng) * 1e-4f;
   }
   c.labels[0] = 0xFFFFFFFFu;
-  auto& plane = c.AddExtra("plane_id", FieldType::kUInt32);
-  auto& object = c.AddExtra("object_id", FieldType::kInt16);
-  auto& cls = c.AddExtra("class", FieldType::kUInt8);
-  auto& sgn = c.AddExtra("offset", FieldType::kInt8, 2);
-  auto& wide = c.AddExtra("wide", FieldType::kInt32);
-  auto& curv = c.AddExtra("curvature", FieldType::kFloat32);
-  auto& hist = c.AddExtra("hist", FieldType::kFloat64, 3);
+  // AddExtra may reallocate `extra`: add every field first, then take references.
+  c.AddExtra("plane_id", FieldType::kUInt32);
+  c.AddExtra("object_id", FieldType::kInt16);
+  c.AddExtra("class", FieldType::kUInt8);
+  c.AddExtra("offset", FieldType::kInt8, 2);
+  c.AddExtra("wide", FieldType::kInt32);
+  c.AddExtra("curvature", FieldType::kFloat32);
+  c.AddExtra("hist", FieldType::kFloat64, 3);
+  auto& plane = *c.FindExtra("plane_id");
+  auto& object = *c.FindExtra("object_id");
+  auto& cls = *c.FindExtra("class");
+  auto& sgn = *c.FindExtra("offset");
+  auto& wide = *c.FindExtra("wide");
+  auto& curv = *c.FindExtra("curvature");
+  auto& hist = *c.FindExtra("hist");
   for (std::size_t i = 0; i < n; ++i) {
     plane.values[i] = static_cast<double>(rng());
     object.values[i] = static_cast<double>(static_cast<int>(rng() % 65536) - 32768);
