@@ -17,6 +17,7 @@ struct ModelOptions {
   std::string input, output, polygons_path;
   std::string outline = "concave";
   std::string surface = "polygons";
+  double simplify_px = polygon::OutlineConfig{}.simplify_pixels;
   bool merge = false;
   bool json = false;
 };
@@ -58,6 +59,7 @@ CommandOutput RunModel(const ModelOptions& o) {
   }
   polygon::OutlineConfig outline;
   outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
+  outline.simplify_pixels = o.simplify_px;
   const polygon::OutlineResult outlines = polygon::ExtractOutlines(cloud, labels, planes, outline);
   const std::vector<polygon::PlanarPolygon> polygons = outlines.AllPolygons();
   polygon::ModelMeshConfig mesh_config;
@@ -70,7 +72,11 @@ CommandOutput RunModel(const ModelOptions& o) {
   if (!o.polygons_path.empty()) polygon::WritePolygonsJson(o.polygons_path, polygons);
 
   std::map<std::string, std::size_t> statuses;
-  for (const polygon::RegionOutline& r : outlines.regions) ++statuses[polygon::ToString(r.status)];
+  std::size_t fallbacks = 0;
+  for (const polygon::RegionOutline& r : outlines.regions) {
+    ++statuses[polygon::ToString(r.status)];
+    fallbacks += r.used_grid_fallback ? 1 : 0;
+  }
   CommandOutput out;
   out.json = {{"input", o.input},
               {"output", o.output},
@@ -90,6 +96,7 @@ CommandOutput RunModel(const ModelOptions& o) {
               {"mean_error_m", s.mean_distance_m},
               {"max_error_m", s.max_distance_m},
               {"region_status", statuses},
+              {"grid_fallbacks", fallbacks},
               {"segmentation_ms", segmentation_ms},
               {"polygon_ms", polygon_ms},
               {"time_ms", time_ms}};
@@ -117,6 +124,8 @@ void RegisterModel(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"concave", "convex"}));
   sub->add_option("--surface", o->surface, "polygons (default: triangulated outlines) or quadtree (seed 003)")
       ->check(CLI::IsMember({"polygons", "quadtree"}));
+  sub->add_option("--simplify-px", o->simplify_px, "Douglas-Peucker tolerance of the outlines [px or grid cells] (default 1)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", o->merge, "merge neighbouring coplanar regions first (seed 001 §3.2; organized input)");
   sub->add_option("--polygons", o->polygons_path, "also write the polygons as JSON");
   sub->add_flag("--json", o->json, "print one JSON object");
