@@ -1,6 +1,8 @@
 // Format dispatch by file extension (and by magic bytes when the extension says nothing).
 #include "facet/io/cloud_io.hpp"
 
+#include "facet/core/intrinsics_estimation.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <fstream>
@@ -86,10 +88,18 @@ void WriteCloud(const std::filesystem::path& path, const PointCloud& cloud) {
   if (format == "kitti-bin") return WriteKittiBin(path, cloud);
   if (format == "3dtk") return Write3dtkScan(path, cloud);
   if (format == "depth-png" || format == "depth-tiff") {
-    if (!cloud.organized() || !cloud.intrinsics)
+    if (!cloud.organized())
+      throw std::invalid_argument("WriteCloud " + path.string() + ": a depth image needs an organized cloud");
+    if (cloud.intrinsics) return WriteDepthImage(path, cloud);
+    // PCD and PLY carry no intrinsics: recover them when the points follow a pinhole projection.
+    const auto estimate = EstimatePinholeIntrinsics(cloud);
+    if (!estimate)
       throw std::invalid_argument("WriteCloud " + path.string() +
-                                  ": a depth image needs an organized cloud with intrinsics");
-    return WriteDepthImage(path, cloud);
+                                  ": the cloud carries no intrinsics and its points do not follow a pinhole "
+                                  "projection, so it cannot be stored as a depth image");
+    PointCloud with = cloud;
+    with.intrinsics = estimate->intrinsics;
+    return WriteDepthImage(path, with);
   }
   throw std::invalid_argument("WriteCloud " + path.string() + ": format '" + format +
                               "' is read-only (writable: pcd ply xyz csv kitti-bin 3dtk depth-png depth-tiff)");

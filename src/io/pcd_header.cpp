@@ -1,4 +1,5 @@
 // PCD header: keyword lines up to DATA, validated before any payload is touched.
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -93,6 +94,9 @@ PcdHeader ParsePcdHeader(std::string_view bytes, const std::string& name) {
              "COUNT '" + std::string(counts->tokens[f].substr(0, 40)) + "' of field " + c.name + " is not > 0");
       c.count = static_cast<std::uint32_t>(count);
     }
+    for (char ch : c.name)
+      if (!std::isgraph(static_cast<unsigned char>(ch)))
+        Fail(name, fields->number, "field name '" + c.name.substr(0, 40) + "' has a non-printable character");
     if (c.name != "_" && !seen.insert(c.name).second)
       Fail(name, fields->number, "duplicate field name '" + c.name.substr(0, 40) + "'");
     c.offset = static_cast<std::size_t>(h.point_size);

@@ -74,6 +74,7 @@ void DecodeCompressed(const PcdHeader& h, std::string_view payload, const std::s
   }
   std::vector<Column> columns = h.columns;
   detail::BindColumns(columns, detail::Naming::kPcd, h.points, cloud);
+  if (buffer == nullptr) return;  // no points: nothing to decode (and no pointer arithmetic on null)
   for (const Column& c : columns) {
     const std::size_t elem = detail::ScalarSize(c.type);
     const char* field = buffer.get() + h.points * c.offset;  // field-major: all points of a field

@@ -153,3 +153,27 @@ TEST(PcdBadFile, MutatedFilesNeverCrash) {
 
 }  // namespace
 }  // namespace facet::io
+
+namespace facet::io {
+namespace {
+
+// Found by the fuzzer: a binary_compressed file with no points and a COUNT > 1 field made the
+// decoder offset a null buffer pointer. An empty cloud with the fields is the right answer.
+TEST(PcdEdgeCases, EmptyCompressedCloudWithMultiCountField) {
+  std::string bytes = Header("4 4 4", "F F F", "1 1 3", "0", "1", "0 0 0 1 0 0 0", "0", "binary_compressed");
+  const std::uint32_t sizes[2] = {0, 0};
+  bytes.append(reinterpret_cast<const char*>(sizes), sizeof sizes);
+  const PointCloud cloud = ParsePcd(bytes, "empty.pcd");
+  EXPECT_EQ(cloud.size(), 0u);
+  EXPECT_NO_THROW(cloud.CheckConsistent());
+}
+
+// Also from the fuzzer: a field name with control bytes would not survive a write-read round trip.
+TEST(PcdEdgeCases, NonPrintableFieldNameIsRejected) {
+  std::string bytes = Header();
+  bytes.replace(bytes.find("FIELDS x y z"), 12, std::string("FIELDS x y z\x01", 13));
+  ExpectBad(bytes, "broken.pcd:2:");
+}
+
+}  // namespace
+}  // namespace facet::io

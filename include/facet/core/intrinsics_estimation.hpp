@@ -1,0 +1,29 @@
+#pragma once
+/// \file Recovering pinhole intrinsics from an organized cloud whose points came from a pinhole
+/// camera (Kinect-class PCD files, simulated frames): every valid pixel (u, v) with point (x, y, z)
+/// satisfies u = fx·x/z + cx and v = fy·y/z + cy, so fx, cx and fy, cy follow from two linear
+/// least-squares fits. Lens distortion is not estimated.
+#include <optional>
+
+#include "facet/core/intrinsics.hpp"
+#include "facet/core/point_cloud.hpp"
+
+namespace facet {
+
+struct PinholeEstimationConfig {
+  double max_rms_px = 0.05;       ///< [px] accept the fit only when the RMS reprojection error is below this, > 0
+  std::size_t min_points = 100;   ///< valid points with z > 0 needed, ≥ 3
+};
+
+struct PinholeEstimate {
+  CameraIntrinsics intrinsics;
+  double rms_px = 0.0;            ///< RMS reprojection error of the fit [px]
+  std::size_t points = 0;         ///< points used
+};
+
+/// The intrinsics of an organized cloud, or nullopt when it is unorganized, has too few valid
+/// points, or its points do not follow a pinhole projection within max_rms_px.
+std::optional<PinholeEstimate> EstimatePinholeIntrinsics(const PointCloud& cloud,
+                                                         const PinholeEstimationConfig& config = {});
+
+}  // namespace facet
