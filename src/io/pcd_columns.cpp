@@ -143,7 +143,9 @@ Target TargetOf(const Column& c, Naming naming) {
     if (n == "alpha") return Target::kAlpha;
   }
   if (n == "ring" && integer) return Target::kRing;
-  if ((n == "time" || n == "t") && !integer) return Target::kTime;
+  // Only float32 times fill the float member; float64 times (absolute stamps) keep their precision
+  // as an extra field, so a write-read round trip maps every field to the same place.
+  if ((n == "time" || n == "t") && c.type == ScalarType::kF32) return Target::kTime;
   return Target::kExtra;
 }
 

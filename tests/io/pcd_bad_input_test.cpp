@@ -168,6 +168,19 @@ TEST(PcdEdgeCases, EmptyCompressedCloudWithMultiCountField) {
   EXPECT_NO_THROW(cloud.CheckConsistent());
 }
 
+// From the fuzzer too: an 8-byte "t" field became an extra, was written as F 8 and read back into
+// the float32 time member. Double-precision times now stay extras, with their precision.
+TEST(PcdEdgeCases, DoubleTimeStaysDoubleThroughRoundTrips) {
+  PointCloud c = PointCloud::Unorganized(2);
+  c.AddExtra("t", FieldType::kFloat64).values = {1.7e9 + 0.123456, 1.7e9 + 0.654321};
+  for (auto enc : {PcdEncoding::kAscii, PcdEncoding::kBinary, PcdEncoding::kBinaryCompressed}) {
+    const PointCloud back = ParsePcd(EncodePcd(c, enc), "t.pcd");
+    EXPECT_FALSE(back.HasTime());
+    ASSERT_NE(back.FindExtra("t"), nullptr);
+    EXPECT_EQ(back.FindExtra("t")->values, c.FindExtra("t")->values);
+  }
+}
+
 // Also from the fuzzer: a field name with control bytes would not survive a write-read round trip.
 TEST(PcdEdgeCases, NonPrintableFieldNameIsRejected) {
   std::string bytes = Header();

@@ -138,7 +138,10 @@ TEST(PlyRead, BinaryMapsPropertyNames) {
   EXPECT_EQ(c.normals[0], Eigen::Vector3f(0, 0.6f, 0.8f));
   EXPECT_EQ(c.intensity[0], 42.5f);
   EXPECT_EQ(c.ring[0], 31);
-  EXPECT_EQ(c.time[0], 0.001f);
+  // A double time keeps its precision as an extra field (only float32 times fill the member).
+  EXPECT_FALSE(c.HasTime());
+  ASSERT_NE(c.FindExtra("time"), nullptr);
+  EXPECT_EQ(c.FindExtra("time")->values[0], 0.001);
   EXPECT_EQ(c.labels[0], 99u);
   ASSERT_NE(c.FindExtra("quality"), nullptr);
   EXPECT_EQ(c.FindExtra("quality")->type, FieldType::kInt16);

@@ -5,7 +5,7 @@
 /// Field mapping on read: x y z → points (any numeric type; NaN when the file has no x y z);
 /// intensity → intensity; normal_x normal_y normal_z → normals (curvature stays an extra field);
 /// label (integer) → labels; rgb (4 bytes, packed 0x00RRGGBB bits; alpha becomes 255) and rgba
-/// (U 4, 0xAARRGGBB) → rgba; ring (integer) → ring; time / t (float) → time; everything else,
+/// (U 4, 0xAARRGGBB) → rgba; ring (integer) → ring; time / t (F 4) → time (F 8 times stay extras, keeping their precision); everything else,
 /// padding fields "_" excepted, → extra with its type and count (8-byte integers as kFloat64).
 /// When a file has both a written name and an alias (rgb and rgba, t and time), the written
 /// name fills the member and the alias becomes an extra field.

@@ -4,7 +4,7 @@
 /// Vertex properties (any scalar type, names char..double or int8..float64) map like PCD fields:
 /// x y z; nx ny nz (or normal_x..); intensity / scalar_intensity; red green blue [alpha] (or
 /// diffuse_*; integer 0..255, float 0..1; alpha 255 when absent) → rgba; label → labels; ring;
-/// time / t; others → extra with their type; list properties of vertices are skipped. Faces:
+/// time / t (float32; float64 times stay extras); others → extra with their type; list properties of vertices are skipped. Faces:
 /// the list `vertex_indices` / `vertex_index` (any integer count and index types) is
 /// fan-triangulated (polygons with fewer than 3 vertices give no triangle); red green blue
 /// [alpha] → triangle_rgba and label / plane_id → triangle_labels, repeated for each triangle of
