@@ -12,6 +12,7 @@
 
 #include "facet/core/error.hpp"
 #include "facet/core/point_cloud.hpp"
+#include "support/format_error.hpp"
 
 namespace facet::io::testing {
 
@@ -116,17 +117,6 @@ inline PointCloud RichCloud(bool organized, unsigned seed = 7) {
   return c;
 }
 
-/// Runs f, expects a FormatError whose message names `file` and contains `where`.
-template <typename F>
-void ExpectFormatError(F&& f, const std::string& file, const std::string& where = "") {
-  try {
-    f();
-    ADD_FAILURE() << "no FormatError (expected one naming " << file << " " << where << ")";
-  } catch (const FormatError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find(where), std::string::npos) << "expected '" << where << "' in: " << what;
-  }
-}
+using facet::testing::ExpectFormatError;
 
 }  // namespace facet::io::testing

@@ -4,22 +4,13 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/text_formats.hpp"
+#include "support/format_error.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::io {
 namespace {
 
-template <typename F>
-void ExpectFormatError(F&& f, const std::string& file, const std::string& where) {
-  try {
-    f();
-    ADD_FAILURE() << "no FormatError for " << file << " (" << where << ")";
-  } catch (const FormatError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find(where), std::string::npos) << what;
-  }
-}
+using facet::testing::ExpectFormatError;
 
 TEST(Sr4000, RealFrameMatchesProvenance) {
   FACET_REQUIRE_SHARED(path, "sr4000-tof-frames/VRO/Translation/Y1/frm_0001.dat");

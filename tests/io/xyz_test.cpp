@@ -6,23 +6,14 @@
 #include "facet/core/error.hpp"
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/text_formats.hpp"
+#include "support/format_error.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::io {
 namespace {
 
 /// Runs f, expects a FormatError whose message names `file` and contains `where`.
-template <typename F>
-void ExpectFormatError(F&& f, const std::string& file, const std::string& where) {
-  try {
-    f();
-    ADD_FAILURE() << "no FormatError for " << file << " (" << where << ")";
-  } catch (const FormatError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(file), std::string::npos) << what;
-    EXPECT_NE(what.find(where), std::string::npos) << what;
-  }
-}
+using facet::testing::ExpectFormatError;
 
 TEST(Xyz, ParsesPlainColumnsCommentsAndCrLf) {
   const PointCloud c = ParseXyz("# a comment\n1 2 3\r\n\n  4\t5 6  \n", "mem.xyz");
