@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 
@@ -138,16 +140,39 @@ CarmenLog ParseCarmenLog(std::string_view text, const std::string& name) {
       ++log.skipped_messages;
     }
   }
-  // FLASER carries no max range: PARAM robot_front_laser_max, else the log's largest reading
-  // (the value a saturated beam reports: 81.83, 81.91, 50, 32.767 ... in real logs).
+  // FLASER carries no max range: PARAM robot_front_laser_max, else the saturation value of the
+  // log. A saturated beam reports (nearly) the largest value of the log, again and again (81.83,
+  // 81.91, 50, 51.05/51.1, 32.767 in real logs), so the readings within 1 % of the largest one
+  // are no-returns when there are many of them; when there are only a few, they are real returns
+  // and every reading counts.
   double max_range = 0.0;
   if (log.params.count("robot_front_laser_max") != 0) {
     max_range = ParamNumber(log.params, "robot_front_laser_max", name, true);
   } else {
+    float largest = 0.0f;
+    std::size_t readings = 0;
     for (std::size_t i = 0; i < log.scans.size(); ++i)
       if (is_flaser[i])
         for (float r : log.scans[i].ranges_m)
-          if (std::isfinite(r)) max_range = std::max(max_range, static_cast<double>(r));
+          if (std::isfinite(r)) {
+            largest = std::max(largest, r);
+            ++readings;
+          }
+    // Count each distinct value near the largest; a saturation value recurs, a real return near
+    // the largest does not.
+    const float band_start = 0.99f * largest;
+    std::map<float, std::size_t> band;
+    for (std::size_t i = 0; i < log.scans.size(); ++i)
+      if (is_flaser[i])
+        for (float r : log.scans[i].ranges_m)
+          if (std::isfinite(r) && r >= band_start) ++band[r];
+    const std::size_t kMinSaturated = std::max<std::size_t>(3, readings / 5000);
+    max_range = std::nextafter(static_cast<double>(largest), std::numeric_limits<double>::infinity());
+    for (const auto& [value, count] : band)
+      if (count >= kMinSaturated) {
+        max_range = value;
+        break;
+      }
   }
   const double offset_x = log.params.count("robot_frontlaser_offset") != 0
                               ? ParamNumber(log.params, "robot_frontlaser_offset", name, false)

@@ -27,9 +27,11 @@ constexpr LogFacts kLogs[] = {
     {"intel", 910, 180, 81.83, 0.600266, -0.0320327, -0.354665, 32.9068},
     {"aces", 440, 180, 50.0, 0.89706, -0.180771, -0.454003, 21.0199},
     {"csail", 406, 361, 50.0, 0.154, 0.068, 0.562729, 1.13486e9},  // PARAM robot_front_laser_max 50
-    {"fhw", 488, 180, 51.1, 1.00539, 0.140117, 0.129187, 180.03},
+    // fhw saturates at 51.05 (607 readings) and 51.1 (40): both are no-returns.
+    {"fhw", 488, 180, 51.05, 1.00539, 0.140117, 0.129187, 180.03},
     {"freiburg-101", 292, 360, 80.99, 0.108623, -0.0344101, 0.552197, 158.415},
-    {"orebro", 237, 181, 32.767, 0.255856, 0.0163473, 0.618883, 0.0},
+    // orebro saturates at 32.759 (33), 32.763 (465), 32.765 (7) and 32.767 (463).
+    {"orebro", 237, 181, 32.759, 0.255856, 0.0163473, 0.618883, 0.0},
 };
 
 TEST(Carmen, RealLogsMatchProvenance) {
@@ -74,19 +76,29 @@ TEST(Carmen, IntelOdometryAndParams) {
 
 TEST(Carmen, FlaserConventionsAndOffset) {
   const CarmenLog log = ParseCarmenLog(
-      "# c\nPARAM robot_frontlaser_offset -0.04 nohost 0\nFLASER 3 1 2 50 1 2 0.5 1.1 2.1 0.6 7.5 h "
+      "# c\nPARAM robot_frontlaser_offset -0.04 nohost 0\nFLASER 5 1 2 50 50 50 1 2 0.5 1.1 2.1 0.6 7.5 h "
       "7.5\nNEFF 3\n",
       "mem.log");
   ASSERT_EQ(log.scans.size(), 1u);
   const LaserScan2D& s = log.scans[0];
-  EXPECT_EQ(s.max_range_m, 50.0);  // no PARAM: the largest reading
+  EXPECT_EQ(s.max_range_m, 50.0);  // no PARAM: the largest reading, recurring as saturation does
   EXPECT_FALSE(s.IsReturn(2));
+  EXPECT_FALSE(s.IsReturn(4));
   EXPECT_TRUE(s.IsReturn(0));
   EXPECT_EQ(s.laser_offset.x, -0.04);
-  EXPECT_NEAR(s.angle_increment_rad, std::numbers::pi / 3, 1e-15);
+  EXPECT_NEAR(s.angle_increment_rad, std::numbers::pi / 5, 1e-15);
   EXPECT_EQ(s.odometry_pose.x, 1.1);
   EXPECT_EQ(s.timestamp_s, 7.5);
   EXPECT_EQ(log.skipped_messages, 1u);
+}
+
+TEST(Carmen, LargestReadingSeenOnceIsARealReturn) {
+  // No PARAM and no saturated beam: the far wall at 12.5 m is a measurement, not "no return".
+  const CarmenLog log =
+      ParseCarmenLog("FLASER 4 1 2 12.5 3 0 0 0 0 0 0 1 h 1\nFLASER 4 1 2 4 3 0 0 0 0 0 0 2 h 2\n", "mem.log");
+  ASSERT_EQ(log.scans.size(), 2u);
+  EXPECT_GT(log.scans[0].max_range_m, 12.5);
+  EXPECT_TRUE(log.scans[0].IsReturn(2));
 }
 
 CarmenLog SyntheticLog() {

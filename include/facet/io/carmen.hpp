@@ -5,9 +5,10 @@
 ///
 /// FLASER n r1..rn x y θ odom_x odom_y odom_θ ipc_time host logger_time: n beams over 180°
 /// starting at −90°, resolution π/n for n = 180 or 360 and π/(n−1) for n = 181 or 361 (CARMEN
-/// convention); ranges ≥ the max range (PARAM robot_front_laser_max, else the largest FLASER
-/// reading of the log, i.e. the saturation value a no-return reports: 81.83, 81.91, 50, 32.767 in
-/// real logs) are no-returns. PARAM robot_frontlaser_offset gives FLASER scans their laser offset
+/// convention); ranges ≥ the max range are no-returns. The max range is PARAM
+/// robot_front_laser_max, else the saturation value of the log: the lowest value within 1 % of
+/// the largest FLASER reading that recurs (≥ 3 times and ≥ 1/5000 of all readings), as no-returns
+/// do (81.83, 81.91, 50, 51.05, 32.759 in real logs); when no value recurs, every reading counts. PARAM robot_frontlaser_offset gives FLASER scans their laser offset
 /// along +x. ROBOTLASER1 carries its own start angle, fov, resolution, max range and laser pose
 /// (its odometry_pose is its robot pose). Time stamps are the ipc_timestamp field.
 #include <cstddef>
