@@ -1,4 +1,6 @@
 // PCD writers: header from the cloud's fields, then ascii, binary or binary_compressed payload.
+#include <cctype>
+#include <algorithm>
 #include <lzf.h>
 
 #include <cstring>
@@ -40,8 +42,11 @@ std::vector<Column> OutputColumns(const PointCloud& cloud) {
   if (cloud.HasTime()) add("time", ScalarType::kF32, Target::kTime);
   for (std::size_t e = 0; e < cloud.extra.size(); ++e) {
     const ExtraField& f = cloud.extra[e];
-    if (f.name.empty() || f.name.find_first_of(" \t\r\n") != std::string::npos)
-      throw std::invalid_argument("EncodePcd: extra field name '" + f.name + "' is empty or has whitespace");
+    // The reader accepts printable names only, so the writer refuses what it could not read back.
+    if (f.name.empty() || !std::all_of(f.name.begin(), f.name.end(),
+                                       [](char ch) { return std::isgraph(static_cast<unsigned char>(ch)) != 0; }))
+      throw std::invalid_argument("EncodePcd: extra field name '" + f.name +
+                                  "' is empty or has whitespace or a non-printable character");
     Column c;
     c.name = f.name;
     c.type = detail::FromFieldType(f.type);

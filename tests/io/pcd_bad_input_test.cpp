@@ -186,6 +186,10 @@ TEST(PcdEdgeCases, NonPrintableFieldNameIsRejected) {
   std::string bytes = Header();
   bytes.replace(bytes.find("FIELDS x y z"), 12, std::string("FIELDS x y z\x01", 13));
   ExpectBad(bytes, "broken.pcd:2:");
+  // ... and the writer refuses to produce one.
+  PointCloud c = PointCloud::Unorganized(1);
+  c.AddExtra(std::string("a\x01", 2), FieldType::kUInt8);
+  EXPECT_THROW(EncodePcd(c, PcdEncoding::kBinary), std::invalid_argument);
 }
 
 }  // namespace
