@@ -10,6 +10,7 @@
 #include "detail/neighborhoods.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
+#include "detail/validate_options.hpp"
 
 namespace facet {
 
@@ -19,12 +20,7 @@ void Validate(const GrowLargestConfig& config) {
     throw std::invalid_argument("GrowLargestConfig.seeds_per_round must be >= 1, got 0");
   if (config.max_failed_rounds < 1)
     throw std::invalid_argument("GrowLargestConfig.max_failed_rounds must be >= 1, got 0");
-  if (config.cell_size_px == 1 || config.cell_size_px > 8)
-    throw std::invalid_argument("GrowLargestConfig.cell_size_px must be 0 or in 2..8, got " +
-                                std::to_string(config.cell_size_px));
-  if (config.max_neighbors < 1 || config.max_neighbors > 64)
-    throw std::invalid_argument("GrowLargestConfig.max_neighbors must be in 1..64, got " +
-                                std::to_string(config.max_neighbors));
+  detail::ValidateNeighborhoodOptions("GrowLargestConfig", config.cell_size_px, config.max_neighbors);
 }
 
 namespace {

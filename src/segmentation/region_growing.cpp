@@ -14,6 +14,7 @@
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "detail/validate_options.hpp"
 
 namespace facet {
 
@@ -40,12 +41,7 @@ void Validate(const GrowThresholds& t) {
 
 void Validate(const GrowConfig& config) {
   Validate(config.thresholds);
-  if (config.cell_size_px == 1 || config.cell_size_px > 8)
-    throw std::invalid_argument("GrowConfig.cell_size_px must be 0 or in 2..8, got " +
-                                std::to_string(config.cell_size_px));
-  if (config.max_neighbors < 1 || config.max_neighbors > 64)
-    throw std::invalid_argument("GrowConfig.max_neighbors must be in 1..64, got " +
-                                std::to_string(config.max_neighbors));
+  detail::ValidateNeighborhoodOptions("GrowConfig", config.cell_size_px, config.max_neighbors);
 }
 
 namespace {
