@@ -4,7 +4,9 @@
 # Debian's PCL io pulls in VTK, whose exported targets name MPI::MPI_C.
 enable_language(C)
 find_package(MPI QUIET COMPONENTS C)
-find_package(PCL 1.13 QUIET COMPONENTS common io)
+find_package(PCL 1.13 QUIET COMPONENTS common io features filters search segmentation sample_consensus)
+find_package(Open3D QUIET)
+find_package(OpenCV QUIET COMPONENTS core rgbd)
 
 add_executable(facet_bench_io io_bench.cpp bench_data.cpp)
 target_link_libraries(facet_bench_io PRIVATE facet::io facet::sensor benchmark::benchmark)
@@ -18,3 +20,37 @@ if(PCL_FOUND)
   # PCL's headers are not warning-clean under our flags.
   target_compile_options(facet_bench_io PRIVATE -Wno-error)
 endif()
+
+# Plane extraction: Facet against PCL, Open3D and OpenCV-contrib on the same frames (planes/).
+add_executable(facet_bench_planes planes/planes_bench.cpp planes/frames.cpp planes/facet_methods.cpp
+                                  planes/peers_absent.cpp)
+target_link_libraries(facet_bench_planes PRIVATE facet::segmentation facet::evaluation facet::io facet::sensor
+                                                 nlohmann_json::nlohmann_json)
+target_compile_definitions(facet_bench_planes PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_planes)
+if(PCL_FOUND)
+  target_sources(facet_bench_planes PRIVATE planes/pcl_methods.cpp)
+  target_include_directories(facet_bench_planes SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_planes PRIVATE ${PCL_LIBRARIES})
+  target_compile_definitions(facet_bench_planes PRIVATE FACET_BENCH_WITH_PCL=1)
+endif()
+if(Open3D_FOUND)
+  target_sources(facet_bench_planes PRIVATE planes/open3d_methods.cpp)
+  target_link_libraries(facet_bench_planes PRIVATE Open3D::Open3D)
+  target_compile_definitions(facet_bench_planes PRIVATE FACET_BENCH_WITH_OPEN3D=1)
+endif()
+if(OpenCV_FOUND)
+  target_sources(facet_bench_planes PRIVATE planes/opencv_methods.cpp)
+  target_include_directories(facet_bench_planes SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_planes PRIVATE ${OpenCV_LIBS})
+  target_compile_definitions(facet_bench_planes PRIVATE FACET_BENCH_WITH_OPENCV=1)
+endif()
+# The peers' headers are not warning-clean under our flags.
+set_source_files_properties(planes/pcl_methods.cpp planes/open3d_methods.cpp planes/opencv_methods.cpp
+                            PROPERTIES COMPILE_OPTIONS "-Wno-error")
+
+# Seed 000 table II / fig. 4: segmentation time against cloud size (planes/scaling_bench.cpp).
+add_executable(facet_bench_planes_scaling planes/scaling_bench.cpp)
+target_link_libraries(facet_bench_planes_scaling PRIVATE facet::segmentation facet::io facet::sensor
+                                                         nlohmann_json::nlohmann_json)
+facet_warnings(facet_bench_planes_scaling)

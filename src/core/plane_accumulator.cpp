@@ -6,21 +6,6 @@
 
 namespace facet {
 
-void PlaneAccumulator::Add(const Eigen::Vector3d& p) {
-  const Eigen::Vector3d q = p - origin_;
-  ++count_;
-  sum_ += q;
-  sum_sq_.noalias() += q * q.transpose();
-}
-
-void PlaneAccumulator::Remove(const Eigen::Vector3d& p) {
-  if (count_ == 0) return;
-  const Eigen::Vector3d q = p - origin_;
-  --count_;
-  sum_ -= q;
-  sum_sq_.noalias() -= q * q.transpose();
-}
-
 PlaneAccumulator& PlaneAccumulator::operator+=(const PlaneAccumulator& o) {
   // Re-express o's sums about this origin: q' = q − δ with δ = origin_ − o.origin_.
   const Eigen::Vector3d delta = origin_ - o.origin_;

@@ -82,8 +82,13 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
       for (std::uint32_t i : detail::FlattestFirst(cloud, for_each_neighbor)) grow_from(i);
     }
   }
+  // The points still free after the flat seeds, in random order (one pass over the labels
+  // first: most points are taken by then, and visiting them at random would only miss the cache).
+  std::vector<std::uint32_t> free_points;
+  for (std::uint32_t i = 0; i < labels.size(); ++i)
+    if (labels[i] == 0 && !tried[i]) free_points.push_back(i);
   std::mt19937_64 rng(config.seed);
-  detail::ForEachInRandomOrder(cloud.size(), rng, grow_from);
+  detail::ForEachInRandomOrder(free_points.size(), rng, [&](std::uint32_t k) { grow_from(free_points[k]); });
   if (config.merge_coplanar && !config.share_intersection_points)
     detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
   if (config.refine_boundaries && !config.share_intersection_points)

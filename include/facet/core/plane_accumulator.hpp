@@ -27,8 +27,19 @@ class PlaneAccumulator {
  public:
   explicit PlaneAccumulator(const Eigen::Vector3d& origin = Eigen::Vector3d::Zero()) : origin_(origin) {}
 
-  void Add(const Eigen::Vector3d& p);
-  void Remove(const Eigen::Vector3d& p);  ///< inverse of Add for a point that was added
+  void Add(const Eigen::Vector3d& p) {  // inline: the innermost call of every segmentation
+    const Eigen::Vector3d q = p - origin_;
+    ++count_;
+    sum_ += q;
+    sum_sq_.noalias() += q * q.transpose();
+  }
+  void Remove(const Eigen::Vector3d& p) {  ///< inverse of Add for a point that was added
+    if (count_ == 0) return;
+    const Eigen::Vector3d q = p - origin_;
+    --count_;
+    sum_ -= q;
+    sum_sq_.noalias() -= q * q.transpose();
+  }
   PlaneAccumulator& operator+=(const PlaneAccumulator& other);
   void Clear();
 

@@ -62,6 +62,18 @@ struct ImageNeighbors {
       if (right) f(i + width + 1);
     }
   }
+  /// The neighbours j > i only (each pair once): right, and the three below.
+  template <class F>
+  void ForEachForward(std::uint32_t i, F&& f) const {
+    const std::uint32_t u = i % width;
+    const bool right = u + 1 < width;
+    if (right) f(i + 1);
+    if (i / width + 1 < height) {
+      if (u > 0) f(i + width - 1);
+      f(i + width);
+      if (right) f(i + width + 1);
+    }
+  }
 };
 
 /// Rows of a NeighborTable.
@@ -72,6 +84,13 @@ struct TableNeighbors {
   void operator()(std::uint32_t i, F&& f) const {
     const std::uint32_t* row = table->data() + static_cast<std::size_t>(i) * k;
     for (std::size_t t = 0; t < k && row[t] != kNoNeighbor; ++t) f(row[t]);
+  }
+  /// The neighbours j > i only.
+  template <class F>
+  void ForEachForward(std::uint32_t i, F&& f) const {
+    (*this)(i, [&](std::uint32_t j) {
+      if (j > i) f(j);
+    });
   }
 };
 

@@ -23,9 +23,10 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
   std::vector<std::uint32_t> work;
   std::vector<std::uint8_t> queued(points.size(), 0);
   for (std::uint32_t i = 0; i < points.size(); ++i) {
-    if (!is_plane(labels[i])) continue;
-    neighbors(i, [&](std::uint32_t j) {
-      if (j > i && is_plane(labels[j]) && labels[j] != labels[i]) {
+    const std::uint32_t li = labels[i];
+    if (!is_plane(li)) continue;
+    neighbors.ForEachForward(i, [&](std::uint32_t j) {
+      if (labels[j] != li && is_plane(labels[j])) {
         if (!queued[i]) work.push_back(i);
         if (!queued[j]) work.push_back(j);
         queued[i] = queued[j] = 1;

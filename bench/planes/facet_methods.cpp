@@ -1,0 +1,46 @@
+// Facet's methods in the planes benchmark, with the CLI's defaults.
+#include <chrono>
+
+#include "facet/segmentation/grow_largest.hpp"
+#include "facet/segmentation/ransac_icp.hpp"
+#include "facet/segmentation/region_growing.hpp"
+#include "method.hpp"
+
+namespace facet::bench {
+namespace {
+
+RangeNoiseModel NoiseOf(const BenchFrame& frame) {
+  return frame.sensor == "kinect" ? RangeNoiseModel::Kinect() : RangeNoiseModel::TimeOfFlight();
+}
+
+template <class F>
+MethodRun Timed(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SegmentationResult r = f();
+  const auto t1 = std::chrono::steady_clock::now();
+  return {std::move(r.labels), std::chrono::duration<double, std::milli>(t1 - t0).count()};
+}
+
+}  // namespace
+
+std::vector<Method> FacetMethods() {
+  std::vector<Method> m;
+  m.push_back({"facet grow (seed 000 thresholds)", false, false, [](const BenchFrame& f) {
+                 return Timed([&] { return GrowRegionsOrganized(f.cloud); });
+               }});
+  m.push_back({"facet grow noise-aware", false, false, [](const BenchFrame& f) {
+                 GrowConfig c;
+                 c.thresholds.noise_aware = true;
+                 c.thresholds.noise = NoiseOf(f);
+                 return Timed([&] { return GrowRegionsOrganized(f.cloud, c); });
+               }});
+  m.push_back({"facet ransac-icp noise-aware", false, true, [](const BenchFrame& f) {
+                 RansacIcpConfig c;
+                 c.noise_aware = true;
+                 c.noise = NoiseOf(f);
+                 return Timed([&] { return ExtractPlanesRansacIcp(f.cloud, c); });
+               }});
+  return m;
+}
+
+}  // namespace facet::bench

@@ -1,0 +1,144 @@
+// Seed 000 table II / fig. 4: segmentation time against cloud size. The SR-3000 looks at the
+// three-walls scene with K×K rays per pixel (K = 1..9: 25 344 to 2 052 864 points); each cloud is
+// segmented as a range image (8-neighbourhood) and as an unorganized cloud (kd-tree neighbours,
+// the kd-tree build included). Medians of --rounds runs; a least-squares line through the origin
+// gives the time per point, and the largest relative deviation from it shows whether growth is
+// linear. Writes planes_scaling.md and planes_scaling.json.
+//
+//   facet_bench_planes_scaling [--out DIR] [--rounds N] [--max-density K]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "facet/io/atomic_file.hpp"
+#include "facet/segmentation/region_growing.hpp"
+#include "facet/sensor/ray_caster.hpp"
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/sensors.hpp"
+#include "facet/sensor/simulate.hpp"
+
+namespace facet::bench {
+namespace {
+
+struct Row {
+  std::uint32_t density = 0;
+  std::size_t points = 0;
+  double organized_ms = 0.0, unorganized_ms = 0.0;
+  std::size_t organized_planes = 0, unorganized_planes = 0;
+};
+
+template <class F>
+double MedianMs(int rounds, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < rounds; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Slope of t = a·n through the origin, and the largest |t − a·n| / (a·n).
+std::pair<double, double> LinearFit(const std::vector<Row>& rows, double Row::*time) {
+  double nn = 0.0, nt = 0.0;
+  for (const Row& r : rows) {
+    const auto n = static_cast<double>(r.points);
+    nn += n * n;
+    nt += n * (r.*time);
+  }
+  const double a = nt / nn;
+  double worst = 0.0;
+  for (const Row& r : rows) {
+    const double fit = a * static_cast<double>(r.points);
+    worst = std::max(worst, std::abs(r.*time - fit) / fit);
+  }
+  return {a, worst};
+}
+
+int Main(int argc, char** argv) {
+  std::filesystem::path out = "bench-results";
+  int rounds = 3;
+  std::uint32_t max_density = 9;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--out" && a + 1 < argc) {
+      out = argv[++a];
+    } else if (arg == "--rounds" && a + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++a]));
+    } else if (arg == "--max-density" && a + 1 < argc) {
+      max_density = static_cast<std::uint32_t>(std::clamp(std::atoi(argv[++a]), 1, 16));
+    } else {
+      std::fprintf(stderr, "usage: %s [--out DIR] [--rounds N] [--max-density K]\n", argv[0]);
+      return 2;
+    }
+  }
+  const sensor::ThreeWallsConfig scene;
+  const sensor::RayCaster caster(sensor::MakeThreeWalls(scene));
+  const Pose3 pose = sensor::CameraPose(sensor::ThreeWallsPath(scene, 1)[0]);
+  std::vector<Row> rows;
+  for (std::uint32_t k = 1; k <= max_density; ++k) {
+    sensor::RangeCameraConfig camera = sensor::Sr3000Camera();
+    camera.density = k;
+    const PointCloud organized = sensor::SimulateRangeCamera(caster, camera, pose, 1);
+    PointCloud unorganized = organized;
+    unorganized.width = static_cast<std::uint32_t>(unorganized.size());
+    unorganized.height = 1;
+    unorganized.intrinsics.reset();
+    Row row;
+    row.density = k;
+    row.points = organized.size();
+    SegmentationResult r;
+    row.organized_ms = MedianMs(rounds, [&] { r = GrowRegionsOrganized(organized); });
+    row.organized_planes = r.planes.size();
+    row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); });
+    row.unorganized_planes = r.planes.size();
+    std::fprintf(stderr, "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (%zu planes)\n", k,
+                 row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_planes);
+    rows.push_back(row);
+  }
+  const auto [org_slope, org_dev] = LinearFit(rows, &Row::organized_ms);
+  const auto [unorg_slope, unorg_dev] = LinearFit(rows, &Row::unorganized_ms);
+  std::ostringstream md;
+  md << "| K | points | organized ms | planes | unorganized ms (kd-tree included) | planes |\n|---:|---:|---:|---:|---:|---:|\n";
+  nlohmann::json json;
+  for (const Row& r : rows) {
+    char line[256];
+    std::snprintf(line, sizeof line, "| %u | %zu | %.1f | %zu | %.1f | %zu |\n", r.density, r.points, r.organized_ms,
+                  r.organized_planes, r.unorganized_ms, r.unorganized_planes);
+    md << line;
+    json["rows"].push_back({{"density", r.density},
+                            {"points", r.points},
+                            {"organized_ms", r.organized_ms},
+                            {"organized_planes", r.organized_planes},
+                            {"unorganized_ms", r.unorganized_ms},
+                            {"unorganized_planes", r.unorganized_planes}});
+  }
+  char fit[512];
+  std::snprintf(fit, sizeof fit,
+                "\nLinear fit through the origin: organized %.1f ns/point (largest deviation %.0f %%), "
+                "unorganized %.1f ns/point (largest deviation %.0f %%).\n",
+                1e6 * org_slope, 100 * org_dev, 1e6 * unorg_slope, 100 * unorg_dev);
+  md << fit;
+  json["organized_ns_per_point"] = 1e6 * org_slope;
+  json["organized_max_deviation"] = org_dev;
+  json["unorganized_ns_per_point"] = 1e6 * unorg_slope;
+  json["unorganized_max_deviation"] = unorg_dev;
+  std::filesystem::create_directories(out);
+  const std::string text = md.str();
+  io::WriteAtomically(out / "planes_scaling.md", [&](std::ostream& o) { o << text; });
+  io::WriteAtomically(out / "planes_scaling.json", [&](std::ostream& o) { o << json.dump(2) << "\n"; });
+  std::fputs(text.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+}  // namespace facet::bench
+
+int main(int argc, char** argv) { return facet::bench::Main(argc, argv); }
