@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 namespace facet::cli {
@@ -46,6 +47,13 @@ inline void RequireInputFile(const std::string& path) {
 }
 
 /// Milliseconds elapsed since `start`.
+/// A default value for a help text, shortest form ("0.1", "0.001").
+inline std::string Number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
 inline double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

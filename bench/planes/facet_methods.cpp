@@ -2,6 +2,7 @@
 #include <chrono>
 
 #include "facet/segmentation/grow_largest.hpp"
+#include "facet/segmentation/noise_estimation.hpp"
 #include "facet/segmentation/ransac_icp.hpp"
 #include "facet/segmentation/region_growing.hpp"
 #include "method.hpp"
@@ -10,7 +11,9 @@ namespace facet::bench {
 namespace {
 
 RangeNoiseModel NoiseOf(const BenchFrame& frame) {
-  return frame.sensor == "kinect" ? RangeNoiseModel::Kinect() : RangeNoiseModel::TimeOfFlight();
+  if (frame.sensor == "kinect") return RangeNoiseModel::Kinect();
+  if (frame.sensor == "laser") return RangeNoiseModel::Laser();
+  return RangeNoiseModel::TimeOfFlight();
 }
 
 template <class F>
@@ -28,11 +31,20 @@ std::vector<Method> FacetMethods() {
   m.push_back({"facet grow (seed 000 thresholds)", false, false, [](const BenchFrame& f) {
                  return Timed([&] { return GrowRegionsOrganized(f.cloud); });
                }});
-  m.push_back({"facet grow noise-aware", false, false, [](const BenchFrame& f) {
+  m.push_back({"facet grow noise-aware (sensor's model)", false, false, [](const BenchFrame& f) {
                  GrowConfig c;
                  c.thresholds.noise_aware = true;
                  c.thresholds.noise = NoiseOf(f);
                  return Timed([&] { return GrowRegionsOrganized(f.cloud, c); });
+               }});
+  m.push_back({"facet grow estimated noise", false, false, [](const BenchFrame& f) {
+                 return Timed([&] {
+                   GrowConfig c;
+                   const NoiseEstimate e = EstimateRangeNoise(f.cloud);  // timed: part of the work
+                   c.thresholds.noise_aware = e.valid;
+                   c.thresholds.noise = e.model;
+                   return GrowRegionsOrganized(f.cloud, c);
+                 });
                }});
   m.push_back({"facet ransac-icp noise-aware", false, true, [](const BenchFrame& f) {
                  RansacIcpConfig c;

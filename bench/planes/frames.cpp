@@ -36,6 +36,20 @@ BenchFrame Simulated(const std::string& name, const sensor::RangeCameraConfig& c
   return f;
 }
 
+BenchFrame SimulatedLaser() {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  sensor::Laser3DConfig laser;
+  laser.scan.density = 2;  // 361 beams × 181 tilt rows
+  BenchFrame f;
+  f.name = "sim tilted laser room 361x181";
+  f.sensor = "laser";
+  f.cloud = sensor::SimulateLaser3D(caster, laser, sensor::RoomPath(room, 3)[1], 7);
+  f.truth = SimulatorTruth(f.cloud);
+  f.min_truth_points = f.cloud.size() / 100;
+  return f;
+}
+
 // mOSD: labels 1..9 are the table; objects (>= 10) are not labelled face by face.
 BenchFrame Mosd(const fs::path& path) {
   BenchFrame f;
@@ -87,6 +101,7 @@ std::vector<BenchFrame> LoadFrames(const std::string& shared_dir, bool real) {
   frames.push_back(Simulated("sim SR-3000 room 176x144", sensor::Sr3000Camera(), "tof"));
   frames.push_back(Simulated("sim CamCube room 204x204", sensor::CamCube2Camera(), "tof"));
   frames.push_back(Simulated("sim Kinect room 640x480", sensor::KinectCamera(), "kinect"));
+  frames.push_back(SimulatedLaser());
   if (!real) {
     for (std::size_t k = 0; k < frames.size(); ++k) frames[k].index = k;
     return frames;

@@ -97,6 +97,20 @@ TEST(PlaneAccumulator, DegenerateSetsAreInvalidNotErrors) {
   EXPECT_FALSE(same.Fit().valid);
 }
 
+TEST(PlaneAccumulator, AxisAlignedLineIsInvalidDespiteEigenSolverRounding) {
+  // Eigen's direct 3×3 solver puts λ2 at ~4e-9·λ3 for exactly collinear points: the degeneracy
+  // test must not read that as a (very thin) plane.
+  for (int start = 0; start < 20; ++start) {
+    PlaneAccumulator acc(Eigen::Vector3d(start * 0.01, 0.0, 1.0));
+    for (int i = start; i < start + 16; ++i) acc.Add({static_cast<float>(i) * 0.01f, 0.0, 1.0});
+    EXPECT_FALSE(acc.Fit().valid) << start;
+  }
+  PlaneAccumulator thin;  // a real plane of aspect 1 : 100 stays valid
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 2; ++j) thin.Add({i * 0.01, j * 0.01, 1.0});
+  EXPECT_TRUE(thin.Fit().valid);
+}
+
 TEST(Plane, FromPointsRejectsCollinear) {
   EXPECT_FALSE(Plane::FromPoints({0, 0, 0}, {1, 1, 1}, {2, 2, 2}).has_value());
   const auto p = Plane::FromPoints({0, 0, 1}, {1, 0, 1}, {0, 1, 1});

@@ -1,0 +1,88 @@
+// End-to-end tests of `facet planes`, `facet eval segmentation`, `facet model` and `facet mesh`
+// through the binary, on a simulated SR-3000 room (its ground truth is the plane_id field).
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "facet/io/pcd.hpp"
+#include "support/test_data.hpp"
+
+namespace facet::testing {
+namespace {
+
+nlohmann::json Json(const CliRun& run) {
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return nlohmann::json::parse(run.out);
+}
+
+class PlanesCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(ScratchDir());
+    const CliRun sim = RunFacet("simulate --sensor sr3000 --scene room --seed 3 -o " + dir_->string());
+    ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string Frame() { return (*dir_ / "frame_000000.pcd").string(); }
+  static std::filesystem::path* dir_;
+};
+std::filesystem::path* PlanesCli::dir_ = nullptr;
+
+TEST_F(PlanesCli, JsonLabelsAndEvaluation) {
+  const auto labels = *dir_ / "labels.pcd";
+  const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --labels-out " + labels.string() + " --json"));
+  ASSERT_GE(j.at("planes").size(), 4u);
+  for (const auto& p : j.at("planes")) {
+    for (const char* key : {"id", "normal", "d", "points", "mse"}) EXPECT_TRUE(p.contains(key)) << key;
+    EXPECT_EQ(p.at("normal").size(), 3u);
+  }
+  EXPECT_TRUE(j.at("unexplained").is_number_unsigned());
+  EXPECT_GT(j.at("time_ms").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("noise_model").is_null()) << "the default uses the fixed thresholds";
+
+  const PointCloud in = io::ReadPcd(Frame());
+  const PointCloud out = io::ReadPcd(labels);
+  EXPECT_EQ(out.width, in.width);
+  EXPECT_EQ(out.height, in.height);
+  ASSERT_EQ(out.labels.size(), in.size());
+
+  const nlohmann::json e = Json(RunFacet("eval segmentation --pred " + labels.string() + " --gt " + Frame() +
+                                         " --gt-field plane_id --json"));
+  EXPECT_GE(e.at("correct").get<int>(), 4) << e.dump();
+}
+
+TEST_F(PlanesCli, EstimatedNoiseIsReported) {
+  const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --noise auto --json"));
+  ASSERT_TRUE(j.at("noise_model").is_object());
+  const double a = j["noise_model"]["a_m"], b = j["noise_model"]["b"], c = j["noise_model"]["c_per_m"];
+  const double sigma_3m = a + (b + 3.0 * c) * 3.0;
+  EXPECT_GT(sigma_3m, 0.001);  // the SR-3000 simulation has millimetres to centimetres of noise
+  EXPECT_LT(sigma_3m, 0.03);
+  EXPECT_GE(j.at("planes").size(), 4u);
+}
+
+TEST_F(PlanesCli, BadOptionsAreUsageErrors) {
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --method nope").exit_code, 2);
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --noise loud").exit_code, 2);
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --method ransac-icp --gamma 0.1").exit_code, 2);
+  const CliRun negative = RunFacet("planes " + Frame() + " --delta -1 --json");
+  EXPECT_EQ(negative.exit_code, 2);
+  EXPECT_NE(negative.out.find("delta"), std::string::npos) << negative.out;
+}
+
+TEST_F(PlanesCli, ModelAndMesh) {
+  const auto model = *dir_ / "model.ply", polygons = *dir_ / "polygons.json", mesh = *dir_ / "raw.ply";
+  const nlohmann::json j = Json(RunFacet("model " + Frame() + " -o " + model.string() + " --polygons " +
+                                         polygons.string() + " --json"));
+  for (const char* key : {"polygons", "triangles", "compression_rate", "rms_error_m", "time_ms"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GT(j.at("compression_rate").get<double>(), 0.9);
+  EXPECT_TRUE(std::filesystem::exists(model));
+  EXPECT_TRUE(std::filesystem::exists(polygons));
+  EXPECT_EQ(RunFacet("mesh " + Frame() + " -o " + mesh.string()).exit_code, 0);
+  EXPECT_GT(std::filesystem::file_size(mesh), 1000u);
+}
+
+}  // namespace
+}  // namespace facet::testing
