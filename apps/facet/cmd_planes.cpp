@@ -8,6 +8,7 @@
 #include "cli_common.hpp"
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/cloud_io.hpp"
+#include "facet/io/label_image.hpp"
 #include "facet/io/pcd.hpp"
 #include "facet/segmentation/grow_largest.hpp"
 #include "facet/segmentation/noise_estimation.hpp"
@@ -26,6 +27,7 @@ struct PlanesOptions {
   std::string noise = "none";
   std::uint64_t seed = 0;
   std::string labels_out;
+  std::string image_out;
   std::string planes_out;
   bool json = false;
 };
@@ -145,6 +147,7 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
     labelled.sensor_pose = cloud.sensor_pose;
     io::WritePcd(o.labels_out, labelled);
   }
+  if (!o.image_out.empty()) io::WriteLabelImage(o.image_out, cloud, result.labels);
   if (!o.planes_out.empty())
     io::WriteFileAtomically(o.planes_out, ResultJson(result, time_ms, true, noise).dump(2) + "\n");
   CommandOutput out;
@@ -189,6 +192,8 @@ void RegisterPlanes(CLI::App& app, Action& action) {
   sub->add_option("--seed", o->seed, "random seed (results are deterministic for a seed)");
   sub->add_option("--labels-out", o->labels_out,
                   "write x y z label (uint32, 0 = unexplained) as PCD, same layout as IN");
+  sub->add_option("--image-out", o->image_out,
+                  "write a PNG picture of the planes (organized: the image; unorganized: a panorama)");
   sub->add_option("-o,--output", o->planes_out, "write the planes (with centroid and covariance) as JSON");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunPlanes(*o); }; });

@@ -11,6 +11,7 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/depth_image.hpp"
+#include "facet/io/label_image.hpp"
 
 namespace facet::io {
 namespace {
@@ -122,8 +123,11 @@ bool DecodePngC(const unsigned char* data, std::size_t size, std::uint32_t* widt
 }
 
 /// Encodes a native-endian raster; *out is malloc'd (freed by the caller).
-bool EncodePngC(const std::uint16_t* pixels, std::uint32_t width, std::uint32_t height, unsigned char** out,
-                std::size_t* out_size, PngStatus* status) {
+// Encodes rows of `row_bytes` bytes: 16-bit grey (host-order samples, swapped to PNG's big
+// endian) or 8-bit RGB.
+bool EncodePngC(const unsigned char* pixels, std::uint32_t width, std::uint32_t height, int bit_depth,
+                int color_type, std::size_t row_bytes, unsigned char** out, std::size_t* out_size,
+                PngStatus* status) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, status, PngOnError, PngOnWarning);
   if (png == nullptr) {
     std::snprintf(status->message, sizeof(status->message), "cannot create libpng writer");
@@ -140,15 +144,13 @@ bool EncodePngC(const std::uint16_t* pixels, std::uint32_t width, std::uint32_t 
   }
   if (info == nullptr) png_error(png, "cannot create libpng info");
   png_set_write_fn(png, &writer, PngWriteToMemory, PngFlush);
-  png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, width, height, bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  png_set_swap(png);
+  if (bit_depth == 16) png_set_swap(png);
   rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * (height + 1)));
   if (rows == nullptr) png_error(png, "out of memory");
-  for (std::uint32_t y = 0; y < height; ++y)
-    rows[y] =
-        reinterpret_cast<png_bytep>(const_cast<std::uint16_t*>(pixels + static_cast<std::size_t>(y) * width));
+  for (std::uint32_t y = 0; y < height; ++y) rows[y] = const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes);
   png_write_image(png, rows);
   png_write_end(png, nullptr);
   std::free(rows);
@@ -156,6 +158,18 @@ bool EncodePngC(const std::uint16_t* pixels, std::uint32_t width, std::uint32_t 
   *out = writer.data;
   *out_size = writer.size;
   return true;
+}
+
+std::string TakePngBytes(unsigned char* out, std::size_t size) {
+  std::string bytes;
+  try {
+    bytes.assign(reinterpret_cast<const char*>(out), size);
+  } catch (...) {
+    std::free(out);
+    throw;
+  }
+  std::free(out);
+  return bytes;
 }
 
 }  // namespace
@@ -189,17 +203,25 @@ std::string EncodePng16(const Raster16& raster) {
   PngStatus status{};
   unsigned char* out = nullptr;
   std::size_t size = 0;
-  if (!EncodePngC(raster.pixels.data(), raster.width, raster.height, &out, &size, &status))
+  if (!EncodePngC(reinterpret_cast<const unsigned char*>(raster.pixels.data()), raster.width, raster.height, 16,
+                  PNG_COLOR_TYPE_GRAY, 2 * static_cast<std::size_t>(raster.width), &out, &size, &status))
     throw IoError(std::string("PNG encoder: ") + status.message);
-  std::string bytes;
-  try {
-    bytes.assign(reinterpret_cast<const char*>(out), size);
-  } catch (...) {
-    std::free(out);
-    throw;
-  }
-  std::free(out);
-  return bytes;
+  return TakePngBytes(out, size);
+}
+
+std::string EncodePngRgb(const RgbImage& image) {
+  if (image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * image.height || image.width == 0 ||
+      image.height == 0)
+    throw std::invalid_argument("EncodePngRgb: image of " + std::to_string(image.width) + "x" +
+                                std::to_string(image.height) + " with " + std::to_string(image.rgb.size()) +
+                                " bytes");
+  PngStatus status{};
+  unsigned char* out = nullptr;
+  std::size_t size = 0;
+  if (!EncodePngC(image.rgb.data(), image.width, image.height, 8, PNG_COLOR_TYPE_RGB,
+                  3 * static_cast<std::size_t>(image.width), &out, &size, &status))
+    throw IoError(std::string("PNG encoder: ") + status.message);
+  return TakePngBytes(out, size);
 }
 
 }  // namespace facet::io

@@ -31,7 +31,11 @@ std::filesystem::path* PlanesCli::dir_ = nullptr;
 
 TEST_F(PlanesCli, JsonLabelsAndEvaluation) {
   const auto labels = *dir_ / "labels.pcd";
-  const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --labels-out " + labels.string() + " --json"));
+  const auto image = *dir_ / "planes.png";
+  const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --labels-out " + labels.string() +
+                                         " --image-out " + image.string() + " --json"));
+  ASSERT_TRUE(std::filesystem::exists(image));
+  EXPECT_GT(std::filesystem::file_size(image), 100u);
   ASSERT_GE(j.at("planes").size(), 4u);
   for (const auto& p : j.at("planes")) {
     for (const char* key : {"id", "normal", "d", "points", "mse"}) EXPECT_TRUE(p.contains(key)) << key;
