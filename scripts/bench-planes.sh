@@ -21,7 +21,8 @@ if [ -n "${CAPE_DRIVER:-}" ]; then
   frames=$(mktemp -d)
   trap 'rm -rf "$frames"' EXIT
   taskset -c "$core" "$bin" --dump-frames "$frames"
-  taskset -c "$core" "$CAPE_DRIVER" "$frames" --rounds 7
+  # A driver that fails on a frame (CAPE needs cells that divide the image) leaves it out.
+  taskset -c "$core" "$CAPE_DRIVER" "$frames" --rounds 7 || echo "bench-planes: CAPE driver failed; frames without its results are left out" >&2
   extra=(--external "cape=$frames")
 fi
 taskset -c "$core" "$bin" --out "$out" "${extra[@]}"

@@ -14,6 +14,7 @@ namespace facet::bench {
 struct MethodRun {
   std::vector<std::uint32_t> labels;
   double time_ms = 0.0;
+  bool ran = true;  ///< false: the method has no result for this frame (left out of the table)
 };
 
 struct Method {

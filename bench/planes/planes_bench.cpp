@@ -113,7 +113,10 @@ Method External(const std::string& spec) {
     std::snprintf(stem, sizeof stem, "frame_%02zu", f.index);
     std::ifstream labels(dir / (std::string(stem) + ".labels"), std::ios::binary);
     std::ifstream meta(dir / (std::string(stem) + ".json"));
-    if (!labels || !meta) throw std::runtime_error("missing external result " + (dir / stem).string());
+    if (!labels || !meta) {  // the peer's driver skipped or failed on this frame
+      r.ran = false;
+      return r;
+    }
     labels.read(reinterpret_cast<char*>(r.labels.data()), static_cast<std::streamsize>(r.labels.size() * 4));
     if (!labels) throw std::runtime_error((dir / stem).string() + ".labels: wrong size");
     r.time_ms = nlohmann::json::parse(meta).at("process_ms_median").get<double>();
@@ -168,6 +171,7 @@ int Main(int argc, char** argv) {
         if (method.organized_only && !frames[f].cloud.organized()) continue;
         if (method.slow && round > 1) continue;  // seconds per frame: one timed run
         const MethodRun run = method.run(frames[f]);
+        if (!run.ran) continue;
         Cell& c = cells[f][m];
         c.ran = true;
         if (round == 0) {

@@ -50,11 +50,13 @@ SegmentationStatus NoPlaneStatus(const PointCloud& cloud) {
 }  // namespace
 
 SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels,
-                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared) {
+                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
+                            std::size_t theta) {
   SegmentationResult r;
   const Eigen::Vector3d viewpoint = SensorOrigin(cloud);
-  std::vector<std::uint32_t> order(regions.size());
-  std::iota(order.begin(), order.end(), 0u);
+  std::vector<std::uint32_t> order;
+  for (std::uint32_t k = 0; k < regions.size(); ++k)
+    if (regions[k].count() > theta) order.push_back(k);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return regions[a].count() > regions[b].count(); });
   std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
@@ -67,13 +69,13 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
   for (auto& l : labels) {
     if (l == kInvalidLabel) {
       l = 0;
-    } else if (l == 0) {
-      ++unexplained;
     } else {
-      l = new_id[l];
+      if (l != 0) l = new_id[l];  // 0 for a dissolved region
+      if (l == 0) ++unexplained;
     }
   }
   for (auto& s : shared) s.plane_id = new_id[s.plane_id];
+  std::erase_if(shared, [](const SharedPoint& s) { return s.plane_id == 0; });
   r.labels = std::move(labels);
   r.shared = std::move(shared);
   r.unexplained_count = unexplained;

@@ -68,7 +68,7 @@ SegmentationResult Rounds(const PointCloud& cloud, const GrowLargestConfig& conf
   }
   if (config.merge_coplanar) detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, neighbors);
   if (config.refine_boundaries) detail::RefineBoundaries(cloud.points, labels, regions, rule, neighbors);
-  return detail::Finalize(cloud, std::move(labels), regions, {});
+  return detail::Finalize(cloud, std::move(labels), regions, {}, config.thresholds.theta);
 }
 
 }  // namespace

@@ -158,7 +158,7 @@ SegmentationResult ExtractPlanesRansacIcp(const PointCloud& cloud, const RansacI
   Extractor extractor(cloud, config, labels);
   std::mt19937_64 rng(config.seed);
   detail::ForEachInRandomOrder(cloud.size(), rng, [&](std::uint32_t seed) { extractor.TestSeed(seed); });
-  return detail::Finalize(cloud, std::move(labels), extractor.regions(), {});
+  return detail::Finalize(cloud, std::move(labels), extractor.regions(), {}, config.min_points);
 }
 
 }  // namespace facet

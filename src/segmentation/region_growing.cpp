@@ -93,7 +93,7 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
     detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
   if (config.refine_boundaries && !config.share_intersection_points)
     detail::RefineBoundaries(cloud.points, labels, regions, rule, for_each_neighbor);
-  return detail::Finalize(cloud, std::move(labels), regions, std::move(shared));
+  return detail::Finalize(cloud, std::move(labels), regions, std::move(shared), config.thresholds.theta);
 }
 
 }  // namespace

@@ -20,8 +20,11 @@ SegmentationResult EmptyResult(const PointCloud& cloud, SegmentationStatus statu
 
 /// Builds the result from `labels` (ids 1..regions.size(), kInvalidLabel, 0) and the moments of
 /// each region: planes are sorted by size (largest first) and relabelled; kInvalidLabel -> 0.
+/// Regions of at most `theta` points (boundary refinement can shrink a region below the size it
+/// was kept for) are dissolved: their points become unexplained.
 SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels,
-                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared);
+                            const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
+                            std::size_t theta);
 
 /// The sensor origin of the cloud (PCD VIEWPOINT translation).
 inline Eigen::Vector3d SensorOrigin(const PointCloud& cloud) { return cloud.sensor_pose.translation; }
