@@ -4,7 +4,7 @@
 # Debian's PCL io pulls in VTK, whose exported targets name MPI::MPI_C.
 enable_language(C)
 find_package(MPI QUIET COMPONENTS C)
-find_package(PCL 1.13 QUIET COMPONENTS common io features filters search segmentation sample_consensus)
+find_package(PCL 1.13 QUIET COMPONENTS common io features filters search segmentation sample_consensus surface)
 find_package(Open3D QUIET)
 find_package(OpenCV QUIET COMPONENTS core rgbd)
 
@@ -54,3 +54,16 @@ add_executable(facet_bench_planes_scaling planes/scaling_bench.cpp)
 target_link_libraries(facet_bench_planes_scaling PRIVATE facet::segmentation facet::io facet::sensor
                                                          nlohmann_json::nlohmann_json)
 facet_warnings(facet_bench_planes_scaling)
+
+# Polygons: Facet's outlines + triangulation against PCL's ConcaveHull on the same regions.
+add_executable(facet_bench_polygons polygons/polygons_bench.cpp planes/frames.cpp)
+target_link_libraries(facet_bench_polygons PRIVATE facet::polygon facet::segmentation facet::io facet::sensor
+                                                   nlohmann_json::nlohmann_json)
+target_compile_definitions(facet_bench_polygons PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_polygons)
+if(PCL_FOUND)
+  target_include_directories(facet_bench_polygons SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_polygons PRIVATE ${PCL_LIBRARIES})
+  target_compile_definitions(facet_bench_polygons PRIVATE FACET_BENCH_WITH_PCL=1)
+  set_source_files_properties(polygons/polygons_bench.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error")
+endif()

@@ -1,9 +1,13 @@
 // facet model IN: plane segmentation, then outlines, triangles and the model's statistics.
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "facet/core/intrinsics_estimation.hpp"
+#include "facet/io/atomic_file.hpp"
 #include "facet/io/cloud_io.hpp"
+#include "facet/io/label_image.hpp"
 #include "facet/io/ply.hpp"
 #include "facet/polygon/merge.hpp"
 #include "facet/polygon/model.hpp"
@@ -14,7 +18,7 @@ namespace facet::cli {
 namespace {
 
 struct ModelOptions {
-  std::string input, output, polygons_path;
+  std::string input, output, polygons_path, image_path;
   std::string outline = "concave";
   std::string surface = "polygons";
   double simplify_px = polygon::OutlineConfig{}.simplify_pixels;
@@ -43,6 +47,14 @@ CommandOutput RunModel(const ModelOptions& o) {
   if (Extension(o.output) != ".ply" && Extension(o.output) != ".obj")
     throw UsageError(o.output + ": the mesh is written as .ply or .obj");
   const PointCloud cloud = io::ReadCloud(o.input);
+  std::optional<CameraIntrinsics> camera;  // the view of --image-out
+  if (!o.image_path.empty()) {
+    camera = cloud.intrinsics;
+    if (!camera)
+      if (const auto estimate = EstimatePinholeIntrinsics(cloud, {.max_rms_px = 2.0, .min_points = 100}))
+        camera = estimate->intrinsics;  // a picture: a pixel or two of lens distortion is fine
+    if (!camera) throw UsageError("model: --image-out needs a camera: " + o.input + " is not an organized pinhole image");
+  }
   const auto start = std::chrono::steady_clock::now();
   const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
   const double segmentation_ms = MillisecondsSince(start);
@@ -70,6 +82,7 @@ CommandOutput RunModel(const ModelOptions& o) {
   const polygon::ModelStatistics s = polygon::ComputeModelStatistics(cloud, labels, polygons, mesh);
   WriteMesh(o.output, mesh);
   if (!o.polygons_path.empty()) polygon::WritePolygonsJson(o.polygons_path, polygons);
+  if (camera) io::WriteFileAtomically(o.image_path, io::EncodePngRgb(io::RenderMeshLabels(mesh, *camera)));
 
   std::map<std::string, std::size_t> statuses;
   std::size_t fallbacks = 0;
@@ -128,6 +141,8 @@ void RegisterModel(CLI::App& app, Action& action) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", o->merge, "merge neighbouring coplanar regions first (seed 001 §3.2; organized input)");
   sub->add_option("--polygons", o->polygons_path, "also write the polygons as JSON");
+  sub->add_option("--image-out", o->image_path,
+                  "also write a PNG of the model seen by the input's camera (organized input)");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunModel(*o); }; });
 }

@@ -19,7 +19,7 @@ MethodRun RgbdPlane(const BenchFrame& f) {
     k = *c.intrinsics;
   } else {
     const auto estimate = EstimatePinholeIntrinsics(c);
-    if (!estimate) return {std::vector<std::uint32_t>(c.size(), 0), 0.0};
+    if (!estimate) return {{}, 0.0, false};  // not a pinhole image (a tilted laser): no result
     k = estimate->intrinsics;
   }
   cv::Mat points(static_cast<int>(c.height), static_cast<int>(c.width), CV_32FC3);

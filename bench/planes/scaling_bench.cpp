@@ -1,9 +1,8 @@
 // Seed 000 table II / fig. 4: segmentation time against cloud size. The SR-3000 looks at the
 // three-walls scene with K×K rays per pixel (K = 1..9: 25 344 to 2 052 864 points); each cloud is
 // segmented as a range image (8-neighbourhood) and as an unorganized cloud (kd-tree neighbours,
-// the kd-tree build included). Medians of --rounds runs; a least-squares line through the origin
-// gives the time per point, and the largest relative deviation from it shows whether growth is
-// linear. Writes planes_scaling.md and planes_scaling.json.
+// the kd-tree build included). Medians of --rounds runs; a least-squares line gives the time per
+// point and R² shows whether growth is linear. Writes planes_scaling.md and planes_scaling.json.
 //
 //   facet_bench_planes_scaling [--out DIR] [--rounds N] [--max-density K]
 #include <algorithm>
@@ -45,26 +44,28 @@ double MedianMs(int rounds, F&& f) {
   return t[t.size() / 2];
 }
 
-// Slope of t = a·n through the origin, and the largest |t − a·n| / (a·n).
+// Least-squares line t = a + b·n: slope b [ms/point] and R² (1 for exactly linear growth).
 std::pair<double, double> LinearFit(const std::vector<Row>& rows, double Row::*time) {
-  double nn = 0.0, nt = 0.0;
+  const auto m = static_cast<double>(rows.size());
+  double sn = 0, st = 0, snn = 0, snt = 0, stt = 0;
   for (const Row& r : rows) {
     const auto n = static_cast<double>(r.points);
-    nn += n * n;
-    nt += n * (r.*time);
+    const double t = r.*time;
+    sn += n, st += t, snn += n * n, snt += n * t, stt += t * t;
   }
-  const double a = nt / nn;
-  double worst = 0.0;
+  const double b = (m * snt - sn * st) / (m * snn - sn * sn);
+  const double a = (st - b * sn) / m;
+  double ss_res = 0, ss_tot = 0;
   for (const Row& r : rows) {
-    const double fit = a * static_cast<double>(r.points);
-    worst = std::max(worst, std::abs(r.*time - fit) / fit);
+    const double e = r.*time - (a + b * static_cast<double>(r.points)), d = r.*time - st / m;
+    ss_res += e * e, ss_tot += d * d;
   }
-  return {a, worst};
+  return {b, ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0};
 }
 
 int Main(int argc, char** argv) {
   std::filesystem::path out = "bench-results";
-  int rounds = 3;
+  int rounds = 5;
   std::uint32_t max_density = 9;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -103,8 +104,8 @@ int Main(int argc, char** argv) {
                  row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_planes);
     rows.push_back(row);
   }
-  const auto [org_slope, org_dev] = LinearFit(rows, &Row::organized_ms);
-  const auto [unorg_slope, unorg_dev] = LinearFit(rows, &Row::unorganized_ms);
+  const auto [org_slope, org_r2] = LinearFit(rows, &Row::organized_ms);
+  const auto [unorg_slope, unorg_r2] = LinearFit(rows, &Row::unorganized_ms);
   std::ostringstream md;
   md << "| K | points | organized ms | planes | unorganized ms (kd-tree included) | planes |\n|---:|---:|---:|---:|---:|---:|\n";
   nlohmann::json json;
@@ -122,14 +123,14 @@ int Main(int argc, char** argv) {
   }
   char fit[512];
   std::snprintf(fit, sizeof fit,
-                "\nLinear fit through the origin: organized %.1f ns/point (largest deviation %.0f %%), "
-                "unorganized %.1f ns/point (largest deviation %.0f %%).\n",
-                1e6 * org_slope, 100 * org_dev, 1e6 * unorg_slope, 100 * unorg_dev);
+                "\nLeast-squares line t = a + b·n: organized b = %.1f ns/point (R² = %.4f), "
+                "unorganized b = %.1f ns/point (R² = %.4f).\n",
+                1e6 * org_slope, org_r2, 1e6 * unorg_slope, unorg_r2);
   md << fit;
   json["organized_ns_per_point"] = 1e6 * org_slope;
-  json["organized_max_deviation"] = org_dev;
+  json["organized_r2"] = org_r2;
   json["unorganized_ns_per_point"] = 1e6 * unorg_slope;
-  json["unorganized_max_deviation"] = unorg_dev;
+  json["unorganized_r2"] = unorg_r2;
   std::filesystem::create_directories(out);
   const std::string text = md.str();
   io::WriteAtomically(out / "planes_scaling.md", [&](std::ostream& o) { o << text; });

@@ -102,6 +102,53 @@ RgbImage RenderLabels(const PointCloud& cloud, const std::vector<std::uint32_t>&
   return image;
 }
 
+RgbImage RenderMeshLabels(const TriangleMesh& mesh, const CameraIntrinsics& camera) {
+  mesh.CheckConsistent();
+  if (camera.width == 0 || camera.height == 0 || camera.width > 16384 || camera.height > 16384 ||
+      !(camera.fx > 0.0) || !(camera.fy > 0.0))
+    throw std::invalid_argument("RenderMeshLabels: intrinsics need a size in 1..16384 and fx, fy > 0");
+  RgbImage image;
+  image.width = camera.width;
+  image.height = camera.height;
+  image.rgb.assign(3 * static_cast<std::size_t>(image.width) * image.height, 0);
+  std::vector<double> inv_depth(static_cast<std::size_t>(image.width) * image.height, 0.0);  // 1/z, 0 = empty
+  const auto& v = mesh.vertices.points;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    Eigen::Vector3d s[3];  // u, v, 1/z
+    bool behind = false;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d p = v[mesh.triangles[t][static_cast<std::size_t>(k)]].cast<double>();
+      if (!(p.z() > 0.0)) behind = true;
+      s[k] = {camera.fx * p.x() / p.z() + camera.cx, camera.fy * p.y() / p.z() + camera.cy, 1.0 / p.z()};
+    }
+    if (behind) continue;
+    const double area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) - (s[2].x() - s[0].x()) * (s[1].y() - s[0].y());
+    if (!(std::abs(area) > 1e-12)) continue;
+    const double lo_u = std::max(0.0, std::floor(std::min({s[0].x(), s[1].x(), s[2].x()})));
+    const double hi_u = std::min(image.width - 1.0, std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()})));
+    const double lo_v = std::max(0.0, std::floor(std::min({s[0].y(), s[1].y(), s[2].y()})));
+    const double hi_v = std::min(image.height - 1.0, std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()})));
+    const auto colour = LabelColour(mesh.triangle_labels.empty() ? 1u : mesh.triangle_labels[t], true);
+    for (double pv = lo_v; pv <= hi_v; ++pv)
+      for (double pu = lo_u; pu <= hi_u; ++pu) {
+        // Barycentric weights of the pixel centre; 1/z is linear in screen space.
+        double w[3];
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d& a = s[(k + 1) % 3];
+          const Eigen::Vector3d& b = s[(k + 2) % 3];
+          w[k] = ((b.x() - a.x()) * (pv - a.y()) - (pu - a.x()) * (b.y() - a.y())) / area;
+        }
+        if (w[0] < 0.0 || w[1] < 0.0 || w[2] < 0.0) continue;
+        const double iz = w[0] * s[0].z() + w[1] * s[1].z() + w[2] * s[2].z();
+        const std::size_t pixel = static_cast<std::size_t>(pv) * image.width + static_cast<std::size_t>(pu);
+        if (iz <= inv_depth[pixel]) continue;
+        inv_depth[pixel] = iz;
+        Put(image, pixel, colour);
+      }
+  }
+  return image;
+}
+
 void WriteLabelImage(const std::filesystem::path& path, const PointCloud& cloud,
                      const std::vector<std::uint32_t>& labels, const LabelImageConfig& config) {
   WriteFileAtomically(path, EncodePngRgb(RenderLabels(cloud, labels, config)));

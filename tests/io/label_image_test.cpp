@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -102,6 +103,48 @@ TEST(LabelImage, RejectsMismatchedInput) {
   bad.min_elevation_deg = 10;
   bad.max_elevation_deg = 5;
   EXPECT_THROW(RenderLabels(c, {1, 2, 3}, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::io
+
+namespace facet::io {
+namespace {
+
+TriangleMesh Square(double z, std::uint32_t label, double half) {
+  TriangleMesh m;
+  m.vertices.points = {Eigen::Vector3f(static_cast<float>(-half), static_cast<float>(-half), static_cast<float>(z)),
+                       Eigen::Vector3f(static_cast<float>(half), static_cast<float>(-half), static_cast<float>(z)),
+                       Eigen::Vector3f(static_cast<float>(half), static_cast<float>(half), static_cast<float>(z)),
+                       Eigen::Vector3f(static_cast<float>(-half), static_cast<float>(half), static_cast<float>(z))};
+  m.vertices.width = 4;
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.triangle_labels = {label, label};
+  return m;
+}
+
+TEST(MeshImage, NearerTriangleHidesTheFartherOne) {
+  const CameraIntrinsics k{100, 100, 100.0, 100.0, 49.5, 49.5};
+  // Far square (label 1, z = 4, half 2 → fills ±50 px: the whole image), near square (label 2,
+  // z = 1, half 0.1 → ±10 px around the centre).
+  TriangleMesh mesh = Square(4.0, 1, 2.0);
+  const TriangleMesh near = Square(1.0, 2, 0.1);
+  for (const auto& p : near.vertices.points) mesh.vertices.points.push_back(p);
+  mesh.vertices.width = 8;
+  for (auto t : near.triangles) mesh.triangles.push_back({t[0] + 4, t[1] + 4, t[2] + 4});
+  mesh.triangle_labels.insert(mesh.triangle_labels.end(), {2, 2});
+  const RgbImage image = RenderMeshLabels(mesh, k);
+  auto at = [&](std::size_t u, std::size_t v) {
+    const std::size_t i = v * image.width + u;
+    return std::array<std::uint8_t, 3>{image.rgb[3 * i], image.rgb[3 * i + 1], image.rgb[3 * i + 2]};
+  };
+  EXPECT_EQ(at(50, 50), LabelColour(2, true));
+  EXPECT_EQ(at(5, 5), LabelColour(1, true));
+  EXPECT_EQ(at(50, 65), LabelColour(1, true));
+  // Behind the camera: nothing drawn.
+  const RgbImage empty = RenderMeshLabels(Square(-1.0, 3, 1.0), k);
+  EXPECT_EQ(std::count(empty.rgb.begin(), empty.rgb.end(), 0), static_cast<std::ptrdiff_t>(empty.rgb.size()));
+  EXPECT_THROW(RenderMeshLabels(mesh, CameraIntrinsics{}), std::invalid_argument);
 }
 
 }  // namespace

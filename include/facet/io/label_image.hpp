@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "facet/core/intrinsics.hpp"
+#include "facet/core/mesh.hpp"
 #include "facet/core/point_cloud.hpp"
 
 namespace facet::io {
@@ -38,6 +40,13 @@ std::array<std::uint8_t, 3> LabelColour(std::uint32_t label, bool valid);
 /// std::invalid_argument when labels.size() != cloud.size() or the config is out of range.
 RgbImage RenderLabels(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                       const LabelImageConfig& config = {});
+
+/// The picture of a model mesh through a pinhole camera at the origin of the mesh's frame (x right,
+/// y down, z forward; distortion ignored): each pixel shows the colour of the nearest triangle's
+/// label (LabelColour of triangle_labels, or of 1 without labels), black where no triangle is.
+/// Triangles with a vertex at z <= 0 are left out. std::invalid_argument for an inconsistent mesh
+/// or intrinsics without a size.
+RgbImage RenderMeshLabels(const TriangleMesh& mesh, const CameraIntrinsics& camera);
 
 /// RenderLabels, written atomically as PNG.
 void WriteLabelImage(const std::filesystem::path& path, const PointCloud& cloud,

@@ -1,0 +1,183 @@
+// The polygons benchmark: Facet's outlines + triangulation of every plane of a frame against PCL
+// 1.13's ConcaveHull (2D, on the region's points projected onto its plane) on the same regions, in
+// one process, rounds interleaved, medians. Also counts PCL rings that are not simple (a ring that
+// touches or crosses itself: PCL issue 1457) with Facet's validity check. Run pinned to one core.
+// Writes polygons.md and polygons.json.
+//
+//   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../planes/frames.hpp"
+#include "facet/io/atomic_file.hpp"
+#include "facet/polygon/model.hpp"
+#include "facet/polygon/outline.hpp"
+#include "facet/segmentation/region_growing.hpp"
+
+#ifdef FACET_BENCH_WITH_PCL
+#include <pcl/filters/project_inliers.h>
+#include <pcl/point_types.h>
+#include <pcl/surface/concave_hull.h>
+#endif
+
+namespace facet::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+struct Region {
+  std::uint32_t id = 0;
+  Plane plane;
+  std::vector<Eigen::Vector3f> points;
+};
+
+std::vector<Region> Regions(const PointCloud& cloud, const SegmentationResult& seg) {
+  std::vector<Region> regions(seg.planes.size());
+  for (std::size_t k = 0; k < regions.size(); ++k) {
+    regions[k].id = static_cast<std::uint32_t>(k + 1);
+    regions[k].plane = seg.planes[k].plane;
+  }
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (seg.labels[i] != 0) regions[seg.labels[i] - 1].points.push_back(cloud.points[i]);
+  return regions;
+}
+
+struct PclResult {
+  double ms = 0.0;
+  std::size_t rings = 0, invalid_rings = 0, vertices = 0;
+};
+
+#ifdef FACET_BENCH_WITH_PCL
+// ConcaveHull of each region on its plane (projection included in the time, as PCL's tutorial
+// does it), timed per region and summed.
+PclResult PclConcaveHulls(const std::vector<Region>& regions, double alpha) {
+  PclResult out;
+  for (const Region& r : regions) {
+    auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (const auto& p : r.points) cloud->points.emplace_back(p.x(), p.y(), p.z());
+    cloud->width = static_cast<std::uint32_t>(cloud->size());
+    cloud->height = 1;
+    auto coefficients = std::make_shared<pcl::ModelCoefficients>();
+    coefficients->values = {static_cast<float>(r.plane.normal.x()), static_cast<float>(r.plane.normal.y()),
+                            static_cast<float>(r.plane.normal.z()), static_cast<float>(r.plane.d)};
+    const auto t0 = Clock::now();
+    pcl::PointCloud<pcl::PointXYZ> projected, hull;
+    pcl::ProjectInliers<pcl::PointXYZ> project;
+    project.setModelType(pcl::SACMODEL_PLANE);
+    project.setInputCloud(cloud);
+    project.setModelCoefficients(coefficients);
+    project.filter(projected);
+    pcl::ConcaveHull<pcl::PointXYZ> concave;
+    concave.setInputCloud(projected.makeShared());
+    concave.setAlpha(alpha);
+    concave.setDimension(2);
+    std::vector<pcl::Vertices> rings;
+    concave.reconstruct(hull, rings);
+    out.ms += Ms(t0, Clock::now());
+    const polygon::PlaneFrame frame = polygon::PlaneFrame::Of(r.plane);
+    for (const pcl::Vertices& ring : rings) {
+      polygon::Polygon2 poly;
+      for (std::uint32_t v : ring.vertices) poly.outer.push_back(frame.ToPlane(hull.points[v].getVector3fMap().cast<double>()));
+      if (poly.outer.size() > 1 && poly.outer.front() == poly.outer.back()) poly.outer.pop_back();
+      if (polygon::SignedArea(poly.outer) < 0) std::reverse(poly.outer.begin(), poly.outer.end());
+      ++out.rings;
+      out.vertices += poly.outer.size();
+      if (!polygon::IsValid(poly)) ++out.invalid_rings;
+    }
+  }
+  return out;
+}
+#endif
+
+int Main(int argc, char** argv) {
+  std::filesystem::path out = "bench-results";
+  int rounds = 5;
+  double alpha = 0.1;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--out" && a + 1 < argc) {
+      out = argv[++a];
+    } else if (arg == "--rounds" && a + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++a]));
+    } else if (arg == "--alpha" && a + 1 < argc) {
+      alpha = std::atof(argv[++a]);
+    } else {
+      std::fprintf(stderr, "usage: %s [--out DIR] [--rounds N] [--alpha M]\n", argv[0]);
+      return 2;
+    }
+  }
+  std::ostringstream md;
+  md << "| frame | planes | points in planes | Facet outlines+triangles ms | polygons | vertices | triangles |"
+        " PCL ConcaveHull ms (α = " << alpha << " m) | PCL rings | PCL rings not simple | PCL ÷ Facet |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  nlohmann::json json = nlohmann::json::array();
+  for (BenchFrame& frame : LoadFrames(FACET_SHARED_DATA_DIR, true)) {
+    if (!frame.cloud.organized() || frame.sensor == "laser") continue;
+    GrowConfig config;
+    config.thresholds.noise_aware = true;
+    config.thresholds.noise = frame.sensor == "kinect" ? RangeNoiseModel::Kinect() : RangeNoiseModel::TimeOfFlight();
+    const SegmentationResult seg = GrowRegionsOrganized(frame.cloud, config);
+    std::vector<Plane> planes;
+    for (const SegmentedPlane& p : seg.planes) planes.push_back(p.plane);
+    const std::vector<Region> regions = Regions(frame.cloud, seg);
+    std::size_t points = 0;
+    for (const Region& r : regions) points += r.points.size();
+    std::vector<double> facet_ms, pcl_ms;
+    std::size_t polygons = 0, vertices = 0, triangles = 0;
+    PclResult pcl;
+    for (int round = 0; round <= rounds; ++round) {
+      const auto t0 = Clock::now();
+      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes);
+      const auto all = outlines.AllPolygons();
+      const TriangleMesh mesh = polygon::BuildModelMesh(all);
+      const double t = Ms(t0, Clock::now());
+      polygons = all.size();
+      vertices = 0;
+      for (const auto& p : all) {
+        vertices += p.polygon.outer.size();
+        for (const auto& h : p.polygon.holes) vertices += h.size();
+      }
+      triangles = mesh.triangles.size();
+#ifdef FACET_BENCH_WITH_PCL
+      pcl = PclConcaveHulls(regions, alpha);
+      if (round > 0) pcl_ms.push_back(pcl.ms);
+#endif
+      if (round > 0) facet_ms.push_back(t);
+    }
+    const double f = Median(facet_ms), p = Median(pcl_ms);
+    char line[512];
+    std::snprintf(line, sizeof line, "| %s | %zu | %zu | %.2f | %zu | %zu | %zu | %.1f | %zu | %zu | %.0f |\n",
+                  frame.name.c_str(), seg.planes.size(), points, f, polygons, vertices, triangles, p, pcl.rings,
+                  pcl.invalid_rings, f > 0 ? p / f : 0.0);
+    md << line;
+    std::fputs(line, stderr);
+    json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
+                    {"facet_ms", f}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
+                    {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
+                    {"alpha_m", alpha}});
+  }
+  std::filesystem::create_directories(out);
+  const std::string text = md.str();
+  io::WriteAtomically(out / "polygons.md", [&](std::ostream& o) { o << text; });
+  io::WriteAtomically(out / "polygons.json", [&](std::ostream& o) { o << json.dump(2) << "\n"; });
+  std::fputs(text.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace
+}  // namespace facet::bench
+
+int main(int argc, char** argv) { return facet::bench::Main(argc, argv); }
