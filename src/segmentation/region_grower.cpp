@@ -155,9 +155,7 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
     sub.Add(p.cast<double>());
     sq_dist += d * d;
   });
-  // A minority of the cell's inliers is the cut of the region's plane through the cell's surface
-  // (see Grow), not part of the region's surface.
-  if (mask == 0 || 2 * std::popcount(mask) < std::popcount(cell.inliers)) return 0;
+  if (mask == 0) return 0;
   bool touches = false;
   if (entry != CellGrid::kNoCell) {
     touches = (mask >> cells_.BitOf(entry)) & 1u;

@@ -69,10 +69,6 @@ class RegionGrower {
       }
       if (state_[j].member == stamp_) continue;  // joined with its cell meanwhile
       if (cells_.enabled() && TryCellOf(j, for_each_neighbor)) continue;
-      // An inlier of a free flat cell joins only with (a majority of) its cell, never alone: a
-      // region whose plane cuts through another surface would otherwise leak along the cut line
-      // (a box face's plane through the table it stands on), since those points pass γ and ε.
-      if (cells_.enabled() && FreeInlier(j)) continue;
       if (!TryAdd(j)) continue;
       members_.push_back(j);
       state_[j].member = stamp_;
@@ -108,10 +104,6 @@ class RegionGrower {
     return l == 0 || (rule_.share && l != kInvalidLabel);
   }
   bool Free(std::uint32_t c) const { return cells_.Flat(c) && !cell_blocked_[c]; }
-  bool FreeInlier(std::uint32_t j) const {
-    const std::uint32_t c = cells_.CellOf(j);
-    return Free(c) && cells_.IsInlier(c, cells_.BitOf(j));
-  }
 
   void Push(float dist_sq, std::uint32_t index) {
     heap_.push_back({dist_sq, index});
