@@ -20,6 +20,7 @@ int Run(int argc, char** argv) {
   RegisterEval(app, action);
   RegisterModel(app, action);
   RegisterMesh(app, action);
+  RegisterRegister(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

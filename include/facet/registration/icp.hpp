@@ -1,0 +1,90 @@
+#pragma once
+/// \file Iterative closest points (seed 003 §1.4): point to point with Horn's closed form, or point
+/// to plane (linearised least squares on the target's normals), closest points from a kd-tree of
+/// the target within a distance limit, robust kernels, an adaptive limit.
+///
+/// The result says whether the alignment can be trusted, not only whether the iteration stopped:
+/// `converged` is true only when the updates fell below the tolerances AND enough of the source
+/// found a partner (overlap) AND the problem was well conditioned (no direction of motion that
+/// the matched geometry leaves free, e.g. sliding along a single plane or rotating about a line).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "facet/core/point_cloud.hpp"
+#include "facet/core/pose.hpp"
+
+namespace facet::registration {
+
+enum class IcpMetric : std::uint8_t {
+  kPointToPoint,  ///< Horn's quaternion solution each iteration (seed 003 eq. 1)
+  kPointToPlane,  ///< Σ (n_q · (T·p − q))², Gauss–Newton step on the target normals
+};
+
+enum class RobustKernel : std::uint8_t {
+  kNone,   ///< least squares
+  kHuber,  ///< w = 1 for |r| <= k, k/|r| beyond
+  kTukey,  ///< w = (1 − (r/k)²)² for |r| <= k, 0 beyond
+};
+
+struct IcpConfig {
+  IcpMetric metric = IcpMetric::kPointToPlane;
+  /// [m], > 0: pairs farther apart are not used. With adaptive_limit this is the first
+  /// iteration's limit, which then shrinks to adaptive_sigmas × the robust spread (1.4826·MAD) of
+  /// the pair distances, never below min_correspondence_m and never growing.
+  double max_correspondence_m = 1.0;
+  bool adaptive_limit = true;
+  double adaptive_sigmas = 3.0;        ///< [-], > 0
+  double min_correspondence_m = 0.05;  ///< [m], > 0, <= max_correspondence_m
+  RobustKernel kernel = RobustKernel::kHuber;
+  /// [m], >= 0: the kernel's k; 0 = from the residuals each iteration: 1.345 (Huber) or 4.685
+  /// (Tukey) × 1.4826·median |r|.
+  double kernel_scale_m = 0.0;
+  std::size_t max_iterations = 50;         ///< [-], >= 1
+  double translation_tolerance_m = 1e-5;   ///< [m], > 0: stop when an update moves less ...
+  double rotation_tolerance_rad = 1e-5;    ///< [rad], > 0: ... and turns less than this
+  std::size_t normal_neighbors = 20;       ///< [points], 3..64: target normals from the k nearest (10 is too few on LiDAR rings)
+  /// [m]: the source is reduced to one point (the centroid) per voxel of this size before
+  /// matching; 0 keeps every point; negative (the default) = automatic: the source's bounding-box
+  /// diagonal / 500 (2 cm for a 10 m room, 20 cm for a 100 m LiDAR scan). A spinning LiDAR's
+  /// dense rings near the sensor look alike in both scans and pull full-density ICP towards the
+  /// identity; an even density avoids that.
+  double source_voxel_m = -1.0;
+  double min_overlap = 0.2;  ///< [-], (0, 1]: matched share of the (reduced) source needed to converge
+  /// [-], > 0: the alignment is degenerate when the smallest eigenvalue of the scaled 6×6 normal
+  /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
+  double degeneracy_ratio = 1e-3;
+};
+/// Throws std::invalid_argument naming the field and value.
+void Validate(const IcpConfig& config);
+
+enum class IcpStatus : std::uint8_t {
+  kConverged,      ///< updates below tolerance, overlap and conditioning fine
+  kMaxIterations,  ///< still moving after max_iterations
+  kTooFewPoints,   ///< source or target has fewer than 6 valid points (or no target normals)
+  kNoOverlap,      ///< fewer than min_overlap of the source found a partner within the limit
+  kDegenerate,     ///< the matched geometry leaves a motion free (see degeneracy_ratio)
+};
+/// "converged", "max_iterations", "too_few_points", "no_overlap", "degenerate".
+std::string ToString(IcpStatus status);
+
+struct IcpResult {
+  Pose3 T_target_source;     ///< maps source points into the target frame
+  bool converged = false;    ///< status == kConverged
+  IcpStatus status = IcpStatus::kTooFewPoints;
+  std::string reason;        ///< one line for a person when not converged
+  std::size_t iterations = 0;
+  std::size_t source_points = 0;     ///< valid (reduced) source points matched each iteration
+  std::size_t inliers = 0;           ///< pairs within the final limit
+  double overlap = 0.0;              ///< inliers / source_points
+  double rmse_m = 0.0;               ///< RMS of the inliers' distances (point to point) or residuals (point to plane) [m]
+  double final_limit_m = 0.0;        ///< the distance limit of the last iteration [m]
+  double conditioning = 0.0;         ///< smallest / largest eigenvalue of the scaled normal matrix [-]
+};
+
+/// Aligns `source` to `target` starting from `initial` (T_target_source). Invalid (NaN) points
+/// are ignored; organization is ignored.
+IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pose3& initial = {},
+                   const IcpConfig& config = {});
+
+}  // namespace facet::registration

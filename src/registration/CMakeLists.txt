@@ -1,0 +1,1 @@
+facet_add_module(registration DEPS facet::core facet::search)

@@ -1,0 +1,281 @@
+#include "facet/registration/icp.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "facet/registration/horn.hpp"
+#include "facet/registration/normals.hpp"
+#include "facet/search/kd_tree.hpp"
+
+namespace facet::registration {
+
+std::string ToString(IcpStatus status) {
+  switch (status) {
+    case IcpStatus::kConverged: return "converged";
+    case IcpStatus::kMaxIterations: return "max_iterations";
+    case IcpStatus::kTooFewPoints: return "too_few_points";
+    case IcpStatus::kNoOverlap: return "no_overlap";
+    case IcpStatus::kDegenerate: return "degenerate";
+  }
+  return "unknown";
+}
+
+void Validate(const IcpConfig& c) {
+  auto fail = [](const char* field, const std::string& want, double got) {
+    throw std::invalid_argument(std::string("IcpConfig.") + field + " must be " + want + ", got " +
+                                std::to_string(got));
+  };
+  auto positive = [&](double v, const char* field) {
+    if (!(v > 0.0) || !std::isfinite(v)) fail(field, "finite and > 0", v);
+  };
+  positive(c.max_correspondence_m, "max_correspondence_m");
+  positive(c.adaptive_sigmas, "adaptive_sigmas");
+  positive(c.min_correspondence_m, "min_correspondence_m");
+  if (c.min_correspondence_m > c.max_correspondence_m)
+    fail("min_correspondence_m", "<= max_correspondence_m", c.min_correspondence_m);
+  if (!(c.kernel_scale_m >= 0.0) || !std::isfinite(c.kernel_scale_m)) fail("kernel_scale_m", "finite and >= 0", c.kernel_scale_m);
+  if (c.max_iterations < 1 || c.max_iterations > 100000)
+    fail("max_iterations", "in 1..100000", static_cast<double>(c.max_iterations));
+  positive(c.translation_tolerance_m, "translation_tolerance_m");
+  positive(c.rotation_tolerance_rad, "rotation_tolerance_rad");
+  if (c.normal_neighbors < 3 || c.normal_neighbors > 64)
+    fail("normal_neighbors", "in 3..64", static_cast<double>(c.normal_neighbors));
+  if (!std::isfinite(c.source_voxel_m)) fail("source_voxel_m", "finite", c.source_voxel_m);
+  if (!(c.min_overlap > 0.0 && c.min_overlap <= 1.0)) fail("min_overlap", "in (0, 1]", c.min_overlap);
+  positive(c.degeneracy_ratio, "degeneracy_ratio");
+}
+
+namespace {
+
+constexpr double kMaxRotationStep = 10.0 * 3.14159265358979323846 / 180.0;  ///< [rad] per point-to-plane step
+
+// The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
+// so the result is deterministic).
+std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) {
+  std::vector<Eigen::Vector3d> out;
+  if (voxel <= 0.0) {
+    for (const auto& p : cloud.points)
+      if (p.allFinite()) out.push_back(p.cast<double>());
+    return out;
+  }
+  struct Acc {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t n = 0;
+  };
+  std::unordered_map<std::uint64_t, std::size_t> slot;
+  std::vector<Acc> acc;
+  for (const auto& p : cloud.points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = p.cast<double>();
+    // 21 bits per axis (±2^20 voxels): far enough for any scan at centimetre voxels.
+    auto cell = [&](double v) { return static_cast<std::uint64_t>(std::floor(v / voxel) + 1048576.0) & 0x1FFFFFu; };
+    const std::uint64_t key = cell(q.x()) << 42 | cell(q.y()) << 21 | cell(q.z());
+    auto [it, inserted] = slot.try_emplace(key, acc.size());
+    if (inserted) acc.emplace_back();
+    acc[it->second].sum += q;
+    ++acc[it->second].n;
+  }
+  out.reserve(acc.size());
+  for (const Acc& a : acc) out.push_back(a.sum / static_cast<double>(a.n));
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+double KernelWeight(RobustKernel kernel, double r, double k) {
+  const double a = std::abs(r);
+  switch (kernel) {
+    case RobustKernel::kNone: return 1.0;
+    case RobustKernel::kHuber: return a <= k ? 1.0 : k / a;
+    case RobustKernel::kTukey: {
+      if (a >= k) return 0.0;
+      const double t = 1.0 - (a / k) * (a / k);
+      return t * t;
+    }
+  }
+  return 1.0;
+}
+
+struct Pair {
+  Eigen::Vector3d p;        ///< source point (source frame)
+  Eigen::Vector3d p_world;  ///< T·p
+  Eigen::Vector3d q;        ///< closest target point
+  Eigen::Vector3f n;        ///< target normal there (NaN: none)
+  double distance = 0.0;
+};
+
+// Smallest over largest eigenvalue of the point-to-plane normal matrix of the pairs, in coordinates
+// centred on their centroid and with rotations scaled by the RMS radius (so both blocks are in m).
+double Conditioning(const std::vector<Pair>& pairs) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (const Pair& pr : pairs)
+    if (pr.n.allFinite()) {
+      c += pr.p_world;
+      ++n;
+    }
+  if (n < 6) return 0.0;
+  c /= static_cast<double>(n);
+  double radius_sq = 0.0;
+  for (const Pair& pr : pairs)
+    if (pr.n.allFinite()) radius_sq += (pr.p_world - c).squaredNorm();
+  const double L = std::sqrt(radius_sq / static_cast<double>(n));
+  if (!(L > 0.0)) return 0.0;
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  for (const Pair& pr : pairs) {
+    if (!pr.n.allFinite()) continue;
+    const Eigen::Vector3d nn = pr.n.cast<double>();
+    Eigen::Matrix<double, 6, 1> J;
+    J << (pr.p_world - c).cross(nn) / L, nn;
+    H.noalias() += J * J.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H, Eigen::EigenvaluesOnly);
+  const double top = es.eigenvalues()(5);
+  return top > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / top : 0.0;
+}
+
+}  // namespace
+
+IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pose3& initial, const IcpConfig& config) {
+  Validate(config);
+  source.CheckConsistent();
+  target.CheckConsistent();
+  IcpResult r;
+  r.T_target_source = initial;
+  double voxel = config.source_voxel_m;
+  if (voxel < 0.0) {
+    const BoundingBox box = source.Bounds();
+    voxel = box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
+  }
+  const std::vector<Eigen::Vector3d> src = ReduceSource(source, voxel);
+  r.source_points = src.size();
+  if (src.size() < 6 || target.CountValid() < 6) {
+    r.status = IcpStatus::kTooFewPoints;
+    r.reason = "source has " + std::to_string(src.size()) + " and target " + std::to_string(target.CountValid()) +
+               " valid points; ICP needs 6 or more in each";
+    return r;
+  }
+  const search::KdTree tree(target);
+  // Normals of the target: the point-to-plane metric, and the conditioning test of both metrics.
+  const NormalEstimate normals = EstimateNormals(target, tree, config.normal_neighbors);
+  const bool to_plane = config.metric == IcpMetric::kPointToPlane;
+  Pose3 T = initial;
+  double limit = config.max_correspondence_m;
+  std::vector<Pair> pairs;
+  std::vector<search::Neighbor> nn;
+  std::vector<double> residuals, distances, weights;
+  bool settled = false, lost = false;
+  for (std::size_t it = 0; it < config.max_iterations; ++it) {
+    r.iterations = it + 1;
+    pairs.clear();
+    const double limit_sq = limit * limit;
+    for (const Eigen::Vector3d& p : src) {
+      const Eigen::Vector3d pw = T * p;
+      tree.Nearest(pw.cast<float>(), 1, nn);
+      if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
+      const Eigen::Vector3f& n = normals.normals[nn[0].index];
+      if (to_plane && !n.allFinite()) continue;
+      pairs.push_back({p, pw, target.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
+    }
+    r.inliers = pairs.size();
+    r.overlap = static_cast<double>(pairs.size()) / static_cast<double>(src.size());
+    r.final_limit_m = limit;
+    if (pairs.size() < 6 || r.overlap < config.min_overlap) {
+      lost = true;
+      break;
+    }
+    residuals.clear();
+    distances.clear();
+    for (const Pair& pr : pairs) {
+      distances.push_back(pr.distance);
+      residuals.push_back(to_plane ? pr.n.cast<double>().dot(pr.p_world - pr.q) : pr.distance);
+    }
+    double k = config.kernel_scale_m;
+    if (k == 0.0) {
+      std::vector<double> abs_r(residuals.size());
+      for (std::size_t i = 0; i < residuals.size(); ++i) abs_r[i] = std::abs(residuals[i]);
+      const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
+      k = std::max(c * 1.4826 * Median(abs_r), 1e-6);
+    }
+    weights.resize(pairs.size());
+    double sq = 0.0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      weights[i] = KernelWeight(config.kernel, residuals[i], k);
+      sq += residuals[i] * residuals[i];
+    }
+    r.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
+    r.conditioning = Conditioning(pairs);
+    Pose3 next = T;
+    if (to_plane) {
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const Eigen::Vector3d n = pairs[i].n.cast<double>();
+        Eigen::Matrix<double, 6, 1> J;
+        J << pairs[i].p_world.cross(n), n;
+        H.noalias() += weights[i] * J * J.transpose();
+        g.noalias() += weights[i] * residuals[i] * J;
+      }
+      Eigen::Matrix<double, 6, 1> x = H.ldlt().solve(-g);
+      if (!x.allFinite()) break;  // singular: the conditioning test below reports it
+      // Trust region: far from the solution the linearisation (small angles, closest points as
+      // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
+      const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
+                                     limit / std::max(x.tail<3>().norm(), 1e-300)});
+      x *= scale;
+      const Eigen::Vector3d w = x.head<3>();
+      const double angle = w.norm();
+      const Eigen::Quaterniond dq =
+          angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
+      next = Pose3(dq, x.tail<3>()) * T;
+    } else {
+      std::vector<Eigen::Vector3d> ps(pairs.size()), qs(pairs.size());
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        ps[i] = pairs[i].p;
+        qs[i] = pairs[i].q;
+      }
+      const HornResult h = HornAlign(ps, qs, weights);
+      if (h.valid) next = h.T_target_source;
+    }
+    const Pose3 step = next * T.Inverse();
+    T = next;
+    if (config.adaptive_limit)
+      limit = std::clamp(config.adaptive_sigmas * 1.4826 * Median(distances), config.min_correspondence_m, limit);
+    if (step.translation.norm() < config.translation_tolerance_m &&
+        RotationAngleBetween(step, Pose3()) < config.rotation_tolerance_rad) {
+      settled = true;
+      break;
+    }
+  }
+  r.T_target_source = T;
+  if (lost) {
+    r.status = IcpStatus::kNoOverlap;
+    r.reason = std::to_string(r.inliers) + " of " + std::to_string(src.size()) + " source points (" +
+               std::to_string(static_cast<int>(100.0 * r.overlap)) + " %) have a target point within " +
+               std::to_string(r.final_limit_m) + " m; min_overlap needs " +
+               std::to_string(static_cast<int>(100.0 * config.min_overlap)) + " %";
+  } else if (r.conditioning < config.degeneracy_ratio) {
+    r.status = IcpStatus::kDegenerate;
+    r.reason = "the matched surfaces leave a motion unconstrained (conditioning " + std::to_string(r.conditioning) +
+               " < " + std::to_string(config.degeneracy_ratio) + "): e.g. one plane, or points on a line";
+  } else if (!settled) {
+    r.status = IcpStatus::kMaxIterations;
+    r.reason = "still moving after " + std::to_string(r.iterations) + " iterations";
+  } else {
+    r.status = IcpStatus::kConverged;
+  }
+  r.converged = r.status == IcpStatus::kConverged;
+  return r;
+}
+
+}  // namespace facet::registration

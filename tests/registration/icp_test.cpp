@@ -1,0 +1,135 @@
+// ICP on simulated SR-3000 frames of the room from two poses (known relative pose), from perturbed
+// starts, both metrics, forward and inverse; the failure signals on degenerate and disjoint input.
+#include "facet/registration/icp.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/simulate.hpp"
+
+namespace facet::registration {
+namespace {
+
+struct PairFixture {
+  PointCloud source, target;
+  Pose3 truth;  ///< T_target_source
+};
+
+PairFixture RoomPair() {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const auto path = sensor::RoomPath(room, 12);
+  const Pose3 T_world_target = sensor::CameraPose(path[3]), T_world_source = sensor::CameraPose(path[5]);
+  PairFixture f;
+  f.target = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_target, 11);
+  f.source = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_source, 12);
+  f.truth = T_world_target.Inverse() * T_world_source;
+  return f;
+}
+
+Pose3 Perturbation(double angle_rad, double shift_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(angle_rad, axis)), shift_m * dir);
+}
+
+void ExpectNear(const IcpResult& r, const Pose3& truth, double max_m, double max_deg) {
+  EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, truth), max_m);
+  EXPECT_LT(RotationAngleBetween(r.T_target_source, truth) * 180.0 / M_PI, max_deg);
+}
+
+TEST(Icp, RoomPairFromPerturbedStartsBothMetrics) {
+  const PairFixture f = RoomPair();
+  ASSERT_GT(TranslationDistanceBetween(f.truth, Pose3()), 0.1) << "the frames must differ";
+  for (const IcpMetric metric : {IcpMetric::kPointToPlane, IcpMetric::kPointToPoint}) {
+    IcpConfig config;
+    config.metric = metric;
+    config.max_iterations = metric == IcpMetric::kPointToPoint ? 200 : 50;
+    int k = 0;
+    for (const auto& [angle_deg, shift] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
+      SCOPED_TRACE((metric == IcpMetric::kPointToPlane ? "point-to-plane " : "point-to-point ") +
+                   std::to_string(angle_deg) + " deg " + std::to_string(shift) + " m");
+      const Pose3 start = Perturbation(angle_deg * M_PI / 180.0, shift, 100 + k++) * f.truth;
+      config.max_correspondence_m = std::max(0.5, 2.0 * shift + 0.05 * angle_deg);
+      ExpectNear(AlignIcp(f.source, f.target, start, config), f.truth, 0.02, 0.5);
+    }
+  }
+}
+
+TEST(Icp, InverseOfThePairIsTheInversePose) {
+  const PairFixture f = RoomPair();
+  const IcpResult forward = AlignIcp(f.source, f.target);
+  const IcpResult inverse = AlignIcp(f.target, f.source);
+  ExpectNear(forward, f.truth, 0.02, 0.5);
+  ExpectNear(inverse, f.truth.Inverse(), 0.02, 0.5);
+  const Pose3 round_trip = forward.T_target_source * inverse.T_target_source;
+  EXPECT_LT(TranslationDistanceBetween(round_trip, Pose3()), 0.02);
+}
+
+PointCloud Grid(int n, double spacing, bool flat) {
+  PointCloud c;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = i * spacing, y = j * spacing;
+      const double z = flat ? 2.0 : 2.0 + 0.3 * std::sin(3 * x) * std::cos(2 * y);
+      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+    }
+  c.width = static_cast<std::uint32_t>(c.size());
+  return c;
+}
+
+TEST(Icp, SinglePlaneIsDegenerateNotConverged) {
+  const PointCloud plane = Grid(40, 0.05, true);
+  for (const IcpMetric metric : {IcpMetric::kPointToPlane, IcpMetric::kPointToPoint}) {
+    IcpConfig config;
+    config.metric = metric;
+    const IcpResult r = AlignIcp(plane, plane, Pose3(Eigen::Quaterniond::Identity(), {0.02, 0.01, 0.0}), config);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.status, IcpStatus::kDegenerate) << r.reason;
+    EXPECT_FALSE(r.reason.empty());
+  }
+}
+
+TEST(Icp, LinesEmptyAndDisjointInputAreReported) {
+  PointCloud line;
+  for (int i = 0; i < 100; ++i) line.points.emplace_back(static_cast<float>(i) * 0.01f, 0.0f, 1.0f);
+  line.width = 100;
+  const IcpResult l = AlignIcp(line, line);
+  EXPECT_FALSE(l.converged);
+  EXPECT_TRUE(l.status == IcpStatus::kDegenerate || l.status == IcpStatus::kNoOverlap) << ToString(l.status);
+
+  EXPECT_EQ(AlignIcp(PointCloud{}, line).status, IcpStatus::kTooFewPoints);
+
+  const PointCloud surface = Grid(30, 0.05, false);
+  PointCloud far = surface;
+  for (auto& p : far.points) p.x() += 50.0f;
+  const IcpResult d = AlignIcp(far, surface);
+  EXPECT_FALSE(d.converged);
+  EXPECT_EQ(d.status, IcpStatus::kNoOverlap) << d.reason;
+
+  PointCloud with_nan = surface;
+  with_nan.points[7] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  const IcpResult n = AlignIcp(with_nan, surface, Pose3(Eigen::Quaterniond::Identity(), {0.01, 0.0, 0.0}));
+  EXPECT_TRUE(n.converged) << n.reason;
+  EXPECT_LT(n.T_target_source.translation.norm(), 1e-3);
+}
+
+TEST(Icp, RejectsBadConfig) {
+  IcpConfig c;
+  c.max_correspondence_m = -1;
+  EXPECT_THROW(AlignIcp(Grid(5, 0.1, false), Grid(5, 0.1, false), {}, c), std::invalid_argument);
+  c = {};
+  c.min_overlap = 0;
+  EXPECT_THROW(Validate(c), std::invalid_argument);
+  c = {};
+  c.min_correspondence_m = 2.0;
+  EXPECT_THROW(Validate(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::registration

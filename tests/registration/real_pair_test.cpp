@@ -1,0 +1,50 @@
+// A real LiDAR pair (gicp-lidar-scan-pair, from fast_gicp / small_gicp) with two published
+// estimates of its relative pose that differ from each other by 1.9 cm / 0.22°. Facet's ICP must
+// converge within 2 cm of small_gicp's estimate, within 0.25° (point to plane, the default) or
+// 0.3° (point to point: voxel centroids against raw points bias it slightly), and the inverse pair
+// must give the inverse pose.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "facet/io/pcd.hpp"
+#include "facet/registration/icp.hpp"
+#include "support/test_data.hpp"
+
+namespace facet::registration {
+namespace {
+
+Pose3 ReadMatrix(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) in >> m(r, c);
+  EXPECT_TRUE(in) << path;
+  return Pose3::FromMatrix(m);
+}
+
+TEST(RealLidarPair, AgreesWithThePublishedEstimates) {
+  FACET_REQUIRE_SHARED(dir, "gicp-lidar-scan-pair");
+  const PointCloud target = io::ReadPcd(dir / "data/251370668.pcd");
+  const PointCloud source = io::ReadPcd(dir / "data/251371071.pcd");
+  const Pose3 small_gicp = ReadMatrix(dir / "small_gicp/T_target_source.txt");
+  const Pose3 fast_gicp = ReadMatrix(dir / "data/relative.txt");
+  EXPECT_LT(TranslationDistanceBetween(small_gicp, fast_gicp), 0.025) << "the two references";
+  for (const IcpMetric metric : {IcpMetric::kPointToPlane, IcpMetric::kPointToPoint}) {
+    SCOPED_TRACE(metric == IcpMetric::kPointToPlane ? "point-to-plane" : "point-to-point");
+    IcpConfig config;
+    config.metric = metric;
+    config.max_iterations = 100;
+    const IcpResult r = AlignIcp(source, target, Pose3(), config);
+    EXPECT_TRUE(r.converged) << r.reason;
+    EXPECT_LT(TranslationDistanceBetween(r.T_target_source, small_gicp), 0.02);
+    EXPECT_LT(RotationAngleBetween(r.T_target_source, small_gicp) * 180.0 / M_PI,
+              metric == IcpMetric::kPointToPlane ? 0.25 : 0.3);
+    const IcpResult inverse = AlignIcp(target, source, Pose3(), config);
+    EXPECT_TRUE(inverse.converged) << inverse.reason;
+    EXPECT_LT(TranslationDistanceBetween(inverse.T_target_source, r.T_target_source.Inverse()), 0.02);
+  }
+}
+
+}  // namespace
+}  // namespace facet::registration
