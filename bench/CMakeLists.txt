@@ -4,7 +4,7 @@
 # Debian's PCL io pulls in VTK, whose exported targets name MPI::MPI_C.
 enable_language(C)
 find_package(MPI QUIET COMPONENTS C)
-find_package(PCL 1.13 QUIET COMPONENTS common io features filters search segmentation sample_consensus surface)
+find_package(PCL 1.13 QUIET COMPONENTS common io features filters search segmentation sample_consensus surface registration)
 find_package(Open3D QUIET)
 find_package(OpenCV QUIET COMPONENTS core rgbd)
 
@@ -21,11 +21,16 @@ if(PCL_FOUND)
   target_compile_options(facet_bench_io PRIVATE -Wno-error)
 endif()
 
+# What the table-writing benchmarks share: their options and writing their tables (report.hpp).
+add_library(facet_bench_report STATIC report.cpp)
+target_link_libraries(facet_bench_report PUBLIC facet::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+facet_warnings(facet_bench_report)
+
 # Plane extraction: Facet against PCL, Open3D and OpenCV-contrib on the same frames (planes/).
 add_executable(facet_bench_planes planes/planes_bench.cpp planes/frames.cpp planes/facet_methods.cpp
                                   planes/peers_absent.cpp)
 target_link_libraries(facet_bench_planes PRIVATE facet::segmentation facet::evaluation facet::io facet::sensor
-                                                 nlohmann_json::nlohmann_json)
+                                                 facet_bench_report)
 target_compile_definitions(facet_bench_planes PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_planes)
 if(PCL_FOUND)
@@ -52,13 +57,13 @@ set_source_files_properties(planes/pcl_methods.cpp planes/open3d_methods.cpp pla
 # Seed 000 table II / fig. 4: segmentation time against cloud size (planes/scaling_bench.cpp).
 add_executable(facet_bench_planes_scaling planes/scaling_bench.cpp)
 target_link_libraries(facet_bench_planes_scaling PRIVATE facet::segmentation facet::io facet::sensor
-                                                         nlohmann_json::nlohmann_json)
+                                                         facet_bench_report)
 facet_warnings(facet_bench_planes_scaling)
 
 # Polygons: Facet's outlines + triangulation against PCL's ConcaveHull on the same regions.
 add_executable(facet_bench_polygons polygons/polygons_bench.cpp planes/frames.cpp)
 target_link_libraries(facet_bench_polygons PRIVATE facet::polygon facet::segmentation facet::io facet::sensor
-                                                   nlohmann_json::nlohmann_json)
+                                                   facet_bench_report)
 target_compile_definitions(facet_bench_polygons PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_polygons)
 if(PCL_FOUND)
@@ -66,4 +71,23 @@ if(PCL_FOUND)
   target_link_libraries(facet_bench_polygons PRIVATE ${PCL_LIBRARIES})
   target_compile_definitions(facet_bench_polygons PRIVATE FACET_BENCH_WITH_PCL=1)
   set_source_files_properties(polygons/polygons_bench.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error")
+endif()
+
+# Registration: Facet's ICP against PCL ICP/GICP and Open3D ICP/GICP on the same pairs.
+add_executable(facet_bench_registration registration/registration_bench.cpp)
+target_link_libraries(facet_bench_registration PRIVATE facet::registration facet::io facet::sensor
+                                                       facet_bench_report)
+target_compile_definitions(facet_bench_registration PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_registration)
+if(PCL_FOUND)
+  target_include_directories(facet_bench_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_registration PRIVATE ${PCL_LIBRARIES})
+  target_compile_definitions(facet_bench_registration PRIVATE FACET_BENCH_WITH_PCL=1)
+endif()
+if(Open3D_FOUND)
+  target_link_libraries(facet_bench_registration PRIVATE Open3D::Open3D)
+  target_compile_definitions(facet_bench_registration PRIVATE FACET_BENCH_WITH_OPEN3D=1)
+endif()
+if(PCL_FOUND OR Open3D_FOUND)
+  set_source_files_properties(registration/registration_bench.cpp PROPERTIES COMPILE_OPTIONS "-Wno-error")
 endif()

@@ -23,6 +23,7 @@
 
 #include "facet/evaluation/segcomp.hpp"
 #include "facet/io/atomic_file.hpp"
+#include "../report.hpp"
 #include "method.hpp"
 
 namespace facet::bench {
@@ -126,31 +127,21 @@ Method External(const std::string& spec) {
 }
 
 int Main(int argc, char** argv) {
+  CLI::App app("Facet's plane extraction against its peers on the same frames");
+  CommonOptions options;
+  options.rounds = 7;
+  AddCommonOptions(app, options);
+  bool no_real = false;
+  std::string only;
   std::filesystem::path dump;
   std::vector<std::string> external;
-  std::filesystem::path out = "bench-results";
-  int rounds = 7;
-  bool real = true;
-  std::string only;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--out" && a + 1 < argc) {
-      out = argv[++a];
-    } else if (arg == "--rounds" && a + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++a]));
-    } else if (arg == "--no-real") {
-      real = false;
-    } else if (arg == "--only" && a + 1 < argc) {
-      only = argv[++a];
-    } else if (arg == "--dump-frames" && a + 1 < argc) {
-      dump = argv[++a];
-    } else if (arg == "--external" && a + 1 < argc) {
-      external.emplace_back(argv[++a]);
-    } else {
-      std::fprintf(stderr, "usage: %s [--out DIR] [--rounds N] [--no-real] [--only SUBSTRING] [--dump-frames DIR] [--external NAME=DIR]\n", argv[0]);
-      return 2;
-    }
-  }
+  app.add_flag("--no-real", no_real, "simulated frames only");
+  app.add_option("--only", only, "keep the methods whose name contains this (and Facet's default)");
+  app.add_option("--dump-frames", dump, "write the organized frames for an external peer's driver and exit");
+  app.add_option("--external", external, "NAME=DIR: add a peer's results written into DIR/NAME/");
+  CLI11_PARSE(app, argc, argv);
+  const bool real = !no_real;
+  const int rounds = options.rounds;
   const std::vector<BenchFrame> frames = LoadFrames(FACET_SHARED_DATA_DIR, real);
   if (!dump.empty()) {
     DumpFrames(frames, dump);
@@ -212,11 +203,7 @@ int Main(int argc, char** argv) {
                       {"explained", q.explained}});
     }
   }
-  std::filesystem::create_directories(out);
-  const std::string md_text = md.str();
-  io::WriteAtomically(out / "planes.md", [&](std::ostream& o) { o << md_text; });
-  io::WriteAtomically(out / "planes.json", [&](std::ostream& o) { o << json.dump(2) << "\n"; });
-  std::fputs(md.str().c_str(), stdout);
+  WriteReport(options, "planes", md.str(), json);
   return 0;
 }
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "facet/io/atomic_file.hpp"
+#include "../report.hpp"
 #include "facet/segmentation/region_growing.hpp"
 #include "facet/sensor/ray_caster.hpp"
 #include "facet/sensor/scenes.hpp"
@@ -64,22 +64,14 @@ std::pair<double, double> LinearFit(const std::vector<Row>& rows, double Row::*t
 }
 
 int Main(int argc, char** argv) {
-  std::filesystem::path out = "bench-results";
-  int rounds = 5;
+  CLI::App app("segmentation time against cloud size (seed 000 table II / fig. 4)");
+  CommonOptions options;
+  AddCommonOptions(app, options);
   std::uint32_t max_density = 9;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--out" && a + 1 < argc) {
-      out = argv[++a];
-    } else if (arg == "--rounds" && a + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++a]));
-    } else if (arg == "--max-density" && a + 1 < argc) {
-      max_density = static_cast<std::uint32_t>(std::clamp(std::atoi(argv[++a]), 1, 16));
-    } else {
-      std::fprintf(stderr, "usage: %s [--out DIR] [--rounds N] [--max-density K]\n", argv[0]);
-      return 2;
-    }
-  }
+  app.add_option("--max-density", max_density, "largest K (K×K rays per pixel), 1..16 (default 9)")
+      ->check(CLI::Range(1, 16));
+  CLI11_PARSE(app, argc, argv);
+  const int rounds = options.rounds;
   const sensor::ThreeWallsConfig scene;
   const sensor::RayCaster caster(sensor::MakeThreeWalls(scene));
   const Pose3 pose = sensor::CameraPose(sensor::ThreeWallsPath(scene, 1)[0]);
@@ -131,11 +123,7 @@ int Main(int argc, char** argv) {
   json["organized_r2"] = org_r2;
   json["unorganized_ns_per_point"] = 1e6 * unorg_slope;
   json["unorganized_r2"] = unorg_r2;
-  std::filesystem::create_directories(out);
-  const std::string text = md.str();
-  io::WriteAtomically(out / "planes_scaling.md", [&](std::ostream& o) { o << text; });
-  io::WriteAtomically(out / "planes_scaling.json", [&](std::ostream& o) { o << json.dump(2) << "\n"; });
-  std::fputs(text.c_str(), stdout);
+  WriteReport(options, "planes_scaling", md.str(), json);
   return 0;
 }
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "../planes/frames.hpp"
-#include "facet/io/atomic_file.hpp"
+#include "../report.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/outline.hpp"
 #include "facet/segmentation/region_growing.hpp"
@@ -103,22 +103,14 @@ PclResult PclConcaveHulls(const std::vector<Region>& regions, double alpha) {
 #endif
 
 int Main(int argc, char** argv) {
-  std::filesystem::path out = "bench-results";
-  int rounds = 5;
+  CLI::App app("Facet's outlines and triangles against PCL's ConcaveHull on the same regions");
+  CommonOptions options;
+  options.rounds = 3;
+  AddCommonOptions(app, options);
   double alpha = 0.1;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    if (arg == "--out" && a + 1 < argc) {
-      out = argv[++a];
-    } else if (arg == "--rounds" && a + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++a]));
-    } else if (arg == "--alpha" && a + 1 < argc) {
-      alpha = std::atof(argv[++a]);
-    } else {
-      std::fprintf(stderr, "usage: %s [--out DIR] [--rounds N] [--alpha M]\n", argv[0]);
-      return 2;
-    }
-  }
+  app.add_option("--alpha", alpha, "PCL ConcaveHull alpha [m] (default 0.1)")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  const int rounds = options.rounds;
   std::ostringstream md;
   md << "| frame | planes | points in planes | Facet outlines+triangles ms | polygons | vertices | triangles |"
         " PCL ConcaveHull ms (α = " << alpha << " m) | PCL rings | PCL rings not simple | PCL ÷ Facet |\n"
@@ -169,11 +161,7 @@ int Main(int argc, char** argv) {
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
                     {"alpha_m", alpha}});
   }
-  std::filesystem::create_directories(out);
-  const std::string text = md.str();
-  io::WriteAtomically(out / "polygons.md", [&](std::ostream& o) { o << text; });
-  io::WriteAtomically(out / "polygons.json", [&](std::ostream& o) { o << json.dump(2) << "\n"; });
-  std::fputs(text.c_str(), stdout);
+  WriteReport(options, "polygons", md.str(), json);
   return 0;
 }
 

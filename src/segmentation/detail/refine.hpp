@@ -68,3 +68,4 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
 }
 
 }  // namespace facet::detail
+
