@@ -36,6 +36,36 @@ TEST(EstimatePinholeIntrinsics, RecoversTheCamera) {
   EXPECT_EQ(e->intrinsics.width, 160u);
 }
 
+TEST(EstimatePinholeIntrinsics, AFewGarbagePointsDoNotDecideTheFit) {
+  // A ToF export with some near-zero depths: their x/z, y/z are far off the projection.
+  CameraIntrinsics k;
+  k.width = 176;
+  k.height = 144;
+  k.fx = 250.0;
+  k.fy = 250.0;
+  k.cx = 87.5;
+  k.cy = 71.5;
+  PointCloud c = FromCamera(k, 2);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> coord(-1.0, 1.0);
+  std::size_t spoiled = 0;
+  for (std::size_t i = 0; i < c.size(); i += 40) {
+    c.points[i] = Eigen::Vector3f(static_cast<float>(coord(rng)), static_cast<float>(coord(rng)), 0.005f);
+    ++spoiled;
+  }
+  ASSERT_GT(spoiled, 500u);
+  const auto e = EstimatePinholeIntrinsics(c);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NEAR(e->intrinsics.fx, k.fx, 1e-3);
+  EXPECT_NEAR(e->intrinsics.cx, k.cx, 1e-3);
+  EXPECT_NEAR(e->intrinsics.cy, k.cy, 1e-3);
+  EXPECT_LT(e->points, c.CountValid());
+  // Half the image garbage: no camera is claimed.
+  for (std::size_t i = 0; i < c.size(); i += 2)
+    c.points[i] = Eigen::Vector3f(static_cast<float>(coord(rng)), static_cast<float>(coord(rng)), 0.005f);
+  EXPECT_FALSE(EstimatePinholeIntrinsics(c).has_value());
+}
+
 TEST(EstimatePinholeIntrinsics, RefusesCloudsThatAreNoPinholeImage) {
   PointCloud c = PointCloud::Organized(40, 30);
   std::mt19937 rng(2);

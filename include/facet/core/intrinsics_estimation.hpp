@@ -18,7 +18,7 @@ struct PinholeEstimationConfig {
 struct PinholeEstimate {
   CameraIntrinsics intrinsics;
   double rms_px = 0.0;            ///< RMS reprojection error of the fit [px]
-  std::size_t points = 0;         ///< points used
+  std::size_t points = 0;         ///< points used (outliers of the projection left out, at most 10 %)
 };
 
 /// The intrinsics of an organized cloud, or nullopt when it is unorganized, has too few valid
