@@ -47,10 +47,10 @@ struct GrowConfig {
   bool share_intersection_points = false;  ///< points of an earlier plane may join a later one too
   /// After growing, a point where two planes meet moves to the plane it is nearer to (within γ
   /// and δ of that plane's points); the strip along an intersection otherwise goes to whichever
-  /// region grew first. Then (organized clouds) a region's points in no 5×5 pixel square wholly of
-  /// that region join a neighbouring region when within γ of its plane: the strips one to four
-  /// pixels wide that a region leaves where its plane cuts through another surface go back to that
-  /// surface. Not applied with share_intersection_points (shared points are the intersection
+  /// region grew first. Then (organized clouds) a region's points in no 3×3 pixel square of that
+  /// region join a neighbouring region when within γ of its plane and no farther from it than from
+  /// their own: the strips one or two pixels wide that a region leaves where its plane cuts
+  /// through another surface go back to that surface. Not applied with share_intersection_points (shared points are the intersection
   /// strip then).
   bool refine_boundaries = true;
   /// After growing, two regions merge when the plane MSE of their union is below ε (parts of one

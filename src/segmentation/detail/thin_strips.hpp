@@ -1,13 +1,16 @@
 #pragma once
-// After boundary refinement, organized clouds: a region's points that lie in no 5×5 pixel square
-// wholly of that region (morphological opening) and within γ of the plane of a neighbouring
-// region join that region. This returns the strips one to four pixels wide that a region leaves
-// along the line where its plane cuts through another surface (a box face's plane across the
-// table it stands on): their points are on both planes, so the nearer-plane rule cannot decide,
-// and they are too thin to be a surface of the region. Thin parts that are not on a neighbouring
-// plane (table legs, window frames) stay. Decided from the labels as they were before the pass.
+// After boundary refinement, organized clouds: a region's points that lie in no 3×3 pixel square
+// of that region (morphological opening; unexplained and invalid pixels do not break a square, a
+// majority of its pixels must be the region's), within γ of the plane of a neighbouring region
+// and no farther from it than from their own plane, join that region. This returns the strips
+// one or two pixels wide that a region leaves along the line where its plane cuts through another
+// surface (a box face's plane across the table it stands on): their points are on both planes,
+// so the nearer-plane rule cannot decide, and they are too thin to be a surface of the region.
+// Thin parts that are nearer their own plane (table legs, window frames) stay. Decided from the
+// labels as they were before the pass (moves are applied after the scan).
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "facet/core/plane_accumulator.hpp"
@@ -18,21 +21,28 @@ namespace facet::detail {
 inline void AbsorbThinStrips(const std::vector<Eigen::Vector3f>& points, std::uint32_t width, std::uint32_t height,
                              std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& regions,
                              const GrowRule& rule) {
-  constexpr int kHalf = 2;  // 5×5 squares
+  constexpr int kHalf = 1;  // 3×3 squares
   if (regions.size() < 2 || width < 2 * kHalf + 1 || height < 2 * kHalf + 1) return;
   std::vector<Plane> planes(regions.size() + 1);
   for (std::size_t k = 0; k < regions.size(); ++k) planes[k + 1] = regions[k].Fit().plane;
   auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
-  const std::vector<std::uint32_t> before = labels;
+  const std::vector<std::uint32_t>& before = labels;  // moves are applied after the scan
   const auto W = static_cast<int>(width), H = static_cast<int>(height);
   auto at = [&](int u, int v) { return before[static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u)]; };
-  // Is the square with top-left (u0, v0) inside the image and wholly of label a?
+  // Is the square with top-left (u0, v0) inside the image and of label a, unexplained and invalid
+  // pixels aside (noise punches holes into real surfaces), with a majority of a?
   auto square_of = [&](int u0, int v0, std::uint32_t a) {
     if (u0 < 0 || v0 < 0 || u0 + 2 * kHalf >= W || v0 + 2 * kHalf >= H) return false;
+    int own = 0;
     for (int v = v0; v <= v0 + 2 * kHalf; ++v)
-      for (int u = u0; u <= u0 + 2 * kHalf; ++u)
-        if (at(u, v) != a) return false;
-    return true;
+      for (int u = u0; u <= u0 + 2 * kHalf; ++u) {
+        const std::uint32_t l = at(u, v);
+        if (l == a)
+          ++own;
+        else if (is_plane(l))
+          return false;
+      }
+    return 2 * own > (2 * kHalf + 1) * (2 * kHalf + 1);
   };
   std::vector<std::pair<std::uint32_t, std::uint32_t>> moves;
   for (int v = 0; v < H; ++v)
@@ -40,11 +50,18 @@ inline void AbsorbThinStrips(const std::vector<Eigen::Vector3f>& points, std::ui
       const std::size_t i = static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u);
       const std::uint32_t a = before[i];
       if (!is_plane(a)) continue;
+      // Interior points (all 8 neighbours of the region) are the common case: skip them first.
+      if (u > 0 && v > 0 && u + 1 < W && v + 1 < H) {
+        const std::uint32_t* row = before.data() + i - width;
+        const std::uint32_t* next = before.data() + i + width;
+        if (row[-1] == a && row[0] == a && row[1] == a && before[i - 1] == a && before[i + 1] == a && next[-1] == a &&
+            next[0] == a && next[1] == a)
+          continue;
+      }
       // The nearest neighbouring plane (8-neighbourhood, within δ) this point lies on.
       const Eigen::Vector3d p = points[i].cast<double>();
-      const double gamma = rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p - rule.sensor).norm()) : rule.gamma;
       std::uint32_t target = 0;
-      double best = gamma;
+      double best = std::numeric_limits<double>::infinity();
       for (int dv = -1; dv <= 1; ++dv)
         for (int du = -1; du <= 1; ++du) {
           const int uu = u + du, vv = v + dv;
@@ -58,7 +75,10 @@ inline void AbsorbThinStrips(const std::vector<Eigen::Vector3f>& points, std::ui
             target = b;
           }
         }
-      if (target == 0) continue;  // interior point, or no neighbouring plane through it
+      if (target == 0) continue;  // interior point
+      const double gamma = rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p - rule.sensor).norm()) : rule.gamma;
+      if (!(best < gamma)) continue;  // not on the neighbouring plane
+      if (best > std::abs(planes[a].SignedDistance(p))) continue;  // nearer to its own plane
       bool in_opening = false;
       for (int v0 = v - 2 * kHalf; v0 <= v && !in_opening; ++v0)
         for (int u0 = u - 2 * kHalf; u0 <= u && !in_opening; ++u0) in_opening = square_of(u0, v0, a);
