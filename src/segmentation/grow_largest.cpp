@@ -4,12 +4,10 @@
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "detail/finalize.hpp"
 #include "detail/merge.hpp"
 #include "detail/neighborhoods.hpp"
-#include "detail/refine.hpp"
 #include "detail/thin_strips.hpp"
 #include "detail/region_grower.hpp"
 #include "detail/validate_options.hpp"
@@ -69,11 +67,7 @@ SegmentationResult Rounds(const PointCloud& cloud, const GrowLargestConfig& conf
     refresh = true;
   }
   if (config.merge_coplanar) detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, neighbors);
-  if (config.refine_boundaries) {
-    detail::RefineBoundaries(cloud.points, labels, regions, rule, neighbors);
-    if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, detail::ImageNeighbors>)  // the image grid
-      detail::AbsorbThinStrips(cloud.points, cloud.width, cloud.height, labels, regions, rule);
-  }
+  if (config.refine_boundaries) detail::RefineRegions(cloud, labels, regions, rule, neighbors);
   return detail::Finalize(cloud, std::move(labels), regions, {}, config.thresholds.theta);
 }
 

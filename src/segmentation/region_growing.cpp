@@ -7,12 +7,10 @@
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 
 #include "detail/finalize.hpp"
 #include "detail/merge.hpp"
 #include "detail/neighborhoods.hpp"
-#include "detail/refine.hpp"
 #include "detail/thin_strips.hpp"
 #include "detail/region_grower.hpp"
 #include "facet/search/kd_tree.hpp"
@@ -93,11 +91,8 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
   detail::ForEachInRandomOrder(free_points.size(), rng, [&](std::uint32_t k) { grow_from(free_points[k]); });
   if (config.merge_coplanar && !config.share_intersection_points)
     detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
-  if (config.refine_boundaries && !config.share_intersection_points) {
-    detail::RefineBoundaries(cloud.points, labels, regions, rule, for_each_neighbor);
-    if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, detail::ImageNeighbors>)  // the image grid
-      detail::AbsorbThinStrips(cloud.points, cloud.width, cloud.height, labels, regions, rule);
-  }
+  if (config.refine_boundaries && !config.share_intersection_points)
+    detail::RefineRegions(cloud, labels, regions, rule, for_each_neighbor);
   return detail::Finalize(cloud, std::move(labels), regions, std::move(shared), config.thresholds.theta);
 }
 

@@ -11,9 +11,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "facet/core/plane_accumulator.hpp"
+#include "facet/core/point_cloud.hpp"
+#include "neighborhoods.hpp"
+#include "refine.hpp"
 #include "region_grower.hpp"
 
 namespace facet::detail {
@@ -90,6 +94,20 @@ inline void AbsorbThinStrips(const std::vector<Eigen::Vector3f>& points, std::ui
     regions[move.second - 1].Add(p);
     labels[move.first] = move.second;
   }
+}
+
+}  // namespace facet::detail
+
+namespace facet::detail {
+
+/// The boundary passes every growing method runs after merging: nearer-plane refinement, then
+/// (on the image grid only) the thin-strip pass.
+template <class ForEachNeighbor>
+void RefineRegions(const PointCloud& cloud, std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& regions,
+                   const GrowRule& rule, ForEachNeighbor&& neighbors) {
+  RefineBoundaries(cloud.points, labels, regions, rule, neighbors);
+  if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, ImageNeighbors>)
+    AbsorbThinStrips(cloud.points, cloud.width, cloud.height, labels, regions, rule);
 }
 
 }  // namespace facet::detail
