@@ -214,7 +214,6 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       sq += residuals[i] * residuals[i];
     }
     r.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
-    r.conditioning = Conditioning(pairs);
     Pose3 next = T;
     if (to_plane) {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
@@ -258,6 +257,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     }
   }
   r.T_target_source = T;
+  if (!lost) r.conditioning = Conditioning(pairs);  // of the last iteration's pairs
   if (lost) {
     r.status = IcpStatus::kNoOverlap;
     r.reason = std::to_string(r.inliers) + " of " + std::to_string(src.size()) + " source points (" +

@@ -85,6 +85,13 @@ TEST_F(PlanesCli, ModelAndMesh) {
   EXPECT_TRUE(std::filesystem::exists(model));
   EXPECT_TRUE(std::filesystem::exists(polygons));
   EXPECT_EQ(RunFacet("mesh " + Frame() + " -o " + mesh.string()).exit_code, 0);
+  // A picture of the model needs the input's camera: an unorganized cloud is a usage error.
+  const auto xyz = *dir_ / "cloud.xyz";
+  ASSERT_EQ(RunFacet("convert " + Frame() + " " + xyz.string()).exit_code, 0);
+  const CliRun no_camera = RunFacet("model " + xyz.string() + " -o " + (*dir_ / "m2.ply").string() +
+                                    " --image-out " + (*dir_ / "m2.png").string());
+  EXPECT_EQ(no_camera.exit_code, 2);
+  EXPECT_NE(no_camera.err.find("camera"), std::string::npos) << no_camera.err;
   EXPECT_GT(std::filesystem::file_size(mesh), 1000u);
 }
 
