@@ -10,7 +10,13 @@ packages=(
   libpng-dev libtiff-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmeshoptimizer-dev
+  chromium
 )
+# The report viewer is bundled with node and npm at build time (three.js and esbuild from the npm
+# registry, pinned by web/package-lock.json). Debian's nodejs + npm unless a node is already on PATH.
+if ! command -v npm >/dev/null 2>&1 || ! command -v node >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

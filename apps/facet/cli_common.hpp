@@ -8,6 +8,8 @@
 #include <sstream>
 #include <string>
 
+#include "facet/pipeline/run.hpp"
+
 namespace facet::cli {
 
 /// Exit codes: 0 success, 1 runtime failure, 2 bad usage or bad input.
@@ -27,6 +29,14 @@ struct CommandOutput {
   std::string summary;  ///< printed without --json; may be multi-line
 };
 
+/// Thrown by a subcommand whose work partly failed: `output` is printed as on success (the summary,
+/// or the JSON under --json) and facet exits with kExitRuntime.
+class PartialFailure : public std::runtime_error {
+ public:
+  explicit PartialFailure(CommandOutput out) : std::runtime_error("partly failed"), output(std::move(out)) {}
+  CommandOutput output;
+};
+
 /// A subcommand: registers its options on `sub` and returns the action to run once parsed.
 using Action = std::function<CommandOutput()>;
 
@@ -39,6 +49,14 @@ void RegisterEval(CLI::App& app, Action& action);
 void RegisterModel(CLI::App& app, Action& action);
 void RegisterMesh(CLI::App& app, Action& action);
 void RegisterRegister(CLI::App& app, Action& action);
+void RegisterRun(CLI::App& app, Action& action);
+void RegisterDemo(CLI::App& app, Action& action);
+
+/// The stage table of a run, one line per stage, coloured when `colour`.
+std::string RunSummary(const pipeline::RunResult& result, bool colour);
+/// RunPipeline with progress bars on stderr (none when quiet or stderr is not a terminal).
+pipeline::RunResult RunWithProgress(const std::filesystem::path& input, const pipeline::RunConfig& config,
+                                    const std::filesystem::path& output_dir, bool quiet);
 
 /// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
 inline void RequireInputFile(const std::string& path) {

@@ -10,10 +10,7 @@
 #include "facet/io/cloud_io.hpp"
 #include "facet/io/label_image.hpp"
 #include "facet/io/pcd.hpp"
-#include "facet/segmentation/grow_largest.hpp"
-#include "facet/segmentation/noise_estimation.hpp"
-#include "facet/segmentation/ransac_icp.hpp"
-#include "facet/segmentation/region_growing.hpp"
+#include "facet/pipeline/plane_stage.hpp"
 
 namespace facet::cli {
 
@@ -32,60 +29,23 @@ struct PlanesOptions {
   bool json = false;
 };
 
-// The σ(r) model that --noise names, or nullopt for fixed thresholds. "auto" estimates it from
-// the cloud (EstimateRangeNoise); a cloud too small for that keeps the fixed thresholds.
-std::optional<RangeNoiseModel> NoiseModelFor(const std::string& name, const PointCloud& cloud) {
-  if (name == "none") return std::nullopt;
-  if (name == "tof") return RangeNoiseModel::TimeOfFlight();
-  if (name == "kinect") return RangeNoiseModel::Kinect();
-  if (name == "laser") return RangeNoiseModel::Laser();
-  if (name == "auto") {
-    const NoiseEstimate e = EstimateRangeNoise(cloud);
-    if (!e.valid) return std::nullopt;
-    return e.model;
+// The plane stage's config from the flags: flags not given keep the Config defaults.
+pipeline::PlaneStageConfig StageConfig(const PlanesOptions& o) {
+  pipeline::PlaneStageConfig c;
+  c.method = *pipeline::ParsePlaneMethod(o.method);  // checked by CheckOptions
+  c.noise = *pipeline::ParseNoiseSource(o.noise);
+  if (o.delta) c.thresholds.delta_m = *o.delta;
+  if (o.gamma) c.thresholds.gamma_m = *o.gamma;
+  if (o.epsilon) {
+    c.thresholds.epsilon_m2 = *o.epsilon;  // grow methods: max plane MSE [m²]
+    c.ransac_icp.epsilon_m = *o.epsilon;   // ransac-icp: max point-plane distance [m]
   }
-  throw UsageError("planes: --noise must be auto, none, tof, kinect or laser, got '" + name + "'");
-}
-
-GrowThresholds Thresholds(const PlanesOptions& o, const std::optional<RangeNoiseModel>& noise) {
-  GrowThresholds t;
-  if (o.delta) t.delta_m = *o.delta;
-  if (o.epsilon) t.epsilon_m2 = *o.epsilon;
-  if (o.gamma) t.gamma_m = *o.gamma;
-  if (o.theta) t.theta = *o.theta;
-  if (noise) {
-    t.noise_aware = true;
-    t.noise = *noise;
+  if (o.theta) {
+    c.thresholds.theta = *o.theta;
+    c.ransac_icp.min_points = *o.theta;
   }
-  return t;
-}
-
-SegmentationResult Segment(const PointCloud& cloud, const PlanesOptions& o,
-                           const std::optional<RangeNoiseModel>& noise) {
-  if (o.method == "grow") {
-    GrowConfig c;
-    c.thresholds = Thresholds(o, noise);
-    c.seed = o.seed;
-    return GrowRegionsOrganized(cloud, c);  // hands unorganized clouds to the kd-tree variant
-  }
-  if (o.method == "grow-largest") {
-    GrowLargestConfig c;
-    c.thresholds = Thresholds(o, noise);
-    c.seed = o.seed;
-    return GrowLargestPlanes(cloud, c);
-  }
-  if (o.method == "ransac-icp") {
-    RansacIcpConfig c;
-    if (o.epsilon) c.epsilon_m = *o.epsilon;
-    if (o.theta) c.min_points = *o.theta;
-    if (noise) {
-      c.noise_aware = true;
-      c.noise = *noise;
-    }
-    c.seed = o.seed;
-    return ExtractPlanesRansacIcp(cloud, c);
-  }
-  throw UsageError("planes: --method must be grow, grow-largest or ransac-icp, got '" + o.method + "'");
+  c.seed = o.seed;
+  return c;
 }
 
 void CheckOptions(const PlanesOptions& o) {
@@ -97,46 +57,13 @@ void CheckOptions(const PlanesOptions& o) {
     throw UsageError("planes: --noise must be auto, none, tof, kinect or laser, got '" + o.noise + "'");
 }
 
-nlohmann::json PlaneJson(std::size_t id, const SegmentedPlane& p, bool full) {
-  const Eigen::Vector3d& n = p.plane.normal;
-  nlohmann::json j = {{"id", id},
-                      {"normal", {n.x(), n.y(), n.z()}},
-                      {"d", p.plane.d},
-                      {"points", p.point_count},
-                      {"mse", p.mse}};
-  if (full) {
-    j["centroid"] = {p.centroid.x(), p.centroid.y(), p.centroid.z()};
-    j["axis_minor"] = {p.axis_minor.x(), p.axis_minor.y(), p.axis_minor.z()};
-    j["axis_major"] = {p.axis_major.x(), p.axis_major.y(), p.axis_major.z()};
-    nlohmann::json cov = nlohmann::json::array();
-    for (int r = 0; r < 3; ++r) cov.push_back({p.covariance(r, 0), p.covariance(r, 1), p.covariance(r, 2)});
-    j["covariance"] = cov;  // of (alpha, beta, d), see SegmentedPlane
-  }
-  return j;
-}
-
-nlohmann::json ResultJson(const SegmentationResult& r, double time_ms, bool full,
-                          const std::optional<RangeNoiseModel>& noise) {
-  nlohmann::json planes = nlohmann::json::array();
-  for (std::size_t k = 0; k < r.planes.size(); ++k) planes.push_back(PlaneJson(k + 1, r.planes[k], full));
-  nlohmann::json j = {{"planes", planes},
-                      {"unexplained", r.unexplained_count},
-                      {"time_ms", time_ms},
-                      {"status", ToString(r.status)}};
-  // σ(r) = a + b·r + c·r² behind the thresholds; null: the fixed thresholds were used.
-  j["noise_model"] = noise ? nlohmann::json{{"a_m", noise->a_m}, {"b", noise->b}, {"c_per_m", noise->c_per_m}}
-                           : nlohmann::json(nullptr);
-  return j;
-}
-
 CommandOutput RunPlanes(const PlanesOptions& o) {
   CheckOptions(o);
   RequireInputFile(o.input);
   const PointCloud cloud = io::ReadCloud(o.input);
-  const auto start = std::chrono::steady_clock::now();  // the noise estimate is part of the work
-  const std::optional<RangeNoiseModel> noise = NoiseModelFor(o.noise, cloud);
-  const SegmentationResult result = Segment(cloud, o, noise);
-  const double time_ms = MillisecondsSince(start);
+  const pipeline::PlaneStageResult stage = pipeline::SegmentPlanes(cloud, StageConfig(o));
+  const SegmentationResult& result = stage.segmentation;
+  const double time_ms = stage.time_ms;
   if (!o.labels_out.empty()) {
     PointCloud labelled;
     labelled.points = cloud.points;
@@ -149,9 +76,9 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
   }
   if (!o.image_out.empty()) io::WriteLabelImage(o.image_out, cloud, result.labels);
   if (!o.planes_out.empty())
-    io::WriteFileAtomically(o.planes_out, ResultJson(result, time_ms, true, noise).dump(2) + "\n");
+    io::WriteFileAtomically(o.planes_out, pipeline::PlanesJson(stage, true).dump(2) + "\n");
   CommandOutput out;
-  out.json = ResultJson(result, time_ms, false, noise);
+  out.json = pipeline::PlanesJson(stage, false);
   std::ostringstream s;
   s << o.input << ": " << result.planes.size() << " planes, " << result.unexplained_count
     << " unexplained points, " << time_ms << " ms (" << ToString(result.status) << ")";

@@ -10,6 +10,7 @@
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/carmen.hpp"
 #include "facet/io/pcd.hpp"
+#include "facet/io/trajectory.hpp"
 #include "facet/sensor/odometry.hpp"
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"
@@ -72,11 +73,6 @@ std::string FrameName(std::size_t i) {
   return name;
 }
 
-void AppendPoseLine(std::ostringstream& out, double t, const Pose3& p) {
-  const Eigen::Quaterniond& q = p.rotation;
-  out << t << ' ' << p.translation.x() << ' ' << p.translation.y() << ' ' << p.translation.z() << ' ' << q.x()
-      << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
-}
 
 CommandOutput RunSimulate(const SimulateOptions& o) {
   const auto start = std::chrono::steady_clock::now();
@@ -122,8 +118,7 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
   SceneAndPath setup = BuildScene(o);
   const sensor::RayCaster caster(std::move(setup.scene));
   std::vector<std::string> files;
-  std::ostringstream poses;
-  poses.precision(9);
+  std::vector<io::StampedPose> poses;
   io::CarmenLog log;
   std::vector<Pose2> planar;
   std::vector<double> times;
@@ -151,11 +146,11 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
     files.push_back(file.string());
     points += cloud.size();
     valid += cloud.CountValid();
-    AppendPoseLine(poses, t, T_world_sensor);
+    poses.push_back({t, T_world_sensor});
     progress.Update(i + 1, setup.body_poses.size());
   }
   const std::filesystem::path poses_file = dir / "poses.txt";
-  io::WriteFileAtomically(poses_file, poses.str());
+  io::WriteTumTrajectory(poses_file, poses);
   files.push_back(poses_file.string());
   if (o.sensor == "laser2d") {
     // Odometry drifts from the true poses (FLASER carries both); seeded apart from the frames.

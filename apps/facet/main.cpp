@@ -21,6 +21,8 @@ int Run(int argc, char** argv) {
   RegisterModel(app, action);
   RegisterMesh(app, action);
   RegisterRegister(app, action);
+  RegisterRun(app, action);
+  RegisterDemo(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -40,11 +42,18 @@ int Run(int argc, char** argv) {
   };
   try {
     if (!action) return fail(kExitBadInput, "usage", "no subcommand ran");
-    const CommandOutput out = action();
-    if (json)
-      std::cout << out.json.dump() << "\n";
-    else if (!out.summary.empty())
-      std::cout << out.summary << (out.summary.back() == '\n' ? "" : "\n");
+    const auto print = [json](const CommandOutput& out) {
+      if (json)
+        std::cout << out.json.dump() << "\n";
+      else if (!out.summary.empty())
+        std::cout << out.summary << (out.summary.back() == '\n' ? "" : "\n");
+    };
+    try {
+      print(action());
+    } catch (const PartialFailure& e) {
+      print(e.output);
+      return kExitRuntime;
+    }
     return kExitOk;
   } catch (const UsageError& e) {
     return fail(kExitBadInput, "usage", e.what());

@@ -1,0 +1,66 @@
+#pragma once
+/// \file The one configuration of `facet run`: every stage's Config struct, read from a JSON file
+/// whose defaults are those structs' defaults (never restated). `DefaultRunConfigJson()` is the
+/// complete file with every key at its default; a file may give any subset of it.
+#include <cstddef>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "facet/pipeline/plane_stage.hpp"
+#include "facet/polygon/merge.hpp"
+#include "facet/polygon/model.hpp"
+#include "facet/polygon/outline.hpp"
+#include "facet/registration/icp.hpp"
+
+namespace facet::pipeline {
+
+struct PolygonStageConfig {
+  bool enabled = true;               ///< outlines, triangles and the model mesh
+  polygon::OutlineConfig outline;    ///< concave outlines with holes by default
+  polygon::ModelMeshConfig mesh;     ///< triangulated polygons by default
+  bool merge = false;                ///< merge neighbouring coplanar regions first (organized input)
+  polygon::MergeConfig merge_config;
+};
+
+struct EvaluationStageConfig {
+  /// The per-point ground-truth field (simulator frames carry "plane_id"); the stage runs when
+  /// the input has it.
+  std::string truth_field = "plane_id";
+  double tolerance = 0.8;  ///< T of Hoover et al. [-], (0.5, 1]
+};
+
+/// Sequences (a folder of frames): frame-to-frame ICP, chained.
+struct SequenceStageConfig {
+  registration::IcpConfig icp;  ///< point to plane with an adaptive limit by default
+  double map_voxel_m = 0.02;    ///< [m], > 0: the merged map keeps one point per voxel
+  std::size_t max_frames = 500; ///< [frames], >= 2: a longer folder is an error (bounded work)
+};
+
+struct ReportStageConfig {
+  bool enabled = true;                     ///< write report.html
+  std::size_t max_viewer_points = 150000;  ///< [points], >= 1000: the viewer shows a subsample above this
+};
+
+struct RunConfig {
+  PlaneStageConfig planes;
+  PolygonStageConfig polygons;
+  EvaluationStageConfig evaluation;
+  SequenceStageConfig sequence;
+  ReportStageConfig report;
+};
+
+/// The configuration as JSON: every key, at the values of `config`.
+nlohmann::json RunConfigToJson(const RunConfig& config);
+/// The defaults, as JSON (RunConfigToJson(RunConfig{})).
+nlohmann::json DefaultRunConfigJson();
+/// Reads a configuration: keys not given keep their defaults. Throws facet::FormatError naming
+/// `source` and the key path ("planes.thresholds.gamma_m") for an unknown key, a value of the
+/// wrong type, or an unknown enum name; std::invalid_argument when a value is out of range.
+RunConfig RunConfigFromJson(const nlohmann::json& json, const std::string& source);
+/// RunConfigFromJson of a file (JSON; its parse errors name the file and byte).
+RunConfig ReadRunConfig(const std::filesystem::path& path);
+/// Throws std::invalid_argument naming the field when a value is out of range.
+void Validate(const RunConfig& config);
+
+}  // namespace facet::pipeline

@@ -1,0 +1,210 @@
+#include "facet/pipeline/run_config.hpp"
+
+#include <stdexcept>
+
+#include "config_fields.hpp"
+#include "facet/io/atomic_file.hpp"
+
+namespace facet::pipeline {
+namespace {
+
+using detail::EnumNames;
+
+constexpr EnumNames<PlaneMethod, 3> kMethods{{{PlaneMethod::kGrow, "grow"},
+                                              {PlaneMethod::kGrowLargest, "grow-largest"},
+                                              {PlaneMethod::kRansacIcp, "ransac-icp"}}};
+constexpr EnumNames<NoiseSource, 5> kNoise{{{NoiseSource::kNone, "none"},
+                                            {NoiseSource::kAuto, "auto"},
+                                            {NoiseSource::kTof, "tof"},
+                                            {NoiseSource::kKinect, "kinect"},
+                                            {NoiseSource::kLaser, "laser"}}};
+constexpr EnumNames<SeedOrder, 2> kSeedOrders{
+    {{SeedOrder::kFlattestFirst, "flattest-first"}, {SeedOrder::kRandom, "random"}}};
+constexpr EnumNames<polygon::OutlineMethod, 2> kOutlines{
+    {{polygon::OutlineMethod::kConcave, "concave"}, {polygon::OutlineMethod::kConvex, "convex"}}};
+constexpr EnumNames<polygon::SurfaceKind, 2> kSurfaces{
+    {{polygon::SurfaceKind::kPolygons, "polygons"}, {polygon::SurfaceKind::kQuadtree, "quadtree"}}};
+constexpr EnumNames<registration::IcpMetric, 2> kMetrics{{{registration::IcpMetric::kPointToPlane, "point-to-plane"},
+                                                          {registration::IcpMetric::kPointToPoint, "point-to-point"}}};
+constexpr EnumNames<registration::RobustKernel, 3> kKernels{{{registration::RobustKernel::kHuber, "huber"},
+                                                             {registration::RobustKernel::kTukey, "tukey"},
+                                                             {registration::RobustKernel::kNone, "none"}}};
+
+// Each Visit lists a struct's fields once; V is detail::FieldReader (C non-const) or
+// detail::FieldWriter (C const).
+template <typename V, typename C>
+void VisitThresholds(V&& v, C& t) {
+  v.Field("delta_m", t.delta_m);
+  v.Field("epsilon_m2", t.epsilon_m2);
+  v.Field("gamma_m", t.gamma_m);
+  v.Field("theta", t.theta);
+  v.Field("gamma_sigmas", t.gamma_sigmas);
+  v.Field("epsilon_sigmas", t.epsilon_sigmas);
+  v.Field("refit_fraction", t.refit_fraction);
+  v.Finish();
+}
+
+template <typename V, typename C>
+void VisitPlanes(V&& v, C& c) {
+  v.Enum("method", c.method, kMethods);
+  v.Enum("noise", c.noise, kNoise);
+  v.Field("seed", c.seed);
+  VisitThresholds(v.Child("thresholds"), c.thresholds);
+  {
+    auto g = v.Child("grow");
+    g.Field("refine_boundaries", c.grow.refine_boundaries);
+    g.Field("merge_coplanar", c.grow.merge_coplanar);
+    g.Field("share_intersection_points", c.grow.share_intersection_points);
+    g.Enum("seed_order", c.grow.seed_order, kSeedOrders);
+    g.Field("cell_size_px", c.grow.cell_size_px);
+    g.Field("max_neighbors", c.grow.max_neighbors);
+    g.Finish();
+  }
+  {
+    auto g = v.Child("grow_largest");
+    g.Field("seeds_per_round", c.grow_largest.seeds_per_round);
+    g.Field("max_failed_rounds", c.grow_largest.max_failed_rounds);
+    g.Field("max_neighbors", c.grow_largest.max_neighbors);
+    g.Field("refine_boundaries", c.grow_largest.refine_boundaries);
+    g.Field("merge_coplanar", c.grow_largest.merge_coplanar);
+    g.Finish();
+  }
+  {
+    auto r = v.Child("ransac_icp");
+    r.Field("epsilon_m", c.ransac_icp.epsilon_m);
+    r.Field("min_points", c.ransac_icp.min_points);
+    r.Field("icp_iterations", c.ransac_icp.icp_iterations);
+    r.Field("neighbors", c.ransac_icp.neighbors);
+    r.Field("min_local_support", c.ransac_icp.min_local_support);
+    r.Field("epsilon_sigmas", c.ransac_icp.epsilon_sigmas);
+    r.Finish();
+  }
+  v.Finish();
+}
+
+template <typename V, typename C>
+void VisitPolygons(V&& v, C& c) {
+  v.Field("enabled", c.enabled);
+  v.Field("merge", c.merge);
+  {
+    auto o = v.Child("outline");
+    o.Enum("method", c.outline.method, kOutlines);
+    o.Field("simplify_pixels", c.outline.simplify_pixels);
+    o.Field("simplify_sigmas", c.outline.simplify_sigmas);
+    o.Field("min_tolerance_m", c.outline.min_tolerance_m);
+    o.Field("min_polygon_area_m2", c.outline.min_polygon_area_m2);
+    o.Field("min_hole_area_m2", c.outline.min_hole_area_m2);
+    o.Field("grid_cell_factor", c.outline.grid_cell_factor);
+    o.Field("grid_cell_m", c.outline.grid_cell_m);
+    o.Field("max_grid_cells", c.outline.max_grid_cells);
+    o.Finish();
+  }
+  {
+    auto m = v.Child("mesh");
+    m.Enum("surface", c.mesh.surface, kSurfaces);
+    m.Finish();
+  }
+  {
+    auto m = v.Child("merge_config");
+    m.Field("max_angle_deg", c.merge_config.max_angle_deg);
+    m.Field("max_offset_m", c.merge_config.max_offset_m);
+    m.Field("max_merged_rms_m", c.merge_config.max_merged_rms_m);
+    m.Finish();
+  }
+  v.Finish();
+}
+
+template <typename V, typename C>
+void VisitSequence(V&& v, C& c) {
+  v.Field("map_voxel_m", c.map_voxel_m);
+  v.Field("max_frames", c.max_frames);
+  auto i = v.Child("icp");
+  i.Enum("metric", c.icp.metric, kMetrics);
+  i.Field("max_correspondence_m", c.icp.max_correspondence_m);
+  i.Field("adaptive_limit", c.icp.adaptive_limit);
+  i.Field("adaptive_sigmas", c.icp.adaptive_sigmas);
+  i.Field("min_correspondence_m", c.icp.min_correspondence_m);
+  i.Enum("kernel", c.icp.kernel, kKernels);
+  i.Field("kernel_scale_m", c.icp.kernel_scale_m);
+  i.Field("max_iterations", c.icp.max_iterations);
+  i.Field("normal_neighbors", c.icp.normal_neighbors);
+  i.Field("source_voxel_m", c.icp.source_voxel_m);
+  i.Field("min_overlap", c.icp.min_overlap);
+  i.Field("degeneracy_ratio", c.icp.degeneracy_ratio);
+  i.Finish();
+  v.Finish();
+}
+
+template <typename V, typename C>
+void VisitRun(V&& v, C& c) {
+  VisitPlanes(v.Child("planes"), c.planes);
+  VisitPolygons(v.Child("polygons"), c.polygons);
+  {
+    auto e = v.Child("evaluation");
+    e.Field("truth_field", c.evaluation.truth_field);
+    e.Field("tolerance", c.evaluation.tolerance);
+    e.Finish();
+  }
+  VisitSequence(v.Child("sequence"), c.sequence);
+  {
+    auto r = v.Child("report");
+    r.Field("enabled", c.report.enabled);
+    r.Field("max_viewer_points", c.report.max_viewer_points);
+    r.Finish();
+  }
+  v.Finish();
+}
+
+void Require(bool ok, const std::string& field, const std::string& rule) {
+  if (!ok) throw std::invalid_argument("run config: " + field + " must be " + rule);
+}
+
+}  // namespace
+
+nlohmann::json RunConfigToJson(const RunConfig& config) {
+  nlohmann::json j;
+  VisitRun(detail::FieldWriter(j), config);
+  return j;
+}
+
+nlohmann::json DefaultRunConfigJson() { return RunConfigToJson(RunConfig{}); }
+
+RunConfig RunConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  RunConfig config;
+  VisitRun(detail::FieldReader(json, "", source), config);
+  Validate(config);
+  return config;
+}
+
+RunConfig ReadRunConfig(const std::filesystem::path& path) {
+  const std::string text = io::ReadWholeFile(path, 16u << 20);
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw FormatError(path.string(), "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  return RunConfigFromJson(json, path.string());
+}
+
+void Validate(const RunConfig& config) {
+  Validate(config.planes.thresholds);
+  GrowConfig grow = config.planes.grow;
+  grow.thresholds = config.planes.thresholds;
+  Validate(grow);
+  GrowLargestConfig largest = config.planes.grow_largest;
+  largest.thresholds = config.planes.thresholds;
+  Validate(largest);
+  Validate(config.planes.ransac_icp);
+  polygon::Validate(config.polygons.outline);
+  polygon::Validate(config.polygons.merge_config);
+  registration::Validate(config.sequence.icp);
+  Require(config.evaluation.tolerance > 0.5 && config.evaluation.tolerance <= 1.0, "evaluation.tolerance",
+          "in (0.5, 1]");
+  Require(!config.evaluation.truth_field.empty(), "evaluation.truth_field", "a field name");
+  Require(config.sequence.map_voxel_m > 0.0, "sequence.map_voxel_m", "> 0");
+  Require(config.sequence.max_frames >= 2, "sequence.max_frames", ">= 2");
+  Require(config.report.max_viewer_points >= 1000, "report.max_viewer_points", ">= 1000");
+}
+
+}  // namespace facet::pipeline

@@ -1,0 +1,1 @@
+facet_add_test_suite(pipeline DEPS facet::pipeline facet::sensor facet::io)
