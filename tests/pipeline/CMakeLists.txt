@@ -1,1 +1,1 @@
-facet_add_test_suite(pipeline DEPS facet::pipeline facet::sensor facet::io)
+facet_add_test_suite(pipeline DEPS facet::pipeline facet::sensor facet::io PNG::PNG)

@@ -142,8 +142,8 @@ function frameCamera(camera, controls, box, up) {
   camera.up.copy(up);
   // Look from the sensor side (the origin of a sensor frame) when it is outside the box, else obliquely.
   const eye = box.containsPoint(new THREE.Vector3()) ? centre.clone().add(new THREE.Vector3(1, 1, 1).multiplyScalar(size)) : new THREE.Vector3();
-  eye.add(up.clone().multiplyScalar(0.4 * size));
-  const away = eye.clone().sub(centre).normalize().multiplyScalar(0.35 * size);
+  eye.add(up.clone().multiplyScalar(0.12 * size));
+  const away = eye.clone().sub(centre).normalize().multiplyScalar(0.08 * size);
   camera.position.copy(eye.add(away));
   camera.near = size / 1000; camera.far = size * 20;
   camera.updateProjectionMatrix();
