@@ -57,6 +57,8 @@ void RunInputStage(RunContext& ctx, StageReport& report) {
   const std::string& truth_field = ctx.config->evaluation.truth_field;
   if (!ctx.sequence) {
     ctx.cloud = io::ReadCloud(ctx.input);
+    if (ctx.cloud.CountValid() == 0)
+      throw FormatError::InFile(ctx.input.string(), ctx.cloud.empty() ? "no points" : "no valid (finite) points");
     ctx.camera = ctx.cloud.intrinsics;
     if (!ctx.camera && ctx.cloud.organized())  // a range image written without its camera (PCD)
       if (const auto estimate = EstimatePinholeIntrinsics(ctx.cloud, {.max_rms_px = 2.0, .min_points = 100}))
@@ -82,6 +84,8 @@ void RunInputStage(RunContext& ctx, StageReport& report) {
   std::size_t points = 0, valid = 0;
   for (std::size_t i = 0; i < ctx.frames.size(); ++i) {
     ctx.frame_clouds.push_back(io::ReadCloud(ctx.frames[i]));
+    if (ctx.frame_clouds.back().CountValid() == 0)
+      throw FormatError::InFile(ctx.frames[i].string(), "no valid (finite) points");
     points += ctx.frame_clouds.back().size();
     valid += ctx.frame_clouds.back().CountValid();
     if (*ctx.progress) (*ctx.progress)("input", i + 1, ctx.frames.size());
