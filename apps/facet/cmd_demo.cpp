@@ -127,7 +127,7 @@ CommandOutput RunDemo(const DemoOptions& o) {
   output.json["runs"] = list;
   output.json["ok"] = ok;
   s << "demo: open " << (out / "room" / "report.html").string() << " (all runs: " << (out / "index.html").string() << ")";
-  output.summary = s.str();
+  output.summary = o.quiet ? std::string() : s.str();
   if (!ok) throw PartialFailure(std::move(output));
   return output;
 }

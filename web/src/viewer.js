@@ -140,11 +140,15 @@ function frameCamera(camera, controls, box, up) {
   const centre = box.getCenter(new THREE.Vector3());
   const size = box.getSize(new THREE.Vector3()).length() || 1;
   camera.up.copy(up);
-  // Look from the sensor side (the origin of a sensor frame) when it is outside the box, else obliquely.
-  const eye = box.containsPoint(new THREE.Vector3()) ? centre.clone().add(new THREE.Vector3(1, 1, 1).multiplyScalar(size)) : new THREE.Vector3();
-  eye.add(up.clone().multiplyScalar(0.12 * size));
-  const away = eye.clone().sub(centre).normalize().multiplyScalar(0.08 * size);
-  camera.position.copy(eye.add(away));
+  if (box.containsPoint(new THREE.Vector3())) {
+    // The sensor was inside (a map of a room): look down on it obliquely from outside.
+    const side = new THREE.Vector3(1, 1, 1).projectOnPlane(up).normalize().negate();
+    camera.position.copy(centre).add(side.add(up.clone().multiplyScalar(0.9)).normalize().multiplyScalar(0.8 * size));
+  } else {
+    // One frame: look from just behind and above the sensor (the origin of its frame).
+    const eye = up.clone().multiplyScalar(0.12 * size);
+    camera.position.copy(eye.add(eye.clone().sub(centre).normalize().multiplyScalar(0.08 * size)));
+  }
   camera.near = size / 1000; camera.far = size * 20;
   camera.updateProjectionMatrix();
   controls.target.copy(centre);
