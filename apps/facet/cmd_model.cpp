@@ -9,7 +9,7 @@
 #include "facet/io/cloud_io.hpp"
 #include "facet/io/label_image.hpp"
 #include "facet/io/ply.hpp"
-#include "facet/polygon/merge.hpp"
+#include "facet/pipeline/polygon_stage.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/model_io.hpp"
 #include "facet/segmentation/region_growing.hpp"
@@ -58,65 +58,34 @@ CommandOutput RunModel(const ModelOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
   const double segmentation_ms = MillisecondsSince(start);
-  std::vector<Plane> planes;
-  for (const SegmentedPlane& p : seg.planes) planes.push_back(p.plane);
-  std::vector<std::uint32_t> labels = seg.labels;
-  std::size_t merges = 0;
-  const auto polygon_start = std::chrono::steady_clock::now();
-  if (o.merge) {
-    polygon::RegionMergeResult m = polygon::MergeCoplanarRegions(cloud, labels, planes);
-    labels = std::move(m.labels);
-    planes = std::move(m.planes);
-    merges = m.merges;
-  }
-  polygon::OutlineConfig outline;
-  outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
-  outline.simplify_pixels = o.simplify_px;
-  const polygon::OutlineResult outlines = polygon::ExtractOutlines(cloud, labels, planes, outline);
-  const std::vector<polygon::PlanarPolygon> polygons = outlines.AllPolygons();
-  polygon::ModelMeshConfig mesh_config;
-  mesh_config.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
-  const TriangleMesh mesh = polygon::BuildModelMesh(polygons, mesh_config);
-  const double polygon_ms = MillisecondsSince(polygon_start);
-  const double time_ms = MillisecondsSince(start);
-  const polygon::ModelStatistics s = polygon::ComputeModelStatistics(cloud, labels, polygons, mesh);
-  WriteMesh(o.output, mesh);
-  if (!o.polygons_path.empty()) polygon::WritePolygonsJson(o.polygons_path, polygons);
-  if (camera) io::WriteFileAtomically(o.image_path, io::EncodePngRgb(io::RenderMeshLabels(mesh, *camera)));
+  pipeline::PolygonStageConfig config;
+  config.merge = o.merge;
+  config.outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
+  config.outline.simplify_pixels = o.simplify_px;
+  config.mesh.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
+  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, config);
+  const double polygon_ms = model.time_ms;
+  const double time_ms = segmentation_ms + polygon_ms;
+  const polygon::ModelStatistics& s = model.statistics;
+  WriteMesh(o.output, model.mesh);
+  if (!o.polygons_path.empty()) polygon::WritePolygonsJson(o.polygons_path, model.polygons);
+  if (camera) io::WriteFileAtomically(o.image_path, io::EncodePngRgb(io::RenderMeshLabels(model.mesh, *camera)));
 
-  std::map<std::string, std::size_t> statuses;
-  std::size_t fallbacks = 0;
-  for (const polygon::RegionOutline& r : outlines.regions) {
-    ++statuses[polygon::ToString(r.status)];
-    fallbacks += r.used_grid_fallback ? 1 : 0;
-  }
   CommandOutput out;
-  out.json = {{"input", o.input},
-              {"output", o.output},
-              {"outline", o.outline},
-              {"surface", o.surface},
-              {"segmentation_status", ToString(seg.status)},
-              {"planes", planes.size()},
-              {"merges", merges},
-              {"regions", s.regions},
-              {"polygons", s.polygons},
-              {"vertices", s.vertices},
-              {"triangles", s.triangles},
-              {"input_points", s.input_points},
-              {"modelled_points", s.modelled_points},
-              {"compression_rate", s.compression_rate},
-              {"rms_error_m", s.rms_distance_m},
-              {"mean_error_m", s.mean_distance_m},
-              {"max_error_m", s.max_distance_m},
-              {"region_status", statuses},
-              {"grid_fallbacks", fallbacks},
-              {"segmentation_ms", segmentation_ms},
-              {"polygon_ms", polygon_ms},
-              {"time_ms", time_ms}};
+  out.json = pipeline::ModelJson(model);
+  out.json.update({{"input", o.input},
+                   {"output", o.output},
+                   {"outline", o.outline},
+                   {"surface", o.surface},
+                   {"segmentation_status", ToString(seg.status)},
+                   {"planes", model.planes.size()},
+                   {"segmentation_ms", segmentation_ms},
+                   {"polygon_ms", polygon_ms},
+                   {"time_ms", time_ms}});
   if (!o.polygons_path.empty()) out.json["polygons_file"] = o.polygons_path;
   std::ostringstream m;
-  m << o.input << ": " << planes.size() << " planes (" << ToString(seg.status) << ")";
-  if (o.merge) m << ", " << merges << " merged";
+  m << o.input << ": " << model.planes.size() << " planes (" << ToString(seg.status) << ")";
+  if (o.merge) m << ", " << model.merges << " merged";
   m << " -> " << s.polygons << " polygons, " << s.vertices << " vertices, " << s.triangles << " triangles\n"
     << "  compression rate " << s.compression_rate << " (1 - 3*triangles/" << s.input_points << " points), rms "
     << s.rms_distance_m * 1000.0 << " mm, max " << s.max_distance_m * 1000.0 << " mm over " << s.modelled_points

@@ -102,7 +102,8 @@ std::string StagesSection(const std::vector<StageReport>& stages) {
 std::string PlanesSection(const RunContext& ctx) {
   if (!ctx.planes) return "";
   std::map<std::uint32_t, double> area;
-  for (const polygon::PlanarPolygon& p : ctx.polygons) area[p.plane_id] += polygon::Area(p.polygon);
+  if (ctx.model)
+    for (const polygon::PlanarPolygon& p : ctx.model->polygons) area[p.plane_id] += polygon::Area(p.polygon);
   std::ostringstream h;
   const auto& planes = ctx.planes->segmentation.planes;
   h << "<section><h2>Planes</h2><table id=\"planes\"><tr><th>plane</th><th>normal</th><th>d [m]</th>"
@@ -182,11 +183,11 @@ void RunReportStage(RunContext& ctx, const std::vector<StageReport>& stages, Sta
   h << "<section><h2>Summary</h2><div class=\"cards\">\n";
   h << Card("count-points", ctx.sequence ? "map points" : "points", std::to_string(ctx.cloud.CountValid()));
   h << Card("count-planes", "planes", ctx.planes ? std::to_string(ctx.planes->segmentation.planes.size()) : "–");
-  h << Card("count-polygons", "polygons", ctx.model_stats ? std::to_string(ctx.model_stats->polygons) : "–");
-  h << Card("count-triangles", "triangles", ctx.model_stats ? std::to_string(ctx.model_stats->triangles) : "–");
-  if (ctx.model_stats) {
-    h << Card("compression-rate", "compression rate (1 − 3·triangles/points)", Fixed(ctx.model_stats->compression_rate, 3));
-    h << Card("rms-error", "model rms error [mm]", Fixed(1000.0 * ctx.model_stats->rms_distance_m, 2));
+  h << Card("count-polygons", "polygons", ctx.model ? std::to_string(ctx.model->statistics.polygons) : "–");
+  h << Card("count-triangles", "triangles", ctx.model ? std::to_string(ctx.model->statistics.triangles) : "–");
+  if (ctx.model) {
+    h << Card("compression-rate", "compression rate (1 − 3·triangles/points)", Fixed(ctx.model->statistics.compression_rate, 3));
+    h << Card("rms-error", "model rms error [mm]", Fixed(1000.0 * ctx.model->statistics.rms_distance_m, 2));
   }
   if (ctx.segcomp)
     h << Card("count-correct", "correct detections / truth planes",

@@ -11,6 +11,7 @@
 #include "facet/core/pose.hpp"
 #include "facet/evaluation/segcomp.hpp"
 #include "facet/pipeline/plane_stage.hpp"
+#include "facet/pipeline/polygon_stage.hpp"
 #include "facet/io/pcd.hpp"
 #include "facet/pipeline/run.hpp"
 #include "facet/polygon/model.hpp"
@@ -56,9 +57,7 @@ struct RunContext {
   std::optional<std::vector<std::uint32_t>> truth;  ///< per point of `cloud`, the ground-truth field
   std::optional<PlaneStageResult> planes;
   std::optional<evaluation::SegCompResult> segcomp;
-  std::vector<polygon::PlanarPolygon> polygons;
-  std::optional<TriangleMesh> mesh;
-  std::optional<polygon::ModelStatistics> model_stats;
+  std::optional<PolygonStageResult> model;
   std::vector<PairRegistration> registrations;
   std::vector<Pose3> frame_poses;  ///< sequence: T_first_i of every frame
   std::vector<Trajectory> trajectories;

@@ -10,7 +10,6 @@
 #include "facet/io/label_image.hpp"
 #include "facet/io/pcd.hpp"
 #include "facet/io/ply.hpp"
-#include "facet/polygon/merge.hpp"
 #include "facet/polygon/model_io.hpp"
 #include "run_context.hpp"
 
@@ -143,44 +142,17 @@ void RunEvaluationStage(RunContext& ctx, StageReport& report) {
 }
 
 void RunPolygonStage(RunContext& ctx, StageReport& report) {
-  const PolygonStageConfig& c = ctx.config->polygons;
-  const SegmentationResult& seg = ctx.planes->segmentation;
-  std::vector<Plane> planes;
-  for (const SegmentedPlane& p : seg.planes) planes.push_back(p.plane);
-  std::vector<std::uint32_t> labels = seg.labels;
-  std::size_t merges = 0;
-  if (c.merge && ctx.cloud.organized()) {
-    polygon::RegionMergeResult m = polygon::MergeCoplanarRegions(ctx.cloud, labels, planes, c.merge_config);
-    labels = std::move(m.labels);
-    planes = std::move(m.planes);
-    merges = m.merges;
-  }
-  const polygon::OutlineResult outlines = polygon::ExtractOutlines(ctx.cloud, labels, planes, c.outline);
-  ctx.polygons = outlines.AllPolygons();
-  ctx.mesh = polygon::BuildModelMesh(ctx.polygons, c.mesh);
-  ctx.model_stats = polygon::ComputeModelStatistics(ctx.cloud, labels, ctx.polygons, *ctx.mesh);
-  WriteOutput(ctx, report, "model.ply", io::EncodePly(*ctx.mesh));
-  WriteOutput(ctx, report, "polygons.json", polygon::EncodePolygonsJson(ctx.polygons));
-  if (ctx.camera && !ctx.mesh->triangles.empty()) {
-    const std::string png = io::EncodePngRgb(io::RenderMeshLabels(*ctx.mesh, *ctx.camera));
+  ctx.model = BuildPolygonModel(ctx.cloud, ctx.planes->segmentation, ctx.config->polygons);
+  const TriangleMesh& mesh = ctx.model->mesh;
+  WriteOutput(ctx, report, "model.ply", io::EncodePly(mesh));
+  WriteOutput(ctx, report, "polygons.json", polygon::EncodePolygonsJson(ctx.model->polygons));
+  if (ctx.camera && !mesh.triangles.empty()) {
+    const std::string png = io::EncodePngRgb(io::RenderMeshLabels(mesh, *ctx.camera));
     WriteOutput(ctx, report, "model.png", png);
     ctx.images.push_back({"polygon model seen by the camera", "model.png", png});
   }
-  std::map<std::string, std::size_t> statuses;
-  for (const polygon::RegionOutline& r : outlines.regions) ++statuses[polygon::ToString(r.status)];
-  const polygon::ModelStatistics& s = *ctx.model_stats;
-  report.summary = {{"polygons", s.polygons},
-                    {"vertices", s.vertices},
-                    {"triangles", s.triangles},
-                    {"regions", s.regions},
-                    {"merges", merges},
-                    {"input_points", s.input_points},
-                    {"modelled_points", s.modelled_points},
-                    {"compression_rate", s.compression_rate},
-                    {"rms_error_m", s.rms_distance_m},
-                    {"mean_error_m", s.mean_distance_m},
-                    {"max_error_m", s.max_distance_m},
-                    {"region_status", statuses}};
+  report.summary = ModelJson(*ctx.model);
+  report.summary["time_ms"] = ctx.model->time_ms;
 }
 
 }  // namespace facet::pipeline::detail

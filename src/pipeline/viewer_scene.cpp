@@ -104,8 +104,8 @@ nlohmann::json BuildViewerScene(const RunContext& ctx, std::size_t max_points) {
   modes.push_back("height");
   scene["points"] = {{"count", shown.size()}, {"size_m", PointSize(xyz)}, {"xyz", Base64(Bytes(xyz))},
                      {"fields", fields}, {"subsampled_from", valid}};
-  if (ctx.mesh && !ctx.mesh->triangles.empty()) {
-    const TriangleMesh& m = *ctx.mesh;
+  if (ctx.model && !ctx.model->mesh.triangles.empty()) {
+    const TriangleMesh& m = ctx.model->mesh;
     std::vector<float> positions;
     for (const Eigen::Vector3f& v : m.vertices.points)
       for (int a = 0; a < 3; ++a) positions.push_back(v[a]);

@@ -8,20 +8,10 @@
 #include <string>
 
 #include "facet/pipeline/plane_stage.hpp"
-#include "facet/polygon/merge.hpp"
-#include "facet/polygon/model.hpp"
-#include "facet/polygon/outline.hpp"
+#include "facet/pipeline/polygon_stage.hpp"
 #include "facet/registration/icp.hpp"
 
 namespace facet::pipeline {
-
-struct PolygonStageConfig {
-  bool enabled = true;               ///< outlines, triangles and the model mesh
-  polygon::OutlineConfig outline;    ///< concave outlines with holes by default
-  polygon::ModelMeshConfig mesh;     ///< triangulated polygons by default
-  bool merge = false;                ///< merge neighbouring coplanar regions first (organized input)
-  polygon::MergeConfig merge_config;
-};
 
 struct EvaluationStageConfig {
   /// The per-point ground-truth field (simulator frames carry "plane_id"); the stage runs when
