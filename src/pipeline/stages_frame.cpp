@@ -12,6 +12,7 @@
 #include "facet/io/ply.hpp"
 #include "facet/polygon/model_io.hpp"
 #include "run_context.hpp"
+#include "top_view.hpp"
 
 namespace facet::pipeline::detail {
 namespace {
@@ -108,10 +109,17 @@ void RunPlaneStage(RunContext& ctx, StageReport& report) {
   labelled.frame_id = ctx.cloud.frame_id;
   labelled.sensor_pose = ctx.cloud.sensor_pose;
   WriteOutput(ctx, report, "labels.pcd", io::EncodePcd(labelled));
-  const std::string png = io::EncodePngRgb(io::RenderLabels(ctx.cloud, seg.labels));
-  WriteOutput(ctx, report, "planes.png", png);
-  ctx.images.push_back({ctx.cloud.organized() ? "range image coloured by plane" : "panorama coloured by plane",
-                        "planes.png", png});
+  if (ctx.sequence) {  // a map: seen from above
+    const Eigen::Vector3d up = ctx.camera_frames ? Eigen::Vector3d(0, -1, 0) : Eigen::Vector3d(0, 0, 1);
+    const std::string png = io::EncodePngRgb(RenderTopView(ctx.cloud, seg.labels, up, {.min_pixel_m = 2.0 * ctx.config->sequence.map_voxel_m}));
+    WriteOutput(ctx, report, "planes.png", png);
+    ctx.images.push_back({"the map seen from above (a floor-plan cut at 85 % of its height), coloured by plane", "planes.png", png});
+  } else {
+    const std::string png = io::EncodePngRgb(io::RenderLabels(ctx.cloud, seg.labels));
+    WriteOutput(ctx, report, "planes.png", png);
+    ctx.images.push_back({ctx.cloud.organized() ? "range image coloured by plane" : "panorama coloured by plane",
+                          "planes.png", png});
+  }
   report.summary = PlanesJson(*ctx.planes, false);
   report.summary["method"] = ToString(ctx.config->planes.method);
   report.summary["plane_count"] = seg.planes.size();
