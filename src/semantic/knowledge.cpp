@@ -1,6 +1,7 @@
 // Compiles parsed clauses into a Knowledge and checks it for contradictions.
 #include "facet/semantic/knowledge.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -83,7 +84,10 @@ void CheckContradictions(const Knowledge& k, const std::map<FactKey, std::size_t
       throw FormatError::AtLine(k.source, std::max(line, it->second),
                                 "contradiction: " + FactText(k, fact) + " is asserted on line " +
                                     std::to_string(it->second) + " and denied on line " + std::to_string(line));
-  for (const auto& [fact, line] : asserted) {
+  std::vector<std::pair<std::size_t, FactKey>> by_line;  // report the first offending line first
+  for (const auto& [fact, line] : asserted) by_line.emplace_back(line, fact);
+  std::sort(by_line.begin(), by_line.end());
+  for (const auto& [line, fact] : by_line) {
     const auto [r, a, b] = fact;
     if (Arity(r) != 2) continue;
     const FactKey converse{Converse(r), b, a};

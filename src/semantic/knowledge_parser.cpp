@@ -156,7 +156,9 @@ std::vector<Clause> ParseClauses(std::string_view text, const std::string& sourc
       throw FormatError::AtLine(source, t.line,
                                 "rules (':-') are not supported: write facts, and wildcard(L) for the "
                                 "paper's 'X == nofeature' condition");
-    if (t.kind != Tok::kDot) fail(t, "'.' at the end of the fact");
+    if (t.kind != Tok::kDot)
+      throw FormatError::AtLine(source, c.line,
+                                "expected '.' at the end of the fact " + c.name + "(...), found " + Describe(t));
     clauses.push_back(std::move(c));
   }
   return clauses;
