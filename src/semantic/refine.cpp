@@ -166,6 +166,7 @@ RefineResult RefineModel(const std::vector<ModelPlane>& planes, const RefineConf
   }
   std::vector<double> x(model.ParameterCount(), 0.0);
   r.energy_before = model.Energy(x.data());
+  r.point_term_before = model.PointTerm(x.data());
   r.max_violation_before_deg = ConstraintViolationMax(r.planes, r.constraints);
   bool failed = false;
   r.evaluations = config.optimizer == Optimizer::kLevenbergMarquardt
@@ -177,6 +178,7 @@ RefineResult RefineModel(const std::vector<ModelPlane>& planes, const RefineConf
   double n = 0.0;
   for (const ModelPlane& p : r.planes)
     if (p.label != config.wildcard_id) n += static_cast<double>(p.points);
+  r.rms_before_m = n > 0 ? std::sqrt(r.point_term_before / n) : 0.0;
   r.rms_after_m = n > 0 ? std::sqrt(r.point_term_after / n) : 0.0;
   r.max_violation_after_deg = ConstraintViolationMax(r.planes, r.constraints);
   r.status = failed ? RefineStatus::kFailed : r.constraints.empty() ? RefineStatus::kNoConstraints : RefineStatus::kOk;

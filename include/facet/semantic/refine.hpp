@@ -82,8 +82,8 @@ struct RefineResult {
   std::vector<ModelPlane> planes;           ///< merged and refined
   std::vector<PlaneConstraint> constraints;
   double energy_before = 0.0, energy_after = 0.0;  ///< E
-  double point_term_after = 0.0;                   ///< Σ (n·x + d)² [m²] at the end
-  double rms_after_m = 0.0;                        ///< point-to-plane RMS of the labelled planes
+  double point_term_before = 0.0, point_term_after = 0.0;  ///< Σ (n·x + d)² [m²]
+  double rms_before_m = 0.0, rms_after_m = 0.0;    ///< point-to-plane RMS of the labelled planes
   double max_violation_before_deg = 0.0, max_violation_after_deg = 0.0;  ///< worst constraint
   std::size_t evaluations = 0;                     ///< energy evaluations (LM: residual evaluations)
   std::size_t merged_away = 0;                     ///< planes removed by merging
