@@ -38,8 +38,9 @@ void WriteFacts(std::ostringstream& s, const Knowledge& k) {
     if (Arity(r) == 1) {
       s << name << "(X) :- X == " << k.wildcard << ".\n";
     } else {
+      // The paper's two conditions, made exclusive so that a pair of wildcards succeeds once.
       s << name << "(X,_) :- X == " << k.wildcard << ".\n";
-      s << name << "(_,X) :- X == " << k.wildcard << ".\n";
+      s << name << "(Y,X) :- X == " << k.wildcard << ", Y \\== " << k.wildcard << ".\n";
     }
   }
 }
@@ -72,9 +73,15 @@ std::string ExportProlog(const Knowledge& k, const CompiledRelations& rel) {
   for (std::size_t i = 0; i < n; ++i) {
     for (const std::optional<Relation>& r : rel.unary[i])
       if (r && k.Uses(*r)) goal(Call(Name(*r), i));
-    for (std::size_t j = 0; j < i; ++j)
+    for (std::size_t j = 0; j < i; ++j) {  // one line per pair, as in the paper
+      std::string line;
       for (const Relation r : rel.Between(j, i))
-        if (k.Uses(r)) goal(Call(Name(r), j, i));
+        if (k.Uses(r)) {
+          if (!line.empty()) line += ',';
+          line += Call(Name(r), j, i);
+        }
+      if (!line.empty()) goal(line);
+    }
     goal(Call("label", i));
   }
   s << ".\n\n";

@@ -108,7 +108,7 @@ TEST(Knowledge, Contradictions) {
 }
 
 TEST(Knowledge, MissingFileIsAnIoError) {
-  EXPECT_THROW(LoadKnowledge(testing::ScratchDir() / "missing.pl"), IoError);
+  EXPECT_THROW(LoadKnowledge(facet::testing::ScratchDir() / "missing.pl"), IoError);
 }
 
 }  // namespace
