@@ -121,12 +121,14 @@ std::string Describe(const Token& t) {
 std::vector<Clause> ParseClauses(std::string_view text, const std::string& source) {
   Lexer lexer(text, source);
   std::vector<Clause> clauses;
-  const auto fail = [&source](const Token& t, const std::string& what) {
-    throw FormatError::AtLine(source, t.line, "expected " + what + ", found " + Describe(t));
+  std::size_t clause_line = 1;  // an unfinished clause at the end of the file is reported where it starts
+  const auto fail = [&source, &clause_line](const Token& t, const std::string& what) {
+    throw FormatError::AtLine(source, t.kind == Tok::kEnd ? clause_line : t.line,
+                              "expected " + what + ", found " + Describe(t));
   };
   for (Token t = lexer.Next(); t.kind != Tok::kEnd; t = lexer.Next()) {
     Clause c;
-    c.line = t.line;
+    c.line = clause_line = t.line;
     if (t.kind == Tok::kNot) {
       c.denied = true;
       t = lexer.Next();
