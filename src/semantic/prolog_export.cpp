@@ -94,10 +94,11 @@ std::string ExportProlog(const Knowledge& k, const CompiledRelations& rel) {
   const std::string max_k = k.wildcard.empty() ? "0" : std::to_string(n);
   s << "consistent_labeling(K,[" << vars << "]) :-\n"
        "    between(0," << max_k << ",K), wildcards(K,W), comb([" << vars << "],W), labeling(" << vars << ").\n\n";
-  s << "facet_solve :-\n"
+  s << "facet_all(K,S) :-\n"
        "    between(0," << max_k << ",K), wildcards(K,W),\n"
        "    findall([" << vars << "], (comb([" << vars << "],W), labeling(" << vars << ")), L),\n"
-       "    L \\== [], !, sort(L,S),\n"
+       "    L \\== [], !, sort(L,S).\n"
+       "facet_solve :- facet_all(K,S), !,\n"
        "    format(\"min_nofeature ~w~n\",[K]),\n"
        "    forall(member(X,S), (atomic_list_concat(X,' ',A), format(\"~w~n\",[A]))).\n"
        "facet_solve :- format(\"inconsistent~n\").\n";

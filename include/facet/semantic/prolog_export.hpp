@@ -3,7 +3,8 @@
 /// facts, the wildcard conditions (`parallel(X, _) :- X == nofeature.`), the generated
 /// `labeling(P0, …)` clause with the observed relations, the paper's `comb` clauses and
 /// `consistent_labeling`. Running goal `facet_solve` prints "min_nofeature K" and then every
-/// labelling with the fewest wildcards, one per line (labels separated by spaces), sorted.
+/// labelling with the fewest wildcards, one per line (labels separated by spaces), sorted;
+/// `facet_all(K, S)` gives the same without printing.
 #include <string>
 
 #include "facet/semantic/knowledge.hpp"
