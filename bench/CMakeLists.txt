@@ -94,3 +94,10 @@ target_link_libraries(facet_bench_registration PRIVATE facet::registration facet
 target_compile_definitions(facet_bench_registration PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_registration)
 facet_bench_with_peers(facet_bench_registration PCL OPEN3D SOURCES registration/registration_bench.cpp)
+
+# Semantic labels (seed 003 §3) against SWI-Prolog on the exported program, and the refinement (§4).
+add_executable(facet_bench_semantic semantic/semantic_bench.cpp)
+target_include_directories(facet_bench_semantic PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(facet_bench_semantic PRIVATE facet::semantic facet::segmentation facet::sensor facet::io
+                                                   facet_bench_report)
+facet_warnings(facet_bench_semantic)

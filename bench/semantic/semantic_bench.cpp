@@ -1,0 +1,160 @@
+// Seed 003 §3–4 speed: labelling (relations compiled + solved) against SWI-Prolog running the
+// same exported program in the same process tree, and the refinement of a simulated room with
+// each optimizer. Timings are medians over --rounds rounds.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "facet/semantic/prolog_export.hpp"
+#include "../report.hpp"
+#include "semantic/planes_support.hpp"
+#include "semantic/room_support.hpp"
+
+namespace facet::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// Milliseconds per labelling (CompileRelations + SolveLabelling), median of rounds of `reps`.
+double FacetLabelMs(const std::vector<semantic::PlaneObservation>& planes, int rounds, int reps,
+                    semantic::LabellingResult& result) {
+  std::vector<double> times;
+  for (int r = 0; r <= rounds; ++r) {  // round 0 warms up
+    const auto t0 = Clock::now();
+    for (int k = 0; k < reps; ++k)
+      result = semantic::LabelPlanes(semantic::DefaultKnowledge(), planes);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / reps;
+    if (r > 0) times.push_back(ms);
+  }
+  return Median(times);
+}
+
+struct PrologTiming {
+  double ms = -1.0;  // per query; < 0: did not finish within the limit
+  long min_wildcards = -1;
+};
+
+// SWI-Prolog's CPU time per facet_all query, measured inside SWI over `reps` queries per round.
+PrologTiming PrologLabelMs(const std::string& swipl, const std::vector<semantic::PlaneObservation>& planes,
+                           int rounds, int reps, int limit_s, const std::filesystem::path& dir) {
+  PrologTiming t;
+  const std::filesystem::path file = dir / ("program_" + std::to_string(planes.size()) + ".pl");
+  std::ofstream(file) << semantic::ExportProlog(semantic::DefaultKnowledge(),
+                                                semantic::CompileRelations(planes, {}))
+                      << "\n:- use_module(library(time)).\n"
+                         "bench_round(N) :- statistics(cputime,T0), forall(between(1,N,_), facet_all(_,_)),\n"
+                         "    statistics(cputime,T1), T is (T1-T0)*1000/N, format(\"ms ~w~n\",[T]).\n"
+                         "bench(R,N,L) :- catch(call_with_time_limit(L, (facet_all(K,_), format(\"k ~w~n\",[K]),\n"
+                         "    forall(between(0,R,_), bench_round(N)))), _, format(\"timeout~n\")).\n";
+  std::ostringstream cmd;
+  cmd << "timeout " << limit_s + 5 << " " << swipl << " -q -g 'bench(" << rounds << "," << reps << "," << limit_s
+      << ")' -t halt " << file << " 2>&1";
+  FILE* pipe = popen(cmd.str().c_str(), "r");
+  if (!pipe) return t;
+  std::vector<double> times;
+  char buf[512];
+  bool first = true;
+  while (std::fgets(buf, sizeof buf, pipe)) {
+    const std::string line(buf);
+    if (line.rfind("k ", 0) == 0) t.min_wildcards = std::stol(line.substr(2));
+    if (line.rfind("ms ", 0) == 0) {
+      if (!first) times.push_back(std::stod(line.substr(3)));  // the first round warms up
+      first = false;
+    }
+  }
+  pclose(pipe);
+  if (!times.empty()) t.ms = Median(times);
+  return t;
+}
+
+semantic::ObservedScene TwoRoomScans() {
+  const sensor::RayCaster caster(sensor::MakeRoom({}));
+  semantic::testing::ScannedScene s;
+  const Pose3 a(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 2.0, 1.2));
+  const Pose3 b(Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4.0, 1.6, 1.2));
+  semantic::testing::AddScan(caster, a, a, 11, {}, s);
+  semantic::testing::AddScan(
+      caster, b, semantic::testing::Perturbed(b, 0.7, Eigen::Vector3d(0.3, 1, 0.8), Eigen::Vector3d(0.02, -0.03, 0.01)),
+      12, {}, s);
+  return s.scene;
+}
+
+}  // namespace
+}  // namespace facet::bench
+
+int main(int argc, char** argv) {
+  using namespace facet;
+  using namespace facet::bench;
+  CLI::App app{"seed 003 labelling and refinement speed"};
+  CommonOptions o;
+  std::string swipl = "swipl";
+  int limit_s = 20;
+  AddCommonOptions(app, o);
+  app.add_option("--swipl", swipl, "SWI-Prolog binary (default swipl)");
+  app.add_option("--prolog-limit", limit_s, "seconds SWI-Prolog may take per scene (default 20)");
+  CLI11_PARSE(app, argc, argv);
+  std::filesystem::create_directories(o.out);
+
+  const semantic::ObservedScene room = TwoRoomScans();
+  std::vector<semantic::PlaneObservation> room13(room.planes.begin(),
+                                                 room.planes.begin() + std::min<std::ptrdiff_t>(13, std::ssize(room.planes)));
+  struct Case {
+    std::string name;
+    std::vector<semantic::PlaneObservation> planes;
+  };
+  const std::vector<Case> cases = {{"simulated room, 2 scans", room13},
+                                   {"random planes", semantic::testing::RandomPlanes(13, 5)},
+                                   {"random planes", semantic::testing::RandomPlanes(100, 5)},
+                                   {"simulated room, 2 scans, all planes", room.planes}};
+  std::ostringstream md;
+  nlohmann::json json = {{"labelling", nlohmann::json::array()}, {"refinement", nlohmann::json::array()}};
+  md << "## Labelling (relations compiled + solved), median of " << o.rounds << " rounds\n\n"
+     << "| scene | planes | nofeature (Facet / SWI) | Facet [ms] | SWI-Prolog [ms] | SWI / Facet |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const Case& c : cases) {
+    semantic::LabellingResult r;
+    const int reps = c.planes.size() > 50 ? 20 : 200;
+    const double facet_ms = FacetLabelMs(c.planes, o.rounds, reps, r);
+    const PrologTiming p = PrologLabelMs(swipl, c.planes, o.rounds, c.planes.size() > 50 ? 1 : 20, limit_s, o.out);
+    const long k = r.labellings.empty() ? -1 : static_cast<long>(r.labellings[0].wildcards);
+    md << "| " << c.name << " | " << c.planes.size() << " | " << k << " / " << p.min_wildcards << " | " << facet_ms
+       << " | " << (p.ms < 0 ? "> " + std::to_string(limit_s) + " s (stopped)" : std::to_string(p.ms)) << " | "
+       << (p.ms < 0 ? std::string("-") : std::to_string(p.ms / facet_ms)) << " |\n";
+    json["labelling"].push_back({{"scene", c.name}, {"planes", c.planes.size()}, {"facet_ms", facet_ms},
+                                 {"swipl_ms", p.ms}, {"facet_nofeature", k}, {"swipl_nofeature", p.min_wildcards},
+                                 {"status", semantic::ToString(r.status)}, {"nodes", r.nodes}});
+  }
+  // Refinement of the two-scan room with every optimizer.
+  const semantic::LabellingResult labels = semantic::LabelPlanes(semantic::DefaultKnowledge(), room.planes);
+  const std::vector<semantic::ModelPlane> planes = semantic::ModelPlanes(room, labels.labellings.at(0).labels);
+  md << "\n## Refinement of the simulated room (" << planes.size() << " planes, merge + minimise E)\n\n"
+     << "| optimizer | E before | E after | evaluations | worst constraint after [deg] | time [ms] |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const semantic::Optimizer opt :
+       {semantic::Optimizer::kPowell, semantic::Optimizer::kSimplex, semantic::Optimizer::kLevenbergMarquardt}) {
+    semantic::RefineConfig config;
+    config.optimizer = opt;
+    config.wildcard_id = semantic::DefaultKnowledge().WildcardId();
+    std::vector<double> times;
+    semantic::RefineResult r;
+    for (int round = 0; round <= o.rounds; ++round) {
+      const auto t0 = Clock::now();
+      r = semantic::RefineModel(planes, config);
+      if (round > 0) times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    md << "| " << semantic::ToString(opt) << " | " << r.energy_before << " | " << r.energy_after << " | "
+       << r.evaluations << " | " << r.max_violation_after_deg << " | " << Median(times) << " |\n";
+    json["refinement"].push_back({{"optimizer", semantic::ToString(opt)}, {"energy_before", r.energy_before},
+                                  {"energy_after", r.energy_after}, {"evaluations", r.evaluations},
+                                  {"max_violation_deg", r.max_violation_after_deg}, {"ms", Median(times)}});
+  }
+  WriteReport(o, "semantic", md.str(), json);
+  return 0;
+}
