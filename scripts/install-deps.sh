@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmeshoptimizer-dev
   chromium
+  libceres-dev libnlopt-cxx-dev swi-prolog-nox
 )
 # The report viewer is bundled with node and npm at build time (three.js and esbuild from the npm
 # registry, pinned by web/package-lock.json). Debian's nodejs + npm unless a node is already on PATH.

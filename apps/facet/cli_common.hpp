@@ -57,6 +57,8 @@ std::string RunSummary(const pipeline::RunResult& result, bool colour);
 /// RunPipeline with progress bars on stderr (none when quiet or stderr is not a terminal).
 pipeline::RunResult RunWithProgress(const std::filesystem::path& input, const pipeline::RunConfig& config,
                                     const std::filesystem::path& output_dir, bool quiet);
+void RegisterLabel(CLI::App& app, Action& action);
+void RegisterRefine(CLI::App& app, Action& action);
 
 /// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
 inline void RequireInputFile(const std::string& path) {

@@ -23,6 +23,8 @@ int Run(int argc, char** argv) {
   RegisterRegister(app, action);
   RegisterRun(app, action);
   RegisterDemo(app, action);
+  RegisterLabel(app, action);
+  RegisterRefine(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
