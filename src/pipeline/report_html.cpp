@@ -107,7 +107,7 @@ std::string PlanesSection(const RunContext& ctx) {
   std::ostringstream h;
   const auto& planes = ctx.planes->segmentation.planes;
   h << "<section><h2>Planes</h2><table id=\"planes\"><tr><th>plane</th><th>normal</th><th>d [m]</th>"
-       "<th>points</th><th>rms [mm]</th><th>outline area [m²]</th></tr>\n";
+       "<th>points</th><th>rms [mm]</th><th>outline area [m²]</th><th>label</th></tr>\n";
   for (std::size_t k = 0; k < planes.size(); ++k) {
     const SegmentedPlane& p = planes[k];
     const auto id = static_cast<std::uint32_t>(k + 1);
@@ -115,7 +115,9 @@ std::string PlanesSection(const RunContext& ctx) {
       << Fixed(p.plane.normal.x(), 3) << ", " << Fixed(p.plane.normal.y(), 3) << ", " << Fixed(p.plane.normal.z(), 3)
       << ")</td><td>" << Fixed(p.plane.d, 3) << "</td><td>" << p.point_count << "</td><td>"
       << Fixed(1000.0 * std::sqrt(p.mse), 2) << "</td><td>"
-      << (area.contains(id) ? Fixed(area[id], 3) : std::string("–")) << "</td></tr>\n";
+      << (area.contains(id) ? Fixed(area[id], 3) : std::string("–")) << "</td><td>"
+      << (ctx.knowledge && k < ctx.plane_labels.size() ? Escape(ctx.knowledge->LabelName(ctx.plane_labels[k])) : "–")
+      << "</td></tr>\n";
   }
   h << "</table><p>" << ctx.planes->segmentation.unexplained_count << " unexplained points; method "
     << ToString(ctx.config->planes.method) << ", " << Fixed(ctx.planes->time_ms, 2) << " ms.</p></section>\n";
@@ -189,6 +191,12 @@ void RunReportStage(RunContext& ctx, const std::vector<StageReport>& stages, Sta
     h << Card("compression-rate", "compression rate (1 − 3·triangles/points)", Fixed(ctx.model->statistics.compression_rate, 3));
     h << Card("rms-error", "model rms error [mm]", Fixed(1000.0 * ctx.model->statistics.rms_distance_m, 2));
   }
+  if (ctx.knowledge && ctx.labelling && !ctx.labelling->labellings.empty())
+    h << Card("count-labelled", "planes labelled (not " + ctx.knowledge->wildcard + ")",
+              std::to_string(ctx.plane_labels.size() - ctx.labelling->labellings.front().wildcards));
+  if (ctx.refinement)
+    h << Card("refined-violation", "worst constraint after refinement [deg]",
+              Fixed(ctx.refinement->max_violation_after_deg, 3));
   if (ctx.segcomp)
     h << Card("count-correct", "correct detections / truth planes",
               std::to_string(ctx.segcomp->correct) + " / " + std::to_string(ctx.segcomp->truth_regions));

@@ -87,6 +87,10 @@ RunResult RunPipeline(const std::filesystem::path& input, const RunConfig& confi
   }
   plan.push_back({"evaluation", {"planes"}, detail::RunEvaluationStage});
   if (config.polygons.enabled) plan.push_back({"polygons", {"planes"}, detail::RunPolygonStage});
+  if (config.labels.enabled) {
+    plan.push_back({"labels", {"planes"}, detail::RunLabelStage});
+    if (config.labels.refine) plan.push_back({"refinement", {"labels"}, detail::RunRefinementStage});
+  }
 
   RunResult result;
   result.output_dir = output_dir;

@@ -1,5 +1,6 @@
 #include "facet/pipeline/run_config.hpp"
 
+#include <sstream>
 #include <stdexcept>
 
 #include "config_fields.hpp"
@@ -114,6 +115,51 @@ void VisitPolygons(V&& v, C& c) {
   v.Finish();
 }
 
+constexpr EnumNames<semantic::Optimizer, 3> kOptimizers{{{semantic::Optimizer::kLevenbergMarquardt, "lm"},
+                                                          {semantic::Optimizer::kPowell, "powell"},
+                                                          {semantic::Optimizer::kSimplex, "simplex"}}};
+
+template <typename V, typename C>
+void VisitLabels(V&& v, C& c) {
+  v.Field("enabled", c.enabled);
+  v.Field("knowledge", c.knowledge);
+  v.Field("up", c.up);
+  {
+    auto r = v.Child("relations");
+    r.Field("angle_tol_deg", c.relations.angle_tol_deg);
+    r.Field("orientation_tol_deg", c.relations.orientation_tol_deg);
+    r.Field("height_tol_m", c.relations.height_tol_m);
+    r.Field("small_up_m", c.relations.small_up_m);
+    r.Field("small_side_m", c.relations.small_side_m);
+    r.Field("door_min_up_m", c.relations.door_min_up_m);
+    r.Field("door_max_up_m", c.relations.door_max_up_m);
+    r.Field("door_min_side_m", c.relations.door_min_side_m);
+    r.Field("door_max_side_m", c.relations.door_max_side_m);
+    r.Field("extent_trim", c.relations.extent_trim);
+    r.Finish();
+  }
+  {
+    auto l = v.Child("labelling");
+    l.Field("max_nodes", c.labelling.max_nodes);
+    l.Field("max_labellings", c.labelling.max_labellings);
+    l.Field("max_planes", c.labelling.max_planes);
+    l.Finish();
+  }
+  v.Field("refine", c.refine);
+  {
+    auto r = v.Child("refinement");
+    r.Enum("optimizer", c.refinement.optimizer, kOptimizers);
+    r.Field("constraint_weight", c.refinement.constraint_weight);
+    r.Field("max_evaluations", c.refinement.max_evaluations);
+    r.Field("relative_tolerance", c.refinement.relative_tolerance);
+    r.Field("merge_angle_deg", c.refinement.merge.angle_deg);
+    r.Field("merge_distance_m", c.refinement.merge.distance_m);
+    r.Field("merge_gap_m", c.refinement.merge.gap_m);
+    r.Finish();
+  }
+  v.Finish();
+}
+
 template <typename V, typename C>
 void VisitSequence(V&& v, C& c) {
   v.Field("map_voxel_m", c.map_voxel_m);
@@ -139,6 +185,7 @@ template <typename V, typename C>
 void VisitRun(V&& v, C& c) {
   VisitPlanes(v.Child("planes"), c.planes);
   VisitPolygons(v.Child("polygons"), c.polygons);
+  VisitLabels(v.Child("labels"), c.labels);
   {
     auto e = v.Child("evaluation");
     e.Field("truth_field", c.evaluation.truth_field);
@@ -160,6 +207,16 @@ void Require(bool ok, const std::string& field, const std::string& rule) {
 }
 
 }  // namespace
+
+std::optional<Eigen::Vector3d> ParseUpAxis(const std::string& text) {
+  std::istringstream in(text);
+  Eigen::Vector3d v;
+  char c1 = 0, c2 = 0;
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !(in >> std::ws).eof())
+    return std::nullopt;
+  if (!v.allFinite() || v.norm() < 1e-9) return std::nullopt;
+  return v.normalized();
+}
 
 nlohmann::json RunConfigToJson(const RunConfig& config) {
   nlohmann::json j;
@@ -199,6 +256,10 @@ void Validate(const RunConfig& config) {
   polygon::Validate(config.polygons.outline);
   polygon::Validate(config.polygons.merge_config);
   registration::Validate(config.sequence.icp);
+  semantic::Validate(config.labels.relations);
+  semantic::Validate(config.labels.refinement);
+  Require(config.labels.up == "auto" || ParseUpAxis(config.labels.up).has_value(), "labels.up",
+          "\"auto\" or \"X,Y,Z\" (a non-zero vector)");
   Require(config.evaluation.tolerance > 0.5 && config.evaluation.tolerance <= 1.0, "evaluation.tolerance",
           "in (0.5, 1]");
   Require(!config.evaluation.truth_field.empty(), "evaluation.truth_field", "a field name");

@@ -16,6 +16,8 @@
 #include "facet/pipeline/run.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/outline.hpp"
+#include "facet/semantic/knowledge.hpp"
+#include "facet/semantic/scene.hpp"
 
 namespace facet::pipeline::detail {
 
@@ -58,6 +60,12 @@ struct RunContext {
   std::optional<PlaneStageResult> planes;
   std::optional<evaluation::SegCompResult> segcomp;
   std::optional<PolygonStageResult> model;
+  // Semantic labels (labels stage) and the refinement.
+  std::optional<semantic::Knowledge> knowledge;
+  std::optional<semantic::ObservedScene> scene;
+  std::optional<semantic::LabellingResult> labelling;
+  std::vector<std::size_t> plane_labels;  ///< label id per plane (knowledge->WildcardId() when unlabelled)
+  std::optional<semantic::RefineResult> refinement;
   std::vector<PairRegistration> registrations;
   std::vector<Pose3> frame_poses;  ///< sequence: T_first_i of every frame
   std::vector<Trajectory> trajectories;
@@ -71,8 +79,14 @@ void RunMapStage(RunContext& ctx, StageReport& report);
 void RunPlaneStage(RunContext& ctx, StageReport& report);
 void RunEvaluationStage(RunContext& ctx, StageReport& report);
 void RunPolygonStage(RunContext& ctx, StageReport& report);
+void RunLabelStage(RunContext& ctx, StageReport& report);
+void RunRefinementStage(RunContext& ctx, StageReport& report);
 /// report.html from the context and the stage reports so far.
 void RunReportStage(RunContext& ctx, const std::vector<StageReport>& stages, StageReport& report);
+
+/// "#rrggbb" of a semantic label: wall grey, floor brown, ceiling light grey, door blue, the
+/// wildcard dark grey, other labels by id.
+std::string SemanticLabelHex(const std::string& name, std::size_t id);
 
 /// Writes `bytes` as ctx.out / file and records it in report.outputs.
 void WriteOutput(const RunContext& ctx, StageReport& report, const std::string& file, const std::string& bytes);

@@ -94,6 +94,30 @@ nlohmann::json BuildViewerScene(const RunContext& ctx, std::size_t max_points) {
     legend["plane"] = Legend(plane, "plane", "unexplained");
     modes.push_back("plane");
   }
+  if (ctx.planes && ctx.knowledge && !ctx.plane_labels.empty()) {
+    // Label ids shifted by one (0: unexplained point); the mesh maps plane -> label.
+    const auto label_of_plane = [&](std::uint32_t plane) -> std::uint32_t {
+      return plane >= 1 && plane <= ctx.plane_labels.size() ? static_cast<std::uint32_t>(ctx.plane_labels[plane - 1] + 1) : 0u;
+    };
+    std::vector<std::uint32_t> label;
+    std::map<std::uint32_t, std::size_t> counts;
+    for (std::size_t i : shown) {
+      label.push_back(label_of_plane(ctx.planes->segmentation.labels[i]));
+      ++counts[label.back()];
+    }
+    nlohmann::json entries = nlohmann::json::array();
+    for (const auto& [id, count] : counts) {
+      const std::string name = id == 0 ? "unexplained" : ctx.knowledge->LabelName(id - 1);
+      entries.push_back({{"id", id}, {"name", name}, {"colour", id == 0 ? LabelHex(0) : SemanticLabelHex(name, id - 1)},
+                         {"count", count}});
+    }
+    fields["label"] = Base64(Bytes(label));
+    legend["label"] = entries;
+    nlohmann::json plane_label = nlohmann::json::object();
+    for (std::uint32_t k = 1; k <= ctx.plane_labels.size(); ++k) plane_label[std::to_string(k)] = label_of_plane(k);
+    scene["plane_label"] = plane_label;
+    modes.push_back("label");
+  }
   if (ctx.truth) {
     std::vector<std::uint32_t> truth;
     for (std::size_t i : shown) truth.push_back((*ctx.truth)[i]);

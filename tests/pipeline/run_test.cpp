@@ -48,9 +48,10 @@ TEST(RunPipeline, SingleFrameRunsEveryStageAndWritesTheirFiles) {
     EXPECT_EQ(s.status, StageStatus::kOk) << s.name << ": " << s.message;
     EXPECT_TRUE(std::filesystem::exists(out / (s.name + ".summary.json"))) << s.name;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"input", "planes", "evaluation", "polygons", "report"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"input", "planes", "evaluation", "polygons", "labels", "refinement",
+                                             "report"}));
   for (const char* f : {"planes.json", "labels.pcd", "planes.png", "model.ply", "polygons.json", "model.png",
-                        "report.html", "run.json"})
+                        "semantic.json", "refined_planes.json", "report.html", "run.json"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   // The room's large planes are found and detected correctly against the simulator's plane_id.
   const StageReport* eval = r.Find("evaluation");
@@ -60,6 +61,15 @@ TEST(RunPipeline, SingleFrameRunsEveryStageAndWritesTheirFiles) {
   const StageReport* polygons = r.Find("polygons");
   EXPECT_GT(polygons->summary["compression_rate"].get<double>(), 0.95);
   EXPECT_LT(polygons->summary["rms_error_m"].get<double>(), 0.02);
+  // The room seen by the camera: its floor, ceiling and walls get their labels (up = −y), and the
+  // refinement makes the parallel and orthogonal pairs exact.
+  const nlohmann::json labels = r.Find("labels")->summary["labels"];
+  EXPECT_EQ(labels.value("floor", 0), 1) << labels.dump();
+  EXPECT_EQ(labels.value("ceiling", 0), 1) << labels.dump();
+  EXPECT_GE(labels.value("wall", 0), 2) << labels.dump();
+  const nlohmann::json refined = r.Find("refinement")->summary;
+  EXPECT_LT(refined["max_violation_after_deg"].get<double>(), 0.1) << refined.dump();
+  EXPECT_LE(refined["energy_after"].get<double>(), refined["energy_before"].get<double>());
   // run.json is the result, and planes.json carries the same planes as the stage.
   EXPECT_EQ(ReadJson(out / "run.json"), r.ToJson());
   EXPECT_EQ(ReadJson(out / "planes.json")["planes"].size(), r.Find("planes")->summary["plane_count"].get<std::size_t>());

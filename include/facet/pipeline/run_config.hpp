@@ -4,14 +4,32 @@
 /// complete file with every key at its default; a file may give any subset of it.
 #include <cstddef>
 #include <filesystem>
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "facet/pipeline/plane_stage.hpp"
 #include "facet/pipeline/polygon_stage.hpp"
 #include "facet/registration/icp.hpp"
+#include "facet/semantic/labelling.hpp"
+#include "facet/semantic/refine.hpp"
 
 namespace facet::pipeline {
+
+/// Semantic labels of the planes (seed 003 §3) and the constrained refinement (§4).
+struct LabelStageConfig {
+  bool enabled = true;
+  /// A knowledge file (Prolog-like facts, see docs/semantic.md); empty: the default net
+  /// (config/knowledge/indoor.pl, compiled in).
+  std::string knowledge;
+  /// "auto": −y for camera frames (x right, y down), +z otherwise; or "X,Y,Z".
+  std::string up = "auto";
+  semantic::RelationConfig relations;  ///< its `up` is replaced by the one above
+  semantic::LabellingConfig labelling;
+  bool refine = true;                  ///< the refinement stage
+  semantic::RefineConfig refinement;   ///< its relations and wildcard come from the above
+};
 
 struct EvaluationStageConfig {
   /// The per-point ground-truth field (simulator frames carry "plane_id"); the stage runs when
@@ -35,6 +53,7 @@ struct ReportStageConfig {
 struct RunConfig {
   PlaneStageConfig planes;
   PolygonStageConfig polygons;
+  LabelStageConfig labels;
   EvaluationStageConfig evaluation;
   SequenceStageConfig sequence;
   ReportStageConfig report;
@@ -52,5 +71,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& json, const std::string& sourc
 RunConfig ReadRunConfig(const std::filesystem::path& path);
 /// Throws std::invalid_argument naming the field when a value is out of range.
 void Validate(const RunConfig& config);
+/// "X,Y,Z" → the unit vector; nullopt for anything else (or a zero vector).
+std::optional<Eigen::Vector3d> ParseUpAxis(const std::string& text);
 
 }  // namespace facet::pipeline
