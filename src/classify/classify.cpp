@@ -1,0 +1,66 @@
+// Classification of seed 002 §3.2.2: class likelihoods of eq. 22, the posterior maximiser of eq. 23.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "facet/classify/classifier.hpp"
+
+namespace facet::classify {
+
+PointClass ClassifyFeature(const ScaleClassifier& classifier, const Eigen::Vector3d& feature) {
+  const Eigen::Vector3d z = (feature - classifier.feature_mean).cwiseQuotient(classifier.feature_scale);
+  double best = -std::numeric_limits<double>::infinity();
+  std::uint32_t best_class = 0;
+  double log_joint[8];
+  const std::size_t n = std::min<std::size_t>(classifier.classes.size(), 8);
+  for (std::size_t i = 0; i < n; ++i) {
+    const ClassModel& c = classifier.classes[i];
+    log_joint[i] = std::log(c.prior) + c.mixture.LogLikelihood(z);  // log P(C_i) p(f | C_i)
+    if (log_joint[i] > best) {
+      best = log_joint[i];
+      best_class = c.class_id;
+    }
+  }
+  if (!std::isfinite(best)) return {};
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) sum += std::exp(log_joint[i] - best);
+  return {best_class, static_cast<float>(1.0 / sum)};  // P(C_best | f)
+}
+
+ClassificationResult ClassifyCloud(const PointCloud& cloud, const ClassifierModel& model,
+                                   const std::vector<std::size_t>& queries) {
+  if (model.scales.empty()) throw std::invalid_argument("ClassifyCloud: the model has no classifier");
+  std::vector<std::size_t> all;
+  if (queries.empty()) {
+    all.resize(cloud.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  }
+  const std::vector<std::size_t>& q = queries.empty() ? all : queries;
+  const search::KdTree tree(cloud);
+  const auto scales = ComputeScales(cloud, tree, q, model.spec);
+  if (scales.size() != model.scales.size())
+    throw std::invalid_argument("ClassifyCloud: the model has " + std::to_string(model.scales.size()) +
+                                " scales but its feature spec gives " + std::to_string(scales.size()));
+  ClassificationResult r;
+  r.classes.assign(q.size(), 0);
+  r.confidence.assign(q.size(), 0.0f);
+  r.scales = scales.front().points;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    // §4.5: with several scales, the most confident classifier decides.
+    PointClass best;
+    for (std::size_t s = 0; s < scales.size(); ++s) {
+      const PointScale& ps = scales[s].points[i];
+      if (!HasEigenvalues(ps.status)) continue;
+      const PointClass pc =
+          ClassifyFeature(model.scales[s], SaliencyFeatures(ps.eigenvalues, model.spec.normalization));
+      if (pc.class_id != 0 && pc.confidence > best.confidence) best = pc;
+    }
+    r.classes[i] = best.class_id;
+    r.confidence[i] = best.confidence;
+    ++r.counts[best.class_id];
+  }
+  return r;
+}
+
+}  // namespace facet::classify

@@ -1,0 +1,56 @@
+#include <stdexcept>
+
+#include "facet/classify/classifier.hpp"
+
+namespace facet::classify {
+
+std::string ToString(ScaleMethod m) {
+  switch (m) {
+    case ScaleMethod::kAdaptive: return "adaptive";
+    case ScaleMethod::kFixed: return "fixed";
+    case ScaleMethod::kMultiScale: return "multi";
+  }
+  return "unknown";
+}
+
+ScaleMethod ParseScaleMethod(const std::string& text) {
+  for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale})
+    if (text == ToString(m)) return m;
+  throw std::invalid_argument("scale method must be adaptive, fixed or multi, got '" + text + "'");
+}
+
+void Validate(const FeatureSpec& spec) {
+  Validate(spec.selection);
+  Validate(spec.fixed);
+  if (spec.method == ScaleMethod::kMultiScale) {
+    if (spec.multi_radii_m.empty() || spec.multi_radii_m.size() > 64)
+      throw std::invalid_argument("FeatureSpec.multi_radii_m: needs 1..64 radii");
+    for (double r : spec.multi_radii_m)
+      if (!(r > 0) || !std::isfinite(r))
+        throw std::invalid_argument("FeatureSpec.multi_radii_m: radius " + std::to_string(r) + " must be > 0");
+  }
+}
+
+std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
+                                                const std::vector<std::size_t>& queries, const FeatureSpec& spec) {
+  Validate(spec);
+  std::vector<ScaleSelectionResult> out;
+  switch (spec.method) {
+    case ScaleMethod::kAdaptive:
+      out.push_back(SelectScales(cloud, tree, queries, spec.selection));
+      break;
+    case ScaleMethod::kFixed:
+      out.push_back(FixedRadiusScales(cloud, tree, queries, spec.fixed));
+      break;
+    case ScaleMethod::kMultiScale:
+      for (double r : spec.multi_radii_m) {
+        FixedScaleConfig c = spec.fixed;
+        c.radius_m = r;
+        out.push_back(FixedRadiusScales(cloud, tree, queries, c));
+      }
+      break;
+  }
+  return out;
+}
+
+}  // namespace facet::classify

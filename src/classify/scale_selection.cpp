@@ -1,0 +1,157 @@
+// Seed 002 §3.1.5: the optimal support size per point (eq. 18) with damped updates (eq. 20).
+#include "facet/classify/scale_selection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "detail/neighborhood.hpp"
+
+namespace facet::classify {
+namespace {
+
+void Require(bool ok, const char* field, double value, const char* rule) {
+  if (!ok)
+    throw std::invalid_argument(std::string("ScaleSelectionConfig.") + field + " = " + std::to_string(value) +
+                                ": must be " + rule);
+}
+
+/// A flat neighbourhood has κ = 0 and r* = ∞; this floor [1/m] keeps r* finite (k is capped anyway).
+constexpr double kMinCurvature = 1e-9;
+
+struct Step {
+  ScaleStatus status = ScaleStatus::kConverged;
+  PlaneFit fit;
+  double radius = 0.0;
+};
+
+/// One evaluation of the neighbourhood of the k nearest: the plane fit and its degeneracy.
+Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
+  Step s;
+  const PlaneAccumulator& m = hood.Moments(k);
+  s.radius = hood.Distance(k);
+  if (!(s.radius > 0.0)) {
+    s.status = ScaleStatus::kDuplicates;
+    return s;
+  }
+  s.fit = m.Fit();
+  if (!s.fit.valid) s.status = ScaleStatus::kCollinear;
+  return s;
+}
+
+PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::size_t index,
+                     const ScaleSelectionConfig& c, std::vector<double>* history) {
+  PointScale out;
+  if (!cloud.IsValid(index)) return out;
+  const Eigen::Vector3f& p = cloud.points[index];
+  const Eigen::Vector3d pd = p.cast<double>();
+  const double range = c.assumed_range_m > 0 ? c.assumed_range_m : (pd - cloud.sensor_pose.translation).norm();
+  const double sigma = NoiseSigma(c.noise, range);
+  hood.Reset(p, 2 * static_cast<std::size_t>(c.k0));
+  if (hood.cached() < c.k_min) {
+    out.status = ScaleStatus::kTooFewNeighbors;
+    return out;
+  }
+  const auto clamp_k = [&](double k) {
+    return std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(k)), c.k_min, hood.cap());
+  };
+  double k = static_cast<double>(c.k0);
+  std::size_t ki = clamp_k(k);
+  out.status = ScaleStatus::kMaxIterations;
+  Step step;
+  for (std::uint32_t it = 0; it < c.max_count; ++it) {
+    ki = std::min(clamp_k(k), hood.Ensure(clamp_k(k)));
+    if (history != nullptr) history->push_back(static_cast<double>(ki));
+    out.iterations = it + 1;
+    step = Evaluate(hood, ki);
+    if (step.status != ScaleStatus::kConverged) break;
+    const double rho = static_cast<double>(ki) / (std::numbers::pi * step.radius * step.radius);
+    const double d = std::abs(step.fit.plane.SignedDistance(pd));
+    const double mu = hood.MeanDistance();
+    const double kappa = std::max(2.0 * d / (mu * mu), kMinCurvature);  // κ = 2d/μ² (§3.1.4 c)
+    const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
+    const double k_star = static_cast<double>(hood.CountWithin(r_star));
+    const double k_next = c.gamma * k_star + (1.0 - c.gamma) * k;  // eq. 20
+    if (clamp_k(k_next) == ki) {
+      out.status = ScaleStatus::kConverged;
+      break;
+    }
+    k = k_next;
+  }
+  if (step.status == ScaleStatus::kConverged && out.status == ScaleStatus::kMaxIterations) {
+    ki = std::min(clamp_k(k), hood.Ensure(clamp_k(k)));  // the last update, not yet evaluated
+    step = Evaluate(hood, ki);
+  }
+  if (step.status != ScaleStatus::kConverged) out.status = step.status;
+  out.k = static_cast<std::uint32_t>(ki);
+  out.radius_m = static_cast<float>(step.radius);
+  if (!HasEigenvalues(out.status)) return out;
+  out.eigenvalues = step.fit.eigenvalues;
+  if (out.status == ScaleStatus::kCollinear) return out;
+  Eigen::Vector3d n = step.fit.plane.normal;
+  if (n.dot(cloud.sensor_pose.translation - pd) < 0.0) n = -n;
+  out.normal = n.cast<float>();
+  return out;
+}
+
+}  // namespace
+
+void Validate(const ScaleSelectionConfig& c) {
+  Require(c.d1 > 0 && std::isfinite(c.d1), "d1", c.d1, "> 0");
+  Require(c.d2 >= 0 && std::isfinite(c.d2), "d2", c.d2, ">= 0");
+  Require(c.epsilon > 0 && c.epsilon < 1, "epsilon", c.epsilon, "in (0, 1)");
+  Require(c.gamma > 0 && c.gamma <= 1, "gamma", c.gamma, "in (0, 1]");
+  Require(c.k_min >= 3, "k_min", c.k_min, ">= 3");
+  Require(c.k_threshold >= c.k_min && c.k_threshold <= 100000, "k_threshold", c.k_threshold,
+          ">= k_min and <= 100000");
+  Require(c.k0 >= c.k_min && c.k0 <= c.k_threshold, "k0", c.k0, "in [k_min, k_threshold]");
+  Require(c.max_count >= 1 && c.max_count <= 1000, "max_count", c.max_count, "in [1, 1000]");
+  Require(c.assumed_range_m >= 0 && std::isfinite(c.assumed_range_m), "assumed_range_m", c.assumed_range_m,
+          ">= 0");
+  Validate(c.noise);
+}
+
+std::string ToString(ScaleStatus s) {
+  switch (s) {
+    case ScaleStatus::kConverged: return "converged";
+    case ScaleStatus::kMaxIterations: return "max_iterations";
+    case ScaleStatus::kCollinear: return "collinear";
+    case ScaleStatus::kTooFewNeighbors: return "too_few_neighbors";
+    case ScaleStatus::kDuplicates: return "duplicates";
+    case ScaleStatus::kInvalidPoint: return "invalid_point";
+  }
+  return "unknown";
+}
+
+double OptimalRadius(double d1, double d2, double epsilon, double sigma_n, double density, double curvature) {
+  const double bound = (d1 * sigma_n / std::sqrt(epsilon * density) + d2 * sigma_n * sigma_n) / curvature;
+  return std::cbrt(bound);
+}
+
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
+                                  const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
+                                  std::vector<double>* k_history) {
+  Validate(config);
+  ScaleSelectionResult r;
+  r.points.reserve(queries.size());
+  detail::Neighborhood hood(cloud, tree, config.k_threshold);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    if (queries[q] >= cloud.size()) throw std::invalid_argument("SelectScales: query index out of range");
+    const bool last = q + 1 == queries.size();
+    if (last && k_history != nullptr) k_history->clear();
+    r.points.push_back(SelectOne(cloud, hood, queries[q], config, last ? k_history : nullptr));
+    if (r.points.back().status == ScaleStatus::kConverged) ++r.converged;
+    if (!HasEigenvalues(r.points.back().status)) ++r.degenerate;
+  }
+  return r;
+}
+
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
+                                  const ScaleSelectionConfig& config) {
+  std::vector<std::size_t> all(cloud.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return SelectScales(cloud, tree, all, config);
+}
+
+}  // namespace facet::classify
