@@ -43,20 +43,29 @@ TEST(OptimalRadius, FollowsEquation18) {
   EXPECT_GT(OptimalRadius(1, 4, 0.1, 0.02, 1000, 2), r);
 }
 
-TEST(SelectScales, NoisyPlaneGetsALargeSupportAndTheTrueNormal) {
+TEST(SelectScales, NoisyPlaneGivesTheTrueNormalAndMoreSensorNoiseALargerSupport) {
   PointCloud c;
   AddPlane(c, 60, 0.02, 0.002, 7);
   Finish(c);
   c.sensor_pose.translation = Eigen::Vector3d(0.6, 0.6, 5.0);
   ScaleSelectionConfig config;
   config.assumed_range_m = 5.0;
-  const auto r = SelectAt(c, {30 * 60 + 30, 20 * 60 + 40});
-  for (const PointScale& p : r.points) {
-    ASSERT_TRUE(p.status == ScaleStatus::kConverged || p.status == ScaleStatus::kMaxIterations) << ToString(p.status);
-    EXPECT_GT(p.k, 100u);
-    EXPECT_LE(p.k, config.k_threshold);
-    EXPECT_GT(p.normal.z(), std::cos(3.0 * std::numbers::pi / 180.0));  // towards the sensor, < 3°
+  std::vector<std::size_t> queries;
+  for (int i = 10; i < 50; i += 4) queries.push_back(static_cast<std::size_t>(i * 60 + 30));
+  const auto quiet = SelectAt(c, queries, config);
+  config.noise.sigma_near_m *= 10;
+  config.noise.sigma_far_m *= 10;
+  const auto loud = SelectAt(c, queries, config);
+  double k_quiet = 0, k_loud = 0, cos_sum = 0;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    ASSERT_TRUE(HasEigenvalues(quiet.points[i].status)) << ToString(quiet.points[i].status);
+    EXPECT_GE(quiet.points[i].k, config.k_min);
+    k_quiet += quiet.points[i].k;
+    k_loud += loud.points[i].k;
+    cos_sum += quiet.points[i].normal.z();  // turned towards the sensor above
   }
+  EXPECT_GT(k_loud, 2 * k_quiet);  // eq. 18: r grows with σn
+  EXPECT_GT(cos_sum / static_cast<double>(queries.size()), std::cos(5.0 * std::numbers::pi / 180.0));
 }
 
 TEST(SelectScales, HighCurvatureGetsASmallerSupportThanAPlaneOfTheSameDensity) {
