@@ -33,6 +33,8 @@ nlohmann::json ToJson(const evaluation::SegCompResult& r) {
 
 }  // namespace
 
+void AddEvalClassification(CLI::App& eval, Action& action);  // cmd_eval_classification.cpp
+
 void RegisterEval(CLI::App& app, Action& action) {
   CLI::App* eval = app.add_subcommand("eval", "evaluate results against ground truth");
   eval->require_subcommand(1);
@@ -49,6 +51,7 @@ void RegisterEval(CLI::App& app, Action& action) {
   seg->add_option("--tolerance", a->tolerance, "overlap tolerance T in (0.5, 1]")->capture_default_str();
   auto json_flag = std::make_shared<bool>(false);  // read by main.cpp through the option
   seg->add_flag("--json", *json_flag, "print one JSON object");
+  AddEvalClassification(*eval, action);
   seg->callback([&action, a, json_flag] {
     action = [a]() -> CommandOutput {
       RequireInputFile(a->pred);

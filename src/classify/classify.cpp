@@ -8,6 +8,30 @@
 
 namespace facet::classify {
 
+namespace {
+
+constexpr std::size_t kAll = static_cast<std::size_t>(-1);
+
+/// §4.4: the classifier whose radius is nearest to the point's adaptive support radius r*
+/// (scales[0]), among those whose neighbourhood has features; kAll when r* is undefined.
+std::size_t NearestRadius(const ClassifierModel& model, const std::vector<ScaleSelectionResult>& scales,
+                          std::size_t i) {
+  const PointScale& adaptive = scales[0].points[i];
+  if (!HasEigenvalues(adaptive.status)) return kAll;
+  std::size_t best = kAll;
+  double best_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < model.scales.size(); ++s) {
+    const double gap = std::abs(model.scales[s].radius_m - adaptive.radius_m);
+    if (HasEigenvalues(scales[s + 1].points[i].status) && gap < best_gap) {
+      best_gap = gap;
+      best = s;
+    }
+  }
+  return best == kAll ? kAll - 1 : best;  // none usable: classify nothing
+}
+
+}  // namespace
+
 PointClass ClassifyFeature(const ScaleClassifier& classifier, const Eigen::Vector3d& feature) {
   const Eigen::Vector3d z = (feature - classifier.feature_mean).cwiseQuotient(classifier.feature_scale);
   double best = -std::numeric_limits<double>::infinity();
@@ -39,9 +63,11 @@ ClassificationResult ClassifyCloud(const PointCloud& cloud, const ClassifierMode
   const std::vector<std::size_t>& q = queries.empty() ? all : queries;
   const search::KdTree tree(cloud);
   const auto scales = ComputeScales(cloud, tree, q, model.spec);
-  if (scales.size() != model.scales.size())
+  const std::size_t first = scales.size() - ClassifierCount(model.spec);  // kAdaptiveGrid: r* first
+  if (ClassifierCount(model.spec) != model.scales.size())
     throw std::invalid_argument("ClassifyCloud: the model has " + std::to_string(model.scales.size()) +
-                                " scales but its feature spec gives " + std::to_string(scales.size()));
+                                " classifiers but its feature spec needs " +
+                                std::to_string(ClassifierCount(model.spec)));
   ClassificationResult r;
   r.classes.assign(q.size(), 0);
   r.confidence.assign(q.size(), 0.0f);
@@ -49,9 +75,10 @@ ClassificationResult ClassifyCloud(const PointCloud& cloud, const ClassifierMode
   for (std::size_t i = 0; i < q.size(); ++i) {
     // §4.5: with several scales, the most confident classifier decides.
     PointClass best;
-    for (std::size_t s = 0; s < scales.size(); ++s) {
-      const PointScale& ps = scales[s].points[i];
-      if (!HasEigenvalues(ps.status)) continue;
+    const std::size_t pick = first == 1 ? NearestRadius(model, scales, i) : kAll;
+    for (std::size_t s = 0; s < model.scales.size(); ++s) {
+      const PointScale& ps = scales[first + s].points[i];
+      if (!HasEigenvalues(ps.status) || (pick != kAll && s != pick)) continue;
       const PointClass pc =
           ClassifyFeature(model.scales[s], SaliencyFeatures(ps.eigenvalues, model.spec.normalization));
       if (pc.class_id != 0 && pc.confidence > best.confidence) best = pc;

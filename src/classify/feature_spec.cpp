@@ -9,26 +9,32 @@ std::string ToString(ScaleMethod m) {
     case ScaleMethod::kAdaptive: return "adaptive";
     case ScaleMethod::kFixed: return "fixed";
     case ScaleMethod::kMultiScale: return "multi";
+    case ScaleMethod::kAdaptiveGrid: return "adaptive-grid";
   }
   return "unknown";
 }
 
 ScaleMethod ParseScaleMethod(const std::string& text) {
-  for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale})
+  for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale, ScaleMethod::kAdaptiveGrid})
     if (text == ToString(m)) return m;
-  throw std::invalid_argument("scale method must be adaptive, fixed or multi, got '" + text + "'");
+  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed or multi, got '" + text + "'");
 }
 
 void Validate(const FeatureSpec& spec) {
   Validate(spec.selection);
   Validate(spec.fixed);
-  if (spec.method == ScaleMethod::kMultiScale) {
+  if (spec.method == ScaleMethod::kMultiScale || spec.method == ScaleMethod::kAdaptiveGrid) {
     if (spec.multi_radii_m.empty() || spec.multi_radii_m.size() > 64)
       throw std::invalid_argument("FeatureSpec.multi_radii_m: needs 1..64 radii");
     for (double r : spec.multi_radii_m)
       if (!(r > 0) || !std::isfinite(r))
         throw std::invalid_argument("FeatureSpec.multi_radii_m: radius " + std::to_string(r) + " must be > 0");
   }
+}
+
+std::size_t ClassifierCount(const FeatureSpec& spec) {
+  const bool radii = spec.method == ScaleMethod::kMultiScale || spec.method == ScaleMethod::kAdaptiveGrid;
+  return radii ? spec.multi_radii_m.size() : 1;
 }
 
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
@@ -42,6 +48,9 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
     case ScaleMethod::kFixed:
       out.push_back(FixedRadiusScales(cloud, tree, queries, spec.fixed));
       break;
+    case ScaleMethod::kAdaptiveGrid:
+      out.push_back(SelectScales(cloud, tree, queries, spec.selection));
+      [[fallthrough]];
     case ScaleMethod::kMultiScale:
       for (double r : spec.multi_radii_m) {
         FixedScaleConfig c = spec.fixed;

@@ -1,5 +1,7 @@
 #include "facet/classify/label_map.hpp"
 
+#include <stdexcept>
+
 #include "detail/lines.hpp"
 #include "facet/io/atomic_file.hpp"
 
@@ -53,6 +55,20 @@ LabelMap IdentityLabelMap() {
   LabelMap m;
   for (std::uint32_t id = 1; id <= kClassCount; ++id) m.to_class[id] = id;
   return m;
+}
+
+std::vector<std::uint32_t> IntegerField(const PointCloud& cloud, const std::string& field) {
+  if (field == "label" && cloud.HasLabels()) return cloud.labels;
+  const ExtraField* f = cloud.FindExtra(field);
+  if (f == nullptr || f->count != 1 || IsFloatingPoint(f->type)) {
+    std::string names;
+    for (const auto& n : cloud.FieldNames()) names += " " + n;
+    throw std::invalid_argument("no integer field '" + field + "' (fields:" + names + ")");
+  }
+  std::vector<std::uint32_t> out(f->values.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = f->values[i] > 0 ? static_cast<std::uint32_t>(f->values[i]) : 0u;
+  return out;
 }
 
 std::vector<std::uint32_t> MapLabels(const std::vector<std::uint32_t>& labels, const LabelMap& map) {

@@ -176,7 +176,7 @@ ClassifierModel ParseModel(std::string_view text, const std::string& name) {
   model.spec = ReadSpec(in);
   in.Next("scales", 1);
   const std::uint32_t n = in.Count(1, 64);
-  const std::size_t expected = model.spec.method == ScaleMethod::kMultiScale ? model.spec.multi_radii_m.size() : 1;
+  const std::size_t expected = ClassifierCount(model.spec);
   if (n != expected)
     in.Fail("method " + ToString(model.spec.method) + " needs " + std::to_string(expected) + " scales, found " +
             std::to_string(n));

@@ -23,17 +23,21 @@ void KeepRandom(std::vector<T>& items, std::size_t n, std::mt19937_64& rng) {
 
 struct Sample {
   std::uint32_t class_id;
-  std::vector<Eigen::Vector3d> features;  ///< one per scale
+  std::vector<Eigen::Vector3d> features;  ///< one per classifier
+  std::vector<bool> valid;                ///< one per classifier: the neighbourhood has eigenvalues
 };
 
-/// Mean and standard deviation per feature dimension over every sample of one scale.
+/// Mean and standard deviation per feature dimension over the valid samples of one scale.
 void Standardisation(const std::vector<Sample>& samples, std::size_t scale, ScaleClassifier& c) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  std::size_t count = 0;
   for (const Sample& s : samples) {
+    if (!s.valid[scale]) continue;
     sum += s.features[scale];
     sum_sq += s.features[scale].cwiseAbs2();
+    ++count;
   }
-  const double n = static_cast<double>(samples.size());
+  const double n = static_cast<double>(std::max<std::size_t>(count, 1));
   c.feature_mean = sum / n;
   const Eigen::Vector3d var = (sum_sq / n - c.feature_mean.cwiseAbs2()).cwiseMax(0.0);
   for (int d = 0; d < 3; ++d) c.feature_scale(d) = var(d) > 1e-30 ? std::sqrt(var(d)) : 1.0;
@@ -53,24 +57,32 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
   std::mt19937_64 rng(config.seed);
   TrainResult result;
   std::vector<Sample> by_class[kClassCount + 1];
+  std::size_t labelled[kClassCount + 1] = {0, 0, 0, 0};
   for (const LabelledCloud& lc : clouds) {
     if (lc.cloud == nullptr || lc.classes.size() != lc.cloud->size())
       throw std::invalid_argument("TrainClassifier: class vector does not match its cloud");
-    std::vector<std::size_t> queries;
+    // Sampled per class so that rare classes (wires, poles) get samples; priors count everything.
+    std::vector<std::size_t> queries, of_class[kClassCount + 1];
     for (std::size_t i = 0; i < lc.classes.size(); ++i)
-      if (lc.classes[i] >= 1 && lc.classes[i] <= kClassCount && lc.cloud->IsValid(i)) queries.push_back(i);
-    KeepRandom(queries, config.max_queries_per_cloud, rng);
+      if (lc.classes[i] >= 1 && lc.classes[i] <= kClassCount && lc.cloud->IsValid(i)) of_class[lc.classes[i]].push_back(i);
+    for (std::uint32_t c = 1; c <= kClassCount; ++c) {
+      labelled[c] += of_class[c].size();
+      KeepRandom(of_class[c], config.max_queries_per_cloud, rng);
+      queries.insert(queries.end(), of_class[c].begin(), of_class[c].end());
+    }
     std::sort(queries.begin(), queries.end());  // tree locality
     const search::KdTree tree(*lc.cloud);
     const auto scales = ComputeScales(*lc.cloud, tree, queries, config.spec);
+    const std::size_t first = scales.size() - ClassifierCount(config.spec);  // kAdaptiveGrid: skip r*
     for (std::size_t q = 0; q < queries.size(); ++q) {
-      Sample s{lc.classes[queries[q]], {}};
-      bool ok = true;
-      for (const auto& sc : scales) {
-        ok = ok && HasEigenvalues(sc.points[q].status);
-        s.features.push_back(SaliencyFeatures(sc.points[q].eigenvalues, config.spec.normalization));
+      Sample s{lc.classes[queries[q]], {}, {}};
+      bool any = false;
+      for (std::size_t k = first; k < scales.size(); ++k) {
+        s.valid.push_back(HasEigenvalues(scales[k].points[q].status));
+        any = any || s.valid.back();
+        s.features.push_back(SaliencyFeatures(scales[k].points[q].eigenvalues, config.spec.normalization));
       }
-      if (!ok) {
+      if (!any) {
         ++result.degenerate;
         continue;
       }
@@ -84,19 +96,21 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
     all.insert(all.end(), by_class[c].begin(), by_class[c].end());
   }
   if (all.empty()) throw std::invalid_argument("TrainClassifier: no labelled point with features");
-  const std::size_t total = result.samples[1] + result.samples[2] + result.samples[3];
+  const std::size_t total = labelled[1] + labelled[2] + labelled[3];
   ClassifierModel& model = result.model;
   model.spec = config.spec;
-  const std::size_t n_scales = all.front().features.size();
+  const std::size_t n_scales = ClassifierCount(config.spec);
+  const bool radii =
+      config.spec.method == ScaleMethod::kMultiScale || config.spec.method == ScaleMethod::kAdaptiveGrid;
   for (std::size_t sc = 0; sc < n_scales; ++sc) {
     ScaleClassifier classifier;
     if (config.spec.method == ScaleMethod::kFixed) classifier.radius_m = config.spec.fixed.radius_m;
-    if (config.spec.method == ScaleMethod::kMultiScale) classifier.radius_m = config.spec.multi_radii_m[sc];
+    if (radii) classifier.radius_m = config.spec.multi_radii_m[sc];
     Standardisation(all, sc, classifier);
     for (std::uint32_t c = 1; c <= kClassCount; ++c) {
       std::vector<Eigen::Vector3d> z;
       for (const Sample& s : by_class[c])
-        z.push_back((s.features[sc] - classifier.feature_mean).cwiseQuotient(classifier.feature_scale));
+        if (s.valid[sc]) z.push_back((s.features[sc] - classifier.feature_mean).cwiseQuotient(classifier.feature_scale));
       const EmResult em = TrainMixture(z, config.em);
       if (em.status != EmStatus::kOk) {
         if (sc == 0) result.missing_classes.push_back(c);
@@ -105,7 +119,7 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
       ClassModel m;
       m.class_id = c;
       m.prior = config.uniform_priors ? 1.0 / kClassCount
-                                      : static_cast<double>(result.samples[c]) / static_cast<double>(total);
+                                      : static_cast<double>(labelled[c]) / static_cast<double>(total);
       m.samples = z.size();
       m.mixture = em.mixture;
       classifier.classes.push_back(std::move(m));

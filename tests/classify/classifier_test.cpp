@@ -36,9 +36,12 @@ TrainConfig SmallTraining(ScaleMethod method) {
   t.spec.method = method;
   t.spec.selection.assumed_range_m = 5.0;
   t.spec.fixed.radius_m = 0.15;
-  t.spec.multi_radii_m = {0.1, 0.2, 0.4};
-  t.max_queries_per_cloud = 3000;
+  t.spec.multi_radii_m = {0.08, 0.15, 0.3};
+  // OpenCV's EM costs about 3 µs per sample, component and iteration: few samples keep this quick.
+  t.max_queries_per_cloud = 600;
+  t.max_samples_per_class = 400;
   t.em.components = 3;
+  t.em.max_iterations = 30;
   return t;
 }
 
@@ -46,12 +49,19 @@ TEST(Classifier, SeparatesSurfacesWiresAndScatterOnAnotherSceneWithEveryScaleMet
   PointCloud train_cloud, test_cloud;
   const LabelledCloud train = Scene(train_cloud, 1);
   const LabelledCloud test = Scene(test_cloud, 101);
-  for (ScaleMethod method : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale}) {
+  for (ScaleMethod method :
+       {ScaleMethod::kAdaptive, ScaleMethod::kAdaptiveGrid, ScaleMethod::kFixed, ScaleMethod::kMultiScale}) {
     const TrainResult t = TrainClassifier({train}, SmallTraining(method));
     EXPECT_TRUE(t.missing_classes.empty());
-    ASSERT_EQ(t.model.scales.size(), method == ScaleMethod::kMultiScale ? 3u : 1u);
-    const ClassificationResult r = ClassifyCloud(test_cloud, t.model);
-    const ClassificationScores s = ScoreClassification(r.classes, test.classes);
+    ASSERT_EQ(t.model.scales.size(), method == ScaleMethod::kMultiScale || method == ScaleMethod::kAdaptiveGrid ? 3u : 1u);
+    std::vector<std::size_t> queries;  // every 4th point
+    std::vector<std::uint32_t> truth;
+    for (std::size_t i = 0; i < test_cloud.size(); i += 4) {
+      queries.push_back(i);
+      truth.push_back(test.classes[i]);
+    }
+    const ClassificationResult r = ClassifyCloud(test_cloud, t.model, queries);
+    const ClassificationScores s = ScoreClassification(r.classes, truth);
     for (const ClassScores& c : s.classes)
       EXPECT_GE(*c.recall, 0.85) << ToString(method) << " class " << ClassName(c.class_id);
     EXPECT_GE(s.accuracy, 0.9) << ToString(method);

@@ -2,9 +2,12 @@
 /// \file Terrain classification of seed 002 §3.2: saliency features at a scale, one Gaussian
 /// mixture per class, Bayes rule with class priors (eq. 22–23).
 ///
-/// Three ways to pick the scale (ScaleMethod): the adaptive scale of eq. 18/20 (the paper's
-/// method), one fixed radius (§4.4 baseline, 0.4 m), or the naive multi-scale classifier of §4.5
-/// (one classifier per radius; a point takes the label of the most confident one).
+/// Four ways to pick the scale (ScaleMethod): the adaptive scale of eq. 18/20 with the features
+/// of exactly that neighbourhood (§3.2.1); the adaptive scale rounded to the nearest of a set of
+/// radii, each with its own classifier (§4.4: "trained at scales ranging from 0.1 cm to 2 m ...
+/// rounding the given support region to the nearest subdivision"); one fixed radius (§4.4
+/// baseline, 0.4 m); or the naive multi-scale classifier of §4.5 (one classifier per radius; a
+/// point takes the label of the most confident one).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -16,9 +19,9 @@
 
 namespace facet::classify {
 
-enum class ScaleMethod : std::uint8_t { kAdaptive = 0, kFixed = 1, kMultiScale = 2 };
+enum class ScaleMethod : std::uint8_t { kAdaptive = 0, kFixed = 1, kMultiScale = 2, kAdaptiveGrid = 3 };
 std::string ToString(ScaleMethod m);
-/// Parses "adaptive" / "fixed" / "multi"; throws std::invalid_argument otherwise.
+/// Parses "adaptive" / "fixed" / "multi" / "adaptive-grid"; throws std::invalid_argument otherwise.
 ScaleMethod ParseScaleMethod(const std::string& text);
 
 /// How features are computed; stored in the model so that apply computes them as train did.
@@ -26,13 +29,16 @@ struct FeatureSpec {
   ScaleMethod method = ScaleMethod::kAdaptive;
   ScaleSelectionConfig selection;  ///< kAdaptive
   FixedScaleConfig fixed;          ///< kFixed: fixed.radius_m; kMultiScale: k_min, max_neighbors
-  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};  ///< [m] kMultiScale (§4.5: 0.1–2 m)
+  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};  ///< [m] kMultiScale, kAdaptiveGrid (0.1–2 m)
   FeatureNormalization normalization = FeatureNormalization::kSum;
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const FeatureSpec& spec);
 
-/// The scale of every query under `spec`: one result per scale (one, or one per radius).
+/// Classifiers a model of this spec holds: one per radius (kMultiScale, kAdaptiveGrid) or one.
+std::size_t ClassifierCount(const FeatureSpec& spec);
+/// The scale of every query under `spec`: one result per classifier, and for kAdaptiveGrid the
+/// adaptive scale first (so ClassifierCount + 1 results).
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
                                                 const std::vector<std::size_t>& queries, const FeatureSpec& spec);
 
@@ -59,9 +65,9 @@ struct ClassifierModel {
 struct TrainConfig {
   FeatureSpec spec;
   EmConfig em;
-  std::size_t max_queries_per_cloud = 20000;  ///< [points], >= 1: labelled points sampled per cloud
-  std::size_t max_samples_per_class = 20000;  ///< [points], >= 1: EM samples per class
-  bool uniform_priors = false;  ///< true: P(C_i) = 1/3; false: class frequencies of the training points
+  std::size_t max_queries_per_cloud = 5000;   ///< [points], >= 1: labelled points sampled per class and cloud
+  std::size_t max_samples_per_class = 4000;   ///< [points], >= 1: EM samples per class
+  bool uniform_priors = false;  ///< true: P(C_i) = 1/3; false: class frequencies of all labelled points
   std::uint64_t seed = 1;       ///< sampling seed
 };
 /// Throws std::invalid_argument naming the field.

@@ -25,8 +25,8 @@ struct GaussianMixture {
 
 struct EmConfig {
   std::uint32_t components = 4;     ///< [-], in 1..32: Gaussians per class (fewer when samples are few)
-  std::uint32_t max_iterations = 200;  ///< [-], >= 1
-  double tolerance = 1e-6;          ///< [-], > 0: relative change of the log-likelihood that stops EM
+  std::uint32_t max_iterations = 100;  ///< [-], >= 1
+  double tolerance = 1e-4;          ///< [-], > 0: relative change of the log-likelihood that stops EM
   std::uint32_t min_samples_per_component = 10;  ///< [-], >= 1: caps components at samples / this
   std::uint64_t seed = 1;           ///< k-means initialisation seed (results are deterministic for a seed)
 };

@@ -10,6 +10,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "facet/core/point_cloud.hpp"
+
 namespace facet::classify {
 
 /// Class ids written to the `class` field: 0 = none / unclassified.
@@ -34,6 +36,11 @@ LabelMap ReadLabelMap(const std::filesystem::path& path);
 
 /// The identity map of labels that already are class ids (1, 2, 3).
 LabelMap IdentityLabelMap();
+/// The per-point integer field `field` of a cloud ("label" or an integer extra field such as
+/// "class"); negative values become 0. Throws std::invalid_argument naming the field and
+/// listing the cloud's fields when it is absent or not an integer field.
+std::vector<std::uint32_t> IntegerField(const PointCloud& cloud, const std::string& field);
+
 /// Maps every label with `map` (unlisted ids become 0).
 std::vector<std::uint32_t> MapLabels(const std::vector<std::uint32_t>& labels, const LabelMap& map);
 

@@ -1,0 +1,73 @@
+// `facet classify train | apply` and `facet eval classification` through the binary, on simulated
+// field rows (ground = surface, plants = vegetation): train on one layout, test on another.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "support/test_data.hpp"
+
+namespace facet::testing {
+namespace {
+
+/// The simulator's SurfaceClass ids (as in config/label-maps/simulator-3class.txt).
+std::string WriteSimulatorMap(const std::filesystem::path& dir) {
+  const auto path = dir / "simulator-3class.txt";
+  std::ofstream(path) << "# sensor::SurfaceClass\n1 surface\n2 linear\n3 vegetation\n";
+  return path.string();
+}
+
+std::string Simulate(const std::filesystem::path& dir, int seed) {
+  const auto out = dir / ("seed" + std::to_string(seed));
+  const CliRun run = RunFacet("simulate --sensor laser3d --scene field-rows --density 2 --frames 1 --seed " +
+                              std::to_string(seed) + " -o " + out.string());
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return (out / "frame_000000.pcd").string();
+}
+
+TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldRowsReachesRecall09) {
+  const auto dir = ScratchDir();
+  const std::string train = Simulate(dir, 1), test = Simulate(dir, 2), kSimulatorMap = WriteSimulatorMap(dir);
+  const std::string model = (dir / "m.model").string(), out = (dir / "out.pcd").string();
+  const CliRun t = RunFacet("classify train " + train + " --labels-field class --label-map " + kSimulatorMap +
+                            " --scale multi --max-points 3000 -o " + model + " --json");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  const auto tj = nlohmann::json::parse(t.out);
+  EXPECT_GT(tj["samples"]["surface"].get<int>(), 1000);
+  EXPECT_GT(tj["samples"]["vegetation"].get<int>(), 1000);
+  const CliRun a = RunFacet("classify apply " + test + " --model " + model + " -o " + out + " --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_GT(nlohmann::json::parse(a.out)["scale_status"]["invalid_point"].get<int>(), 0);  // no-return rays
+  const CliRun e = RunFacet("eval classification --pred " + out + " --gt " + test + " --gt-field class --label-map " +
+                            kSimulatorMap + " --json");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto ej = nlohmann::json::parse(e.out);
+  EXPECT_GE(ej["classes"]["surface"]["recall"].get<double>(), 0.9) << ej.dump();
+  EXPECT_GE(ej["classes"]["vegetation"]["recall"].get<double>(), 0.9) << ej.dump();
+  EXPECT_EQ(ej["confusion"].size(), 3u);
+
+  // Bad input: unreadable / mismatched models, missing fields, bad options.
+  std::ofstream(dir / "junk.model") << "ply\n";
+  const CliRun junk = RunFacet("classify apply " + test + " --model " + (dir / "junk.model").string() + " -o " + out);
+  EXPECT_EQ(junk.exit_code, 2);
+  EXPECT_NE(junk.err.find("junk.model:1: expected 'facet-classify-model'"), std::string::npos) << junk.err;
+  std::ofstream(dir / "v9.model") << "facet-classify-model 9\n";
+  const CliRun v9 = RunFacet("classify apply " + test + " --model " + (dir / "v9.model").string() + " -o " + out);
+  EXPECT_EQ(v9.exit_code, 2);
+  EXPECT_NE(v9.err.find("version 9 is not supported"), std::string::npos) << v9.err;
+  EXPECT_EQ(RunFacet("classify apply " + test + " --model /nonexistent.model -o " + out).exit_code, 2);
+  const CliRun field = RunFacet("classify train " + train + " --labels-field nope -o " + model);
+  EXPECT_EQ(field.exit_code, 2);
+  EXPECT_NE(field.err.find("no integer field 'nope'"), std::string::npos) << field.err;
+  EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --scale huge -o " + model).exit_code, 2);
+  EXPECT_EQ(RunFacet("eval classification --pred " + out + " --pred-field nope --gt " + test).exit_code, 2);
+  std::ofstream(dir / "bad-map.txt") << "1 trees\n";
+  const CliRun map = RunFacet("eval classification --pred " + out + " --gt " + test + " --gt-field class --label-map " +
+                              (dir / "bad-map.txt").string());
+  EXPECT_EQ(map.exit_code, 2);
+  EXPECT_NE(map.err.find("bad-map.txt:1: unknown class 'trees'"), std::string::npos) << map.err;
+}
+
+}  // namespace
+}  // namespace facet::testing
