@@ -94,3 +94,10 @@ target_link_libraries(facet_bench_registration PRIVATE facet::registration facet
 target_compile_definitions(facet_bench_registration PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_registration)
 facet_bench_with_peers(facet_bench_registration PCL OPEN3D SOURCES registration/registration_bench.cpp)
+
+# Scale selection + features (seed 002) against PCL's NormalEstimation at a fixed k (classify/).
+add_executable(facet_bench_classify classify/classify_bench.cpp)
+target_link_libraries(facet_bench_classify PRIVATE facet::classify facet::io facet_bench_report)
+target_compile_definitions(facet_bench_classify PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_classify)
+facet_bench_with_peers(facet_bench_classify PCL SOURCES classify/classify_bench.cpp)
