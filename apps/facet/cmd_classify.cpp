@@ -26,7 +26,8 @@ nlohmann::json ClassCounts(const std::size_t counts[4]) {
 CommandOutput RunTrain(TrainArgs a) {
   const auto start = std::chrono::steady_clock::now();
   if (!a.label_map.empty()) RequireInputFile(a.label_map);
-  const classify::LabelMap map = a.label_map.empty() ? classify::IdentityLabelMap() : classify::ReadLabelMap(a.label_map);
+  const classify::LabelMap map =
+      a.label_map.empty() ? classify::IdentityLabelMap() : classify::ReadLabelMap(a.label_map);
   a.config.spec.method = classify::ParseScaleMethod(a.scale);
   a.config.spec.normalization = classify::ParseFeatureNormalization(a.normalization);
   classify::Validate(a.config);
@@ -37,7 +38,8 @@ CommandOutput RunTrain(TrainArgs a) {
     RequireInputFile(path);
     clouds.push_back(io::ReadCloud(path));
     try {
-      labelled.push_back({&clouds.back(), classify::MapLabels(classify::IntegerField(clouds.back(), a.labels_field), map)});
+      labelled.push_back(
+          {&clouds.back(), classify::MapLabels(classify::IntegerField(clouds.back(), a.labels_field), map)});
     } catch (const std::invalid_argument& e) {
       throw UsageError(path + ": " + e.what());
     }
@@ -55,7 +57,8 @@ CommandOutput RunTrain(TrainArgs a) {
   std::ostringstream s;
   s << "trained a " << a.scale << "-scale classifier on " << a.clouds.size() << " cloud(s): " << r.samples[1]
     << " vegetation, " << r.samples[2] << " surface, " << r.samples[3] << " linear samples -> " << a.output;
-  for (std::uint32_t c : r.missing_classes) s << "\n  warning: too few " << classify::ClassName(c) << " samples";
+  for (std::uint32_t c : r.missing_classes)
+    s << "\n  warning: too few " << classify::ClassName(c) << " samples";
   out.summary = s.str();
   return out;
 }
@@ -85,13 +88,15 @@ CommandOutput RunApply(const ApplyArgs& a) {
   }
   io::WriteCloud(a.output, cloud);
   CommandOutput out;
-  out.json = {{"output", a.output}, {"points", cloud.size()}, {"classes", ClassCounts(r.counts)},
+  out.json = {{"output", a.output},
+              {"points", cloud.size()},
+              {"classes", ClassCounts(r.counts)},
               {"time_ms", MillisecondsSince(start)}};
   for (std::uint8_t s = 0; s < 6; ++s)
     out.json["scale_status"][classify::ToString(static_cast<classify::ScaleStatus>(s))] = status[s];
   std::ostringstream s;
-  s << cloud.size() << " points: " << r.counts[1] << " vegetation, " << r.counts[2] << " surface, " << r.counts[3]
-    << " linear, " << r.counts[0] << " unclassified -> " << a.output;
+  s << cloud.size() << " points: " << r.counts[1] << " vegetation, " << r.counts[2] << " surface, "
+    << r.counts[3] << " linear, " << r.counts[0] << " unclassified -> " << a.output;
   out.summary = s.str();
   return out;
 }
@@ -107,28 +112,43 @@ void RegisterClassify(CLI::App& app, Action& action) {
   auto t = std::make_shared<TrainArgs>();
   classify::TrainConfig& c = t->config;
   train->add_option("clouds", t->clouds, "labelled clouds (any readable format)")->required();
-  train->add_option("--labels-field", t->labels_field, "integer field with the labels")->capture_default_str();
-  train->add_option("--label-map", t->label_map, "'source_id class_name' lines (default: labels are 1 vegetation, 2 surface, 3 linear)");
+  train->add_option("--labels-field", t->labels_field, "integer field with the labels")
+      ->capture_default_str();
+  train->add_option("--label-map", t->label_map,
+                    "'source_id class_name' lines (default: labels are 1 vegetation, 2 surface, 3 linear)");
   train->add_option("-o,--output", t->output, "model file to write")->required();
-  train->add_option("--scale", t->scale, "adaptive (eq. 18/20) | adaptive-grid (r* rounded to --radii, §4.4) | fixed (one radius) | multi (most confident of --radii, §4.5)")
+  train
+      ->add_option("--scale", t->scale,
+                   "adaptive (eq. 18/20) | adaptive-grid (r* rounded to --radii, §4.4) | fixed (one radius) "
+                   "| multi (most confident of --radii, §4.5)")
       ->capture_default_str();
-  train->add_option("--radius", c.spec.fixed.radius_m, "[m] radius of --scale fixed (default " + Number(c.spec.fixed.radius_m) + ")");
-  train->add_option("--radii", c.spec.multi_radii_m, "[m] radii of --scale multi and adaptive-grid")->delimiter(',');
-  train->add_option("--range", c.spec.selection.assumed_range_m,
-                    "[m] range for the noise model when the cloud has no sensor origin (0: distance to the sensor pose)");
-  train->add_option("--normalization", t->normalization, "features: sum (eigenvalues / their sum) | raw (eq. 21 as written)")
+  train->add_option("--radius", c.spec.fixed.radius_m,
+                    "[m] radius of --scale fixed (default " + Number(c.spec.fixed.radius_m) + ")");
+  train->add_option("--radii", c.spec.multi_radii_m, "[m] radii of --scale multi and adaptive-grid")
+      ->delimiter(',');
+  train->add_option(
+      "--range", c.spec.selection.assumed_range_m,
+      "[m] range for the noise model when the cloud has no sensor origin (0: distance to the sensor pose)");
+  train
+      ->add_option("--normalization", t->normalization,
+                   "features: sum (eigenvalues / their sum) | raw (eq. 21 as written)")
       ->capture_default_str();
-  train->add_option("--components", c.em.components, "Gaussians per class (default " + Number(c.em.components) + ")");
+  train->add_option("--components", c.em.components,
+                    "Gaussians per class (default " + Number(c.em.components) + ")");
   train->add_option("--max-points", c.max_queries_per_cloud,
-                    "labelled points sampled per class and cloud (default " + Number(static_cast<double>(c.max_queries_per_cloud)) + ")");
-  train->add_option("--max-samples", c.max_samples_per_class,
-                    "EM samples per class (default " + Number(static_cast<double>(c.max_samples_per_class)) + ")");
+                    "labelled points sampled per class and cloud (default " +
+                        Number(static_cast<double>(c.max_queries_per_cloud)) + ")");
+  train->add_option(
+      "--max-samples", c.max_samples_per_class,
+      "EM samples per class (default " + Number(static_cast<double>(c.max_samples_per_class)) + ")");
   train->add_flag("--uniform-priors", c.uniform_priors, "P(C) = 1/3 instead of the training frequencies");
-  train->add_option("--seed", c.seed, "sampling and initialisation seed (default " + Number(static_cast<double>(c.seed)) + ")");
+  train->add_option("--seed", c.seed,
+                    "sampling and initialisation seed (default " + Number(static_cast<double>(c.seed)) + ")");
   train->add_flag("--json", *json_flag, "print one JSON object");
   train->callback([&action, t] { action = [t] { return RunTrain(*t); }; });
 
-  CLI::App* apply = sub->add_subcommand("apply", "classify a cloud: adds fields class, confidence, support_radius and normals");
+  CLI::App* apply = sub->add_subcommand(
+      "apply", "classify a cloud: adds fields class, confidence, support_radius and normals");
   auto a = std::make_shared<ApplyArgs>();
   apply->add_option("input", a->input, "cloud to classify")->required();
   apply->add_option("--model", a->model, "model from facet classify train")->required();

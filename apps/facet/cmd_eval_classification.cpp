@@ -14,7 +14,8 @@ struct Args {
   std::string pred, gt, pred_field = "class", gt_field = "label", label_map;
 };
 
-std::vector<std::uint32_t> FieldOf(const PointCloud& cloud, const std::string& field, const std::string& file) {
+std::vector<std::uint32_t> FieldOf(const PointCloud& cloud, const std::string& field,
+                                   const std::string& file) {
   try {
     return classify::IntegerField(cloud, field);
   } catch (const std::invalid_argument& e) {
@@ -22,13 +23,16 @@ std::vector<std::uint32_t> FieldOf(const PointCloud& cloud, const std::string& f
   }
 }
 
-nlohmann::json Optional(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json Optional(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 
 CommandOutput Run(const Args& a) {
   RequireInputFile(a.pred);
   RequireInputFile(a.gt);
   if (!a.label_map.empty()) RequireInputFile(a.label_map);
-  const classify::LabelMap map = a.label_map.empty() ? classify::IdentityLabelMap() : classify::ReadLabelMap(a.label_map);
+  const classify::LabelMap map =
+      a.label_map.empty() ? classify::IdentityLabelMap() : classify::ReadLabelMap(a.label_map);
   const PointCloud pred = io::ReadCloud(a.pred);
   const PointCloud gt = io::ReadCloud(a.gt);
   if (pred.size() != gt.size())
@@ -48,8 +52,11 @@ CommandOutput Run(const Args& a) {
     for (std::uint32_t p = 0; p <= classify::kClassCount; ++p) row.push_back(s.counts[t][p]);
     matrix.push_back(row);
   }
-  out.json = {{"accuracy", s.accuracy},       {"evaluated", s.evaluated}, {"ignored", s.ignored},
-              {"unclassified", s.unclassified}, {"confusion", matrix},
+  out.json = {{"accuracy", s.accuracy},
+              {"evaluated", s.evaluated},
+              {"ignored", s.ignored},
+              {"unclassified", s.unclassified},
+              {"confusion", matrix},
               {"confusion_rows", "truth vegetation, surface, linear"},
               {"confusion_columns", "predicted unclassified, vegetation, surface, linear"}};
   std::ostringstream text;
@@ -57,13 +64,16 @@ CommandOutput Run(const Args& a) {
        << " points (" << s.ignored << " ignored, " << s.unclassified << " unclassified)\n"
        << "truth \\ pred   none  vegetation  surface  linear   precision  recall\n";
   for (const classify::ClassScores& c : s.classes) {
-    out.json["classes"][classify::ClassName(c.class_id)] = {{"truth", c.truth},     {"predicted", c.predicted},
-                                                            {"correct", c.correct}, {"precision", Optional(c.precision)},
+    out.json["classes"][classify::ClassName(c.class_id)] = {{"truth", c.truth},
+                                                            {"predicted", c.predicted},
+                                                            {"correct", c.correct},
+                                                            {"precision", Optional(c.precision)},
                                                             {"recall", Optional(c.recall)}};
     text << std::setw(12) << classify::ClassName(c.class_id);
-    for (std::uint32_t p = 0; p <= classify::kClassCount; ++p) text << std::setw(10) << s.counts[c.class_id][p];
-    text << std::setw(10) << (c.precision ? *c.precision : 0.0) << std::setw(9) << (c.recall ? *c.recall : 0.0)
-         << "\n";
+    for (std::uint32_t p = 0; p <= classify::kClassCount; ++p)
+      text << std::setw(10) << s.counts[c.class_id][p];
+    text << std::setw(10) << (c.precision ? *c.precision : 0.0) << std::setw(9)
+         << (c.recall ? *c.recall : 0.0) << "\n";
   }
   out.summary = text.str();
   return out;
@@ -72,13 +82,15 @@ CommandOutput Run(const Args& a) {
 }  // namespace
 
 void AddEvalClassification(CLI::App& eval, Action& action) {
-  CLI::App* sub = eval.add_subcommand("classification", "confusion matrix, precision, recall and accuracy of classes");
+  CLI::App* sub =
+      eval.add_subcommand("classification", "confusion matrix, precision, recall and accuracy of classes");
   auto a = std::make_shared<Args>();
   sub->add_option("--pred", a->pred, "classified cloud (from facet classify apply)")->required();
   sub->add_option("--gt", a->gt, "ground truth with a label field, same points and order")->required();
   sub->add_option("--gt-field", a->gt_field, "ground-truth field")->capture_default_str();
   sub->add_option("--pred-field", a->pred_field, "prediction field (class ids 0..3)")->capture_default_str();
-  sub->add_option("--label-map", a->label_map, "maps ground-truth ids to classes (default: they are 1..3 already)");
+  sub->add_option("--label-map", a->label_map,
+                  "maps ground-truth ids to classes (default: they are 1..3 already)");
   auto json_flag = std::make_shared<bool>(false);
   sub->add_flag("--json", *json_flag, "print one JSON object");
   sub->callback([&action, a, json_flag] { action = [a] { return Run(*a); }; });

@@ -23,7 +23,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+double Seconds(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -99,10 +101,14 @@ int main(int argc, char** argv) {
     const double n = static_cast<double>(cloud.size());
     const double f = Median(facet_s);
     const double p = pcl_s.empty() ? 0.0 : Median(pcl_s);
-    md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / f) << " | " << mean_k << " | "
-       << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
+    md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / f) << " | " << mean_k
+       << " | " << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
        << (p > 0 ? std::to_string(f / p) : "-") << " |\n";
-    json.push_back({{"file", name}, {"points", cloud.size()}, {"facet_s", f}, {"pcl_s", p}, {"mean_k", mean_k},
+    json.push_back({{"file", name},
+                    {"points", cloud.size()},
+                    {"facet_s", f},
+                    {"pcl_s", p},
+                    {"mean_k", mean_k},
                     {"checksum", sink}});
   }
   WriteReport(common, "classify", md.str(), {{"rows", json}});

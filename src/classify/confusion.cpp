@@ -10,8 +10,8 @@ namespace facet::classify {
 ClassificationScores ScoreClassification(const std::vector<std::uint32_t>& predicted,
                                          const std::vector<std::uint32_t>& truth) {
   if (predicted.size() != truth.size())
-    throw std::invalid_argument("ScoreClassification: " + std::to_string(predicted.size()) + " predictions for " +
-                                std::to_string(truth.size()) + " ground-truth points");
+    throw std::invalid_argument("ScoreClassification: " + std::to_string(predicted.size()) +
+                                " predictions for " + std::to_string(truth.size()) + " ground-truth points");
   ClassificationScores s;
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (predicted[i] > kClassCount)

@@ -6,18 +6,24 @@ namespace facet::classify {
 
 std::string ToString(ScaleMethod m) {
   switch (m) {
-    case ScaleMethod::kAdaptive: return "adaptive";
-    case ScaleMethod::kFixed: return "fixed";
-    case ScaleMethod::kMultiScale: return "multi";
-    case ScaleMethod::kAdaptiveGrid: return "adaptive-grid";
+    case ScaleMethod::kAdaptive:
+      return "adaptive";
+    case ScaleMethod::kFixed:
+      return "fixed";
+    case ScaleMethod::kMultiScale:
+      return "multi";
+    case ScaleMethod::kAdaptiveGrid:
+      return "adaptive-grid";
   }
   return "unknown";
 }
 
 ScaleMethod ParseScaleMethod(const std::string& text) {
-  for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale, ScaleMethod::kAdaptiveGrid})
+  for (ScaleMethod m :
+       {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale, ScaleMethod::kAdaptiveGrid})
     if (text == ToString(m)) return m;
-  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed or multi, got '" + text + "'");
+  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed or multi, got '" + text +
+                              "'");
 }
 
 void Validate(const FeatureSpec& spec) {
@@ -28,7 +34,8 @@ void Validate(const FeatureSpec& spec) {
       throw std::invalid_argument("FeatureSpec.multi_radii_m: needs 1..64 radii");
     for (double r : spec.multi_radii_m)
       if (!(r > 0) || !std::isfinite(r))
-        throw std::invalid_argument("FeatureSpec.multi_radii_m: radius " + std::to_string(r) + " must be > 0");
+        throw std::invalid_argument("FeatureSpec.multi_radii_m: radius " + std::to_string(r) +
+                                    " must be > 0");
   }
 }
 
@@ -38,7 +45,8 @@ std::size_t ClassifierCount(const FeatureSpec& spec) {
 }
 
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
-                                                const std::vector<std::size_t>& queries, const FeatureSpec& spec) {
+                                                const std::vector<std::size_t>& queries,
+                                                const FeatureSpec& spec) {
   Validate(spec);
   std::vector<ScaleSelectionResult> out;
   switch (spec.method) {

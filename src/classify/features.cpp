@@ -26,15 +26,18 @@ Eigen::Vector3d SaliencyFeatures(const Eigen::Vector3d& l, FeatureNormalization 
 
 void Validate(const FixedScaleConfig& c) {
   if (!(c.radius_m > 0) || !std::isfinite(c.radius_m))
-    throw std::invalid_argument("FixedScaleConfig.radius_m = " + std::to_string(c.radius_m) + ": must be > 0");
-  if (c.k_min < 3) throw std::invalid_argument("FixedScaleConfig.k_min = " + std::to_string(c.k_min) + ": must be >= 3");
+    throw std::invalid_argument("FixedScaleConfig.radius_m = " + std::to_string(c.radius_m) +
+                                ": must be > 0");
+  if (c.k_min < 3)
+    throw std::invalid_argument("FixedScaleConfig.k_min = " + std::to_string(c.k_min) + ": must be >= 3");
   if (c.max_neighbors < c.k_min)
     throw std::invalid_argument("FixedScaleConfig.max_neighbors = " + std::to_string(c.max_neighbors) +
                                 ": must be >= k_min");
 }
 
 ScaleSelectionResult FixedRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
-                                       const std::vector<std::size_t>& queries, const FixedScaleConfig& config) {
+                                       const std::vector<std::size_t>& queries,
+                                       const FixedScaleConfig& config) {
   Validate(config);
   ScaleSelectionResult r;
   r.points.resize(queries.size());

@@ -8,7 +8,8 @@
 
 namespace facet::classify {
 
-EmResult TrainMixture(const std::vector<Eigen::Vector3d>& samples, const EmConfig& config, double min_variance) {
+EmResult TrainMixture(const std::vector<Eigen::Vector3d>& samples, const EmConfig& config,
+                      double min_variance) {
   Validate(config);
   EmResult result;
   const std::size_t usable = samples.size() / config.min_samples_per_component;

@@ -9,10 +9,14 @@ namespace facet::classify {
 
 std::string ClassName(std::uint32_t id) {
   switch (id) {
-    case 1: return "vegetation";
-    case 2: return "surface";
-    case 3: return "linear";
-    default: return "none";
+    case 1:
+      return "vegetation";
+    case 2:
+      return "surface";
+    case 3:
+      return "linear";
+    default:
+      return "none";
   }
 }
 
@@ -31,15 +35,15 @@ LabelMap ParseLabelMap(std::string_view text, const std::string& name) {
   LabelMap map;
   for (const detail::Line& line : detail::TokenLines(text)) {
     if (line.tokens.size() != 2)
-      throw FormatError::AtLine(name, line.number,
-                                "expected 'source_id class_name', found " + std::to_string(line.tokens.size()) +
-                                    " columns");
+      throw FormatError::AtLine(
+          name, line.number,
+          "expected 'source_id class_name', found " + std::to_string(line.tokens.size()) + " columns");
     const auto id = detail::ParseToken<std::uint32_t>(line.tokens[0], name, line.number, "source id");
     const std::uint32_t cls = ClassIdOf(line.tokens[1]);
     if (cls == 0)
-      throw FormatError::AtLine(name, line.number,
-                                "unknown class '" + std::string(line.tokens[1]) +
-                                    "' (expected vegetation, surface or linear)");
+      throw FormatError::AtLine(
+          name, line.number,
+          "unknown class '" + std::string(line.tokens[1]) + "' (expected vegetation, surface or linear)");
     if (!map.to_class.emplace(id, cls).second)
       throw FormatError::AtLine(name, line.number, "source id " + std::to_string(id) + " is listed twice");
   }

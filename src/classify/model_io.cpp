@@ -16,7 +16,8 @@ constexpr const char* kMagic = "facet-classify-model";
 /// Reads the lines of a model in order; every error names the file and line.
 class Reader {
  public:
-  Reader(std::string_view text, std::string name) : lines_(detail::TokenLines(text)), name_(std::move(name)) {}
+  Reader(std::string_view text, std::string name)
+      : lines_(detail::TokenLines(text)), name_(std::move(name)) {}
 
   /// The next line, which must start with `keyword` and have `values` numbers after it (any
   /// count when values < 0).
@@ -51,7 +52,9 @@ class Reader {
   }
   std::string Word(std::size_t i) const { return std::string(current_->tokens.at(i)); }
   bool AtEnd() const { return pos_ >= lines_.size(); }
-  [[noreturn]] void Fail(const std::string& message) const { throw FormatError::AtLine(name_, line_, message); }
+  [[noreturn]] void Fail(const std::string& message) const {
+    throw FormatError::AtLine(name_, line_, message);
+  }
   const std::string& name() const { return name_; }
 
  private:
@@ -156,12 +159,14 @@ std::string FormatModel(const ClassifierModel& model) {
     for (int d = 0; d < 3; ++d) o << ' ' << sc.feature_scale(d);
     o << ' ' << sc.classes.size() << '\n';
     for (const ClassModel& cm : sc.classes) {
-      o << "class " << cm.class_id << ' ' << cm.prior << ' ' << cm.samples << ' ' << cm.mixture.components() << '\n';
+      o << "class " << cm.class_id << ' ' << cm.prior << ' ' << cm.samples << ' ' << cm.mixture.components()
+        << '\n';
       for (std::size_t j = 0; j < cm.mixture.components(); ++j) {
         const Eigen::Vector3d& mu = cm.mixture.means[j];
         const Eigen::Matrix3d& v = cm.mixture.covariances[j];
-        o << "component " << cm.mixture.weights[j] << ' ' << mu(0) << ' ' << mu(1) << ' ' << mu(2) << ' ' << v(0, 0)
-          << ' ' << v(0, 1) << ' ' << v(0, 2) << ' ' << v(1, 1) << ' ' << v(1, 2) << ' ' << v(2, 2) << '\n';
+        o << "component " << cm.mixture.weights[j] << ' ' << mu(0) << ' ' << mu(1) << ' ' << mu(2) << ' '
+          << v(0, 0) << ' ' << v(0, 1) << ' ' << v(0, 2) << ' ' << v(1, 1) << ' ' << v(1, 2) << ' ' << v(2, 2)
+          << '\n';
       }
     }
   }
@@ -178,15 +183,16 @@ ClassifierModel ParseModel(std::string_view text, const std::string& name) {
   const std::uint32_t n = in.Count(1, 64);
   const std::size_t expected = ClassifierCount(model.spec);
   if (n != expected)
-    in.Fail("method " + ToString(model.spec.method) + " needs " + std::to_string(expected) + " scales, found " +
-            std::to_string(n));
+    in.Fail("method " + ToString(model.spec.method) + " needs " + std::to_string(expected) +
+            " scales, found " + std::to_string(n));
   for (std::uint32_t s = 0; s < n; ++s) {
     in.Next("scale", 8);
     ScaleClassifier sc;
     sc.radius_m = in.Number(1);
     sc.feature_mean = {in.Number(2), in.Number(3), in.Number(4)};
     sc.feature_scale = {in.Number(5), in.Number(6), in.Number(7)};
-    if (!sc.feature_mean.allFinite() || !(sc.feature_scale.array() > 0).all() || !sc.feature_scale.allFinite())
+    if (!sc.feature_mean.allFinite() || !(sc.feature_scale.array() > 0).all() ||
+        !sc.feature_scale.allFinite())
       in.Fail("feature standardisation must be finite with scales > 0");
     const std::uint32_t classes = in.Count(8, kClassCount);
     if (classes == 0) in.Fail("a scale needs at least one class");

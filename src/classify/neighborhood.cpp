@@ -1,7 +1,7 @@
+#include "detail/neighborhood.hpp"
+
 #include <algorithm>
 #include <cmath>
-
-#include "detail/neighborhood.hpp"
 
 namespace facet::classify::detail {
 

@@ -39,10 +39,11 @@ NoiseConstants Solve(const NoiseConstantsSystem& s, const std::vector<std::size_
 
 void Validate(const NoiseConstantsConfig& c) {
   Validate(c.selection);
-  if (c.ransac_iterations < 1) throw std::invalid_argument("NoiseConstantsConfig.ransac_iterations: must be >= 1");
+  if (c.ransac_iterations < 1)
+    throw std::invalid_argument("NoiseConstantsConfig.ransac_iterations: must be >= 1");
   if (!(c.inlier_tolerance > 0))
-    throw std::invalid_argument("NoiseConstantsConfig.inlier_tolerance = " + std::to_string(c.inlier_tolerance) +
-                                ": must be > 0");
+    throw std::invalid_argument(
+        "NoiseConstantsConfig.inlier_tolerance = " + std::to_string(c.inlier_tolerance) + ": must be > 0");
 }
 
 NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& tree,
@@ -79,7 +80,8 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
       }
     }
     if (!(best_r > 0)) continue;
-    const double range = c.assumed_range_m > 0 ? c.assumed_range_m : (p - cloud.sensor_pose.translation).norm();
+    const double range =
+        c.assumed_range_m > 0 ? c.assumed_range_m : (p - cloud.sensor_pose.translation).norm();
     const double sigma = NoiseSigma(c.noise, range);
     s.rows.emplace_back(sigma / (kappa * std::sqrt(c.epsilon * rho)), sigma * sigma / kappa);  // eq. 19
     s.radii.push_back(best_r);
@@ -89,7 +91,8 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
 
 NoiseConstantsResult FitNoiseConstants(const NoiseConstantsSystem& s, const NoiseConstantsConfig& config) {
   Validate(config);
-  if (s.rows.size() != s.radii.size()) throw std::invalid_argument("FitNoiseConstants: rows and radii differ");
+  if (s.rows.size() != s.radii.size())
+    throw std::invalid_argument("FitNoiseConstants: rows and radii differ");
   NoiseConstantsResult r;
   std::vector<std::size_t> all(s.rows.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;

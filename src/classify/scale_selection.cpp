@@ -46,7 +46,8 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   if (!cloud.IsValid(index)) return out;
   const Eigen::Vector3f& p = cloud.points[index];
   const Eigen::Vector3d pd = p.cast<double>();
-  const double range = c.assumed_range_m > 0 ? c.assumed_range_m : (pd - cloud.sensor_pose.translation).norm();
+  const double range =
+      c.assumed_range_m > 0 ? c.assumed_range_m : (pd - cloud.sensor_pose.translation).norm();
   const double sigma = NoiseSigma(c.noise, range);
   hood.Reset(p, 2 * static_cast<std::size_t>(c.k0));
   if (hood.cached() < c.k_min) {
@@ -114,12 +115,18 @@ void Validate(const ScaleSelectionConfig& c) {
 
 std::string ToString(ScaleStatus s) {
   switch (s) {
-    case ScaleStatus::kConverged: return "converged";
-    case ScaleStatus::kMaxIterations: return "max_iterations";
-    case ScaleStatus::kCollinear: return "collinear";
-    case ScaleStatus::kTooFewNeighbors: return "too_few_neighbors";
-    case ScaleStatus::kDuplicates: return "duplicates";
-    case ScaleStatus::kInvalidPoint: return "invalid_point";
+    case ScaleStatus::kConverged:
+      return "converged";
+    case ScaleStatus::kMaxIterations:
+      return "max_iterations";
+    case ScaleStatus::kCollinear:
+      return "collinear";
+    case ScaleStatus::kTooFewNeighbors:
+      return "too_few_neighbors";
+    case ScaleStatus::kDuplicates:
+      return "duplicates";
+    case ScaleStatus::kInvalidPoint:
+      return "invalid_point";
   }
   return "unknown";
 }

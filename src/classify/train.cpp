@@ -48,8 +48,10 @@ void Standardisation(const std::vector<Sample>& samples, std::size_t scale, Scal
 void Validate(const TrainConfig& c) {
   Validate(c.spec);
   Validate(c.em);
-  if (c.max_queries_per_cloud < 1) throw std::invalid_argument("TrainConfig.max_queries_per_cloud: must be >= 1");
-  if (c.max_samples_per_class < 1) throw std::invalid_argument("TrainConfig.max_samples_per_class: must be >= 1");
+  if (c.max_queries_per_cloud < 1)
+    throw std::invalid_argument("TrainConfig.max_queries_per_cloud: must be >= 1");
+  if (c.max_samples_per_class < 1)
+    throw std::invalid_argument("TrainConfig.max_samples_per_class: must be >= 1");
 }
 
 TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const TrainConfig& config) {
@@ -64,7 +66,8 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
     // Sampled per class so that rare classes (wires, poles) get samples; priors count everything.
     std::vector<std::size_t> queries, of_class[kClassCount + 1];
     for (std::size_t i = 0; i < lc.classes.size(); ++i)
-      if (lc.classes[i] >= 1 && lc.classes[i] <= kClassCount && lc.cloud->IsValid(i)) of_class[lc.classes[i]].push_back(i);
+      if (lc.classes[i] >= 1 && lc.classes[i] <= kClassCount && lc.cloud->IsValid(i))
+        of_class[lc.classes[i]].push_back(i);
     for (std::uint32_t c = 1; c <= kClassCount; ++c) {
       labelled[c] += of_class[c].size();
       KeepRandom(of_class[c], config.max_queries_per_cloud, rng);
@@ -110,7 +113,8 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
     for (std::uint32_t c = 1; c <= kClassCount; ++c) {
       std::vector<Eigen::Vector3d> z;
       for (const Sample& s : by_class[c])
-        if (s.valid[sc]) z.push_back((s.features[sc] - classifier.feature_mean).cwiseQuotient(classifier.feature_scale));
+        if (s.valid[sc])
+          z.push_back((s.features[sc] - classifier.feature_mean).cwiseQuotient(classifier.feature_scale));
       const EmResult em = TrainMixture(z, config.em);
       if (em.status != EmStatus::kOk) {
         if (sc == 0) result.missing_classes.push_back(c);
@@ -124,7 +128,8 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
       m.mixture = em.mixture;
       classifier.classes.push_back(std::move(m));
     }
-    if (classifier.classes.empty()) throw std::invalid_argument("TrainClassifier: no class has enough samples");
+    if (classifier.classes.empty())
+      throw std::invalid_argument("TrainClassifier: no class has enough samples");
     model.scales.push_back(std::move(classifier));
   }
   return result;

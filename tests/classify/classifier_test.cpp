@@ -22,7 +22,9 @@ LabelledCloud Scene(PointCloud& c, std::uint64_t seed) {
   testing::AddPlane(c, 70, 0.03, 0.003, seed);
   lc.classes.resize(c.points.size(), 2);
   for (std::uint64_t w = 0; w < 4; ++w)
-    testing::AddLine(c, 300, 0.01, 0.003, seed + 10 + w, Eigen::Vector3f(0.0f, 0.4f * static_cast<float>(w), 1.0f + 0.3f * static_cast<float>(w)));
+    testing::AddLine(
+        c, 300, 0.01, 0.003, seed + 10 + w,
+        Eigen::Vector3f(0.0f, 0.4f * static_cast<float>(w), 1.0f + 0.3f * static_cast<float>(w)));
   lc.classes.resize(c.points.size(), 3);
   for (std::uint64_t b = 0; b < 3; ++b)
     testing::AddScatter(c, 1500, 0.5, seed + 20 + b, Eigen::Vector3f(3.0f + static_cast<float>(b), 0, 0.2f));
@@ -53,7 +55,8 @@ TEST(Classifier, SeparatesSurfacesWiresAndScatterOnAnotherSceneWithEveryScaleMet
        {ScaleMethod::kAdaptive, ScaleMethod::kAdaptiveGrid, ScaleMethod::kFixed, ScaleMethod::kMultiScale}) {
     const TrainResult t = TrainClassifier({train}, SmallTraining(method));
     EXPECT_TRUE(t.missing_classes.empty());
-    ASSERT_EQ(t.model.scales.size(), method == ScaleMethod::kMultiScale || method == ScaleMethod::kAdaptiveGrid ? 3u : 1u);
+    ASSERT_EQ(t.model.scales.size(),
+              method == ScaleMethod::kMultiScale || method == ScaleMethod::kAdaptiveGrid ? 3u : 1u);
     std::vector<std::size_t> queries;  // every 4th point
     std::vector<std::uint32_t> truth;
     for (std::size_t i = 0; i < test_cloud.size(); i += 4) {
@@ -99,7 +102,8 @@ TEST(ModelFileBadInput, MismatchedOrCorruptModelsNameTheLine) {
   const LabelledCloud train = Scene(cloud, 1);
   const std::string good = FormatModel(TrainClassifier({train}, SmallTraining(ScaleMethod::kFixed)).model);
   EXPECT_EQ(ModelError(""), "model.txt: ends before the 'facet-classify-model' line");
-  EXPECT_EQ(ModelError("ply\nformat ascii 1.0\n"), "model.txt:1: expected 'facet-classify-model', found 'ply'");
+  EXPECT_EQ(ModelError("ply\nformat ascii 1.0\n"),
+            "model.txt:1: expected 'facet-classify-model', found 'ply'");
   std::string v2 = good;
   v2.replace(0, v2.find('\n'), "facet-classify-model 2");
   EXPECT_EQ(ModelError(v2), "model.txt:1: model version 2 is not supported (this build reads version 1)");
@@ -143,12 +147,14 @@ TEST(ClassifierBadInput, NoUsableLabelsOrMismatchedLabelsThrowAndDegeneratePoint
 }
 
 TEST(LabelMap, TheShippedOaklandMapFollowsTheIssue) {
-  const LabelMap m = ReadLabelMap(std::filesystem::path(FACET_SOURCE_DIR) / "config/label-maps/oakland-3class.txt");
+  const LabelMap m =
+      ReadLabelMap(std::filesystem::path(FACET_SOURCE_DIR) / "config/label-maps/oakland-3class.txt");
   EXPECT_EQ(m.to_class.size(), 7u + 8u + 18u + 12u);
   for (std::uint32_t id = 1300; id <= 1306; ++id) EXPECT_EQ(m(id), 1u) << id;
   for (std::uint32_t id : {1200u, 1203u, 1207u, 1400u, 1417u}) EXPECT_EQ(m(id), 2u) << id;
   for (std::uint32_t id : {1100u, 1107u, 1110u, 1112u, 1115u, 1116u}) EXPECT_EQ(m(id), 3u) << id;
-  for (std::uint32_t id : {1001u, 1108u, 1111u, 1208u, 1307u, 1418u, 1501u, 9999u}) EXPECT_EQ(m(id), 0u) << id;
+  for (std::uint32_t id : {1001u, 1108u, 1111u, 1208u, 1307u, 1418u, 1501u, 9999u})
+    EXPECT_EQ(m(id), 0u) << id;
 }
 
 }  // namespace

@@ -44,7 +44,8 @@ TEST(TrainMixture, RecoversTwoSeparatedBlobsAndIsDeterministic) {
   EXPECT_NEAR(a.mixture.covariances[big](1, 1), 0.25, 0.03);
   const EmResult b = TrainMixture(samples, config);
   EXPECT_EQ(a.mixture.means[0], b.mixture.means[0]);
-  EXPECT_GT(a.mixture.LogLikelihood(Eigen::Vector3d(5, 0, 0)), a.mixture.LogLikelihood(Eigen::Vector3d(1.5, 0, 0)));
+  EXPECT_GT(a.mixture.LogLikelihood(Eigen::Vector3d(5, 0, 0)),
+            a.mixture.LogLikelihood(Eigen::Vector3d(1.5, 0, 0)));
 }
 
 TEST(TrainMixture, TooFewSamplesIsAStatusAndIdenticalSamplesDoNotBreakIt) {

@@ -16,7 +16,8 @@ constexpr const char* kDir = "oakland-3d-cvpr09/Data/cmu_oakland_data/";
 TEST(OaklandReal, AdaptiveScaleTrainedOnOneFileClassifiesAnother) {
   FACET_REQUIRE_SHARED(train_path, std::string(kDir) + "oakland_part2_ac.xyz_label_conf");
   FACET_REQUIRE_SHARED(test_path, std::string(kDir) + "oakland_part2_aj.xyz_label_conf");
-  const LabelMap map = ReadLabelMap(std::filesystem::path(FACET_SOURCE_DIR) / "config/label-maps/oakland-3class.txt");
+  const LabelMap map =
+      ReadLabelMap(std::filesystem::path(FACET_SOURCE_DIR) / "config/label-maps/oakland-3class.txt");
   const PointCloud train_cloud = io::ReadOakland(train_path);
   const PointCloud test_cloud = io::ReadOakland(test_path);
   const LabelledCloud train{&train_cloud, MapLabels(train_cloud.labels, map)};
@@ -33,7 +34,8 @@ TEST(OaklandReal, AdaptiveScaleTrainedOnOneFileClassifiesAnother) {
   config.max_queries_per_cloud = 2000;
   config.em.max_iterations = 50;
   const TrainResult t = TrainClassifier({train}, config);
-  const ClassificationScores s = ScoreClassification(ClassifyCloud(test_cloud, t.model, queries).classes, truth);
+  const ClassificationScores s =
+      ScoreClassification(ClassifyCloud(test_cloud, t.model, queries).classes, truth);
   EXPECT_GE(s.accuracy, 0.85);
   EXPECT_GE(*s.classes[1].recall, 0.9);  // surface
   EXPECT_GE(*s.classes[0].recall, 0.6);  // vegetation

@@ -16,7 +16,8 @@ using testing::AddSphere;
 using testing::Finish;
 
 ScaleSelectionResult SelectAt(const PointCloud& cloud, std::vector<std::size_t> queries,
-                              const ScaleSelectionConfig& config = {}, std::vector<double>* history = nullptr) {
+                              const ScaleSelectionConfig& config = {},
+                              std::vector<double>* history = nullptr) {
   const search::KdTree tree(cloud);
   return SelectScales(cloud, tree, queries, config, history);
 }

@@ -18,9 +18,9 @@ TEST(Saliency, Equation21AndItsSumNormalisation) {
 
 TEST(FixedRadius, ShapesGiveTheirDominantSaliency) {
   PointCloud c;
-  testing::AddPlane(c, 50, 0.02, 0.0, 1);                                  // 0..2499
-  testing::AddLine(c, 200, 0.01, 0.002, 2, Eigen::Vector3f(5, 0, 0));     // 2500..2699
-  testing::AddScatter(c, 3000, 1.0, 3, Eigen::Vector3f(10, 0, 0));        // 2700..
+  testing::AddPlane(c, 50, 0.02, 0.0, 1);                              // 0..2499
+  testing::AddLine(c, 200, 0.01, 0.002, 2, Eigen::Vector3f(5, 0, 0));  // 2500..2699
+  testing::AddScatter(c, 3000, 1.0, 3, Eigen::Vector3f(10, 0, 0));     // 2700..
   testing::Finish(c);
   const search::KdTree tree(c);
   FixedScaleConfig config;
@@ -36,7 +36,9 @@ TEST(FixedRadius, ShapesGiveTheirDominantSaliency) {
   EXPECT_NEAR(r.points[0].radius_m, 0.3f, 0.03f);
   EXPECT_EQ(r.points[1].status, ScaleStatus::kConverged);
   // A scatter is the one whose point-ness is largest of the three.
-  const auto point_ness = [&](int i) { return SaliencyFeatures(r.points[i].eigenvalues, FeatureNormalization::kSum)(0); };
+  const auto point_ness = [&](int i) {
+    return SaliencyFeatures(r.points[i].eigenvalues, FeatureNormalization::kSum)(0);
+  };
   EXPECT_GT(point_ness(2), 5 * point_ness(0));
   EXPECT_GT(point_ness(2), 5 * point_ness(1));
   config.radius_m = -1;
@@ -65,7 +67,8 @@ TEST(ConfusionMatrix, CountsPrecisionRecallAccuracy) {
 }
 
 TEST(LabelMap, ParsesAndRejectsBadLines) {
-  const LabelMap m = ParseLabelMap("# comment\n1300 vegetation\n1203 surface  # road\n\n1103 linear\n", "m.txt");
+  const LabelMap m =
+      ParseLabelMap("# comment\n1300 vegetation\n1203 surface  # road\n\n1103 linear\n", "m.txt");
   EXPECT_EQ(m(1300), 1u);
   EXPECT_EQ(m(1203), 2u);
   EXPECT_EQ(m(1103), 3u);
@@ -79,7 +82,8 @@ TEST(LabelMap, ParsesAndRejectsBadLines) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of("1300 vegetation\n12x surface\n"), "m.txt:2: source id is not a valid number: '12x'");
-  EXPECT_EQ(error_of("1300 trees\n"), "m.txt:1: unknown class 'trees' (expected vegetation, surface or linear)");
+  EXPECT_EQ(error_of("1300 trees\n"),
+            "m.txt:1: unknown class 'trees' (expected vegetation, surface or linear)");
   EXPECT_EQ(error_of("1 surface\n1 linear\n"), "m.txt:2: source id 1 is listed twice");
   EXPECT_EQ(error_of("1 surface extra\n"), "m.txt:1: expected 'source_id class_name', found 3 columns");
   EXPECT_EQ(error_of("# nothing\n"), "m.txt: label map lists no id");

@@ -32,7 +32,8 @@ inline void AddLine(PointCloud& c, int count, double step, double noise, std::ui
 }
 
 /// `count` points uniform in a cube of edge `edge` at `corner`; vegetation-like scatter.
-inline void AddScatter(PointCloud& c, int count, double edge, std::uint64_t seed, const Eigen::Vector3f& corner) {
+inline void AddScatter(PointCloud& c, int count, double edge, std::uint64_t seed,
+                       const Eigen::Vector3f& corner) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, edge);
   for (int i = 0; i < count; ++i)
@@ -47,7 +48,8 @@ inline void AddSphere(PointCloud& c, int count, double radius, const Eigen::Vect
     const double z = 1.0 - 2.0 * (i + 0.5) / count;
     const double r = std::sqrt(1.0 - z * z);
     const double a = golden * i;
-    c.points.push_back(center + (radius * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z)).cast<float>());
+    c.points.push_back(center +
+                       (radius * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z)).cast<float>());
   }
 }
 

@@ -31,7 +31,8 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldRowsReachesRecall09) {
   const std::string train = Simulate(dir, 1), test = Simulate(dir, 2), kSimulatorMap = WriteSimulatorMap(dir);
   const std::string model = (dir / "m.model").string(), out = (dir / "out.pcd").string();
   const CliRun t = RunFacet("classify train " + train + " --labels-field class --label-map " + kSimulatorMap +
-                            " --scale multi --radii 0.1,0.2,0.4 --max-points 3000 --max-samples 2000 -o " + model + " --json");
+                            " --scale multi --radii 0.1,0.2,0.4 --max-points 3000 --max-samples 2000 -o " +
+                            model + " --json");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto tj = nlohmann::json::parse(t.out);
   EXPECT_GT(tj["samples"]["surface"].get<int>(), 1000);
@@ -39,8 +40,8 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldRowsReachesRecall09) {
   const CliRun a = RunFacet("classify apply " + test + " --model " + model + " -o " + out + " --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_GT(nlohmann::json::parse(a.out)["scale_status"]["invalid_point"].get<int>(), 0);  // no-return rays
-  const CliRun e = RunFacet("eval classification --pred " + out + " --gt " + test + " --gt-field class --label-map " +
-                            kSimulatorMap + " --json");
+  const CliRun e = RunFacet("eval classification --pred " + out + " --gt " + test +
+                            " --gt-field class --label-map " + kSimulatorMap + " --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const auto ej = nlohmann::json::parse(e.out);
   EXPECT_GE(ej["classes"]["surface"]["recall"].get<double>(), 0.9) << ej.dump();
@@ -49,22 +50,25 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldRowsReachesRecall09) {
 
   // Bad input: unreadable / mismatched models, missing fields, bad options.
   std::ofstream(dir / "junk.model") << "ply\n";
-  const CliRun junk = RunFacet("classify apply " + test + " --model " + (dir / "junk.model").string() + " -o " + out);
+  const CliRun junk =
+      RunFacet("classify apply " + test + " --model " + (dir / "junk.model").string() + " -o " + out);
   EXPECT_EQ(junk.exit_code, 2);
   EXPECT_NE(junk.err.find("junk.model:1: expected 'facet-classify-model'"), std::string::npos) << junk.err;
   std::ofstream(dir / "v9.model") << "facet-classify-model 9\n";
-  const CliRun v9 = RunFacet("classify apply " + test + " --model " + (dir / "v9.model").string() + " -o " + out);
+  const CliRun v9 =
+      RunFacet("classify apply " + test + " --model " + (dir / "v9.model").string() + " -o " + out);
   EXPECT_EQ(v9.exit_code, 2);
   EXPECT_NE(v9.err.find("version 9 is not supported"), std::string::npos) << v9.err;
   EXPECT_EQ(RunFacet("classify apply " + test + " --model /nonexistent.model -o " + out).exit_code, 2);
   const CliRun field = RunFacet("classify train " + train + " --labels-field nope -o " + model);
   EXPECT_EQ(field.exit_code, 2);
   EXPECT_NE(field.err.find("no integer field 'nope'"), std::string::npos) << field.err;
-  EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --scale huge -o " + model).exit_code, 2);
+  EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --scale huge -o " + model).exit_code,
+            2);
   EXPECT_EQ(RunFacet("eval classification --pred " + out + " --pred-field nope --gt " + test).exit_code, 2);
   std::ofstream(dir / "bad-map.txt") << "1 trees\n";
-  const CliRun map = RunFacet("eval classification --pred " + out + " --gt " + test + " --gt-field class --label-map " +
-                              (dir / "bad-map.txt").string());
+  const CliRun map = RunFacet("eval classification --pred " + out + " --gt " + test +
+                              " --gt-field class --label-map " + (dir / "bad-map.txt").string());
   EXPECT_EQ(map.exit_code, 2);
   EXPECT_NE(map.err.find("bad-map.txt:1: unknown class 'trees'"), std::string::npos) << map.err;
 }

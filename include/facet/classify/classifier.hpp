@@ -29,7 +29,8 @@ struct FeatureSpec {
   ScaleMethod method = ScaleMethod::kAdaptive;
   ScaleSelectionConfig selection;  ///< kAdaptive
   FixedScaleConfig fixed;          ///< kFixed: fixed.radius_m; kMultiScale: k_min, max_neighbors
-  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};  ///< [m] kMultiScale, kAdaptiveGrid (0.1–2 m)
+  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4,
+                                       0.8, 1.4, 2.0};  ///< [m] kMultiScale, kAdaptiveGrid (0.1–2 m)
   FeatureNormalization normalization = FeatureNormalization::kSum;
 };
 /// Throws std::invalid_argument naming the field.
@@ -40,7 +41,8 @@ std::size_t ClassifierCount(const FeatureSpec& spec);
 /// The scale of every query under `spec`: one result per classifier, and for kAdaptiveGrid the
 /// adaptive scale first (so ClassifierCount + 1 results).
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
-                                                const std::vector<std::size_t>& queries, const FeatureSpec& spec);
+                                                const std::vector<std::size_t>& queries,
+                                                const FeatureSpec& spec);
 
 struct ClassModel {
   std::uint32_t class_id = 0;  ///< 1 vegetation, 2 surface, 3 linear
@@ -65,8 +67,8 @@ struct ClassifierModel {
 struct TrainConfig {
   FeatureSpec spec;
   EmConfig em;
-  std::size_t max_queries_per_cloud = 5000;   ///< [points], >= 1: labelled points sampled per class and cloud
-  std::size_t max_samples_per_class = 4000;   ///< [points], >= 1: EM samples per class
+  std::size_t max_queries_per_cloud = 5000;  ///< [points], >= 1: labelled points sampled per class and cloud
+  std::size_t max_samples_per_class = 4000;  ///< [points], >= 1: EM samples per class
   bool uniform_priors = false;  ///< true: P(C_i) = 1/3; false: class frequencies of all labelled points
   std::uint64_t seed = 1;       ///< sampling seed
 };
@@ -81,8 +83,8 @@ struct LabelledCloud {
 
 struct TrainResult {
   ClassifierModel model;
-  std::size_t samples[4] = {0, 0, 0, 0};  ///< labelled points used per class id (index 0 unused)
-  std::size_t degenerate = 0;             ///< sampled points without features (skipped)
+  std::size_t samples[4] = {0, 0, 0, 0};       ///< labelled points used per class id (index 0 unused)
+  std::size_t degenerate = 0;                  ///< sampled points without features (skipped)
   std::vector<std::uint32_t> missing_classes;  ///< classes without enough samples (not in the model)
 };
 
@@ -98,9 +100,9 @@ struct PointClass {
 PointClass ClassifyFeature(const ScaleClassifier& classifier, const Eigen::Vector3d& feature);
 
 struct ClassificationResult {
-  std::vector<std::uint32_t> classes;   ///< per query: class id, 0 = unclassified (degenerate)
-  std::vector<float> confidence;        ///< per query
-  std::vector<PointScale> scales;       ///< per query: the (first) scale with status and normal
+  std::vector<std::uint32_t> classes;    ///< per query: class id, 0 = unclassified (degenerate)
+  std::vector<float> confidence;         ///< per query
+  std::vector<PointScale> scales;        ///< per query: the (first) scale with status and normal
   std::size_t counts[4] = {0, 0, 0, 0};  ///< queries per class id (index 0 = unclassified)
 };
 

@@ -8,8 +8,8 @@ namespace facet::classify {
 
 struct ClassScores {
   std::uint32_t class_id = 0;
-  std::uint64_t truth = 0;       ///< points of this class in the ground truth (evaluated ones)
-  std::uint64_t predicted = 0;   ///< points predicted as this class (among evaluated ones)
+  std::uint64_t truth = 0;      ///< points of this class in the ground truth (evaluated ones)
+  std::uint64_t predicted = 0;  ///< points predicted as this class (among evaluated ones)
   std::uint64_t correct = 0;
   std::optional<double> precision;  ///< correct / predicted; empty when nothing was predicted
   std::optional<double> recall;     ///< correct / truth; empty when the class is absent

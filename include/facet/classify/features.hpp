@@ -23,9 +23,9 @@ FeatureNormalization ParseFeatureNormalization(const std::string& text);
 Eigen::Vector3d SaliencyFeatures(const Eigen::Vector3d& eigenvalues, FeatureNormalization normalization);
 
 struct FixedScaleConfig {
-  double radius_m = 0.4;              ///< [m], > 0: support radius (seed 002 §4.4: 40 cm)
+  double radius_m = 0.4;               ///< [m], > 0: support radius (seed 002 §4.4: 40 cm)
   std::uint32_t max_neighbors = 3000;  ///< [points], >= k_min: the nearest this many within the radius
-  std::uint32_t k_min = 6;            ///< [points], >= 3: fewer valid points is kTooFewNeighbors
+  std::uint32_t k_min = 6;             ///< [points], >= 3: fewer valid points is kTooFewNeighbors
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const FixedScaleConfig& config);
@@ -33,6 +33,7 @@ void Validate(const FixedScaleConfig& config);
 /// The neighbourhood of radius_m at every query; same statuses as SelectScales (kConverged for a
 /// usable neighbourhood), normals towards the sensor origin.
 ScaleSelectionResult FixedRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
-                                       const std::vector<std::size_t>& queries, const FixedScaleConfig& config);
+                                       const std::vector<std::size_t>& queries,
+                                       const FixedScaleConfig& config);
 
 }  // namespace facet::classify

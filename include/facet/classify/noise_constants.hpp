@@ -14,10 +14,10 @@
 namespace facet::classify {
 
 struct NoiseConstantsConfig {
-  ScaleSelectionConfig selection;   ///< k0, epsilon, k_threshold, k_min, noise, assumed_range_m
+  ScaleSelectionConfig selection;         ///< k0, epsilon, k_threshold, k_min, noise, assumed_range_m
   std::uint32_t ransac_iterations = 500;  ///< [-], >= 1
-  double inlier_tolerance = 0.15;   ///< [-], > 0: |r_fit − r_i| <= tolerance · r_i is an inlier
-  std::uint64_t seed = 1;           ///< RANSAC sampling seed
+  double inlier_tolerance = 0.15;         ///< [-], > 0: |r_fit − r_i| <= tolerance · r_i is an inlier
+  std::uint64_t seed = 1;                 ///< RANSAC sampling seed
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const NoiseConstantsConfig& config);
@@ -45,6 +45,7 @@ struct NoiseConstantsResult {
   NoiseConstants least_squares;  ///< pseudo-inverse solution over every row
   NoiseConstants ransac;         ///< best 2-row sample by inlier count, refitted on its inliers
 };
-NoiseConstantsResult FitNoiseConstants(const NoiseConstantsSystem& system, const NoiseConstantsConfig& config);
+NoiseConstantsResult FitNoiseConstants(const NoiseConstantsSystem& system,
+                                       const NoiseConstantsConfig& config);
 
 }  // namespace facet::classify

@@ -25,14 +25,14 @@
 namespace facet::classify {
 
 struct ScaleSelectionConfig {
-  double d1 = 1.0;                ///< [-], > 0: constant of the noise term of eq. 18
-  double d2 = 4.0;                ///< [-], >= 0: constant of the σn² term of eq. 18
-  std::uint32_t k0 = 15;          ///< [points], in [k_min, k_threshold]: initial neighbourhood size
-  double epsilon = 0.1;           ///< [-], in (0, 1): probability bound ε of eq. 18
+  double d1 = 1.0;                  ///< [-], > 0: constant of the noise term of eq. 18
+  double d2 = 4.0;                  ///< [-], >= 0: constant of the σn² term of eq. 18
+  std::uint32_t k0 = 15;            ///< [points], in [k_min, k_threshold]: initial neighbourhood size
+  double epsilon = 0.1;             ///< [-], in (0, 1): probability bound ε of eq. 18
   std::uint32_t k_threshold = 300;  ///< [points], >= k_min: largest neighbourhood
-  std::uint32_t max_count = 10;   ///< [iterations], >= 1 (seed 002: 10, 20 for sparse aerial data)
-  double gamma = 0.5;             ///< [-], in (0, 1]: weight of the new k in eq. 20 (1 = undamped)
-  std::uint32_t k_min = 6;        ///< [points], >= 3: smallest neighbourhood (ours, not the paper's)
+  std::uint32_t max_count = 10;     ///< [iterations], >= 1 (seed 002: 10, 20 for sparse aerial data)
+  double gamma = 0.5;               ///< [-], in (0, 1]: weight of the new k in eq. 20 (1 = undamped)
+  std::uint32_t k_min = 6;          ///< [points], >= 3: smallest neighbourhood (ours, not the paper's)
   /// [m], >= 0: range used for σn when > 0; when 0, the range is the distance from the cloud's
   /// sensor origin (sensor_pose), which only means something for clouds in the sensor's frame.
   double assumed_range_m = 0.0;
@@ -42,12 +42,12 @@ struct ScaleSelectionConfig {
 void Validate(const ScaleSelectionConfig& config);
 
 enum class ScaleStatus : std::uint8_t {
-  kConverged = 0,      ///< k stopped changing
-  kMaxIterations = 1,  ///< stopped after max_count iterations; the last k is used
-  kCollinear = 2,      ///< neighbours on a line: eigenvalues valid, normal NaN
+  kConverged = 0,        ///< k stopped changing
+  kMaxIterations = 1,    ///< stopped after max_count iterations; the last k is used
+  kCollinear = 2,        ///< neighbours on a line: eigenvalues valid, normal NaN
   kTooFewNeighbors = 3,  ///< fewer than k_min valid points around (including itself)
-  kDuplicates = 4,     ///< every neighbour at the query's position
-  kInvalidPoint = 5,   ///< the query point has a NaN coordinate
+  kDuplicates = 4,       ///< every neighbour at the query's position
+  kInvalidPoint = 5,     ///< the query point has a NaN coordinate
 };
 std::string ToString(ScaleStatus status);
 /// True when the eigenvalues (and so the features) are defined.
@@ -56,8 +56,8 @@ inline bool HasEigenvalues(ScaleStatus s) { return s <= ScaleStatus::kCollinear;
 /// The chosen scale at one point.
 struct PointScale {
   ScaleStatus status = ScaleStatus::kInvalidPoint;
-  std::uint32_t k = 0;        ///< [points] neighbourhood size at the chosen scale
-  float radius_m = 0.0f;      ///< [m] distance to the k-th neighbour
+  std::uint32_t k = 0;    ///< [points] neighbourhood size at the chosen scale
+  float radius_m = 0.0f;  ///< [m] distance to the k-th neighbour
   std::uint32_t iterations = 0;
   Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< ascending λ1 ≤ λ2 ≤ λ3 [m²]

@@ -25,7 +25,8 @@ T ParseToken(std::string_view token, const std::string& file, std::size_t line, 
   T value{};
   const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
   if (ec != std::errc() || end != token.data() + token.size())
-    throw FormatError::AtLine(file, line, std::string(what) + " is not a valid number: '" + std::string(token) + "'");
+    throw FormatError::AtLine(file, line,
+                              std::string(what) + " is not a valid number: '" + std::string(token) + "'");
   return value;
 }
 
