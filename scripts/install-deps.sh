@@ -12,6 +12,7 @@ packages=(
   libmeshoptimizer-dev
   chromium
   libceres-dev libnlopt-cxx-dev swi-prolog-nox
+  libopencv-dev
 )
 # The report viewer is bundled with node and npm at build time (three.js and esbuild from the npm
 # registry, pinned by web/package-lock.json). Debian's nodejs + npm unless a node is already on PATH.

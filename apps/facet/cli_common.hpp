@@ -59,6 +59,7 @@ pipeline::RunResult RunWithProgress(const std::filesystem::path& input, const pi
                                     const std::filesystem::path& output_dir, bool quiet);
 void RegisterLabel(CLI::App& app, Action& action);
 void RegisterRefine(CLI::App& app, Action& action);
+void RegisterClassify(CLI::App& app, Action& action);
 
 /// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
 inline void RequireInputFile(const std::string& path) {

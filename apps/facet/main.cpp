@@ -25,6 +25,7 @@ int Run(int argc, char** argv) {
   RegisterDemo(app, action);
   RegisterLabel(app, action);
   RegisterRefine(app, action);
+  RegisterClassify(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
