@@ -95,4 +95,17 @@ target_compile_definitions(facet_bench_registration PRIVATE FACET_SHARED_DATA_DI
 facet_warnings(facet_bench_registration)
 facet_bench_with_peers(facet_bench_registration PCL OPEN3D SOURCES registration/registration_bench.cpp)
 
-# Semantic labels (seed 003 §3) against SWI-Prolog on the exported program, and the refinement (§4). add_executable(facet_bench_semantic semantic/semantic_bench.cpp) target_include_directories(facet_bench_semantic PRIVATE ${PROJECT_SOURCE_DIR}/tests) target_link_libraries(facet_bench_semantic PRIVATE facet::semantic facet::segmentation facet::sensor facet::io facet_bench_report) facet_warnings(facet_bench_semantic Scale selection + features 002) PCL's NormalEstimation at a fixed k (classify/). add_executable(facet_bench_classify classify/classify_bench.cpp) target_link_libraries(facet_bench_classify facet::classify target_compile_definitions(facet_bench_classify FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}") facet_warnings(facet_bench_classify) facet_bench_with_peers(facet_bench_classify PCL SOURCES classify/classify_bench.cpp)
+# Semantic labels (seed 003 §3) against SWI-Prolog on the exported program, and the refinement (§4).
+add_executable(facet_bench_semantic semantic/semantic_bench.cpp)
+target_include_directories(facet_bench_semantic PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(facet_bench_semantic PRIVATE facet::semantic facet::segmentation facet::sensor facet::io
+                                                   facet_bench_report)
+facet_warnings(facet_bench_semantic)
+
+
+# Scale selection + features (seed 002) against PCL's NormalEstimation at a fixed k (classify/).
+add_executable(facet_bench_classify classify/classify_bench.cpp)
+target_link_libraries(facet_bench_classify PRIVATE facet::classify facet::io facet_bench_report)
+target_compile_definitions(facet_bench_classify PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_classify)
+facet_bench_with_peers(facet_bench_classify PCL SOURCES classify/classify_bench.cpp)
