@@ -85,6 +85,8 @@ RunResult RunPipeline(const std::filesystem::path& input, const RunConfig& confi
   } else {
     plan.push_back({"planes", {"input"}, detail::RunPlaneStage});
   }
+  if (config.classification.enabled)
+    plan.push_back({"classification", {ctx.sequence ? "map" : "input"}, detail::RunClassificationStage});
   plan.push_back({"evaluation", {"planes"}, detail::RunEvaluationStage});
   if (config.polygons.enabled) plan.push_back({"polygons", {"planes"}, detail::RunPolygonStage});
   if (config.labels.enabled) {

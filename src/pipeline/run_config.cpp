@@ -187,6 +187,12 @@ void VisitRun(V&& v, C& c) {
   VisitPolygons(v.Child("polygons"), c.polygons);
   VisitLabels(v.Child("labels"), c.labels);
   {
+    auto k = v.Child("classification");
+    k.Field("enabled", c.classification.enabled);
+    k.Field("model", c.classification.model);
+    k.Finish();
+  }
+  {
     auto e = v.Child("evaluation");
     e.Field("truth_field", c.evaluation.truth_field);
     e.Field("tolerance", c.evaluation.tolerance);
@@ -263,6 +269,8 @@ void Validate(const RunConfig& config) {
   Require(config.evaluation.tolerance > 0.5 && config.evaluation.tolerance <= 1.0, "evaluation.tolerance",
           "in (0.5, 1]");
   Require(!config.evaluation.truth_field.empty(), "evaluation.truth_field", "a field name");
+  Require(!config.classification.enabled || !config.classification.model.empty(), "classification.model",
+          "a model file (facet classify train) when classification.enabled");
   Require(config.sequence.map_voxel_m > 0.0, "sequence.map_voxel_m", "> 0");
   Require(config.sequence.max_frames >= 2, "sequence.max_frames", ">= 2");
   Require(config.report.max_viewer_points >= 1000, "report.max_viewer_points", ">= 1000");

@@ -66,6 +66,7 @@ struct RunContext {
   std::optional<semantic::LabellingResult> labelling;
   std::vector<std::size_t> plane_labels;  ///< label id per plane (knowledge->WildcardId() when unlabelled)
   std::optional<semantic::RefineResult> refinement;
+  std::optional<std::vector<std::uint32_t>> classes;  ///< per point of `cloud` (classification stage)
   std::vector<PairRegistration> registrations;
   std::vector<Pose3> frame_poses;  ///< sequence: T_first_i of every frame
   std::vector<Trajectory> trajectories;
@@ -81,6 +82,7 @@ void RunEvaluationStage(RunContext& ctx, StageReport& report);
 void RunPolygonStage(RunContext& ctx, StageReport& report);
 void RunLabelStage(RunContext& ctx, StageReport& report);
 void RunRefinementStage(RunContext& ctx, StageReport& report);
+void RunClassificationStage(RunContext& ctx, StageReport& report);
 /// report.html from the context and the stage reports so far.
 void RunReportStage(RunContext& ctx, const std::vector<StageReport>& stages, StageReport& report);
 

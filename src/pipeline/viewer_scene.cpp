@@ -4,6 +4,7 @@
 #include <cstring>
 #include <map>
 
+#include "facet/classify/label_map.hpp"
 #include "facet/io/label_image.hpp"
 
 namespace facet::pipeline::detail {
@@ -117,6 +118,22 @@ nlohmann::json BuildViewerScene(const RunContext& ctx, std::size_t max_points) {
     for (std::uint32_t k = 1; k <= ctx.plane_labels.size(); ++k) plane_label[std::to_string(k)] = label_of_plane(k);
     scene["plane_label"] = plane_label;
     modes.push_back("label");
+  }
+  if (ctx.classes) {
+    std::vector<std::uint32_t> cls;
+    std::map<std::uint32_t, std::size_t> counts;
+    for (std::size_t i : shown) {
+      cls.push_back((*ctx.classes)[i]);
+      ++counts[cls.back()];
+    }
+    static const char* kColours[] = {"#9a9a9a", "#3cb44b", "#4363d8", "#f58231"};  // none, vegetation, surface, linear
+    nlohmann::json entries = nlohmann::json::array();
+    for (const auto& [id, count] : counts)
+      entries.push_back({{"id", id}, {"name", id == 0 ? std::string("unclassified") : classify::ClassName(id)},
+                         {"colour", kColours[std::min<std::uint32_t>(id, 3)]}, {"count", count}});
+    fields["class"] = Base64(Bytes(cls));
+    legend["class"] = entries;
+    modes.push_back("class");
   }
   if (ctx.truth) {
     std::vector<std::uint32_t> truth;

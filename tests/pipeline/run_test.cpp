@@ -172,3 +172,26 @@ TEST(RunPipeline, BadPathsAreErrorsNotCrashes) {
 
 }  // namespace
 }  // namespace facet::pipeline
+
+namespace facet::pipeline {
+namespace {
+
+TEST(RunPipeline, AMissingClassifierModelFailsOnlyThatStage) {
+  const auto scratch = facet::testing::ScratchDir();
+  const auto data = SimulateRoom(scratch / "data", 1);
+  RunConfig c;
+  c.classification.enabled = true;
+  c.classification.model = (scratch / "absent.model").string();
+  const RunResult r = RunPipeline(data / "frame_0.pcd", c, scratch / "out");
+  EXPECT_FALSE(r.ok());
+  ASSERT_NE(r.Find("classification"), nullptr);
+  EXPECT_EQ(r.Find("classification")->status, StageStatus::kFailed);
+  EXPECT_NE(r.Find("classification")->message.find("absent.model"), std::string::npos) << r.Find("classification")->message;
+  EXPECT_EQ(r.Find("planes")->status, StageStatus::kOk);  // does not need the classes
+  EXPECT_EQ(r.Find("polygons")->status, StageStatus::kOk);
+  c.classification.model.clear();
+  EXPECT_THROW(RunPipeline(data / "frame_0.pcd", c, scratch / "out2"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::pipeline

@@ -31,6 +31,13 @@ struct LabelStageConfig {
   semantic::RefineConfig refinement;   ///< its relations and wildcard come from the above
 };
 
+/// Per-point terrain classes (seed 002) with a model from `facet classify train`; off by default
+/// (it needs a model trained on data like the input's).
+struct ClassificationStageConfig {
+  bool enabled = false;
+  std::string model;  ///< the model file; required when enabled
+};
+
 struct EvaluationStageConfig {
   /// The per-point ground-truth field (simulator frames carry "plane_id"); the stage runs when
   /// the input has it.
@@ -54,6 +61,7 @@ struct RunConfig {
   PlaneStageConfig planes;
   PolygonStageConfig polygons;
   LabelStageConfig labels;
+  ClassificationStageConfig classification;
   EvaluationStageConfig evaluation;
   SequenceStageConfig sequence;
   ReportStageConfig report;
