@@ -1,0 +1,67 @@
+#pragma once
+/// \file Range-image filters of seed 004 §3.4 on organized ToF clouds (points in the sensor frame,
+/// cloud.intensity = amplitude). Each filter invalidates pixels in place (sets them to NaN) and
+/// reports how many it removed; pixels are never moved except by the median filter, which slides
+/// a point along its own ray to the median range of its window.
+///
+/// Data-dependent problems are statuses, not exceptions: an unorganized cloud cannot be filtered
+/// by the window filters (kNotOrganized, cloud unchanged), a cloud without amplitude cannot be
+/// amplitude-filtered (kNoAmplitude). Bad configurations throw std::invalid_argument (Validate).
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "facet/core/point_cloud.hpp"
+
+namespace facet::filter {
+
+enum class FilterStatus : std::uint8_t { kOk, kNotOrganized, kNoAmplitude, kEmpty };
+const char* ToString(FilterStatus status);
+
+struct FilterResult {
+  FilterStatus status = FilterStatus::kOk;
+  std::size_t removed = 0;  ///< valid pixels made invalid
+  std::size_t changed = 0;  ///< valid pixels moved (median filter only)
+};
+
+/// Drops pixels of unusually low amplitude (weak return, noisy phase) or high amplitude
+/// (saturation, specular or multipath light).
+struct AmplitudeFilterConfig {
+  double min_amplitude = 50.0;     ///< [counts], >= 0: pixels below are dropped
+  double max_amplitude = 60000.0;  ///< [counts], > min_amplitude: pixels above are dropped
+};
+void Validate(const AmplitudeFilterConfig& config);
+FilterResult FilterAmplitude(PointCloud& cloud, const AmplitudeFilterConfig& config = {});
+
+/// Median of the radial range over a square window; the pixel keeps its ray. Pixels with fewer
+/// than min_valid_fraction of their window valid are dropped (isolated returns); invalid pixels
+/// stay invalid (holes are not filled).
+struct MedianFilterConfig {
+  std::uint32_t window = 3;           ///< [px], 3 or 5
+  double min_valid_fraction = 0.5;    ///< [-], (0, 1]
+};
+void Validate(const MedianFilterConfig& config);
+FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config = {});
+
+/// Keeps min_range_m <= range <= max_range_m (seed 004: only objects nearer than 1 m matter for
+/// obstacle recognition). Works on organized and unorganized clouds.
+struct RangeGateConfig {
+  double min_range_m = 0.0;  ///< [m], >= 0
+  double max_range_m = 1.0;  ///< [m], > min_range_m
+};
+void Validate(const RangeGateConfig& config);
+FilterResult GateRange(PointCloud& cloud, const RangeGateConfig& config = {});
+
+/// Mixed pixels (a pixel straddling a depth edge reads a range between foreground and
+/// background): a pixel whose two opposite neighbours (left and right, or above and below) are
+/// both valid and both differ from it by more than max(jump_m, jump_relative · range) is dropped,
+/// and so is a pixel whose every valid 4-neighbour is that far (a lone return off the edge).
+/// True edge pixels keep the neighbour on their own surface and survive.
+struct DepthEdgeConfig {
+  double jump_m = 0.05;          ///< [m], > 0
+  double jump_relative = 0.03;   ///< [-], >= 0, fraction of the pixel's range
+};
+void Validate(const DepthEdgeConfig& config);
+FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config = {});
+
+}  // namespace facet::filter

@@ -1,0 +1,1 @@
+facet_add_module(filter DEPS facet::core)

@@ -1,0 +1,112 @@
+// Window filters on organized range images: the median of the range and mixed-pixel removal.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "facet/filter/range_filters.hpp"
+
+namespace facet::filter {
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::vector<float> Ranges(const PointCloud& cloud) {
+  std::vector<float> r(cloud.size(), kNaN);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.IsValid(i)) r[i] = cloud.points[i].norm();
+  return r;
+}
+}  // namespace
+
+void Validate(const MedianFilterConfig& c) {
+  if (c.window != 3 && c.window != 5)
+    throw std::invalid_argument("MedianFilterConfig.window = " + std::to_string(c.window) + " must be 3 or 5");
+  if (!(c.min_valid_fraction > 0 && c.min_valid_fraction <= 1))
+    throw std::invalid_argument("MedianFilterConfig.min_valid_fraction = " + std::to_string(c.min_valid_fraction) +
+                                " must be in (0, 1]");
+}
+
+void Validate(const DepthEdgeConfig& c) {
+  if (!(c.jump_m > 0) || !std::isfinite(c.jump_m))
+    throw std::invalid_argument("DepthEdgeConfig.jump_m = " + std::to_string(c.jump_m) + " must be > 0");
+  if (!(c.jump_relative >= 0) || !std::isfinite(c.jump_relative))
+    throw std::invalid_argument("DepthEdgeConfig.jump_relative = " + std::to_string(c.jump_relative) +
+                                " must be >= 0");
+}
+
+FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
+  Validate(config);
+  FilterResult result;
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = Ranges(cloud);
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  const int half = static_cast<int>(config.window / 2);
+  const auto need = static_cast<std::size_t>(std::ceil(config.min_valid_fraction * config.window * config.window));
+  std::array<float, 25> window{};
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (std::isnan(range[i])) continue;
+      std::size_t n = 0;
+      for (int dv = -half; dv <= half; ++dv) {
+        const int vv = v + dv;
+        if (vv < 0 || vv >= h) continue;
+        for (int du = -half; du <= half; ++du) {
+          const int uu = u + du;
+          if (uu < 0 || uu >= w) continue;
+          const float r = range[static_cast<std::size_t>(vv) * w + uu];
+          if (!std::isnan(r)) window[n++] = r;
+        }
+      }
+      if (n < need) {
+        cloud.points[i] = Eigen::Vector3f::Constant(kNaN);
+        ++result.removed;
+        continue;
+      }
+      std::nth_element(window.begin(), window.begin() + n / 2, window.begin() + n);
+      const float median = window[n / 2];
+      if (median != range[i]) {
+        cloud.points[i] *= median / range[i];
+        ++result.changed;
+      }
+    }
+  }
+  return result;
+}
+
+FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config) {
+  Validate(config);
+  FilterResult result;
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = Ranges(cloud);
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  auto at = [&](int u, int v) {
+    return u < 0 || v < 0 || u >= w || v >= h ? kNaN : range[static_cast<std::size_t>(v) * w + u];
+  };
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const float r = at(u, v);
+      if (std::isnan(r)) continue;
+      const double limit = std::max(config.jump_m, config.jump_relative * r);
+      // far: a valid neighbour beyond the limit; near: a valid neighbour within it.
+      auto far = [&](float n) { return !std::isnan(n) && std::abs(n - r) > limit; };
+      auto near = [&](float n) { return !std::isnan(n) && std::abs(n - r) <= limit; };
+      const float left = at(u - 1, v), right = at(u + 1, v), up = at(u, v - 1), down = at(u, v + 1);
+      const bool between = (far(left) && far(right)) || (far(up) && far(down));
+      const bool lone = !near(left) && !near(right) && !near(up) && !near(down) &&
+                        (far(left) || far(right) || far(up) || far(down));
+      if (between || lone) {
+        cloud.points[static_cast<std::size_t>(v) * w + u] = Eigen::Vector3f::Constant(kNaN);
+        ++result.removed;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace facet::filter

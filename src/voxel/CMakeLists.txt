@@ -1,0 +1,1 @@
+facet_add_module(voxel DEPS facet::core)
