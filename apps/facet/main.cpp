@@ -21,6 +21,8 @@ int Run(int argc, char** argv) {
   RegisterModel(app, action);
   RegisterMesh(app, action);
   RegisterRegister(app, action);
+  RegisterField(app, action);
+  RegisterTof(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

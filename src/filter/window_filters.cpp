@@ -24,9 +24,11 @@ std::vector<float> Ranges(const PointCloud& cloud) {
 void Validate(const MedianFilterConfig& c) {
   if (c.window != 3 && c.window != 5)
     throw std::invalid_argument("MedianFilterConfig.window = " + std::to_string(c.window) + " must be 3 or 5");
-  if (!(c.min_valid_fraction > 0 && c.min_valid_fraction <= 1))
-    throw std::invalid_argument("MedianFilterConfig.min_valid_fraction = " + std::to_string(c.min_valid_fraction) +
-                                " must be in (0, 1]");
+  if (!(c.max_jump_m > 0) || !std::isfinite(c.max_jump_m))
+    throw std::invalid_argument("MedianFilterConfig.max_jump_m = " + std::to_string(c.max_jump_m) + " must be > 0");
+  if (c.min_support < 1 || c.min_support > c.window * c.window)
+    throw std::invalid_argument("MedianFilterConfig.min_support = " + std::to_string(c.min_support) +
+                                " must be in 1..window²");
 }
 
 void Validate(const DepthEdgeConfig& c) {
@@ -45,7 +47,8 @@ FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
   const std::vector<float> range = Ranges(cloud);
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const int half = static_cast<int>(config.window / 2);
-  const auto need = static_cast<std::size_t>(std::ceil(config.min_valid_fraction * config.window * config.window));
+  const std::size_t need = config.min_support;
+  const auto jump = static_cast<float>(config.max_jump_m);
   std::array<float, 25> window{};
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
@@ -59,7 +62,7 @@ FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
           const int uu = u + du;
           if (uu < 0 || uu >= w) continue;
           const float r = range[static_cast<std::size_t>(vv) * w + uu];
-          if (!std::isnan(r)) window[n++] = r;
+          if (std::abs(r - range[i]) <= jump) window[n++] = r;  // false for NaN
         }
       }
       if (n < need) {

@@ -103,6 +103,7 @@ const char* ToString(ObstacleStatus s) {
     case ObstacleStatus::kNoPoints: return "no_points";
     case ObstacleStatus::kFewPoints: return "few_points";
     case ObstacleStatus::kUntrusted: return "untrusted";
+    case ObstacleStatus::kOneSided: return "one_sided";
   }
   return "unknown";
 }
@@ -117,6 +118,8 @@ void Validate(const ObstacleConfig& c) {
   Require(c.min_cluster_points >= 1, "min_cluster_points", static_cast<double>(c.min_cluster_points), ">= 1");
   Require(c.min_silhouette >= -1 && c.min_silhouette <= 1, "min_silhouette", c.min_silhouette, "in [-1, 1]");
   Require(std::isfinite(c.min_separation_m), "min_separation_m", c.min_separation_m, "finite");
+  Require(c.one_side_fraction > 0.5 && c.one_side_fraction <= 1, "one_side_fraction", c.one_side_fraction,
+          "in (0.5, 1]");
   Require(c.max_iterations >= 1, "max_iterations", c.max_iterations, ">= 1");
   Require(c.silhouette_samples >= 2, "silhouette_samples", static_cast<double>(c.silhouette_samples), ">= 2");
 }
@@ -166,17 +169,29 @@ ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot
     c.max = c.max.cwiseMax(p[i]);
     c.centroid += p[i];
     ++c.points;
+    c.points_inside += InRectangle(p[i], config) ? 1 : 0;
   }
   for (auto& c : d.clusters) {
     if (c.points > 0) c.centroid /= static_cast<double>(c.points);
-    c.cuts_rectangle = c.points > 0 && BoxCutsRectangle(c.min, c.max, config);
+    c.cuts_rectangle = c.points_inside >= config.min_points_inside && BoxCutsRectangle(c.min, c.max, config);
   }
   const bool sizes_ok = std::min(d.clusters[0].points, d.clusters[1].points) >= config.min_cluster_points;
   if (sizes_ok) {
     d.silhouette = Silhouette(p, label, config.silhouette_samples);
     d.separation_m = Separation(p, label, d.clusters);
   }
-  if (!sizes_ok || d.silhouette < config.min_silhouette || d.separation_m < config.min_separation_m) {
+  const bool split_ok = sizes_ok && d.silhouette >= config.min_silhouette && d.separation_m >= config.min_separation_m;
+  const bool opposite = d.clusters[0].centroid.y() > 0 && d.clusters[1].centroid.y() < 0;
+  if (!split_ok || !opposite) {
+    // Not plants left and right: one obstacle when (nearly) every close point lies on one side.
+    std::size_t left = 0;
+    for (const auto& q : p) left += q.y() > 0 ? 1 : 0;
+    const double f_left = static_cast<double>(left) / static_cast<double>(p.size());
+    if (f_left >= config.one_side_fraction || f_left <= 1.0 - config.one_side_fraction) {
+      d.status = ObstacleStatus::kOneSided;
+      d.steering = blocked ? (f_left >= 0.5 ? Steering::kRight : Steering::kLeft) : Steering::kStraight;
+      return d;
+    }
     d.status = ObstacleStatus::kUntrusted;
     d.steering = blocked ? Steering::kStop : Steering::kStraight;
     return d;

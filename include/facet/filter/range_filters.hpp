@@ -33,12 +33,14 @@ struct AmplitudeFilterConfig {
 void Validate(const AmplitudeFilterConfig& config);
 FilterResult FilterAmplitude(PointCloud& cloud, const AmplitudeFilterConfig& config = {});
 
-/// Median of the radial range over a square window; the pixel keeps its ray. Pixels with fewer
-/// than min_valid_fraction of their window valid are dropped (isolated returns); invalid pixels
-/// stay invalid (holes are not filled).
+/// Median of the radial range over a square window, taken over the pixels of the window on the
+/// pixel's own surface (range within max_jump_m of it; a thin branch in front of the ground is
+/// not pulled onto the ground); the pixel keeps its ray. A pixel with fewer than min_support such
+/// pixels (itself included) is dropped as an isolated return. Invalid pixels stay invalid.
 struct MedianFilterConfig {
-  std::uint32_t window = 3;           ///< [px], 3 or 5
-  double min_valid_fraction = 0.5;    ///< [-], (0, 1]
+  std::uint32_t window = 3;        ///< [px], 3 or 5
+  double max_jump_m = 0.1;         ///< [m], > 0
+  std::uint32_t min_support = 3;   ///< [px], 1..window²
 };
 void Validate(const MedianFilterConfig& config);
 FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config = {});

@@ -43,4 +43,8 @@ struct ColumnMaps {
 ColumnMaps ComputeColumnMaps(const std::vector<VoxelKey>& occupied, double voxel_size_m,
                              const ColumnMapConfig& config = {});
 
+/// Columns of voxels already known to be plant (ground truth): top, plant voxels, density over
+/// the column's plant span and volume; no ground (ground_key_z kNoVoxel, height_m NaN).
+ColumnMaps ColumnMapsOfPlants(const std::vector<VoxelKey>& plant_keys, double voxel_size_m);
+
 }  // namespace facet::voxel

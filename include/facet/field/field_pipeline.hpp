@@ -1,0 +1,87 @@
+#pragma once
+/// \file The streaming per-frame pipeline of the field robot (seed 004 fig. 3): decode → filter →
+/// register → voxel update → obstacle decision, with the time of each stage. The voxel space is
+/// the only state kept between frames; Maps() turns it into the canopy products.
+///
+/// Register: the pose of each frame comes from outside (the simulator's poses.txt or an
+/// odometry); the stage transforms the close-range points into the robot's level frame (x along
+/// the camera's heading, z up, origin at the camera) for the obstacle decision.
+#include <cstdint>
+#include <optional>
+
+#include "facet/core/point_cloud.hpp"
+#include "facet/core/pose.hpp"
+#include "facet/filter/filter_stage.hpp"
+#include "facet/sensor/tof.hpp"
+#include "facet/voxel/columns.hpp"
+#include "facet/voxel/morphology.hpp"
+#include "facet/voxel/obstacle.hpp"
+#include "facet/voxel/voxel_grid.hpp"
+
+namespace facet::field {
+
+struct FieldPipelineConfig {
+  sensor::TofDecodeConfig decode;
+  filter::FilterStageConfig filter;           ///< the map branch (no range gate)
+  filter::RangeGateConfig obstacle_gate;      ///< the obstacle branch: only points nearer than 1 m
+  voxel::VoxelGridConfig grid;
+  voxel::ObstacleConfig obstacle;
+  std::uint32_t min_points_per_voxel = 1;     ///< [-], >= 1: sparser voxels are not mapped
+  bool close = true;                          ///< morphological closing of the map (fills gaps)
+  bool open = false;                          ///< morphological opening before it (removes specks)
+  voxel::KernelConfig kernel;                 ///< of the opening and closing
+  voxel::ColumnMapConfig columns;
+};
+void Validate(const FieldPipelineConfig& config);
+
+/// [ms] per stage of one frame.
+struct StageTimes {
+  double decode_ms = 0, filter_ms = 0, register_ms = 0, voxel_ms = 0, obstacle_ms = 0;
+  double Total() const { return decode_ms + filter_ms + register_ms + voxel_ms + obstacle_ms; }
+  StageTimes& operator+=(const StageTimes& o);
+};
+
+enum class FrameStatus : std::uint8_t { kOk, kBadPose, kEmptyFrame, kDecodeFailed };
+const char* ToString(FrameStatus status);
+
+struct FrameReport {
+  FrameStatus status = FrameStatus::kOk;
+  voxel::ObstacleDecision decision;  ///< steering kStop whenever status != kOk
+  filter::FilterStageResult filter;
+  voxel::InsertResult insert;
+  StageTimes times;
+};
+
+/// The robot's level frame at a camera pose: origin at the camera, x = the camera's optical axis
+/// projected on the horizontal plane (world z up), z up. Falls back to the camera's −y when the
+/// camera looks straight down.
+Pose3 LevelFrame(const Pose3& T_world_sensor);
+
+struct FieldMaps {
+  voxel::ColumnMaps columns;
+  std::size_t mapped_voxels = 0;     ///< occupied voxels before morphology
+  std::size_t morphed_voxels = 0;    ///< after it
+  double morphology_ms = 0, columns_ms = 0;
+};
+
+class FieldPipeline {
+ public:
+  explicit FieldPipeline(const FieldPipelineConfig& config = {});
+
+  /// A decoded organized ToF frame (sensor frame, intensity = amplitude) at T_world_sensor.
+  /// The cloud is filtered in place.
+  FrameReport Process(PointCloud& frame, const Pose3& T_world_sensor);
+  /// Four phase images: decoded (eq. 1–4) and back-projected with `camera`, then Process.
+  FrameReport ProcessRaw(const sensor::TofPhaseImages& raw, const CameraIntrinsics& camera,
+                         const Pose3& T_world_sensor);
+
+  const voxel::VoxelGrid& grid() const { return grid_; }
+  /// Morphology and column maps of the voxel space so far.
+  FieldMaps Maps() const;
+
+ private:
+  FieldPipelineConfig config_;
+  voxel::VoxelGrid grid_;
+};
+
+}  // namespace facet::field

@@ -1,0 +1,133 @@
+// The per-frame field pipeline: decode → filter → register → voxel update → obstacle decision.
+#include "facet/field/field_pipeline.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace facet::field {
+namespace {
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point from) { return std::chrono::duration<double, std::milli>(Clock::now() - from).count(); }
+
+FrameReport Stop(FrameStatus status, FrameReport report) {
+  report.status = status;
+  report.decision.steering = voxel::Steering::kStop;  // in doubt, the robot stops
+  return report;
+}
+}  // namespace
+
+StageTimes& StageTimes::operator+=(const StageTimes& o) {
+  decode_ms += o.decode_ms, filter_ms += o.filter_ms, register_ms += o.register_ms;
+  voxel_ms += o.voxel_ms, obstacle_ms += o.obstacle_ms;
+  return *this;
+}
+
+const char* ToString(FrameStatus s) {
+  switch (s) {
+    case FrameStatus::kOk: return "ok";
+    case FrameStatus::kBadPose: return "bad_pose";
+    case FrameStatus::kEmptyFrame: return "empty_frame";
+    case FrameStatus::kDecodeFailed: return "decode_failed";
+  }
+  return "unknown";
+}
+
+void Validate(const FieldPipelineConfig& c) {
+  sensor::Validate(c.decode);
+  filter::Validate(c.filter);
+  filter::Validate(c.obstacle_gate);
+  voxel::Validate(c.grid);
+  voxel::Validate(c.obstacle);
+  voxel::Validate(c.kernel);
+  voxel::Validate(c.columns);
+  if (c.min_points_per_voxel < 1) throw std::invalid_argument("FieldPipelineConfig.min_points_per_voxel = 0 must be >= 1");
+}
+
+Pose3 LevelFrame(const Pose3& T_world_sensor) {
+  const Eigen::Matrix3d R = T_world_sensor.rotation.toRotationMatrix();
+  Eigen::Vector3d forward(R(0, 2), R(1, 2), 0.0);                         // camera z, levelled
+  if (forward.norm() < 1e-6) forward = Eigen::Vector3d(-R(0, 1), -R(1, 1), 0.0);  // looking down: camera −y
+  forward.normalize();
+  Eigen::Matrix3d level;
+  level.col(0) = forward;
+  level.col(1) = Eigen::Vector3d::UnitZ().cross(forward);
+  level.col(2) = Eigen::Vector3d::UnitZ();
+  return Pose3(Eigen::Quaterniond(level), T_world_sensor.translation);
+}
+
+FieldPipeline::FieldPipeline(const FieldPipelineConfig& config) : config_(config), grid_(config.grid) {
+  Validate(config_);
+}
+
+FrameReport FieldPipeline::ProcessRaw(const sensor::TofPhaseImages& raw, const CameraIntrinsics& camera,
+                                      const Pose3& T_world_sensor) {
+  const auto start = Clock::now();
+  const sensor::TofDecodeResult decoded = sensor::DecodeTof(raw, config_.decode);
+  FrameReport report;
+  if (decoded.status == sensor::TofStatus::kSizeMismatch || decoded.width != camera.width ||
+      decoded.height != camera.height) {
+    report.times.decode_ms = Ms(start);
+    return Stop(FrameStatus::kDecodeFailed, report);
+  }
+  PointCloud cloud = sensor::TofToCloud(decoded.distance_m, decoded.amplitude, camera);
+  const double decode_ms = Ms(start);
+  report = Process(cloud, T_world_sensor);
+  report.times.decode_ms = decode_ms;
+  return report;
+}
+
+FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_sensor) {
+  FrameReport report;
+  auto t = Clock::now();
+  if (frame.CountValid() == 0) return Stop(FrameStatus::kEmptyFrame, report);
+  report.filter = filter::RunFilterStage(frame, config_.filter);
+  report.times.filter_ms = Ms(t);
+
+  t = Clock::now();
+  if (!voxel::IsUsablePose(T_world_sensor)) return Stop(FrameStatus::kBadPose, report);
+  // Obstacle branch: the background gate, then the level robot frame.
+  PointCloud near = frame;
+  filter::GateRange(near, config_.obstacle_gate);
+  const Pose3 T_level_sensor = LevelFrame(T_world_sensor).Inverse() * T_world_sensor;
+  const Eigen::Matrix3f R = T_level_sensor.rotation.toRotationMatrix().cast<float>();
+  const Eigen::Vector3f tr = T_level_sensor.translation.cast<float>();
+  std::vector<Eigen::Vector3f> near_level;
+  near_level.reserve(near.size() / 4);
+  for (const Eigen::Vector3f& p : near.points)
+    if (p.allFinite()) near_level.push_back(R * p + tr);
+  report.times.register_ms = Ms(t);
+
+  t = Clock::now();
+  report.insert = grid_.Insert(frame, T_world_sensor);
+  report.times.voxel_ms = Ms(t);
+
+  t = Clock::now();
+  report.decision = voxel::DecideSteering(near_level, config_.obstacle);
+  report.times.obstacle_ms = Ms(t);
+  if (report.filter.output_valid == 0) return Stop(FrameStatus::kEmptyFrame, report);
+  return report;
+}
+
+FieldMaps FieldPipeline::Maps() const {
+  FieldMaps maps;
+  auto t = Clock::now();
+  const std::vector<voxel::VoxelKey> occupied = grid_.Occupied(config_.min_points_per_voxel);
+  maps.mapped_voxels = occupied.size();
+  std::vector<voxel::VoxelKey> morphed = occupied;
+  if (!occupied.empty() && (config_.open || config_.close)) {
+    voxel::BitGrid bits = voxel::BitGrid::FromKeys(occupied, 2 * config_.kernel.radius);
+    if (config_.open) bits = voxel::Open(bits, config_.kernel);
+    if (config_.close) bits = voxel::Close(bits, config_.kernel);
+    morphed = bits.Keys();
+  }
+  maps.morphed_voxels = morphed.size();
+  maps.morphology_ms = Ms(t);
+  t = Clock::now();
+  maps.columns = voxel::ComputeColumnMaps(morphed, grid_.voxel_size_m(), config_.columns);
+  maps.columns_ms = Ms(t);
+  return maps;
+}
+
+}  // namespace facet::field
