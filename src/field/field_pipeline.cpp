@@ -18,6 +18,14 @@ FrameReport Stop(FrameStatus status, FrameReport report) {
 }
 }  // namespace
 
+filter::FilterStageConfig ObstacleFilterDefaults() {
+  filter::FilterStageConfig c;
+  c.range_gate = true;
+  c.depth_edges = false;
+  c.median_config.min_support = 2;
+  return c;
+}
+
 StageTimes& StageTimes::operator+=(const StageTimes& o) {
   decode_ms += o.decode_ms, filter_ms += o.filter_ms, register_ms += o.register_ms;
   voxel_ms += o.voxel_ms, obstacle_ms += o.obstacle_ms;
@@ -37,7 +45,7 @@ const char* ToString(FrameStatus s) {
 void Validate(const FieldPipelineConfig& c) {
   sensor::Validate(c.decode);
   filter::Validate(c.filter);
-  filter::Validate(c.obstacle_gate);
+  filter::Validate(c.obstacle_filter);
   voxel::Validate(c.grid);
   voxel::Validate(c.obstacle);
   voxel::Validate(c.kernel);
@@ -82,14 +90,14 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   FrameReport report;
   auto t = Clock::now();
   if (frame.CountValid() == 0) return Stop(FrameStatus::kEmptyFrame, report);
+  PointCloud near = frame;  // the obstacle branch filters its own copy
+  filter::RunFilterStage(near, config_.obstacle_filter);
   report.filter = filter::RunFilterStage(frame, config_.filter);
   report.times.filter_ms = Ms(t);
 
   t = Clock::now();
   if (!voxel::IsUsablePose(T_world_sensor)) return Stop(FrameStatus::kBadPose, report);
-  // Obstacle branch: the background gate, then the level robot frame.
-  PointCloud near = frame;
-  filter::GateRange(near, config_.obstacle_gate);
+  // The obstacle branch's points in the level robot frame.
   const Pose3 T_level_sensor = LevelFrame(T_world_sensor).Inverse() * T_world_sensor;
   const Eigen::Matrix3f R = T_level_sensor.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f tr = T_level_sensor.translation.cast<float>();

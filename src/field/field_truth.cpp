@@ -24,7 +24,8 @@ FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, co
     const Eigen::Vector3d p = frame.points[i].cast<double>();
     truth.plant_points_world.push_back((T_world_sensor * p).cast<float>());
     const double r = p.norm();
-    if (r < config.obstacle_gate.min_range_m || r > config.obstacle_gate.max_range_m) continue;
+    const filter::RangeGateConfig& gate = config.obstacle_filter.range_gate_config;
+    if (r < gate.min_range_m || r > gate.max_range_m) continue;
     const Eigen::Vector3d q = T_level_sensor * p;
     if (q.x() < ob.ahead_min_m || q.x() > ob.ahead_max_m || std::abs(q.y()) > ob.half_width_m) continue;
     ++truth.plant_points_in_rectangle;

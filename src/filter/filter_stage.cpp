@@ -1,4 +1,4 @@
-// The chained filter stage: amplitude → depth edges → median → range gate.
+// The chained filter stage: range gate → amplitude → depth edges → median.
 #include "facet/filter/filter_stage.hpp"
 
 namespace facet::filter {
@@ -22,10 +22,10 @@ FilterStageResult RunFilterStage(PointCloud& cloud, const FilterStageConfig& con
     removed = step.removed;
     if (step.status != FilterStatus::kOk && r.status == FilterStatus::kOk) r.status = step.status;
   };
+  if (config.range_gate) note(GateRange(cloud, config.range_gate_config), r.removed_range_gate);
   if (config.amplitude) note(FilterAmplitude(cloud, config.amplitude_config), r.removed_amplitude);
   if (config.depth_edges) note(RemoveDepthEdges(cloud, config.depth_edge_config), r.removed_depth_edges);
   if (config.median) note(FilterMedian(cloud, config.median_config), r.removed_median);
-  if (config.range_gate) note(GateRange(cloud, config.range_gate_config), r.removed_range_gate);
   r.output_valid = cloud.CountValid();
   return r;
 }

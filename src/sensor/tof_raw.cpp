@@ -49,7 +49,7 @@ TofPhaseImages SimulateTofRaw(const PointCloud& image, const TofRawConfig& confi
       amplitude = config.amplitude_gain * std::max(0.0f, image.intensity[i]);
     }
     for (int k = 0; k < 4; ++k) {
-      double m = config.offset_counts + amplitude * std::cos(phi + k * 0.5 * std::numbers::pi);
+      double m = config.offset_counts + amplitude + amplitude * std::cos(phi + k * 0.5 * std::numbers::pi);
       if (config.sample_noise_counts > 0) m += config.sample_noise_counts * noise(rng);
       raw.m[k][i] = static_cast<float>(std::clamp(std::round(m), 0.0, config.full_scale_counts));
     }

@@ -20,10 +20,17 @@
 
 namespace facet::field {
 
+/// The obstacle branch's filter defaults (see FieldPipelineConfig::obstacle_filter).
+filter::FilterStageConfig ObstacleFilterDefaults();
+
 struct FieldPipelineConfig {
   sensor::TofDecodeConfig decode;
   filter::FilterStageConfig filter;           ///< the map branch (no range gate)
-  filter::RangeGateConfig obstacle_gate;      ///< the obstacle branch: only points nearer than 1 m
+  /// The obstacle branch, on its own copy of the decoded frame: the background gate (< 1 m),
+  /// amplitude and a median that keeps 2-pixel leaf tips (min_support 2); no depth-edge removal,
+  /// which would eat the thin plant parts that reach into the robot's path (recall over
+  /// precision: a mixed pixel costs a needless stop, a lost leaf a collision).
+  filter::FilterStageConfig obstacle_filter = ObstacleFilterDefaults();
   voxel::VoxelGridConfig grid;
   voxel::ObstacleConfig obstacle;
   std::uint32_t min_points_per_voxel = 1;     ///< [-], >= 1: sparser voxels are not mapped

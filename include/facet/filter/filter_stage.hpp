@@ -1,6 +1,7 @@
 #pragma once
-/// \file The chained range-image filter stage of the field pipeline: amplitude → depth edges →
-/// median → range gate (each can be switched off).
+/// \file The chained range-image filter stage of the field pipeline: range gate → amplitude →
+/// depth edges → median (each can be switched off). The gate runs first: it is per pixel, the
+/// cheapest, and leaves the window filters less to do.
 #include "facet/filter/range_filters.hpp"
 
 namespace facet::filter {
@@ -9,7 +10,7 @@ struct FilterStageConfig {
   bool amplitude = true;     ///< run FilterAmplitude
   bool depth_edges = true;   ///< run RemoveDepthEdges
   bool median = true;        ///< run FilterMedian
-  bool range_gate = false;   ///< run GateRange (the obstacle branch gates its own copy)
+  bool range_gate = false;   ///< run GateRange
   AmplitudeFilterConfig amplitude_config;
   DepthEdgeConfig depth_edge_config;
   MedianFilterConfig median_config;
@@ -24,7 +25,8 @@ struct FilterStageResult {
   std::size_t removed_amplitude = 0, removed_depth_edges = 0, removed_median = 0, removed_range_gate = 0;
 };
 
-/// Runs the enabled filters in order on `cloud` in place. A step that cannot run on this cloud
+/// Runs the enabled filters in order on `cloud` in place (a window filter sees the pixels the
+/// gate removed as invalid). A step that cannot run on this cloud
 /// (no amplitude, not organized) is skipped and its status reported; the others still run.
 FilterStageResult RunFilterStage(PointCloud& cloud, const FilterStageConfig& config = {});
 

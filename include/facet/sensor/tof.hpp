@@ -92,15 +92,17 @@ PointCloud TofToCloud(const std::vector<float>& distance_m, const std::vector<fl
 /// (SimulateRangeCamera with amplitude), quantised to 16-bit counts.
 struct TofRawConfig {
   double modulation_frequency_hz = 20e6;  ///< [Hz], > 0 (CamCube 2.0 and SR-3000 default)
-  double offset_counts = 2000.0;          ///< [counts], >= 0: B, background light and bias
-  double amplitude_gain = 1.0;            ///< [counts per amplitude unit], > 0: A = gain · amplitude
+  double offset_counts = 2000.0;          ///< [counts], >= 0: background light and bias
+  double amplitude_gain = 0.25;           ///< [counts per amplitude unit], > 0: A = gain · amplitude
   double sample_noise_counts = 0.0;       ///< [counts], >= 0: σ of Gaussian noise on each m_k
   double full_scale_counts = 65535.0;     ///< [counts], > 0: samples clip here (saturation)
 };
 void Validate(const TofRawConfig& config);
 
-/// m_k = B + A·cos(φ + (k − 1)·π/2) with φ = 2π·(2D/λ mod 1) from each pixel's radial distance
-/// (distance beyond λ/2 wraps, as on the real sensor); invalid pixels get A = 0 (m_k = B).
+/// m_k = B + A·cos(φ + (k − 1)·π/2) with B = offset_counts + A (the returned light raises the
+/// mean level, so samples are never negative) and φ = 2π·(2D/λ mod 1) from each pixel's radial
+/// distance (distance beyond λ/2 wraps, as on the real sensor); invalid pixels get A = 0.
+/// Samples are rounded and clipped to [0, full_scale_counts]: near bright surfaces saturate.
 /// std::invalid_argument when the cloud is not organized or lacks the amplitude image.
 TofPhaseImages SimulateTofRaw(const PointCloud& range_image, const TofRawConfig& config, std::uint64_t seed);
 

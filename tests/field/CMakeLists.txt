@@ -1,0 +1,1 @@
+facet_add_test_suite(field DEPS facet::field facet::sensor)
