@@ -113,9 +113,9 @@ TEST(DepthEdges, RemovesMixedPixelsButKeepsBothSidesOfTheEdge) {
 }
 
 TEST(FilterStage, ChainsTheFiltersAndReportsEachStep) {
-  PointCloud c = Wall(0.9, 0.005);
+  PointCloud c = Wall(0.5, 0.005);
   c.intensity[0] = 1;
-  c.points[c.Index(10, 10)] *= 2.0f;  // spike
+  c.points[c.Index(10, 10)] *= 1.8f;  // a spike at 0.9 m, inside the gate
   FilterStageConfig config;
   config.range_gate = true;
   const FilterStageResult r = RunFilterStage(c, config);
