@@ -94,3 +94,14 @@ target_link_libraries(facet_bench_registration PRIVATE facet::registration facet
 target_compile_definitions(facet_bench_registration PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_registration)
 facet_bench_with_peers(facet_bench_registration PCL OPEN3D SOURCES registration/registration_bench.cpp)
+
+# Field robot (seed 004): per-frame pipeline, 3D morphology, voxel insertion against OctoMap.
+find_package(octomap QUIET)
+add_executable(facet_bench_field field/field_bench.cpp)
+target_link_libraries(facet_bench_field PRIVATE facet::field facet::sensor facet_bench_report)
+facet_warnings(facet_bench_field)
+if(octomap_FOUND)
+  target_include_directories(facet_bench_field SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_field PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(facet_bench_field PRIVATE FACET_BENCH_WITH_OCTOMAP=1)
+endif()

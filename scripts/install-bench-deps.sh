@@ -3,7 +3,7 @@
 # optional benchmarks need them; the library, the CLI and the tests never do. Idempotent, as root.
 set -euo pipefail
 bash "$(dirname "$0")/install-deps.sh"
-packages=(libpcl-dev libopencv-dev libopencv-contrib-dev libopen3d-dev)
+packages=(libpcl-dev libopencv-dev libopencv-contrib-dev libopen3d-dev liboctomap-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -90,7 +90,11 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   FrameReport report;
   auto t = Clock::now();
   if (frame.CountValid() == 0) return Stop(FrameStatus::kEmptyFrame, report);
-  PointCloud near = frame;  // the obstacle branch filters its own copy
+  PointCloud near;  // the obstacle branch filters its own copy of the points and amplitudes
+  near.points = frame.points;
+  near.intensity = frame.intensity;
+  near.width = frame.width;
+  near.height = frame.height;
   filter::RunFilterStage(near, config_.obstacle_filter);
   report.filter = filter::RunFilterStage(frame, config_.filter);
   report.times.filter_ms = Ms(t);

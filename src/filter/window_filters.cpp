@@ -19,6 +19,29 @@ std::vector<float> Ranges(const PointCloud& cloud) {
     if (cloud.IsValid(i)) r[i] = cloud.points[i].norm();
   return r;
 }
+// Median of n <= 9 values by the 19-comparator median-of-9 network (Paeth), branch-free: the
+// missing values are padded alternately with +inf and −inf, which keeps the median for odd n and
+// gives the upper median for even n.
+float MedianOfUpTo9(float* p, std::size_t n) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (std::size_t k = n; k < 9; ++k) p[k] = (k - n) % 2 == 0 ? kInf : -kInf;
+  auto sort2 = [p](int a, int b) {
+    const float lo = std::min(p[a], p[b]), hi = std::max(p[a], p[b]);
+    p[a] = lo;
+    p[b] = hi;
+  };
+  sort2(1, 2), sort2(4, 5), sort2(7, 8), sort2(0, 1), sort2(3, 4), sort2(6, 7), sort2(1, 2), sort2(4, 5);
+  sort2(7, 8), sort2(0, 3), sort2(5, 8), sort2(4, 7), sort2(3, 6), sort2(1, 4), sort2(2, 5), sort2(4, 7);
+  sort2(4, 2), sort2(6, 4), sort2(4, 2);
+  return p[4];
+}
+
+float MedianBySorting(float* p, std::size_t n) {
+  for (std::size_t a = 1; a < n; ++a)  // insertion sort, n <= 25
+    for (std::size_t b = a; b > 0 && p[b - 1] > p[b]; --b) std::swap(p[b - 1], p[b]);
+  return p[n / 2];
+}
+
 }  // namespace
 
 void Validate(const MedianFilterConfig& c) {
@@ -55,14 +78,17 @@ FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       if (std::isnan(range[i])) continue;
       std::size_t n = 0;
+      const float centre = range[i];
+      const bool interior = u >= half && v >= half && u + half < w && v + half < h;
       for (int dv = -half; dv <= half; ++dv) {
         const int vv = v + dv;
-        if (vv < 0 || vv >= h) continue;
+        if (!interior && (vv < 0 || vv >= h)) continue;
+        const float* row = range.data() + static_cast<std::ptrdiff_t>(vv) * w;
         for (int du = -half; du <= half; ++du) {
           const int uu = u + du;
-          if (uu < 0 || uu >= w) continue;
-          const float r = range[static_cast<std::size_t>(vv) * w + uu];
-          if (std::abs(r - range[i]) <= jump) window[n++] = r;  // false for NaN
+          if (!interior && (uu < 0 || uu >= w)) continue;
+          const float r = row[uu];
+          if (std::abs(r - centre) <= jump) window[n++] = r;  // false for NaN
         }
       }
       if (n < need) {
@@ -70,8 +96,7 @@ FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
         ++result.removed;
         continue;
       }
-      std::nth_element(window.begin(), window.begin() + n / 2, window.begin() + n);
-      const float median = window[n / 2];
+      const float median = n <= 9 ? MedianOfUpTo9(window.data(), n) : MedianBySorting(window.data(), n);
       if (median != range[i]) {
         cloud.points[i] *= median / range[i];
         ++result.changed;

@@ -38,9 +38,7 @@ Groups GroupOffsets(const KernelConfig& kernel) {
   return groups;
 }
 
-BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
-  Validate(kernel);
-  const Groups groups = GroupOffsets(kernel);
+BitGrid ApplyGroups(const BitGrid& in, const Groups& groups, bool dilate) {
   BitGrid out(in.origin(), in.nx(), in.ny(), in.nz());
   const std::uint32_t words = in.words_per_row();
   const std::uint64_t last = in.LastWordMask();
@@ -72,6 +70,22 @@ BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
     }
   }
   return out;
+}
+
+// Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each (9r ops per
+// voxel instead of (2r + 1)³); exact because no pass moves voxels along another pass's axis.
+BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
+  Validate(kernel);
+  if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26)
+    return ApplyGroups(in, GroupOffsets(kernel), dilate);
+  const int r = static_cast<int>(kernel.radius);
+  Groups along_x, along_y, along_z;
+  for (int d = -r; d <= r; ++d) {
+    along_x[{0, 0}].push_back(d);
+    along_y[{d, 0}].push_back(0);
+    along_z[{0, d}].push_back(0);
+  }
+  return ApplyGroups(ApplyGroups(ApplyGroups(in, along_x, dilate), along_y, dilate), along_z, dilate);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Range-image filters on synthetic organized clouds with known outliers, mixed pixels and noise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -75,6 +76,21 @@ TEST(MedianFilter, RemovesSpikesAndReducesNoiseWithBothWindows) {
   EXPECT_THROW(Validate(bad), std::invalid_argument);
   PointCloud flat = PointCloud::Unorganized(5);
   EXPECT_EQ(FilterMedian(flat).status, FilterStatus::kNotOrganized);
+}
+
+TEST(MedianFilter, EqualsTheSortedMedianOfEachWindow) {
+  // Oracle: every interior pixel of a noisy surface gets the middle of its sorted 3×3 ranges.
+  PointCloud c = Wall(2.0, 0.01, 4);
+  const PointCloud before = c;
+  FilterMedian(c);
+  for (std::uint32_t v = 1; v + 1 < 30; ++v)
+    for (std::uint32_t u = 1; u + 1 < 40; ++u) {
+      std::vector<float> r;
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) r.push_back(before.At(u + du, v + dv).norm());
+      std::sort(r.begin(), r.end());
+      ASSERT_NEAR(c.At(u, v).norm(), r[4], 1e-5) << u << "," << v;
+    }
 }
 
 TEST(MedianFilter, KeepsAThinBarInFrontOfTheBackground) {
