@@ -141,8 +141,7 @@ CommandOutput RunField(const FieldOptions& o) {
   std::ostringstream summary;
   summary << "field: " << frames.size() << " frames, canopy volume " << maps.columns.canopy_volume_m3 << " m³";
   if (truth) {
-    const voxel::ColumnMaps truth_maps =
-        voxel::ColumnMapsOfPlants(truth_grid.Occupied(config.min_points_per_voxel), o.voxel_m);
+    const voxel::ColumnMaps truth_maps = field::TruthCanopy(truth_grid, config);
     const field::HeightComparison h = field::CompareHeights(maps.columns, truth_maps);
     out.json["canopy_volume_truth_m3"] = truth_maps.canopy_volume_m3;
     out.json["decision_accuracy"] = static_cast<double>(correct) / n;

@@ -122,18 +122,21 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   return report;
 }
 
+std::vector<voxel::VoxelKey> ApplyMapMorphology(const std::vector<voxel::VoxelKey>& keys,
+                                                const FieldPipelineConfig& config) {
+  if (keys.empty() || (!config.open && !config.close)) return keys;
+  voxel::BitGrid bits = voxel::BitGrid::FromKeys(keys, 2 * config.kernel.radius);
+  if (config.open) bits = voxel::Open(bits, config.kernel);
+  if (config.close) bits = voxel::Close(bits, config.kernel);
+  return bits.Keys();
+}
+
 FieldMaps FieldPipeline::Maps() const {
   FieldMaps maps;
   auto t = Clock::now();
   const std::vector<voxel::VoxelKey> occupied = grid_.Occupied(config_.min_points_per_voxel);
   maps.mapped_voxels = occupied.size();
-  std::vector<voxel::VoxelKey> morphed = occupied;
-  if (!occupied.empty() && (config_.open || config_.close)) {
-    voxel::BitGrid bits = voxel::BitGrid::FromKeys(occupied, 2 * config_.kernel.radius);
-    if (config_.open) bits = voxel::Open(bits, config_.kernel);
-    if (config_.close) bits = voxel::Close(bits, config_.kernel);
-    morphed = bits.Keys();
-  }
+  const std::vector<voxel::VoxelKey> morphed = ApplyMapMorphology(occupied, config_);
   maps.morphed_voxels = morphed.size();
   maps.morphology_ms = Ms(t);
   t = Clock::now();

@@ -35,6 +35,11 @@ FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, co
   return truth;
 }
 
+voxel::ColumnMaps TruthCanopy(const voxel::VoxelGrid& plant_grid, const FieldPipelineConfig& config) {
+  return voxel::ColumnMapsOfPlants(ApplyMapMorphology(plant_grid.Occupied(config.min_points_per_voxel), config),
+                                   plant_grid.voxel_size_m());
+}
+
 HeightComparison CompareHeights(const voxel::ColumnMaps& measured, const voxel::ColumnMaps& truth) {
   HeightComparison h;
   std::map<std::pair<std::int32_t, std::int32_t>, std::int32_t> top;

@@ -58,7 +58,7 @@ TEST(FieldPipeline, MeetsTheQualityTargetsOnSimulatedFieldRowsThroughTheRawPath)
   EXPECT_GT(saw_obstacle, 5u);  // the drive does bring plants into the rectangle
   EXPECT_EQ(unsafe, 0u);
   const FieldMaps maps = pipeline.Maps();
-  const voxel::ColumnMaps truth = voxel::ColumnMapsOfPlants(truth_grid.Occupied(), config.grid.voxel_size_m);
+  const voxel::ColumnMaps truth = TruthCanopy(truth_grid, config);
   ASSERT_GT(truth.canopy_volume_m3, 0.1);
   EXPECT_NEAR(maps.columns.canopy_volume_m3 / truth.canopy_volume_m3, 1.0, 0.10);
   const HeightComparison h = CompareHeights(maps.columns, truth);

@@ -1,1 +1,1 @@
-facet_add_test_suite(filter DEPS facet::filter facet::io)
+facet_add_test_suite(filter DEPS facet::filter facet::field facet::io)

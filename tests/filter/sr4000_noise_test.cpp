@@ -5,8 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
+#include "facet/field/map_output.hpp"
 #include "facet/filter/range_filters.hpp"
+#include "facet/io/atomic_file.hpp"
 #include "facet/io/text_formats.hpp"
 #include "support/test_data.hpp"
 
@@ -20,6 +24,23 @@ struct TemporalNoise {
   double mean_std_m = 0;    ///< mean over the pixels: dominated by the worst pixels
   std::size_t pixels = 0;
 };
+
+// Per-pixel σ image (NaN where a frame is invalid), for the pictures of docs/field.md.
+std::vector<float> SigmaImage(const std::vector<PointCloud>& frames) {
+  std::vector<float> sigma(frames[0].size(), NAN);
+  for (std::size_t i = 0; i < sigma.size(); ++i) {
+    double s = 0, s2 = 0;
+    bool all = true;
+    for (const PointCloud& f : frames) {
+      if (!(all = all && f.IsValid(i))) break;
+      const double r = f.points[i].norm();
+      s += r, s2 += r * r;
+    }
+    const double n = static_cast<double>(frames.size());
+    if (all) sigma[i] = static_cast<float>(std::sqrt(std::max(0.0, (s2 - s * s / n) / (n - 1))));
+  }
+  return sigma;
+}
 
 TemporalNoise Measure(const std::vector<PointCloud>& frames, const std::vector<PointCloud>& other) {
   std::vector<double> stds;
@@ -83,6 +104,20 @@ TEST(Sr4000TemporalNoise, MedianAndAmplitudeFiltersReduceIt) {
       FilterAmplitude(f);
       FilterMedian(f);
     });
+    // FACET_FIELD_PICTURES=DIR: σ images (0 .. 5 cm, rows flipped so the image is upright).
+    if (const char* dir = std::getenv("FACET_FIELD_PICTURES"); dir != nullptr && position == std::string("Y1")) {
+      std::vector<PointCloud> both = raw;
+      for (PointCloud& f : both) FilterAmplitude(f), FilterMedian(f);
+      for (const auto& [name, frames] : {std::pair{"raw", &raw}, std::pair{"filtered", &both}}) {
+        const std::vector<float> sigma = SigmaImage(*frames);
+        std::vector<float> flipped(sigma.size());
+        const std::uint32_t w = raw[0].width, h = raw[0].height;
+        for (std::uint32_t v = 0; v < h; ++v)
+          std::copy_n(sigma.begin() + std::ptrdiff_t{v} * w, w, flipped.begin() + std::ptrdiff_t{h - 1 - v} * w);
+        io::WriteFileAtomically(std::filesystem::path(dir) / (std::string("sr4000_sigma_") + name + ".png"),
+                                io::EncodePngRgb(field::HeatMap(flipped, w, h, 0.05, 2)));
+      }
+    }
   }
   if (positions == 0) GTEST_SKIP() << "no SR4000 position with two frames or more";
 }

@@ -71,6 +71,10 @@ struct FieldMaps {
   double morphology_ms = 0, columns_ms = 0;
 };
 
+/// The map's morphology of `config` (opening, then closing, with config.kernel) on voxel keys.
+std::vector<voxel::VoxelKey> ApplyMapMorphology(const std::vector<voxel::VoxelKey>& keys,
+                                                const FieldPipelineConfig& config);
+
 class FieldPipeline {
  public:
   explicit FieldPipeline(const FieldPipelineConfig& config = {});

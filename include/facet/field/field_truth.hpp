@@ -29,6 +29,11 @@ struct FrameTruth {
 /// unusable pose.
 FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, const FieldPipelineConfig& config);
 
+/// The true canopy: the voxels of the plant returns of every frame (min_points_per_voxel), with
+/// the map's own morphology (canopy volume is defined on the closed voxel set, for the truth as
+/// for the measurement), as plant columns.
+voxel::ColumnMaps TruthCanopy(const voxel::VoxelGrid& plant_grid, const FieldPipelineConfig& config);
+
 /// Height-map agreement of two column maps over the columns where both have a plant top.
 struct HeightComparison {
   std::size_t columns = 0;           ///< compared columns
