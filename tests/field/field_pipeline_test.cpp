@@ -17,24 +17,21 @@ struct Drive {
   std::vector<Pose3> poses;  // T_world_sensor
 };
 
-// 30 frames, 10 cm apart, along the default field-rows path (seed 3, not the CLI's default 1).
-const Drive& SimulatedDrive() {
-  static const Drive drive = [] {
-    Drive d;
-    const sensor::FieldRowsConfig scene_config;
-    const sensor::RayCaster caster(sensor::MakeFieldRows(scene_config));
-    for (const Pose3& body : sensor::FieldRowsPath(scene_config, 30)) {
-      d.poses.push_back(sensor::CameraPose(body));
-      d.frames.push_back(sensor::SimulateRangeCamera(caster, sensor::CamCube2Camera(), d.poses.back(),
-                                                     sensor::FrameSeed(3, d.frames.size())));
-    }
-    return d;
-  }();
-  return drive;
+// `frames` frames, 10 cm apart, along the default field-rows path (noise seed 3, not the CLI's 1).
+Drive SimulatedDrive(std::size_t frames) {
+  Drive d;
+  const sensor::FieldRowsConfig scene_config;
+  const sensor::RayCaster caster(sensor::MakeFieldRows(scene_config));
+  for (const Pose3& body : sensor::FieldRowsPath(scene_config, frames)) {
+    d.poses.push_back(sensor::CameraPose(body));
+    d.frames.push_back(sensor::SimulateRangeCamera(caster, sensor::CamCube2Camera(), d.poses.back(),
+                                                   sensor::FrameSeed(3, d.frames.size())));
+  }
+  return d;
 }
 
 TEST(FieldPipeline, MeetsTheQualityTargetsOnSimulatedFieldRowsThroughTheRawPath) {
-  const Drive& drive = SimulatedDrive();
+  const Drive drive = SimulatedDrive(30);
   const FieldPipelineConfig config;
   FieldPipeline pipeline(config);
   voxel::VoxelGrid truth_grid(config.grid);
@@ -68,7 +65,7 @@ TEST(FieldPipeline, MeetsTheQualityTargetsOnSimulatedFieldRowsThroughTheRawPath)
 }
 
 TEST(FieldPipeline, BadPosesEmptyFramesAndBadRawFramesStopTheRobot) {
-  const Drive& drive = SimulatedDrive();
+  const Drive drive = SimulatedDrive(6);
   FieldPipeline pipeline;
   PointCloud frame = drive.frames[5];
   Pose3 nan_pose = drive.poses[5];
