@@ -138,6 +138,7 @@ CommandOutput RunField(const FieldOptions& o) {
   out.json["voxel_m"] = o.voxel_m;
   out.json["voxels"] = {{"mapped", maps.mapped_voxels}, {"after_morphology", maps.morphed_voxels},
                         {"plant", maps.columns.plant_voxel_count}};
+  out.json["morphology_skipped"] = maps.morphology_skipped;
   std::ostringstream summary;
   summary << "field: " << frames.size() << " frames, canopy volume " << maps.columns.canopy_volume_m3 << " m³";
   if (truth) {

@@ -123,9 +123,16 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
 }
 
 std::vector<voxel::VoxelKey> ApplyMapMorphology(const std::vector<voxel::VoxelKey>& keys,
-                                                const FieldPipelineConfig& config) {
+                                                const FieldPipelineConfig& config, bool* skipped) {
+  if (skipped != nullptr) *skipped = false;
   if (keys.empty() || (!config.open && !config.close)) return keys;
-  voxel::BitGrid bits = voxel::BitGrid::FromKeys(keys, 2 * config.kernel.radius);
+  voxel::BitGrid bits;
+  try {
+    bits = voxel::BitGrid::FromKeys(keys, 2 * config.kernel.radius);
+  } catch (const std::invalid_argument&) {  // the map's box is too large for a dense pass
+    if (skipped != nullptr) *skipped = true;
+    return keys;
+  }
   if (config.open) bits = voxel::Open(bits, config.kernel);
   if (config.close) bits = voxel::Close(bits, config.kernel);
   return bits.Keys();
@@ -136,7 +143,7 @@ FieldMaps FieldPipeline::Maps() const {
   auto t = Clock::now();
   const std::vector<voxel::VoxelKey> occupied = grid_.Occupied(config_.min_points_per_voxel);
   maps.mapped_voxels = occupied.size();
-  const std::vector<voxel::VoxelKey> morphed = ApplyMapMorphology(occupied, config_);
+  const std::vector<voxel::VoxelKey> morphed = ApplyMapMorphology(occupied, config_, &maps.morphology_skipped);
   maps.morphed_voxels = morphed.size();
   maps.morphology_ms = Ms(t);
   t = Clock::now();

@@ -12,9 +12,9 @@ namespace facet::voxel {
 BitGrid::BitGrid(const VoxelKey& origin, std::uint32_t nx, std::uint32_t ny, std::uint32_t nz)
     : origin_(origin), nx_(nx), ny_(ny), nz_(nz), words_((nx + 63) / 64) {
   if (nx == 0 || ny == 0 || nz == 0 ||
-      static_cast<double>(nx) * ny * nz > static_cast<double>(std::uint64_t{1} << 34))
+      static_cast<double>(nx) * ny * nz > static_cast<double>(kMaxVoxels))
     throw std::invalid_argument("BitGrid: size " + std::to_string(nx) + "x" + std::to_string(ny) + "x" +
-                                std::to_string(nz) + " must be non-empty and at most 2^34 voxels");
+                                std::to_string(nz) + " must be non-empty and at most 2^31 voxels");
   bits_.assign(static_cast<std::size_t>(words_) * ny * nz, 0);
 }
 

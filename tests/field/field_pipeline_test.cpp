@@ -90,6 +90,12 @@ TEST(FieldPipeline, BadPosesEmptyFramesAndBadRawFramesStopTheRobot) {
   EXPECT_EQ(blind.status, FrameStatus::kEmptyFrame);
   EXPECT_EQ(blind.decision.steering, voxel::Steering::kStop);
   EXPECT_TRUE(pipeline.Maps().columns.plant_keys.empty());
+  // Two points kilometres apart: no dense morphology box, the map is kept as it is.
+  FieldPipelineConfig config;
+  bool skipped = false;
+  const std::vector<voxel::VoxelKey> far{{0, 0, 0}, {40000, 40000, 10}};
+  EXPECT_EQ(ApplyMapMorphology(far, config, &skipped), far);
+  EXPECT_TRUE(skipped);
 }
 
 TEST(FieldPipeline, LevelFrameLooksAlongTheHeadingWithZUp) {

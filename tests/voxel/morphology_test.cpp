@@ -88,7 +88,7 @@ TEST(BitGrid, KeysRoundTripAndBadSizesThrow) {
   EXPECT_EQ(BitGrid::FromKeys(keys, 1).Keys(), keys);
   EXPECT_EQ(BitGrid::FromKeys({}, 1).Count(), 0u);
   EXPECT_THROW(BitGrid({0, 0, 0}, 0, 1, 1), std::invalid_argument);
-  EXPECT_THROW(BitGrid({0, 0, 0}, 1u << 20, 1u << 20, 1u << 20), std::invalid_argument);
+  EXPECT_THROW(BitGrid({0, 0, 0}, 1u << 11, 1u << 10, 1u << 11), std::invalid_argument);  // 2^32 voxels
 }
 
 }  // namespace

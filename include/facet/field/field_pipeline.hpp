@@ -68,12 +68,15 @@ struct FieldMaps {
   voxel::ColumnMaps columns;
   std::size_t mapped_voxels = 0;     ///< occupied voxels before morphology
   std::size_t morphed_voxels = 0;    ///< after it
+  bool morphology_skipped = false;   ///< the map's box was too large for the dense morphology
   double morphology_ms = 0, columns_ms = 0;
 };
 
 /// The map's morphology of `config` (opening, then closing, with config.kernel) on voxel keys.
+/// When the keys' bounding box exceeds BitGrid::kMaxVoxels (a stray point kilometres away) the
+/// keys are returned unchanged and *skipped (if given) is set.
 std::vector<voxel::VoxelKey> ApplyMapMorphology(const std::vector<voxel::VoxelKey>& keys,
-                                                const FieldPipelineConfig& config);
+                                                const FieldPipelineConfig& config, bool* skipped = nullptr);
 
 class FieldPipeline {
  public:

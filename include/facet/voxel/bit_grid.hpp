@@ -12,8 +12,10 @@ namespace facet::voxel {
 class BitGrid {
  public:
   BitGrid() = default;
+  static constexpr std::uint64_t kMaxVoxels = std::uint64_t{1} << 31;  ///< 256 MiB of bits
+
   /// An empty box of nx × ny × nz voxels whose local (0, 0, 0) is global key `origin`.
-  /// std::invalid_argument when a size is 0 or the box exceeds 2^34 voxels.
+  /// std::invalid_argument when a size is 0 or the box exceeds kMaxVoxels.
   BitGrid(const VoxelKey& origin, std::uint32_t nx, std::uint32_t ny, std::uint32_t nz);
   /// The bounding box of `keys` grown by `margin` voxels on every side, with those keys set.
   static BitGrid FromKeys(const std::vector<VoxelKey>& keys, std::uint32_t margin);
