@@ -44,7 +44,8 @@ std::vector<Pose3> ReadPoses(const std::filesystem::path& path) {
         throw UsageError(path.string() + ":" + std::to_string(number) + ": '" + token + "' is not a number");
     }
     if (n != 8 || s >> token)
-      throw UsageError(path.string() + ":" + std::to_string(number) + ": expected 8 numbers (t tx ty tz qx qy qz qw)");
+      throw UsageError(path.string() + ":" + std::to_string(number) +
+                       ": expected 8 numbers (t tx ty tz qx qy qz qw)");
     Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (q.coeffs().allFinite() && q.norm() > 0.5) q.normalize();
     Pose3 pose;
@@ -83,7 +84,8 @@ CommandOutput RunField(const FieldOptions& o) {
                      std::to_string(frames.size()) + " frames");
   const std::filesystem::path out_dir(o.output_dir);
   std::filesystem::create_directories(out_dir, ec);
-  if (!std::filesystem::is_directory(out_dir, ec)) throw IoError(o.output_dir + ": cannot create the output folder");
+  if (!std::filesystem::is_directory(out_dir, ec))
+    throw IoError(o.output_dir + ": cannot create the output folder");
 
   field::FieldPipeline pipeline(config);
   voxel::VoxelGrid truth_grid(config.grid);
@@ -92,7 +94,8 @@ CommandOutput RunField(const FieldOptions& o) {
   std::array<std::size_t, 4> counts{};
   field::StageTimes total;
   std::ostringstream csv;
-  csv << "frame,status,steering,obstacle_status,silhouette,separation_m,points_in_rectangle,truth_steering,truth_points_in_rectangle\n";
+  csv << "frame,status,steering,obstacle_status,silhouette,separation_m,points_in_rectangle,truth_steering,"
+         "truth_points_in_rectangle\n";
   Progress progress("field");
   for (std::size_t i = 0; i < frames.size(); ++i) {
     PointCloud frame = io::ReadPcd(frames[i]);
@@ -107,11 +110,13 @@ CommandOutput RunField(const FieldOptions& o) {
     if (has_truth) {
       truth_grid.InsertWorld(t.plant_points_world);
       correct += s == t.steering ? 1 : 0;
-      unsafe_straight += s == voxel::Steering::kStraight && t.plant_points_in_rectangle >= field::kSolidObstaclePixels;
+      unsafe_straight +=
+          s == voxel::Steering::kStraight && t.plant_points_in_rectangle >= field::kSolidObstaclePixels;
     }
     csv << i << ',' << field::ToString(r.status) << ',' << voxel::ToString(s) << ','
-        << voxel::ToString(r.decision.status) << ',' << r.decision.silhouette << ',' << r.decision.separation_m << ','
-        << r.decision.points_in_rectangle << ',' << (has_truth ? voxel::ToString(t.steering) : "") << ',';
+        << voxel::ToString(r.decision.status) << ',' << r.decision.silhouette << ','
+        << r.decision.separation_m << ',' << r.decision.points_in_rectangle << ','
+        << (has_truth ? voxel::ToString(t.steering) : "") << ',';
     if (has_truth) csv << t.plant_points_in_rectangle;
     csv << '\n';
     progress.Update(i + 1, frames.size());
@@ -131,24 +136,30 @@ CommandOutput RunField(const FieldOptions& o) {
                 {"straight", counts[static_cast<int>(voxel::Steering::kStraight)]},
                 {"stop", counts[static_cast<int>(voxel::Steering::kStop)]}}},
               {"time_ms_per_frame", total.Total() / n}};
-  out.json["stage_ms_per_frame"] = {{"decode", total.decode_ms / n},     {"filter", total.filter_ms / n},
-                                    {"register", total.register_ms / n}, {"voxel", total.voxel_ms / n},
+  out.json["stage_ms_per_frame"] = {{"decode", total.decode_ms / n},
+                                    {"filter", total.filter_ms / n},
+                                    {"register", total.register_ms / n},
+                                    {"voxel", total.voxel_ms / n},
                                     {"obstacle", total.obstacle_ms / n}};
   out.json["maps_ms"] = {{"morphology", maps.morphology_ms}, {"columns", maps.columns_ms}};
   out.json["voxel_m"] = o.voxel_m;
-  out.json["voxels"] = {{"mapped", maps.mapped_voxels}, {"after_morphology", maps.morphed_voxels},
+  out.json["voxels"] = {{"mapped", maps.mapped_voxels},
+                        {"after_morphology", maps.morphed_voxels},
                         {"plant", maps.columns.plant_voxel_count}};
   out.json["morphology_skipped"] = maps.morphology_skipped;
   std::ostringstream summary;
-  summary << "field: " << frames.size() << " frames, canopy volume " << maps.columns.canopy_volume_m3 << " m³";
+  summary << "field: " << frames.size() << " frames, canopy volume " << maps.columns.canopy_volume_m3
+          << " m³";
   if (truth) {
     const voxel::ColumnMaps truth_maps = field::TruthCanopy(truth_grid, config);
     const field::HeightComparison h = field::CompareHeights(maps.columns, truth_maps);
     out.json["canopy_volume_truth_m3"] = truth_maps.canopy_volume_m3;
     out.json["decision_accuracy"] = static_cast<double>(correct) / n;
     out.json["unsafe_straight"] = unsafe_straight;
-    out.json["height_error_voxels"] = {{"mean", h.mean_abs_error_voxels}, {"p90", h.p90_abs_error_voxels},
-                                       {"columns", h.columns}, {"missed_fraction", h.missed_fraction}};
+    out.json["height_error_voxels"] = {{"mean", h.mean_abs_error_voxels},
+                                       {"p90", h.p90_abs_error_voxels},
+                                       {"columns", h.columns},
+                                       {"missed_fraction", h.missed_fraction}};
     summary << " (truth " << truth_maps.canopy_volume_m3 << " m³), decisions right on "
             << 100.0 * static_cast<double>(correct) / n << " %";
   }
@@ -169,7 +180,8 @@ void RegisterField(CLI::App& app, Action& action) {
   sub->add_option("DIR", o->dir, "folder with frame_*.pcd and poses.txt (as written by facet simulate)")
       ->required();
   sub->add_option("--voxel", o->voxel_m, "voxel edge [m] (default " + Number(o->voxel_m) + ")");
-  sub->add_option("-o,--output", o->output_dir, "output folder: maps, columns.csv, decisions.csv")->required();
+  sub->add_option("-o,--output", o->output_dir, "output folder: maps, columns.csv, decisions.csv")
+      ->required();
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunField(*o); }; });
 }

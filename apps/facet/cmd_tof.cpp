@@ -28,11 +28,12 @@ CameraIntrinsics CameraForSize(std::uint32_t width, std::uint32_t height) {
     const CameraIntrinsics k = sensor::IntrinsicsOf(camera);
     if (k.width == width && k.height == height) return k;
   }
-  throw UsageError("tof decode: no camera preset for " + std::to_string(width) + "x" + std::to_string(height) +
-                   " phase images (known: 204x204 CamCube 2.0, 176x144 SR-3000)");
+  throw UsageError("tof decode: no camera preset for " + std::to_string(width) + "x" +
+                   std::to_string(height) + " phase images (known: 204x204 CamCube 2.0, 176x144 SR-3000)");
 }
 
-sensor::TofPhaseImages ReadPhases(const std::vector<std::string>& files, std::size_t first, double frequency_hz) {
+sensor::TofPhaseImages ReadPhases(const std::vector<std::string>& files, std::size_t first,
+                                  double frequency_hz) {
   sensor::TofPhaseImages raw;
   raw.modulation_frequency_hz = frequency_hz;
   for (std::size_t k = 0; k < 4; ++k) {
@@ -53,8 +54,12 @@ sensor::TofPhaseImages ReadPhases(const std::vector<std::string>& files, std::si
 }
 
 nlohmann::json Describe(const sensor::TofDecodeResult& d, double frequency_hz) {
-  return {{"frequency_hz", frequency_hz}, {"wavelength_m", d.wavelength_m}, {"ambiguity_m", d.ambiguity_m},
-          {"valid", d.valid},             {"saturated", d.saturated},       {"low_amplitude", d.low_amplitude},
+  return {{"frequency_hz", frequency_hz},
+          {"wavelength_m", d.wavelength_m},
+          {"ambiguity_m", d.ambiguity_m},
+          {"valid", d.valid},
+          {"saturated", d.saturated},
+          {"low_amplitude", d.low_amplitude},
           {"status", sensor::ToString(d.status)}};
 }
 
@@ -64,12 +69,15 @@ CommandOutput RunTofDecode(const TofOptions& o) {
   if (f.empty()) f.push_back(kDefaultFrequencyHz);
   if (o.raw.size() != 4 * f.size())
     throw UsageError("tof decode: " + std::to_string(o.raw.size()) + " phase images for " +
-                     std::to_string(f.size()) + " frequency(ies): give 4 per frequency (m1 m2 m3 m4), 1 or 2 frequencies");
+                     std::to_string(f.size()) +
+                     " frequency(ies): give 4 per frequency (m1 m2 m3 m4), 1 or 2 frequencies");
   if (f.size() > 2) throw UsageError("tof decode: at most two --frequency values");
   for (double hz : f)
-    if (!(hz >= 1e5 && hz <= 1e9)) throw UsageError("tof decode: --frequency " + Number(hz) + " is out of range 1e5..1e9 Hz");
+    if (!(hz >= 1e5 && hz <= 1e9))
+      throw UsageError("tof decode: --frequency " + Number(hz) + " is out of range 1e5..1e9 Hz");
   std::vector<sensor::TofDecodeResult> decoded;
-  for (std::size_t i = 0; i < f.size(); ++i) decoded.push_back(sensor::DecodeTof(ReadPhases(o.raw, 4 * i, f[i])));
+  for (std::size_t i = 0; i < f.size(); ++i)
+    decoded.push_back(sensor::DecodeTof(ReadPhases(o.raw, 4 * i, f[i])));
   if (decoded.size() == 2 && (decoded[0].width != decoded[1].width || decoded[0].height != decoded[1].height))
     throw UsageError("tof decode: the two frequencies' phase images differ in size");
   const CameraIntrinsics camera = CameraForSize(decoded[0].width, decoded[0].height);
@@ -94,8 +102,9 @@ CommandOutput RunTofDecode(const TofOptions& o) {
   out.json["unambiguous_range_m"] = range_m;
   out.json["output"] = o.output;
   out.json["time_ms"] = MillisecondsSince(start);
-  out.summary = "decoded " + std::to_string(camera.width) + "x" + std::to_string(camera.height) + " ToF frame: " +
-                std::to_string(valid) + " valid pixels, unambiguous range " + Number(range_m) + " m -> " + o.output;
+  out.summary = "decoded " + std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                " ToF frame: " + std::to_string(valid) + " valid pixels, unambiguous range " +
+                Number(range_m) + " m -> " + o.output;
   return out;
 }
 
@@ -104,11 +113,14 @@ CommandOutput RunTofDecode(const TofOptions& o) {
 void RegisterTof(CLI::App& app, Action& action) {
   CLI::App* tof = app.add_subcommand("tof", "time-of-flight raw data (seed 004 eq. 1-4)");
   tof->require_subcommand(1);
-  CLI::App* sub = tof->add_subcommand("decode", "four phase images -> intensity, amplitude, phase, distance -> PCD");
+  CLI::App* sub =
+      tof->add_subcommand("decode", "four phase images -> intensity, amplitude, phase, distance -> PCD");
   auto o = std::make_shared<TofOptions>();
-  sub->add_option("RAW", o->raw, "16-bit PNG/TIFF phase images m1 m2 m3 m4 (8 for two frequencies)")->required();
-  sub->add_option("--frequency", o->frequencies_hz,
-                  "modulation frequency [Hz] (default " + Number(kDefaultFrequencyHz) + "); give twice to unwrap")
+  sub->add_option("RAW", o->raw, "16-bit PNG/TIFF phase images m1 m2 m3 m4 (8 for two frequencies)")
+      ->required();
+  sub->add_option(
+         "--frequency", o->frequencies_hz,
+         "modulation frequency [Hz] (default " + Number(kDefaultFrequencyHz) + "); give twice to unwrap")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   sub->add_option("-o,--output", o->output, "output PCD (organized, intensity = amplitude)")->required();

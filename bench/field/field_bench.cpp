@@ -7,8 +7,8 @@
 //
 //   facet_bench_field [--out DIR] [--rounds N]
 #include <algorithm>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -93,15 +93,20 @@ int Run(int argc, char** argv) {
       const double ms = Ms(t);
       if (round == 0) continue;  // warm-up
       total.push_back(ms);
-      decode.push_back(r.times.decode_ms), filt.push_back(r.times.filter_ms), reg.push_back(r.times.register_ms);
+      decode.push_back(r.times.decode_ms), filt.push_back(r.times.filter_ms),
+          reg.push_back(r.times.register_ms);
       vox.push_back(r.times.voxel_ms), obst.push_back(r.times.obstacle_ms);
     }
   }
   md << "## Per-frame pipeline, 204×204 CamCube 2.0, simulated field rows (20 frames × " << options.rounds
      << " rounds, medians)\n\n| stage | ms |\n|---|---|\n";
   const std::vector<std::pair<const char*, const std::vector<double>*>> stages{
-      {"decode (eq. 1–4 + back-projection)", &decode}, {"filter (map + obstacle branches)", &filt},
-      {"register (level frame)", &reg}, {"voxel update", &vox}, {"obstacle decision", &obst}, {"total (thread CPU time)", &total}};
+      {"decode (eq. 1–4 + back-projection)", &decode},
+      {"filter (map + obstacle branches)", &filt},
+      {"register (level frame)", &reg},
+      {"voxel update", &vox},
+      {"obstacle decision", &obst},
+      {"total (thread CPU time)", &total}};
   for (const auto& [name, v] : stages) {
     md << "| " << name << " | " << Median(*v) << " |\n";
     json["pipeline_ms"][name] = Median(*v);
@@ -109,12 +114,14 @@ int Run(int argc, char** argv) {
 
   // 2. Morphology on 256³.
   const voxel::BitGrid grid = MorphologyGrid();
-  md << "\n## Morphology on a 256³ grid (" << grid.Count() << " voxels set)\n\n| kernel | operation | ms |\n|---|---|---|\n";
+  md << "\n## Morphology on a 256³ grid (" << grid.Count()
+     << " voxels set)\n\n| kernel | operation | ms |\n|---|---|---|\n";
   for (const voxel::KernelConfig k : {voxel::KernelConfig{voxel::KernelShape::kNeighbourhood6, 1},
                                       voxel::KernelConfig{voxel::KernelShape::kNeighbourhood26, 1},
                                       voxel::KernelConfig{voxel::KernelShape::kSphere, 2}}) {
     const std::vector<std::pair<const char*, std::function<voxel::BitGrid()>>> ops{
-        {"dilate", [&] { return voxel::Dilate(grid, k); }}, {"erode", [&] { return voxel::Erode(grid, k); }},
+        {"dilate", [&] { return voxel::Dilate(grid, k); }},
+        {"erode", [&] { return voxel::Erode(grid, k); }},
         {"close", [&] { return voxel::Close(grid, k); }}};
     for (const auto& [name, op] : ops) {
       std::vector<double> times;
@@ -124,8 +131,8 @@ int Run(int argc, char** argv) {
         count += op().Count();
         if (round > 0) times.push_back(Ms(t));
       }
-      md << "| " << voxel::ToString(k.shape) << (k.shape == voxel::KernelShape::kSphere ? " r2" : "") << " | " << name
-         << " | " << Median(times) << " |\n";
+      md << "| " << voxel::ToString(k.shape) << (k.shape == voxel::KernelShape::kSphere ? " r2" : "") << " | "
+         << name << " | " << Median(times) << " |\n";
       json["morphology_ms"][std::string(voxel::ToString(k.shape)) + "_" + name] = Median(times);
       if (count == 0) std::fprintf(stderr, "empty result\n");
     }
@@ -154,7 +161,8 @@ int Run(int argc, char** argv) {
 #endif
     if (round > 0) facet_ms.push_back(f);
   }
-  md << "\n## Voxel insertion, " << world.size() << " points of 20 frames at 5 cm\n\n| method | ms | voxels |\n|---|---|---|\n"
+  md << "\n## Voxel insertion, " << world.size()
+     << " points of 20 frames at 5 cm\n\n| method | ms | voxels |\n|---|---|---|\n"
      << "| Facet VoxelGrid::InsertWorld | " << Median(facet_ms) << " | " << facet_voxels << " |\n";
   json["insert_ms"]["facet"] = Median(facet_ms);
   if (!octomap_ms.empty()) {

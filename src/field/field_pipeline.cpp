@@ -9,7 +9,9 @@
 namespace facet::field {
 namespace {
 using Clock = std::chrono::steady_clock;
-double Ms(Clock::time_point from) { return std::chrono::duration<double, std::milli>(Clock::now() - from).count(); }
+double Ms(Clock::time_point from) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - from).count();
+}
 
 FrameReport Stop(FrameStatus status, FrameReport report) {
   report.status = status;
@@ -34,10 +36,14 @@ StageTimes& StageTimes::operator+=(const StageTimes& o) {
 
 const char* ToString(FrameStatus s) {
   switch (s) {
-    case FrameStatus::kOk: return "ok";
-    case FrameStatus::kBadPose: return "bad_pose";
-    case FrameStatus::kEmptyFrame: return "empty_frame";
-    case FrameStatus::kDecodeFailed: return "decode_failed";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kBadPose:
+      return "bad_pose";
+    case FrameStatus::kEmptyFrame:
+      return "empty_frame";
+    case FrameStatus::kDecodeFailed:
+      return "decode_failed";
   }
   return "unknown";
 }
@@ -50,12 +56,13 @@ void Validate(const FieldPipelineConfig& c) {
   voxel::Validate(c.obstacle);
   voxel::Validate(c.kernel);
   voxel::Validate(c.columns);
-  if (c.min_points_per_voxel < 1) throw std::invalid_argument("FieldPipelineConfig.min_points_per_voxel = 0 must be >= 1");
+  if (c.min_points_per_voxel < 1)
+    throw std::invalid_argument("FieldPipelineConfig.min_points_per_voxel = 0 must be >= 1");
 }
 
 Pose3 LevelFrame(const Pose3& T_world_sensor) {
   const Eigen::Matrix3d R = T_world_sensor.rotation.toRotationMatrix();
-  Eigen::Vector3d forward(R(0, 2), R(1, 2), 0.0);                         // camera z, levelled
+  Eigen::Vector3d forward(R(0, 2), R(1, 2), 0.0);                                 // camera z, levelled
   if (forward.norm() < 1e-6) forward = Eigen::Vector3d(-R(0, 1), -R(1, 1), 0.0);  // looking down: camera −y
   forward.normalize();
   Eigen::Matrix3d level;
@@ -143,7 +150,8 @@ FieldMaps FieldPipeline::Maps() const {
   auto t = Clock::now();
   const std::vector<voxel::VoxelKey> occupied = grid_.Occupied(config_.min_points_per_voxel);
   maps.mapped_voxels = occupied.size();
-  const std::vector<voxel::VoxelKey> morphed = ApplyMapMorphology(occupied, config_, &maps.morphology_skipped);
+  const std::vector<voxel::VoxelKey> morphed =
+      ApplyMapMorphology(occupied, config_, &maps.morphology_skipped);
   maps.morphed_voxels = morphed.size();
   maps.morphology_ms = Ms(t);
   t = Clock::now();

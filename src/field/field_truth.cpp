@@ -12,7 +12,8 @@ bool HasSimulatorTruth(const PointCloud& frame) {
   return c != nullptr && c->count == 1 && c->values.size() == frame.size();
 }
 
-FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, const FieldPipelineConfig& config) {
+FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor,
+                        const FieldPipelineConfig& config) {
   FrameTruth truth;
   if (!HasSimulatorTruth(frame) || !voxel::IsUsablePose(T_world_sensor)) return truth;
   const ExtraField& cls = *frame.FindExtra("class");
@@ -36,8 +37,9 @@ FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, co
 }
 
 voxel::ColumnMaps TruthCanopy(const voxel::VoxelGrid& plant_grid, const FieldPipelineConfig& config) {
-  return voxel::ColumnMapsOfPlants(ApplyMapMorphology(plant_grid.Occupied(config.min_points_per_voxel), config),
-                                   plant_grid.voxel_size_m());
+  return voxel::ColumnMapsOfPlants(
+      ApplyMapMorphology(plant_grid.Occupied(config.min_points_per_voxel), config),
+      plant_grid.voxel_size_m());
 }
 
 HeightComparison CompareHeights(const voxel::ColumnMaps& measured, const voxel::ColumnMaps& truth) {
@@ -56,7 +58,8 @@ HeightComparison CompareHeights(const voxel::ColumnMaps& measured, const voxel::
       const std::int32_t z = truth.top_key_z[std::size_t{r} * truth.nx + c];
       if (z == voxel::kNoVoxel) continue;
       ++truth_columns;
-      const auto it = top.find({truth.x0 + static_cast<std::int32_t>(c), truth.y0 + static_cast<std::int32_t>(r)});
+      const auto it =
+          top.find({truth.x0 + static_cast<std::int32_t>(c), truth.y0 + static_cast<std::int32_t>(r)});
       if (it == top.end()) {
         ++missed;
         continue;
@@ -64,7 +67,8 @@ HeightComparison CompareHeights(const voxel::ColumnMaps& measured, const voxel::
       errors.push_back(std::abs(static_cast<double>(it->second - z)));
     }
   h.columns = errors.size();
-  h.missed_fraction = truth_columns > 0 ? static_cast<double>(missed) / static_cast<double>(truth_columns) : 0.0;
+  h.missed_fraction =
+      truth_columns > 0 ? static_cast<double>(missed) / static_cast<double>(truth_columns) : 0.0;
   if (errors.empty()) return h;
   double sum = 0;
   for (double e : errors) sum += e;

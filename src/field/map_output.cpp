@@ -30,8 +30,9 @@ std::array<std::uint8_t, 3> Ramp(double t) {
 io::RgbImage HeatMap(const std::vector<float>& values, std::uint32_t nx, std::uint32_t ny, double max_value,
                      std::uint32_t scale) {
   if (values.size() != std::size_t{nx} * ny || values.empty() || scale < 1 || scale > 16)
-    throw std::invalid_argument("HeatMap: " + std::to_string(values.size()) + " values for " + std::to_string(nx) +
-                                "x" + std::to_string(ny) + " at scale " + std::to_string(scale));
+    throw std::invalid_argument("HeatMap: " + std::to_string(values.size()) + " values for " +
+                                std::to_string(nx) + "x" + std::to_string(ny) + " at scale " +
+                                std::to_string(scale));
   if (!(max_value > 0)) {
     max_value = 0;
     for (float v : values)
@@ -48,7 +49,8 @@ io::RgbImage HeatMap(const std::vector<float>& values, std::uint32_t nx, std::ui
       const float v = values[std::size_t{r} * nx + c];
       if (!std::isfinite(v)) continue;
       const auto rgb = Ramp(v / max_value);
-      std::copy(rgb.begin(), rgb.end(), image.rgb.begin() + static_cast<std::ptrdiff_t>((std::size_t{py} * image.width + px) * 3));
+      std::copy(rgb.begin(), rgb.end(),
+                image.rgb.begin() + static_cast<std::ptrdiff_t>((std::size_t{py} * image.width + px) * 3));
     }
   return image;
 }
@@ -62,7 +64,8 @@ std::string ColumnsCsv(const voxel::ColumnMaps& m) {
     for (std::uint32_t c = 0; c < m.nx; ++c) {
       const std::size_t i = std::size_t{r} * m.nx + c;
       if (m.ground_key_z[i] == voxel::kNoVoxel && m.plant_voxels[i] == 0) continue;
-      out << (m.x0 + static_cast<double>(c) + 0.5) * s << ',' << (m.y0 + static_cast<double>(r) + 0.5) * s << ',';
+      out << (m.x0 + static_cast<double>(c) + 0.5) * s << ',' << (m.y0 + static_cast<double>(r) + 0.5) * s
+          << ',';
       if (m.ground_key_z[i] != voxel::kNoVoxel) out << (m.ground_key_z[i] + 1) * s;
       out << ',' << m.height_m[i] << ',' << m.density[i] << ',' << m.plant_voxels[i] << ','
           << m.plant_voxels[i] * s * s * s << '\n';
@@ -70,7 +73,8 @@ std::string ColumnsCsv(const voxel::ColumnMaps& m) {
   return out.str();
 }
 
-std::vector<std::filesystem::path> WriteColumnMaps(const std::filesystem::path& dir, const voxel::ColumnMaps& m) {
+std::vector<std::filesystem::path> WriteColumnMaps(const std::filesystem::path& dir,
+                                                   const voxel::ColumnMaps& m) {
   std::vector<std::filesystem::path> files{dir / "height.png", dir / "density.png", dir / "columns.csv"};
   if (m.nx > 0 && m.ny > 0) {
     io::WriteFileAtomically(files[0], io::EncodePngRgb(HeatMap(m.height_m, m.nx, m.ny, 0.0)));

@@ -19,10 +19,14 @@ void Require(bool ok, const char* config, const char* field, double value, const
 
 const char* ToString(FilterStatus status) {
   switch (status) {
-    case FilterStatus::kOk: return "ok";
-    case FilterStatus::kNotOrganized: return "not_organized";
-    case FilterStatus::kNoAmplitude: return "no_amplitude";
-    case FilterStatus::kEmpty: return "empty";
+    case FilterStatus::kOk:
+      return "ok";
+    case FilterStatus::kNotOrganized:
+      return "not_organized";
+    case FilterStatus::kNoAmplitude:
+      return "no_amplitude";
+    case FilterStatus::kEmpty:
+      return "empty";
   }
   return "unknown";
 }

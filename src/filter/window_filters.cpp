@@ -46,9 +46,11 @@ float MedianBySorting(float* p, std::size_t n) {
 
 void Validate(const MedianFilterConfig& c) {
   if (c.window != 3 && c.window != 5)
-    throw std::invalid_argument("MedianFilterConfig.window = " + std::to_string(c.window) + " must be 3 or 5");
+    throw std::invalid_argument("MedianFilterConfig.window = " + std::to_string(c.window) +
+                                " must be 3 or 5");
   if (!(c.max_jump_m > 0) || !std::isfinite(c.max_jump_m))
-    throw std::invalid_argument("MedianFilterConfig.max_jump_m = " + std::to_string(c.max_jump_m) + " must be > 0");
+    throw std::invalid_argument("MedianFilterConfig.max_jump_m = " + std::to_string(c.max_jump_m) +
+                                " must be > 0");
   if (c.min_support < 1 || c.min_support > c.window * c.window)
     throw std::invalid_argument("MedianFilterConfig.min_support = " + std::to_string(c.min_support) +
                                 " must be in 1..window²");

@@ -15,10 +15,14 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 const char* ToString(TofStatus status) {
   switch (status) {
-    case TofStatus::kOk: return "ok";
-    case TofStatus::kSizeMismatch: return "size_mismatch";
-    case TofStatus::kEmpty: return "empty";
-    case TofStatus::kNoValidPixel: return "no_valid_pixel";
+    case TofStatus::kOk:
+      return "ok";
+    case TofStatus::kSizeMismatch:
+      return "size_mismatch";
+    case TofStatus::kEmpty:
+      return "empty";
+    case TofStatus::kNoValidPixel:
+      return "no_valid_pixel";
   }
   return "unknown";
 }
@@ -59,7 +63,7 @@ TofDecodeResult DecodeTof(const TofPhaseImages& raw, const TofDecodeConfig& conf
   const auto& [m1, m2, m3, m4] = raw.m;
   for (std::size_t i = 0; i < n; ++i) {
     const double a = m1[i], b = m2[i], c = m3[i], d = m4[i];
-    r.intensity[i] = static_cast<float>((a + b + c + d) / 4.0);                     // eq. 1
+    r.intensity[i] = static_cast<float>((a + b + c + d) / 4.0);                       // eq. 1
     const double amplitude = std::sqrt((c - a) * (c - a) + (d - b) * (d - b)) / 2.0;  // eq. 2
     r.amplitude[i] = static_cast<float>(amplitude);
     if (!std::isfinite(amplitude)) continue;
@@ -87,7 +91,8 @@ PointCloud TofToCloud(const std::vector<float>& distance_m, const std::vector<fl
   if (distance_m.size() != n || (!amplitude.empty() && amplitude.size() != n))
     throw std::invalid_argument("TofToCloud: " + std::to_string(distance_m.size()) + " distances and " +
                                 std::to_string(amplitude.size()) + " amplitudes for a " +
-                                std::to_string(camera.width) + "x" + std::to_string(camera.height) + " camera");
+                                std::to_string(camera.width) + "x" + std::to_string(camera.height) +
+                                " camera");
   PointCloud cloud = PointCloud::Organized(camera.width, camera.height);
   cloud.intrinsics = camera;
   cloud.intensity = amplitude.empty() ? std::vector<float>(n, 0.0f) : amplitude;

@@ -18,8 +18,8 @@ void Require(bool ok, const char* field, double value, const char* rule) {
 }  // namespace
 
 void Validate(const TofRawConfig& c) {
-  Require(c.modulation_frequency_hz > 0 && std::isfinite(c.modulation_frequency_hz), "modulation_frequency_hz",
-          c.modulation_frequency_hz, "> 0");
+  Require(c.modulation_frequency_hz > 0 && std::isfinite(c.modulation_frequency_hz),
+          "modulation_frequency_hz", c.modulation_frequency_hz, "> 0");
   Require(c.offset_counts >= 0 && std::isfinite(c.offset_counts), "offset_counts", c.offset_counts, ">= 0");
   Require(c.amplitude_gain > 0 && std::isfinite(c.amplitude_gain), "amplitude_gain", c.amplitude_gain, "> 0");
   Require(c.sample_noise_counts >= 0 && std::isfinite(c.sample_noise_counts), "sample_noise_counts",

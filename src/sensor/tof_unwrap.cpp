@@ -14,8 +14,8 @@ void Validate(const TofUnwrapConfig& c) {
     throw std::invalid_argument("TofUnwrapConfig.max_range_m = " + std::to_string(c.max_range_m) +
                                 " must be in (0, 1e5]");
   if (!(c.max_disagreement_m > 0) || !std::isfinite(c.max_disagreement_m))
-    throw std::invalid_argument("TofUnwrapConfig.max_disagreement_m = " + std::to_string(c.max_disagreement_m) +
-                                " must be > 0");
+    throw std::invalid_argument(
+        "TofUnwrapConfig.max_disagreement_m = " + std::to_string(c.max_disagreement_m) + " must be > 0");
 }
 
 TofUnwrapResult UnwrapTwoFrequencies(const TofDecodeResult& first, const TofDecodeResult& second,

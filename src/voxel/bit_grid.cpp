@@ -11,8 +11,7 @@ namespace facet::voxel {
 
 BitGrid::BitGrid(const VoxelKey& origin, std::uint32_t nx, std::uint32_t ny, std::uint32_t nz)
     : origin_(origin), nx_(nx), ny_(ny), nz_(nz), words_((nx + 63) / 64) {
-  if (nx == 0 || ny == 0 || nz == 0 ||
-      static_cast<double>(nx) * ny * nz > static_cast<double>(kMaxVoxels))
+  if (nx == 0 || ny == 0 || nz == 0 || static_cast<double>(nx) * ny * nz > static_cast<double>(kMaxVoxels))
     throw std::invalid_argument("BitGrid: size " + std::to_string(nx) + "x" + std::to_string(ny) + "x" +
                                 std::to_string(nz) + " must be non-empty and at most 2^31 voxels");
   bits_.assign(static_cast<std::size_t>(words_) * ny * nz, 0);
@@ -30,7 +29,9 @@ BitGrid BitGrid::FromKeys(const std::vector<VoxelKey>& keys, std::uint32_t margi
       hi[a] = std::max(hi[a], c[a]);
     }
   }
-  auto extent = [&](int a) { return static_cast<std::uint32_t>(hi[a] - lo[a] + 1 + 2 * std::int64_t{margin}); };
+  auto extent = [&](int a) {
+    return static_cast<std::uint32_t>(hi[a] - lo[a] + 1 + 2 * std::int64_t{margin});
+  };
   const VoxelKey origin{static_cast<std::int32_t>(lo[0] - margin), static_cast<std::int32_t>(lo[1] - margin),
                         static_cast<std::int32_t>(lo[2] - margin)};
   BitGrid grid(origin, extent(0), extent(1), extent(2));
@@ -72,7 +73,8 @@ std::vector<VoxelKey> BitGrid::Keys() const {
       const std::uint64_t* row = Row(y, z);
       for (std::uint32_t w = 0; w < words_; ++w)
         for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
-          const auto x = static_cast<std::int32_t>(64 * w + static_cast<std::uint32_t>(std::countr_zero(bits)));
+          const auto x =
+              static_cast<std::int32_t>(64 * w + static_cast<std::uint32_t>(std::countr_zero(bits)));
           keys.push_back({origin_.x + x, origin_.y + static_cast<std::int32_t>(y),
                           origin_.z + static_cast<std::int32_t>(z)});
         }

@@ -51,7 +51,8 @@ ColumnMaps ComputeColumnMaps(const std::vector<VoxelKey>& occupied_in, double vo
                              const ColumnMapConfig& config) {
   Validate(config);
   if (!(voxel_size_m > 0) || !std::isfinite(voxel_size_m))
-    throw std::invalid_argument("ComputeColumnMaps: voxel_size_m = " + std::to_string(voxel_size_m) + " must be > 0");
+    throw std::invalid_argument("ComputeColumnMaps: voxel_size_m = " + std::to_string(voxel_size_m) +
+                                " must be > 0");
   ColumnMaps m;
   m.voxel_size_m = voxel_size_m;
   if (occupied_in.empty()) return m;
@@ -76,7 +77,8 @@ ColumnMaps ComputeColumnMaps(const std::vector<VoxelKey>& occupied_in, double vo
     if (lowest[c] != kNoVoxel) cells[cell_of(c)].push_back(lowest[c]);
   std::map<std::pair<std::int64_t, std::int64_t>, std::int32_t> cell_ground;
   for (auto& [cell, lows] : cells) {
-    const auto at = static_cast<std::size_t>(std::floor(config.ground_quantile * static_cast<double>(lows.size() - 1)));
+    const auto at =
+        static_cast<std::size_t>(std::floor(config.ground_quantile * static_cast<double>(lows.size() - 1)));
     std::nth_element(lows.begin(), lows.begin() + static_cast<std::ptrdiff_t>(at), lows.end());
     cell_ground[cell] = lows[at];
   }
@@ -129,7 +131,8 @@ ColumnMaps ColumnMapsOfPlants(const std::vector<VoxelKey>& plant_keys, double vo
   }
   for (std::size_t c = 0; c < columns; ++c)
     if (m.plant_voxels[c] > 0)
-      m.density[c] = static_cast<float>(m.plant_voxels[c]) / static_cast<float>(m.top_key_z[c] - bottom[c] + 1);
+      m.density[c] =
+          static_cast<float>(m.plant_voxels[c]) / static_cast<float>(m.top_key_z[c] - bottom[c] + 1);
   m.plant_voxel_count = m.plant_keys.size();
   m.canopy_volume_m3 = static_cast<double>(m.plant_voxel_count) * voxel_size_m * voxel_size_m * voxel_size_m;
   return m;

@@ -60,7 +60,8 @@ BitGrid ApplyGroups(const BitGrid& in, const Groups& groups, bool dilate) {
         const std::uint64_t* src = in.Row(static_cast<std::uint32_t>(sy), static_cast<std::uint32_t>(sz));
         for (int dx : dxs) {
           ShiftRow(src, words, dilate ? dx : -dx, shifted.data());
-          for (std::uint32_t w = 0; w < words; ++w) acc[w] = dilate ? acc[w] | shifted[w] : acc[w] & shifted[w];
+          for (std::uint32_t w = 0; w < words; ++w)
+            acc[w] = dilate ? acc[w] | shifted[w] : acc[w] & shifted[w];
         }
       }
       if (empty) continue;  // the row stays empty
@@ -92,21 +93,27 @@ BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
 
 const char* ToString(KernelShape shape) {
   switch (shape) {
-    case KernelShape::kNeighbourhood6: return "n6";
-    case KernelShape::kNeighbourhood18: return "n18";
-    case KernelShape::kNeighbourhood26: return "n26";
-    case KernelShape::kCube: return "cube";
-    case KernelShape::kSphere: return "sphere";
+    case KernelShape::kNeighbourhood6:
+      return "n6";
+    case KernelShape::kNeighbourhood18:
+      return "n18";
+    case KernelShape::kNeighbourhood26:
+      return "n26";
+    case KernelShape::kCube:
+      return "cube";
+    case KernelShape::kSphere:
+      return "sphere";
   }
   return "unknown";
 }
 
 void Validate(const KernelConfig& c) {
-  const bool neighbourhood = c.shape == KernelShape::kNeighbourhood6 || c.shape == KernelShape::kNeighbourhood18 ||
+  const bool neighbourhood = c.shape == KernelShape::kNeighbourhood6 ||
+                             c.shape == KernelShape::kNeighbourhood18 ||
                              c.shape == KernelShape::kNeighbourhood26;
   if (c.radius < 1 || c.radius > 8 || (neighbourhood && c.radius != 1))
-    throw std::invalid_argument("KernelConfig.radius = " + std::to_string(c.radius) + " must be in 1..8 (1 for " +
-                                ToString(c.shape) + ")");
+    throw std::invalid_argument("KernelConfig.radius = " + std::to_string(c.radius) +
+                                " must be in 1..8 (1 for " + ToString(c.shape) + ")");
 }
 
 std::vector<std::array<int, 3>> KernelOffsets(const KernelConfig& c) {

@@ -21,10 +21,11 @@ bool InRectangle(const Eigen::Vector3d& p, const ObstacleConfig& c) {
 }
 
 // Lloyd's iterations in the x–y plane from the extreme points along y.
-std::vector<int> KMeans2(const std::vector<Eigen::Vector3d>& p, std::uint32_t max_iterations, std::uint32_t& iterations) {
+std::vector<int> KMeans2(const std::vector<Eigen::Vector3d>& p, std::uint32_t max_iterations,
+                         std::uint32_t& iterations) {
   auto by_y = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return a.y() < b.y(); };
   std::array<Eigen::Vector2d, 2> centre{std::max_element(p.begin(), p.end(), by_y)->head<2>(),
-                                         std::min_element(p.begin(), p.end(), by_y)->head<2>()};
+                                        std::min_element(p.begin(), p.end(), by_y)->head<2>()};
   std::vector<int> label(p.size(), -1);
   for (iterations = 0; iterations < max_iterations;) {
     ++iterations;
@@ -62,7 +63,8 @@ double Silhouette(const std::vector<Eigen::Vector3d>& p, const std::vector<int>&
     }
     const int own = label[i], other = 1 - own;
     if (count[own] == 0 || count[other] == 0) continue;
-    const double a = sum[own] / static_cast<double>(count[own]), b = sum[other] / static_cast<double>(count[other]);
+    const double a = sum[own] / static_cast<double>(count[own]),
+                 b = sum[other] / static_cast<double>(count[other]);
     total += std::max(a, b) > 0 ? (b - a) / std::max(a, b) : 0.0;
     ++n;
   }
@@ -89,21 +91,30 @@ double Separation(const std::vector<Eigen::Vector3d>& p, const std::vector<int>&
 
 const char* ToString(Steering s) {
   switch (s) {
-    case Steering::kStraight: return "straight";
-    case Steering::kLeft: return "left";
-    case Steering::kRight: return "right";
-    case Steering::kStop: return "stop";
+    case Steering::kStraight:
+      return "straight";
+    case Steering::kLeft:
+      return "left";
+    case Steering::kRight:
+      return "right";
+    case Steering::kStop:
+      return "stop";
   }
   return "unknown";
 }
 
 const char* ToString(ObstacleStatus s) {
   switch (s) {
-    case ObstacleStatus::kOk: return "ok";
-    case ObstacleStatus::kNoPoints: return "no_points";
-    case ObstacleStatus::kFewPoints: return "few_points";
-    case ObstacleStatus::kUntrusted: return "untrusted";
-    case ObstacleStatus::kOneSided: return "one_sided";
+    case ObstacleStatus::kOk:
+      return "ok";
+    case ObstacleStatus::kNoPoints:
+      return "no_points";
+    case ObstacleStatus::kFewPoints:
+      return "few_points";
+    case ObstacleStatus::kUntrusted:
+      return "untrusted";
+    case ObstacleStatus::kOneSided:
+      return "one_sided";
   }
   return "unknown";
 }
@@ -136,7 +147,8 @@ Steering SteerAway(bool left_cuts, bool right_cuts) {
   return Steering::kStraight;
 }
 
-ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot, const ObstacleConfig& config) {
+ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot,
+                                const ObstacleConfig& config) {
   Validate(config);
   ObstacleDecision d;
   std::vector<Eigen::Vector3d> p;
@@ -180,7 +192,8 @@ ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot
     d.silhouette = Silhouette(p, label, config.silhouette_samples);
     d.separation_m = Separation(p, label, d.clusters);
   }
-  const bool split_ok = sizes_ok && d.silhouette >= config.min_silhouette && d.separation_m >= config.min_separation_m;
+  const bool split_ok =
+      sizes_ok && d.silhouette >= config.min_silhouette && d.separation_m >= config.min_separation_m;
   const bool opposite = d.clusters[0].centroid.y() > 0 && d.clusters[1].centroid.y() < 0;
   if (!split_ok || !opposite) {
     // Not plants left and right: one obstacle when (nearly) every close point lies on one side.

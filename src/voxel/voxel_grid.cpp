@@ -16,17 +16,23 @@ std::uint64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
          static_cast<std::uint64_t>(z + kBias);
 }
 VoxelKey Unpack(std::uint64_t k) {
-  auto axis = [](std::uint64_t bits) { return static_cast<std::int32_t>(static_cast<std::int64_t>(bits) - kBias); };
+  auto axis = [](std::uint64_t bits) {
+    return static_cast<std::int32_t>(static_cast<std::int64_t>(bits) - kBias);
+  };
   return {axis((k >> 42) & kMask), axis((k >> 21) & kMask), axis(k & kMask)};
 }
 }  // namespace
 
 const char* ToString(InsertStatus status) {
   switch (status) {
-    case InsertStatus::kOk: return "ok";
-    case InsertStatus::kBadPose: return "bad_pose";
-    case InsertStatus::kFull: return "full";
-    case InsertStatus::kEmpty: return "empty";
+    case InsertStatus::kOk:
+      return "ok";
+    case InsertStatus::kBadPose:
+      return "bad_pose";
+    case InsertStatus::kFull:
+      return "full";
+    case InsertStatus::kEmpty:
+      return "empty";
   }
   return "unknown";
 }
@@ -47,7 +53,8 @@ VoxelGrid::VoxelGrid(const VoxelGridConfig& config) : config_(config) { Validate
 
 VoxelKey VoxelGrid::KeyOf(const Eigen::Vector3d& p) const {
   const Eigen::Vector3d f = (p / config_.voxel_size_m).array().floor();
-  return {static_cast<std::int32_t>(f.x()), static_cast<std::int32_t>(f.y()), static_cast<std::int32_t>(f.z())};
+  return {static_cast<std::int32_t>(f.x()), static_cast<std::int32_t>(f.y()),
+          static_cast<std::int32_t>(f.z())};
 }
 
 Eigen::Vector3d VoxelGrid::Center(const VoxelKey& k) const {
@@ -61,8 +68,8 @@ bool VoxelGrid::Add(const Eigen::Vector3d& p, InsertResult& r) {
     ++r.out_of_range;
     return true;
   }
-  const std::uint64_t key =
-      Pack(static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()), static_cast<std::int64_t>(f.z()));
+  const std::uint64_t key = Pack(static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
+                                 static_cast<std::int64_t>(f.z()));
   auto it = counts_.find(key);
   if (it == counts_.end()) {
     if (counts_.size() >= config_.max_voxels) {
@@ -87,7 +94,8 @@ InsertResult VoxelGrid::Insert(const PointCloud& cloud, const Pose3& T_world_sen
   const Eigen::Matrix3d R = T_world_sensor.rotation.toRotationMatrix();
   for (const Eigen::Vector3f& p : cloud.points)
     if (p.allFinite() && !Add(R * p.cast<double>() + T_world_sensor.translation, r)) break;
-  if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0) r.status = InsertStatus::kEmpty;
+  if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0)
+    r.status = InsertStatus::kEmpty;
   return r;
 }
 
@@ -95,7 +103,8 @@ InsertResult VoxelGrid::InsertWorld(const std::vector<Eigen::Vector3f>& points) 
   InsertResult r;
   for (const Eigen::Vector3f& p : points)
     if (!Add(p.cast<double>(), r)) break;
-  if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0) r.status = InsertStatus::kEmpty;
+  if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0)
+    r.status = InsertStatus::kEmpty;
   return r;
 }
 

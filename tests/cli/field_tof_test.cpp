@@ -25,12 +25,13 @@ std::size_t Lines(const std::filesystem::path& path) {
 
 TEST(FieldCli, RunsTheSequenceAndReportsTruthAndBadInput) {
   const auto sim = ScratchDir() / "sim", out = ScratchDir() / "out";
-  ASSERT_EQ(RunFacet("simulate --sensor camcube --scene field-rows --frames 8 -o " + sim.string()).exit_code, 0);
+  ASSERT_EQ(RunFacet("simulate --sensor camcube --scene field-rows --frames 8 -o " + sim.string()).exit_code,
+            0);
   const CliRun run = RunFacet("field " + sim.string() + " --voxel 0.05 -o " + out.string() + " --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json j = nlohmann::json::parse(run.out);
-  for (const char* key : {"frames", "canopy_volume_m3", "decisions", "time_ms_per_frame", "canopy_volume_truth_m3",
-                          "decision_accuracy"})
+  for (const char* key : {"frames", "canopy_volume_m3", "decisions", "time_ms_per_frame",
+                          "canopy_volume_truth_m3", "decision_accuracy"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["frames"].get<int>(), 8);
   int sum = 0;
@@ -39,7 +40,8 @@ TEST(FieldCli, RunsTheSequenceAndReportsTruthAndBadInput) {
   EXPECT_GT(j["canopy_volume_m3"].get<double>(), 0.0);
   EXPECT_GE(j["decision_accuracy"].get<double>(), 0.0);
   EXPECT_EQ(Lines(out / "decisions.csv"), 9u);
-  for (const char* f : {"height.png", "density.png", "columns.csv"}) EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  for (const char* f : {"height.png", "density.png", "columns.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
 
   // A NaN pose is reported for its frame (stop), not a crash; a malformed line is bad input.
   std::ifstream in(sim / "poses.txt");
@@ -69,7 +71,8 @@ TEST(FieldCli, RunsTheSequenceAndReportsTruthAndBadInput) {
 }
 
 // Four 16-bit PNG phase images of a simulated CamCube frame at `frequency_hz`.
-std::vector<std::string> WritePhases(const PointCloud& frame, double frequency_hz, const std::filesystem::path& dir) {
+std::vector<std::string> WritePhases(const PointCloud& frame, double frequency_hz,
+                                     const std::filesystem::path& dir) {
   sensor::TofRawConfig config;
   config.modulation_frequency_hz = frequency_hz;
   const sensor::TofPhaseImages raw = sensor::SimulateTofRaw(frame, config, 1);
@@ -92,8 +95,8 @@ TEST(TofCli, DecodesPhaseImagesToTheSimulatedRanges) {
   const auto dir = ScratchDir();
   const sensor::FieldRowsConfig scene;
   const sensor::RayCaster caster(sensor::MakeFieldRows(scene));
-  const PointCloud frame = sensor::SimulateRangeCamera(caster, sensor::CamCube2Camera(),
-                                                       sensor::CameraPose(sensor::FieldRowsPath(scene, 1)[0]), 1);
+  const PointCloud frame = sensor::SimulateRangeCamera(
+      caster, sensor::CamCube2Camera(), sensor::CameraPose(sensor::FieldRowsPath(scene, 1)[0]), 1);
   const auto f20 = WritePhases(frame, 20e6, dir), f16 = WritePhases(frame, 16e6, dir);
   auto join = [](const std::vector<std::string>& v) {
     std::string s;
@@ -117,18 +120,22 @@ TEST(TofCli, DecodesPhaseImagesToTheSimulatedRanges) {
     EXPECT_NEAR(decoded.points[i].norm(), frame.points[i].norm(), tolerance) << i;
   }
   EXPECT_GT(compared, frame.CountValid() * 9 / 10);
-  const CliRun two = RunFacet("tof decode " + join(f20) + join(f16) + "--frequency 20e6 --frequency 16e6 -o " +
-                              pcd.string() + " --json");
+  const CliRun two = RunFacet("tof decode " + join(f20) + join(f16) +
+                              "--frequency 20e6 --frequency 16e6 -o " + pcd.string() + " --json");
   ASSERT_EQ(two.exit_code, 0) << two.err;
   EXPECT_NEAR(nlohmann::json::parse(two.out)["unambiguous_range_m"].get<double>(), 37.47, 0.01);
   // Bad input: three images, images of two sizes, a size without a camera preset.
-  EXPECT_EQ(RunFacet("tof decode " + f20[0] + " " + f20[1] + " " + f20[2] + " -o " + pcd.string()).exit_code, 2);
+  EXPECT_EQ(RunFacet("tof decode " + f20[0] + " " + f20[1] + " " + f20[2] + " -o " + pcd.string()).exit_code,
+            2);
   io::WriteFileAtomically(dir / "small.png", io::EncodePng16({2, 2, {1, 2, 3, 4}}));
   const std::string small = (dir / "small.png").string();
-  const CliRun mismatched = RunFacet("tof decode " + f20[0] + " " + f20[1] + " " + f20[2] + " " + small + " -o " + pcd.string());
+  const CliRun mismatched =
+      RunFacet("tof decode " + f20[0] + " " + f20[1] + " " + f20[2] + " " + small + " -o " + pcd.string());
   EXPECT_EQ(mismatched.exit_code, 2);
   EXPECT_NE(mismatched.err.find("small.png"), std::string::npos) << mismatched.err;
-  EXPECT_EQ(RunFacet("tof decode " + small + " " + small + " " + small + " " + small + " -o " + pcd.string()).exit_code, 2);
+  EXPECT_EQ(RunFacet("tof decode " + small + " " + small + " " + small + " " + small + " -o " + pcd.string())
+                .exit_code,
+            2);
   EXPECT_EQ(RunFacet("tof decode " + join(f20) + "--frequency 0 -o " + pcd.string()).exit_code, 2);
 }
 

@@ -1,10 +1,11 @@
 // The field pipeline on a simulated field-rows drive of a CamCube 2.0 (seed 004): the quality
 // targets of issue 8 against the simulator's ground truth, and the bad-input statuses.
+#include "facet/field/field_pipeline.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "facet/field/field_pipeline.hpp"
 #include "facet/field/field_truth.hpp"
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"

@@ -1,4 +1,6 @@
 // Range-image filters on synthetic organized clouds with known outliers, mixed pixels and noise.
+#include "facet/filter/range_filters.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 #include <random>
 
 #include "facet/filter/filter_stage.hpp"
-#include "facet/filter/range_filters.hpp"
 
 namespace facet::filter {
 namespace {
@@ -40,8 +41,8 @@ double RangeStd(const PointCloud& c, double depth) {
 
 TEST(AmplitudeFilter, DropsExactlyThePixelsOutsideTheThresholds) {
   PointCloud c = Wall(2.0);
-  c.intensity[3] = 10;      // weak return
-  c.intensity[7] = 65000;   // saturated / multipath
+  c.intensity[3] = 10;     // weak return
+  c.intensity[7] = 65000;  // saturated / multipath
   c.intensity[9] = NAN;
   const FilterResult r = FilterAmplitude(c);
   EXPECT_EQ(r.removed, 3u);
@@ -117,7 +118,7 @@ TEST(RangeGate, KeepsOnlyTheNearPoints) {
 TEST(DepthEdges, RemovesMixedPixelsButKeepsBothSidesOfTheEdge) {
   PointCloud c = Wall(3.0);
   for (std::uint32_t v = 0; v < 30; ++v)
-    for (std::uint32_t u = 0; u < 20; ++u) c.points[c.Index(u, v)] *= 1.0f / 3.0f;  // left half at 1 m
+    for (std::uint32_t u = 0; u < 20; ++u) c.points[c.Index(u, v)] *= 1.0f / 3.0f;    // left half at 1 m
   for (std::uint32_t v = 0; v < 30; v += 3) c.points[c.Index(20, v)] *= 2.0f / 3.0f;  // mixed: 2 m
   const FilterResult r = RemoveDepthEdges(c);
   EXPECT_EQ(r.removed, 10u);

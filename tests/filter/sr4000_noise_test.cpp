@@ -89,8 +89,9 @@ TEST(Sr4000TemporalNoise, MedianAndAmplitudeFiltersReduceIt) {
       for (PointCloud& f : out) apply(f);
       const TemporalNoise all = Measure(raw, raw), after = Measure(out, raw);
       const TemporalNoise before = removes_only ? all : Measure(raw, out);
-      std::printf("  %-18s raw %6.2f / %6.2f -> %6.2f / %6.2f on %zu of %zu px\n", name, 1e3 * before.median_std_m,
-                  1e3 * before.mean_std_m, 1e3 * after.median_std_m, 1e3 * after.mean_std_m, after.pixels, all.pixels);
+      std::printf("  %-18s raw %6.2f / %6.2f -> %6.2f / %6.2f on %zu of %zu px\n", name,
+                  1e3 * before.median_std_m, 1e3 * before.mean_std_m, 1e3 * after.median_std_m,
+                  1e3 * after.mean_std_m, after.pixels, all.pixels);
       EXPECT_LT(after.median_std_m, before.median_std_m) << position << " " << name;
       EXPECT_LT(after.mean_std_m, before.mean_std_m) << position << " " << name;
       EXPECT_GT(after.pixels, all.pixels / 2) << position << " " << name;
@@ -105,7 +106,8 @@ TEST(Sr4000TemporalNoise, MedianAndAmplitudeFiltersReduceIt) {
       FilterMedian(f);
     });
     // FACET_FIELD_PICTURES=DIR: σ images (0 .. 5 cm, rows flipped so the image is upright).
-    if (const char* dir = std::getenv("FACET_FIELD_PICTURES"); dir != nullptr && position == std::string("Y1")) {
+    if (const char* dir = std::getenv("FACET_FIELD_PICTURES");
+        dir != nullptr && position == std::string("Y1")) {
       std::vector<PointCloud> both = raw;
       for (PointCloud& f : both) FilterAmplitude(f), FilterMedian(f);
       for (const auto& [name, frames] : {std::pair{"raw", &raw}, std::pair{"filtered", &both}}) {
@@ -113,7 +115,8 @@ TEST(Sr4000TemporalNoise, MedianAndAmplitudeFiltersReduceIt) {
         std::vector<float> flipped(sigma.size());
         const std::uint32_t w = raw[0].width, h = raw[0].height;
         for (std::uint32_t v = 0; v < h; ++v)
-          std::copy_n(sigma.begin() + std::ptrdiff_t{v} * w, w, flipped.begin() + std::ptrdiff_t{h - 1 - v} * w);
+          std::copy_n(sigma.begin() + std::ptrdiff_t{v} * w, w,
+                      flipped.begin() + std::ptrdiff_t{h - 1 - v} * w);
         io::WriteFileAtomically(std::filesystem::path(dir) / (std::string("sr4000_sigma_") + name + ".png"),
                                 io::EncodePngRgb(field::HeatMap(flipped, w, h, 0.05, 2)));
       }

@@ -1,12 +1,13 @@
 // ToF decoding (seed 004 eq. 1–4) against hand-made samples and the simulator's raw frames,
 // two-frequency unwrapping, and the bad-input statuses.
+#include "facet/sensor/tof.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "facet/sensor/sensors.hpp"
-#include "facet/sensor/tof.hpp"
 
 namespace facet::sensor {
 namespace {
@@ -17,7 +18,8 @@ PointCloud RangeImage(std::uint32_t w, std::uint32_t h, double (*range)(std::siz
   PointCloud c = PointCloud::Organized(w, h);
   c.intensity.assign(c.size(), 5000.0f);
   for (std::size_t i = 0; i < c.size(); ++i)
-    c.points[i] = k.BackProjectRange(static_cast<double>(i % w), static_cast<double>(i / w), range(i)).cast<float>();
+    c.points[i] =
+        k.BackProjectRange(static_cast<double>(i % w), static_cast<double>(i / w), range(i)).cast<float>();
   return c;
 }
 
@@ -74,13 +76,14 @@ TEST(TofUnwrap, TwoFrequenciesRecoverRangesBeyondBothAmbiguities) {
   b.modulation_frequency_hz = 16e6;  // 9.37 m; together 37.5 m (gcd 4 MHz)
   a.sample_noise_counts = b.sample_noise_counts = 3.0;
   a.amplitude_gain = b.amplitude_gain = 1.0;
-  const TofUnwrapResult u = UnwrapTwoFrequencies(DecodeTof(SimulateTofRaw(image, a, 1)),
-                                                 DecodeTof(SimulateTofRaw(image, b, 2)));
+  const TofUnwrapResult u =
+      UnwrapTwoFrequencies(DecodeTof(SimulateTofRaw(image, a, 1)), DecodeTof(SimulateTofRaw(image, b, 2)));
   ASSERT_EQ(u.status, TofStatus::kOk);
   EXPECT_NEAR(u.unambiguous_range_m, kSpeedOfLight_m_per_s / (2 * 4e6), 1e-6);
   EXPECT_EQ(u.valid, image.size());
   double worst = 0;
-  for (std::size_t i = 0; i < image.size(); ++i) worst = std::max(worst, std::abs(u.distance_m[i] - range(i)));
+  for (std::size_t i = 0; i < image.size(); ++i)
+    worst = std::max(worst, std::abs(u.distance_m[i] - range(i)));
   EXPECT_LT(worst, 0.02);
 }
 

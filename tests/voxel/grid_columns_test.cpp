@@ -53,7 +53,7 @@ TEST(ColumnMaps, RecoverHeightDensityAndVolumeOfAKnownPlant) {
   for (int x = 10; x < 16; ++x)
     for (int y = 20; y < 24; ++y)
       for (int z = 2; z < 12; ++z) keys.push_back({x, y, z});  // 6 × 4 × 10 voxels
-  keys.push_back({-3, 5, -2});  // a stray voxel below the ground
+  keys.push_back({-3, 5, -2});                                 // a stray voxel below the ground
   const ColumnMaps m = ComputeColumnMaps(keys, s);
   EXPECT_EQ(m.plant_voxel_count, 6u * 4u * 10u - 6u * 4u);  // the clearance voxel above ground is ground
   EXPECT_NEAR(m.canopy_volume_m3, 216 * s * s * s, 1e-12);

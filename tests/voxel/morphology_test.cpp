@@ -1,10 +1,10 @@
 // 3D morphology against a brute-force oracle on random grids, for every kernel of seed 004 fig. 6.
+#include "facet/voxel/morphology.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
-
-#include "facet/voxel/morphology.hpp"
 
 namespace facet::voxel {
 namespace {
@@ -22,7 +22,8 @@ std::set<VoxelKey> Oracle(const BitGrid& g, const KernelConfig& kernel, bool dil
           all &= v;
         }
         if (dilate ? any : all)
-          out.insert({g.origin().x + static_cast<std::int32_t>(x), g.origin().y + static_cast<std::int32_t>(y),
+          out.insert({g.origin().x + static_cast<std::int32_t>(x),
+                      g.origin().y + static_cast<std::int32_t>(y),
                       g.origin().z + static_cast<std::int32_t>(z)});
       }
   return out;
@@ -51,9 +52,10 @@ TEST(Morphology, DilationAndErosionEqualTheBruteForceOracle) {
   for (std::uint32_t z = 1; z < 7; ++z)
     for (std::uint32_t y = 1; y < 8; ++y)
       for (std::uint32_t x = 30; x < 68; ++x) dense.Set(x, y, z);
-  for (const KernelConfig k : {KernelConfig{KernelShape::kNeighbourhood6, 1}, KernelConfig{KernelShape::kNeighbourhood18, 1},
-                               KernelConfig{KernelShape::kNeighbourhood26, 1}, KernelConfig{KernelShape::kCube, 2},
-                               KernelConfig{KernelShape::kSphere, 2}}) {
+  for (const KernelConfig k :
+       {KernelConfig{KernelShape::kNeighbourhood6, 1}, KernelConfig{KernelShape::kNeighbourhood18, 1},
+        KernelConfig{KernelShape::kNeighbourhood26, 1}, KernelConfig{KernelShape::kCube, 2},
+        KernelConfig{KernelShape::kSphere, 2}}) {
     SCOPED_TRACE(ToString(k.shape));
     const auto dilated = Dilate(g, k).Keys();
     EXPECT_EQ(std::set<VoxelKey>(dilated.begin(), dilated.end()), Oracle(g, k, true));

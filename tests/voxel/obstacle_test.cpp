@@ -1,15 +1,16 @@
 // Obstacle recognition (seed 004 §3.5) on synthetic plant rows in the robot's level frame.
+#include "facet/voxel/obstacle.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "facet/voxel/obstacle.hpp"
 
 namespace facet::voxel {
 namespace {
 
 // A row of plant points along x in [0.2, 0.9] at lateral offset y_centre ± half_width.
-void AddRow(std::vector<Eigen::Vector3f>& p, double y_centre, double half_width, std::uint64_t seed, int n = 300) {
+void AddRow(std::vector<Eigen::Vector3f>& p, double y_centre, double half_width, std::uint64_t seed,
+            int n = 300) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> x(0.2, 0.9), y(-half_width, half_width), z(-0.6, -0.3);
   for (int i = 0; i < n; ++i) p.emplace_back(x(rng), y_centre + y(rng), z(rng));

@@ -25,7 +25,7 @@ filter::FilterStageConfig ObstacleFilterDefaults();
 
 struct FieldPipelineConfig {
   sensor::TofDecodeConfig decode;
-  filter::FilterStageConfig filter;           ///< the map branch (no range gate)
+  filter::FilterStageConfig filter;  ///< the map branch (no range gate)
   /// The obstacle branch, on its own copy of the decoded frame: the background gate (< 1 m),
   /// amplitude and a median that keeps 2-pixel leaf tips (min_support 2); no depth-edge removal,
   /// which would eat the thin plant parts that reach into the robot's path (recall over
@@ -33,10 +33,10 @@ struct FieldPipelineConfig {
   filter::FilterStageConfig obstacle_filter = ObstacleFilterDefaults();
   voxel::VoxelGridConfig grid;
   voxel::ObstacleConfig obstacle;
-  std::uint32_t min_points_per_voxel = 1;     ///< [-], >= 1: sparser voxels are not mapped
-  bool close = true;                          ///< morphological closing of the map (fills gaps)
-  bool open = false;                          ///< morphological opening before it (removes specks)
-  voxel::KernelConfig kernel;                 ///< of the opening and closing
+  std::uint32_t min_points_per_voxel = 1;  ///< [-], >= 1: sparser voxels are not mapped
+  bool close = true;                       ///< morphological closing of the map (fills gaps)
+  bool open = false;                       ///< morphological opening before it (removes specks)
+  voxel::KernelConfig kernel;              ///< of the opening and closing
   voxel::ColumnMapConfig columns;
 };
 void Validate(const FieldPipelineConfig& config);
@@ -66,9 +66,9 @@ Pose3 LevelFrame(const Pose3& T_world_sensor);
 
 struct FieldMaps {
   voxel::ColumnMaps columns;
-  std::size_t mapped_voxels = 0;     ///< occupied voxels before morphology
-  std::size_t morphed_voxels = 0;    ///< after it
-  bool morphology_skipped = false;   ///< the map's box was too large for the dense morphology
+  std::size_t mapped_voxels = 0;    ///< occupied voxels before morphology
+  std::size_t morphed_voxels = 0;   ///< after it
+  bool morphology_skipped = false;  ///< the map's box was too large for the dense morphology
   double morphology_ms = 0, columns_ms = 0;
 };
 

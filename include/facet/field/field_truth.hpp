@@ -27,7 +27,8 @@ struct FrameTruth {
 
 /// `frame` is the unfiltered frame as simulated; empty truth without the class field or with an
 /// unusable pose.
-FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor, const FieldPipelineConfig& config);
+FrameTruth TruthOfFrame(const PointCloud& frame, const Pose3& T_world_sensor,
+                        const FieldPipelineConfig& config);
 
 /// The true canopy: the voxels of the plant returns of every frame (min_points_per_voxel), with
 /// the map's own morphology (canopy volume is defined on the closed voxel set, for the truth as

@@ -21,6 +21,7 @@ io::RgbImage HeatMap(const std::vector<float>& values, std::uint32_t nx, std::ui
 std::string ColumnsCsv(const voxel::ColumnMaps& maps);
 
 /// height.png, density.png and columns.csv in `dir`, written atomically; returns their paths.
-std::vector<std::filesystem::path> WriteColumnMaps(const std::filesystem::path& dir, const voxel::ColumnMaps& maps);
+std::vector<std::filesystem::path> WriteColumnMaps(const std::filesystem::path& dir,
+                                                   const voxel::ColumnMaps& maps);
 
 }  // namespace facet::field

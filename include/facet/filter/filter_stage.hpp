@@ -7,10 +7,10 @@
 namespace facet::filter {
 
 struct FilterStageConfig {
-  bool amplitude = true;     ///< run FilterAmplitude
-  bool depth_edges = true;   ///< run RemoveDepthEdges
-  bool median = true;        ///< run FilterMedian
-  bool range_gate = false;   ///< run GateRange
+  bool amplitude = true;    ///< run FilterAmplitude
+  bool depth_edges = true;  ///< run RemoveDepthEdges
+  bool median = true;       ///< run FilterMedian
+  bool range_gate = false;  ///< run GateRange
   AmplitudeFilterConfig amplitude_config;
   DepthEdgeConfig depth_edge_config;
   MedianFilterConfig median_config;

@@ -38,9 +38,9 @@ FilterResult FilterAmplitude(PointCloud& cloud, const AmplitudeFilterConfig& con
 /// not pulled onto the ground); the pixel keeps its ray. A pixel with fewer than min_support such
 /// pixels (itself included) is dropped as an isolated return. Invalid pixels stay invalid.
 struct MedianFilterConfig {
-  std::uint32_t window = 3;        ///< [px], 3 or 5
-  double max_jump_m = 0.1;         ///< [m], > 0
-  std::uint32_t min_support = 3;   ///< [px], 1..window²
+  std::uint32_t window = 3;       ///< [px], 3 or 5
+  double max_jump_m = 0.1;        ///< [m], > 0
+  std::uint32_t min_support = 3;  ///< [px], 1..window²
 };
 void Validate(const MedianFilterConfig& config);
 FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config = {});
@@ -60,8 +60,8 @@ FilterResult GateRange(PointCloud& cloud, const RangeGateConfig& config = {});
 /// and so is a pixel whose every valid 4-neighbour is that far (a lone return off the edge).
 /// True edge pixels keep the neighbour on their own surface and survive.
 struct DepthEdgeConfig {
-  double jump_m = 0.05;          ///< [m], > 0
-  double jump_relative = 0.03;   ///< [-], >= 0, fraction of the pixel's range
+  double jump_m = 0.05;         ///< [m], > 0
+  double jump_relative = 0.03;  ///< [-], >= 0, fraction of the pixel's range
 };
 void Validate(const DepthEdgeConfig& config);
 FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config = {});

@@ -46,14 +46,14 @@ const char* ToString(TofStatus status);
 struct TofDecodeResult {
   TofStatus status = TofStatus::kEmpty;
   std::uint32_t width = 0, height = 0;
-  std::vector<float> intensity;    ///< I [counts], eq. 1
-  std::vector<float> amplitude;    ///< A [counts], eq. 2
-  std::vector<float> phase_rad;    ///< φ [rad] in [0, 2π), eq. 3; NaN where invalid
-  std::vector<float> distance_m;   ///< D [m], eq. 4; NaN where invalid
-  double wavelength_m = 0.0;       ///< λ = c / f
-  double ambiguity_m = 0.0;        ///< λ / 2: distances are known modulo this
-  std::size_t saturated = 0;       ///< pixels with a sample at or above saturation
-  std::size_t low_amplitude = 0;   ///< pixels below min_amplitude (zero amplitude included)
+  std::vector<float> intensity;   ///< I [counts], eq. 1
+  std::vector<float> amplitude;   ///< A [counts], eq. 2
+  std::vector<float> phase_rad;   ///< φ [rad] in [0, 2π), eq. 3; NaN where invalid
+  std::vector<float> distance_m;  ///< D [m], eq. 4; NaN where invalid
+  double wavelength_m = 0.0;      ///< λ = c / f
+  double ambiguity_m = 0.0;       ///< λ / 2: distances are known modulo this
+  std::size_t saturated = 0;      ///< pixels with a sample at or above saturation
+  std::size_t low_amplitude = 0;  ///< pixels below min_amplitude (zero amplitude included)
   std::size_t valid = 0;
 };
 
@@ -67,17 +67,17 @@ TofDecodeResult DecodeTof(const TofPhaseImages& raw, const TofDecodeConfig& conf
 /// both ambiguity intervals; the pair of wrap counts (n1, n2) with the closest agreement within
 /// max_range_m is chosen and the amplitude-weighted mean of both unwrapped distances returned.
 struct TofUnwrapConfig {
-  double max_range_m = 30.0;       ///< [m], > 0: the farthest distance considered
-  double max_disagreement_m = 0.1; ///< [m], > 0: above it the pixel is invalid (no consistent pair)
+  double max_range_m = 30.0;        ///< [m], > 0: the farthest distance considered
+  double max_disagreement_m = 0.1;  ///< [m], > 0: above it the pixel is invalid (no consistent pair)
 };
 void Validate(const TofUnwrapConfig& config);
 
 struct TofUnwrapResult {
   TofStatus status = TofStatus::kEmpty;
-  std::vector<float> distance_m;       ///< NaN where either frame is invalid or no pair agrees
-  double unambiguous_range_m = 0.0;    ///< c / (2·gcd(f1, f2)) where the gcd is found, else max_range_m
+  std::vector<float> distance_m;     ///< NaN where either frame is invalid or no pair agrees
+  double unambiguous_range_m = 0.0;  ///< c / (2·gcd(f1, f2)) where the gcd is found, else max_range_m
   std::size_t valid = 0;
-  std::size_t inconsistent = 0;        ///< both frames valid but no wrap pair within max_disagreement_m
+  std::size_t inconsistent = 0;  ///< both frames valid but no wrap pair within max_disagreement_m
 };
 TofUnwrapResult UnwrapTwoFrequencies(const TofDecodeResult& first, const TofDecodeResult& second,
                                      const TofUnwrapConfig& config = {});

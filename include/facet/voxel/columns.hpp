@@ -15,9 +15,9 @@
 namespace facet::voxel {
 
 struct ColumnMapConfig {
-  double ground_cell_m = 0.5;           ///< [m], > 0: cells of the ground estimate
-  double ground_quantile = 0.1;         ///< [-], [0, 1]
-  std::uint32_t clearance_voxels = 1;   ///< [voxels], <= 100: voxels above ground still counted as ground
+  double ground_cell_m = 0.5;          ///< [m], > 0: cells of the ground estimate
+  double ground_quantile = 0.1;        ///< [-], [0, 1]
+  std::uint32_t clearance_voxels = 1;  ///< [voxels], <= 100: voxels above ground still counted as ground
 };
 void Validate(const ColumnMapConfig& config);
 
@@ -31,12 +31,12 @@ struct ColumnMaps {
   double voxel_size_m = 0.0;
   std::vector<std::int32_t> ground_key_z;  ///< z key of the ground voxel; kNoVoxel without data
   std::vector<std::int32_t> top_key_z;     ///< z key of the highest plant voxel; kNoVoxel without plant
-  std::vector<float> height_m;             ///< [m] plant top above the ground top; 0 without plant, NaN unknown
-  std::vector<std::uint32_t> plant_voxels; ///< plant voxels in the column
-  std::vector<float> density;              ///< [-] plant voxels / voxels from ground to top, [0, 1]
+  std::vector<float> height_m;  ///< [m] plant top above the ground top; 0 without plant, NaN unknown
+  std::vector<std::uint32_t> plant_voxels;  ///< plant voxels in the column
+  std::vector<float> density;               ///< [-] plant voxels / voxels from ground to top, [0, 1]
   std::size_t plant_voxel_count = 0;
-  double canopy_volume_m3 = 0.0;           ///< plant voxels · voxel_size³
-  std::vector<VoxelKey> plant_keys;        ///< sorted
+  double canopy_volume_m3 = 0.0;     ///< plant voxels · voxel_size³
+  std::vector<VoxelKey> plant_keys;  ///< sorted
 };
 
 /// `occupied` need not be sorted; duplicates are counted once. Empty input gives empty maps.

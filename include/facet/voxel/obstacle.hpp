@@ -75,7 +75,8 @@ struct ObstacleDecision {
 
 /// Non-finite points are ignored. Deterministic: k-means starts from the leftmost and the
 /// rightmost point.
-ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot, const ObstacleConfig& config = {});
+ObstacleDecision DecideSteering(const std::vector<Eigen::Vector3f>& points_robot,
+                                const ObstacleConfig& config = {});
 
 /// True when the x–y box [min, max] overlaps the rectangle of `config`.
 bool BoxCutsRectangle(const Eigen::Vector3d& min, const Eigen::Vector3d& max, const ObstacleConfig& config);

@@ -23,8 +23,8 @@ struct VoxelKey {
 };
 
 struct VoxelGridConfig {
-  double voxel_size_m = 0.05;               ///< [m], in [0.001, 100]: edge of a voxel
-  std::size_t max_voxels = 50'000'000;      ///< [-], >= 1: inserts stop (status kFull) beyond this
+  double voxel_size_m = 0.05;           ///< [m], in [0.001, 100]: edge of a voxel
+  std::size_t max_voxels = 50'000'000;  ///< [-], >= 1: inserts stop (status kFull) beyond this
 };
 void Validate(const VoxelGridConfig& config);
 
