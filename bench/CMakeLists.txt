@@ -109,3 +109,13 @@ target_link_libraries(facet_bench_classify PRIVATE facet::classify facet::io fac
 target_compile_definitions(facet_bench_classify PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_classify)
 facet_bench_with_peers(facet_bench_classify PCL SOURCES classify/classify_bench.cpp)
+# Field robot (seed 004): per-frame pipeline, 3D morphology, voxel insertion against OctoMap.
+find_package(octomap QUIET)
+add_executable(facet_bench_field field/field_bench.cpp)
+target_link_libraries(facet_bench_field PRIVATE facet::field facet::sensor facet_bench_report)
+facet_warnings(facet_bench_field)
+if(octomap_FOUND)
+  target_include_directories(facet_bench_field SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(facet_bench_field PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(facet_bench_field PRIVATE FACET_BENCH_WITH_OCTOMAP=1)
+endif()

@@ -26,6 +26,8 @@ int Run(int argc, char** argv) {
   RegisterLabel(app, action);
   RegisterRefine(app, action);
   RegisterClassify(app, action);
+  RegisterField(app, action);
+  RegisterTof(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

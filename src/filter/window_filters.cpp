@@ -1,0 +1,142 @@
+// Window filters on organized range images: the median of the range and mixed-pixel removal.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "facet/filter/range_filters.hpp"
+
+namespace facet::filter {
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+std::vector<float> Ranges(const PointCloud& cloud) {
+  std::vector<float> r(cloud.size(), kNaN);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.IsValid(i)) r[i] = cloud.points[i].norm();
+  return r;
+}
+// Median of n <= 9 values by the 19-comparator median-of-9 network (Paeth), branch-free: the
+// missing values are padded alternately with +inf and −inf, which keeps the median for odd n and
+// gives the upper median for even n.
+float MedianOfUpTo9(float* p, std::size_t n) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  for (std::size_t k = n; k < 9; ++k) p[k] = (k - n) % 2 == 0 ? kInf : -kInf;
+  auto sort2 = [p](int a, int b) {
+    const float lo = std::min(p[a], p[b]), hi = std::max(p[a], p[b]);
+    p[a] = lo;
+    p[b] = hi;
+  };
+  sort2(1, 2), sort2(4, 5), sort2(7, 8), sort2(0, 1), sort2(3, 4), sort2(6, 7), sort2(1, 2), sort2(4, 5);
+  sort2(7, 8), sort2(0, 3), sort2(5, 8), sort2(4, 7), sort2(3, 6), sort2(1, 4), sort2(2, 5), sort2(4, 7);
+  sort2(4, 2), sort2(6, 4), sort2(4, 2);
+  return p[4];
+}
+
+float MedianBySorting(float* p, std::size_t n) {
+  for (std::size_t a = 1; a < n; ++a)  // insertion sort, n <= 25
+    for (std::size_t b = a; b > 0 && p[b - 1] > p[b]; --b) std::swap(p[b - 1], p[b]);
+  return p[n / 2];
+}
+
+}  // namespace
+
+void Validate(const MedianFilterConfig& c) {
+  if (c.window != 3 && c.window != 5)
+    throw std::invalid_argument("MedianFilterConfig.window = " + std::to_string(c.window) +
+                                " must be 3 or 5");
+  if (!(c.max_jump_m > 0) || !std::isfinite(c.max_jump_m))
+    throw std::invalid_argument("MedianFilterConfig.max_jump_m = " + std::to_string(c.max_jump_m) +
+                                " must be > 0");
+  if (c.min_support < 1 || c.min_support > c.window * c.window)
+    throw std::invalid_argument("MedianFilterConfig.min_support = " + std::to_string(c.min_support) +
+                                " must be in 1..window²");
+}
+
+void Validate(const DepthEdgeConfig& c) {
+  if (!(c.jump_m > 0) || !std::isfinite(c.jump_m))
+    throw std::invalid_argument("DepthEdgeConfig.jump_m = " + std::to_string(c.jump_m) + " must be > 0");
+  if (!(c.jump_relative >= 0) || !std::isfinite(c.jump_relative))
+    throw std::invalid_argument("DepthEdgeConfig.jump_relative = " + std::to_string(c.jump_relative) +
+                                " must be >= 0");
+}
+
+FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
+  Validate(config);
+  FilterResult result;
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = Ranges(cloud);
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  const int half = static_cast<int>(config.window / 2);
+  const std::size_t need = config.min_support;
+  const auto jump = static_cast<float>(config.max_jump_m);
+  std::array<float, 25> window{};
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      if (std::isnan(range[i])) continue;
+      std::size_t n = 0;
+      const float centre = range[i];
+      const bool interior = u >= half && v >= half && u + half < w && v + half < h;
+      for (int dv = -half; dv <= half; ++dv) {
+        const int vv = v + dv;
+        if (!interior && (vv < 0 || vv >= h)) continue;
+        const float* row = range.data() + static_cast<std::ptrdiff_t>(vv) * w;
+        for (int du = -half; du <= half; ++du) {
+          const int uu = u + du;
+          if (!interior && (uu < 0 || uu >= w)) continue;
+          const float r = row[uu];
+          if (std::abs(r - centre) <= jump) window[n++] = r;  // false for NaN
+        }
+      }
+      if (n < need) {
+        cloud.points[i] = Eigen::Vector3f::Constant(kNaN);
+        ++result.removed;
+        continue;
+      }
+      const float median = n <= 9 ? MedianOfUpTo9(window.data(), n) : MedianBySorting(window.data(), n);
+      if (median != range[i]) {
+        cloud.points[i] *= median / range[i];
+        ++result.changed;
+      }
+    }
+  }
+  return result;
+}
+
+FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config) {
+  Validate(config);
+  FilterResult result;
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = Ranges(cloud);
+  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  auto at = [&](int u, int v) {
+    return u < 0 || v < 0 || u >= w || v >= h ? kNaN : range[static_cast<std::size_t>(v) * w + u];
+  };
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const float r = at(u, v);
+      if (std::isnan(r)) continue;
+      const double limit = std::max(config.jump_m, config.jump_relative * r);
+      // far: a valid neighbour beyond the limit; near: a valid neighbour within it.
+      auto far = [&](float n) { return !std::isnan(n) && std::abs(n - r) > limit; };
+      auto near = [&](float n) { return !std::isnan(n) && std::abs(n - r) <= limit; };
+      const float left = at(u - 1, v), right = at(u + 1, v), up = at(u, v - 1), down = at(u, v + 1);
+      const bool between = (far(left) && far(right)) || (far(up) && far(down));
+      const bool lone = !near(left) && !near(right) && !near(up) && !near(down) &&
+                        (far(left) || far(right) || far(up) || far(down));
+      if (between || lone) {
+        cloud.points[static_cast<std::size_t>(v) * w + u] = Eigen::Vector3f::Constant(kNaN);
+        ++result.removed;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace facet::filter
