@@ -21,6 +21,7 @@ std::string ToString(IcpStatus status) {
     case IcpStatus::kTooFewPoints: return "too_few_points";
     case IcpStatus::kNoOverlap: return "no_overlap";
     case IcpStatus::kDegenerate: return "degenerate";
+    case IcpStatus::kMisaligned: return "misaligned";
   }
   return "unknown";
 }
@@ -48,6 +49,8 @@ void Validate(const IcpConfig& c) {
   if (!std::isfinite(c.source_voxel_m)) fail("source_voxel_m", "finite", c.source_voxel_m);
   if (!(c.min_overlap > 0.0 && c.min_overlap <= 1.0)) fail("min_overlap", "in (0, 1]", c.min_overlap);
   positive(c.degeneracy_ratio, "degeneracy_ratio");
+  if (!(c.limit_shrink > 0.0 && c.limit_shrink <= 1.0)) fail("limit_shrink", "in (0, 1]", c.limit_shrink);
+  if (c.max_source_points < 6) fail("max_source_points", ">= 6", static_cast<double>(c.max_source_points));
 }
 
 namespace {
@@ -153,11 +156,20 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   IcpResult r;
   r.T_target_source = initial;
   double voxel = config.source_voxel_m;
+  std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
     const BoundingBox box = source.Bounds();
     voxel = box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
+    src = ReduceSource(source, voxel);
+    // Dense and noisy frames (a Kinect's 307k points, σ ≈ 5 cm at 5 m) get coarser voxels, so
+    // that k neighbours span a patch wide enough for a usable normal (and matching stays cheap).
+    for (int grow = 0; grow < 8 && src.size() > config.max_source_points; ++grow) {
+      voxel *= 1.5;
+      src = ReduceSource(source, voxel);
+    }
+  } else {
+    src = ReduceSource(source, voxel);
   }
-  const std::vector<Eigen::Vector3d> src = ReduceSource(source, voxel);
   r.source_points = src.size();
   if (src.size() < 6 || target.CountValid() < 6) {
     r.status = IcpStatus::kTooFewPoints;
@@ -165,9 +177,17 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                " valid points; ICP needs 6 or more in each";
     return r;
   }
-  const search::KdTree tree(target);
+  // The target is reduced like the source: partners and normals come from voxel centroids, so
+  // normals of noisy far surfaces (a Kinect's wall at 5 m has σ ≈ 5 cm) average over a wider patch.
+  PointCloud reduced_target;
+  reduced_target.sensor_pose = target.sensor_pose;
+  for (const Eigen::Vector3d& q : ReduceSource(target, voxel)) reduced_target.points.push_back(q.cast<float>());
+  reduced_target.width = static_cast<std::uint32_t>(reduced_target.points.size());
+  reduced_target.height = 1;
+  const PointCloud& tgt = reduced_target;
+  const search::KdTree tree(tgt);
   // Normals of the target: the point-to-plane metric, and the conditioning test of both metrics.
-  const NormalEstimate normals = EstimateNormals(target, tree, config.normal_neighbors);
+  const NormalEstimate normals = EstimateNormals(tgt, tree, config.normal_neighbors);
   const bool to_plane = config.metric == IcpMetric::kPointToPlane;
   Pose3 T = initial;
   double limit = config.max_correspondence_m;
@@ -175,6 +195,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   std::vector<search::Neighbor> nn;
   std::vector<double> residuals, distances, weights;
   bool settled = false, lost = false;
+  double spread = 0.0;  // 1.4826 · median pair distance of the last iteration [m]
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     r.iterations = it + 1;
     pairs.clear();
@@ -185,7 +206,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
       const Eigen::Vector3f& n = normals.normals[nn[0].index];
       if (to_plane && !n.allFinite()) continue;
-      pairs.push_back({p, pw, target.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
+      pairs.push_back({p, pw, tgt.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
     }
     r.inliers = pairs.size();
     r.overlap = static_cast<double>(pairs.size()) / static_cast<double>(src.size());
@@ -248,8 +269,9 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     }
     const Pose3 step = next * T.Inverse();
     T = next;
+    spread = 1.4826 * Median(distances);
     if (config.adaptive_limit)
-      limit = std::clamp(config.adaptive_sigmas * 1.4826 * Median(distances), config.min_correspondence_m, limit);
+      limit = std::clamp(config.adaptive_sigmas * spread, std::max(config.min_correspondence_m, config.limit_shrink * limit), limit);
     if (step.translation.norm() < config.translation_tolerance_m &&
         RotationAngleBetween(step, Pose3()) < config.rotation_tolerance_rad) {
       settled = true;
@@ -268,6 +290,12 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     r.status = IcpStatus::kDegenerate;
     r.reason = "the matched surfaces leave a motion unconstrained (conditioning " + std::to_string(r.conditioning) +
                " < " + std::to_string(config.degeneracy_ratio) + "): e.g. one plane, or points on a line";
+  } else if (spread > std::max(config.min_correspondence_m, 2.0 * voxel)) {
+    // Settled, but the surfaces do not coincide: e.g. a 30° start that turned the room's floor
+    // onto a wall (measured: 118° off, 87 % "overlap" within a 0.78 m limit, RMSE 23 cm).
+    r.status = IcpStatus::kMisaligned;
+    r.reason = "the matched points lie " + std::to_string(spread) + " m apart (robust spread), more than " +
+               std::to_string(std::max(config.min_correspondence_m, 2.0 * voxel)) + " m: the surfaces do not coincide";
   } else if (!settled) {
     r.status = IcpStatus::kMaxIterations;
     r.reason = "still moving after " + std::to_string(r.iterations) + " iterations";

@@ -36,24 +36,31 @@ struct IcpConfig {
   bool adaptive_limit = true;
   double adaptive_sigmas = 3.0;        ///< [-], > 0
   double min_correspondence_m = 0.05;  ///< [m], > 0, <= max_correspondence_m
+  /// [-], (0, 1]: the adaptive limit shrinks by at most this factor per iteration. Dropping it at
+  /// once to 3σ of the first pairs (1 m → 17 cm on the SR-3000 room) cut off the box and table
+  /// faces that fix the sideways motion before they were matched: 29 cm off, reported converged.
+  double limit_shrink = 0.7;
   RobustKernel kernel = RobustKernel::kHuber;
   /// [m], >= 0: the kernel's k; 0 = from the residuals each iteration: 1.345 (Huber) or 4.685
   /// (Tukey) × 1.4826·median |r|.
   double kernel_scale_m = 0.0;
-  std::size_t max_iterations = 50;         ///< [-], >= 1
+  std::size_t max_iterations = 100;        ///< [-], >= 1
   double translation_tolerance_m = 1e-5;   ///< [m], > 0: stop when an update moves less ...
   double rotation_tolerance_rad = 1e-5;    ///< [rad], > 0: ... and turns less than this
   std::size_t normal_neighbors = 20;       ///< [points], 3..64: target normals from the k nearest (10 is too few on LiDAR rings)
-  /// [m]: the source is reduced to one point (the centroid) per voxel of this size before
+  /// [m]: source and target are reduced to one point (the centroid) per voxel of this size before
   /// matching; 0 keeps every point; negative (the default) = automatic: the source's bounding-box
   /// diagonal / 500 (2 cm for a 10 m room, 20 cm for a 100 m LiDAR scan). A spinning LiDAR's
   /// dense rings near the sensor look alike in both scans and pull full-density ICP towards the
   /// identity; an even density avoids that.
   double source_voxel_m = -1.0;
+  /// [points], >= 6: with the automatic voxel, the voxel grows by 1.5× (up to 8 times) until the
+  /// reduced source has at most this many points. The target is reduced with the same voxel.
+  std::size_t max_source_points = 35000;
   double min_overlap = 0.2;  ///< [-], (0, 1]: matched share of the (reduced) source needed to converge
   /// [-], > 0: the alignment is degenerate when the smallest eigenvalue of the scaled 6×6 normal
   /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
-  double degeneracy_ratio = 1e-3;
+  double degeneracy_ratio = 1e-2;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const IcpConfig& config);
@@ -64,8 +71,9 @@ enum class IcpStatus : std::uint8_t {
   kTooFewPoints,   ///< source or target has fewer than 6 valid points (or no target normals)
   kNoOverlap,      ///< fewer than min_overlap of the source found a partner within the limit
   kDegenerate,     ///< the matched geometry leaves a motion free (see degeneracy_ratio)
+  kMisaligned,     ///< 1.4826 · median pair distance above max(min_correspondence_m, 2 voxels): surfaces apart
 };
-/// "converged", "max_iterations", "too_few_points", "no_overlap", "degenerate".
+/// "converged", "max_iterations", "too_few_points", "no_overlap", "degenerate", "misaligned".
 std::string ToString(IcpStatus status);
 
 struct IcpResult {

@@ -1,0 +1,93 @@
+// Regression pairs from `facet simulate --scene room --frames 4 --seed 1`: frame 1 registered to
+// frame 0 (10 cm forward, 4.6° yaw) and back, for the SR-3000, the CamCube and a Kinect (at half
+// resolution to keep the test fast), from perturbed starts up to 30° / 0.5 m. Before the limit
+// shrank gradually, SR-3000 1→0 ended 29 cm off with status "converged" and every Kinect pair
+// ended in max_iterations near the identity. The rule asserted everywhere: a pose reported as
+// converged is right; a pair whose geometry leaves the sideways motion almost free says so.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "facet/registration/icp.hpp"
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/sensors.hpp"
+#include "facet/sensor/simulate.hpp"
+
+namespace facet::registration {
+namespace {
+
+struct SensorPair {
+  PointCloud frame0, frame1;
+  Pose3 T_0_1;  ///< truth: frame 1 into frame 0
+};
+
+SensorPair RoomFrames(const sensor::RangeCameraConfig& camera) {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const auto path = sensor::RoomPath(room, 4);
+  const Pose3 T_world_0 = sensor::CameraPose(path[0]), T_world_1 = sensor::CameraPose(path[1]);
+  SensorPair p;
+  p.frame0 = sensor::SimulateRangeCamera(caster, camera, T_world_0, sensor::FrameSeed(1, 0));
+  p.frame1 = sensor::SimulateRangeCamera(caster, camera, T_world_1, sensor::FrameSeed(1, 1));
+  p.T_0_1 = T_world_0.Inverse() * T_world_1;
+  return p;
+}
+
+Pose3 Perturbation(double angle_deg, double shift_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis)), shift_m * dir);
+}
+
+// Forward (1 → 0) and inverse (0 → 1) from the identity and from the truth perturbed by each of
+// `starts` (degrees, metres). Starts up to `sure_deg` must converge within max_m / max_deg; beyond,
+// a result may fail (max_iterations, no_overlap) but must never be "converged" and wrong. With
+// `degenerate_ok`, "degenerate" is accepted instead of convergence.
+void RunStarts(const SensorPair& p, const std::vector<std::pair<double, double>>& starts, double sure_deg,
+               double max_m, double max_deg, bool degenerate_ok = false) {
+  for (const bool inverse : {false, true}) {
+    const PointCloud& source = inverse ? p.frame0 : p.frame1;
+    const PointCloud& target = inverse ? p.frame1 : p.frame0;
+    const Pose3 truth = inverse ? p.T_0_1.Inverse() : p.T_0_1;
+    for (std::size_t k = 0; k <= starts.size(); ++k) {
+      const double angle = k == 0 ? 0.0 : starts[k - 1].first, shift = k == 0 ? 0.0 : starts[k - 1].second;
+      SCOPED_TRACE(std::string(inverse ? "inverse" : "forward") + (k == 0 ? " from the identity" : " from the truth +" + std::to_string(angle) + " deg " + std::to_string(shift) + " m"));
+      const Pose3 init = k == 0 ? Pose3() : Perturbation(angle, shift, 200 + k) * truth;
+      const IcpResult r = AlignIcp(source, target, init);
+      const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
+      const double err_deg = RotationAngleBetween(r.T_target_source, truth) * 180.0 / M_PI;
+      if (r.converged) {
+        EXPECT_LT(err_m, max_m) << "converged but wrong (" << err_deg << " deg) overlap " << r.overlap << " cond " << r.conditioning << " rmse " << r.rmse_m << " it " << r.iterations << " limit " << r.final_limit_m;
+        EXPECT_LT(err_deg, max_deg) << "converged but wrong (" << err_m << " m)";
+      } else if (degenerate_ok && r.status == IcpStatus::kDegenerate) {
+        EXPECT_FALSE(r.reason.empty());
+      } else if (angle <= sure_deg) {
+        ADD_FAILURE() << ToString(r.status) << ": " << r.reason << " (error " << err_m << " m, " << err_deg << " deg)";
+      }
+    }
+  }
+}
+
+TEST(IcpSensorPairs, Sr3000Room) {
+  RunStarts(RoomFrames(sensor::Sr3000Camera()), {{10, 0.2}, {20, 0.3}, {30, 0.5}}, 20.0, 0.01, 0.2);
+}
+
+TEST(IcpSensorPairs, CamCubeRoomIsRightOrSaysDegenerate) {
+  // The CamCube's narrower view sees the room's far wall, floor and ceiling but hardly the box
+  // and table faces that fix the sideways motion (conditioning ≈ 0.004 where it slid 29 cm).
+  RunStarts(RoomFrames(sensor::CamCube2Camera()), {}, 0.0, 0.01, 0.2, true);
+}
+
+TEST(IcpSensorPairs, KinectRoomAtHalfResolution) {
+  sensor::RangeCameraConfig kinect = sensor::KinectCamera();
+  kinect.width /= 2;
+  kinect.height /= 2;
+  // The Kinect's σ grows to ≈ 5 cm at the far wall: 0.5–1.8 cm / <= 0.3° measured (docs), so this
+  // sensor is held to 2.5 cm / 0.4°, not the 1 cm / 0.2° of the ToF cameras.
+  RunStarts(RoomFrames(kinect), {{20, 0.3}}, 20.0, 0.025, 0.4);
+}
+
+}  // namespace
+}  // namespace facet::registration
