@@ -39,6 +39,7 @@ void RegisterEval(CLI::App& app, Action& action);
 void RegisterModel(CLI::App& app, Action& action);
 void RegisterMesh(CLI::App& app, Action& action);
 void RegisterRegister(CLI::App& app, Action& action);
+void RegisterOdometry(CLI::App& app, Action& action);
 
 /// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
 inline void RequireInputFile(const std::string& path) {

@@ -21,6 +21,7 @@ int Run(int argc, char** argv) {
   RegisterModel(app, action);
   RegisterMesh(app, action);
   RegisterRegister(app, action);
+  RegisterOdometry(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

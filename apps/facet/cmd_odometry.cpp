@@ -1,0 +1,148 @@
+// facet odometry DIR -o POSES.txt: frame-to-frame ICP over DIR's frames (*.pcd/*.ply in name
+// order), chained into T_world_camera poses written as TUM lines; with DIR/poses.txt (TUM, one line
+// per frame, e.g. from `facet simulate`) the first pose is taken from it and the absolute
+// trajectory error (ATE) is reported.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "facet/io/atomic_file.hpp"
+#include "facet/io/cloud_io.hpp"
+#include "facet/registration/icp.hpp"
+
+namespace facet::cli {
+namespace {
+
+struct OdometryOptions {
+  std::string dir, output;
+  std::string method = "point-to-plane";
+  bool global = false;
+  bool json = false;
+};
+
+std::vector<std::filesystem::path> FramesIn(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw UsageError("odometry: " + dir + ": not a directory");
+  std::vector<std::filesystem::path> frames;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply")) frames.push_back(e.path());
+  }
+  std::sort(frames.begin(), frames.end());
+  if (frames.size() < 2)
+    throw UsageError("odometry: " + dir + " holds " + std::to_string(frames.size()) + " frame(s) (.pcd/.ply); needs 2 or more");
+  return frames;
+}
+
+// TUM lines "t tx ty tz qx qy qz qw"; '#' comments and blank lines skipped. Errors name file:line.
+std::vector<Pose3> ReadTum(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("odometry: cannot read " + path.string());
+  std::vector<Pose3> poses;
+  std::string line;
+  for (std::size_t n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double v[8];
+    for (double& x : v)
+      if (!(s >> x) || !std::isfinite(x))
+        throw UsageError("odometry: " + path.string() + ":" + std::to_string(n) + ": want 8 numbers \"t tx ty tz qx qy qz qw\"");
+    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
+    if (!(q.norm() > 1e-9)) throw UsageError("odometry: " + path.string() + ":" + std::to_string(n) + ": zero quaternion");
+    poses.emplace_back(q.normalized(), Eigen::Vector3d(v[1], v[2], v[3]));
+  }
+  return poses;
+}
+
+void WriteTumLine(std::ostream& out, double t, const Pose3& p) {
+  const Eigen::Quaterniond& q = p.rotation;
+  out.precision(9);
+  out << t << ' ' << p.translation.x() << ' ' << p.translation.y() << ' ' << p.translation.z() << ' ' << q.x() << ' '
+      << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+}
+
+CommandOutput RunOdometry(const OdometryOptions& o) {
+  registration::IcpConfig config;
+  if (o.method == "icp")
+    config.metric = registration::IcpMetric::kPointToPoint;
+  else if (o.method == "point-to-plane")
+    config.metric = registration::IcpMetric::kPointToPlane;
+  else if (o.method == "features")
+    throw UsageError("odometry: --method features (ToF image features, seed 004) is not available yet; use icp or point-to-plane");
+  else
+    throw UsageError("odometry: --method must be icp, point-to-plane or features, got '" + o.method + "'");
+  if (o.global) throw UsageError("odometry: --global (pose graph over loop closures) is not available yet");
+  const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
+  std::vector<Pose3> truth;
+  const std::filesystem::path truth_path = std::filesystem::path(o.dir) / "poses.txt";
+  if (std::filesystem::exists(truth_path)) {
+    truth = ReadTum(truth_path);
+    if (truth.size() != frames.size())
+      throw UsageError("odometry: " + truth_path.string() + " has " + std::to_string(truth.size()) + " poses for " +
+                       std::to_string(frames.size()) + " frames");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Pose3> poses{truth.empty() ? Pose3() : truth[0]};
+  nlohmann::json pairs = nlohmann::json::array();
+  std::size_t failed = 0;
+  PointCloud previous = io::ReadCloud(frames[0].string());
+  Pose3 motion;  // T_{i-1,i} of the last pair: the next pair's start (constant velocity)
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    PointCloud current = io::ReadCloud(frames[i].string());
+    const registration::IcpResult r = registration::AlignIcp(current, previous, motion, config);
+    // A pair that did not converge (degenerate: a view of one wall) is bridged by the previous
+    // motion rather than by its own pose, whose free direction is arbitrary.
+    if (r.converged) motion = r.T_target_source;
+    else ++failed;
+    poses.push_back(poses.back() * motion);
+    pairs.push_back({{"source", frames[i].filename().string()}, {"target", frames[i - 1].filename().string()},
+                     {"status", registration::ToString(r.status)}, {"reason", r.reason}, {"rmse", r.rmse_m},
+                     {"iterations", r.iterations}, {"conditioning", r.conditioning},
+                     {"bridged", !r.converged}});
+    previous = std::move(current);
+  }
+  const double time_ms = MillisecondsSince(start);
+  io::WriteAtomically(o.output, [&](std::ostream& out) {
+    for (std::size_t i = 0; i < poses.size(); ++i) WriteTumLine(out, static_cast<double>(i), poses[i]);
+  });
+  CommandOutput out;
+  out.json = {{"frames", frames.size()}, {"failed_pairs", failed}, {"output", o.output}, {"pairs", pairs},
+              {"time_ms", time_ms}};
+  std::ostringstream s;
+  s << "odometry over " << frames.size() << " frames: " << failed << " pair(s) not converged, " << time_ms
+    << " ms; poses in " << o.output;
+  if (!truth.empty()) {
+    double sq = 0.0, worst = 0.0, worst_deg = 0.0;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const double e = TranslationDistanceBetween(poses[i], truth[i]);
+      sq += e * e;
+      worst = std::max(worst, e);
+      worst_deg = std::max(worst_deg, RotationAngleBetween(poses[i], truth[i]) * 180.0 / M_PI);
+    }
+    const double ate = std::sqrt(sq / static_cast<double>(poses.size()));
+    out.json["ate_rmse_m"] = ate;
+    out.json["ate_max_m"] = worst;
+    out.json["rotation_max_deg"] = worst_deg;
+    s << "\n  ATE against poses.txt: RMSE " << ate << " m, max " << worst << " m, rotation max " << worst_deg << " deg";
+  }
+  out.summary = s.str();
+  return out;
+}
+
+}  // namespace
+
+void RegisterOdometry(CLI::App& app, Action& action) {
+  CLI::App* sub = app.add_subcommand("odometry", "chain frame-to-frame ICP over a folder of frames into TUM poses");
+  auto o = std::make_shared<OdometryOptions>();
+  sub->add_option("DIR", o->dir, "folder of frames (.pcd/.ply, in name order); poses.txt there is used as ground truth")->required();
+  sub->add_option("-o,--output", o->output, "TUM trajectory to write (t tx ty tz qx qy qz qw, T_world_camera)")->required();
+  sub->add_option("--method", o->method, "icp (point to point) or point-to-plane (default)");
+  sub->add_flag("--global", o->global, "pose graph with loop closures (not available yet)");
+  sub->add_flag("--json", o->json, "print one JSON object");
+  sub->callback([&action, o] { action = [o]() { return RunOdometry(*o); }; });
+}
+
+}  // namespace facet::cli
