@@ -10,6 +10,7 @@ packages=(
   libpng-dev libtiff-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libmeshoptimizer-dev
+  libceres-dev
 )
 
 missing=()
