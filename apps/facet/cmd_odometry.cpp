@@ -1,7 +1,7 @@
 // facet odometry DIR -o POSES.txt: frame-to-frame ICP over DIR's frames (*.pcd/*.ply in name
 // order), chained into T_world_camera poses written as TUM lines; with DIR/poses.txt (TUM, one line
 // per frame, e.g. from `facet simulate`) the first pose is taken from it and the absolute
-// trajectory error (ATE) is reported.
+// trajectory error (ATE) is reported. --global adds loop closures and a pose graph over all frames.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +12,8 @@
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/cloud_io.hpp"
 #include "facet/registration/icp.hpp"
+#include "facet/registration/loop_closure.hpp"
+#include "facet/registration/pose_graph.hpp"
 
 namespace facet::cli {
 namespace {
@@ -74,7 +76,6 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
     throw UsageError("odometry: --method features (ToF image features, seed 004) is not available yet; use icp or point-to-plane");
   else
     throw UsageError("odometry: --method must be icp, point-to-plane or features, got '" + o.method + "'");
-  if (o.global) throw UsageError("odometry: --global (pose graph over loop closures) is not available yet");
   const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
   std::vector<Pose3> truth;
   const std::filesystem::path truth_path = std::filesystem::path(o.dir) / "poses.txt";
@@ -88,21 +89,38 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   std::vector<Pose3> poses{truth.empty() ? Pose3() : truth[0]};
   nlohmann::json pairs = nlohmann::json::array();
   std::size_t failed = 0;
+  // --global keeps every frame for the loop-closure search; otherwise two at a time.
+  std::vector<PointCloud> kept;
+  std::vector<registration::PoseGraphEdge> edges;
   PointCloud previous = io::ReadCloud(frames[0].string());
+  if (o.global) kept.push_back(previous);
   Pose3 motion;  // T_{i-1,i} of the last pair: the next pair's start (constant velocity)
   for (std::size_t i = 1; i < frames.size(); ++i) {
     PointCloud current = io::ReadCloud(frames[i].string());
+    if (o.global) kept.push_back(current);
     const registration::IcpResult r = registration::AlignIcp(current, previous, motion, config);
     // A pair that did not converge (degenerate: a view of one wall) is bridged by the previous
     // motion rather than by its own pose, whose free direction is arbitrary.
     if (r.converged) motion = r.T_target_source;
     else ++failed;
     poses.push_back(poses.back() * motion);
+    edges.push_back({i - 1, i, motion, r.converged ? 1.0 : 0.01});
     pairs.push_back({{"source", frames[i].filename().string()}, {"target", frames[i - 1].filename().string()},
                      {"status", registration::ToString(r.status)}, {"reason", r.reason}, {"rmse", r.rmse_m},
                      {"iterations", r.iterations}, {"conditioning", r.conditioning},
                      {"bridged", !r.converged}});
     previous = std::move(current);
+  }
+  nlohmann::json global;
+  if (o.global) {
+    registration::LoopClosureConfig lc;
+    lc.icp = config;
+    const std::vector<registration::PoseGraphEdge> closures = registration::FindLoopClosures(kept, poses, lc);
+    edges.insert(edges.end(), closures.begin(), closures.end());
+    const registration::PoseGraphResult g = registration::OptimizePoseGraph(poses, edges);
+    global = {{"loop_closures", closures.size()}, {"status", registration::ToString(g.status)}, {"reason", g.reason},
+              {"initial_cost", g.initial_cost}, {"final_cost", g.final_cost}};
+    if (g.status == registration::PoseGraphStatus::kConverged) poses = g.poses;
   }
   const double time_ms = MillisecondsSince(start);
   io::WriteAtomically(o.output, [&](std::ostream& out) {
@@ -111,9 +129,11 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   CommandOutput out;
   out.json = {{"frames", frames.size()}, {"failed_pairs", failed}, {"output", o.output}, {"pairs", pairs},
               {"time_ms", time_ms}};
+  if (o.global) out.json["global"] = global;
   std::ostringstream s;
   s << "odometry over " << frames.size() << " frames: " << failed << " pair(s) not converged, " << time_ms
     << " ms; poses in " << o.output;
+  if (o.global) s << "\n  pose graph: " << global["loop_closures"].get<std::size_t>() << " loop closures, " << global["status"].get<std::string>();
   if (!truth.empty()) {
     double sq = 0.0, worst = 0.0, worst_deg = 0.0;
     for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -140,7 +160,9 @@ void RegisterOdometry(CLI::App& app, Action& action) {
   sub->add_option("DIR", o->dir, "folder of frames (.pcd/.ply, in name order); poses.txt there is used as ground truth")->required();
   sub->add_option("-o,--output", o->output, "TUM trajectory to write (t tx ty tz qx qy qz qw, T_world_camera)")->required();
   sub->add_option("--method", o->method, "icp (point to point) or point-to-plane (default)");
-  sub->add_flag("--global", o->global, "pose graph with loop closures (not available yet)");
+  sub->add_flag("--global", o->global,
+                "then loop closures (ICP between non-consecutive frames whose poses are within " +
+                    Number(registration::LoopClosureConfig{}.max_distance_m) + " m) and a pose graph (Ceres) over all frames");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunOdometry(*o); }; });
 }

@@ -1,5 +1,6 @@
 // `facet odometry` through the binary: a simulated SR-3000 walk through the room, chained
-// frame-to-frame ICP against the simulator's poses.txt; bad folders, pose files and options.
+// frame-to-frame ICP (and --global) against the simulator's poses.txt; bad folders, pose files
+// and options.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -32,6 +33,15 @@ TEST(OdometryCli, ChainsTheSimulatedWalkWithinACentimetre) {
   EXPECT_EQ(j["pairs"].size(), 5u);
   EXPECT_LT(j["ate_rmse_m"].get<double>(), 0.01) << j.dump();
   EXPECT_LT(j["rotation_max_deg"].get<double>(), 0.2) << j.dump();
+  EXPECT_EQ(CountTumLines(poses), 6u);
+
+  // --global: frames 3 apart still overlap, so closures are found and the graph converges.
+  const CliRun global = RunFacet("odometry " + frames.string() + " -o " + poses.string() + " --global --json");
+  ASSERT_EQ(global.exit_code, 0) << global.err;
+  const nlohmann::json g = nlohmann::json::parse(global.out);
+  EXPECT_GE(g["global"]["loop_closures"].get<int>(), 1) << g.dump();
+  EXPECT_EQ(g["global"]["status"], "converged") << g.dump();
+  EXPECT_LT(g["ate_rmse_m"].get<double>(), 0.01) << g.dump();
   EXPECT_EQ(CountTumLines(poses), 6u);
 }
 
