@@ -97,7 +97,7 @@ void RegisterRegister(CLI::App& app, Action& action) {
   sub->add_option("--max-distance", o->max_distance,
                   "first correspondence limit [m] (default " + Number(defaults.max_correspondence_m) +
                       "; it then adapts to the residuals)");
-  sub->add_option("--voxel", o->voxel, "reduce the source to one point per voxel of this size [m]; 0 keeps every point (default: bounding-box diagonal / 500)");
+  sub->add_option("--voxel", o->voxel, "reduce source and target to one point per voxel of this size [m]; 0 keeps every point (default: bounding-box diagonal / 500, grown until the source has at most " + std::to_string(defaults.max_source_points) + " points)");
   sub->add_option("--max-iterations", o->max_iterations,
                   "iteration limit (default " + std::to_string(defaults.max_iterations) + ")");
   sub->add_flag("--json", o->json, "print one JSON object");
