@@ -62,6 +62,7 @@ void RegisterRefine(CLI::App& app, Action& action);
 void RegisterClassify(CLI::App& app, Action& action);
 void RegisterField(CLI::App& app, Action& action);
 void RegisterTof(CLI::App& app, Action& action);
+void RegisterOdometry(CLI::App& app, Action& action);
 
 /// Throws UsageError unless `path` names an existing regular file (bad input: exit code 2).
 inline void RequireInputFile(const std::string& path) {

@@ -28,6 +28,7 @@ int Run(int argc, char** argv) {
   RegisterClassify(app, action);
   RegisterField(app, action);
   RegisterTof(app, action);
+  RegisterOdometry(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
