@@ -100,4 +100,5 @@ add_executable(facet_bench_semantic semantic/semantic_bench.cpp)
 target_include_directories(facet_bench_semantic PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(facet_bench_semantic PRIVATE facet::semantic facet::segmentation facet::sensor facet::io
                                                    facet_bench_report)
+target_compile_definitions(facet_bench_semantic PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
 facet_warnings(facet_bench_semantic)

@@ -7,6 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "facet/io/atomic_file.hpp"
+#include "facet/io/label_image.hpp"
+#include "facet/io/threedtk.hpp"
+#include "facet/segmentation/region_growing.hpp"
 #include "facet/semantic/prolog_export.hpp"
 #include "../report.hpp"
 #include "semantic/planes_support.hpp"
@@ -86,6 +90,22 @@ semantic::ObservedScene TwoRoomScans() {
   return s.scene;
 }
 
+// Panoramas of the Kurt3D scans coloured by semantic label (label id + 1; 0 = not in a plane).
+void WriteKurt3dImages(const std::filesystem::path& dir) {
+  const std::filesystem::path data = std::filesystem::path(FACET_SHARED_DATA_DIR) / "3dtk-kurt3d-scans/dat";
+  std::filesystem::create_directories(dir);
+  for (const char* scan : {"scan000", "scan001", "scan002"}) {
+    const PointCloud cloud = io::Read3dtkScan(data / (std::string(scan) + ".3d"));
+    const SegmentationResult seg = GrowRegionsOrganized(cloud, {});
+    const semantic::ObservedScene scene = semantic::ObserveScene(cloud, seg, {});
+    const semantic::LabellingResult r = semantic::LabelPlanes(semantic::DefaultKnowledge(), scene.planes);
+    std::vector<std::uint32_t> labels(cloud.size(), 0);
+    for (std::size_t i = 0; i < labels.size() && !r.labellings.empty(); ++i)
+      if (seg.labels[i] != 0) labels[i] = static_cast<std::uint32_t>(r.labellings[0].labels[seg.labels[i] - 1] + 1);
+    io::WriteFileAtomically(dir / (std::string(scan) + "_labels.png"), io::EncodePngRgb(io::RenderLabels(cloud, labels)));
+  }
+}
+
 }  // namespace
 }  // namespace facet::bench
 
@@ -99,7 +119,10 @@ int main(int argc, char** argv) {
   AddCommonOptions(app, o);
   app.add_option("--swipl", swipl, "SWI-Prolog binary (default swipl)");
   app.add_option("--prolog-limit", limit_s, "seconds SWI-Prolog may take per scene (default 20)");
+  std::string images;
+  app.add_option("--images", images, "also write label panoramas of the Kurt3D scans into this folder");
   CLI11_PARSE(app, argc, argv);
+  if (!images.empty()) WriteKurt3dImages(images);
   std::filesystem::create_directories(o.out);
 
   const semantic::ObservedScene room = TwoRoomScans();

@@ -21,7 +21,10 @@ class Search {
   Search(const ConstraintTables& t, const std::vector<PlaneObservation>& planes, bool has_wildcard,
          std::size_t wildcard_id, const LabellingConfig& config)
       : t_(t), planes_(planes), has_wildcard_(has_wildcard), wildcard_id_(wildcard_id), config_(config),
-        assigned_(t.n, kUnassigned), domains_(t.n + 1, std::vector<LabelMask>(t.n)) {}
+        assigned_(t.n, kUnassigned), domains_(t.n + 1, std::vector<LabelMask>(t.n)) {
+    for (const PlaneObservation& p : planes)
+      cost_.push_back(config.cost == WildcardCost::kPoints ? std::max<std::size_t>(p.points, 1) : 1);
+  }
 
   void Run(LabellingResult& out) {
     domains_[0] = t_.unary;
@@ -35,7 +38,8 @@ class Search {
  private:
   static constexpr std::size_t kUnassigned = std::numeric_limits<std::size_t>::max();
 
-  void Dfs(std::size_t depth, std::size_t wildcards) {
+  // `spent`: wildcard cost of the planes assigned so far.
+  void Dfs(std::size_t depth, std::size_t spent) {
     if (limit_hit_) return;
     if (++nodes_ > config_.max_nodes) {
       limit_hit_ = true;
@@ -47,16 +51,16 @@ class Search {
     for (std::size_t j = 0; j < t_.n; ++j) {
       if (assigned_[j] != kUnassigned) continue;
       const int size = std::popcount(dom[j]);
-      if (size == 0) ++forced;
+      if (size == 0) forced += cost_[j];
       if (size < pick_size || (size == pick_size && planes_[j].points > planes_[pick].points)) {
         pick_size = size;
         pick = j;
       }
     }
     if (forced > 0 && !has_wildcard_) return;
-    if (wildcards + forced > best_) return;  // bound: each empty domain costs one wildcard
+    if (spent + forced > best_) return;  // bound: every empty domain will cost its wildcard
     if (pick == kUnassigned) {
-      Record(wildcards);
+      Record(spent);
       return;
     }
     for (LabelMask m = dom[pick]; m != 0; m &= m - 1) {
@@ -66,28 +70,30 @@ class Search {
       const LabelMask* row = &t_.pair[(pick * t_.n) * t_.labels + a];
       for (std::size_t j = 0; j < t_.n; ++j)
         next[j] = assigned_[j] == kUnassigned ? dom[j] & row[j * t_.labels] : dom[j];
-      Dfs(depth + 1, wildcards);
+      Dfs(depth + 1, spent);
     }
     if (has_wildcard_) {
       assigned_[pick] = wildcard_id_;
       domains_[depth + 1] = dom;
-      Dfs(depth + 1, wildcards + 1);
+      Dfs(depth + 1, spent + cost_[pick]);
     }
     assigned_[pick] = kUnassigned;
   }
 
-  void Record(std::size_t wildcards) {
-    if (wildcards < best_) {
-      best_ = wildcards;
+  void Record(std::size_t cost) {
+    if (cost < best_) {
+      best_ = cost;
       best_list_.clear();
       equally_good_ = 0;
     }
     ++equally_good_;
     Labelling l;
     l.labels = assigned_;
-    l.wildcards = wildcards;
     for (std::size_t i = 0; i < t_.n; ++i)
-      if (assigned_[i] == wildcard_id_) l.wildcard_points += planes_[i].points;
+      if (assigned_[i] == wildcard_id_) {
+        ++l.wildcards;
+        l.wildcard_points += planes_[i].points;
+      }
     const auto at = std::lower_bound(best_list_.begin(), best_list_.end(), l, Better);
     if (static_cast<std::size_t>(at - best_list_.begin()) >= config_.max_labellings) return;
     best_list_.insert(at, std::move(l));
@@ -100,6 +106,7 @@ class Search {
   std::size_t wildcard_id_;
   const LabellingConfig& config_;
   std::vector<std::size_t> assigned_;
+  std::vector<std::size_t> cost_;  // wildcard cost per plane
   std::vector<std::vector<LabelMask>> domains_;  // per depth
   std::size_t nodes_ = 0, best_ = std::numeric_limits<std::size_t>::max(), equally_good_ = 0;
   bool limit_hit_ = false;

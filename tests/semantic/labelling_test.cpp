@@ -56,6 +56,27 @@ TEST(Labelling, FewestNofeatureAndRanking) {
   EXPECT_LT(r.labellings[0].wildcard_points, r.labellings[1].wildcard_points);
 }
 
+TEST(Labelling, WildcardCostInPoints) {
+  // A large floor and two small horizontal planes 0.3 m higher, with a wall and a ceiling: the floor and the two
+  // small planes cannot all be floor (floors are at equal height). Counting planes (the paper)
+  // drops the large floor; counting points drops the two small planes.
+  const std::vector<PlaneObservation> planes = {Obs(Z, {3, 2, 0}, 15000, 0, 5), Obs(Z, {1, 1, 0.3}, 800, 0, 1.2),
+                                                Obs(Z, {1, 2, 0.3}, 400, 0, 1.1), Obs(X, {0, 2, 1.3}, 8000, 2.6, 4),
+                                                Obs(-Z, {3, 2, 2.6}, 12000, 0, 5)};
+  const LabellingResult by_planes = LabelPlanes(DefaultKnowledge(), planes);
+  ASSERT_FALSE(by_planes.labellings.empty());
+  EXPECT_EQ(Names(DefaultKnowledge(), by_planes.labellings[0]),
+            (std::vector<std::string>{"nofeature", "floor", "floor", "wall", "ceiling"}));
+  LabellingConfig c;
+  c.cost = WildcardCost::kPoints;
+  const LabellingResult by_points = LabelPlanes(DefaultKnowledge(), planes, {}, c);
+  ASSERT_EQ(by_points.status, LabellingStatus::kOk);
+  EXPECT_EQ(Names(DefaultKnowledge(), by_points.labellings[0]),
+            (std::vector<std::string>{"floor", "nofeature", "nofeature", "wall", "ceiling"}));
+  EXPECT_EQ(by_points.labellings[0].wildcards, 2u);
+  EXPECT_EQ(by_points.labellings[0].wildcard_points, 1200u);
+}
+
 TEST(Labelling, ZeroPlanes) {
   const LabellingResult r = LabelPlanes(DefaultKnowledge(), {});
   EXPECT_EQ(r.status, LabellingStatus::kNoPlanes);

@@ -12,7 +12,11 @@
 
 namespace facet::semantic {
 
+/// What "fewest nofeature" counts: planes (the paper's comb clauses) or their points.
+enum class WildcardCost : std::uint8_t { kPlanes, kPoints };
+
 struct LabellingConfig {
+  WildcardCost cost = WildcardCost::kPlanes;  ///< kPoints: a large plane is dropped only to keep more points
   std::size_t max_nodes = 2'000'000;  ///< search nodes before giving up (status kSearchLimit)
   std::size_t max_labellings = 16;    ///< equally good labellings returned (ranked); all are counted
   std::size_t max_planes = 512;       ///< more planes: status kTooManyPlanes (bounds memory, n² tables)
@@ -39,7 +43,7 @@ struct LabellingResult {
   LabellingStatus status = LabellingStatus::kOk;
   /// The best labellings, ranked: fewest wildcard points first, then lexicographic label ids.
   std::vector<Labelling> labellings;
-  std::size_t equally_good = 0;  ///< how many labellings share the fewest wildcards (≥ labellings.size())
+  std::size_t equally_good = 0;  ///< how many labellings share the least wildcard cost (≥ labellings.size())
   std::size_t nodes = 0;         ///< search nodes visited
 };
 
