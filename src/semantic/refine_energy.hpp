@@ -44,6 +44,14 @@ class EnergyModel {
   double weight_ = 0.0;
 };
 
+/// The least-squares form that Ceres minimises, Σ r² = model.Energy(x): residuals and their
+/// analytic Jacobian (dense, rows = residuals, columns = parameters), for tests.
+struct LeastSquares {
+  Eigen::VectorXd residuals;
+  Eigen::MatrixXd jacobian;
+};
+LeastSquares EvaluateLeastSquares(const EnergyModel& model, std::vector<double> x);
+
 /// Minimises model.Energy from x (in place); returns energy evaluations.
 std::size_t MinimiseNlopt(const EnergyModel& model, Optimizer optimizer, const RefineConfig& config,
                           std::vector<double>& x, bool& failed);

@@ -109,7 +109,38 @@ class OrthogonalCost final : public ceres::SizedCostFunction<1, 3, 3> {
   std::size_t a_, b_;
 };
 
+// One residual block per labelled plane and one per constraint, on the parameters in x.
+void AddBlocks(ceres::Problem& problem, const EnergyModel& model, std::vector<double>& x) {
+  for (std::size_t k = 0; k < model.VariablePlanes(); ++k)
+    problem.AddResidualBlock(new PointCost(model, k), nullptr, x.data() + 3 * k);
+  for (const EnergyModel::Term& t : model.Terms()) {
+    double* pa = x.data() + 3 * t.a;
+    double* pb = x.data() + 3 * t.b;
+    if (t.kind == Relation::kParallel)
+      problem.AddResidualBlock(new ParallelCost(model, t.a, t.b), nullptr, pa, pb);
+    else
+      problem.AddResidualBlock(new OrthogonalCost(model, t.a, t.b), nullptr, pa, pb);
+  }
+}
+
 }  // namespace
+
+LeastSquares EvaluateLeastSquares(const EnergyModel& model, std::vector<double> x) {
+  ceres::Problem problem;
+  AddBlocks(problem, model, x);
+  ceres::Problem::EvaluateOptions options;
+  for (std::size_t k = 0; k < model.VariablePlanes(); ++k) options.parameter_blocks.push_back(x.data() + 3 * k);
+  std::vector<double> residuals;
+  ceres::CRSMatrix crs;
+  problem.Evaluate(options, nullptr, &residuals, nullptr, &crs);
+  LeastSquares out;
+  out.residuals = Eigen::Map<const Eigen::VectorXd>(residuals.data(), static_cast<Eigen::Index>(residuals.size()));
+  out.jacobian = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int i = crs.rows[static_cast<std::size_t>(r)]; i < crs.rows[static_cast<std::size_t>(r) + 1]; ++i)
+      out.jacobian(r, crs.cols[static_cast<std::size_t>(i)]) = crs.values[static_cast<std::size_t>(i)];
+  return out;
+}
 
 std::size_t MinimiseNlopt(const EnergyModel& model, Optimizer optimizer, const RefineConfig& config,
                           std::vector<double>& x, bool& failed) {
@@ -139,16 +170,7 @@ std::size_t MinimiseNlopt(const EnergyModel& model, Optimizer optimizer, const R
 std::size_t MinimiseCeres(const EnergyModel& model, const RefineConfig& config, std::vector<double>& x,
                           bool& failed) {
   ceres::Problem problem;
-  for (std::size_t k = 0; k < model.VariablePlanes(); ++k)
-    problem.AddResidualBlock(new PointCost(model, k), nullptr, x.data() + 3 * k);
-  for (const EnergyModel::Term& t : model.Terms()) {
-    double* pa = x.data() + 3 * t.a;
-    double* pb = x.data() + 3 * t.b;
-    if (t.kind == Relation::kParallel)
-      problem.AddResidualBlock(new ParallelCost(model, t.a, t.b), nullptr, pa, pb);
-    else
-      problem.AddResidualBlock(new OrthogonalCost(model, t.a, t.b), nullptr, pa, pb);
-  }
+  AddBlocks(problem, model, x);
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;

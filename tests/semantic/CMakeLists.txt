@@ -5,3 +5,5 @@ if(FACET_SWIPL)
   target_compile_definitions(facet_semantic_tests PRIVATE FACET_SWIPL="${FACET_SWIPL}")
 endif()
 target_compile_definitions(facet_semantic_tests PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The Jacobian test reaches the refinement's internal least-squares form (src/semantic/refine_energy.hpp).
+target_include_directories(facet_semantic_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/semantic)

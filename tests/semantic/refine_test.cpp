@@ -89,3 +89,36 @@ TEST(Refine, AxisAlignmentTurnsTheFloorUp) {
 
 }  // namespace
 }  // namespace facet::semantic
+
+#include "refine_energy.hpp"
+
+namespace facet::semantic {
+namespace {
+
+// Ceres' analytic Jacobians against central differences, and Σ r² = E.
+TEST(Refine, AnalyticJacobiansMatchNumericalOnes) {
+  const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+  const std::vector<ModelPlane> planes = {Describe(Patch({0, 0, 0}, X, Y, 2, 2, 0.01, 1), kFloor, 0),
+                                          Describe(Patch({2, 0, 1.3}, Y, Z, 2, 1.3, 0.01, 2), kWall, 1),
+                                          Describe(Patch({-2, 0, 1.3}, Y, Z, 2, 1.3, 0.01, 3), kWall, 2)};
+  const std::vector<PlaneConstraint> constraints = {{0, 1, Relation::kOrthogonal}, {1, 2, Relation::kParallel}};
+  const detail::EnergyModel model(planes, constraints, 100.0, kWildcard);
+  std::vector<double> x = {0.01, -0.02, 0.003, 0.2, 0.1, -0.01, -0.05, 0.3, 0.02};
+  const detail::LeastSquares ls = detail::EvaluateLeastSquares(model, x);
+  EXPECT_NEAR(ls.residuals.squaredNorm(), model.Energy(x.data()), 1e-9 * model.Energy(x.data()));
+  const double h = 1e-6;
+  for (std::size_t c = 0; c < x.size(); ++c) {
+    std::vector<double> plus = x, minus = x;
+    plus[c] += h;
+    minus[c] -= h;
+    const Eigen::VectorXd numeric =
+        (detail::EvaluateLeastSquares(model, plus).residuals - detail::EvaluateLeastSquares(model, minus).residuals) /
+        (2 * h);
+    const double scale = std::max(1.0, numeric.cwiseAbs().maxCoeff());
+    EXPECT_LT((ls.jacobian.col(static_cast<Eigen::Index>(c)) - numeric).cwiseAbs().maxCoeff(), 1e-5 * scale)
+        << "parameter " << c;
+  }
+}
+
+}  // namespace
+}  // namespace facet::semantic
