@@ -1,0 +1,130 @@
+#include "facet/scanmatch/likelihood_field.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace facet::scanmatch {
+
+void Validate(const LikelihoodFieldConfig& config) {
+  const auto fail = [](const char* field, double value, const char* rule) {
+    throw std::invalid_argument(std::string("LikelihoodFieldConfig.") + field + " must be " + rule + ", got " +
+                                std::to_string(value));
+  };
+  if (!(config.resolution_m > 0.0 && config.resolution_m <= 10.0)) fail("resolution_m", config.resolution_m, "in (0, 10]");
+  if (!(config.max_distance_m > 0.0)) fail("max_distance_m", config.max_distance_m, "> 0");
+  if (!(config.margin_m >= 0.0)) fail("margin_m", config.margin_m, ">= 0");
+  if (config.max_cells == 0) fail("max_cells", 0.0, "> 0");
+}
+
+namespace {
+
+/// Marks every cell on the segment from cell a to cell b, b excluded (Bresenham).
+void MarkRay(int x0, int y0, int x1, int y1, int width, int height, std::vector<unsigned char>& free) {
+  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
+  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
+  int err = dx + dy;
+  while (x0 != x1 || y0 != y1) {
+    if (x0 >= 0 && y0 >= 0 && x0 < width && y0 < height) free[std::size_t(y0) * width + x0] = 1;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      x0 += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      y0 += sy;
+    }
+  }
+}
+
+}  // namespace
+
+LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& config) {
+  Validate(config);
+  resolution_ = config.resolution_m;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
+  std::size_t n_points = 0;
+  for (const WorldScan& s : scans) {
+    if (s.points_world.empty()) continue;
+    lo = lo.cwiseMin(s.origin_world);
+    hi = hi.cwiseMax(s.origin_world);
+    for (const auto& p : s.points_world) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    n_points += s.points_world.size();
+  }
+  if (n_points == 0 || !lo.allFinite() || !hi.allFinite()) return;
+  const double border = config.margin_m + config.max_distance_m;
+  lo.array() -= border;
+  hi.array() += border;
+  const double w = std::ceil((hi.x() - lo.x()) / resolution_), h = std::ceil((hi.y() - lo.y()) / resolution_);
+  if (w * h > double(config.max_cells)) {
+    status_ = FieldStatus::kTooLarge;
+    return;
+  }
+  width_ = int(w);
+  height_ = int(h);
+  origin_ = lo;
+  const std::size_t cells = std::size_t(width_) * height_;
+  std::vector<unsigned char> occupied(cells, 0), free(cells, 0);
+  const auto cell_of = [this](const Eigen::Vector2d& p) {
+    return Eigen::Vector2i(int(std::floor((p.x() - origin_.x()) / resolution_)),
+                           int(std::floor((p.y() - origin_.y()) / resolution_)));
+  };
+  for (const WorldScan& s : scans) {
+    const Eigen::Vector2i o = cell_of(s.origin_world);
+    for (const auto& p : s.points_world) {
+      const Eigen::Vector2i c = cell_of(p);
+      occupied[std::size_t(c.y()) * width_ + c.x()] = 1;
+      if (config.occluded_high) MarkRay(o.x(), o.y(), c.x(), c.y(), width_, height_, free);
+    }
+  }
+  std::vector<unsigned char> obstacle(cells);
+  for (std::size_t i = 0; i < cells; ++i) obstacle[i] = occupied[i] || (config.occluded_high && !free[i]);
+  const std::vector<double> d2 = SquaredDistanceTransform(obstacle, width_, height_);
+  cells_.resize(cells);
+  for (std::size_t i = 0; i < cells; ++i)
+    cells_[i] = float(std::max(0.0, 1.0 - std::sqrt(d2[i]) * resolution_ / config.max_distance_m));
+  status_ = FieldStatus::kOk;
+}
+
+double LikelihoodField::Cell(int ix, int iy) const {
+  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return 1.0;
+  return cells_[std::size_t(iy) * width_ + ix];
+}
+
+double LikelihoodField::Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient) const {
+  const double u = (p_world.x() - origin_.x()) / resolution_ - 0.5;
+  const double v = (p_world.y() - origin_.y()) / resolution_ - 0.5;
+  if (!(std::isfinite(u) && std::isfinite(v)) || status_ != FieldStatus::kOk || u < -1.0 || v < -1.0 ||
+      u > width_ || v > height_) {
+    if (gradient) gradient->setZero();
+    return 1.0;
+  }
+  const int ix = int(std::floor(u)), iy = int(std::floor(v));
+  const double fx = u - ix, fy = v - iy;
+  const double c00 = Cell(ix, iy), c10 = Cell(ix + 1, iy), c01 = Cell(ix, iy + 1), c11 = Cell(ix + 1, iy + 1);
+  if (gradient) {
+    gradient->x() = ((1.0 - fy) * (c10 - c00) + fy * (c11 - c01)) / resolution_;
+    gradient->y() = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) / resolution_;
+  }
+  return (1.0 - fy) * ((1.0 - fx) * c00 + fx * c10) + fy * ((1.0 - fx) * c01 + fx * c11);
+}
+
+FieldPyramid BuildFieldPyramid(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& finest, int levels) {
+  if (levels < 1 || levels > 8) throw std::invalid_argument("BuildFieldPyramid: levels must be in 1..8, got " + std::to_string(levels));
+  FieldPyramid pyramid;
+  LikelihoodFieldConfig c = finest;
+  for (int k = 0; k < levels; ++k) {
+    pyramid.levels.emplace_back(scans, c);
+    c.resolution_m *= 2.0;
+    c.max_distance_m *= 2.0;
+  }
+  return pyramid;
+}
+
+}  // namespace facet::scanmatch

@@ -1,0 +1,90 @@
+#include "facet/scanmatch/likelihood_field.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace facet::scanmatch {
+namespace {
+
+TEST(DistanceTransform, MatchesBruteForce) {
+  const int w = 23, h = 17;
+  std::mt19937 rng(5);
+  std::vector<unsigned char> obstacle(w * h, 0);
+  for (int k = 0; k < 12; ++k) obstacle[rng() % obstacle.size()] = 1;
+  const auto d2 = SquaredDistanceTransform(obstacle, w, h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double best = 1e30;
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u)
+          if (obstacle[v * w + u]) best = std::min(best, double((u - x) * (u - x) + (v - y) * (v - y)));
+      ASSERT_DOUBLE_EQ(d2[y * w + x], best) << "cell " << x << "," << y;
+    }
+}
+
+TEST(DistanceTransform, NoObstacleIsFar) {
+  const auto d2 = SquaredDistanceTransform(std::vector<unsigned char>(20, 0), 5, 4);
+  for (double d : d2) EXPECT_GT(d, 1e10);
+}
+
+/// A wall at x = 2 seen from the origin: points (2, y) for y in [-1, 1].
+std::vector<WorldScan> Wall() {
+  WorldScan s;
+  for (int i = -20; i <= 20; ++i) s.points_world.emplace_back(2.0, 0.05 * i);
+  return {s};
+}
+
+TEST(LikelihoodField, HighAtObstacleFallingInFreeSpace) {
+  LikelihoodFieldConfig c;
+  c.max_distance_m = 0.5;
+  c.occluded_high = true;
+  const LikelihoodField f(Wall(), c);
+  ASSERT_EQ(f.status(), FieldStatus::kOk);
+  EXPECT_GT(f.Value({2.0, 0.0}), 0.8);
+  EXPECT_NEAR(f.Value({1.75, 0.0}), 0.5, 0.15);  // linear fall-off over 0.5 m
+  EXPECT_LT(f.Value({1.3, 0.0}), 0.05);          // free space beyond max distance
+  EXPECT_GT(f.Value({1.75, 0.0}), f.Value({1.5, 0.0}));
+  // Occluded: behind the wall, never seen free.
+  EXPECT_DOUBLE_EQ(f.Value({2.6, 0.0}), 1.0);
+  c.occluded_high = false;
+  const LikelihoodField g(Wall(), c);
+  EXPECT_LT(g.Value({2.6, 0.0}), 0.05);
+}
+
+TEST(LikelihoodField, GradientMatchesNumericalDerivative) {
+  const LikelihoodField f(Wall(), {});
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.73, 0.31), Eigen::Vector2d(1.88, -0.52), Eigen::Vector2d(1.61, 0.07)}) {
+    Eigen::Vector2d g;
+    f.Value(p, &g);
+    const double e = 1e-6;
+    const double gx = (f.Value(p + Eigen::Vector2d(e, 0)) - f.Value(p - Eigen::Vector2d(e, 0))) / (2 * e);
+    const double gy = (f.Value(p + Eigen::Vector2d(0, e)) - f.Value(p - Eigen::Vector2d(0, e))) / (2 * e);
+    EXPECT_NEAR(g.x(), gx, 1e-4);
+    EXPECT_NEAR(g.y(), gy, 1e-4);
+    EXPECT_GT(g.x(), 0.0) << "the field rises towards the wall";
+  }
+}
+
+TEST(LikelihoodField, EmptyAndTooLarge) {
+  const LikelihoodField empty({}, {});
+  EXPECT_EQ(empty.status(), FieldStatus::kNoPoints);
+  EXPECT_DOUBLE_EQ(empty.Value({0, 0}), 1.0);
+  WorldScan far;
+  far.points_world = {{0, 0}, {1e6, 1e6}};
+  EXPECT_EQ(LikelihoodField({far}, {}).status(), FieldStatus::kTooLarge);
+  LikelihoodFieldConfig bad;
+  bad.resolution_m = 0.0;
+  EXPECT_THROW(LikelihoodField(Wall(), bad), std::invalid_argument);
+}
+
+TEST(LikelihoodField, PyramidDoublesResolution) {
+  const FieldPyramid p = BuildFieldPyramid(Wall(), {}, 3);
+  ASSERT_EQ(p.levels.size(), 3u);
+  EXPECT_DOUBLE_EQ(p.levels[2].resolution_m(), 0.4);
+  EXPECT_THROW(BuildFieldPyramid(Wall(), {}, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::scanmatch
