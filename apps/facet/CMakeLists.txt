@@ -1,5 +1,5 @@
 file(GLOB facet_cli_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(facet ${facet_cli_sources})
-target_link_libraries(facet PRIVATE facet::io facet::sensor facet::segmentation facet::evaluation facet::polygon facet::registration facet::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(facet PRIVATE facet::io facet::sensor facet::segmentation facet::evaluation facet::polygon facet::registration facet::pipeline facet::scanmatch CLI11::CLI11 nlohmann_json::nlohmann_json)
 facet_warnings(facet)
 facet_sanitize(facet)

@@ -51,6 +51,8 @@ void RegisterMesh(CLI::App& app, Action& action);
 void RegisterRegister(CLI::App& app, Action& action);
 void RegisterRun(CLI::App& app, Action& action);
 void RegisterDemo(CLI::App& app, Action& action);
+void RegisterScanmatch(CLI::App& app, Action& action);
+void RegisterEvalTrajectory(CLI::App* eval, Action& action);  // facet eval trajectory (cmd_eval_trajectory.cpp)
 
 /// The stage table of a run, one line per stage, coloured when `colour`.
 std::string RunSummary(const pipeline::RunResult& result, bool colour);

@@ -36,6 +36,7 @@ nlohmann::json ToJson(const evaluation::SegCompResult& r) {
 void RegisterEval(CLI::App& app, Action& action) {
   CLI::App* eval = app.add_subcommand("eval", "evaluate results against ground truth");
   eval->require_subcommand(1);
+  RegisterEvalTrajectory(eval, action);
   CLI::App* seg = eval->add_subcommand("segmentation", "SegComp metrics (Hoover et al. 1996) of a plane labelling");
   struct Args {
     std::string pred, gt, pred_field = "label", gt_field = "label";

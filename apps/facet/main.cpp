@@ -23,6 +23,7 @@ int Run(int argc, char** argv) {
   RegisterRegister(app, action);
   RegisterRun(app, action);
   RegisterDemo(app, action);
+  RegisterScanmatch(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,8 @@ void Validate(const MatchConfig& config) {
   if (!(config.step_m > 0.0)) fail("step_m", config.step_m, "> 0");
   if (!(config.min_step_m > 0.0)) fail("min_step_m", config.min_step_m, "> 0");
   if (!(config.lambda >= 0.0)) fail("lambda", config.lambda, ">= 0");
+  if (!(config.prior_sigma_m >= 0.0)) fail("prior_sigma_m", config.prior_sigma_m, ">= 0");
+  if (!(config.prior_sigma_rad >= 0.0)) fail("prior_sigma_rad", config.prior_sigma_rad, ">= 0");
 }
 
 double MeanScore(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points_robot,
@@ -37,8 +39,22 @@ struct Linearization {
   double cost = 0.0;                                   // Σ r² = Σ (1 − F)²
 };
 
-Linearization Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+/// Residuals (T − prior)/σ of the motion prior; weights 1/σ² (0 when σ = 0).
+struct Prior {
+  Pose2 pose;
+  Eigen::Vector3d weight = Eigen::Vector3d::Zero();
+};
+
+Linearization Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T,
+                        const Prior& prior) {
   Linearization lin;
+  const Eigen::Vector3d delta(T.x - prior.pose.x, T.y - prior.pose.y, WrapAngle(T.theta - prior.pose.theta));
+  const Eigen::Vector3d wd = prior.weight.cwiseProduct(delta);
+  lin.cost += delta.dot(wd);
+  lin.score -= 0.5 * delta.dot(wd);
+  lin.gradient -= wd;
+  lin.b -= wd;
+  lin.H.diagonal() += prior.weight;
   const double c = std::cos(T.theta), s = std::sin(T.theta);
   for (const auto& p : pts) {
     const Eigen::Vector2d q = T * p;
@@ -67,9 +83,9 @@ struct LevelResult {
 };
 
 LevelResult GradientAscent(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, Pose2 T,
-                           const MatchConfig& config, double radius, double step_m) {
+                           const Prior& prior, const MatchConfig& config, double radius, double step_m) {
   LevelResult r;
-  Linearization lin = Linearize(field, pts, T);
+  Linearization lin = Linearize(field, pts, T, prior);
   double eta = step_m;
   for (; r.iterations < config.max_iterations; ++r.iterations) {
     // Eq. 1 with θ scaled by the radius: a step of length η in (x, y, ρθ).
@@ -83,7 +99,7 @@ LevelResult GradientAscent(const LikelihoodField& field, const std::vector<Eigen
     Eigen::Vector3d d = eta * g / norm;
     d.z() /= radius;
     const Pose2 candidate = Step(T, d);
-    const Linearization next = Linearize(field, pts, candidate);
+    const Linearization next = Linearize(field, pts, candidate, prior);
     if (next.score > lin.score) {
       T = candidate;
       lin = next;
@@ -101,9 +117,9 @@ LevelResult GradientAscent(const LikelihoodField& field, const std::vector<Eigen
 }
 
 LevelResult LevenbergMarquardt(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, Pose2 T,
-                               const MatchConfig& config, double radius) {
+                               const Prior& prior, const MatchConfig& config, double radius) {
   LevelResult r;
-  Linearization lin = Linearize(field, pts, T);
+  Linearization lin = Linearize(field, pts, T, prior);
   double lambda = config.lambda;
   const double n = double(pts.size());
   for (; r.iterations < config.max_iterations; ++r.iterations) {
@@ -113,7 +129,7 @@ LevelResult LevenbergMarquardt(const LikelihoodField& field, const std::vector<E
     const Eigen::Vector3d d = A.ldlt().solve(lin.b);
     if (!d.allFinite()) break;
     const Pose2 candidate = Step(T, d);
-    const Linearization next = Linearize(field, pts, candidate);
+    const Linearization next = Linearize(field, pts, candidate, prior);
     if (next.cost < lin.cost) {
       T = candidate;
       lin = next;
@@ -150,14 +166,18 @@ MatchResult MatchScan(const FieldPyramid& pyramid, const std::vector<Eigen::Vect
   for (const auto& p : points_robot) r2 += p.squaredNorm();
   const double radius = std::max(std::sqrt(r2 / double(points_robot.size())), 0.1);
   Pose2 T = initial;
+  Prior prior;
+  prior.pose = initial;
+  const auto w = [](double sigma) { return sigma > 0.0 ? 1.0 / (sigma * sigma) : 0.0; };
+  prior.weight = {w(config.prior_sigma_m), w(config.prior_sigma_m), w(config.prior_sigma_rad)};
   bool converged = true;
   for (int k = int(pyramid.levels.size()) - 1; k >= 0; --k) {
     const LikelihoodField& field = pyramid.levels[std::size_t(k)];
     if (field.status() != FieldStatus::kOk) continue;
     const LevelResult level = config.method == MatchMethod::kGradientAscent
-                                  ? GradientAscent(field, points_robot, T, config, radius,
+                                  ? GradientAscent(field, points_robot, T, prior, config, radius,
                                                    config.step_m * std::ldexp(1.0, k))
-                                  : LevenbergMarquardt(field, points_robot, T, config, radius);
+                                  : LevenbergMarquardt(field, points_robot, T, prior, config, radius);
     T = level.T;
     result.iterations += level.iterations;
     if (k == 0) converged = level.converged;

@@ -54,7 +54,9 @@ TEST(LikelihoodField, HighAtObstacleFallingInFreeSpace) {
 }
 
 TEST(LikelihoodField, GradientMatchesNumericalDerivative) {
-  const LikelihoodField f(Wall(), {});
+  LikelihoodFieldConfig c;
+  c.max_distance_m = 0.5;
+  const LikelihoodField f(Wall(), c);
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.73, 0.31), Eigen::Vector2d(1.88, -0.52), Eigen::Vector2d(1.61, 0.07)}) {
     Eigen::Vector2d g;
     f.Value(p, &g);

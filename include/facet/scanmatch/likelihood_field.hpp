@@ -15,7 +15,7 @@ namespace facet::scanmatch {
 
 struct LikelihoodFieldConfig {
   double resolution_m = 0.1;     ///< [m], (0, 10], cell size (seed 001: 10 cm)
-  double max_distance_m = 0.5;   ///< [m], > 0, distance at which the value reaches 0
+  double max_distance_m = 0.2;   ///< [m], > 0, distance at which the value reaches 0
   double margin_m = 1.0;         ///< [m], >= 0, grid border around the points and origins
   bool occluded_high = false;    ///< occluded / never-seen cells count as obstacles (value 1)
   std::size_t max_cells = std::size_t{1} << 24;  ///< [-], > 0, larger grids are refused (status)

@@ -16,8 +16,8 @@ namespace facet::scanmatch {
 
 struct MappingConfig {
   LikelihoodFieldConfig field;        ///< finest level of the local map's pyramid
-  MatchConfig match;
-  int pyramid_levels = 3;             ///< [-], 1..8
+  MatchConfig match{MatchMethod::kLevenbergMarquardt, 30, 0.05, 1e-4, 1e-3, 0.05, 0.05};  ///< with a motion prior
+  int pyramid_levels = 4;             ///< [-], 1..8 (coarsest: 2^(levels−1) × the finest cell)
   std::size_t local_map_scans = 10;   ///< [-], >= 1, key scans in the local map
   double key_scan_distance_m = 0.3;   ///< [m], >= 0, travel that makes a scan a new key scan
   double key_scan_angle_rad = 0.2;    ///< [rad], >= 0, turn that makes a scan a new key scan

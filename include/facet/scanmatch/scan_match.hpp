@@ -4,6 +4,7 @@
 /// - kGradientAscent: eq. 1 of seed 001, (x, y, θ) ← (x, y, θ) + η ∂E/∂(x, y, θ), the paper's
 ///   method; η adapts (×1.2 after a gain, halved and retried after a loss), and θ is scaled by
 ///   the points' RMS radius so that one η suits translation and rotation.
+///   With a prior (MatchConfig), E also holds −½ of the prior's squared residuals.
 /// - kLevenbergMarquardt: residuals r_i = 1 − F(T p_i), Gauss–Newton normal equations damped by
 ///   λ·diag(H) (Levenberg–Marquardt), λ divided by 10 after a gain and multiplied by 10 after a
 ///   loss.
@@ -24,6 +25,11 @@ struct MatchConfig {
   double step_m = 0.05;             ///< [m], > 0, gradient ascent: initial step length
   double min_step_m = 1e-4;         ///< [m], > 0, stop when a step moves points less than this
   double lambda = 1e-3;             ///< [-], >= 0, Levenberg–Marquardt initial damping
+  /// Motion prior: the start pose weighs in as residuals Δx/σ, Δy/σ, Δθ/σθ next to the points'
+  /// 1 − F (both methods), so that a degenerate scene (a straight corridor) keeps the prior
+  /// along its free direction. 0 switches the prior off.
+  double prior_sigma_m = 0.0;       ///< [m], >= 0
+  double prior_sigma_rad = 0.0;     ///< [rad], >= 0
 };
 
 /// Throws std::invalid_argument naming the field and value.

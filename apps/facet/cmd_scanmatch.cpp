@@ -1,0 +1,142 @@
+// facet scanmatch: 2D poses of a CARMEN log by likelihood-field scan matching (seed 001 §2).
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "cli_common.hpp"
+#include "facet/io/carmen.hpp"
+#include "facet/io/trajectory.hpp"
+#include "facet/scanmatch/log_scans.hpp"
+#include "facet/scanmatch/mapping.hpp"
+#include "facet/scanmatch/occupancy_grid.hpp"
+#include "facet/sensor/odometry.hpp"
+
+namespace facet::cli {
+namespace {
+
+struct ScanmatchOptions {
+  std::string log, poses, map, odometry = "log", method = "lm";
+  double odometry_noise = 1.0;
+  std::uint64_t seed = 1;
+  bool no_loop_closure = false, odometry_only = false, json = false;
+  scanmatch::MappingConfig mapping;
+  scanmatch::ScanPointsConfig points;
+};
+
+/// The motion prior of --odometry: the log's poses, none, or the log's increments corrupted by
+/// sensor::SimulateOdometry's noise model scaled by --odometry-noise.
+std::vector<Pose2> Prior(const ScanmatchOptions& o, const scanmatch::LogScans& scans) {
+  if (o.odometry == "none") return {};
+  if (o.odometry == "log") return scans.odometry;
+  sensor::OdometryNoiseConfig noise;
+  noise.translation_sigma_per_m *= o.odometry_noise;
+  noise.rotation_sigma_rad_per_m *= o.odometry_noise;
+  noise.rotation_sigma_per_rad *= o.odometry_noise;
+  std::vector<Pose2> out;
+  for (const auto& r : sensor::SimulateOdometry(scans.odometry, scans.times_s, noise, o.seed)) out.push_back(r.pose);
+  return out;
+}
+
+/// The prior integrated alone from the first scan's pose (no matching).
+std::vector<Pose2> DeadReckoning(const std::vector<Pose2>& prior, const Pose2& start, std::size_t n) {
+  std::vector<Pose2> out(n, start);
+  for (std::size_t i = 1; i < n && !prior.empty(); ++i) out[i] = out[i - 1] * (prior[i - 1].Inverse() * prior[i]);
+  return out;
+}
+
+CommandOutput RunScanmatch(const ScanmatchOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  if (o.odometry != "log" && o.odometry != "none" && o.odometry != "noisy")
+    throw UsageError("scanmatch: --odometry must be log, none or noisy, got '" + o.odometry + "'");
+  if (o.method != "lm" && o.method != "gradient")
+    throw UsageError("scanmatch: --method must be lm or gradient, got '" + o.method + "'");
+  if (!(o.odometry_noise >= 0.0 && o.odometry_noise <= 100.0))
+    throw UsageError("scanmatch: --odometry-noise must be in [0, 100], got " + Number(o.odometry_noise));
+  if (o.odometry_only && o.odometry == "none") throw UsageError("scanmatch: --odometry-only needs --odometry log|noisy");
+  RequireInputFile(o.log);
+  const io::CarmenLog log = io::ReadCarmenLog(o.log);
+  const scanmatch::LogScans scans = scanmatch::PrepareLogScans(log, o.points);
+  if (scans.scans.empty()) throw UsageError(o.log + ": no laser scans");
+  scanmatch::MappingConfig mapping = o.mapping;
+  mapping.match.method =
+      o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
+  if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
+  const std::vector<Pose2> prior = Prior(o, scans);
+  const Pose2 origin = scans.robot_poses.front();
+  scanmatch::MappingResult result;
+  if (o.odometry_only) {
+    result.poses = DeadReckoning(prior, origin, scans.scans.size());
+  } else {
+    result = scanmatch::MapIncrementally(scans.scans, prior, origin, mapping);
+  }
+  const double match_ms = MillisecondsSince(start);
+  std::vector<io::StampedPose> poses;
+  for (std::size_t i = 0; i < result.poses.size(); ++i)
+    poses.push_back({scans.times_s[i], Pose3::FromPose2(result.poses[i])});
+  io::WriteTumTrajectory(o.poses, poses);
+  std::vector<std::string> files{o.poses};
+  if (!o.map.empty()) {
+    std::vector<scanmatch::WorldScan> world;
+    for (std::size_t i = 0; i < scans.scans.size(); ++i) world.push_back(scanmatch::ToWorld(scans.scans[i], result.poses[i]));
+    const scanmatch::OccupancyGrid grid = scanmatch::BuildOccupancyGrid(world);
+    if (grid.status != scanmatch::GridStatus::kOk) throw std::runtime_error("scanmatch: the map is empty or too large");
+    scanmatch::WriteOccupancyMap(o.map, grid);
+    std::filesystem::path yaml = o.map, png = o.map;
+    files.insert(files.end(), {o.map, yaml.replace_extension(".yaml").string(), png.replace_extension(".png").string()});
+  }
+  CommandOutput out;
+  const std::size_t n = scans.scans.size();
+  out.json = {{"log", o.log},
+              {"scans", n},
+              {"odometry", o.odometry},
+              {"odometry_noise", o.odometry_noise},
+              {"seed", o.seed},
+              {"method", o.method},
+              {"odometry_only", o.odometry_only},
+              {"loop_closure", false},
+              {"matched", result.matched},
+              {"fallbacks", result.fallbacks},
+              {"key_scans", result.key_scans},
+              {"skipped_backwards", scans.skipped_backwards},
+              {"empty_scans", scans.empty_scans},
+              {"dropped_no_return", scans.dropped_no_return},
+              {"dropped_invalid", scans.dropped_invalid},
+              {"dropped_range", scans.dropped_range},
+              {"match_ms_per_scan", match_ms / double(n)},
+              {"files", files},
+              {"time_ms", MillisecondsSince(start)}};
+  std::ostringstream s;
+  s << "scanmatch " << o.log << ": " << n << " scans, " << result.matched << " matched, " << result.fallbacks
+    << " kept the prior (" << o.odometry << " odometry) -> " << o.poses;
+  if (scans.skipped_backwards > 0) s << "\n  warning: " << scans.skipped_backwards << " scan(s) skipped: time went backwards";
+  if (scans.empty_scans > 0) s << "\n  warning: " << scans.empty_scans << " scan(s) without usable readings";
+  if (scans.dropped_invalid > 0) s << "\n  warning: " << scans.dropped_invalid << " NaN/non-positive reading(s) dropped";
+  if (!o.no_loop_closure) s << "\n  note: loop closure is not implemented yet; poses are incremental";
+  out.summary = s.str();
+  return out;
+}
+
+}  // namespace
+
+void RegisterScanmatch(CLI::App& app, Action& action) {
+  CLI::App* sub = app.add_subcommand("scanmatch", "2D poses of a CARMEN log by likelihood-field scan matching");
+  auto o = std::make_shared<ScanmatchOptions>();
+  const scanmatch::MappingConfig d;
+  sub->add_option("log", o->log, "CARMEN log (plain or .gz)")->required();
+  sub->add_option("-o,--output", o->poses, "poses, TUM format, one line per scan (ipc time stamp)")->required();
+  sub->add_option("--map", o->map, "occupancy grid MAP.pgm (+ MAP.yaml, MAP.png; ROS map_server)");
+  sub->add_option("--odometry", o->odometry, "motion prior: log | none | noisy (default log)");
+  sub->add_option("--odometry-noise", o->odometry_noise,
+                  "noisy: scale of the noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step)");
+  sub->add_option("--seed", o->seed, "seed of the noisy odometry (default 1)");
+  sub->add_option("--method", o->method, "lm (Levenberg–Marquardt, default) | gradient (seed 001 eq. 1)");
+  sub->add_option("--resolution", o->mapping.field.resolution_m,
+                  "finest likelihood-field cell [m] (default " + Number(d.field.resolution_m) + ")");
+  sub->add_option("--levels", o->mapping.pyramid_levels, "pyramid levels (default " + Number(d.pyramid_levels) + ")");
+  sub->add_flag("--odometry-only", o->odometry_only, "no matching: the prior integrated alone (a baseline)");
+  sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (loop closure is not implemented yet)");
+  sub->add_flag("--json", o->json, "print one JSON object");
+  sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunScanmatch(*o); }; });
+}
+
+}  // namespace facet::cli
