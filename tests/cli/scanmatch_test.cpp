@@ -33,16 +33,16 @@ std::vector<double> Stamps(const std::filesystem::path& tum) {
 class ScanmatchCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::filesystem::path(ScratchDir());
-    ASSERT_EQ(RunFacet("simulate --sensor laser2d --scene corridor --frames 80 -o " + dir_->string()).exit_code, 0);
+    dir_ = ScratchDir();
+    ASSERT_EQ(RunFacet("simulate --sensor laser2d --scene corridor --frames 80 -o " + dir_.string()).exit_code, 0);
   }
-  static std::string Log() { return (*dir_ / "scans.log").string(); }
-  static inline std::filesystem::path* dir_ = nullptr;
+  static std::string Log() { return (dir_ / "scans.log").string(); }
+  static inline std::filesystem::path dir_;
 };
 
 TEST_F(ScanmatchCli, BeatsTheOdometryItStartsFromAndWritesTheMap) {
-  const std::string est = (*dir_ / "est.txt").string(), odo = (*dir_ / "odo.txt").string();
-  const std::string map = (*dir_ / "map.pgm").string();
+  const std::string est = (dir_ / "est.txt").string(), odo = (dir_ / "odo.txt").string();
+  const std::string map = (dir_ / "map.pgm").string();
   const std::string prior = " --odometry noisy --odometry-noise 5 --seed 3";
   const auto run = Json(RunFacet("scanmatch " + Log() + prior + " -o " + est + " --map " + map + " --json"));
   EXPECT_EQ(run["scans"], 80);
@@ -63,24 +63,24 @@ TEST_F(ScanmatchCli, BeatsTheOdometryItStartsFromAndWritesTheMap) {
   std::string magic;
   pgm >> magic;
   EXPECT_EQ(magic, "P5");
-  std::ifstream yaml(*dir_ / "map.yaml");
+  std::ifstream yaml(dir_ / "map.yaml");
   std::stringstream y;
   y << yaml.rdbuf();
   EXPECT_NE(y.str().find("image: map.pgm"), std::string::npos) << y.str();
   EXPECT_NE(y.str().find("resolution: 0.05"), std::string::npos) << y.str();
-  EXPECT_TRUE(std::filesystem::file_size(*dir_ / "map.png") > 100);
+  EXPECT_TRUE(std::filesystem::file_size(dir_ / "map.png") > 100);
 }
 
 TEST_F(ScanmatchCli, WithoutOdometryAndWithNoisyOdometry) {
   for (const char* mode : {"none", "noisy"}) {
     SCOPED_TRACE(mode);
-    const std::string est = (*dir_ / (std::string(mode) + ".txt")).string();
+    const std::string est = (dir_ / (std::string(mode) + ".txt")).string();
     Json(RunFacet("scanmatch " + Log() + " --odometry " + mode + " -o " + est + " --json"));
     const auto e = Json(RunFacet("eval trajectory --est " + est + " --ref " + Log() + " --json"));
     EXPECT_LT(e["ate_rmse_m"].get<double>(), 0.2);
   }
   // The noisy prior is seeded: the same seed gives the same trajectory.
-  const std::string a = (*dir_ / "a.txt").string(), b = (*dir_ / "b.txt").string();
+  const std::string a = (dir_ / "a.txt").string(), b = (dir_ / "b.txt").string();
   Json(RunFacet("scanmatch " + Log() + " --odometry noisy --odometry-only --seed 7 --json -o " + a));
   Json(RunFacet("scanmatch " + Log() + " --odometry noisy --odometry-only --seed 7 --json -o " + b));
   std::ifstream fa(a), fb(b);
