@@ -29,6 +29,7 @@ int Run(int argc, char** argv) {
   RegisterField(app, action);
   RegisterTof(app, action);
   RegisterOdometry(app, action);
+  RegisterScanmatch(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
