@@ -8,8 +8,7 @@
 
 #include "cli_common.hpp"
 #include "facet/core/error.hpp"
-#include "facet/field/field_pipeline.hpp"
-#include "facet/field/field_truth.hpp"
+#include "facet/field/field_sequence.hpp"
 #include "facet/field/map_output.hpp"
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/pcd.hpp"
@@ -87,87 +86,27 @@ CommandOutput RunField(const FieldOptions& o) {
   if (!std::filesystem::is_directory(out_dir, ec))
     throw IoError(o.output_dir + ": cannot create the output folder");
 
-  field::FieldPipeline pipeline(config);
-  voxel::VoxelGrid truth_grid(config.grid);
-  bool truth = true;
-  std::size_t correct = 0, unsafe_straight = 0;
-  std::array<std::size_t, 4> counts{};
-  field::StageTimes total;
-  std::ostringstream csv;
-  csv << "frame,status,steering,obstacle_status,silhouette,separation_m,points_in_rectangle,truth_steering,"
-         "truth_points_in_rectangle\n";
   Progress progress("field");
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    PointCloud frame = io::ReadPcd(frames[i]);
-    const bool has_truth = field::HasSimulatorTruth(frame);
-    truth = truth && has_truth;
-    field::FrameTruth t;
-    if (has_truth) t = field::TruthOfFrame(frame, poses[i], config);
-    const field::FrameReport r = pipeline.Process(frame, poses[i]);
-    total += r.times;
-    const voxel::Steering s = r.decision.steering;
-    ++counts[static_cast<std::size_t>(s)];
-    if (has_truth) {
-      truth_grid.InsertWorld(t.plant_points_world);
-      correct += s == t.steering ? 1 : 0;
-      unsafe_straight +=
-          s == voxel::Steering::kStraight && t.plant_points_in_rectangle >= field::kSolidObstaclePixels;
-    }
-    csv << i << ',' << field::ToString(r.status) << ',' << voxel::ToString(s) << ','
-        << voxel::ToString(r.decision.status) << ',' << r.decision.silhouette << ','
-        << r.decision.separation_m << ',' << r.decision.points_in_rectangle << ','
-        << (has_truth ? voxel::ToString(t.steering) : "") << ',';
-    if (has_truth) csv << t.plant_points_in_rectangle;
-    csv << '\n';
-    progress.Update(i + 1, frames.size());
-  }
-  const field::FieldMaps maps = pipeline.Maps();
-  std::vector<std::filesystem::path> files = field::WriteColumnMaps(out_dir, maps.columns);
+  const field::FieldSequenceResult r = field::RunFieldSequence(
+      [&frames](std::size_t i) { return io::ReadPcd(frames[i]); }, poses, config,
+      [&progress](std::size_t done, std::size_t total) { progress.Update(done, total); });
+  std::vector<std::filesystem::path> files = field::WriteColumnMaps(out_dir, r.maps.columns);
   files.push_back(out_dir / "decisions.csv");
-  io::WriteFileAtomically(files.back(), csv.str());
+  io::WriteFileAtomically(files.back(), r.decisions_csv);
 
   const double n = static_cast<double>(frames.size());
   CommandOutput out;
-  out.json = {{"frames", frames.size()},
-              {"canopy_volume_m3", maps.columns.canopy_volume_m3},
-              {"decisions",
-               {{"left", counts[static_cast<int>(voxel::Steering::kLeft)]},
-                {"right", counts[static_cast<int>(voxel::Steering::kRight)]},
-                {"straight", counts[static_cast<int>(voxel::Steering::kStraight)]},
-                {"stop", counts[static_cast<int>(voxel::Steering::kStop)]}}},
-              {"time_ms_per_frame", total.Total() / n}};
-  out.json["stage_ms_per_frame"] = {{"decode", total.decode_ms / n},
-                                    {"filter", total.filter_ms / n},
-                                    {"register", total.register_ms / n},
-                                    {"voxel", total.voxel_ms / n},
-                                    {"obstacle", total.obstacle_ms / n}};
-  out.json["maps_ms"] = {{"morphology", maps.morphology_ms}, {"columns", maps.columns_ms}};
-  out.json["voxel_m"] = o.voxel_m;
-  out.json["voxels"] = {{"mapped", maps.mapped_voxels},
-                        {"after_morphology", maps.morphed_voxels},
-                        {"plant", maps.columns.plant_voxel_count}};
-  out.json["morphology_skipped"] = maps.morphology_skipped;
+  out.json = field::FieldSequenceJson(r, config);
   std::ostringstream summary;
-  summary << "field: " << frames.size() << " frames, canopy volume " << maps.columns.canopy_volume_m3
-          << " m³";
-  if (truth) {
-    const voxel::ColumnMaps truth_maps = field::TruthCanopy(truth_grid, config);
-    const field::HeightComparison h = field::CompareHeights(maps.columns, truth_maps);
-    out.json["canopy_volume_truth_m3"] = truth_maps.canopy_volume_m3;
-    out.json["decision_accuracy"] = static_cast<double>(correct) / n;
-    out.json["unsafe_straight"] = unsafe_straight;
-    out.json["height_error_voxels"] = {{"mean", h.mean_abs_error_voxels},
-                                       {"p90", h.p90_abs_error_voxels},
-                                       {"columns", h.columns},
-                                       {"missed_fraction", h.missed_fraction}};
-    summary << " (truth " << truth_maps.canopy_volume_m3 << " m³), decisions right on "
-            << 100.0 * static_cast<double>(correct) / n << " %";
-  }
+  summary << "field: " << frames.size() << " frames, canopy volume " << r.maps.columns.canopy_volume_m3 << " m³";
+  if (r.truth)
+    summary << " (truth " << r.truth_maps->canopy_volume_m3 << " m³), decisions right on "
+            << 100.0 * static_cast<double>(r.correct) / n << " %";
   std::vector<std::string> names;
   for (const auto& f : files) names.push_back(f.string());
   out.json["files"] = names;
   out.json["time_ms"] = MillisecondsSince(start);
-  summary << ", " << total.Total() / n << " ms per frame -> " << o.output_dir;
+  summary << ", " << r.total.Total() / n << " ms per frame -> " << o.output_dir;
   out.summary = summary.str();
   return out;
 }

@@ -79,6 +79,7 @@ RunResult RunPipeline(const std::filesystem::path& input, const RunConfig& confi
   std::vector<PlannedStage> plan;
   plan.push_back({"input", {}, detail::RunInputStage});
   if (ctx.sequence) {
+    if (config.field.enabled) plan.push_back({"field", {"input"}, detail::RunFieldStage});
     plan.push_back({"registration", {"input"}, detail::RunRegistrationStage});
     plan.push_back({"map", {"registration"}, detail::RunMapStage});
     plan.push_back({"planes", {"map"}, detail::RunPlaneStage});

@@ -187,6 +187,15 @@ void VisitRun(V&& v, C& c) {
   VisitPolygons(v.Child("polygons"), c.polygons);
   VisitLabels(v.Child("labels"), c.labels);
   {
+    auto f = v.Child("field");
+    f.Field("enabled", c.field.enabled);
+    f.Field("voxel_m", c.field.pipeline.grid.voxel_size_m);
+    f.Field("close", c.field.pipeline.close);
+    f.Field("open", c.field.pipeline.open);
+    f.Field("min_points_per_voxel", c.field.pipeline.min_points_per_voxel);
+    f.Finish();
+  }
+  {
     auto k = v.Child("classification");
     k.Field("enabled", c.classification.enabled);
     k.Field("model", c.classification.model);
@@ -262,6 +271,7 @@ void Validate(const RunConfig& config) {
   polygon::Validate(config.polygons.outline);
   polygon::Validate(config.polygons.merge_config);
   registration::Validate(config.sequence.icp);
+  field::Validate(config.field.pipeline);
   semantic::Validate(config.labels.relations);
   semantic::Validate(config.labels.refinement);
   Require(config.labels.up == "auto" || ParseUpAxis(config.labels.up).has_value(), "labels.up",

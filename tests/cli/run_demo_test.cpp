@@ -17,7 +17,10 @@ TEST(RunCli, RunsAFrameAndPrintsRunJson) {
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
   const nlohmann::json j = nlohmann::json::parse(run.out);
   EXPECT_TRUE(j["ok"].get<bool>());
-  ASSERT_EQ(j["stages"].size(), 5u);
+  std::vector<std::string> names;
+  for (const auto& st : j["stages"]) names.push_back(st["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"input", "planes", "evaluation", "polygons", "labels", "refinement",
+                                             "report"}));
   EXPECT_EQ(j["stages"][1]["name"], "planes");
   EXPECT_GE(j["stages"][1]["summary"]["plane_count"].get<int>(), 3);  // the three walls
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "report.html"));
@@ -34,7 +37,7 @@ TEST(RunCli, TheConfigFileIsReadAndItsErrorsNameTheKey) {
   ASSERT_EQ(good.exit_code, 0) << good.err;
   const nlohmann::json j = nlohmann::json::parse(good.out);
   EXPECT_EQ(j["stages"][1]["summary"]["method"], "ransac-icp");
-  EXPECT_EQ(j["stages"].size(), 4u);  // no polygons stage
+  for (const auto& st : j["stages"]) EXPECT_NE(st["name"], "polygons");  // switched off
   std::ofstream(dir / "bad.json") << R"({"planes": {"thresholds": {"gama_m": 0.1}}})";
   const CliRun bad = RunFacet("run " + frame + " --config " + (dir / "bad.json").string() + " -o " + (dir / "o2").string());
   EXPECT_EQ(bad.exit_code, 2);
@@ -73,6 +76,35 @@ TEST(DemoCli, WritesTheReportsAndTheIndex) {
     EXPECT_GE(r["planes"].get<int>(), 5) << r.dump();
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "demo" / "index.html"));
+}
+
+}  // namespace
+}  // namespace facet::testing
+
+namespace facet::testing {
+namespace {
+
+TEST(RunCli, TheFieldStageRunsSeed004OnAFieldRowsSequence) {
+  const auto dir = ScratchDir();
+  ASSERT_EQ(RunFacet("simulate --sensor camcube --scene field-rows --frames 4 -o " + (dir / "rows").string()).exit_code, 0);
+  std::ofstream(dir / "field.json") << R"({"field": {"enabled": true}, "labels": {"enabled": false}})";
+  const CliRun run = RunFacet("run " + (dir / "rows").string() + " --config " + (dir / "field.json").string() + " -o " +
+                              (dir / "out").string() + " --json --quiet");
+  ASSERT_NE(run.out, "") << run.err;
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  const nlohmann::json* field = nullptr;
+  for (const auto& s : j["stages"])
+    if (s["name"] == "field") field = &s;
+  ASSERT_NE(field, nullptr) << j.dump();
+  EXPECT_EQ((*field)["status"], "ok") << (*field)["message"];
+  const nlohmann::json& f = (*field)["summary"];
+  EXPECT_EQ(f["frames"].get<int>(), 4);
+  const auto& d = f["decisions"];
+  EXPECT_EQ(d["left"].get<int>() + d["right"].get<int>() + d["straight"].get<int>() + d["stop"].get<int>(), 4);
+  EXPECT_GT(f["canopy_volume_m3"].get<double>(), 0.0);
+  EXPECT_TRUE(f.contains("canopy_volume_truth_m3"));  // the simulator's ground truth is compared
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "field" / "decisions.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "field" / "height.png"));
 }
 
 }  // namespace

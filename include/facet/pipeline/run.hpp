@@ -7,7 +7,8 @@
 /// Single frame: input → planes → evaluation (when the input carries the ground-truth field) →
 /// polygons → report. Sequence: input → registration (frame-to-frame ICP, chained; compared with
 /// poses.txt when the folder has one) → map (frames merged in the first frame's coordinates, one
-/// point per voxel) → planes → evaluation → polygons → report.
+/// point per voxel) → planes → evaluation → polygons → labels → refinement → report; optional:
+/// classification (a trained model), field (seed 004's field-robot pipeline, sequences).
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>

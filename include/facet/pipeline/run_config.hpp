@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "facet/field/field_pipeline.hpp"
 #include "facet/pipeline/plane_stage.hpp"
 #include "facet/pipeline/polygon_stage.hpp"
 #include "facet/registration/icp.hpp"
@@ -38,6 +39,14 @@ struct ClassificationStageConfig {
   std::string model;  ///< the model file; required when enabled
 };
 
+/// The field-robot pipeline of seed 004 on a sequence (a folder of decoded ToF frames with the
+/// poses.txt of a z-up world, as `facet simulate --scene field-rows` writes): maps, canopy volume
+/// and a steering decision per frame, as `facet field`. Off by default.
+struct FieldStageConfig {
+  bool enabled = false;
+  field::FieldPipelineConfig pipeline;  ///< its grid.voxel_size_m is the config's "voxel_m"
+};
+
 struct EvaluationStageConfig {
   /// The per-point ground-truth field (simulator frames carry "plane_id"); the stage runs when
   /// the input has it.
@@ -62,6 +71,7 @@ struct RunConfig {
   PolygonStageConfig polygons;
   LabelStageConfig labels;
   ClassificationStageConfig classification;
+  FieldStageConfig field;
   EvaluationStageConfig evaluation;
   SequenceStageConfig sequence;
   ReportStageConfig report;
