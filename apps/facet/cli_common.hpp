@@ -9,6 +9,7 @@
 #include <string>
 
 #include "facet/pipeline/run.hpp"
+#include "facet/registration/icp.hpp"
 
 namespace facet::cli {
 
@@ -71,6 +72,17 @@ inline void RequireInputFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw UsageError(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a file");
+}
+
+/// The ICP metric that `--method` names for `command` (register, odometry): icp or
+/// point-to-plane; features (seed 004's image features) is not available yet. UsageError otherwise.
+inline registration::IcpMetric IcpMetricOption(const std::string& command, const std::string& method) {
+  if (method == "icp") return registration::IcpMetric::kPointToPoint;
+  if (method == "point-to-plane") return registration::IcpMetric::kPointToPlane;
+  if (method == "features")
+    throw UsageError(command + ": --method features (ToF image features, seed 004) is not available yet; use icp or "
+                     "point-to-plane");
+  throw UsageError(command + ": --method must be icp, point-to-plane or features, got '" + method + "'");
 }
 
 /// Milliseconds elapsed since `start`.

@@ -68,14 +68,7 @@ void WriteTumLine(std::ostream& out, double t, const Pose3& p) {
 
 CommandOutput RunOdometry(const OdometryOptions& o) {
   registration::IcpConfig config;
-  if (o.method == "icp")
-    config.metric = registration::IcpMetric::kPointToPoint;
-  else if (o.method == "point-to-plane")
-    config.metric = registration::IcpMetric::kPointToPlane;
-  else if (o.method == "features")
-    throw UsageError("odometry: --method features (ToF image features, seed 004) is not available yet; use icp or point-to-plane");
-  else
-    throw UsageError("odometry: --method must be icp, point-to-plane or features, got '" + o.method + "'");
+  config.metric = IcpMetricOption("odometry", o.method);
   const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
   std::vector<Pose3> truth;
   const std::filesystem::path truth_path = std::filesystem::path(o.dir) / "poses.txt";

@@ -35,14 +35,7 @@ Pose3 ParseInit(const std::string& text) {
 
 CommandOutput RunRegister(const RegisterOptions& o) {
   registration::IcpConfig config;
-  if (o.method == "icp")
-    config.metric = registration::IcpMetric::kPointToPoint;
-  else if (o.method == "point-to-plane")
-    config.metric = registration::IcpMetric::kPointToPlane;
-  else if (o.method == "features")
-    throw UsageError("register: --method features (ToF image features, seed 004) is not available yet; use icp or point-to-plane");
-  else
-    throw UsageError("register: --method must be icp, point-to-plane or features, got '" + o.method + "'");
+  config.metric = IcpMetricOption("register", o.method);
   if (o.max_distance) {
     config.max_correspondence_m = *o.max_distance;
     config.min_correspondence_m = std::min(config.min_correspondence_m, *o.max_distance);
