@@ -83,6 +83,9 @@ RunResult RunPipeline(const std::filesystem::path& input, const RunConfig& confi
     plan.push_back({"registration", {"input"}, detail::RunRegistrationStage});
     plan.push_back({"map", {"registration"}, detail::RunMapStage});
     plan.push_back({"planes", {"map"}, detail::RunPlaneStage});
+  } else if (config.filter.enabled) {
+    plan.push_back({"filter", {"input"}, detail::RunFilterStage});
+    plan.push_back({"planes", {"filter"}, detail::RunPlaneStage});
   } else {
     plan.push_back({"planes", {"input"}, detail::RunPlaneStage});
   }

@@ -183,6 +183,15 @@ void VisitSequence(V&& v, C& c) {
 
 template <typename V, typename C>
 void VisitRun(V&& v, C& c) {
+  {
+    auto f = v.Child("filter");
+    f.Field("enabled", c.filter.enabled);
+    f.Field("amplitude", c.filter.filters.amplitude);
+    f.Field("depth_edges", c.filter.filters.depth_edges);
+    f.Field("median", c.filter.filters.median);
+    f.Field("range_gate", c.filter.filters.range_gate);
+    f.Finish();
+  }
   VisitPlanes(v.Child("planes"), c.planes);
   VisitPolygons(v.Child("polygons"), c.polygons);
   VisitLabels(v.Child("labels"), c.labels);
@@ -272,6 +281,7 @@ void Validate(const RunConfig& config) {
   polygon::Validate(config.polygons.merge_config);
   registration::Validate(config.sequence.icp);
   field::Validate(config.field.pipeline);
+  filter::Validate(config.filter.filters);
   semantic::Validate(config.labels.relations);
   semantic::Validate(config.labels.refinement);
   Require(config.labels.up == "auto" || ParseUpAxis(config.labels.up).has_value(), "labels.up",

@@ -84,6 +84,7 @@ void RunLabelStage(RunContext& ctx, StageReport& report);
 void RunRefinementStage(RunContext& ctx, StageReport& report);
 void RunClassificationStage(RunContext& ctx, StageReport& report);
 void RunFieldStage(RunContext& ctx, StageReport& report);
+void RunFilterStage(RunContext& ctx, StageReport& report);
 /// report.html from the context and the stage reports so far.
 void RunReportStage(RunContext& ctx, const std::vector<StageReport>& stages, StageReport& report);
 

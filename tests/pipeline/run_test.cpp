@@ -195,3 +195,26 @@ TEST(RunPipeline, AMissingClassifierModelFailsOnlyThatStage) {
 
 }  // namespace
 }  // namespace facet::pipeline
+
+namespace facet::pipeline {
+namespace {
+
+TEST(RunPipeline, TheFilterStageRunsBeforeThePlanesWhenEnabled) {
+  const auto scratch = facet::testing::ScratchDir();
+  const auto data = SimulateRoom(scratch / "data", 1);
+  RunConfig c;
+  c.filter.enabled = true;
+  const RunResult r = RunPipeline(data / "frame_0.pcd", c, scratch / "out");
+  ASSERT_TRUE(r.ok()) << r.ToJson().dump(2);
+  ASSERT_NE(r.Find("filter"), nullptr);
+  const nlohmann::json& f = r.Find("filter")->summary;
+  EXPECT_LT(f["output_valid"].get<std::size_t>(), f["input_valid"].get<std::size_t>());  // mixed pixels, outliers
+  EXPECT_GT(f["output_valid"].get<std::size_t>(), f["input_valid"].get<std::size_t>() * 8 / 10);
+  EXPECT_TRUE(std::filesystem::exists(scratch / "out" / "filtered.pcd"));
+  // The planes are still found on the filtered frame.
+  EXPECT_GE(r.Find("evaluation")->summary["correct"].get<int>(), 5);
+  EXPECT_EQ(RunPipeline(data / "frame_0.pcd", RunConfig{}, scratch / "out2").Find("filter"), nullptr);  // off by default
+}
+
+}  // namespace
+}  // namespace facet::pipeline

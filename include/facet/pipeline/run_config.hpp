@@ -10,6 +10,7 @@
 #include <string>
 
 #include "facet/field/field_pipeline.hpp"
+#include "facet/filter/filter_stage.hpp"
 #include "facet/pipeline/plane_stage.hpp"
 #include "facet/pipeline/polygon_stage.hpp"
 #include "facet/registration/icp.hpp"
@@ -17,6 +18,15 @@
 #include "facet/semantic/refine.hpp"
 
 namespace facet::pipeline {
+
+/// Range-image filters on a single frame before the planes (amplitude thresholds, depth-edge /
+/// mixed-pixel removal, median; see filter::FilterStageConfig). Off by default: it changes the
+/// points every later stage sees; turn it on for ToF frames with flying pixels. Steps that cannot
+/// run on the input (no amplitude, not organized) are skipped and reported.
+struct FilterRunStageConfig {
+  bool enabled = false;
+  filter::FilterStageConfig filters;
+};
 
 /// Semantic labels of the planes (seed 003 §3) and the constrained refinement (§4).
 struct LabelStageConfig {
@@ -67,6 +77,7 @@ struct ReportStageConfig {
 };
 
 struct RunConfig {
+  FilterRunStageConfig filter;
   PlaneStageConfig planes;
   PolygonStageConfig polygons;
   LabelStageConfig labels;
