@@ -14,6 +14,7 @@ struct TrainArgs {
   std::vector<std::string> clouds;
   std::string labels_field = "label", label_map, output, scale = "adaptive", normalization = "sum";
   classify::TrainConfig config;
+  bool json = false;  // read by main.cpp through the option
 };
 
 nlohmann::json ClassCounts(const std::size_t counts[4]) {
@@ -65,6 +66,7 @@ CommandOutput RunTrain(TrainArgs a) {
 
 struct ApplyArgs {
   std::string input, model, output;
+  bool json = false;  // read by main.cpp through the option
 };
 
 CommandOutput RunApply(const ApplyArgs& a) {
@@ -74,9 +76,13 @@ CommandOutput RunApply(const ApplyArgs& a) {
   const classify::ClassifierModel model = classify::LoadModel(a.model);
   PointCloud cloud = io::ReadCloud(a.input);
   const classify::ClassificationResult r = classify::ClassifyCloud(cloud, model);
-  ExtraField& cls = cloud.AddExtra("class", FieldType::kUInt32);
-  ExtraField& conf = cloud.AddExtra("confidence", FieldType::kFloat32);
-  ExtraField& radius = cloud.AddExtra("support_radius", FieldType::kFloat32);
+  // Add every field first: AddExtra may move the earlier ones.
+  cloud.AddExtra("class", FieldType::kUInt32);
+  cloud.AddExtra("confidence", FieldType::kFloat32);
+  cloud.AddExtra("support_radius", FieldType::kFloat32);
+  ExtraField& cls = *cloud.FindExtra("class");
+  ExtraField& conf = *cloud.FindExtra("confidence");
+  ExtraField& radius = *cloud.FindExtra("support_radius");
   cloud.normals.resize(cloud.size());
   std::size_t status[6] = {};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -106,7 +112,6 @@ CommandOutput RunApply(const ApplyArgs& a) {
 void RegisterClassify(CLI::App& app, Action& action) {
   CLI::App* sub = app.add_subcommand("classify", "terrain classes by scale selection and GMMs (seed 002)");
   sub->require_subcommand(1);
-  auto json_flag = std::make_shared<bool>(false);  // read by main.cpp through the option
 
   CLI::App* train = sub->add_subcommand("train", "train one Gaussian mixture per class on labelled clouds");
   auto t = std::make_shared<TrainArgs>();
@@ -144,7 +149,7 @@ void RegisterClassify(CLI::App& app, Action& action) {
   train->add_flag("--uniform-priors", c.uniform_priors, "P(C) = 1/3 instead of the training frequencies");
   train->add_option("--seed", c.seed,
                     "sampling and initialisation seed (default " + Number(static_cast<double>(c.seed)) + ")");
-  train->add_flag("--json", *json_flag, "print one JSON object");
+  train->add_flag("--json", t->json, "print one JSON object");  // read by main.cpp through the option
   train->callback([&action, t] { action = [t] { return RunTrain(*t); }; });
 
   CLI::App* apply = sub->add_subcommand(
@@ -153,7 +158,7 @@ void RegisterClassify(CLI::App& app, Action& action) {
   apply->add_option("input", a->input, "cloud to classify")->required();
   apply->add_option("--model", a->model, "model from facet classify train")->required();
   apply->add_option("-o,--output", a->output, "output cloud (e.g. OUT.pcd)")->required();
-  apply->add_flag("--json", *json_flag, "print one JSON object");
+  apply->add_flag("--json", a->json, "print one JSON object");
   apply->callback([&action, a] { action = [a] { return RunApply(*a); }; });
 }
 

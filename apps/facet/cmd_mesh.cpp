@@ -20,7 +20,7 @@ void RegisterMesh(CLI::App& app, Action& action) {
   sub->add_option("--max-edge-relative", config->max_edge_relative,
                   "longest edge per metre of range (default 0.05)");
   sub->add_flag("--json", *json_flag, "print one JSON object");
-  sub->callback([&action, input, output, config] {
+  sub->callback([&action, input, output, config, json_flag] {  // json_flag: alive until parsing ends
     action = [input, output, config]() -> CommandOutput {
       RequireInputFile(*input);
       std::string ext = std::filesystem::path(*output).extension().string();

@@ -16,8 +16,10 @@ void RunClassificationStage(RunContext& ctx, StageReport& report) {
   out.points = ctx.cloud.points;
   out.width = ctx.cloud.width;
   out.height = ctx.cloud.height;
-  ExtraField& cls = out.AddExtra("class", FieldType::kUInt32);
-  ExtraField& conf = out.AddExtra("confidence", FieldType::kFloat32);
+  out.AddExtra("class", FieldType::kUInt32);
+  out.AddExtra("confidence", FieldType::kFloat32);  // may move "class": look both up after
+  ExtraField& cls = *out.FindExtra("class");
+  ExtraField& conf = *out.FindExtra("confidence");
   for (std::size_t i = 0; i < out.size(); ++i) {
     cls.values[i] = r.classes[i];
     conf.values[i] = r.confidence[i];
