@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
-#include "facet/io/atomic_file.hpp"
+#include "facet/io/trajectory.hpp"
 #include "facet/io/cloud_io.hpp"
 #include "facet/registration/icp.hpp"
 #include "facet/registration/loop_closure.hpp"
@@ -57,13 +57,6 @@ std::vector<Pose3> ReadTum(const std::filesystem::path& path) {
     poses.emplace_back(q.normalized(), Eigen::Vector3d(v[1], v[2], v[3]));
   }
   return poses;
-}
-
-void WriteTumLine(std::ostream& out, double t, const Pose3& p) {
-  const Eigen::Quaterniond& q = p.rotation;
-  out.precision(9);
-  out << t << ' ' << p.translation.x() << ' ' << p.translation.y() << ' ' << p.translation.z() << ' ' << q.x() << ' '
-      << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
 }
 
 CommandOutput RunOdometry(const OdometryOptions& o) {
@@ -116,9 +109,9 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
     if (g.status == registration::PoseGraphStatus::kConverged) poses = g.poses;
   }
   const double time_ms = MillisecondsSince(start);
-  io::WriteAtomically(o.output, [&](std::ostream& out) {
-    for (std::size_t i = 0; i < poses.size(); ++i) WriteTumLine(out, static_cast<double>(i), poses[i]);
-  });
+  std::vector<io::StampedPose> stamped;
+  for (std::size_t i = 0; i < poses.size(); ++i) stamped.push_back({static_cast<double>(i), poses[i]});
+  io::WriteTumTrajectory(o.output, stamped);
   CommandOutput out;
   out.json = {{"frames", frames.size()}, {"failed_pairs", failed}, {"output", o.output}, {"pairs", pairs},
               {"time_ms", time_ms}};

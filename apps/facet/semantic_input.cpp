@@ -1,9 +1,9 @@
 #include "semantic_input.hpp"
 
 #include <fstream>
-#include <sstream>
 
 #include "cli_common.hpp"
+#include "facet/pipeline/run_config.hpp"
 #include "facet/core/error.hpp"
 #include "facet/io/cloud_io.hpp"
 #include "facet/segmentation/region_growing.hpp"
@@ -70,13 +70,8 @@ semantic::Knowledge KnowledgeOption(const std::string& path) {
 }
 
 Eigen::Vector3d UpOption(const std::string& text) {
-  std::istringstream s(text);
-  Eigen::Vector3d v;
-  char c1 = 0, c2 = 0;
-  if (!(s >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !(s >> std::ws).eof())
-    throw UsageError("--up must be X,Y,Z (three numbers), got '" + text + "'");
-  if (!v.allFinite() || v.norm() < 1e-9) throw UsageError("--up must be a non-zero finite vector, got '" + text + "'");
-  return v.normalized();
+  if (const auto up = pipeline::ParseUpAxis(text)) return *up;
+  throw UsageError("--up must be X,Y,Z (three finite numbers, not all zero), got '" + text + "'");
 }
 
 SemanticInput ReadSemanticInput(const std::string& path, const semantic::RelationConfig& relations) {
