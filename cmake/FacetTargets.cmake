@@ -4,6 +4,18 @@ function(facet_warnings target)
     -Wno-sign-conversion -Werror)
 endfunction()
 
+# Unity builds: each target compiles its sources in batches of FACET_UNITY_BATCH files, so the
+# heavy headers (Eigen, CLI11, nlohmann-json, GoogleTest) are parsed and instantiated once per batch
+# instead of once per file (about 3x less compile time for the two CI builds). Names in anonymous
+# namespaces must therefore be unique within a target. -DFACET_UNITY_BUILD=OFF compiles file by file.
+option(FACET_UNITY_BUILD "Compile each target's sources in unity batches" ON)
+set(FACET_UNITY_BATCH 8 CACHE STRING "Source files per unity batch")
+function(facet_unity target)
+  if(FACET_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${FACET_UNITY_BATCH})
+  endif()
+endfunction()
+
 function(facet_sanitize target)
   if(FACET_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -26,6 +38,7 @@ function(facet_add_module name)
   set_target_properties(facet_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   facet_warnings(facet_${name})
   facet_sanitize(facet_${name})
+  facet_unity(facet_${name})
   if(FACET_BUILD_FUZZERS)
     target_compile_options(facet_${name} PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
   endif()
@@ -39,6 +52,7 @@ function(facet_add_test_suite name)
   target_link_libraries(facet_${name}_tests PRIVATE ${ARG_DEPS} facet_test_support GTest::gtest_main GTest::gmock)
   facet_warnings(facet_${name}_tests)
   facet_sanitize(facet_${name}_tests)
+  facet_unity(facet_${name}_tests)
   gtest_discover_tests(facet_${name}_tests DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "FACET_SHARED_DATA_DIR=${FACET_SHARED_DATA_DIR}")
 endfunction()

@@ -5,21 +5,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+
 namespace facet::classify {
-namespace {
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("RangeNoiseConfig.") + field + " = " + std::to_string(value) +
-                                ": must be " + rule);
-}
-}  // namespace
 
 void Validate(const RangeNoiseConfig& c) {
-  Require(c.sigma_near_m > 0 && std::isfinite(c.sigma_near_m), "sigma_near_m", c.sigma_near_m, "> 0");
-  Require(c.sigma_far_m > 0 && std::isfinite(c.sigma_far_m), "sigma_far_m", c.sigma_far_m, "> 0");
-  Require(c.range_near_m >= 0 && std::isfinite(c.range_near_m), "range_near_m", c.range_near_m, ">= 0");
-  Require(c.range_far_m > c.range_near_m && std::isfinite(c.range_far_m), "range_far_m", c.range_far_m,
-          "> range_near_m");
+  RequireConfig("RangeNoiseConfig", c.sigma_near_m > 0 && std::isfinite(c.sigma_near_m), "sigma_near_m",
+                c.sigma_near_m, "> 0");
+  RequireConfig("RangeNoiseConfig", c.sigma_far_m > 0 && std::isfinite(c.sigma_far_m), "sigma_far_m",
+                c.sigma_far_m, "> 0");
+  RequireConfig("RangeNoiseConfig", c.range_near_m >= 0 && std::isfinite(c.range_near_m), "range_near_m",
+                c.range_near_m, ">= 0");
+  RequireConfig("RangeNoiseConfig", c.range_far_m > c.range_near_m && std::isfinite(c.range_far_m),
+                "range_far_m", c.range_far_m, "> range_near_m");
 }
 
 double NoiseSigma(const RangeNoiseConfig& c, double range_m) {

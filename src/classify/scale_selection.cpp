@@ -7,15 +7,10 @@
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
+#include "facet/core/validate.hpp"
 
 namespace facet::classify {
 namespace {
-
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("ScaleSelectionConfig.") + field + " = " + std::to_string(value) +
-                                ": must be " + rule);
-}
 
 /// A flat neighbourhood has κ = 0 and r* = ∞; this floor [1/m] keeps r* finite (k is capped anyway).
 constexpr double kMinCurvature = 1e-9;
@@ -99,17 +94,19 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
 }  // namespace
 
 void Validate(const ScaleSelectionConfig& c) {
-  Require(c.d1 > 0 && std::isfinite(c.d1), "d1", c.d1, "> 0");
-  Require(c.d2 >= 0 && std::isfinite(c.d2), "d2", c.d2, ">= 0");
-  Require(c.epsilon > 0 && c.epsilon < 1, "epsilon", c.epsilon, "in (0, 1)");
-  Require(c.gamma > 0 && c.gamma <= 1, "gamma", c.gamma, "in (0, 1]");
-  Require(c.k_min >= 3, "k_min", c.k_min, ">= 3");
-  Require(c.k_threshold >= c.k_min && c.k_threshold <= 100000, "k_threshold", c.k_threshold,
-          ">= k_min and <= 100000");
-  Require(c.k0 >= c.k_min && c.k0 <= c.k_threshold, "k0", c.k0, "in [k_min, k_threshold]");
-  Require(c.max_count >= 1 && c.max_count <= 1000, "max_count", c.max_count, "in [1, 1000]");
-  Require(c.assumed_range_m >= 0 && std::isfinite(c.assumed_range_m), "assumed_range_m", c.assumed_range_m,
-          ">= 0");
+  RequireConfig("ScaleSelectionConfig", c.d1 > 0 && std::isfinite(c.d1), "d1", c.d1, "> 0");
+  RequireConfig("ScaleSelectionConfig", c.d2 >= 0 && std::isfinite(c.d2), "d2", c.d2, ">= 0");
+  RequireConfig("ScaleSelectionConfig", c.epsilon > 0 && c.epsilon < 1, "epsilon", c.epsilon, "in (0, 1)");
+  RequireConfig("ScaleSelectionConfig", c.gamma > 0 && c.gamma <= 1, "gamma", c.gamma, "in (0, 1]");
+  RequireConfig("ScaleSelectionConfig", c.k_min >= 3, "k_min", c.k_min, ">= 3");
+  RequireConfig("ScaleSelectionConfig", c.k_threshold >= c.k_min && c.k_threshold <= 100000, "k_threshold",
+                c.k_threshold, ">= k_min and <= 100000");
+  RequireConfig("ScaleSelectionConfig", c.k0 >= c.k_min && c.k0 <= c.k_threshold, "k0", c.k0,
+                "in [k_min, k_threshold]");
+  RequireConfig("ScaleSelectionConfig", c.max_count >= 1 && c.max_count <= 1000, "max_count", c.max_count,
+                "in [1, 1000]");
+  RequireConfig("ScaleSelectionConfig", c.assumed_range_m >= 0 && std::isfinite(c.assumed_range_m),
+                "assumed_range_m", c.assumed_range_m, ">= 0");
   Validate(c.noise);
 }
 

@@ -4,17 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
 #include "facet/filter/range_filters.hpp"
 
 namespace facet::filter {
 namespace {
 const Eigen::Vector3f kInvalid = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
 
-void Require(bool ok, const char* config, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string(config) + "." + field + " = " + std::to_string(value) +
-                                " must be " + rule);
-}
 }  // namespace
 
 const char* ToString(FilterStatus status) {
@@ -32,17 +28,17 @@ const char* ToString(FilterStatus status) {
 }
 
 void Validate(const AmplitudeFilterConfig& c) {
-  Require(c.min_amplitude >= 0 && std::isfinite(c.min_amplitude), "AmplitudeFilterConfig", "min_amplitude",
-          c.min_amplitude, ">= 0");
-  Require(c.max_amplitude > c.min_amplitude && !std::isnan(c.max_amplitude), "AmplitudeFilterConfig",
-          "max_amplitude", c.max_amplitude, "> min_amplitude");
+  RequireConfig("AmplitudeFilterConfig", c.min_amplitude >= 0 && std::isfinite(c.min_amplitude),
+                "min_amplitude", c.min_amplitude, ">= 0");
+  RequireConfig("AmplitudeFilterConfig", c.max_amplitude > c.min_amplitude && !std::isnan(c.max_amplitude),
+                "max_amplitude", c.max_amplitude, "> min_amplitude");
 }
 
 void Validate(const RangeGateConfig& c) {
-  Require(c.min_range_m >= 0 && std::isfinite(c.min_range_m), "RangeGateConfig", "min_range_m", c.min_range_m,
-          ">= 0");
-  Require(c.max_range_m > c.min_range_m && !std::isnan(c.max_range_m), "RangeGateConfig", "max_range_m",
-          c.max_range_m, "> min_range_m");
+  RequireConfig("RangeGateConfig", c.min_range_m >= 0 && std::isfinite(c.min_range_m), "min_range_m",
+                c.min_range_m, ">= 0");
+  RequireConfig("RangeGateConfig", c.max_range_m > c.min_range_m && !std::isnan(c.max_range_m), "max_range_m",
+                c.max_range_m, "> min_range_m");
 }
 
 FilterResult FilterAmplitude(PointCloud& cloud, const AmplitudeFilterConfig& config) {

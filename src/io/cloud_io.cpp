@@ -14,6 +14,7 @@
 #include "facet/io/ply.hpp"
 #include "facet/io/text_formats.hpp"
 #include "facet/io/threedtk.hpp"
+#include "detail/file_name.hpp"
 
 namespace facet::io {
 namespace {
@@ -29,11 +30,6 @@ constexpr FormatEntry kFormats[] = {
     {".dat", "sr4000"},      {".png", "depth-png"},  {".tif", "depth-tiff"}, {".tiff", "depth-tiff"},
 };
 
-std::string LowerExtension(const std::filesystem::path& path) {
-  std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return ext;
-}
 
 // "pcd" / "ply" from the first bytes of the file, or empty.
 std::string SniffFormat(const std::filesystem::path& path) {
@@ -50,7 +46,7 @@ std::string SniffFormat(const std::filesystem::path& path) {
 }  // namespace
 
 std::string FormatOf(const std::filesystem::path& path) {
-  const std::string ext = LowerExtension(path);
+  const std::string ext = detail::LowerExtension(path);
   for (const FormatEntry& f : kFormats)
     if (ext == f.extension) return f.format;
   throw FormatError::InFile(path.string(), "unknown point cloud file extension '" + ext +

@@ -8,6 +8,7 @@
 
 #include "facet/core/error.hpp"
 #include "facet/io/atomic_file.hpp"
+#include "detail/file_name.hpp"
 
 namespace facet::io {
 namespace {
@@ -23,11 +24,6 @@ bool IsTiff(std::string_view b) {
          (b.substr(0, 4) == std::string_view("II*\0", 4) || b.substr(0, 4) == std::string_view("MM\0*", 4));
 }
 
-std::string LowerExtension(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 double NumberKey(const nlohmann::json& j, const char* key, const std::string& file, bool required,
                  double fallback) {
@@ -148,7 +144,7 @@ void WriteDepthImage(const std::filesystem::path& image_path, const PointCloud& 
     throw std::invalid_argument("WriteDepthImage: cloud is " + std::to_string(cloud.width) + "x" +
                                 std::to_string(cloud.height) + ", intrinsics " + std::to_string(k.width) +
                                 "x" + std::to_string(k.height));
-  const std::string ext = LowerExtension(image_path);
+  const std::string ext = detail::LowerExtension(image_path);
   const bool tiff = ext == ".tif" || ext == ".tiff";
   if (!tiff && ext != ".png")
     throw std::invalid_argument("WriteDepthImage: extension '" + ext + "' is not .png/.tif/.tiff");

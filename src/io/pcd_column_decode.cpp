@@ -91,30 +91,6 @@ void TypedToken(const Sink& s, ScalarType type, std::size_t i, double value) {
   });
 }
 
-// Calls f(std::integral_constant<Target, t>) for the runtime target t.
-template <typename F>
-void WithTarget(Target t, F&& f) {
-  switch (t) {
-    case Target::kSkip: return;
-    case Target::kX: f(std::integral_constant<Target, Target::kX>{}); return;
-    case Target::kY: f(std::integral_constant<Target, Target::kY>{}); return;
-    case Target::kZ: f(std::integral_constant<Target, Target::kZ>{}); return;
-    case Target::kNormalX: f(std::integral_constant<Target, Target::kNormalX>{}); return;
-    case Target::kNormalY: f(std::integral_constant<Target, Target::kNormalY>{}); return;
-    case Target::kNormalZ: f(std::integral_constant<Target, Target::kNormalZ>{}); return;
-    case Target::kIntensity: f(std::integral_constant<Target, Target::kIntensity>{}); return;
-    case Target::kLabel: f(std::integral_constant<Target, Target::kLabel>{}); return;
-    case Target::kRgb: f(std::integral_constant<Target, Target::kRgb>{}); return;
-    case Target::kRgba: f(std::integral_constant<Target, Target::kRgba>{}); return;
-    case Target::kRed: f(std::integral_constant<Target, Target::kRed>{}); return;
-    case Target::kGreen: f(std::integral_constant<Target, Target::kGreen>{}); return;
-    case Target::kBlue: f(std::integral_constant<Target, Target::kBlue>{}); return;
-    case Target::kAlpha: f(std::integral_constant<Target, Target::kAlpha>{}); return;
-    case Target::kRing: f(std::integral_constant<Target, Target::kRing>{}); return;
-    case Target::kTime: f(std::integral_constant<Target, Target::kTime>{}); return;
-    case Target::kExtra: f(std::integral_constant<Target, Target::kExtra>{}); return;
-  }
-}
 
 Sink MakeSink(const Column& column, std::uint32_t k, PointCloud& cloud) {
   double* extra = column.target == Target::kExtra ? cloud.extra[column.extra_index].values.data() : nullptr;
@@ -126,19 +102,22 @@ Sink MakeSink(const Column& column, std::uint32_t k, PointCloud& cloud) {
 void DecodeColumn(const Column& column, std::uint32_t k, const char* base, std::size_t stride, std::size_t n,
                   bool big_endian, PointCloud& cloud) {
   const Sink sink = MakeSink(column, k, cloud);
-  WithTarget(column.target, [&](auto target) { Typed<decltype(target)::value>(sink, column.type, base, stride, n, big_endian); });
+  WithTarget(column.target, [&](auto target) {
+    if constexpr (decltype(target)::value != Target::kSkip) Typed<decltype(target)::value>(sink, column.type, base, stride, n, big_endian); });
 }
 
 void StoreValue(const Column& column, std::uint32_t k, std::size_t i, double value, PointCloud& cloud) {
   const Sink sink = MakeSink(column, k, cloud);
-  WithTarget(column.target, [&](auto target) { TypedToken<decltype(target)::value>(sink, column.type, i, value); });
+  WithTarget(column.target, [&](auto target) {
+    if constexpr (decltype(target)::value != Target::kSkip) TypedToken<decltype(target)::value>(sink, column.type, i, value); });
 }
 
 bool DecodeToken(const Column& column, std::uint32_t k, std::size_t i, std::string_view token, PointCloud& cloud) {
   double value = 0.0;
   if (!ParseScalarToken(column.type, token, value)) return false;
   const Sink sink = MakeSink(column, k, cloud);
-  WithTarget(column.target, [&](auto target) { TypedToken<decltype(target)::value>(sink, column.type, i, value); });
+  WithTarget(column.target, [&](auto target) {
+    if constexpr (decltype(target)::value != Target::kSkip) TypedToken<decltype(target)::value>(sink, column.type, i, value); });
   return true;
 }
 

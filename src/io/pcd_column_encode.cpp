@@ -84,29 +84,6 @@ void TypedToken(const Source& s, ScalarType type, std::size_t i, std::string& ou
   });
 }
 
-template <typename F>
-void WithTarget(Target t, F&& f) {
-  switch (t) {
-    case Target::kSkip: f(std::integral_constant<Target, Target::kSkip>{}); return;
-    case Target::kX: f(std::integral_constant<Target, Target::kX>{}); return;
-    case Target::kY: f(std::integral_constant<Target, Target::kY>{}); return;
-    case Target::kZ: f(std::integral_constant<Target, Target::kZ>{}); return;
-    case Target::kNormalX: f(std::integral_constant<Target, Target::kNormalX>{}); return;
-    case Target::kNormalY: f(std::integral_constant<Target, Target::kNormalY>{}); return;
-    case Target::kNormalZ: f(std::integral_constant<Target, Target::kNormalZ>{}); return;
-    case Target::kIntensity: f(std::integral_constant<Target, Target::kIntensity>{}); return;
-    case Target::kLabel: f(std::integral_constant<Target, Target::kLabel>{}); return;
-    case Target::kRgb: f(std::integral_constant<Target, Target::kRgb>{}); return;
-    case Target::kRgba: f(std::integral_constant<Target, Target::kRgba>{}); return;
-    case Target::kRed: f(std::integral_constant<Target, Target::kRed>{}); return;
-    case Target::kGreen: f(std::integral_constant<Target, Target::kGreen>{}); return;
-    case Target::kBlue: f(std::integral_constant<Target, Target::kBlue>{}); return;
-    case Target::kAlpha: f(std::integral_constant<Target, Target::kAlpha>{}); return;
-    case Target::kRing: f(std::integral_constant<Target, Target::kRing>{}); return;
-    case Target::kTime: f(std::integral_constant<Target, Target::kTime>{}); return;
-    case Target::kExtra: f(std::integral_constant<Target, Target::kExtra>{}); return;
-  }
-}
 
 Source MakeSource(const Column& column, std::uint32_t k, const PointCloud& cloud) {
   const double* extra = column.target == Target::kExtra ? cloud.extra[column.extra_index].values.data() : nullptr;

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <string_view>
 #include <vector>
 
@@ -37,6 +38,32 @@ enum class Target : std::uint8_t {
   kRed, kGreen, kBlue, kAlpha,  ///< one 8-bit channel of rgba (PLY)
   kRing, kTime, kExtra
 };
+
+/// Calls f(std::integral_constant<Target, t>{}) for the runtime target t (kSkip included), so that
+/// the column codecs can dispatch to code specialised per target.
+template <typename F>
+void WithTarget(Target t, F&& f) {
+  switch (t) {
+    case Target::kSkip: f(std::integral_constant<Target, Target::kSkip>{}); return;
+    case Target::kX: f(std::integral_constant<Target, Target::kX>{}); return;
+    case Target::kY: f(std::integral_constant<Target, Target::kY>{}); return;
+    case Target::kZ: f(std::integral_constant<Target, Target::kZ>{}); return;
+    case Target::kNormalX: f(std::integral_constant<Target, Target::kNormalX>{}); return;
+    case Target::kNormalY: f(std::integral_constant<Target, Target::kNormalY>{}); return;
+    case Target::kNormalZ: f(std::integral_constant<Target, Target::kNormalZ>{}); return;
+    case Target::kIntensity: f(std::integral_constant<Target, Target::kIntensity>{}); return;
+    case Target::kLabel: f(std::integral_constant<Target, Target::kLabel>{}); return;
+    case Target::kRgb: f(std::integral_constant<Target, Target::kRgb>{}); return;
+    case Target::kRgba: f(std::integral_constant<Target, Target::kRgba>{}); return;
+    case Target::kRed: f(std::integral_constant<Target, Target::kRed>{}); return;
+    case Target::kGreen: f(std::integral_constant<Target, Target::kGreen>{}); return;
+    case Target::kBlue: f(std::integral_constant<Target, Target::kBlue>{}); return;
+    case Target::kAlpha: f(std::integral_constant<Target, Target::kAlpha>{}); return;
+    case Target::kRing: f(std::integral_constant<Target, Target::kRing>{}); return;
+    case Target::kTime: f(std::integral_constant<Target, Target::kTime>{}); return;
+    case Target::kExtra: f(std::integral_constant<Target, Target::kExtra>{}); return;
+  }
+}
 
 struct Column {
   std::string name;

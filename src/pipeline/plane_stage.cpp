@@ -9,13 +9,6 @@
 namespace facet::pipeline {
 namespace {
 
-constexpr std::array<std::pair<PlaneMethod, std::string_view>, 3> kMethods{{
-    {PlaneMethod::kGrow, "grow"}, {PlaneMethod::kGrowLargest, "grow-largest"}, {PlaneMethod::kRansacIcp, "ransac-icp"}}};
-constexpr std::array<std::pair<NoiseSource, std::string_view>, 5> kNoise{{{NoiseSource::kNone, "none"},
-                                                                          {NoiseSource::kAuto, "auto"},
-                                                                          {NoiseSource::kTof, "tof"},
-                                                                          {NoiseSource::kKinect, "kinect"},
-                                                                          {NoiseSource::kLaser, "laser"}}};
 
 std::optional<RangeNoiseModel> NoiseModelFor(NoiseSource source, const PointCloud& cloud) {
   switch (source) {
@@ -58,25 +51,25 @@ nlohmann::json PlaneJson(std::size_t id, const SegmentedPlane& p, bool full) {
 }  // namespace
 
 std::string ToString(PlaneMethod method) {
-  for (const auto& [m, name] : kMethods)
+  for (const auto& [m, name] : kPlaneMethodNames)
     if (m == method) return std::string(name);
   return "unknown";
 }
 
 std::string ToString(NoiseSource source) {
-  for (const auto& [s, name] : kNoise)
+  for (const auto& [s, name] : kNoiseSourceNames)
     if (s == source) return std::string(name);
   return "unknown";
 }
 
 std::optional<PlaneMethod> ParsePlaneMethod(std::string_view name) {
-  for (const auto& [m, n] : kMethods)
+  for (const auto& [m, n] : kPlaneMethodNames)
     if (n == name) return m;
   return std::nullopt;
 }
 
 std::optional<NoiseSource> ParseNoiseSource(std::string_view name) {
-  for (const auto& [s, n] : kNoise)
+  for (const auto& [s, n] : kNoiseSourceNames)
     if (n == name) return s;
   return std::nullopt;
 }

@@ -11,14 +11,6 @@ namespace {
 
 using detail::EnumNames;
 
-constexpr EnumNames<PlaneMethod, 3> kMethods{{{PlaneMethod::kGrow, "grow"},
-                                              {PlaneMethod::kGrowLargest, "grow-largest"},
-                                              {PlaneMethod::kRansacIcp, "ransac-icp"}}};
-constexpr EnumNames<NoiseSource, 5> kNoise{{{NoiseSource::kNone, "none"},
-                                            {NoiseSource::kAuto, "auto"},
-                                            {NoiseSource::kTof, "tof"},
-                                            {NoiseSource::kKinect, "kinect"},
-                                            {NoiseSource::kLaser, "laser"}}};
 constexpr EnumNames<SeedOrder, 2> kSeedOrders{
     {{SeedOrder::kFlattestFirst, "flattest-first"}, {SeedOrder::kRandom, "random"}}};
 constexpr EnumNames<polygon::OutlineMethod, 2> kOutlines{
@@ -47,8 +39,8 @@ void VisitThresholds(V&& v, C& t) {
 
 template <typename V, typename C>
 void VisitPlanes(V&& v, C& c) {
-  v.Enum("method", c.method, kMethods);
-  v.Enum("noise", c.noise, kNoise);
+  v.Enum("method", c.method, kPlaneMethodNames);
+  v.Enum("noise", c.noise, kNoiseSourceNames);
   v.Field("seed", c.seed);
   VisitThresholds(v.Child("thresholds"), c.thresholds);
   {

@@ -5,14 +5,11 @@
 #include <stdexcept>
 
 #include "detail/outline_internal.hpp"
+#include "facet/core/validate.hpp"
 #include "facet/polygon/convex_hull.hpp"
 
 namespace facet::polygon {
 namespace {
-
-void Require(bool ok, const std::string& field, double value, const std::string& range) {
-  if (!ok) throw std::invalid_argument("OutlineConfig." + field + " = " + std::to_string(value) + ": must be " + range);
-}
 
 bool UsablePlane(const Plane& plane) {
   return plane.normal.allFinite() && std::isfinite(plane.d) && std::abs(plane.normal.norm() - 1.0) < 1e-6;
@@ -62,14 +59,16 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
 }  // namespace
 
 void Validate(const OutlineConfig& c) {
-  Require(c.simplify_pixels >= 0.0, "simplify_pixels", c.simplify_pixels, ">= 0");
-  Require(c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
-  Require(c.min_tolerance_m >= 0.0, "min_tolerance_m", c.min_tolerance_m, ">= 0");
-  Require(c.min_polygon_area_m2 >= 0.0, "min_polygon_area_m2", c.min_polygon_area_m2, ">= 0");
-  Require(c.min_hole_area_m2 >= 0.0, "min_hole_area_m2", c.min_hole_area_m2, ">= 0");
-  Require(c.grid_cell_factor >= 1.0, "grid_cell_factor", c.grid_cell_factor, ">= 1");
-  Require(c.grid_cell_m >= 0.0, "grid_cell_m", c.grid_cell_m, ">= 0");
-  Require(c.max_grid_cells >= 16, "max_grid_cells", static_cast<double>(c.max_grid_cells), ">= 16");
+  RequireConfig("OutlineConfig", c.simplify_pixels >= 0.0, "simplify_pixels", c.simplify_pixels, ">= 0");
+  RequireConfig("OutlineConfig", c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
+  RequireConfig("OutlineConfig", c.min_tolerance_m >= 0.0, "min_tolerance_m", c.min_tolerance_m, ">= 0");
+  RequireConfig("OutlineConfig", c.min_polygon_area_m2 >= 0.0, "min_polygon_area_m2", c.min_polygon_area_m2,
+                ">= 0");
+  RequireConfig("OutlineConfig", c.min_hole_area_m2 >= 0.0, "min_hole_area_m2", c.min_hole_area_m2, ">= 0");
+  RequireConfig("OutlineConfig", c.grid_cell_factor >= 1.0, "grid_cell_factor", c.grid_cell_factor, ">= 1");
+  RequireConfig("OutlineConfig", c.grid_cell_m >= 0.0, "grid_cell_m", c.grid_cell_m, ">= 0");
+  RequireConfig("OutlineConfig", c.max_grid_cells >= 16, "max_grid_cells",
+                static_cast<double>(c.max_grid_cells), ">= 16");
 }
 
 std::string ToString(OutlineStatus status) {

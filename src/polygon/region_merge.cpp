@@ -7,14 +7,11 @@
 
 #include "detail/label_contours.hpp"
 #include "facet/core/plane_accumulator.hpp"
+#include "facet/core/validate.hpp"
 #include "facet/polygon/merge.hpp"
 
 namespace facet::polygon {
 namespace {
-
-void Require(bool ok, const std::string& field, double value, const std::string& range) {
-  if (!ok) throw std::invalid_argument("MergeConfig." + field + " = " + std::to_string(value) + ": must be " + range);
-}
 
 struct Shared {
   std::uint32_t runs = 0;     // sequences of common edges seen from the lower label's rings
@@ -61,10 +58,11 @@ double PlaneAngleDeg(const Plane& a, const Plane& b) {
 }  // namespace
 
 void Validate(const MergeConfig& c) {
-  Require(c.max_angle_deg > 0.0 && c.max_angle_deg < 90.0, "max_angle_deg", c.max_angle_deg, "in (0, 90)");
-  Require(c.max_offset_m > 0.0, "max_offset_m", c.max_offset_m, "> 0");
-  Require(c.max_merged_rms_m > 0.0, "max_merged_rms_m", c.max_merged_rms_m, "> 0");
-  Require(c.max_rounds >= 1, "max_rounds", c.max_rounds, ">= 1");
+  RequireConfig("MergeConfig", c.max_angle_deg > 0.0 && c.max_angle_deg < 90.0, "max_angle_deg",
+                c.max_angle_deg, "in (0, 90)");
+  RequireConfig("MergeConfig", c.max_offset_m > 0.0, "max_offset_m", c.max_offset_m, "> 0");
+  RequireConfig("MergeConfig", c.max_merged_rms_m > 0.0, "max_merged_rms_m", c.max_merged_rms_m, "> 0");
+  RequireConfig("MergeConfig", c.max_rounds >= 1, "max_rounds", c.max_rounds, ">= 1");
 }
 
 RegionMergeResult MergeCoplanarRegions(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,

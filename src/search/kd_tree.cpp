@@ -13,7 +13,7 @@ void Validate(const KdTreeConfig& config) {
   if (config.leaf_size < 1) throw std::invalid_argument("KdTreeConfig.leaf_size must be >= 1, got 0");
 }
 
-namespace {
+namespace kd_tree_detail {  // named (not anonymous): KdTree::Impl holds these types
 
 /// nanoflann's dataset adaptor contract over our copied points.
 struct PointsAdaptor {
@@ -31,7 +31,10 @@ struct PointsAdaptor {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
                                                  PointsAdaptor, 3, std::uint32_t>;
 
-}  // namespace
+}  // namespace kd_tree_detail
+
+using kd_tree_detail::PointsAdaptor;
+using kd_tree_detail::Tree;
 
 struct KdTree::Impl {
   std::vector<Eigen::Vector3f> points;  ///< valid points, compacted

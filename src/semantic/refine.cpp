@@ -7,12 +7,12 @@
 #include <stdexcept>
 
 #include "refine_energy.hpp"
+#include "facet/core/angles.hpp"
 
 namespace facet::semantic {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The plane through the moments' centroid along the least scatter direction, normal on `hint`'s side.
 void Refit(ModelPlane& p, const Eigen::Vector3d& hint) {
@@ -41,7 +41,7 @@ ModelPlane Combine(const ModelPlane& a, const ModelPlane& b) {
 
 bool Neighbours(const ModelPlane& a, const ModelPlane& b, const MergeConfig& c) {
   if (a.label != b.label) return false;
-  if (std::abs(a.plane.normal.dot(b.plane.normal)) < std::cos(c.angle_deg * kDeg)) return false;
+  if (std::abs(a.plane.normal.dot(b.plane.normal)) < std::cos(c.angle_deg * kDegToRad)) return false;
   if (std::abs(a.plane.SignedDistance(b.centroid)) > c.distance_m) return false;
   if (std::abs(b.plane.SignedDistance(a.centroid)) > c.distance_m) return false;
   const Eigen::Vector3d gap =
@@ -149,7 +149,7 @@ std::vector<PlaneConstraint> FindConstraints(const std::vector<ModelPlane>& plan
 }
 
 double ViolationDeg(const Plane& a, const Plane& b, Relation kind) {
-  const double angle = std::acos(std::clamp(std::abs(a.normal.dot(b.normal)), 0.0, 1.0)) / kDeg;  // [0, 90]
+  const double angle = std::acos(std::clamp(std::abs(a.normal.dot(b.normal)), 0.0, 1.0)) / kDegToRad;  // [0, 90]
   return kind == Relation::kParallel ? angle : 90.0 - angle;
 }
 

@@ -6,17 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+#include "facet/core/angles.hpp"
+
 namespace facet::semantic {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
-
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("RelationConfig.") + field + " = " + std::to_string(value) +
-                                ": must be " + rule);
-}
 
 // Trimmed range of the values (extent without the trim fraction of points at either end).
 double TrimmedRange(std::vector<double>& v, double trim) {
@@ -31,22 +27,27 @@ double TrimmedRange(std::vector<double>& v, double trim) {
 }  // namespace
 
 void Validate(const RelationConfig& c) {
-  Require(std::abs(c.up.norm() - 1.0) < 1e-6, "up (norm)", c.up.norm(), "1");
-  Require(c.angle_tol_deg > 0 && c.angle_tol_deg < 45, "angle_tol_deg", c.angle_tol_deg, "in (0, 45)");
-  Require(c.orientation_tol_deg > 0 && c.orientation_tol_deg < 45, "orientation_tol_deg", c.orientation_tol_deg,
-          "in (0, 45)");
-  Require(c.height_tol_m >= 0 && std::isfinite(c.height_tol_m), "height_tol_m", c.height_tol_m, ">= 0");
-  Require(c.small_up_m >= 0, "small_up_m", c.small_up_m, ">= 0");
-  Require(c.small_side_m >= 0, "small_side_m", c.small_side_m, ">= 0");
-  Require(c.door_min_up_m <= c.door_max_up_m, "door_min_up_m", c.door_min_up_m, "<= door_max_up_m");
-  Require(c.door_min_side_m <= c.door_max_side_m, "door_min_side_m", c.door_min_side_m, "<= door_max_side_m");
-  Require(c.extent_trim >= 0 && c.extent_trim < 0.5, "extent_trim", c.extent_trim, "in [0, 0.5)");
+  RequireConfig("RelationConfig", std::abs(c.up.norm() - 1.0) < 1e-6, "up (norm)", c.up.norm(), "1");
+  RequireConfig("RelationConfig", c.angle_tol_deg > 0 && c.angle_tol_deg < 45, "angle_tol_deg",
+                c.angle_tol_deg, "in (0, 45)");
+  RequireConfig("RelationConfig", c.orientation_tol_deg > 0 && c.orientation_tol_deg < 45,
+                "orientation_tol_deg", c.orientation_tol_deg, "in (0, 45)");
+  RequireConfig("RelationConfig", c.height_tol_m >= 0 && std::isfinite(c.height_tol_m), "height_tol_m",
+                c.height_tol_m, ">= 0");
+  RequireConfig("RelationConfig", c.small_up_m >= 0, "small_up_m", c.small_up_m, ">= 0");
+  RequireConfig("RelationConfig", c.small_side_m >= 0, "small_side_m", c.small_side_m, ">= 0");
+  RequireConfig("RelationConfig", c.door_min_up_m <= c.door_max_up_m, "door_min_up_m", c.door_min_up_m,
+                "<= door_max_up_m");
+  RequireConfig("RelationConfig", c.door_min_side_m <= c.door_max_side_m, "door_min_side_m",
+                c.door_min_side_m, "<= door_max_side_m");
+  RequireConfig("RelationConfig", c.extent_trim >= 0 && c.extent_trim < 0.5, "extent_trim", c.extent_trim,
+                "in [0, 0.5)");
 }
 
 Relation Orientation(const Plane& p, const RelationConfig& c) {
   const double cos_up = std::abs(p.normal.dot(c.up));
-  if (cos_up >= std::cos(c.orientation_tol_deg * kDeg)) return Relation::kHorizontal;
-  if (cos_up <= std::sin(c.orientation_tol_deg * kDeg)) return Relation::kVertical;
+  if (cos_up >= std::cos(c.orientation_tol_deg * kDegToRad)) return Relation::kHorizontal;
+  if (cos_up <= std::sin(c.orientation_tol_deg * kDegToRad)) return Relation::kVertical;
   return Relation::kSlanted;
 }
 
@@ -64,7 +65,7 @@ std::optional<Relation> Size(const PlaneObservation& p, const RelationConfig& c)
 }
 
 Relation Angle(const Plane& a, const Plane& b, const RelationConfig& c) {
-  const double angle = std::acos(std::clamp(std::abs(a.normal.dot(b.normal)), 0.0, 1.0)) / kDeg;  // [0, 90]
+  const double angle = std::acos(std::clamp(std::abs(a.normal.dot(b.normal)), 0.0, 1.0)) / kDegToRad;  // [0, 90]
   if (angle <= c.angle_tol_deg) return Relation::kParallel;
   if (angle >= 90.0 - c.angle_tol_deg) return Relation::kOrthogonal;
   return Relation::kOblique;
@@ -82,7 +83,7 @@ std::optional<PlaneExtent> MeasureExtent(const Plane& plane, const std::vector<E
   if (points.size() < 3) return std::nullopt;
   const Eigen::Vector3d& n = plane.normal;
   Eigen::Vector3d in_up = c.up - c.up.dot(n) * n;  // the in-plane direction closest to up
-  const bool horizontal = in_up.norm() < std::sin(c.orientation_tol_deg * kDeg);
+  const bool horizontal = in_up.norm() < std::sin(c.orientation_tol_deg * kDegToRad);
   std::vector<double> u, s;
   u.reserve(points.size());
   s.reserve(points.size());

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
 #include "facet/sensor/scenes.hpp"
 
 namespace facet::sensor {
@@ -12,12 +13,6 @@ namespace {
 using V3 = Eigen::Vector3d;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kGroundMargin_m = 3.0;  // ground beyond the rows, so a pitched camera sees ground
-
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("FieldRowsConfig.") + field + " = " + std::to_string(value) +
-                                " must be " + rule);
-}
 
 // One plant: a stem, three branches (thin cylinders) and eight leaves (small spheres).
 void AddPlant(const FieldRowsConfig& c, double x, double y, std::uint32_t object_id, std::mt19937_64& rng,
@@ -51,22 +46,27 @@ void AddPlant(const FieldRowsConfig& c, double x, double y, std::uint32_t object
 }  // namespace
 
 void Validate(const FieldRowsConfig& c) {
-  Require(c.rows >= 1 && c.rows <= 1000, "rows", c.rows, "in 1..1000");
-  Require(c.row_length_m > 0 && c.row_length_m <= 1000, "row_length_m", c.row_length_m, "in (0, 1000]");
-  Require(c.row_spacing_m > 0 && std::isfinite(c.row_spacing_m), "row_spacing_m", c.row_spacing_m, "> 0");
-  Require(c.plant_spacing_m >= 0.01 && std::isfinite(c.plant_spacing_m), "plant_spacing_m", c.plant_spacing_m,
-          ">= 0.01");
-  Require(c.plant_height_m > 0 && std::isfinite(c.plant_height_m), "plant_height_m", c.plant_height_m, "> 0");
-  Require(c.ground_amplitude_m >= 0 && std::isfinite(c.ground_amplitude_m), "ground_amplitude_m",
-          c.ground_amplitude_m, ">= 0");
-  Require(c.ground_wavelength_m > 0 && std::isfinite(c.ground_wavelength_m), "ground_wavelength_m",
-          c.ground_wavelength_m, "> 0");
-  Require(c.tile_m >= 0.05 && std::isfinite(c.tile_m), "tile_m", c.tile_m, ">= 0.05");
-  Require(c.sensor_height_m > 0 && std::isfinite(c.sensor_height_m), "sensor_height_m", c.sensor_height_m,
-          "> 0");
-  Require(c.sensor_pitch_deg > -90 && c.sensor_pitch_deg < 90, "sensor_pitch_deg", c.sensor_pitch_deg,
-          "in (-90, 90)");
-  Require(c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m", c.max_step_m, "> 0");
+  RequireConfig("FieldRowsConfig", c.rows >= 1 && c.rows <= 1000, "rows", c.rows, "in 1..1000");
+  RequireConfig("FieldRowsConfig", c.row_length_m > 0 && c.row_length_m <= 1000, "row_length_m",
+                c.row_length_m, "in (0, 1000]");
+  RequireConfig("FieldRowsConfig", c.row_spacing_m > 0 && std::isfinite(c.row_spacing_m), "row_spacing_m",
+                c.row_spacing_m, "> 0");
+  RequireConfig("FieldRowsConfig", c.plant_spacing_m >= 0.01 && std::isfinite(c.plant_spacing_m),
+                "plant_spacing_m", c.plant_spacing_m, ">= 0.01");
+  RequireConfig("FieldRowsConfig", c.plant_height_m > 0 && std::isfinite(c.plant_height_m), "plant_height_m",
+                c.plant_height_m, "> 0");
+  RequireConfig("FieldRowsConfig", c.ground_amplitude_m >= 0 && std::isfinite(c.ground_amplitude_m),
+                "ground_amplitude_m", c.ground_amplitude_m, ">= 0");
+  RequireConfig("FieldRowsConfig", c.ground_wavelength_m > 0 && std::isfinite(c.ground_wavelength_m),
+                "ground_wavelength_m", c.ground_wavelength_m, "> 0");
+  RequireConfig("FieldRowsConfig", c.tile_m >= 0.05 && std::isfinite(c.tile_m), "tile_m", c.tile_m,
+                ">= 0.05");
+  RequireConfig("FieldRowsConfig", c.sensor_height_m > 0 && std::isfinite(c.sensor_height_m),
+                "sensor_height_m", c.sensor_height_m, "> 0");
+  RequireConfig("FieldRowsConfig", c.sensor_pitch_deg > -90 && c.sensor_pitch_deg < 90, "sensor_pitch_deg",
+                c.sensor_pitch_deg, "in (-90, 90)");
+  RequireConfig("FieldRowsConfig", c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m",
+                c.max_step_m, "> 0");
 }
 
 double FieldGroundHeight(const FieldRowsConfig& c, double x, double y) {

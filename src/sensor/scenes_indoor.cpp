@@ -2,18 +2,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
 #include "facet/sensor/scenes.hpp"
 
 namespace facet::sensor {
 namespace {
 
 using V3 = Eigen::Vector3d;
-
-void Require(bool ok, const char* config, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string(config) + "." + field + " = " + std::to_string(value) +
-                                " must be " + rule);
-}
 
 Labels Surface(std::uint32_t plane_id, std::uint32_t object_id) {
   return Labels{plane_id, object_id, SurfaceClass::kSurface};
@@ -22,47 +17,49 @@ Labels Surface(std::uint32_t plane_id, std::uint32_t object_id) {
 }  // namespace
 
 void Validate(const ThreeWallsConfig& c) {
-  Require(c.distance_m > 0 && std::isfinite(c.distance_m), "ThreeWallsConfig", "distance_m", c.distance_m,
-          "> 0");
-  Require(c.width_m > 0 && std::isfinite(c.width_m), "ThreeWallsConfig", "width_m", c.width_m, "> 0");
-  Require(c.height_m > 0 && std::isfinite(c.height_m), "ThreeWallsConfig", "height_m", c.height_m, "> 0");
-  Require(c.travel_m >= 0 && c.travel_m < c.distance_m, "ThreeWallsConfig", "travel_m", c.travel_m,
-          "in [0, distance_m)");
-  Require(c.max_step_m > 0 && std::isfinite(c.max_step_m), "ThreeWallsConfig", "max_step_m", c.max_step_m,
-          "> 0");
+  RequireConfig("ThreeWallsConfig", c.distance_m > 0 && std::isfinite(c.distance_m), "distance_m",
+                c.distance_m, "> 0");
+  RequireConfig("ThreeWallsConfig", c.width_m > 0 && std::isfinite(c.width_m), "width_m", c.width_m, "> 0");
+  RequireConfig("ThreeWallsConfig", c.height_m > 0 && std::isfinite(c.height_m), "height_m", c.height_m,
+                "> 0");
+  RequireConfig("ThreeWallsConfig", c.travel_m >= 0 && c.travel_m < c.distance_m, "travel_m", c.travel_m,
+                "in [0, distance_m)");
+  RequireConfig("ThreeWallsConfig", c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m",
+                c.max_step_m, "> 0");
 }
 
 void Validate(const RoomConfig& c) {
   const char* n = "RoomConfig";
-  Require(c.length_m > 3.0 && std::isfinite(c.length_m), n, "length_m", c.length_m, "> 3");
-  Require(c.width_m > 2.5 && std::isfinite(c.width_m), n, "width_m", c.width_m, "> 2.5");
-  Require(c.door_width_m > 0, n, "door_width_m", c.door_width_m, "> 0");
-  Require(
-      c.door_center_y_m - 0.5 * c.door_width_m > 0 && c.door_center_y_m + 0.5 * c.door_width_m < c.width_m, n,
+  RequireConfig(n, c.length_m > 3.0 && std::isfinite(c.length_m), "length_m", c.length_m, "> 3");
+  RequireConfig(n, c.width_m > 2.5 && std::isfinite(c.width_m), "width_m", c.width_m, "> 2.5");
+  RequireConfig(n, c.door_width_m > 0, "door_width_m", c.door_width_m, "> 0");
+  RequireConfig(
+      n, c.door_center_y_m - 0.5 * c.door_width_m > 0 && c.door_center_y_m + 0.5 * c.door_width_m < c.width_m,
       "door_center_y_m", c.door_center_y_m, "such that the door lies inside the wall");
-  Require(c.door_height_m > 0, n, "door_height_m", c.door_height_m, "> 0");
-  Require(c.height_m > c.door_height_m && c.height_m > 1.9 && std::isfinite(c.height_m), n, "height_m",
-          c.height_m, "> door_height_m and > 1.9");
-  Require(c.sensor_height_m > 0 && c.sensor_height_m < c.height_m, n, "sensor_height_m", c.sensor_height_m,
-          "in (0, height_m)");
-  Require(c.max_step_m > 0 && std::isfinite(c.max_step_m), n, "max_step_m", c.max_step_m, "> 0");
+  RequireConfig(n, c.door_height_m > 0, "door_height_m", c.door_height_m, "> 0");
+  RequireConfig(n, c.height_m > c.door_height_m && c.height_m > 1.9 && std::isfinite(c.height_m), "height_m",
+                c.height_m, "> door_height_m and > 1.9");
+  RequireConfig(n, c.sensor_height_m > 0 && c.sensor_height_m < c.height_m, "sensor_height_m",
+                c.sensor_height_m, "in (0, height_m)");
+  RequireConfig(n, c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m", c.max_step_m, "> 0");
 }
 
 void Validate(const CorridorConfig& c) {
   const char* n = "CorridorConfig";
-  Require(c.door_width_m > 0, n, "door_width_m", c.door_width_m, "> 0");
-  Require(c.door_spacing_m > c.door_width_m && std::isfinite(c.door_spacing_m), n, "door_spacing_m",
-          c.door_spacing_m, "> door_width_m");
-  Require(c.length_m > 2.0 * c.door_spacing_m && c.length_m > 4.0 && std::isfinite(c.length_m), n, "length_m",
-          c.length_m, "> 2·door_spacing_m and > 4");
-  Require(c.width_m > 0 && std::isfinite(c.width_m), n, "width_m", c.width_m, "> 0");
-  Require(c.door_height_m > 0, n, "door_height_m", c.door_height_m, "> 0");
-  Require(c.height_m > c.door_height_m && std::isfinite(c.height_m), n, "height_m", c.height_m,
-          "> door_height_m");
-  Require(c.door_recess_m > 0 && std::isfinite(c.door_recess_m), n, "door_recess_m", c.door_recess_m, "> 0");
-  Require(c.sensor_height_m > 0 && c.sensor_height_m < c.height_m, n, "sensor_height_m", c.sensor_height_m,
-          "in (0, height_m)");
-  Require(c.max_step_m > 0 && std::isfinite(c.max_step_m), n, "max_step_m", c.max_step_m, "> 0");
+  RequireConfig(n, c.door_width_m > 0, "door_width_m", c.door_width_m, "> 0");
+  RequireConfig(n, c.door_spacing_m > c.door_width_m && std::isfinite(c.door_spacing_m), "door_spacing_m",
+                c.door_spacing_m, "> door_width_m");
+  RequireConfig(n, c.length_m > 2.0 * c.door_spacing_m && c.length_m > 4.0 && std::isfinite(c.length_m),
+                "length_m", c.length_m, "> 2·door_spacing_m and > 4");
+  RequireConfig(n, c.width_m > 0 && std::isfinite(c.width_m), "width_m", c.width_m, "> 0");
+  RequireConfig(n, c.door_height_m > 0, "door_height_m", c.door_height_m, "> 0");
+  RequireConfig(n, c.height_m > c.door_height_m && std::isfinite(c.height_m), "height_m", c.height_m,
+                "> door_height_m");
+  RequireConfig(n, c.door_recess_m > 0 && std::isfinite(c.door_recess_m), "door_recess_m", c.door_recess_m,
+                "> 0");
+  RequireConfig(n, c.sensor_height_m > 0 && c.sensor_height_m < c.height_m, "sensor_height_m",
+                c.sensor_height_m, "in (0, height_m)");
+  RequireConfig(n, c.max_step_m > 0 && std::isfinite(c.max_step_m), "max_step_m", c.max_step_m, "> 0");
 }
 
 Scene MakeThreeWalls(const ThreeWallsConfig& c) {

@@ -5,16 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+#include "facet/core/angles.hpp"
+
 namespace facet::sensor {
 namespace {
 
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr std::uint32_t kMaxDensity = 64;
-
-void Require(bool ok, const std::string& config, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(config + "." + field + " = " + std::to_string(value) + " must be " + rule);
-}
 
 }  // namespace
 
@@ -55,42 +52,46 @@ CameraIntrinsics IntrinsicsOf(const RangeCameraConfig& c) {
 
 void Validate(const RangeCameraConfig& c) {
   const std::string n = "RangeCameraConfig";
-  Require(c.width > 0 && c.width <= 100000, n, "width", c.width, "in 1..100000");
-  Require(c.height > 0 && c.height <= 100000, n, "height", c.height, "in 1..100000");
-  Require(c.horizontal_fov_deg > 0.0 && c.horizontal_fov_deg < 180.0, n, "horizontal_fov_deg",
-          c.horizontal_fov_deg, "in (0, 180)");
-  Require(c.vertical_fov_deg > 0.0 && c.vertical_fov_deg < 180.0, n, "vertical_fov_deg", c.vertical_fov_deg,
-          "in (0, 180)");
-  Require(c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), n, "min_range_m", c.min_range_m, ">= 0");
-  Require(c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), n, "max_range_m", c.max_range_m,
-          "> min_range_m and finite");
-  Require(c.frame_rate_hz > 0.0 && std::isfinite(c.frame_rate_hz), n, "frame_rate_hz", c.frame_rate_hz,
-          "> 0");
-  Require(c.density >= 1 && c.density <= kMaxDensity, n, "density", c.density, "in 1..64");
+  RequireConfig(n, c.width > 0 && c.width <= 100000, "width", c.width, "in 1..100000");
+  RequireConfig(n, c.height > 0 && c.height <= 100000, "height", c.height, "in 1..100000");
+  RequireConfig(n, c.horizontal_fov_deg > 0.0 && c.horizontal_fov_deg < 180.0, "horizontal_fov_deg",
+                c.horizontal_fov_deg, "in (0, 180)");
+  RequireConfig(n, c.vertical_fov_deg > 0.0 && c.vertical_fov_deg < 180.0, "vertical_fov_deg",
+                c.vertical_fov_deg, "in (0, 180)");
+  RequireConfig(n, c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), "min_range_m", c.min_range_m,
+                ">= 0");
+  RequireConfig(n, c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), "max_range_m",
+                c.max_range_m, "> min_range_m and finite");
+  RequireConfig(n, c.frame_rate_hz > 0.0 && std::isfinite(c.frame_rate_hz), "frame_rate_hz", c.frame_rate_hz,
+                "> 0");
+  RequireConfig(n, c.density >= 1 && c.density <= kMaxDensity, "density", c.density, "in 1..64");
   Validate(c.noise);
 }
 
 void Validate(const Laser2DConfig& c) {
   const std::string n = "Laser2DConfig";
-  Require(c.beams >= 2 && c.beams <= 100000, n, "beams", c.beams, "in 2..100000");
-  Require(c.fov_deg > 0.0 && c.fov_deg <= 360.0, n, "fov_deg", c.fov_deg, "in (0, 360]");
-  Require(c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), n, "min_range_m", c.min_range_m, ">= 0");
-  Require(c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), n, "max_range_m", c.max_range_m,
-          "> min_range_m and finite");
-  Require(c.scan_rate_hz > 0.0 && std::isfinite(c.scan_rate_hz), n, "scan_rate_hz", c.scan_rate_hz, "> 0");
-  Require(c.density >= 1 && c.density <= kMaxDensity, n, "density", c.density, "in 1..64");
+  RequireConfig(n, c.beams >= 2 && c.beams <= 100000, "beams", c.beams, "in 2..100000");
+  RequireConfig(n, c.fov_deg > 0.0 && c.fov_deg <= 360.0, "fov_deg", c.fov_deg, "in (0, 360]");
+  RequireConfig(n, c.min_range_m >= 0.0 && std::isfinite(c.min_range_m), "min_range_m", c.min_range_m,
+                ">= 0");
+  RequireConfig(n, c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m), "max_range_m",
+                c.max_range_m, "> min_range_m and finite");
+  RequireConfig(n, c.scan_rate_hz > 0.0 && std::isfinite(c.scan_rate_hz), "scan_rate_hz", c.scan_rate_hz,
+                "> 0");
+  RequireConfig(n, c.density >= 1 && c.density <= kMaxDensity, "density", c.density, "in 1..64");
   Validate(c.noise);
 }
 
 void Validate(const Laser3DConfig& c) {
   const std::string n = "Laser3DConfig";
   Validate(c.scan);
-  Require(c.tilt_steps >= 2 && c.tilt_steps <= 65535 && TiltRows(c) <= 65535, n, "tilt_steps", c.tilt_steps,
-          ">= 2, with (tilt_steps - 1)·density + 1 <= 65535 rows (ring is 16-bit)");
-  Require(c.tilt_min_deg > -90.0 && c.tilt_min_deg < c.tilt_max_deg, n, "tilt_min_deg", c.tilt_min_deg,
-          "in (-90, tilt_max_deg)");
-  Require(c.tilt_max_deg < 90.0, n, "tilt_max_deg", c.tilt_max_deg, "< 90");
-  Require(c.scan_rate_hz > 0.0 && std::isfinite(c.scan_rate_hz), n, "scan_rate_hz", c.scan_rate_hz, "> 0");
+  RequireConfig(n, c.tilt_steps >= 2 && c.tilt_steps <= 65535 && TiltRows(c) <= 65535, "tilt_steps",
+                c.tilt_steps, ">= 2, with (tilt_steps - 1)·density + 1 <= 65535 rows (ring is 16-bit)");
+  RequireConfig(n, c.tilt_min_deg > -90.0 && c.tilt_min_deg < c.tilt_max_deg, "tilt_min_deg", c.tilt_min_deg,
+                "in (-90, tilt_max_deg)");
+  RequireConfig(n, c.tilt_max_deg < 90.0, "tilt_max_deg", c.tilt_max_deg, "< 90");
+  RequireConfig(n, c.scan_rate_hz > 0.0 && std::isfinite(c.scan_rate_hz), "scan_rate_hz", c.scan_rate_hz,
+                "> 0");
 }
 
 std::uint32_t BeamCount(const Laser2DConfig& c) { return (c.beams - 1) * c.density + 1; }

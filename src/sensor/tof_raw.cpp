@@ -6,26 +6,22 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
 #include "facet/sensor/tof.hpp"
 
 namespace facet::sensor {
-namespace {
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("TofRawConfig.") + field + " = " + std::to_string(value) +
-                                " must be " + rule);
-}
-}  // namespace
 
 void Validate(const TofRawConfig& c) {
-  Require(c.modulation_frequency_hz > 0 && std::isfinite(c.modulation_frequency_hz),
-          "modulation_frequency_hz", c.modulation_frequency_hz, "> 0");
-  Require(c.offset_counts >= 0 && std::isfinite(c.offset_counts), "offset_counts", c.offset_counts, ">= 0");
-  Require(c.amplitude_gain > 0 && std::isfinite(c.amplitude_gain), "amplitude_gain", c.amplitude_gain, "> 0");
-  Require(c.sample_noise_counts >= 0 && std::isfinite(c.sample_noise_counts), "sample_noise_counts",
-          c.sample_noise_counts, ">= 0");
-  Require(c.full_scale_counts > 0 && std::isfinite(c.full_scale_counts), "full_scale_counts",
-          c.full_scale_counts, "> 0");
+  RequireConfig("TofRawConfig", c.modulation_frequency_hz > 0 && std::isfinite(c.modulation_frequency_hz),
+                "modulation_frequency_hz", c.modulation_frequency_hz, "> 0");
+  RequireConfig("TofRawConfig", c.offset_counts >= 0 && std::isfinite(c.offset_counts), "offset_counts",
+                c.offset_counts, ">= 0");
+  RequireConfig("TofRawConfig", c.amplitude_gain > 0 && std::isfinite(c.amplitude_gain), "amplitude_gain",
+                c.amplitude_gain, "> 0");
+  RequireConfig("TofRawConfig", c.sample_noise_counts >= 0 && std::isfinite(c.sample_noise_counts),
+                "sample_noise_counts", c.sample_noise_counts, ">= 0");
+  RequireConfig("TofRawConfig", c.full_scale_counts > 0 && std::isfinite(c.full_scale_counts),
+                "full_scale_counts", c.full_scale_counts, "> 0");
 }
 
 TofPhaseImages SimulateTofRaw(const PointCloud& image, const TofRawConfig& config, std::uint64_t seed) {

@@ -7,14 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+
 namespace facet::voxel {
 namespace {
-
-void Require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok)
-    throw std::invalid_argument(std::string("ObstacleConfig.") + field + " = " + std::to_string(value) +
-                                " must be " + rule);
-}
 
 bool InRectangle(const Eigen::Vector3d& p, const ObstacleConfig& c) {
   return p.x() >= c.ahead_min_m && p.x() <= c.ahead_max_m && std::abs(p.y()) <= c.half_width_m;
@@ -120,19 +116,25 @@ const char* ToString(ObstacleStatus s) {
 }
 
 void Validate(const ObstacleConfig& c) {
-  Require(std::isfinite(c.ahead_min_m), "ahead_min_m", c.ahead_min_m, "finite");
-  Require(c.ahead_max_m > c.ahead_min_m && std::isfinite(c.ahead_max_m), "ahead_max_m", c.ahead_max_m,
-          "> ahead_min_m");
-  Require(c.half_width_m > 0 && std::isfinite(c.half_width_m), "half_width_m", c.half_width_m, "> 0");
-  Require(c.min_points >= 2, "min_points", static_cast<double>(c.min_points), ">= 2");
-  Require(c.min_points_inside >= 1, "min_points_inside", static_cast<double>(c.min_points_inside), ">= 1");
-  Require(c.min_cluster_points >= 1, "min_cluster_points", static_cast<double>(c.min_cluster_points), ">= 1");
-  Require(c.min_silhouette >= -1 && c.min_silhouette <= 1, "min_silhouette", c.min_silhouette, "in [-1, 1]");
-  Require(std::isfinite(c.min_separation_m), "min_separation_m", c.min_separation_m, "finite");
-  Require(c.one_side_fraction > 0.5 && c.one_side_fraction <= 1, "one_side_fraction", c.one_side_fraction,
-          "in (0.5, 1]");
-  Require(c.max_iterations >= 1, "max_iterations", c.max_iterations, ">= 1");
-  Require(c.silhouette_samples >= 2, "silhouette_samples", static_cast<double>(c.silhouette_samples), ">= 2");
+  RequireConfig("ObstacleConfig", std::isfinite(c.ahead_min_m), "ahead_min_m", c.ahead_min_m, "finite");
+  RequireConfig("ObstacleConfig", c.ahead_max_m > c.ahead_min_m && std::isfinite(c.ahead_max_m),
+                "ahead_max_m", c.ahead_max_m, "> ahead_min_m");
+  RequireConfig("ObstacleConfig", c.half_width_m > 0 && std::isfinite(c.half_width_m), "half_width_m",
+                c.half_width_m, "> 0");
+  RequireConfig("ObstacleConfig", c.min_points >= 2, "min_points", static_cast<double>(c.min_points), ">= 2");
+  RequireConfig("ObstacleConfig", c.min_points_inside >= 1, "min_points_inside",
+                static_cast<double>(c.min_points_inside), ">= 1");
+  RequireConfig("ObstacleConfig", c.min_cluster_points >= 1, "min_cluster_points",
+                static_cast<double>(c.min_cluster_points), ">= 1");
+  RequireConfig("ObstacleConfig", c.min_silhouette >= -1 && c.min_silhouette <= 1, "min_silhouette",
+                c.min_silhouette, "in [-1, 1]");
+  RequireConfig("ObstacleConfig", std::isfinite(c.min_separation_m), "min_separation_m", c.min_separation_m,
+                "finite");
+  RequireConfig("ObstacleConfig", c.one_side_fraction > 0.5 && c.one_side_fraction <= 1, "one_side_fraction",
+                c.one_side_fraction, "in (0.5, 1]");
+  RequireConfig("ObstacleConfig", c.max_iterations >= 1, "max_iterations", c.max_iterations, ">= 1");
+  RequireConfig("ObstacleConfig", c.silhouette_samples >= 2, "silhouette_samples",
+                static_cast<double>(c.silhouette_samples), ">= 2");
 }
 
 bool BoxCutsRectangle(const Eigen::Vector3d& min, const Eigen::Vector3d& max, const ObstacleConfig& c) {

@@ -1,5 +1,7 @@
 #include "cli_runner.hpp"
 
+#include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +37,11 @@ CliRun RunFacet(const std::string& args) {
   run.out = Slurp(out);
   run.err = Slurp(err);
   return run;
+}
+
+nlohmann::json Json(const CliRun& run) {
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return nlohmann::json::parse(run.out);  // exactly one JSON object, nothing else on stdout
 }
 
 }  // namespace facet::testing

@@ -10,11 +10,6 @@
 namespace facet::testing {
 namespace {
 
-nlohmann::json Json(const CliRun& run) {
-  EXPECT_EQ(run.exit_code, 0) << run.err;
-  return nlohmann::json::parse(run.out);  // exactly one JSON object, nothing else on stdout
-}
-
 TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(RunFacet("--help").exit_code, 0);
   EXPECT_EQ(RunFacet("").exit_code, 2);

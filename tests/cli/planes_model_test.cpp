@@ -11,11 +11,6 @@
 namespace facet::testing {
 namespace {
 
-nlohmann::json Json(const CliRun& run) {
-  EXPECT_EQ(run.exit_code, 0) << run.err;
-  return nlohmann::json::parse(run.out);
-}
-
 class PlanesCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {

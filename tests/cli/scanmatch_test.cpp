@@ -13,11 +13,6 @@
 namespace facet::testing {
 namespace {
 
-nlohmann::json Json(const CliRun& run) {
-  EXPECT_EQ(run.exit_code, 0) << run.err;
-  return nlohmann::json::parse(run.out);
-}
-
 std::vector<double> Stamps(const std::filesystem::path& tum) {
   std::ifstream in(tum);
   std::vector<double> t;

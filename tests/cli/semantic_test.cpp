@@ -29,11 +29,6 @@ class SemanticCli : public ::testing::Test {
 };
 std::filesystem::path* SemanticCli::dir_ = nullptr;
 
-nlohmann::json Json(const CliRun& run) {
-  EXPECT_EQ(run.exit_code, 0) << run.err;
-  return nlohmann::json::parse(run.out);
-}
-
 std::multiset<std::string> Labels(const nlohmann::json& j) {
   std::multiset<std::string> out;
   for (const auto& p : j.at("planes")) out.insert(p.at("label").get<std::string>());

@@ -125,7 +125,7 @@ CarmenLog SyntheticLog() {
 
 TEST(Carmen, WriteReadRoundTripPlainAndGzip) {
   const CarmenLog log = SyntheticLog();
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   for (const char* file : {"sim.log", "sim.log.gz"}) {
     WriteCarmenLog(dir / file, log);
     const CarmenLog back = ReadCarmenLog(dir / file);

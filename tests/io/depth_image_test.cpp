@@ -120,7 +120,7 @@ TEST(DepthImage, WriteReadWithSidecarRoundTrips) {
   meta.intrinsics.k1 = 0.01;
   meta.depth_scale_m = 0.0005;
   const PointCloud cloud = DepthRasterToCloud(Ramp(67, 41), meta, "ramp");
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   for (const char* file : {"d.png", "d.tiff"}) {
     WriteDepthImage(dir / file, cloud, meta.depth_scale_m);
     EXPECT_EQ(DepthSidecarPath(dir / file), dir / (std::string(file) + ".json"));
@@ -156,7 +156,7 @@ TEST(DepthImage, RadialDepthIsRangeAlongTheRay) {
 }
 
 TEST(DepthImage, SidecarErrorsNameFileAndKey) {
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   auto write = [&](const std::string& name, const std::string& text) {
     WriteFileAtomically(dir / name, text);
     return dir / name;

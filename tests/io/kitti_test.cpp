@@ -50,7 +50,7 @@ TEST(KittiBin, RealFramesMatchProvenance) {
 TEST(KittiBin, WriteReadRoundTripSkipsInvalidPoints) {
   PointCloud c = PointCloud::Unorganized(3);
   c.points = {{1, 2, 3}, {NAN, 0, 0}, {-4.5f, 1e-3f, 7}};
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   WriteKittiBin(dir / "a.bin", c);  // no intensity: written as 0
   PointCloud back = ReadKittiBin(dir / "a.bin");
   ASSERT_EQ(back.size(), 2u);

@@ -22,56 +22,56 @@ std::string Header(const std::string& size = "4 4 4", const std::string& type = 
          "\nHEIGHT " + height + "\nVIEWPOINT " + viewpoint + "\nPOINTS " + points + "\nDATA " + data + "\n";
 }
 
-void ExpectBad(const std::string& bytes, const std::string& where) {
+void ExpectBadPcd(const std::string& bytes, const std::string& where) {
   ExpectFormatError([&] { ParsePcd(bytes, "broken.pcd"); }, "broken.pcd", where);
 }
 
 TEST(PcdBadHeader, NumbersAreValidated) {
-  ExpectBad(Header("4 3 4"), "broken.pcd:3:");                       // SIZE 3
-  ExpectBad(Header("4 4"), "broken.pcd:3:");                         // SIZE arity
-  ExpectBad(Header("4 4 4", "F X F"), "broken.pcd:4:");              // TYPE X
-  ExpectBad(Header("4 2 4", "F F F"), "broken.pcd:4:");              // F with SIZE 2
-  ExpectBad(Header("4 4 4", "F F F", "1 0 1"), "broken.pcd:5:");     // COUNT 0
-  ExpectBad(Header("4 4 4", "F F F", "1 -3 1"), "broken.pcd:5:");    // COUNT negative
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "-1"), "broken.pcd:6:");   // WIDTH -1
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "nan"), "broken.pcd:6:");  // WIDTH nan
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2.5"), "broken.pcd:6:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "99999999999"), "broken.pcd:6:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "x"), "broken.pcd:7:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 nan 1 0 0 0"), "broken.pcd:8:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0"), "broken.pcd:8:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "3"), "broken.pcd:9:");  // POINTS lies
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "2", "0 0 0 1 0 0 0", "2"), "broken.pcd:9:");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "2", "binary_zip"), "broken.pcd:10:");
+  ExpectBadPcd(Header("4 3 4"), "broken.pcd:3:");                       // SIZE 3
+  ExpectBadPcd(Header("4 4"), "broken.pcd:3:");                         // SIZE arity
+  ExpectBadPcd(Header("4 4 4", "F X F"), "broken.pcd:4:");              // TYPE X
+  ExpectBadPcd(Header("4 2 4", "F F F"), "broken.pcd:4:");              // F with SIZE 2
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 0 1"), "broken.pcd:5:");     // COUNT 0
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 -3 1"), "broken.pcd:5:");    // COUNT negative
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "-1"), "broken.pcd:6:");   // WIDTH -1
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "nan"), "broken.pcd:6:");  // WIDTH nan
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2.5"), "broken.pcd:6:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "99999999999"), "broken.pcd:6:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "x"), "broken.pcd:7:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 nan 1 0 0 0"), "broken.pcd:8:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0"), "broken.pcd:8:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "3"), "broken.pcd:9:");  // POINTS lies
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "2", "0 0 0 1 0 0 0", "2"), "broken.pcd:9:");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "2", "binary_zip"), "broken.pcd:10:");
 }
 
 TEST(PcdBadHeader, StructureIsValidated) {
-  ExpectBad("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOLOR red\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  ExpectBadPcd("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOLOR red\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
             "broken.pcd:5: unknown header keyword 'COLOR'");
-  ExpectBad("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\n", "DATA");  // no DATA line
-  ExpectBad("", "DATA");
-  ExpectBad("\x89PNG\r\n\x1a\n", "unknown header keyword");
-  ExpectBad("VERSION 0.7\nFIELDS x x z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
+  ExpectBadPcd("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\n", "DATA");  // no DATA line
+  ExpectBadPcd("", "DATA");
+  ExpectBadPcd("\x89PNG\r\n\x1a\n", "unknown header keyword");
+  ExpectBadPcd("VERSION 0.7\nFIELDS x x z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n",
             "broken.pcd:2: duplicate field");
-  ExpectBad("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n",
+  ExpectBadPcd("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n",
             "broken.pcd:4: duplicate SIZE");
-  ExpectBad("VERSION 0.7\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n", "FIELDS");
-  ExpectBad("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nHEIGHT 1\nDATA ascii\n1 2 3\n", "WIDTH");
+  ExpectBadPcd("VERSION 0.7\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nDATA ascii\n1 2 3\n", "FIELDS");
+  ExpectBadPcd("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nHEIGHT 1\nDATA ascii\n1 2 3\n", "WIDTH");
 }
 
 TEST(PcdBadAscii, LinesAreNamed) {
-  ExpectBad(Header() + "1.5 2.5 3.5\n4.5 5.5\n", "broken.pcd:12: expected 3 values, found 2");
-  ExpectBad(Header() + "1 2 3\n4 5 6 7\n", "broken.pcd:12:");
-  ExpectBad(Header() + "1 2 3\n4 five 6\n", "broken.pcd:12: 'five' is not a valid F 4 value for field y");
-  ExpectBad(Header() + "1.5 2.5 3.5\n", "broken.pcd:12: ascii payload ends after 1 of 2 points");  // too short
-  ExpectBad(Header() + "1 2 3\n", "broken.pcd:11: ascii payload too short");
-  ExpectBad(Header() + "1 2 3\n4 5 6\n7 8 9\n", "broken.pcd:13: more data lines");
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "2", "ascii"), "broken.pcd:11:");
+  ExpectBadPcd(Header() + "1.5 2.5 3.5\n4.5 5.5\n", "broken.pcd:12: expected 3 values, found 2");
+  ExpectBadPcd(Header() + "1 2 3\n4 5 6 7\n", "broken.pcd:12:");
+  ExpectBadPcd(Header() + "1 2 3\n4 five 6\n", "broken.pcd:12: 'five' is not a valid F 4 value for field y");
+  ExpectBadPcd(Header() + "1.5 2.5 3.5\n", "broken.pcd:12: ascii payload ends after 1 of 2 points");  // too short
+  ExpectBadPcd(Header() + "1 2 3\n", "broken.pcd:11: ascii payload too short");
+  ExpectBadPcd(Header() + "1 2 3\n4 5 6\n7 8 9\n", "broken.pcd:13: more data lines");
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "2", "1", "0 0 0 1 0 0 0", "2", "ascii"), "broken.pcd:11:");
   // A declared count that the remaining bytes cannot hold is refused before allocating.
-  ExpectBad(Header("4 4 4", "F F F", "1 1 1", "4000000000", "1", "0 0 0 1 0 0 0", "4000000000") + "1 2 3\n",
+  ExpectBadPcd(Header("4 4 4", "F F F", "1 1 1", "4000000000", "1", "0 0 0 1 0 0 0", "4000000000") + "1 2 3\n",
             "broken.pcd:11: ascii payload too short");
-  ExpectBad(Header("4 4 1", "F F U", "1 1 1") + "1 2 3\n4 5 256\n", "broken.pcd:12: '256' is not a valid U 1");
-  ExpectBad(Header("4 4 4", "F F I") + "1 2 3\n4 5 nan\n", "broken.pcd:12:");
+  ExpectBadPcd(Header("4 4 1", "F F U", "1 1 1") + "1 2 3\n4 5 256\n", "broken.pcd:12: '256' is not a valid U 1");
+  ExpectBadPcd(Header("4 4 4", "F F I") + "1 2 3\n4 5 nan\n", "broken.pcd:12:");
 }
 
 std::string BinaryHeader(const std::string& encoding, const std::string& points = "4") {
@@ -81,8 +81,8 @@ std::string BinaryHeader(const std::string& encoding, const std::string& points 
 
 TEST(PcdBadBinary, TruncatedPayload) {
   const std::string h = BinaryHeader("binary");
-  ExpectBad(h + std::string(47, '\0'), "broken.pcd:byte " + std::to_string(h.size() + 47) + ": binary payload truncated");
-  ExpectBad(BinaryHeader("binary", "4000000000") + std::string(48, '\0'), "binary payload truncated");
+  ExpectBadPcd(h + std::string(47, '\0'), "broken.pcd:byte " + std::to_string(h.size() + 47) + ": binary payload truncated");
+  ExpectBadPcd(BinaryHeader("binary", "4000000000") + std::string(48, '\0'), "binary payload truncated");
   EXPECT_NO_THROW(ParsePcd(h + std::string(48, '\0'), "ok.pcd"));
 }
 
@@ -95,33 +95,33 @@ std::string Compressed(std::uint32_t compressed, std::uint32_t uncompressed, con
 
 TEST(PcdBadBinary, CompressedSizesAreChecked) {
   const std::size_t at = BinaryHeader("binary_compressed").size();
-  ExpectBad(BinaryHeader("binary_compressed") + "abc", "byte " + std::to_string(at) + ": binary_compressed payload");
+  ExpectBadPcd(BinaryHeader("binary_compressed") + "abc", "byte " + std::to_string(at) + ": binary_compressed payload");
   // compressed size larger than the file
-  ExpectBad(Compressed(1000, 48, std::string(20, '\0')), "byte " + std::to_string(at) + ": compressed size 1000 exceeds");
+  ExpectBadPcd(Compressed(1000, 48, std::string(20, '\0')), "byte " + std::to_string(at) + ": compressed size 1000 exceeds");
   // uncompressed size disagreeing with POINTS × point size
-  ExpectBad(Compressed(4, 47, "\x03" "abc"), "byte " + std::to_string(at + 4) + ": uncompressed size 47");
+  ExpectBadPcd(Compressed(4, 47, "\x03" "abc"), "byte " + std::to_string(at + 4) + ": uncompressed size 47");
   // a size that LZF cannot reach from so few bytes
   std::string big = "VERSION 0.7\nFIELDS x\nSIZE 4\nTYPE F\nWIDTH 100000000\nPOINTS 100000000\nDATA binary_compressed\n";
   const std::uint32_t c = 3, u = 400000000;
   big.append(reinterpret_cast<const char*>(&c), 4);
   big.append(reinterpret_cast<const char*>(&u), 4);
-  ExpectBad(big + std::string("\x01\x00\x00", 3), "cannot come from 3 LZF bytes");
+  ExpectBadPcd(big + std::string("\x01\x00\x00", 3), "cannot come from 3 LZF bytes");
 }
 
 TEST(PcdBadBinary, LzfGarbage) {
   const std::size_t at = BinaryHeader("binary_compressed").size() + 8;
   // Back reference before the start of the output.
-  ExpectBad(Compressed(3, 48, "\xE0\xFF\xFF"), "byte " + std::to_string(at) + ": LZF data is corrupt");
+  ExpectBadPcd(Compressed(3, 48, "\xE0\xFF\xFF"), "byte " + std::to_string(at) + ": LZF data is corrupt");
   // Literal run longer than the input.
-  ExpectBad(Compressed(2, 48, std::string("\x1F\x00", 2)), "LZF data is corrupt");
+  ExpectBadPcd(Compressed(2, 48, std::string("\x1F\x00", 2)), "LZF data is corrupt");
   // Valid LZF that produces fewer bytes than declared.
-  ExpectBad(Compressed(4, 48, "\x02xyz"), "LZF data is corrupt");
+  ExpectBadPcd(Compressed(4, 48, "\x02xyz"), "LZF data is corrupt");
   // Valid LZF that would produce more.
   std::string lit(1, '\x1F');
   lit += std::string(32, 'a');
   lit += '\x1F';
   lit += std::string(32, 'b');
-  ExpectBad(Compressed(static_cast<std::uint32_t>(lit.size()), 48, lit), "LZF data is corrupt");
+  ExpectBadPcd(Compressed(static_cast<std::uint32_t>(lit.size()), 48, lit), "LZF data is corrupt");
 }
 
 TEST(PcdBadFile, ReadNamesThePath) {
@@ -185,7 +185,7 @@ TEST(PcdEdgeCases, DoubleTimeStaysDoubleThroughRoundTrips) {
 TEST(PcdEdgeCases, NonPrintableFieldNameIsRejected) {
   std::string bytes = Header();
   bytes.replace(bytes.find("FIELDS x y z"), 12, std::string("FIELDS x y z\x01", 13));
-  ExpectBad(bytes, "broken.pcd:2:");
+  ExpectBadPcd(bytes, "broken.pcd:2:");
   // ... and the writer refuses to produce one.
   PointCloud c = PointCloud::Unorganized(1);
   c.AddExtra(std::string("a\x01", 2), FieldType::kUInt8);

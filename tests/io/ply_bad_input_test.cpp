@@ -11,7 +11,7 @@ namespace {
 
 using testing::ExpectFormatError;
 
-void ExpectBad(const std::string& bytes, const std::string& where) {
+void ExpectBadPly(const std::string& bytes, const std::string& where) {
   ExpectFormatError([&] { ParsePly(bytes, "broken.ply"); }, "broken.ply", where);
 }
 
@@ -27,24 +27,24 @@ std::string Raw(T v) {
 }
 
 TEST(PlyBadHeader, LinesAreNamed) {
-  ExpectBad("", "broken.ply:1: not a PLY file");
-  ExpectBad("PLY\n", "broken.ply:1: not a PLY file");
-  ExpectBad("ply\nformat binary_middle_endian 1.0\nend_header\n", "broken.ply:2: unknown format");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
+  ExpectBadPly("", "broken.ply:1: not a PLY file");
+  ExpectBadPly("PLY\n", "broken.ply:1: not a PLY file");
+  ExpectBadPly("ply\nformat binary_middle_endian 1.0\nend_header\n", "broken.ply:2: unknown format");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 1\nproperty float128 x\nend_header\n",
             "broken.ply:4: unknown property type 'float128'");
-  ExpectBad("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "broken.ply:3: property before any element");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex -4\nend_header\n", "broken.ply:3:");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex nan\nend_header\n", "broken.ply:3:");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
+  ExpectBadPly("ply\nformat ascii 1.0\nproperty float x\nend_header\n", "broken.ply:3: property before any element");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex -4\nend_header\n", "broken.ply:3:");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex nan\nend_header\n", "broken.ply:3:");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
             "broken.ply:5: duplicate property");
-  ExpectBad("ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
+  ExpectBadPly("ply\nformat ascii 1.0\nelement face 1\nproperty list float int vertex_indices\nend_header\n",
             "broken.ply:4: list length type");
-  ExpectBad("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n",
+  ExpectBadPly("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar float vertex_indices\nend_header\n",
             "broken.ply:4: vertex indices must have an integer type");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "without end_header");
-  ExpectBad("ply\nelement vertex 0\nend_header\n", "no format line");
-  ExpectBad("ply\nformat ascii 1.0\nhello world\nend_header\n", "broken.ply:3: unknown header line");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 5000000000\nproperty float x\nend_header\n",
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", "without end_header");
+  ExpectBadPly("ply\nelement vertex 0\nend_header\n", "no format line");
+  ExpectBadPly("ply\nformat ascii 1.0\nhello world\nend_header\n", "broken.ply:3: unknown header line");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 5000000000\nproperty float x\nend_header\n",
             "broken.ply:3: vertex count 5000000000 exceeds");
 }
 
@@ -53,49 +53,49 @@ TEST(PlyBadBinary, CountsAreCheckedAgainstTheFile) {
   // Element count huge: refused before allocating.
   const std::string huge = "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\n"
                            "end_header\n";
-  ExpectBad(huge + Floats(3), "broken.ply:byte " + std::to_string(huge.size()) +
+  ExpectBadPly(huge + Floats(3), "broken.ply:byte " + std::to_string(huge.size()) +
                                   ": element 'vertex' declares 4000000000 records");
   // Truncated vertex data.
-  ExpectBad(h + Floats(8), "element 'vertex' declares 3 records");
+  ExpectBadPly(h + Floats(8), "element 'vertex' declares 3 records");
   // Face index out of range, at the byte of the bad index.
   const std::size_t at = h.size() + 36 + 1 + 8;
-  ExpectBad(h + Floats(9) + "\x03" + Raw<std::int32_t>(0) + Raw<std::int32_t>(1) + Raw<std::int32_t>(3),
+  ExpectBadPly(h + Floats(9) + "\x03" + Raw<std::int32_t>(0) + Raw<std::int32_t>(1) + Raw<std::int32_t>(3),
             "broken.ply:byte " + std::to_string(at) + ": face 0: vertex index 3 out of range (3 vertices)");
-  ExpectBad(h + Floats(9) + "\x03" + Raw<std::int32_t>(0) + Raw<std::int32_t>(-1) + Raw<std::int32_t>(2),
+  ExpectBadPly(h + Floats(9) + "\x03" + Raw<std::int32_t>(0) + Raw<std::int32_t>(-1) + Raw<std::int32_t>(2),
             "vertex index -1 out of range");
   // List length 255 with truncated data.
-  ExpectBad(h + Floats(9) + "\xFF" + Raw<std::int32_t>(0) + Raw<std::int32_t>(1),
+  ExpectBadPly(h + Floats(9) + "\xFF" + Raw<std::int32_t>(0) + Raw<std::int32_t>(1),
             "broken.ply:byte " + std::to_string(h.size() + 37) + ": list of 255 items in face 0 runs past");
   // Negative list length with a signed length type.
   const std::string hs = "ply\nformat binary_little_endian 1.0\n" + kVertex3 +
                          "element face 1\nproperty list int int vertex_indices\nend_header\n";
-  ExpectBad(hs + Floats(9) + Raw<std::int32_t>(-2), "negative list length -2");
+  ExpectBadPly(hs + Floats(9) + Raw<std::int32_t>(-2), "negative list length -2");
   // Face element declared but absent.
-  ExpectBad(h + Floats(9), "element 'face' declares 1 records");
+  ExpectBadPly(h + Floats(9), "element 'face' declares 1 records");
   // An element with a list that is cut off.
   const std::string other = "ply\nformat binary_big_endian 1.0\nelement range_grid 2\nproperty list uchar int v\n"
                             "end_header\n";
-  ExpectBad(other + "\x01" + Raw<std::int32_t>(7) + "\x05", "list of 5 items in range_grid 1 runs past");
-  ExpectBad("ply\nformat binary_little_endian 1.0\nelement vertex 2\nend_header\n", "has no properties");
+  ExpectBadPly(other + "\x01" + Raw<std::int32_t>(7) + "\x05", "list of 5 items in range_grid 1 runs past");
+  ExpectBadPly("ply\nformat binary_little_endian 1.0\nelement vertex 2\nend_header\n", "has no properties");
   // Big endian reads swap bytes: the same index 3 out of range when written big endian.
   const std::string hb = "ply\nformat binary_big_endian 1.0\n" + kVertex3 + kFace + "end_header\n";
-  ExpectBad(hb + Floats(9) + "\x03" + std::string("\0\0\0\0\0\0\0\x01\0\0\0\x03", 12), "vertex index 3 out of range");
+  ExpectBadPly(hb + Floats(9) + "\x03" + std::string("\0\0\0\0\0\0\0\x01\0\0\0\x03", 12), "vertex index 3 out of range");
 }
 
 TEST(PlyBadAscii, LinesAreNamed) {
   const std::string h = "ply\nformat ascii 1.0\n" + kVertex3 + kFace + "end_header\n";  // 9 header lines
   EXPECT_EQ(ParsePly(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "ok.ply").triangles.size(), 1u);
-  ExpectBad(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "broken.ply:13: face 0: vertex index 3 out of range");
-  ExpectBad(h + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "broken.ply:11: 'zero' is not a valid float for property y");
-  ExpectBad(h + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n", "broken.ply:11: record has too few values");
-  ExpectBad(h + "0 0 0\n1 0 0 5\n0 1 0\n3 0 1 2\n", "broken.ply:11: record has 4 values");
-  ExpectBad(h + "0 0 0\n1 0 0\n0 1 0\n255 0 1 2\n", "broken.ply:13: list length 255");
-  ExpectBad(h + "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "broken.ply:13:");
-  ExpectBad(h + "0 0 0\n1 0 0\n0 1 0\n", "broken.ply:13: element 'face' declares 1 records");
-  ExpectBad(h + "0 0 0\n1 0 0\n" + std::string(10, '\n'), "broken.ply:22: file ends after 2 of 3 'vertex' records");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nend_header\n1\n2\n",
+  ExpectBadPly(h + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "broken.ply:13: face 0: vertex index 3 out of range");
+  ExpectBadPly(h + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "broken.ply:11: 'zero' is not a valid float for property y");
+  ExpectBadPly(h + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n", "broken.ply:11: record has too few values");
+  ExpectBadPly(h + "0 0 0\n1 0 0 5\n0 1 0\n3 0 1 2\n", "broken.ply:11: record has 4 values");
+  ExpectBadPly(h + "0 0 0\n1 0 0\n0 1 0\n255 0 1 2\n", "broken.ply:13: list length 255");
+  ExpectBadPly(h + "0 0 0\n1 0 0\n0 1 0\n-3 0 1 2\n", "broken.ply:13:");
+  ExpectBadPly(h + "0 0 0\n1 0 0\n0 1 0\n", "broken.ply:13: element 'face' declares 1 records");
+  ExpectBadPly(h + "0 0 0\n1 0 0\n" + std::string(10, '\n'), "broken.ply:22: file ends after 2 of 3 'vertex' records");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 1000000\nproperty float x\nend_header\n1\n2\n",
             "broken.ply:6: element 'vertex' declares 1000000 records");
-  ExpectBad("ply\nformat ascii 1.0\nelement vertex 1\nproperty uchar x\nend_header\n300\n", "broken.ply:6:");
+  ExpectBadPly("ply\nformat ascii 1.0\nelement vertex 1\nproperty uchar x\nend_header\n300\n", "broken.ply:6:");
 }
 
 TEST(PlyBadFile, ReadNamesThePath) {

@@ -64,7 +64,7 @@ TEST(SunRaster, BadInputNamesFileAndOffset) {
 }
 
 TEST(SegCompImage, GtSegBecomesLabelsAndRangeBecomesDepth) {
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   SunRaster seg = Sample(6, 4, 8);
   seg.pixels[0] = 0;
   WriteSunRaster(dir / "img.gt-seg", seg);

@@ -44,7 +44,7 @@ TEST(ThreeDtkScan, SizeHeaderReflectanceAndRoundTrip) {
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.points[0], Eigen::Vector3f(3.0f, -1.0f, 2.0f));
   EXPECT_EQ(c.intensity, (std::vector<float>{0.5f, 1.0f}));
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   PointCloud with_invalid = c;
   with_invalid.points.emplace_back(NAN, 0, 0);
   with_invalid.intensity.push_back(3);
@@ -103,7 +103,7 @@ TEST(ThreeDtkPose, PointsAndPosesConvertConsistently) {
 }
 
 TEST(ThreeDtkPose, WriteReadRoundTrips) {
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   const Pose3 pose(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -0.5, 0.8).normalized())),
                    Eigen::Vector3d(1.5, -2.25, 0.125));
   Write3dtkPose(dir / "a.pose", pose);

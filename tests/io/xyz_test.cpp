@@ -93,7 +93,7 @@ void ExpectSameCloud(const PointCloud& a, const PointCloud& b) {
 
 TEST(Xyz, WriteReadRoundTripIsExactForXyzAndCsv) {
   const PointCloud c = RichCloud();
-  const auto dir = testing::ScratchDir();
+  const auto dir = facet::testing::ScratchDir();
   for (const char* file : {"cloud.xyz", "cloud.csv"}) {
     WriteXyz(dir / file, c);
     const PointCloud back = ReadXyz(dir / file);

@@ -33,7 +33,7 @@ SensorPair RoomFrames(const sensor::RangeCameraConfig& camera) {
   return p;
 }
 
-Pose3 Perturbation(double angle_deg, double shift_m, std::uint64_t seed) {
+Pose3 PerturbationDeg(double angle_deg, double shift_m, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
   const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
@@ -54,7 +54,7 @@ void RunStarts(const SensorPair& p, const std::vector<std::pair<double, double>>
     for (std::size_t k = 0; k <= starts.size(); ++k) {
       const double angle = k == 0 ? 0.0 : starts[k - 1].first, shift = k == 0 ? 0.0 : starts[k - 1].second;
       SCOPED_TRACE(std::string(inverse ? "inverse" : "forward") + (k == 0 ? " from the identity" : " from the truth +" + std::to_string(angle) + " deg " + std::to_string(shift) + " m"));
-      const Pose3 init = k == 0 ? Pose3() : Perturbation(angle, shift, 200 + k) * truth;
+      const Pose3 init = k == 0 ? Pose3() : PerturbationDeg(angle, shift, 200 + k) * truth;
       const IcpResult r = AlignIcp(source, target, init);
       const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
       const double err_deg = RotationAngleBetween(r.T_target_source, truth) * 180.0 / M_PI;

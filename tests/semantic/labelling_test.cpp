@@ -11,7 +11,7 @@ using testing::BoxRoom;
 using testing::Names;
 using testing::Obs;
 
-const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(), kZ = Eigen::Vector3d::UnitZ();
 
 TEST(Labelling, BoxRoom) {
   const LabellingResult r = LabelPlanes(DefaultKnowledge(), BoxRoom());
@@ -25,10 +25,10 @@ TEST(Labelling, BoxRoom) {
 
 TEST(Labelling, ClosedAndOpenDoorsAndClutter) {
   std::vector<PlaneObservation> planes = BoxRoom();
-  planes.push_back(Obs(-X, {5.9, 1.5, 1.0}, 900, 2.0, 0.9));                           // 6: closed door leaf
+  planes.push_back(Obs(-kX, {5.9, 1.5, 1.0}, 900, 2.0, 0.9));                           // 6: closed door leaf
   planes.push_back(Obs(Eigen::Vector3d(1, 1, 0).normalized(), {1, 3, 1.0}, 700, 2.0, 0.9));  // 7: open door, 45°
-  planes.push_back(Obs(Z, {1.5, 0.8, 0.6}, 300, 0, 0.6));                              // 8: box top
-  planes.push_back(Obs(X, {1.8, 0.8, 0.3}, 250, 0.6, 0.6));                            // 9: box side
+  planes.push_back(Obs(kZ, {1.5, 0.8, 0.6}, 300, 0, 0.6));                              // 8: box top
+  planes.push_back(Obs(kX, {1.8, 0.8, 0.3}, 250, 0.6, 0.6));                            // 9: box side
   planes.push_back(Obs(Eigen::Vector3d(0, 1, 1).normalized(), {2, 2, 1.5}, 200, 1, 1));  // 10: slanted board
   const LabellingResult r = LabelPlanes(DefaultKnowledge(), planes);
   ASSERT_EQ(r.status, LabellingStatus::kOk);
@@ -45,7 +45,7 @@ TEST(Labelling, FewestNofeatureAndRanking) {
   // drops fewer points ranks first.
   std::vector<PlaneObservation> planes = BoxRoom();
   planes.resize(2);
-  planes.push_back(Obs(X, {0, 2, 1.3}, 5000, 2.6, 4));
+  planes.push_back(Obs(kX, {0, 2, 1.3}, 5000, 2.6, 4));
   planes.push_back(Obs(Eigen::Vector3d(std::cos(0.5236), std::sin(0.5236), 0), {4, 2, 1.3}, 3000, 2.6, 4));
   const LabellingResult r = LabelPlanes(DefaultKnowledge(), planes);
   ASSERT_EQ(r.status, LabellingStatus::kAmbiguous);
@@ -60,9 +60,9 @@ TEST(Labelling, WildcardCostInPoints) {
   // A large floor and two small horizontal planes 0.3 m higher, with a wall and a ceiling: the floor and the two
   // small planes cannot all be floor (floors are at equal height). Counting planes (the paper)
   // drops the large floor; counting points drops the two small planes.
-  const std::vector<PlaneObservation> planes = {Obs(Z, {3, 2, 0}, 15000, 0, 5), Obs(Z, {1, 1, 0.3}, 800, 0, 1.2),
-                                                Obs(Z, {1, 2, 0.3}, 400, 0, 1.1), Obs(X, {0, 2, 1.3}, 8000, 2.6, 4),
-                                                Obs(-Z, {3, 2, 2.6}, 12000, 0, 5)};
+  const std::vector<PlaneObservation> planes = {Obs(kZ, {3, 2, 0}, 15000, 0, 5), Obs(kZ, {1, 1, 0.3}, 800, 0, 1.2),
+                                                Obs(kZ, {1, 2, 0.3}, 400, 0, 1.1), Obs(kX, {0, 2, 1.3}, 8000, 2.6, 4),
+                                                Obs(-kZ, {3, 2, 2.6}, 12000, 0, 5)};
   const LabellingResult by_planes = LabelPlanes(DefaultKnowledge(), planes);
   ASSERT_FALSE(by_planes.labellings.empty());
   EXPECT_EQ(Names(DefaultKnowledge(), by_planes.labellings[0]),
@@ -84,7 +84,7 @@ TEST(Labelling, ZeroPlanes) {
 }
 
 TEST(Labelling, OnePlaneIsAmbiguousFloorOrCeiling) {
-  const LabellingResult r = LabelPlanes(DefaultKnowledge(), {Obs(Z, {0, 0, 0}, 1000, 0, 5)});
+  const LabellingResult r = LabelPlanes(DefaultKnowledge(), {Obs(kZ, {0, 0, 0}, 1000, 0, 5)});
   ASSERT_EQ(r.status, LabellingStatus::kAmbiguous);
   ASSERT_EQ(r.labellings.size(), 2u);
   EXPECT_EQ(Names(DefaultKnowledge(), r.labellings[0]), std::vector<std::string>{"floor"});
@@ -95,15 +95,15 @@ TEST(Labelling, ParallelPlanesAtTheSameHeight) {
   // Two horizontal planes at one height and nothing else: floor+floor or ceiling+ceiling, never
   // one of each (a ceiling must be above the floor).
   const LabellingResult r =
-      LabelPlanes(DefaultKnowledge(), {Obs(Z, {0, 0, 1}, 1000, 0, 5), Obs(Z, {3, 0, 1.05}, 800, 0, 5)});
+      LabelPlanes(DefaultKnowledge(), {Obs(kZ, {0, 0, 1}, 1000, 0, 5), Obs(kZ, {3, 0, 1.05}, 800, 0, 5)});
   ASSERT_EQ(r.status, LabellingStatus::kAmbiguous);
   ASSERT_EQ(r.equally_good, 2u);
   EXPECT_EQ(Names(DefaultKnowledge(), r.labellings[0]), (std::vector<std::string>{"floor", "floor"}));
   EXPECT_EQ(Names(DefaultKnowledge(), r.labellings[1]), (std::vector<std::string>{"ceiling", "ceiling"}));
   // Two walls in the same place are fine too; with a floor under them the labelling is unique.
-  const LabellingResult w = LabelPlanes(DefaultKnowledge(), {Obs(X, {0, 0, 1.3}, 1000, 2.6, 3),
-                                                             Obs(X, {0, 0, 1.3}, 1000, 2.6, 3),
-                                                             Obs(Z, {1, 0, 0}, 1000, 0, 3)});
+  const LabellingResult w = LabelPlanes(DefaultKnowledge(), {Obs(kX, {0, 0, 1.3}, 1000, 2.6, 3),
+                                                             Obs(kX, {0, 0, 1.3}, 1000, 2.6, 3),
+                                                             Obs(kZ, {1, 0, 0}, 1000, 0, 3)});
   ASSERT_EQ(w.status, LabellingStatus::kOk);
   EXPECT_EQ(Names(DefaultKnowledge(), w.labellings[0]), (std::vector<std::string>{"wall", "wall", "floor"}));
 }
@@ -155,26 +155,26 @@ TEST(Labelling, EveryReturnedLabellingSatisfiesTheTables) {
 
 TEST(Relations, Tolerances) {
   RelationConfig c;
-  const Plane floor = Plane::FromPointNormal({0, 0, 0}, Z);
+  const Plane floor = Plane::FromPointNormal({0, 0, 0}, kZ);
   const Plane tilted9 = Plane::FromPointNormal({0, 0, 0}, Eigen::Vector3d(std::sin(0.157), 0, std::cos(0.157)));
   const Plane tilted12 = Plane::FromPointNormal({0, 0, 0}, Eigen::Vector3d(std::sin(0.21), 0, std::cos(0.21)));
   EXPECT_EQ(Angle(floor, tilted9, c), Relation::kParallel);   // 9.0° ≤ 10°
   EXPECT_EQ(Angle(floor, tilted12, c), Relation::kOblique);   // 12.0°
   EXPECT_EQ(Orientation(tilted9, c), Relation::kHorizontal);
   EXPECT_EQ(Orientation(tilted12, c), Relation::kSlanted);
-  EXPECT_EQ(Angle(floor, Plane::FromPointNormal({0, 0, 0}, X), c), Relation::kOrthogonal);
-  EXPECT_EQ(Height(Obs(Z, {0, 0, 0.14}, 1, 0, 1), Obs(Z, {0, 0, 0}, 1, 0, 1), c), Relation::kEqualHeight);
-  EXPECT_EQ(Height(Obs(Z, {0, 0, 0.16}, 1, 0, 1), Obs(Z, {0, 0, 0}, 1, 0, 1), c), Relation::kAbove);
-  EXPECT_EQ(Height(Obs(Z, {0, 0, -0.16}, 1, 0, 1), Obs(Z, {0, 0, 0}, 1, 0, 1), c), Relation::kUnder);
-  EXPECT_EQ(Size(Obs(X, {0, 0, 1}, 1, 2.0, 0.9), c), Relation::kDoorSize);
-  EXPECT_EQ(Size(Obs(X, {0, 0, 1}, 1, 2.6, 0.9), c), Relation::kLarge);
-  EXPECT_EQ(Size(Obs(X, {0, 0, 1}, 1, 0.6, 3.0), c), Relation::kSmall);
-  PlaneObservation no_extent = Obs(X, {0, 0, 1}, 1, 0, 0);
+  EXPECT_EQ(Angle(floor, Plane::FromPointNormal({0, 0, 0}, kX), c), Relation::kOrthogonal);
+  EXPECT_EQ(Height(Obs(kZ, {0, 0, 0.14}, 1, 0, 1), Obs(kZ, {0, 0, 0}, 1, 0, 1), c), Relation::kEqualHeight);
+  EXPECT_EQ(Height(Obs(kZ, {0, 0, 0.16}, 1, 0, 1), Obs(kZ, {0, 0, 0}, 1, 0, 1), c), Relation::kAbove);
+  EXPECT_EQ(Height(Obs(kZ, {0, 0, -0.16}, 1, 0, 1), Obs(kZ, {0, 0, 0}, 1, 0, 1), c), Relation::kUnder);
+  EXPECT_EQ(Size(Obs(kX, {0, 0, 1}, 1, 2.0, 0.9), c), Relation::kDoorSize);
+  EXPECT_EQ(Size(Obs(kX, {0, 0, 1}, 1, 2.6, 0.9), c), Relation::kLarge);
+  EXPECT_EQ(Size(Obs(kX, {0, 0, 1}, 1, 0.6, 3.0), c), Relation::kSmall);
+  PlaneObservation no_extent = Obs(kX, {0, 0, 1}, 1, 0, 0);
   no_extent.extent.reset();
   EXPECT_FALSE(Size(no_extent, c).has_value());
   // An up axis along y (3DTK scans).
-  c.up = Y;
-  EXPECT_EQ(Orientation(Plane::FromPointNormal({0, 0, 0}, Y), c), Relation::kHorizontal);
+  c.up = kY;
+  EXPECT_EQ(Orientation(Plane::FromPointNormal({0, 0, 0}, kY), c), Relation::kHorizontal);
   c.angle_tol_deg = 50;
   EXPECT_THROW(Validate(c), std::invalid_argument);
 }
@@ -183,7 +183,7 @@ TEST(Relations, ExtentOfPoints) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i <= 20; ++i)
     for (int j = 0; j <= 40; ++j) pts.emplace_back(2.0, 0.045 * i, 0.05 * j);  // a 0.9 × 2.0 m door in x = 2
-  const auto e = MeasureExtent(Plane::FromPointNormal({2, 0, 0}, X), pts, {});
+  const auto e = MeasureExtent(Plane::FromPointNormal({2, 0, 0}, kX), pts, {});
   ASSERT_TRUE(e.has_value());
   EXPECT_NEAR(e->up_m, 2.0, 0.05);
   EXPECT_NEAR(e->side_m, 0.9, 0.02);

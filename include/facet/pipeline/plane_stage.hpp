@@ -2,6 +2,8 @@
 /// \file The plane stage shared by `facet planes` and `facet run`: one of the three segmentation
 /// methods, fixed or noise-aware thresholds, and the planes as JSON.
 #include <nlohmann/json.hpp>
+#include <array>
+#include <utility>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -28,6 +30,15 @@ enum class NoiseSource : std::uint8_t {
   kKinect,  ///< "kinect": RangeNoiseModel::Kinect()
   kLaser,   ///< "laser": RangeNoiseModel::Laser()
 };
+
+/// The names of the methods and noise sources (CLI flags, run config, JSON).
+inline constexpr std::array<std::pair<PlaneMethod, std::string_view>, 3> kPlaneMethodNames{
+    {{PlaneMethod::kGrow, "grow"}, {PlaneMethod::kGrowLargest, "grow-largest"}, {PlaneMethod::kRansacIcp, "ransac-icp"}}};
+inline constexpr std::array<std::pair<NoiseSource, std::string_view>, 5> kNoiseSourceNames{{{NoiseSource::kNone, "none"},
+                                                                                          {NoiseSource::kAuto, "auto"},
+                                                                                          {NoiseSource::kTof, "tof"},
+                                                                                          {NoiseSource::kKinect, "kinect"},
+                                                                                          {NoiseSource::kLaser, "laser"}}};
 
 std::string ToString(PlaneMethod method);
 std::string ToString(NoiseSource source);
