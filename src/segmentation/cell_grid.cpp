@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -12,54 +13,78 @@ namespace facet::detail {
 
 namespace {
 
-// Fills `cell` and returns whether it is flat under `rule` (see the file comment).
+// Moments of up to 64 points about an origin, the six distinct second moments only.
+struct CellSums {
+  std::uint64_t n = 0;
+  double x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  void Add(double qx, double qy, double qz) {
+    ++n;
+    x += qx, y += qy, z += qz;
+    xx += qx * qx, xy += qx * qy, xz += qx * qz, yy += qy * qy, yz += qy * qz, zz += qz * qz;
+  }
+  PlaneAccumulator Moments(const Eigen::Vector3d& origin) const {
+    Eigen::Matrix3d sq;
+    sq << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    return PlaneAccumulator::FromSums(origin, n, Eigen::Vector3d(x, y, z), sq);
+  }
+};
+
+// Fills `cell` and returns whether it is flat under `rule` (see the file comment). The valid
+// pixels are gathered once into a local array (a cell has at most 8×8 = 64 pixels).
 bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c, const GrowRule& rule,
                  Cell& cell) {
   const auto& pts = cloud.points;
   const std::uint32_t w = cloud.width;
   const std::uint32_t s = grid.size();
-  // Pass 1: moments of the valid pixels.
-  PlaneAccumulator all;
-  bool first = true;
-  std::size_t area = 0;
-  grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t) {
+  struct Valid {
+    std::uint32_t pixel, bit;
+  };
+  std::array<Valid, 64> valid;
+  std::size_t nv = 0, area = 0;
+  grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t bit) {
     ++area;
-    if (!pts[i].allFinite()) return;
-    if (first) all = PlaneAccumulator(pts[i].cast<double>());
-    first = false;
-    all.Add(pts[i].cast<double>());
+    if (pts[i].allFinite()) valid[nv++] = {i, bit};
   });
   const std::size_t min_inliers = std::max<std::size_t>(3, (area + 1) / 2);
-  if (all.count() < min_inliers) return false;
-  const PlaneFit rough = all.Fit();
+  if (nv < min_inliers) return false;
+  // Pass 1: moments of the valid pixels, about the first one (keeps the sums accurate).
+  const Eigen::Vector3d origin = pts[valid[0].pixel].cast<double>();
+  CellSums all;
+  for (std::size_t k = 0; k < nv; ++k) {
+    const Eigen::Vector3f& p = pts[valid[k].pixel];
+    all.Add(p.x() - origin.x(), p.y() - origin.y(), p.z() - origin.z());
+  }
+  const PlaneFit rough = all.Moments(origin).Fit();
   if (!rough.valid) return false;
   const double r_centroid = (rough.centroid - rule.sensor).norm();
   const double sigma = rule.noise.Sigma(r_centroid);
   const double gamma = rule.noise_aware ? rule.k_gamma * sigma : rule.gamma;
   const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma * sigma : rule.epsilon;
   // Pass 2: inliers near the rough plane, each δ-connected to an earlier inlier (raster order).
+  const Eigen::Vector3d& rn = rough.plane.normal;
+  const double rd = rough.plane.d;
   std::uint64_t mask = 0;
-  cell.moments = PlaneAccumulator(rough.centroid);
-  grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t bit) {
+  CellSums in;
+  for (std::size_t k = 0; k < nv; ++k) {
+    const auto [i, bit] = valid[k];
     const Eigen::Vector3f& p = pts[i];
-    if (!p.allFinite() || !(std::abs(rough.plane.SignedDistance(p.cast<double>())) < gamma)) return;
+    const double px = p.x(), py = p.y(), pz = p.z();
+    if (!(std::abs(rn.x() * px + rn.y() * py + rn.z() * pz + rd) < gamma)) continue;
     if (mask != 0) {
       const std::uint32_t bu = bit % s, bv = bit / s;
-      bool linked = false;
-      auto link = [&](bool inside, std::uint32_t nbit, std::uint32_t nidx) {
-        if (!linked && inside && ((mask >> nbit) & 1u) && (pts[nidx] - p).squaredNorm() < rule.delta_sq)
-          linked = true;
+      auto linked = [&](std::uint32_t nbit, std::uint32_t nidx) {
+        return ((mask >> nbit) & 1u) && (pts[nidx] - p).squaredNorm() < rule.delta_sq;
       };
-      link(bu > 0, bit - 1, i - 1);
-      link(bv > 0 && bu > 0, bit - s - 1, i - w - 1);
-      link(bv > 0, bit - s, i - w);
-      link(bv > 0 && bu + 1 < s && (i % w) + 1 < w, bit - s + 1, i - w + 1);
-      if (!linked) return;
+      if (!((bu > 0 && linked(bit - 1, i - 1)) || (bv > 0 && bu > 0 && linked(bit - s - 1, i - w - 1)) ||
+            (bv > 0 && linked(bit - s, i - w)) ||
+            (bv > 0 && bu + 1 < s && (i % w) + 1 < w && linked(bit - s + 1, i - w + 1))))
+        continue;
     }
     mask |= std::uint64_t{1} << bit;
-    cell.moments.Add(p.cast<double>());
-  });
+    in.Add(px - origin.x(), py - origin.y(), pz - origin.z());
+  }
   if (static_cast<std::size_t>(std::popcount(mask)) < min_inliers) return false;
+  cell.moments = in.Moments(origin);
   const PlaneFit fit = cell.moments.Fit();
   if (!fit.valid || !(fit.mse < epsilon)) return false;
   cell.inliers = mask;
@@ -70,14 +95,14 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
   cell.sigma_sq_sum = rule.noise_aware ? static_cast<double>(cell.moments.count()) * sigma * sigma : 0.0;
   // Pass 3: bounds used by the grower's one-step test.
   double max_res = 0.0, max_rad_sq = 0.0, min_range_sq = std::numeric_limits<double>::infinity();
-  grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t bit) {
-    if (!((mask >> bit) & 1u)) return;
-    const Eigen::Vector3d p = pts[i].cast<double>();
+  for (std::size_t k = 0; k < nv; ++k) {
+    if (!((mask >> valid[k].bit) & 1u)) continue;
+    const Eigen::Vector3d p = pts[valid[k].pixel].cast<double>();
     const Eigen::Vector3d q = p - cell.centroid;
     max_res = std::max(max_res, std::abs(cell.normal.dot(q)));
     max_rad_sq = std::max(max_rad_sq, q.squaredNorm());
     min_range_sq = std::min(min_range_sq, (p - rule.sensor).squaredNorm());
-  });
+  }
   cell.max_residual = max_res;
   cell.radius = std::sqrt(max_rad_sq);
   cell.min_range = std::sqrt(min_range_sq);

@@ -40,6 +40,16 @@ class PlaneAccumulator {
     sum_ -= q;
     sum_sq_.noalias() -= q * q.transpose();
   }
+  /// The accumulator of `count` points whose sums about `origin` were gathered elsewhere:
+  /// sum = Σ (p − origin), sum_sq = Σ (p − origin)(p − origin)ᵀ.
+  static PlaneAccumulator FromSums(const Eigen::Vector3d& origin, std::uint64_t count, const Eigen::Vector3d& sum,
+                                   const Eigen::Matrix3d& sum_sq) {
+    PlaneAccumulator a(origin);
+    a.count_ = count;
+    a.sum_ = sum;
+    a.sum_sq_ = sum_sq;
+    return a;
+  }
   PlaneAccumulator& operator+=(const PlaneAccumulator& other);
   void Clear();
 

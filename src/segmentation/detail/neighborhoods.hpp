@@ -74,6 +74,24 @@ struct ImageNeighbors {
       if (right) f(i + width + 1);
     }
   }
+  /// f(i, j) for every neighbouring pair once (j > i), row by row: a scan of the whole image
+  /// without the division of ForEachForward.
+  template <class F>
+  void ForEachPair(F&& f) const {
+    for (std::uint32_t v = 0; v < height; ++v) {
+      const std::uint32_t row = v * width;
+      const bool below = v + 1 < height;
+      for (std::uint32_t u = 0; u < width; ++u) {
+        const std::uint32_t i = row + u;
+        if (u + 1 < width) f(i, i + 1);
+        if (below) {
+          if (u > 0) f(i, i + width - 1);
+          f(i, i + width);
+          if (u + 1 < width) f(i, i + width + 1);
+        }
+      }
+    }
+  }
 };
 
 /// Rows of a NeighborTable.
@@ -91,6 +109,12 @@ struct TableNeighbors {
     (*this)(i, [&](std::uint32_t j) {
       if (j > i) f(j);
     });
+  }
+  /// f(i, j) for every neighbouring pair with j > i.
+  template <class F>
+  void ForEachPair(F&& f) const {
+    const std::size_t n = k == 0 ? 0 : table->size() / k;
+    for (std::uint32_t i = 0; i < n; ++i) ForEachForward(i, [&](std::uint32_t j) { f(i, j); });
   }
 };
 

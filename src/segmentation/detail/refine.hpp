@@ -22,17 +22,13 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
   auto is_plane = [&](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
   std::vector<std::uint32_t> work;
   std::vector<std::uint8_t> queued(points.size(), 0);
-  for (std::uint32_t i = 0; i < points.size(); ++i) {
-    const std::uint32_t li = labels[i];
-    if (!is_plane(li)) continue;
-    neighbors.ForEachForward(i, [&](std::uint32_t j) {
-      if (labels[j] != li && is_plane(labels[j])) {
-        if (!queued[i]) work.push_back(i);
-        if (!queued[j]) work.push_back(j);
-        queued[i] = queued[j] = 1;
-      }
-    });
-  }
+  neighbors.ForEachPair([&](std::uint32_t i, std::uint32_t j) {
+    const std::uint32_t li = labels[i], lj = labels[j];
+    if (li == lj || !is_plane(li) || !is_plane(lj)) return;
+    if (!queued[i]) work.push_back(i);
+    if (!queued[j]) work.push_back(j);
+    queued[i] = queued[j] = 1;
+  });
   while (!work.empty()) {
     const std::uint32_t i = work.back();
     work.pop_back();
