@@ -19,7 +19,7 @@ namespace facet::cli {
 namespace {
 
 constexpr std::array<const char*, 5> kSensors{"sr3000", "camcube", "kinect", "laser2d", "laser3d"};
-constexpr std::array<const char*, 4> kScenes{"three-walls", "room", "corridor", "field-rows"};
+constexpr std::array<const char*, 5> kScenes{"three-walls", "room", "corridor", "field-rows", "field-fence"};
 constexpr std::uint64_t kMaxRaysPerFrame = 110'000'000;  // SR-3000 at density 64: 103.8 M
 
 struct SimulateOptions {
@@ -64,6 +64,7 @@ SceneAndPath BuildScene(const SimulateOptions& o) {
   }
   sensor::FieldRowsConfig c;
   c.layout_seed = o.seed;
+  if (o.scene == "field-fence") c.fence_posts = 9;  // the field rows with a fence (linear class)
   return {sensor::MakeFieldRows(c), sensor::FieldRowsPath(c, n)};
 }
 
@@ -188,7 +189,7 @@ void RegisterSimulate(CLI::App& app, Action& action) {
       app.add_subcommand("simulate", "simulate a range sensor over a synthetic scene (with ground truth)");
   auto o = std::make_shared<SimulateOptions>();
   sub->add_option("--sensor", o->sensor, "sr3000 | camcube | kinect | laser2d | laser3d")->required();
-  sub->add_option("--scene", o->scene, "three-walls | room | corridor | field-rows")->required();
+  sub->add_option("--scene", o->scene, "three-walls | room | corridor | field-rows | field-fence")->required();
   sub->add_option("--frames", o->frames, "frames along the scene's path, 1..100000 (default 1)");
   sub->add_option("--seed", o->seed, "seed of all randomness (default 1)");
   sub->add_option("--density", o->density, "K: K×K rays per nominal pixel (K× beams and tilt rows), 1..64");

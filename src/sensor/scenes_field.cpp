@@ -43,9 +43,29 @@ void AddPlant(const FieldRowsConfig& c, double x, double y, std::uint32_t object
   }
 }
 
+// Fence on both sides: posts (1.4 m, 4 cm radius) 1.5 m beyond the outer rows, two wires between them.
+void AddFence(const FieldRowsConfig& c, double half_width, std::uint32_t object_id, Scene& scene) {
+  if (c.fence_posts == 0) return;
+  const Labels labels{0, object_id, SurfaceClass::kLinear};
+  const double step = c.fence_posts > 1 ? c.row_length_m / (c.fence_posts - 1) : 0.0;
+  for (const double y : {-half_width - 1.5, half_width + 1.5}) {
+    for (std::uint32_t i = 0; i < c.fence_posts; ++i) {
+      const double x = i * step;
+      const double g = FieldGroundHeight(c, x, y);
+      scene.cylinders.push_back(Cylinder{V3(x, y, g - 0.05), V3(x, y, g + 1.4), 0.04, true, labels});
+      if (i == 0) continue;
+      const double xp = x - step;
+      const double gp = FieldGroundHeight(c, xp, y);
+      for (const double h : {0.7, 1.2})
+        scene.cylinders.push_back(Cylinder{V3(xp, y, gp + h), V3(x, y, g + h), 0.01, true, labels});
+    }
+  }
+}
+
 }  // namespace
 
 void Validate(const FieldRowsConfig& c) {
+  RequireConfig("FieldRowsConfig", c.fence_posts <= 1000, "fence_posts", c.fence_posts, "<= 1000");
   RequireConfig("FieldRowsConfig", c.rows >= 1 && c.rows <= 1000, "rows", c.rows, "in 1..1000");
   RequireConfig("FieldRowsConfig", c.row_length_m > 0 && c.row_length_m <= 1000, "row_length_m",
                 c.row_length_m, "in (0, 1000]");
@@ -106,6 +126,7 @@ Scene MakeFieldRows(const FieldRowsConfig& c) {
       AddPlant(c, px, py, object_id++, rng, s);
     }
   }
+  AddFence(c, half_width, object_id, s);
   return s;
 }
 

@@ -100,6 +100,26 @@ TEST(FieldRowsScene, GroundFollowsTheHeightFieldAndPlantsAreVegetation) {
   EXPECT_NE(MakeFieldRows(other).spheres.front().center, scene.spheres.front().center);
 }
 
+TEST(FieldRowsScene, FencePostsAndWiresAreLinear) {
+  FieldRowsConfig config;
+  config.fence_posts = 9;
+  const Scene scene = MakeFieldRows(config);
+  std::size_t linear = 0;
+  for (const auto& c : scene.cylinders) linear += c.labels.surface_class == SurfaceClass::kLinear;
+  EXPECT_EQ(linear, 2u * (9u + 2u * 8u));  // two sides: 9 posts and 2 wires per gap
+  EXPECT_EQ(scene.cylinders.size() - linear, MakeFieldRows(FieldRowsConfig{}).cylinders.size());
+  // A horizontal ray at 1.2 m above the ground hits the upper wire midway between two posts.
+  const RayCaster caster(scene);
+  const double y = 0.5 * (config.rows - 1) * config.row_spacing_m + 1.5, x = 1.25;  // posts at 0 and 2.5 m
+  const double z = 0.5 * (FieldGroundHeight(config, 0.0, y) + FieldGroundHeight(config, 2.5, y)) + 1.2;
+  const Hit wire = caster.Cast(V3(x, y + 5, z), -V3::UnitY());
+  ASSERT_TRUE(wire.hit);
+  EXPECT_EQ(wire.labels.surface_class, SurfaceClass::kLinear);
+  EXPECT_NEAR(wire.range_m, 5.0 - 0.01, 0.01);
+  config.fence_posts = 1001;
+  EXPECT_THROW(MakeFieldRows(config), std::invalid_argument);
+}
+
 TEST(ScenePaths, SmoothLookingAheadAndCameraAxes) {
   const auto poses = CorridorPath(CorridorConfig{}, 300);
   ASSERT_EQ(poses.size(), 300u);

@@ -80,6 +80,9 @@ struct FieldRowsConfig {
   double sensor_pitch_deg = 30.0;    ///< [deg], downward tilt of the sensor
   double max_step_m = 0.1;           ///< [m], > 0, most distance between consecutive frames
   std::uint64_t layout_seed = 1;     ///< plant positions and shapes
+  /// [-], <= 1000: fence posts per side beside the outer rows, joined by two wires (labelled
+  /// linear, for terrain classification); 0 = no fence.
+  std::uint32_t fence_posts = 0;
 };
 Scene MakeFieldRows(const FieldRowsConfig& config);
 std::vector<Pose3> FieldRowsPath(const FieldRowsConfig& config, std::size_t frames);
