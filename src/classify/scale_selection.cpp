@@ -44,7 +44,9 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const double range =
       c.assumed_range_m > 0 ? c.assumed_range_m : (pd - cloud.sensor_pose.translation).norm();
   const double sigma = NoiseSigma(c.noise, range);
-  hood.Reset(p, 2 * static_cast<std::size_t>(c.k0));
+  // k0 + 1 first (the query and k0 others): larger k are fetched on demand, and a first search
+  // of 2·k0 cost more than the re-fetches it saved (bench/classify, ~8 %).
+  hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
   if (hood.cached() < c.k_min) {
     out.status = ScaleStatus::kTooFewNeighbors;
     return out;
