@@ -74,14 +74,17 @@ inline void RequireInputFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a file");
 }
 
-/// The ICP metric that `--method` names for `command` (register, odometry): icp or
-/// point-to-plane; features (seed 004's image features) is not available yet. UsageError otherwise.
-inline registration::IcpMetric IcpMetricOption(const std::string& command, const std::string& method) {
-  if (method == "icp") return registration::IcpMetric::kPointToPoint;
-  if (method == "point-to-plane") return registration::IcpMetric::kPointToPlane;
-  if (method == "features")
-    throw UsageError(command + ": --method features (ToF image features, seed 004) is not available yet; use icp or "
-                     "point-to-plane");
+/// What `--method` names for `command` (register, odometry): ICP (icp = point to point,
+/// point-to-plane) or features (seed 004's amplitude-image features; the metric is then that of
+/// the optional ICP refinement). UsageError otherwise.
+struct RegistrationMethod {
+  bool features = false;
+  registration::IcpMetric metric = registration::IcpMetric::kPointToPlane;
+};
+inline RegistrationMethod RegistrationMethodOption(const std::string& command, const std::string& method) {
+  if (method == "icp") return {false, registration::IcpMetric::kPointToPoint};
+  if (method == "point-to-plane") return {false, registration::IcpMetric::kPointToPlane};
+  if (method == "features") return {true, registration::IcpMetric::kPointToPlane};
   throw UsageError(command + ": --method must be icp, point-to-plane or features, got '" + method + "'");
 }
 

@@ -1,5 +1,6 @@
-// facet odometry DIR -o POSES.txt: frame-to-frame ICP over DIR's frames (*.pcd/*.ply in name
-// order), chained into T_world_camera poses written as TUM lines; with DIR/poses.txt (TUM, one line
+// facet odometry DIR -o POSES.txt: frame-to-frame ICP or amplitude-image features (seed 004) over
+// DIR's frames (*.pcd/*.ply/*.dat in name order), chained into T_world_camera poses written as
+// TUM lines; with DIR/poses.txt (TUM, one line
 // per frame, e.g. from `facet simulate`) the first pose is taken from it and the absolute
 // trajectory error (ATE) is reported. --global adds loop closures and a pose graph over all frames.
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "facet/registration/icp.hpp"
 #include "facet/registration/loop_closure.hpp"
 #include "facet/registration/pose_graph.hpp"
+#include "feature_method.hpp"
 
 namespace facet::cli {
 namespace {
@@ -21,6 +23,7 @@ namespace {
 struct OdometryOptions {
   std::string dir, output;
   std::string method = "point-to-plane";
+  FeatureOptions features;
   bool global = false;
   bool json = false;
 };
@@ -31,11 +34,11 @@ std::vector<std::filesystem::path> FramesIn(const std::string& dir) {
   std::vector<std::filesystem::path> frames;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
     const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply")) frames.push_back(e.path());
+    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply" || ext == ".dat")) frames.push_back(e.path());
   }
   std::sort(frames.begin(), frames.end());
   if (frames.size() < 2)
-    throw UsageError("odometry: " + dir + " holds " + std::to_string(frames.size()) + " frame(s) (.pcd/.ply); needs 2 or more");
+    throw UsageError("odometry: " + dir + " holds " + std::to_string(frames.size()) + " frame(s) (.pcd/.ply/.dat); needs 2 or more");
   return frames;
 }
 
@@ -61,7 +64,9 @@ std::vector<Pose3> ReadTum(const std::filesystem::path& path) {
 
 CommandOutput RunOdometry(const OdometryOptions& o) {
   registration::IcpConfig config;
-  config.metric = IcpMetricOption("odometry", o.method);
+  const RegistrationMethod method = RegistrationMethodOption("odometry", o.method);
+  config.metric = method.metric;
+  const registration::FeatureOdometryConfig feature_config = FeatureConfigFrom("odometry", o.features, config);
   const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
   std::vector<Pose3> truth;
   const std::filesystem::path truth_path = std::filesystem::path(o.dir) / "poses.txt";
@@ -81,20 +86,39 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   PointCloud previous = io::ReadCloud(frames[0].string());
   if (o.global) kept.push_back(previous);
   Pose3 motion;  // T_{i-1,i} of the last pair: the next pair's start (constant velocity)
+  registration::PoseWithCovariance chained{poses[0], registration::Matrix6d::Zero()};
   for (std::size_t i = 1; i < frames.size(); ++i) {
     PointCloud current = io::ReadCloud(frames[i].string());
     if (o.global) kept.push_back(current);
-    const registration::IcpResult r = registration::AlignIcp(current, previous, motion, config);
+    nlohmann::json pair = {{"source", frames[i].filename().string()}, {"target", frames[i - 1].filename().string()}};
+    bool converged = false;
+    Pose3 estimate;
+    registration::Matrix6d covariance = registration::Matrix6d::Zero();
+    if (method.features) {
+      const registration::FeatureResult r = registration::AlignFeatures(current, previous, motion, feature_config);
+      converged = r.converged;
+      estimate = r.T_target_source;
+      covariance = r.covariance;
+      pair.update(FeatureJson(r));
+    } else {
+      const registration::IcpResult r = registration::AlignIcp(current, previous, motion, config);
+      converged = r.converged;
+      estimate = r.T_target_source;
+      pair.update({{"status", registration::ToString(r.status)}, {"reason", r.reason}, {"rmse", r.rmse_m},
+                   {"iterations", r.iterations}, {"conditioning", r.conditioning}});
+    }
     // A pair that did not converge (degenerate: a view of one wall) is bridged by the previous
     // motion rather than by its own pose, whose free direction is arbitrary.
-    if (r.converged) motion = r.T_target_source;
+    if (converged) motion = estimate;
     else ++failed;
+    // Feature poses carry their fit's covariance along the chain (seed 004 fig. 7).
+    chained = registration::Compose(chained, {motion, converged ? covariance : registration::Matrix6d::Zero()});
     poses.push_back(poses.back() * motion);
-    edges.push_back({i - 1, i, motion, r.converged ? 1.0 : 0.01});
-    pairs.push_back({{"source", frames[i].filename().string()}, {"target", frames[i - 1].filename().string()},
-                     {"status", registration::ToString(r.status)}, {"reason", r.reason}, {"rmse", r.rmse_m},
-                     {"iterations", r.iterations}, {"conditioning", r.conditioning},
-                     {"bridged", !r.converged}});
+    edges.push_back({i - 1, i, motion, converged ? 1.0 : 0.01});
+    pair["bridged"] = !converged;
+    if (method.features)
+      pair["chained_sigma_translation_m"] = std::sqrt(chained.covariance.topLeftCorner<3, 3>().trace());
+    pairs.push_back(pair);
     previous = std::move(current);
   }
   nlohmann::json global;
@@ -116,6 +140,10 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   out.json = {{"frames", frames.size()}, {"failed_pairs", failed}, {"output", o.output}, {"pairs", pairs},
               {"time_ms", time_ms}};
   if (o.global) out.json["global"] = global;
+  if (method.features) {
+    out.json["method"] = "features";
+    out.json["detector"] = registration::ToString(feature_config.detector);
+  }
   std::ostringstream s;
   s << "odometry over " << frames.size() << " frames: " << failed << " pair(s) not converged, " << time_ms
     << " ms; poses in " << o.output;
@@ -141,11 +169,15 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
 }  // namespace
 
 void RegisterOdometry(CLI::App& app, Action& action) {
-  CLI::App* sub = app.add_subcommand("odometry", "chain frame-to-frame ICP over a folder of frames into TUM poses");
+  CLI::App* sub =
+      app.add_subcommand("odometry", "chain frame-to-frame ICP or image-feature poses over a folder of frames into TUM poses");
   auto o = std::make_shared<OdometryOptions>();
-  sub->add_option("DIR", o->dir, "folder of frames (.pcd/.ply, in name order); poses.txt there is used as ground truth")->required();
+  sub->add_option("DIR", o->dir, "folder of frames (.pcd/.ply/.dat, in name order); poses.txt there is used as ground truth")->required();
   sub->add_option("-o,--output", o->output, "TUM trajectory to write (t tx ty tz qx qy qz qw, T_world_camera)")->required();
-  sub->add_option("--method", o->method, "icp (point to point) or point-to-plane (default)");
+  sub->add_option("--method", o->method,
+                  "icp (point to point), point-to-plane (default) or features (range-camera frames: amplitude-image "
+                  "keypoints, RANSAC, Horn; seed 004)");
+  AddFeatureOptions(*sub, o->features);
   sub->add_flag("--global", o->global,
                 "then loop closures (ICP between non-consecutive frames whose poses are within " +
                     Number(registration::LoopClosureConfig{}.max_distance_m) + " m) and a pose graph (Ceres) over all frames");
