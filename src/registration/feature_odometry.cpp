@@ -60,6 +60,7 @@ struct Matches3d {
   std::vector<Eigen::Vector3d> source, target;
   /// Per match: the inlier gate max(ransac_tolerance_m, noise_gate_sigmas · √(σ_p² + σ_q²)) [m].
   std::vector<double> gate;
+  std::vector<double> weight;  ///< 1 / gate²: the Horn fit trusts the quieter matches more
 };
 
 // Matches whose either end cannot be lifted are dropped.
@@ -75,6 +76,7 @@ Matches3d Lift(const std::vector<detail::PixelMatch>& matches, const PointCloud&
     m.source.push_back(p);
     m.target.push_back(q);
     m.gate.push_back(std::max(config.ransac_tolerance_m, config.noise_gate_sigmas * std::hypot(sp, sq)));
+    m.weight.push_back(1.0 / (m.gate.back() * m.gate.back()));
   }
   return m;
 }
@@ -139,11 +141,13 @@ Fit Refit(Consensus start, const Matches3d& m, const FeatureOdometryConfig& c) {
   Fit f{std::move(start), 0.0, false};
   for (std::size_t round = 0; round < c.refit_rounds && f.consensus.inliers.size() >= 3; ++round) {
     std::vector<Eigen::Vector3d> p, q;
+    std::vector<double> w;
     for (std::size_t i : f.consensus.inliers) {
       p.push_back(m.source[i]);
       q.push_back(m.target[i]);
+      w.push_back(m.weight[i]);
     }
-    const HornResult h = HornAlign(p, q);
+    const HornResult h = HornAlign(p, q, w);
     if (!h.valid) break;
     f.valid = true;
     f.eigen_gap = h.eigen_gap;
@@ -165,22 +169,24 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
   return s;
 }
 
-// σ²·(JᵀJ)⁻¹ with r_i = T·p_i − q_i, ∂r_i/∂δ = [I, −[T·p_i]×], σ² = Σ‖r‖² / (3n − 6).
+// σ²·(Σ w_i J_iᵀJ_i)⁻¹ with r_i = T·p_i − q_i, ∂r_i/∂δ = [I, −[T·p_i]×], σ² = Σ w_i‖r_i‖² / (3n − 6)
+// (the weights' scale cancels); rmse is unweighted.
 Matrix6d FitCovariance(const Pose3& T, const Matches3d& m, const std::vector<std::size_t>& inliers, double& rmse) {
   Matrix6d H = Matrix6d::Zero();
-  double sq = 0.0;
+  double sq = 0.0, wsq = 0.0;
   for (std::size_t i : inliers) {
     const Eigen::Vector3d x = T * m.source[i];
     Eigen::Matrix<double, 3, 6> J;
     J << Eigen::Matrix3d::Identity(), -Skew(x);
-    H += J.transpose() * J;
+    H += m.weight[i] * J.transpose() * J;
     sq += (x - m.target[i]).squaredNorm();
+    wsq += m.weight[i] * (x - m.target[i]).squaredNorm();
   }
   const double n = static_cast<double>(inliers.size());
   rmse = n > 0 ? std::sqrt(sq / n) : 0.0;
   if (inliers.size() < 3) return Matrix6d::Zero();
   const double dof = 3.0 * n - 6.0;
-  const double sigma2 = dof > 0 ? sq / dof : sq / n;
+  const double sigma2 = dof > 0 ? wsq / dof : wsq / n;
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(H);
   if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(5))) return Matrix6d::Zero();
   return sigma2 * (eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose());
@@ -276,7 +282,7 @@ FeatureResult AlignFeatures(const PointCloud& source, const PointCloud& target, 
     r.model = RansacModel::kTranslation;
   }
   if (config.model == RansacModel::kRigid ||
-      (config.rigid_fallback && fit.consensus.inliers.size() < config.min_inliers)) {
+      config.try_rigid) {
     const Consensus c = RansacRigid(m, config, rng);
     Fit rigid = Refit(c, m, config);
     if (!fit.valid || (rigid.valid && Better(rigid.consensus, fit.consensus))) {

@@ -33,7 +33,9 @@ FeatureDetector FeatureDetectorFromString(const std::string& name);
 enum class RansacModel : std::uint8_t { kTranslation, kRigid };
 
 struct FeatureOdometryConfig {
-  FeatureDetector detector = FeatureDetector::kSift;
+  /// ORB: on the real SR4000 frames it gave 5–8× the matches of SIFT/AKAZE and the smallest
+  /// errors (docs/registration.md).
+  FeatureDetector detector = FeatureDetector::kOrb;
   std::size_t max_features = 1000;  ///< [keypoints], >= 8: strongest kept per image
   double ratio = 0.8;               ///< [-], (0, 1]: best / second-best descriptor distance (Lowe's ratio test)
   /// [-], (0, 1): amplitudes are scaled to 8 bits with this quantile of the valid pixels as white
@@ -48,9 +50,10 @@ struct FeatureOdometryConfig {
   int lift_radius_px = 1;
   double depth_tolerance_m = 0.1;  ///< [m], > 0
   RansacModel model = RansacModel::kTranslation;
-  /// With kTranslation: when its consensus (after the 6-DOF refit) holds fewer than min_inliers,
-  /// the rigid model is tried too and the larger consensus wins.
-  bool rigid_fallback = true;
+  /// With kTranslation: the rigid model is tried too and the larger consensus (after the 6-DOF
+  /// refit) wins: a turn of 4.6° between frames moves points 2 m away by 16 cm, beyond any
+  /// translation-only gate.
+  bool try_rigid = true;
   std::size_t ransac_iterations = 100;  ///< [-], >= 1 (seed 004: 100)
   double ransac_tolerance_m = 0.01;     ///< [m], > 0 (seed 004: 1 cm)
   /// [-], >= 0: a match is an inlier within max(ransac_tolerance_m, this × its own noise), the
