@@ -107,6 +107,10 @@ TEST(FeatureOdometry, ChainedSequenceAndGrowingCovariance) {
     last_trace = trace;
     EXPECT_LT(TranslationDistanceBetween(chained.pose, s.T_world[i]), 0.01 * static_cast<double>(i));
     EXPECT_LT(Deg(RotationAngleBetween(chained.pose, s.T_world[i])), 0.3 * static_cast<double>(i));
+    std::printf("[ features ] chain frame %zu: %s, %zu inliers, error %.1f mm %.3f deg, sigma %.1f mm\n", i,
+                r.model == RansacModel::kRigid ? "rigid" : "translation", r.inliers,
+                1e3 * TranslationDistanceBetween(chained.pose, s.T_world[i]),
+                Deg(RotationAngleBetween(chained.pose, s.T_world[i])), 1e3 * std::sqrt(trace));
   }
 }
 
