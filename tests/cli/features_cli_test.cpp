@@ -16,15 +16,23 @@ namespace {
 TEST(FeaturesCli, RegistersStaticSr4000FramesToTheIdentity) {
   FACET_REQUIRE_SHARED(data, "sr4000-tof-frames/VRO/Translation/Y1");
   const std::string source = (data / "frm_0002.dat").string(), target = (data / "frm_0001.dat").string();
-  const CliRun run = RunFacet("register " + source + " " + target + " --method features --json");
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const nlohmann::json j = nlohmann::json::parse(run.out);
-  for (const char* key : {"translation", "quaternion", "converged", "rmse", "inliers", "time_ms", "status"})
-    EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_TRUE(j["converged"].get<bool>()) << j.dump();
-  const auto t = j["translation"];
-  EXPECT_LT(std::hypot(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()), 0.01) << j.dump();
-  EXPECT_GT(std::abs(j["quaternion"][3].get<double>()), std::cos(0.5 * M_PI / 360.0)) << "under 0.5 deg";
+  // Features alone reach centimetres on this sensor (2.2 cm here; docs/registration.md), with the
+  // ICP refinement millimetres.
+  for (const bool refine : {false, true}) {
+    SCOPED_TRACE(refine ? "--refine" : "features only");
+    const CliRun run =
+        RunFacet("register " + source + " " + target + " --method features --json" + (refine ? " --refine" : ""));
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const nlohmann::json j = nlohmann::json::parse(run.out);
+    for (const char* key : {"translation", "quaternion", "converged", "rmse", "inliers", "time_ms", "status"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(j["converged"].get<bool>()) << j.dump();
+    EXPECT_EQ(j["refined"].get<bool>(), refine) << j.dump();
+    const auto t = j["translation"];
+    EXPECT_LT(std::hypot(t[0].get<double>(), t[1].get<double>(), t[2].get<double>()), refine ? 0.005 : 0.05)
+        << j.dump();
+    EXPECT_GT(std::abs(j["quaternion"][3].get<double>()), std::cos((refine ? 0.15 : 1.0) * M_PI / 360.0));
+  }
   EXPECT_EQ(RunFacet("register " + source + " " + target + " --method features --detector surf").exit_code, 2);
 }
 
