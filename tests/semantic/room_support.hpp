@@ -59,4 +59,16 @@ inline Pose3 Perturbed(const Pose3& p, double deg, const Eigen::Vector3d& axis, 
   return Pose3(q * p.rotation, p.translation + shift);
 }
 
+/// The simulator's room scanned twice (360° laser), the second scan registered slightly wrong
+/// (0.7° about a skew axis, 2–3 cm shift). `scene` is the room (default: sensor::MakeRoom({})).
+inline ScannedScene TwoRoomScans(const sensor::Scene& room = sensor::MakeRoom({})) {
+  const sensor::RayCaster caster(room);
+  ScannedScene s;
+  const Pose3 a(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 2.0, 1.2));
+  const Pose3 b(Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4.0, 1.6, 1.2));
+  AddScan(caster, a, a, 11, {}, s);
+  AddScan(caster, b, Perturbed(b, 0.7, Eigen::Vector3d(0.3, 1, 0.8), Eigen::Vector3d(0.02, -0.03, 0.01)), 12, {}, s);
+  return s;
+}
+
 }  // namespace facet::semantic::testing

@@ -17,19 +17,8 @@ std::string ExpectedLabel(std::uint32_t truth) {
   return "nofeature";
 }
 
-testing::ScannedScene TwoRoomScans() {
-  const sensor::RayCaster caster(sensor::MakeRoom({}));
-  testing::ScannedScene s;
-  const Pose3 a(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 2.0, 1.2));
-  const Pose3 b(Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4.0, 1.6, 1.2));
-  testing::AddScan(caster, a, a, 11, {}, s);
-  testing::AddScan(caster, b, testing::Perturbed(b, 0.7, Eigen::Vector3d(0.3, 1, 0.8), Eigen::Vector3d(0.02, -0.03, 0.01)),
-                   12, {}, s);
-  return s;
-}
-
 TEST(SimulatedRoom, LabelsEveryArchitecturalPlane) {
-  const testing::ScannedScene s = TwoRoomScans();
+  const testing::ScannedScene s = testing::TwoRoomScans();
   const LabellingResult r = LabelPlanes(DefaultKnowledge(), s.scene.planes);
   ASSERT_FALSE(r.labellings.empty()) << ToString(r.status);
   const Labelling& best = r.labellings[0];
@@ -48,7 +37,7 @@ TEST(SimulatedRoom, LabelsEveryArchitecturalPlane) {
 // The walls, floor and ceiling of both scans merge into the room's planes; after refinement the
 // constraints hold within 0.1° and the points fit about as well as the unconstrained fit.
 TEST(SimulatedRoom, RefinementEnforcesTheConstraints) {
-  const testing::ScannedScene s = TwoRoomScans();
+  const testing::ScannedScene s = testing::TwoRoomScans();
   const LabellingResult labels = LabelPlanes(DefaultKnowledge(), s.scene.planes);
   ASSERT_FALSE(labels.labellings.empty());
   const std::vector<ModelPlane> planes = ModelPlanes(s.scene, labels.labellings[0].labels);
