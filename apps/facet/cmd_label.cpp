@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "facet/semantic/doors.hpp"
 #include "semantic_input.hpp"
 
 namespace facet::cli {
@@ -40,6 +41,20 @@ CommandOutput RunLabel(const LabelOptions& o) {
                       {"label", best ? nlohmann::json(label) : nlohmann::json(nullptr)}});
     s << "\n  " << k + 1 << ": " << (best ? label : "-") << " (" << p.points << " points)";
   }
+  // Doors that are only a gap in a wall (needs the points: not for a planes JSON).
+  nlohmann::json doors = nlohmann::json::array();
+  const int wall = knowledge.LabelId("wall"), floor_label = knowledge.LabelId("floor");
+  if (best && in.cloud && wall >= 0 && floor_label >= 0) {
+    const std::vector<semantic::ModelPlane> model = semantic::ModelPlanes(in.scene, best->labels);
+    for (const semantic::Door& d : semantic::FindDoorGaps(model, in.scene.points, static_cast<std::size_t>(wall),
+                                                          static_cast<std::size_t>(floor_label), relations.up)) {
+      doors.push_back({{"wall_id", d.wall + 1},
+                       {"width_m", d.width_m},
+                       {"height_m", d.height_m},
+                       {"center", {d.center.x(), d.center.y(), d.center.z()}}});
+      s << "\n  door gap in wall " << d.wall + 1 << ": " << d.width_m << " x " << d.height_m << " m";
+    }
+  }
   const std::size_t nofeature = best ? best->wildcards : 0;
   s << "\n" << nofeature << " " << (knowledge.wildcard.empty() ? "unlabelled" : knowledge.wildcard) << ", "
     << r.equally_good << " equally good labelling(s), " << time_ms << " ms";
@@ -48,7 +63,8 @@ CommandOutput RunLabel(const LabelOptions& o) {
               {"nofeature", nofeature},
               {"time_ms", time_ms},
               {"status", semantic::ToString(r.status)},
-              {"equally_good", r.equally_good}};
+              {"equally_good", r.equally_good},
+              {"doors", doors}};
   out.summary = s.str();
   return out;
 }

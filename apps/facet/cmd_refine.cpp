@@ -10,6 +10,7 @@
 #include "facet/io/ply.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/outline.hpp"
+#include "facet/semantic/cube_mesh.hpp"
 #include "semantic_input.hpp"
 
 namespace facet::cli {
@@ -22,6 +23,8 @@ struct RefineOptions {
   std::string output;
   std::string knowledge;
   std::string up = "0,0,1";
+  std::string mesh = "cubes";
+  double cube_m = semantic::CubeMeshConfig{}.cube_m;
   bool json = false;
 };
 
@@ -41,6 +44,16 @@ std::uint32_t LabelColour(const std::string& label, std::uint32_t plane_id) {
   return polygon::PlaneColor(plane_id);
 }
 
+// Triangles labelled by model plane id get their plane's label colour.
+void ColourByLabel(TriangleMesh& mesh, const semantic::RefineResult& r, const semantic::Knowledge& knowledge) {
+  mesh.triangle_rgba.resize(mesh.triangles.size(), 0xFFFFFFFFu);
+  for (std::size_t t = 0; t < mesh.triangle_labels.size(); ++t) {
+    const std::uint32_t id = mesh.triangle_labels[t];
+    if (id >= 1 && id <= r.planes.size())
+      mesh.triangle_rgba[t] = LabelColour(knowledge.LabelName(r.planes[id - 1].label), id);
+  }
+}
+
 // The aligned cloud's points labelled by merged plane, outlined and meshed.
 TriangleMesh BuildMesh(const PointCloud& cloud, const SegmentationResult& seg, const semantic::RefineResult& r,
                        const Eigen::Matrix3d& R, const semantic::Knowledge& knowledge) {
@@ -57,16 +70,17 @@ TriangleMesh BuildMesh(const PointCloud& cloud, const SegmentationResult& seg, c
   std::vector<std::uint32_t> labels(seg.labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = merged_of[seg.labels[i]];
   TriangleMesh mesh = polygon::BuildModelMesh(polygon::ExtractOutlines(aligned, labels, planes).AllPolygons());
-  for (std::size_t t = 0; t < mesh.triangle_labels.size() && t < mesh.triangle_rgba.size(); ++t) {
-    const std::uint32_t id = mesh.triangle_labels[t];
-    if (id >= 1 && id <= r.planes.size())
-      mesh.triangle_rgba[t] = LabelColour(knowledge.LabelName(r.planes[id - 1].label), id);
-  }
+  ColourByLabel(mesh, r, knowledge);
   return mesh;
 }
 
 CommandOutput RunRefine(const RefineOptions& o) {
   const semantic::Optimizer optimizer = OptimizerNamed(o.optimizer);
+  if (o.mesh != "cubes" && o.mesh != "polygons")
+    throw UsageError("refine: --mesh must be cubes or polygons, got '" + o.mesh + "'");
+  semantic::CubeMeshConfig cubes;
+  cubes.cube_m = o.cube_m;
+  if (!(o.cube_m > 0) || !std::isfinite(o.cube_m)) throw UsageError("refine: --cube must be > 0 [m]");
   const std::string ext = std::filesystem::path(o.input).extension().string();
   if (ext == ".json") throw UsageError("refine: IN must be a point file (the refinement needs the points)");
   const semantic::Knowledge knowledge = KnowledgeOption(o.knowledge);
@@ -87,7 +101,16 @@ CommandOutput RunRefine(const RefineOptions& o) {
       std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / std::numbers::pi;
   semantic::RefineResult aligned = r;
   aligned.planes = semantic::Rotate(r.planes, R);
-  const TriangleMesh mesh = BuildMesh(*in.cloud, *in.segmentation, aligned, R, knowledge);
+  TriangleMesh mesh;
+  semantic::CubeMeshResult cube_mesh;
+  if (o.mesh == "cubes") {
+    cube_mesh = semantic::BuildCubeMesh(aligned.planes, semantic::ModelPlanePoints(in.scene, aligned.planes, R),
+                                        config.wildcard_id, cubes);
+    mesh = std::move(cube_mesh.mesh);
+    ColourByLabel(mesh, aligned, knowledge);
+  } else {
+    mesh = BuildMesh(*in.cloud, *in.segmentation, aligned, R, knowledge);
+  }
   io::WriteFileAtomically(o.output, io::EncodePly(mesh));
 
   CommandOutput out;
@@ -105,8 +128,14 @@ CommandOutput RunRefine(const RefineOptions& o) {
               {"rms_before_m", r.rms_before_m},
               {"rms_m", r.rms_after_m},
               {"alignment_deg", alignment_deg},
+              {"mesh", o.mesh},
               {"triangles", mesh.triangles.size()},
               {"time_ms", time_ms}};
+  if (o.mesh == "cubes") {
+    out.json["cube_m"] = o.cube_m;
+    out.json["cubes"] = cube_mesh.cubes;
+    out.json["mesh_status"] = semantic::ToString(cube_mesh.status);
+  }
   std::ostringstream s;
   s << o.input << ": " << in.scene.planes.size() << " planes -> " << r.planes.size() << " after merging, "
     << r.constraints.size() << " constraints (" << semantic::ToString(r.status) << ")\n"
@@ -130,6 +159,9 @@ void RegisterRefine(CLI::App& app, Action& action) {
                   "powell (NLopt PRAXIS), simplex (NLopt Nelder-Mead) or lm (Ceres Levenberg-Marquardt; default " +
                       o->optimizer + "); at most " + std::to_string(defaults.max_evaluations) + " evaluations");
   sub->add_option("-o,--output", o->output, "write the refined, axis-aligned model as a PLY mesh")->required();
+  sub->add_option("--mesh", o->mesh, "cubes (octree leaf cubes snapped onto the planes, seed 003 fig. 4; default) or "
+                                     "polygons (the polygon module's outlines)");
+  sub->add_option("--cube", o->cube_m, "cube edge of the octree mesh [m] (default " + Number(o->cube_m) + ")");
   sub->add_option("--knowledge", o->knowledge, "knowledge file (default: config/knowledge/indoor.pl)");
   sub->add_option("--up", o->up, "up axis of the scene X,Y,Z (default " + o->up + ")");
   sub->add_flag("--json", o->json, "print one JSON object");

@@ -47,6 +47,9 @@ TEST_F(SemanticCli, LabelJson) {
   EXPECT_EQ(j.at("nofeature").get<std::size_t>(), labels.count("nofeature"));
   EXPECT_EQ(j.at("status"), "ok");
   EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
+  ASSERT_TRUE(j.at("doors").is_array());
+  for (const auto& d : j.at("doors"))
+    for (const char* key : {"wall_id", "width_m", "height_m", "center"}) EXPECT_TRUE(d.contains(key)) << key;
   // The shipped knowledge file gives the same answer as the compiled-in default.
   const nlohmann::json k = Json(RunFacet("label " + Frame() + " --knowledge " + std::string(FACET_SOURCE_DIR) +
                                          "/config/knowledge/indoor.pl --json"));
@@ -96,6 +99,24 @@ TEST_F(SemanticCli, Refine) {
     EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
     EXPECT_GT(j.at("triangles").get<std::size_t>(), 10u);
     EXPECT_TRUE(std::filesystem::exists(model));
+  }
+  // The octree mesh: coarser cubes, fewer triangles; the polygon mesh is still there.
+  const nlohmann::json fine = Json(RunFacet("refine " + Frame() + " -o " + (*dir_ / "fine.ply").string() + " --json"));
+  const nlohmann::json coarse =
+      Json(RunFacet("refine " + Frame() + " --cube 0.2 -o " + (*dir_ / "coarse.ply").string() + " --json"));
+  EXPECT_EQ(fine.at("mesh"), "cubes");
+  EXPECT_EQ(fine.at("cube_m").get<double>(), 0.05);
+  EXPECT_EQ(fine.at("mesh_status"), "ok");
+  EXPECT_GT(fine.at("cubes").get<std::size_t>(), coarse.at("cubes").get<std::size_t>());
+  EXPECT_GT(fine.at("triangles").get<std::size_t>(), 4 * coarse.at("triangles").get<std::size_t>());
+  const nlohmann::json poly =
+      Json(RunFacet("refine " + Frame() + " --mesh polygons -o " + (*dir_ / "poly.ply").string() + " --json"));
+  EXPECT_EQ(poly.at("mesh"), "polygons");
+  EXPECT_GT(poly.at("triangles").get<std::size_t>(), 10u);
+  for (const char* args : {" --cube 0", " --cube -1", " --mesh voxels"}) {
+    const CliRun r = RunFacet("refine " + Frame() + args + " -o " + (*dir_ / "y.ply").string());
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_FALSE(std::filesystem::exists(*dir_ / "y.ply")) << args;
   }
   const CliRun bad = RunFacet("refine " + Frame() + " --optimizer newton -o " + (*dir_ / "x.ply").string());
   EXPECT_EQ(bad.exit_code, 2);
