@@ -15,6 +15,7 @@ struct LabelOptions {
   std::string input;
   std::string knowledge;
   std::string up = "0,0,1";
+  bool no_level = false;
   bool json = false;
 };
 
@@ -22,7 +23,7 @@ CommandOutput RunLabel(const LabelOptions& o) {
   const semantic::Knowledge knowledge = KnowledgeOption(o.knowledge);
   semantic::RelationConfig relations;
   relations.up = UpOption(o.up);
-  const SemanticInput in = ReadSemanticInput(o.input, relations);
+  const SemanticInput in = ReadSemanticInput(o.input, relations, !o.no_level);
   const auto start = std::chrono::steady_clock::now();  // relations + search
   const semantic::LabellingResult r = semantic::LabelPlanes(knowledge, in.scene.planes, relations);
   const double time_ms = MillisecondsSince(start);
@@ -64,7 +65,8 @@ CommandOutput RunLabel(const LabelOptions& o) {
               {"time_ms", time_ms},
               {"status", semantic::ToString(r.status)},
               {"equally_good", r.equally_good},
-              {"doors", doors}};
+              {"doors", doors},
+              {"up", {relations.up.x(), relations.up.y(), relations.up.z()}}};
   out.summary = s.str();
   return out;
 }
@@ -79,6 +81,8 @@ void RegisterLabel(CLI::App& app, Action& action) {
   sub->add_option("--knowledge", o->knowledge,
                   "knowledge file of Prolog facts (default: config/knowledge/indoor.pl, seed 003 fig. 2)");
   sub->add_option("--up", o->up, "up axis of the scene X,Y,Z (default " + o->up + ")");
+  sub->add_flag("--no-level", o->no_level,
+                "use --up as given (default: level it on the largest plane within the horizontal tolerance of it)");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunLabel(*o); }; });
 }

@@ -25,6 +25,7 @@ struct RefineOptions {
   std::string up = "0,0,1";
   std::string mesh = "cubes";
   double cube_m = semantic::CubeMeshConfig{}.cube_m;
+  bool no_level = false;
   bool json = false;
 };
 
@@ -88,13 +89,13 @@ CommandOutput RunRefine(const RefineOptions& o) {
   config.optimizer = optimizer;
   config.relations.up = UpOption(o.up);
   config.wildcard_id = knowledge.WildcardId();
-  const SemanticInput in = ReadSemanticInput(o.input, config.relations);
+  const SemanticInput in = ReadSemanticInput(o.input, config.relations, !o.no_level);
   const auto start = std::chrono::steady_clock::now();  // labelling + merge + optimisation + alignment
   const semantic::LabellingResult labels = semantic::LabelPlanes(knowledge, in.scene.planes, config.relations);
   std::vector<std::size_t> best(in.scene.planes.size(), knowledge.WildcardId());
   if (!labels.labellings.empty()) best = labels.labellings.front().labels;
   const semantic::RefineResult r = semantic::RefineModel(semantic::ModelPlanes(in.scene, best), config);
-  const Eigen::Matrix3d R = semantic::AxisAlignment(r.planes, config.relations.up,
+  const Eigen::Matrix3d R = semantic::AxisAlignment(r.planes, UpOption(o.up),  // onto the world axis
                                                     config.relations.orientation_tol_deg, config.wildcard_id);
   const double time_ms = MillisecondsSince(start);
   const double alignment_deg =
@@ -128,6 +129,7 @@ CommandOutput RunRefine(const RefineOptions& o) {
               {"rms_before_m", r.rms_before_m},
               {"rms_m", r.rms_after_m},
               {"alignment_deg", alignment_deg},
+              {"up", {config.relations.up.x(), config.relations.up.y(), config.relations.up.z()}},
               {"mesh", o.mesh},
               {"triangles", mesh.triangles.size()},
               {"time_ms", time_ms}};
@@ -164,6 +166,8 @@ void RegisterRefine(CLI::App& app, Action& action) {
   sub->add_option("--cube", o->cube_m, "cube edge of the octree mesh [m] (default " + Number(o->cube_m) + ")");
   sub->add_option("--knowledge", o->knowledge, "knowledge file (default: config/knowledge/indoor.pl)");
   sub->add_option("--up", o->up, "up axis of the scene X,Y,Z (default " + o->up + ")");
+  sub->add_flag("--no-level", o->no_level,
+                "use --up as given (default: level it on the largest plane within the horizontal tolerance of it)");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunRefine(*o); }; });
 }

@@ -74,17 +74,22 @@ Eigen::Vector3d UpOption(const std::string& text) {
   throw UsageError("--up must be X,Y,Z (three finite numbers, not all zero), got '" + text + "'");
 }
 
-SemanticInput ReadSemanticInput(const std::string& path, const semantic::RelationConfig& relations) {
+SemanticInput ReadSemanticInput(const std::string& path, semantic::RelationConfig& relations, bool level) {
   RequireInputFile(path);
   SemanticInput in;
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".json" || ext == ".JSON") {
     in.scene = ReadPlanesJson(path);
+    if (level) relations.up = semantic::LevelledUp(in.scene.planes, relations);
     return in;
   }
   in.cloud = io::ReadCloud(path);
   in.segmentation = GrowRegionsOrganized(*in.cloud, {});
   in.scene = semantic::ObserveScene(*in.cloud, *in.segmentation, relations);
+  if (level) {
+    relations.up = semantic::LevelledUp(in.scene.planes, relations);
+    semantic::RemeasureExtents(in.scene, relations);
+  }
   return in;
 }
 

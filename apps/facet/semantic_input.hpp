@@ -22,6 +22,7 @@ struct SemanticInput {
   std::optional<PointCloud> cloud;
   std::optional<SegmentationResult> segmentation;
 };
-SemanticInput ReadSemanticInput(const std::string& path, const semantic::RelationConfig& relations);
+/// `level`: relations.up becomes semantic::LevelledUp of the planes (extents measured again).
+SemanticInput ReadSemanticInput(const std::string& path, semantic::RelationConfig& relations, bool level);
 
 }  // namespace facet::cli

@@ -1,5 +1,7 @@
 #include "facet/semantic/scene.hpp"
 
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace facet::semantic {
@@ -24,6 +26,24 @@ ObservedScene ObserveScene(const PointCloud& cloud, const SegmentationResult& se
     s.planes.push_back(o);
   }
   return s;
+}
+
+Eigen::Vector3d LevelledUp(const std::vector<PlaneObservation>& planes, const RelationConfig& config) {
+  Validate(config);
+  const double cos_tol = std::cos(config.orientation_tol_deg * std::numbers::pi / 180.0);
+  const PlaneObservation* best = nullptr;
+  for (const PlaneObservation& p : planes)
+    if (p.plane.normal.allFinite() && std::abs(p.plane.normal.dot(config.up)) >= cos_tol &&
+        (best == nullptr || p.points > best->points))
+      best = &p;
+  if (best == nullptr) return config.up;
+  const Eigen::Vector3d n = best->plane.normal.normalized();
+  return n.dot(config.up) < 0 ? Eigen::Vector3d(-n) : n;
+}
+
+void RemeasureExtents(ObservedScene& scene, const RelationConfig& config) {
+  for (std::size_t k = 0; k < scene.planes.size() && k < scene.points.size(); ++k)
+    if (!scene.points[k].empty()) scene.planes[k].extent = MeasureExtent(scene.planes[k].plane, scene.points[k], config);
 }
 
 std::vector<ModelPlane> ModelPlanes(const ObservedScene& scene, const std::vector<std::size_t>& labels) {

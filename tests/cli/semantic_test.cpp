@@ -47,9 +47,13 @@ TEST_F(SemanticCli, LabelJson) {
   EXPECT_EQ(j.at("nofeature").get<std::size_t>(), labels.count("nofeature"));
   EXPECT_EQ(j.at("status"), "ok");
   EXPECT_GE(j.at("time_ms").get<double>(), 0.0);
-  ASSERT_TRUE(j.at("doors").is_array());
-  for (const auto& d : j.at("doors"))
-    for (const char* key : {"wall_id", "width_m", "height_m", "center"}) EXPECT_TRUE(d.contains(key)) << key;
+  // The room's open door (0.9 x 2.0 m gap in the x = 6 m wall) is seen from the path's start.
+  ASSERT_EQ(j.at("doors").size(), 1u);
+  const nlohmann::json& door = j.at("doors")[0];
+  EXPECT_EQ(j.at("planes")[door.at("wall_id").get<std::size_t>() - 1].at("label"), "wall");
+  EXPECT_NEAR(door.at("width_m").get<double>(), 0.9, 0.11);  // ± 2 raster cells of 5 cm
+  EXPECT_NEAR(door.at("height_m").get<double>(), 2.0, 0.11);
+  EXPECT_EQ(door.at("center").size(), 3u);
   // The shipped knowledge file gives the same answer as the compiled-in default.
   const nlohmann::json k = Json(RunFacet("label " + Frame() + " --knowledge " + std::string(FACET_SOURCE_DIR) +
                                          "/config/knowledge/indoor.pl --json"));

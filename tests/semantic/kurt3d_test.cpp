@@ -49,5 +49,31 @@ TEST(Kurt3d, LabelledAndRefined) {
   for (const auto& [o, r] : results) EXPECT_LE(lm.energy_after, r.energy_after * (1 + 1e-9)) << ToString(o);
 }
 
+// The scanner stands a few degrees off gravity; with the up axis levelled on the data the largest
+// horizontal plane below the scanner is the floor in every scan (unlevelled, scan002's tilted
+// floor compared its centroid height with small patches and was dropped as nofeature).
+TEST(Kurt3d, LevelledUpKeepsTheLargestFloor) {
+  for (const char* name : {"scan000", "scan001", "scan002"}) {
+    FACET_REQUIRE_SHARED(file, std::string("3dtk-kurt3d-scans/dat/") + name + ".3d");
+    const PointCloud cloud = io::Read3dtkScan(file);
+    const SegmentationResult seg = GrowRegionsOrganized(cloud, {});
+    RelationConfig relations;
+    ObservedScene scene = ObserveScene(cloud, seg, relations);
+    relations.up = LevelledUp(scene.planes, relations);
+    RemeasureExtents(scene, relations);
+    EXPECT_NEAR(relations.up.norm(), 1.0, 1e-9);
+    EXPECT_GT(relations.up.z(), std::cos(relations.orientation_tol_deg * 3.14159265358979 / 180.0)) << name;
+    const LabellingResult labels = LabelPlanes(DefaultKnowledge(), scene.planes, relations);
+    ASSERT_FALSE(labels.labellings.empty()) << name;
+    std::size_t largest = scene.planes.size();
+    for (std::size_t i = 0; i < scene.planes.size(); ++i)
+      if (Orientation(scene.planes[i].plane, relations) == Relation::kHorizontal && scene.planes[i].centroid.dot(relations.up) < 0 &&
+          (largest == scene.planes.size() || scene.planes[i].points > scene.planes[largest].points))
+        largest = i;
+    ASSERT_LT(largest, scene.planes.size()) << name;
+    EXPECT_EQ(DefaultKnowledge().LabelName(labels.labellings[0].labels[largest]), "floor") << name;
+  }
+}
+
 }  // namespace
 }  // namespace facet::semantic
