@@ -5,12 +5,15 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <sstream>
 
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/label_image.hpp"
 #include "facet/io/threedtk.hpp"
 #include "facet/segmentation/region_growing.hpp"
+#include "facet/semantic/cube_mesh.hpp"
 #include "facet/semantic/prolog_export.hpp"
 #include "../report.hpp"
 #include "semantic/planes_support.hpp"
@@ -78,16 +81,55 @@ PrologTiming PrologLabelMs(const std::string& swipl, const std::vector<semantic:
   return t;
 }
 
-semantic::ObservedScene TwoRoomScans() {
-  const sensor::RayCaster caster(sensor::MakeRoom({}));
-  semantic::testing::ScannedScene s;
-  const Pose3 a(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1.5, 2.0, 1.2));
-  const Pose3 b(Eigen::Quaterniond(Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitZ())), Eigen::Vector3d(4.0, 1.6, 1.2));
-  semantic::testing::AddScan(caster, a, a, 11, {}, s);
-  semantic::testing::AddScan(
-      caster, b, semantic::testing::Perturbed(b, 0.7, Eigen::Vector3d(0.3, 1, 0.8), Eigen::Vector3d(0.02, -0.03, 0.01)),
-      12, {}, s);
-  return s.scene;
+// The refined, axis-aligned cube mesh of a labelled scene (as `facet refine`, LM), ceiling left out,
+// seen from above at 60° elevation, framing the labelled planes; triangles coloured by semantic label id + 1 (as the panoramas).
+io::RgbImage ModelPicture(const semantic::ObservedScene& scene, const std::vector<std::size_t>& labels,
+                          const semantic::RelationConfig& relations) {
+  const semantic::Knowledge& k = semantic::DefaultKnowledge();
+  semantic::RefineConfig c;
+  c.relations = relations;
+  c.wildcard_id = k.WildcardId();
+  semantic::RefineResult r = semantic::RefineModel(semantic::ModelPlanes(scene, labels), c);
+  const Eigen::Matrix3d R = semantic::AxisAlignment(r.planes, Eigen::Vector3d::UnitZ(), c.relations.orientation_tol_deg,
+                                                    c.wildcard_id);
+  r.planes = semantic::Rotate(r.planes, R);
+  semantic::CubeMeshResult m = semantic::BuildCubeMesh(r.planes, semantic::ModelPlanePoints(scene, r.planes, R), c.wildcard_id);
+  TriangleMesh view;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t) {
+    const std::size_t label = r.planes[m.mesh.triangle_labels[t] - 1].label;
+    if (k.LabelName(label) == "ceiling") continue;
+    view.triangles.push_back(m.mesh.triangles[t]);
+    view.triangle_labels.push_back(static_cast<std::uint32_t>(label + 1));
+    if (label == c.wildcard_id) continue;  // the view frames the labelled planes
+    for (const std::uint32_t v : m.mesh.triangles[t]) {
+      lo = lo.cwiseMin(m.mesh.vertices.points[v].cast<double>());
+      hi = hi.cwiseMax(m.mesh.vertices.points[v].cast<double>());
+    }
+  }
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  const double radius = 0.5 * (hi - lo).norm(), elevation = 60.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector3d eye = centre + 1.3 * radius * Eigen::Vector3d(0, -std::cos(elevation), std::sin(elevation));
+  const Eigen::Vector3d f = (centre - eye).normalized(), x = f.cross(Eigen::Vector3d::UnitZ()).normalized(), y = f.cross(x);
+  view.vertices = m.mesh.vertices;
+  for (auto& p : view.vertices.points) {
+    const Eigen::Vector3d q = p.cast<double>() - eye;
+    p = Eigen::Vector3f(static_cast<float>(x.dot(q)), static_cast<float>(y.dot(q)), static_cast<float>(f.dot(q)));
+  }
+  return io::RenderMeshLabels(view, CameraIntrinsics::FromFieldOfView(900, 700, 1.6, 1.3));
+}
+
+// Label counts (planes / points per label) of one labelling, for the report.
+void PrintLabelCounts(const std::string& name, const semantic::ObservedScene& scene, const semantic::Labelling& l) {
+  std::map<std::string, std::pair<std::size_t, std::size_t>> counts;
+  for (std::size_t i = 0; i < scene.planes.size(); ++i) {
+    auto& c = counts[semantic::DefaultKnowledge().LabelName(l.labels[i])];
+    ++c.first;
+    c.second += scene.planes[i].points;
+  }
+  std::printf("%s:", name.c_str());
+  for (const auto& [label, c] : counts) std::printf(" %s %zu / %zu", label.c_str(), c.first, c.second);
+  std::printf("\n");
 }
 
 // Panoramas of the Kurt3D scans coloured by semantic label (label id + 1; 0 = not in a plane).
@@ -97,13 +139,24 @@ void WriteKurt3dImages(const std::filesystem::path& dir) {
   for (const char* scan : {"scan000", "scan001", "scan002"}) {
     const PointCloud cloud = io::Read3dtkScan(data / (std::string(scan) + ".3d"));
     const SegmentationResult seg = GrowRegionsOrganized(cloud, {});
-    const semantic::ObservedScene scene = semantic::ObserveScene(cloud, seg, {});
-    const semantic::LabellingResult r = semantic::LabelPlanes(semantic::DefaultKnowledge(), scene.planes);
+    semantic::RelationConfig relations;  // up levelled on the data, as facet label / refine
+    semantic::ObservedScene scene = semantic::ObserveScene(cloud, seg, relations);
+    relations.up = semantic::LevelledUp(scene.planes, relations);
+    semantic::RemeasureExtents(scene, relations);
+    const semantic::LabellingResult r = semantic::LabelPlanes(semantic::DefaultKnowledge(), scene.planes, relations);
+    if (r.labellings.empty()) continue;
+    PrintLabelCounts(scan, scene, r.labellings[0]);
     std::vector<std::uint32_t> labels(cloud.size(), 0);
     for (std::size_t i = 0; i < labels.size() && !r.labellings.empty(); ++i)
       if (seg.labels[i] != 0) labels[i] = static_cast<std::uint32_t>(r.labellings[0].labels[seg.labels[i] - 1] + 1);
     io::WriteFileAtomically(dir / (std::string(scan) + "_labels.png"), io::EncodePngRgb(io::RenderLabels(cloud, labels)));
+    io::WriteFileAtomically(dir / (std::string(scan) + "_model.png"),
+                            io::EncodePngRgb(ModelPicture(scene, r.labellings[0].labels, relations)));
   }
+  const semantic::ObservedScene room = semantic::testing::TwoRoomScans().scene;
+  const semantic::LabellingResult r = semantic::LabelPlanes(semantic::DefaultKnowledge(), room.planes);
+  if (!r.labellings.empty())
+    io::WriteFileAtomically(dir / "room_model.png", io::EncodePngRgb(ModelPicture(room, r.labellings[0].labels, {})));
 }
 
 }  // namespace
@@ -125,7 +178,7 @@ int main(int argc, char** argv) {
   if (!images.empty()) WriteKurt3dImages(images);
   std::filesystem::create_directories(o.out);
 
-  const semantic::ObservedScene room = TwoRoomScans();
+  const semantic::ObservedScene room = semantic::testing::TwoRoomScans().scene;
   std::vector<semantic::PlaneObservation> room13(room.planes.begin(),
                                                  room.planes.begin() + std::min<std::ptrdiff_t>(13, std::ssize(room.planes)));
   struct Case {
