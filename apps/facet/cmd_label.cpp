@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "facet/semantic/doors.hpp"
 #include "semantic_input.hpp"
 
 namespace facet::cli {
@@ -14,6 +15,7 @@ struct LabelOptions {
   std::string input;
   std::string knowledge;
   std::string up = "0,0,1";
+  bool no_level = false;
   bool json = false;
 };
 
@@ -21,7 +23,7 @@ CommandOutput RunLabel(const LabelOptions& o) {
   const semantic::Knowledge knowledge = KnowledgeOption(o.knowledge);
   semantic::RelationConfig relations;
   relations.up = UpOption(o.up);
-  const SemanticInput in = ReadSemanticInput(o.input, relations);
+  const SemanticInput in = ReadSemanticInput(o.input, relations, !o.no_level);
   const auto start = std::chrono::steady_clock::now();  // relations + search
   const semantic::LabellingResult r = semantic::LabelPlanes(knowledge, in.scene.planes, relations);
   const double time_ms = MillisecondsSince(start);
@@ -40,6 +42,20 @@ CommandOutput RunLabel(const LabelOptions& o) {
                       {"label", best ? nlohmann::json(label) : nlohmann::json(nullptr)}});
     s << "\n  " << k + 1 << ": " << (best ? label : "-") << " (" << p.points << " points)";
   }
+  // Doors that are only a gap in a wall (needs the points: not for a planes JSON).
+  nlohmann::json doors = nlohmann::json::array();
+  const int wall = knowledge.LabelId("wall"), floor_label = knowledge.LabelId("floor");
+  if (best && in.cloud && wall >= 0 && floor_label >= 0) {
+    const std::vector<semantic::ModelPlane> model = semantic::ModelPlanes(in.scene, best->labels);
+    for (const semantic::Door& d : semantic::FindDoorGaps(model, in.scene.points, static_cast<std::size_t>(wall),
+                                                          static_cast<std::size_t>(floor_label), relations.up)) {
+      doors.push_back({{"wall_id", d.wall + 1},
+                       {"width_m", d.width_m},
+                       {"height_m", d.height_m},
+                       {"center", {d.center.x(), d.center.y(), d.center.z()}}});
+      s << "\n  door gap in wall " << d.wall + 1 << ": " << d.width_m << " x " << d.height_m << " m";
+    }
+  }
   const std::size_t nofeature = best ? best->wildcards : 0;
   s << "\n" << nofeature << " " << (knowledge.wildcard.empty() ? "unlabelled" : knowledge.wildcard) << ", "
     << r.equally_good << " equally good labelling(s), " << time_ms << " ms";
@@ -48,7 +64,9 @@ CommandOutput RunLabel(const LabelOptions& o) {
               {"nofeature", nofeature},
               {"time_ms", time_ms},
               {"status", semantic::ToString(r.status)},
-              {"equally_good", r.equally_good}};
+              {"equally_good", r.equally_good},
+              {"doors", doors},
+              {"up", {relations.up.x(), relations.up.y(), relations.up.z()}}};
   out.summary = s.str();
   return out;
 }
@@ -63,6 +81,8 @@ void RegisterLabel(CLI::App& app, Action& action) {
   sub->add_option("--knowledge", o->knowledge,
                   "knowledge file of Prolog facts (default: config/knowledge/indoor.pl, seed 003 fig. 2)");
   sub->add_option("--up", o->up, "up axis of the scene X,Y,Z (default " + o->up + ")");
+  sub->add_flag("--no-level", o->no_level,
+                "use --up as given (default: level it on the largest plane within the horizontal tolerance of it)");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunLabel(*o); }; });
 }
