@@ -5,12 +5,18 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace facet::field {
 namespace {
 using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point from) {
   return std::chrono::duration<double, std::milli>(Clock::now() - from).count();
+}
+
+bool SameCamera(const CameraIntrinsics& a, const CameraIntrinsics& b) {
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
+         a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.k3 == b.k3 && a.p1 == b.p1 && a.p2 == b.p2;
 }
 
 FrameReport Stop(FrameStatus status, FrameReport report) {
@@ -86,7 +92,11 @@ FrameReport FieldPipeline::ProcessRaw(const sensor::TofPhaseImages& raw, const C
     report.times.decode_ms = Ms(start);
     return Stop(FrameStatus::kDecodeFailed, report);
   }
-  PointCloud cloud = sensor::TofToCloud(decoded.distance_m, decoded.amplitude, camera);
+  if (rays_.empty() || !SameCamera(camera, rays_camera_)) {
+    rays_ = sensor::UnitPixelRays(camera);
+    rays_camera_ = camera;
+  }
+  PointCloud cloud = sensor::TofToCloud(decoded.distance_m, decoded.amplitude, camera, rays_);
   const double decode_ms = Ms(start);
   report = Process(cloud, T_world_sensor);
   report.times.decode_ms = decode_ms;
@@ -96,14 +106,18 @@ FrameReport FieldPipeline::ProcessRaw(const sensor::TofPhaseImages& raw, const C
 FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_sensor) {
   FrameReport report;
   auto t = Clock::now();
-  if (frame.CountValid() == 0) return Stop(FrameStatus::kEmptyFrame, report);
-  PointCloud near;  // the obstacle branch filters its own copy of the points and amplitudes
-  near.points = frame.points;
-  near.intensity = frame.intensity;
-  near.width = frame.width;
-  near.height = frame.height;
-  filter::RunFilterStage(near, config_.obstacle_filter);
-  report.filter = filter::RunFilterStage(frame, config_.filter);
+  // Both branches filter the frame's range image (computed once): the obstacle branch its own copy.
+  const std::vector<float> range = filter::RangeImage(frame);
+  std::vector<float> near = range, map = range;
+  const filter::FilterStageResult near_result = filter::FilterRangeImage(frame, near, config_.obstacle_filter);
+  report.filter = filter::FilterRangeImage(frame, map, config_.filter);
+  if (report.filter.input_valid == 0) return Stop(FrameStatus::kEmptyFrame, report);
+  // The obstacle branch's points at their filtered ranges, then the map branch moves the frame.
+  std::vector<Eigen::Vector3f> near_points;
+  near_points.reserve(near_result.output_valid);
+  for (std::size_t i = 0; i < near.size(); ++i)
+    if (!std::isnan(near[i])) near_points.push_back(frame.points[i] * (near[i] / range[i]));
+  filter::MoveToRanges(frame, range, map);
   report.times.filter_ms = Ms(t);
 
   t = Clock::now();
@@ -112,10 +126,7 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   const Pose3 T_level_sensor = LevelFrame(T_world_sensor).Inverse() * T_world_sensor;
   const Eigen::Matrix3f R = T_level_sensor.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f tr = T_level_sensor.translation.cast<float>();
-  std::vector<Eigen::Vector3f> near_level;
-  near_level.reserve(near.size() / 4);
-  for (const Eigen::Vector3f& p : near.points)
-    if (p.allFinite()) near_level.push_back(R * p + tr);
+  for (Eigen::Vector3f& p : near_points) p = R * p + tr;
   report.times.register_ms = Ms(t);
 
   t = Clock::now();
@@ -123,7 +134,7 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   report.times.voxel_ms = Ms(t);
 
   t = Clock::now();
-  report.decision = voxel::DecideSteering(near_level, config_.obstacle);
+  report.decision = voxel::DecideSteering(near_points, config_.obstacle);
   report.times.obstacle_ms = Ms(t);
   if (report.filter.output_valid == 0) return Stop(FrameStatus::kEmptyFrame, report);
   return report;

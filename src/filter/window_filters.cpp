@@ -13,12 +13,6 @@ namespace facet::filter {
 namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-std::vector<float> Ranges(const PointCloud& cloud) {
-  std::vector<float> r(cloud.size(), kNaN);
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (cloud.IsValid(i)) r[i] = cloud.points[i].norm();
-  return r;
-}
 // Median of n <= 9 values by the 19-comparator median-of-9 network (Paeth), branch-free: the
 // missing values are padded alternately with +inf and −inf, which keeps the median for odd n and
 // gives the upper median for even n.
@@ -64,78 +58,100 @@ void Validate(const DepthEdgeConfig& c) {
                                 " must be >= 0");
 }
 
-FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
-  Validate(config);
+FilterResult MedianOfRanges(const std::vector<float>& range, std::uint32_t width, std::uint32_t height,
+                            const MedianFilterConfig& config, std::vector<float>& out) {
   FilterResult result;
-  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
-  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
-  const std::vector<float> range = Ranges(cloud);
-  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
+  out.assign(range.size(), kNaN);
+  const int w = static_cast<int>(width), h = static_cast<int>(height);
   const int half = static_cast<int>(config.window / 2);
   const std::size_t need = config.min_support;
   const auto jump = static_cast<float>(config.max_jump_m);
   std::array<float, 25> window{};
   for (int v = 0; v < h; ++v) {
+    const bool rows_inside = v >= half && v + half < h;
     for (int u = 0; u < w; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
-      if (std::isnan(range[i])) continue;
-      std::size_t n = 0;
       const float centre = range[i];
-      const bool interior = u >= half && v >= half && u + half < w && v + half < h;
-      for (int dv = -half; dv <= half; ++dv) {
-        const int vv = v + dv;
-        if (!interior && (vv < 0 || vv >= h)) continue;
-        const float* row = range.data() + static_cast<std::ptrdiff_t>(vv) * w;
-        for (int du = -half; du <= half; ++du) {
-          const int uu = u + du;
-          if (!interior && (uu < 0 || uu >= w)) continue;
-          const float r = row[uu];
-          if (std::abs(r - centre) <= jump) window[n++] = r;  // false for NaN
+      if (std::isnan(centre)) continue;
+      std::size_t n = 0;
+      if (rows_inside && u >= half && u + half < w) {  // interior: no bounds checks
+        for (int dv = -half; dv <= half; ++dv) {
+          const float* row = range.data() + static_cast<std::ptrdiff_t>(i) + static_cast<std::ptrdiff_t>(dv) * w;
+          for (int du = -half; du <= half; ++du) {
+            const float r = row[du];
+            window[n] = r;
+            n += std::abs(r - centre) <= jump ? 1 : 0;  // false for NaN
+          }
         }
+      } else {
+        for (int vv = std::max(v - half, 0); vv <= std::min(v + half, h - 1); ++vv)
+          for (int uu = std::max(u - half, 0); uu <= std::min(u + half, w - 1); ++uu) {
+            const float r = range[static_cast<std::size_t>(vv) * w + uu];
+            window[n] = r;
+            n += std::abs(r - centre) <= jump ? 1 : 0;
+          }
       }
       if (n < need) {
-        cloud.points[i] = Eigen::Vector3f::Constant(kNaN);
         ++result.removed;
         continue;
       }
       const float median = n <= 9 ? MedianOfUpTo9(window.data(), n) : MedianBySorting(window.data(), n);
-      if (median != range[i]) {
-        cloud.points[i] *= median / range[i];
-        ++result.changed;
+      out[i] = median;
+      result.changed += median != centre ? 1 : 0;
+    }
+  }
+  return result;
+}
+
+FilterResult DepthEdgesOfRanges(const std::vector<float>& range, std::uint32_t width, std::uint32_t height,
+                                const DepthEdgeConfig& config, std::vector<float>& out) {
+  FilterResult result;
+  out = range;
+  const int w = static_cast<int>(width), h = static_cast<int>(height);
+  auto at = [&](int u, int v) {
+    return u < 0 || v < 0 || u >= w || v >= h ? kNaN : range[static_cast<std::size_t>(v) * w + u];
+  };
+  const auto jump = static_cast<float>(config.jump_m), relative = static_cast<float>(config.jump_relative);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const float r = range[static_cast<std::size_t>(v) * w + u];
+      if (std::isnan(r)) continue;
+      const float limit = std::max(jump, relative * r);
+      // far: a valid neighbour beyond the limit; near: a valid neighbour within it (NaN is neither).
+      auto far = [&](float n) { return std::abs(n - r) > limit; };
+      auto near = [&](float n) { return std::abs(n - r) <= limit; };
+      const float left = at(u - 1, v), right = at(u + 1, v), up = at(u, v - 1), down = at(u, v + 1);
+      const bool between = (far(left) && far(right)) || (far(up) && far(down));
+      const bool lone = !near(left) && !near(right) && !near(up) && !near(down) &&
+                        (far(left) || far(right) || far(up) || far(down));
+      if (between || lone) {
+        out[static_cast<std::size_t>(v) * w + u] = kNaN;
+        ++result.removed;
       }
     }
   }
   return result;
 }
 
-FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config) {
+FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
   Validate(config);
-  FilterResult result;
   if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
   if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
-  const std::vector<float> range = Ranges(cloud);
-  const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
-  auto at = [&](int u, int v) {
-    return u < 0 || v < 0 || u >= w || v >= h ? kNaN : range[static_cast<std::size_t>(v) * w + u];
-  };
-  for (int v = 0; v < h; ++v) {
-    for (int u = 0; u < w; ++u) {
-      const float r = at(u, v);
-      if (std::isnan(r)) continue;
-      const double limit = std::max(config.jump_m, config.jump_relative * r);
-      // far: a valid neighbour beyond the limit; near: a valid neighbour within it.
-      auto far = [&](float n) { return !std::isnan(n) && std::abs(n - r) > limit; };
-      auto near = [&](float n) { return !std::isnan(n) && std::abs(n - r) <= limit; };
-      const float left = at(u - 1, v), right = at(u + 1, v), up = at(u, v - 1), down = at(u, v + 1);
-      const bool between = (far(left) && far(right)) || (far(up) && far(down));
-      const bool lone = !near(left) && !near(right) && !near(up) && !near(down) &&
-                        (far(left) || far(right) || far(up) || far(down));
-      if (between || lone) {
-        cloud.points[static_cast<std::size_t>(v) * w + u] = Eigen::Vector3f::Constant(kNaN);
-        ++result.removed;
-      }
-    }
-  }
+  const std::vector<float> range = RangeImage(cloud);
+  std::vector<float> out;
+  const FilterResult result = MedianOfRanges(range, cloud.width, cloud.height, config, out);
+  MoveToRanges(cloud, range, out);
+  return result;
+}
+
+FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config) {
+  Validate(config);
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = RangeImage(cloud);
+  std::vector<float> out;
+  const FilterResult result = DepthEdgesOfRanges(range, cloud.width, cloud.height, config, out);
+  MoveToRanges(cloud, range, out);
   return result;
 }
 

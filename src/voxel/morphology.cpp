@@ -1,12 +1,17 @@
-// 3D binary morphology on bit-packed rows: a kernel offset (dx, dy, dz) is a shift of row
-// (y − dy, z − dz) by dx bits; dilation ORs the shifted rows, erosion ANDs them.
+// 3D binary morphology on bit-packed rows. A structuring element is a set of runs along x, one
+// per (dy, dz): offsets dx in [lo, hi]. Each distinct run is applied once per source row (an x
+// pass of word shifts), then every output row combines the x-passed rows (y − dy, z − dz) of its
+// runs with word-wide OR (dilation) or AND (erosion). The x-passed planes live in a ring of
+// 2r + 1 planes per run, so the extra memory is a few planes, not copies of the grid.
 #include "facet/voxel/morphology.hpp"
 
 #include <algorithm>
-#include <map>
+#include <array>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
-#include <utility>
+#include <tuple>
+#include <vector>
 
 namespace facet::voxel {
 namespace {
@@ -30,39 +35,96 @@ void ShiftRow(const std::uint64_t* in, std::uint32_t words, int s, std::uint64_t
   }
 }
 
-// Offsets grouped by (dy, dz), each with its list of dx.
-using Groups = std::map<std::pair<int, int>, std::vector<int>>;
-Groups GroupOffsets(const KernelConfig& kernel) {
-  Groups groups;
-  for (const auto& o : KernelOffsets(kernel)) groups[{o[1], o[2]}].push_back(o[0]);
-  return groups;
+struct XRun {
+  int lo = 0, hi = 0;
+  bool operator==(const XRun&) const = default;
+};
+struct RowRun {
+  int dy = 0, dz = 0;
+  std::size_t run = 0;  // index into the distinct x runs
+};
+struct RunKernel {
+  std::vector<XRun> runs;  // distinct, the identity run (0, 0) first when present
+  std::vector<RowRun> rows;
+  int reach_z = 0;  // max |dz|
+};
+
+// Offsets (dx, dy, dz) → runs of consecutive dx per (dy, dz).
+RunKernel ToRuns(std::vector<std::array<int, 3>> offsets) {
+  std::sort(offsets.begin(), offsets.end(), [](const auto& a, const auto& b) {
+    return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+  });
+  RunKernel k;
+  k.runs.push_back({0, 0});
+  auto add = [&k](int dy, int dz, XRun run) {
+    const auto it = std::find(k.runs.begin(), k.runs.end(), run);
+    const auto index = static_cast<std::size_t>(it - k.runs.begin());
+    if (it == k.runs.end()) k.runs.push_back(run);
+    k.rows.push_back({dy, dz, index});
+    k.reach_z = std::max(k.reach_z, std::abs(dz));
+  };
+  for (std::size_t i = 0; i < offsets.size();) {
+    std::size_t j = i + 1;
+    while (j < offsets.size() && offsets[j][1] == offsets[i][1] && offsets[j][2] == offsets[i][2] &&
+           offsets[j][0] == offsets[j - 1][0] + 1)
+      ++j;
+    add(offsets[i][1], offsets[i][2], {offsets[i][0], offsets[j - 1][0]});
+    i = j;
+  }
+  return k;
 }
 
-BitGrid ApplyGroups(const BitGrid& in, const Groups& groups, bool dilate) {
+// Row `src` combined over the shifts of `run` (dilation reads in(x − dx), erosion in(x + dx)).
+void PassX(const std::uint64_t* src, std::uint32_t words, const XRun& run, bool dilate, std::uint64_t* tmp,
+           std::uint64_t* out) {
+  std::fill(out, out + words, dilate ? 0 : ~std::uint64_t{0});
+  for (int dx = run.lo; dx <= run.hi; ++dx) {
+    ShiftRow(src, words, dilate ? dx : -dx, tmp);
+    for (std::uint32_t w = 0; w < words; ++w) out[w] = dilate ? out[w] | tmp[w] : out[w] & tmp[w];
+  }
+}
+
+BitGrid ApplyRuns(const BitGrid& in, const RunKernel& kernel, bool dilate) {
   BitGrid out(in.origin(), in.nx(), in.ny(), in.nz());
   const std::uint32_t words = in.words_per_row();
   const std::uint64_t last = in.LastWordMask();
-  std::vector<std::uint64_t> acc(words), shifted(words);
   const auto ny = static_cast<int>(in.ny()), nz = static_cast<int>(in.nz());
+  const std::size_t plane = static_cast<std::size_t>(words) * in.ny();
+  // ring[run][sz mod slots]: plane sz after the x pass of that run (run 0, the identity, reads `in`).
+  const auto slots = static_cast<std::size_t>(2 * kernel.reach_z + 1);
+  std::vector<std::vector<std::uint64_t>> ring(kernel.runs.size());
+  for (std::size_t k = 1; k < ring.size(); ++k) ring[k].resize(slots * plane);
+  std::vector<std::uint64_t> tmp(words), acc(words);
+  auto fill_plane = [&](int sz) {
+    if (sz < 0 || sz >= nz) return;
+    const std::size_t slot = static_cast<std::size_t>(sz) % slots;
+    for (std::size_t k = 1; k < ring.size(); ++k)
+      for (int y = 0; y < ny; ++y)
+        PassX(in.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(sz)), words, kernel.runs[k],
+              dilate, tmp.data(), ring[k].data() + slot * plane + static_cast<std::size_t>(y) * words);
+  };
+  auto source = [&](std::size_t run, int sy, int sz) -> const std::uint64_t* {
+    if (run == 0) return in.Row(static_cast<std::uint32_t>(sy), static_cast<std::uint32_t>(sz));
+    return ring[run].data() + (static_cast<std::size_t>(sz) % slots) * plane + static_cast<std::size_t>(sy) * words;
+  };
+  for (int sz = 0; sz < kernel.reach_z && sz < nz; ++sz) fill_plane(sz);
   for (int z = 0; z < nz; ++z) {
+    fill_plane(z + kernel.reach_z);  // the planes z − reach .. z + reach are now in the ring
     for (int y = 0; y < ny; ++y) {
       std::fill(acc.begin(), acc.end(), dilate ? 0 : ~std::uint64_t{0});
       bool empty = false;
-      for (const auto& [dydz, dxs] : groups) {
-        // Dilation reads in(p − o), erosion in(p + o).
-        const int sy = dilate ? y - dydz.first : y + dydz.first;
-        const int sz = dilate ? z - dydz.second : z + dydz.second;
+      for (const RowRun& r : kernel.rows) {
+        const int sy = dilate ? y - r.dy : y + r.dy, sz = dilate ? z - r.dz : z + r.dz;
         if (sy < 0 || sz < 0 || sy >= ny || sz >= nz) {
           if (dilate) continue;
           empty = true;  // erosion: a neighbour outside the box is empty
           break;
         }
-        const std::uint64_t* src = in.Row(static_cast<std::uint32_t>(sy), static_cast<std::uint32_t>(sz));
-        for (int dx : dxs) {
-          ShiftRow(src, words, dilate ? dx : -dx, shifted.data());
-          for (std::uint32_t w = 0; w < words; ++w)
-            acc[w] = dilate ? acc[w] | shifted[w] : acc[w] & shifted[w];
-        }
+        const std::uint64_t* src = source(r.run, sy, sz);
+        if (dilate)
+          for (std::uint32_t w = 0; w < words; ++w) acc[w] |= src[w];
+        else
+          for (std::uint32_t w = 0; w < words; ++w) acc[w] &= src[w];
       }
       if (empty) continue;  // the row stays empty
       std::uint64_t* dst = out.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z));
@@ -73,20 +135,21 @@ BitGrid ApplyGroups(const BitGrid& in, const Groups& groups, bool dilate) {
   return out;
 }
 
-// Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each (9r ops per
-// voxel instead of (2r + 1)³); exact because no pass moves voxels along another pass's axis.
+// Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each; exact
+// because no pass moves voxels along another pass's axis.
 BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
   Validate(kernel);
   if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26)
-    return ApplyGroups(in, GroupOffsets(kernel), dilate);
+    return ApplyRuns(in, ToRuns(KernelOffsets(kernel)), dilate);
   const int r = static_cast<int>(kernel.radius);
-  Groups along_x, along_y, along_z;
+  std::vector<std::array<int, 3>> along_x, along_y, along_z;
   for (int d = -r; d <= r; ++d) {
-    along_x[{0, 0}].push_back(d);
-    along_y[{d, 0}].push_back(0);
-    along_z[{0, d}].push_back(0);
+    along_x.push_back({d, 0, 0});
+    along_y.push_back({0, d, 0});
+    along_z.push_back({0, 0, d});
   }
-  return ApplyGroups(ApplyGroups(ApplyGroups(in, along_x, dilate), along_y, dilate), along_z, dilate);
+  return ApplyRuns(ApplyRuns(ApplyRuns(in, ToRuns(along_x), dilate), ToRuns(along_y), dilate), ToRuns(along_z),
+                   dilate);
 }
 
 }  // namespace

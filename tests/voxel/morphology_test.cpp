@@ -43,19 +43,20 @@ TEST(Morphology, DilationAndErosionEqualTheBruteForceOracle) {
   std::mt19937_64 rng(7);
   std::bernoulli_distribution fill(0.3);
   // 70 columns: the rows span two words, so shifts cross a word boundary.
-  BitGrid g({-5, 3, -2}, 70, 9, 8);
-  for (std::uint32_t z = 0; z < 8; ++z)
-    for (std::uint32_t y = 0; y < 9; ++y)
+  // 10 × 10 in y and z: the sphere of radius 3 still leaves something of the dense block.
+  BitGrid g({-5, 3, -2}, 70, 10, 10);
+  for (std::uint32_t z = 0; z < 10; ++z)
+    for (std::uint32_t y = 0; y < 10; ++y)
       for (std::uint32_t x = 0; x < 70; ++x)
         if (fill(rng)) g.Set(x, y, z);
   BitGrid dense = g;  // erosion needs solid parts to leave anything
-  for (std::uint32_t z = 1; z < 7; ++z)
-    for (std::uint32_t y = 1; y < 8; ++y)
+  for (std::uint32_t z = 1; z < 9; ++z)
+    for (std::uint32_t y = 1; y < 9; ++y)
       for (std::uint32_t x = 30; x < 68; ++x) dense.Set(x, y, z);
   for (const KernelConfig k :
        {KernelConfig{KernelShape::kNeighbourhood6, 1}, KernelConfig{KernelShape::kNeighbourhood18, 1},
         KernelConfig{KernelShape::kNeighbourhood26, 1}, KernelConfig{KernelShape::kCube, 2},
-        KernelConfig{KernelShape::kSphere, 2}}) {
+        KernelConfig{KernelShape::kSphere, 2}, KernelConfig{KernelShape::kSphere, 3}}) {
     SCOPED_TRACE(ToString(k.shape));
     const auto dilated = Dilate(g, k).Keys();
     EXPECT_EQ(std::set<VoxelKey>(dilated.begin(), dilated.end()), Oracle(g, k, true));

@@ -8,6 +8,7 @@
 /// the camera's heading, z up, origin at the camera) for the obstacle decision.
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "facet/core/point_cloud.hpp"
 #include "facet/core/pose.hpp"
@@ -96,6 +97,8 @@ class FieldPipeline {
  private:
   FieldPipelineConfig config_;
   voxel::VoxelGrid grid_;
+  CameraIntrinsics rays_camera_;             // the camera of rays_ (ProcessRaw)
+  std::vector<Eigen::Vector3f> rays_;        // its unit pixel rays, computed on its first frame
 };
 
 }  // namespace facet::field

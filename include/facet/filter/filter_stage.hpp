@@ -30,4 +30,10 @@ struct FilterStageResult {
 /// (no amplitude, not organized) is skipped and its status reported; the others still run.
 FilterStageResult RunFilterStage(PointCloud& cloud, const FilterStageConfig& config = {});
 
+/// The same stage on the range image of `cloud` (RangeImage; filtered in place, NaN = removed):
+/// the points are not touched, so two branches can filter one frame without copying it, and
+/// MoveToRanges applies a branch's result. `cloud` gives the size and the amplitudes.
+FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& range,
+                                   const FilterStageConfig& config = {});
+
 }  // namespace facet::filter

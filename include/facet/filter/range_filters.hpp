@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "facet/core/point_cloud.hpp"
 
@@ -65,5 +66,21 @@ struct DepthEdgeConfig {
 };
 void Validate(const DepthEdgeConfig& config);
 FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config = {});
+
+/// The same filters on a range image (|p| per pixel of a cloud, NaN where invalid), so that a
+/// chain of them computes the ranges once and moves the points once (RunFilterStage). The
+/// per-pixel filters work in place; the window filters read `range` and write `out` (resized).
+/// No validation and no status here: the cloud-level functions above check both.
+std::vector<float> RangeImage(const PointCloud& cloud);
+/// Moves every valid point of `cloud` along its ray from range `before` to `after`, and makes it
+/// invalid where `after` is NaN (both images of the cloud's size).
+void MoveToRanges(PointCloud& cloud, const std::vector<float>& before, const std::vector<float>& after);
+FilterResult GateRanges(std::vector<float>& range, const RangeGateConfig& config);
+FilterResult AmplitudeOfRanges(std::vector<float>& range, const std::vector<float>& amplitude,
+                               const AmplitudeFilterConfig& config);
+FilterResult MedianOfRanges(const std::vector<float>& range, std::uint32_t width, std::uint32_t height,
+                            const MedianFilterConfig& config, std::vector<float>& out);
+FilterResult DepthEdgesOfRanges(const std::vector<float>& range, std::uint32_t width, std::uint32_t height,
+                                const DepthEdgeConfig& config, std::vector<float>& out);
 
 }  // namespace facet::filter

@@ -87,6 +87,12 @@ TofUnwrapResult UnwrapTwoFrequencies(const TofDecodeResult& first, const TofDeco
 /// cloud.intensity. std::invalid_argument when the sizes disagree.
 PointCloud TofToCloud(const std::vector<float>& distance_m, const std::vector<float>& amplitude,
                       const CameraIntrinsics& camera);
+/// The unit ray of every pixel of `camera` (row-major, distortion undone): what TofToCloud
+/// scales by the distances. A stream of frames of one camera computes them once.
+std::vector<Eigen::Vector3f> UnitPixelRays(const CameraIntrinsics& camera);
+/// TofToCloud with the rays given (UnitPixelRays(camera)); std::invalid_argument on sizes.
+PointCloud TofToCloud(const std::vector<float>& distance_m, const std::vector<float>& amplitude,
+                      const CameraIntrinsics& camera, const std::vector<Eigen::Vector3f>& rays);
 
 /// The simulator's raw frame: four phase samples per pixel of a simulated ToF range image
 /// (SimulateRangeCamera with amplitude), quantised to 16-bit counts.
