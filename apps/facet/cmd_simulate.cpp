@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "facet/core/error.hpp"
+#include "facet/field/raw_frames.hpp"
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/carmen.hpp"
 #include "facet/io/pcd.hpp"
@@ -14,6 +15,7 @@
 #include "facet/sensor/odometry.hpp"
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"
+#include "facet/sensor/tof.hpp"
 
 namespace facet::cli {
 namespace {
@@ -30,6 +32,7 @@ struct SimulateOptions {
   long long density = 1;
   std::string output_dir;
   bool noiseless = false;
+  bool raw = false;  // also the four phase images per frame (ToF cameras)
   bool json = false;  // read by main.cpp through the option itself
 };
 
@@ -82,6 +85,10 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
     throw UsageError("simulate: --frames " + std::to_string(o.frames) + " is out of range 1..100000");
   if (o.density < 1 || o.density > 64)
     throw UsageError("simulate: --density " + std::to_string(o.density) + " is out of range 1..64");
+  if (o.raw && o.sensor != "camcube" && o.sensor != "sr3000")
+    throw UsageError("simulate: --raw needs a ToF camera (camcube or sr3000), not " + o.sensor);
+  if (o.raw && o.density != 1)
+    throw UsageError("simulate: --raw writes the camera's own pixels: --density must be 1");
   const std::filesystem::path dir(o.output_dir);
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -144,6 +151,11 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
     const std::filesystem::path file = dir / FrameName(i);
     io::WritePcd(file, cloud, io::PcdEncoding::kBinaryCompressed);
     files.push_back(file.string());
+    if (o.raw) {  // the PCD stays beside the phase images: it carries the ground truth
+      const sensor::TofRawConfig raw_config;  // 20 MHz, both cameras' default
+      field::WriteRawFrame(dir, i, sensor::SimulateTofRaw(cloud, raw_config, frame_seed));
+      for (int k = 1; k <= 4; ++k) files.push_back(field::RawPhasePath(dir, i, k).string());
+    }
     points += cloud.size();
     valid += cloud.CountValid();
     poses.push_back({t, T_world_sensor});
@@ -168,6 +180,7 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
               {"valid", valid},     {"files", files},   {"time_ms", ms}};
   out.json["seed"] = o.seed;
   out.json["density"] = o.density;
+  if (o.raw) out.json["modulation_frequency_hz"] = sensor::TofRawConfig{}.modulation_frequency_hz;
   if (is_camera) {  // PCD cannot carry intrinsics: report those of every frame here
     const CameraIntrinsics k = sensor::IntrinsicsOf(camera);
     out.json["intrinsics"] = {{"width", k.width}, {"height", k.height}, {"fx", k.fx},
@@ -194,6 +207,9 @@ void RegisterSimulate(CLI::App& app, Action& action) {
   sub->add_option("--density", o->density, "K: K×K rays per nominal pixel (K× beams and tilt rows), 1..64");
   sub->add_option("-o,--output", o->output_dir, "output folder (created if missing)")->required();
   sub->add_flag("--noiseless", o->noiseless, "no range noise, outliers, mixed pixels or amplitude noise");
+  sub->add_flag("--raw", o->raw,
+                "camcube/sr3000: also write the four 16-bit PNG phase images frame_N_m1..m4.png of each frame (" +
+                    Number(sensor::TofRawConfig{}.modulation_frequency_hz / 1e6) + " MHz)");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunSimulate(*o); }; });
 }

@@ -4,10 +4,10 @@
 
 #include "cli_common.hpp"
 #include "facet/core/error.hpp"
+#include "facet/field/raw_frames.hpp"
 #include "facet/io/atomic_file.hpp"
 #include "facet/io/depth_image.hpp"
 #include "facet/io/pcd.hpp"
-#include "facet/sensor/sensors.hpp"
 #include "facet/sensor/tof.hpp"
 
 namespace facet::cli {
@@ -24,10 +24,7 @@ constexpr double kDefaultFrequencyHz = 20e6;
 
 // The camera by image size: the presets of the simulator (PCD keeps no intrinsics).
 CameraIntrinsics CameraForSize(std::uint32_t width, std::uint32_t height) {
-  for (const auto& camera : {sensor::CamCube2Camera(), sensor::Sr3000Camera()}) {
-    const CameraIntrinsics k = sensor::IntrinsicsOf(camera);
-    if (k.width == width && k.height == height) return k;
-  }
+  if (const auto camera = field::TofCameraForSize(width, height)) return *camera;
   throw UsageError("tof decode: no camera preset for " + std::to_string(width) + "x" +
                    std::to_string(height) + " phase images (known: 204x204 CamCube 2.0, 176x144 SR-3000)");
 }

@@ -112,6 +112,28 @@ int Run(int argc, char** argv) {
     json["pipeline_ms"][name] = Median(*v);
   }
 
+  // 1b. The same with the register stage on ICP (frame to frame, FieldIcpDefaults).
+  {
+    std::vector<double> icp_total, icp_register;
+    field::FieldPipelineConfig config;
+    config.poses = field::PoseSource::kIcp;
+    for (int round = 0; round <= options.rounds; ++round) {
+      field::FieldPipeline pipeline(config);
+      for (std::size_t i = 0; i < frames.raw.size(); ++i) {
+        const auto t = Clock::now();
+        const field::FrameReport r = pipeline.ProcessRaw(frames.raw[i], camera, frames.poses[i]);
+        const double ms = Ms(t);
+        if (round == 0 || i == 0) continue;  // warm-up; the first frame only anchors the chain
+        icp_total.push_back(ms);
+        icp_register.push_back(r.times.register_ms);
+      }
+    }
+    md << "| register by ICP (frame to frame; wall) | " << Median(icp_register) << " |\n"
+       << "| total with ICP poses (thread CPU time) | " << Median(icp_total) << " |\n";
+    json["pipeline_ms"]["register_icp"] = Median(icp_register);
+    json["pipeline_ms"]["total_icp"] = Median(icp_total);
+  }
+
   // 2. Morphology on 256³.
   const voxel::BitGrid grid = MorphologyGrid();
   md << "\n## Morphology on a 256³ grid (" << grid.Count()

@@ -34,6 +34,26 @@ filter::FilterStageConfig ObstacleFilterDefaults() {
   return c;
 }
 
+registration::IcpConfig FieldIcpDefaults() {
+  registration::IcpConfig c;
+  c.metric = registration::IcpMetric::kPointToPlane;
+  c.source_voxel_m = 0.02;
+  c.max_correspondence_m = 0.3;
+  c.min_correspondence_m = 0.02;
+  c.max_iterations = 30;
+  return c;
+}
+
+const char* ToString(PoseSource s) {
+  switch (s) {
+    case PoseSource::kGiven:
+      return "given";
+    case PoseSource::kIcp:
+      return "icp";
+  }
+  return "unknown";
+}
+
 StageTimes& StageTimes::operator+=(const StageTimes& o) {
   decode_ms += o.decode_ms, filter_ms += o.filter_ms, register_ms += o.register_ms;
   voxel_ms += o.voxel_ms, obstacle_ms += o.obstacle_ms;
@@ -62,6 +82,7 @@ void Validate(const FieldPipelineConfig& c) {
   voxel::Validate(c.obstacle);
   voxel::Validate(c.kernel);
   voxel::Validate(c.columns);
+  registration::Validate(c.icp);
   if (c.min_points_per_voxel < 1)
     throw std::invalid_argument("FieldPipelineConfig.min_points_per_voxel = 0 must be >= 1");
 }
@@ -121,16 +142,18 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   report.times.filter_ms = Ms(t);
 
   t = Clock::now();
-  if (!voxel::IsUsablePose(T_world_sensor)) return Stop(FrameStatus::kBadPose, report);
+  const Pose3 pose = config_.poses == PoseSource::kIcp ? RegisterIcp(frame, T_world_sensor, report) : T_world_sensor;
+  report.T_world_sensor = pose;
+  if (!voxel::IsUsablePose(pose)) return Stop(FrameStatus::kBadPose, report);
   // The obstacle branch's points in the level robot frame.
-  const Pose3 T_level_sensor = LevelFrame(T_world_sensor).Inverse() * T_world_sensor;
+  const Pose3 T_level_sensor = LevelFrame(pose).Inverse() * pose;
   const Eigen::Matrix3f R = T_level_sensor.rotation.toRotationMatrix().cast<float>();
   const Eigen::Vector3f tr = T_level_sensor.translation.cast<float>();
   for (Eigen::Vector3f& p : near_points) p = R * p + tr;
   report.times.register_ms = Ms(t);
 
   t = Clock::now();
-  report.insert = grid_.Insert(frame, T_world_sensor);
+  report.insert = grid_.Insert(frame, pose);
   report.times.voxel_ms = Ms(t);
 
   t = Clock::now();
@@ -138,6 +161,22 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   report.times.obstacle_ms = Ms(t);
   if (report.filter.output_valid == 0) return Stop(FrameStatus::kEmptyFrame, report);
   return report;
+}
+
+Pose3 FieldPipeline::RegisterIcp(const PointCloud& frame, const Pose3& given, FrameReport& report) {
+  if (!odometry_) {  // the first frame with a usable pose anchors the chain
+    if (voxel::IsUsablePose(given)) odometry_ = Odometry{frame, given, Pose3()};
+    return given;
+  }
+  const registration::IcpResult r =
+      registration::AlignIcp(frame, odometry_->previous, odometry_->motion, config_.icp);
+  report.icp = r.status;
+  // A pair that did not converge (too few points, a degenerate view) is bridged by the last
+  // motion rather than by its own pose, whose free direction is arbitrary.
+  if (r.converged) odometry_->motion = r.T_target_source;
+  odometry_->T_world_previous = odometry_->T_world_previous * odometry_->motion;
+  odometry_->previous = frame;
+  return odometry_->T_world_previous;
 }
 
 std::vector<voxel::VoxelKey> ApplyMapMorphology(const std::vector<voxel::VoxelKey>& keys,

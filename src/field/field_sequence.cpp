@@ -1,5 +1,7 @@
 #include "facet/field/field_sequence.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace facet::field {
@@ -7,6 +9,13 @@ namespace facet::field {
 FieldSequenceResult RunFieldSequence(const std::function<PointCloud(std::size_t)>& frame,
                                      const std::vector<Pose3>& poses, const FieldPipelineConfig& config,
                                      const std::function<void(std::size_t, std::size_t)>& progress) {
+  return RunFieldFrames([&frame](std::size_t i) { return FieldFrame{frame(i), std::nullopt, {}}; }, poses,
+                        config, progress);
+}
+
+FieldSequenceResult RunFieldFrames(const std::function<FieldFrame(std::size_t)>& frame,
+                                   const std::vector<Pose3>& poses, const FieldPipelineConfig& config,
+                                   const std::function<void(std::size_t, std::size_t)>& progress) {
   FieldPipeline pipeline(config);
   voxel::VoxelGrid truth_grid(config.grid);
   FieldSequenceResult out;
@@ -15,14 +24,26 @@ FieldSequenceResult RunFieldSequence(const std::function<PointCloud(std::size_t)
   std::ostringstream csv;
   csv << "frame,status,steering,obstacle_status,silhouette,separation_m,points_in_rectangle,truth_steering,"
          "truth_points_in_rectangle\n";
+  double pose_error_sum2 = 0;
+  std::size_t pose_errors = 0;
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    PointCloud cloud = frame(i);
-    const bool has_truth = HasSimulatorTruth(cloud);
+    FieldFrame f = frame(i);
+    const bool has_truth = HasSimulatorTruth(f.cloud);
     out.truth = out.truth && has_truth;
     FrameTruth t;
-    if (has_truth) t = TruthOfFrame(cloud, poses[i], config);
-    const FrameReport r = pipeline.Process(cloud, poses[i]);
+    if (has_truth) t = TruthOfFrame(f.cloud, poses[i], config);
+    const FrameReport r = f.raw ? pipeline.ProcessRaw(*f.raw, f.camera, poses[i]) : pipeline.Process(f.cloud, poses[i]);
     out.total += r.times;
+    if (r.icp) {
+      ++out.icp_pairs;
+      out.icp_bridged += *r.icp == registration::IcpStatus::kConverged ? 0 : 1;
+    }
+    if (config.poses == PoseSource::kIcp && r.status == FrameStatus::kOk && voxel::IsUsablePose(poses[i])) {
+      const double e = (r.T_world_sensor.translation - poses[i].translation).norm();
+      pose_error_sum2 += e * e;
+      out.pose_max_m = std::max(out.pose_max_m, e);
+      ++pose_errors;
+    }
     const voxel::Steering s = r.decision.steering;
     ++out.decisions[static_cast<std::size_t>(s)];
     if (has_truth) {
@@ -38,6 +59,7 @@ FieldSequenceResult RunFieldSequence(const std::function<PointCloud(std::size_t)
     if (progress) progress(i + 1, poses.size());
   }
   out.decisions_csv = csv.str();
+  if (pose_errors > 0) out.pose_rmse_m = std::sqrt(pose_error_sum2 / static_cast<double>(pose_errors));
   out.maps = pipeline.Maps();
   if (out.truth) {
     out.truth_maps = TruthCanopy(truth_grid, config);
@@ -68,6 +90,11 @@ nlohmann::json FieldSequenceJson(const FieldSequenceResult& r, const FieldPipeli
                  {"after_morphology", r.maps.morphed_voxels},
                  {"plant", r.maps.columns.plant_voxel_count}};
   j["morphology_skipped"] = r.maps.morphology_skipped;
+  j["poses"] = ToString(config.poses);
+  if (config.poses == PoseSource::kIcp) {
+    j["icp"] = {{"pairs", r.icp_pairs}, {"bridged", r.icp_bridged}};
+    j["pose_error_m"] = {{"rmse", r.pose_rmse_m}, {"max", r.pose_max_m}};
+  }
   if (r.truth && r.truth_maps && r.heights) {
     j["canopy_volume_truth_m3"] = r.truth_maps->canopy_volume_m3;
     j["decision_accuracy"] = static_cast<double>(r.correct) / n;

@@ -2,12 +2,13 @@
 // per (dy, dz): offsets dx in [lo, hi]. Each distinct run is applied once per source row (an x
 // pass of word shifts), then every output row combines the x-passed rows (y − dy, z − dz) of its
 // runs with word-wide OR (dilation) or AND (erosion). The x-passed planes live in a ring of
-// 2r + 1 planes per run, so the extra memory is a few planes, not copies of the grid.
+// 2r + 1 planes per run, so the extra memory is a few planes, and the passes run in place.
 #include "facet/voxel/morphology.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -16,22 +17,21 @@
 namespace facet::voxel {
 namespace {
 
-// out[x] = in[x − s] for every bit x of the row (s < 0 shifts towards lower x); zeros enter.
-void ShiftRow(const std::uint64_t* in, std::uint32_t words, int s, std::uint64_t* out) {
-  const auto n = static_cast<int>(words);
-  const int t = s >= 0 ? s : -s, q = t / 64, r = t % 64;
-  for (int w = 0; w < n; ++w) {
-    std::uint64_t v = 0;
-    if (s >= 0) {
-      const int src = w - q;
-      if (src >= 0) v = in[src] << r;
-      if (r != 0 && src - 1 >= 0) v |= in[src - 1] >> (64 - r);
-    } else {
-      const int src = w + q;
-      if (src < n) v = in[src] >> r;
-      if (r != 0 && src + 1 < n) v |= in[src + 1] << (64 - r);
-    }
-    out[w] = v;
+// out[x] op= in[x − s] for every bit x of the row, |s| < 64 (kernel radii are at most 8); zeros
+// enter at the row's ends.
+template <bool kOr>
+void CombineShifted(const std::uint64_t* in, std::uint32_t words, int s, std::uint64_t* out) {
+  auto combine = [out](std::uint32_t w, std::uint64_t v) { out[w] = kOr ? out[w] | v : out[w] & v; };
+  if (s == 0) {
+    for (std::uint32_t w = 0; w < words; ++w) combine(w, in[w]);
+  } else if (s > 0) {
+    const int back = 64 - s;
+    combine(0, in[0] << s);
+    for (std::uint32_t w = 1; w < words; ++w) combine(w, (in[w] << s) | (in[w - 1] >> back));
+  } else {
+    const int t = -s, back = 64 + s;
+    for (std::uint32_t w = 0; w + 1 < words; ++w) combine(w, (in[w] >> t) | (in[w + 1] << back));
+    combine(words - 1, in[words - 1] >> t);
   }
 }
 
@@ -75,72 +75,75 @@ RunKernel ToRuns(std::vector<std::array<int, 3>> offsets) {
 }
 
 // Row `src` combined over the shifts of `run` (dilation reads in(x − dx), erosion in(x + dx)).
-void PassX(const std::uint64_t* src, std::uint32_t words, const XRun& run, bool dilate, std::uint64_t* tmp,
-           std::uint64_t* out) {
+void PassX(const std::uint64_t* src, std::uint32_t words, const XRun& run, bool dilate, std::uint64_t* out) {
+  if (run.lo == 0 && run.hi == 0) {
+    std::copy(src, src + words, out);
+    return;
+  }
   std::fill(out, out + words, dilate ? 0 : ~std::uint64_t{0});
   for (int dx = run.lo; dx <= run.hi; ++dx) {
-    ShiftRow(src, words, dilate ? dx : -dx, tmp);
-    for (std::uint32_t w = 0; w < words; ++w) out[w] = dilate ? out[w] | tmp[w] : out[w] & tmp[w];
+    if (dilate)
+      CombineShifted<true>(src, words, dx, out);
+    else
+      CombineShifted<false>(src, words, -dx, out);
   }
 }
 
-BitGrid ApplyRuns(const BitGrid& in, const RunKernel& kernel, bool dilate) {
-  BitGrid out(in.origin(), in.nx(), in.ny(), in.nz());
-  const std::uint32_t words = in.words_per_row();
-  const std::uint64_t last = in.LastWordMask();
-  const auto ny = static_cast<int>(in.ny()), nz = static_cast<int>(in.nz());
-  const std::size_t plane = static_cast<std::size_t>(words) * in.ny();
-  // ring[run][sz mod slots]: plane sz after the x pass of that run (run 0, the identity, reads `in`).
+// In place: every read goes through the ring, which holds the x-passed source planes
+// z − reach .. z + reach when output plane z is written, and plane z + reach + 1 is read only
+// after it. Writing in place spares a fresh grid per pass: on the VM the benchmarks run on, first
+// touching a new 2 MiB grid costs as much as the pass itself (page faults).
+void ApplyRuns(BitGrid& grid, const RunKernel& kernel, bool dilate) {
+  const std::uint32_t words = grid.words_per_row();
+  const std::uint64_t last = grid.LastWordMask();
+  const auto ny = static_cast<int>(grid.ny()), nz = static_cast<int>(grid.nz());
+  const std::size_t plane = static_cast<std::size_t>(words) * grid.ny();
   const auto slots = static_cast<std::size_t>(2 * kernel.reach_z + 1);
-  std::vector<std::vector<std::uint64_t>> ring(kernel.runs.size());
-  for (std::size_t k = 1; k < ring.size(); ++k) ring[k].resize(slots * plane);
-  std::vector<std::uint64_t> tmp(words), acc(words);
+  // ring[run]: slot (sz mod slots) holds plane sz after the x pass of that run.
+  std::vector<std::vector<std::uint64_t>> ring(kernel.runs.size(), std::vector<std::uint64_t>(slots * plane));
+  std::vector<std::uint64_t> acc(words);
   auto fill_plane = [&](int sz) {
     if (sz < 0 || sz >= nz) return;
     const std::size_t slot = static_cast<std::size_t>(sz) % slots;
-    for (std::size_t k = 1; k < ring.size(); ++k)
+    for (std::size_t k = 0; k < ring.size(); ++k)
       for (int y = 0; y < ny; ++y)
-        PassX(in.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(sz)), words, kernel.runs[k],
-              dilate, tmp.data(), ring[k].data() + slot * plane + static_cast<std::size_t>(y) * words);
-  };
-  auto source = [&](std::size_t run, int sy, int sz) -> const std::uint64_t* {
-    if (run == 0) return in.Row(static_cast<std::uint32_t>(sy), static_cast<std::uint32_t>(sz));
-    return ring[run].data() + (static_cast<std::size_t>(sz) % slots) * plane + static_cast<std::size_t>(sy) * words;
+        PassX(grid.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(sz)), words, kernel.runs[k],
+              dilate, ring[k].data() + slot * plane + static_cast<std::size_t>(y) * words);
   };
   for (int sz = 0; sz < kernel.reach_z && sz < nz; ++sz) fill_plane(sz);
   for (int z = 0; z < nz; ++z) {
     fill_plane(z + kernel.reach_z);  // the planes z − reach .. z + reach are now in the ring
     for (int y = 0; y < ny; ++y) {
       std::fill(acc.begin(), acc.end(), dilate ? 0 : ~std::uint64_t{0});
-      bool empty = false;
       for (const RowRun& r : kernel.rows) {
         const int sy = dilate ? y - r.dy : y + r.dy, sz = dilate ? z - r.dz : z + r.dz;
         if (sy < 0 || sz < 0 || sy >= ny || sz >= nz) {
           if (dilate) continue;
-          empty = true;  // erosion: a neighbour outside the box is empty
+          std::fill(acc.begin(), acc.end(), 0);  // erosion: a neighbour outside the box is empty
           break;
         }
-        const std::uint64_t* src = source(r.run, sy, sz);
+        const std::uint64_t* src = ring[r.run].data() + (static_cast<std::size_t>(sz) % slots) * plane +
+                                   static_cast<std::size_t>(sy) * words;
         if (dilate)
           for (std::uint32_t w = 0; w < words; ++w) acc[w] |= src[w];
         else
           for (std::uint32_t w = 0; w < words; ++w) acc[w] &= src[w];
       }
-      if (empty) continue;  // the row stays empty
-      std::uint64_t* dst = out.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z));
+      std::uint64_t* dst = grid.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z));
       std::copy(acc.begin(), acc.end(), dst);
       dst[words - 1] &= last;
     }
   }
-  return out;
 }
 
 // Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each; exact
 // because no pass moves voxels along another pass's axis.
-BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
+void Apply(BitGrid& grid, const KernelConfig& kernel, bool dilate) {
   Validate(kernel);
-  if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26)
-    return ApplyRuns(in, ToRuns(KernelOffsets(kernel)), dilate);
+  if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26) {
+    ApplyRuns(grid, ToRuns(KernelOffsets(kernel)), dilate);
+    return;
+  }
   const int r = static_cast<int>(kernel.radius);
   std::vector<std::array<int, 3>> along_x, along_y, along_z;
   for (int d = -r; d <= r; ++d) {
@@ -148,8 +151,12 @@ BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
     along_y.push_back({0, d, 0});
     along_z.push_back({0, 0, d});
   }
-  return ApplyRuns(ApplyRuns(ApplyRuns(in, ToRuns(along_x), dilate), ToRuns(along_y), dilate), ToRuns(along_z),
-                   dilate);
+  for (const auto& along : {along_x, along_y, along_z}) ApplyRuns(grid, ToRuns(along), dilate);
+}
+
+BitGrid Applied(BitGrid grid, const KernelConfig& kernel, std::initializer_list<bool> dilate_steps) {
+  for (bool dilate : dilate_steps) Apply(grid, kernel, dilate);
+  return grid;
 }
 
 }  // namespace
@@ -197,9 +204,9 @@ std::vector<std::array<int, 3>> KernelOffsets(const KernelConfig& c) {
   return offsets;
 }
 
-BitGrid Dilate(const BitGrid& grid, const KernelConfig& kernel) { return Apply(grid, kernel, true); }
-BitGrid Erode(const BitGrid& grid, const KernelConfig& kernel) { return Apply(grid, kernel, false); }
-BitGrid Open(const BitGrid& grid, const KernelConfig& kernel) { return Dilate(Erode(grid, kernel), kernel); }
-BitGrid Close(const BitGrid& grid, const KernelConfig& kernel) { return Erode(Dilate(grid, kernel), kernel); }
+BitGrid Dilate(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {true}); }
+BitGrid Erode(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {false}); }
+BitGrid Open(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {false, true}); }
+BitGrid Close(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {true, false}); }
 
 }  // namespace facet::voxel

@@ -150,5 +150,32 @@ TEST(FilterStage, ChainsTheFiltersAndReportsEachStep) {
   EXPECT_EQ(RunFilterStage(unorganized).status, FilterStatus::kNotOrganized);
 }
 
+// The fused stage (one range image, points moved once) against the four filters run one after
+// the other on the cloud, on a noisy wall with a step, spikes and low-amplitude pixels.
+TEST(FilterStage, FusedEqualsTheFiltersOneAfterTheOther) {
+  PointCloud c = Wall(0.8, 0.01, 4);
+  std::mt19937_64 rng(9);
+  std::uniform_int_distribution<std::size_t> pixel(0, c.size() - 1);
+  for (std::uint32_t v = 0; v < 30; ++v)
+    for (std::uint32_t u = 25; u < 40; ++u) c.points[c.Index(u, v)] *= 1.5f;  // a step to 1.2 m
+  for (int k = 0; k < 40; ++k) c.points[pixel(rng)] *= 0.6f;                 // spikes
+  for (int k = 0; k < 40; ++k) c.intensity[pixel(rng)] = 10.0f;              // weak returns
+  FilterStageConfig config;
+  config.range_gate = true;
+  config.range_gate_config.max_range_m = 1.1;
+  PointCloud fused = c, chained = c;
+  const FilterStageResult r = RunFilterStage(fused, config);
+  std::size_t removed = GateRange(chained, config.range_gate_config).removed;
+  removed += FilterAmplitude(chained, config.amplitude_config).removed;
+  removed += RemoveDepthEdges(chained, config.depth_edge_config).removed;
+  removed += FilterMedian(chained, config.median_config).removed;
+  EXPECT_EQ(r.input_valid - r.output_valid, removed);
+  EXPECT_GT(removed, 100u);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    ASSERT_EQ(fused.IsValid(i), chained.IsValid(i)) << i;
+    if (fused.IsValid(i)) EXPECT_LT((fused.points[i] - chained.points[i]).norm(), 1e-6f) << i;
+  }
+}
+
 }  // namespace
 }  // namespace facet::filter

@@ -4,8 +4,10 @@
 /// the only state kept between frames; Maps() turns it into the canopy products.
 ///
 /// Register: the pose of each frame comes from outside (the simulator's poses.txt or an
-/// odometry); the stage transforms the close-range points into the robot's level frame (x along
-/// the camera's heading, z up, origin at the camera) for the obstacle decision.
+/// odometry), or from the registration module's ICP (frame to frame, chained: the given pose
+/// anchors the first frame only); the stage transforms the close-range points into the robot's
+/// level frame (x along the camera's heading, z up, origin at the camera) for the obstacle
+/// decision.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "facet/core/point_cloud.hpp"
 #include "facet/core/pose.hpp"
 #include "facet/filter/filter_stage.hpp"
+#include "facet/registration/icp.hpp"
 #include "facet/sensor/tof.hpp"
 #include "facet/voxel/columns.hpp"
 #include "facet/voxel/morphology.hpp"
@@ -23,6 +26,18 @@ namespace facet::field {
 
 /// The obstacle branch's filter defaults (see FieldPipelineConfig::obstacle_filter).
 filter::FilterStageConfig ObstacleFilterDefaults();
+
+/// Where the register stage gets each frame's pose.
+enum class PoseSource : std::uint8_t {
+  kGiven,  ///< the pose passed with the frame (simulator, external odometry)
+  kIcp,    ///< frame-to-frame ICP of the filtered frames, chained from the first given pose
+};
+const char* ToString(PoseSource source);
+
+/// The ICP defaults of the field stage: point to plane on 2 cm voxels of the filtered frames
+/// (a 204×204 frame keeps ~10 k points), correspondences within 0.3 m (a frame is ~10 cm of
+/// travel from the last).
+registration::IcpConfig FieldIcpDefaults();
 
 struct FieldPipelineConfig {
   sensor::TofDecodeConfig decode;
@@ -39,6 +54,9 @@ struct FieldPipelineConfig {
   bool open = false;                       ///< morphological opening before it (removes specks)
   voxel::KernelConfig kernel;              ///< of the opening and closing
   voxel::ColumnMapConfig columns;
+  PoseSource poses = PoseSource::kGiven;
+  /// kIcp: a pair that does not converge is bridged by the last motion (as `facet odometry`).
+  registration::IcpConfig icp = FieldIcpDefaults();
 };
 void Validate(const FieldPipelineConfig& config);
 
@@ -58,6 +76,9 @@ struct FrameReport {
   filter::FilterStageResult filter;
   voxel::InsertResult insert;
   StageTimes times;
+  Pose3 T_world_sensor;  ///< the pose the frame was mapped with (given, or ICP's)
+  /// kIcp from the second frame on: the pair's status (a pair that did not converge is bridged).
+  std::optional<registration::IcpStatus> icp;
 };
 
 /// The robot's level frame at a camera pose: origin at the camera, x = the camera's optical axis
@@ -95,10 +116,18 @@ class FieldPipeline {
   FieldMaps Maps() const;
 
  private:
+  Pose3 RegisterIcp(const PointCloud& frame, const Pose3& given, FrameReport& report);
+
   FieldPipelineConfig config_;
   voxel::VoxelGrid grid_;
-  CameraIntrinsics rays_camera_;             // the camera of rays_ (ProcessRaw)
-  std::vector<Eigen::Vector3f> rays_;        // its unit pixel rays, computed on its first frame
+  CameraIntrinsics rays_camera_;       // the camera of rays_ (ProcessRaw)
+  std::vector<Eigen::Vector3f> rays_;  // its unit pixel rays, computed on its first frame
+  struct Odometry {                    // PoseSource::kIcp, once anchored
+    PointCloud previous;               // the last registered filtered frame
+    Pose3 T_world_previous;
+    Pose3 motion;                      // T_previous_current of the last pair
+  };
+  std::optional<Odometry> odometry_;
 };
 
 }  // namespace facet::field

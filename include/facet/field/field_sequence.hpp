@@ -25,6 +25,19 @@ struct FieldSequenceResult {
   std::size_t unsafe_straight = 0;          ///< straight with a solid obstacle in the rectangle (when truth)
   std::optional<voxel::ColumnMaps> truth_maps;
   std::optional<HeightComparison> heights;
+  /// PoseSource::kIcp: the mapped poses against the given ones (the simulator's truth), over the
+  /// frames where both are usable, and the pairs ICP did not converge on (bridged).
+  std::size_t icp_pairs = 0, icp_bridged = 0;
+  double pose_rmse_m = 0, pose_max_m = 0;
+};
+
+/// One frame of a sequence: a decoded organized ToF frame, or four phase images that the
+/// pipeline decodes (then `cloud` is the simulator's frame, read for its ground truth only, or
+/// empty).
+struct FieldFrame {
+  PointCloud cloud;
+  std::optional<sensor::TofPhaseImages> raw;
+  CameraIntrinsics camera;  ///< of `raw`
 };
 
 /// Streams the frames `frame(0)` … `frame(poses.size() − 1)` (decoded organized ToF frames, one
@@ -33,10 +46,15 @@ struct FieldSequenceResult {
 FieldSequenceResult RunFieldSequence(const std::function<PointCloud(std::size_t)>& frame,
                                      const std::vector<Pose3>& poses, const FieldPipelineConfig& config,
                                      const std::function<void(std::size_t, std::size_t)>& progress = {});
+/// The same over frames that may be raw phase images (FieldPipeline::ProcessRaw).
+FieldSequenceResult RunFieldFrames(const std::function<FieldFrame(std::size_t)>& frame,
+                                   const std::vector<Pose3>& poses, const FieldPipelineConfig& config,
+                                   const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// {"frames","canopy_volume_m3","decisions":{left,right,straight,stop},"time_ms_per_frame",
 ///  "stage_ms_per_frame","maps_ms","voxel_m","voxels","morphology_skipped"} plus, with truth,
-/// "canopy_volume_truth_m3","decision_accuracy","unsafe_straight","height_error_voxels".
+/// "canopy_volume_truth_m3","decision_accuracy","unsafe_straight","height_error_voxels"; "poses"
+/// names the pose source, and with ICP "icp":{pairs,bridged} and "pose_error_m":{rmse,max}.
 nlohmann::json FieldSequenceJson(const FieldSequenceResult& result, const FieldPipelineConfig& config);
 
 }  // namespace facet::field
