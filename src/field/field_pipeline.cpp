@@ -128,10 +128,14 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   FrameReport report;
   auto t = Clock::now();
   // Both branches filter the frame's range image (computed once): the obstacle branch its own copy.
-  const std::vector<float> range = filter::RangeImage(frame);
-  std::vector<float> near = range, map = range;
-  const filter::FilterStageResult near_result = filter::FilterRangeImage(frame, near, config_.obstacle_filter);
-  report.filter = filter::FilterRangeImage(frame, map, config_.filter);
+  // The images are members: their memory is reused from frame to frame.
+  std::vector<float>&range = range_, &near = near_, &map = map_;
+  filter::RangeImage(frame, range);
+  near = range;
+  map = range;
+  const filter::FilterStageResult near_result =
+      filter::FilterRangeImage(frame, near, config_.obstacle_filter, scratch_);
+  report.filter = filter::FilterRangeImage(frame, map, config_.filter, scratch_);
   if (report.filter.input_valid == 0) return Stop(FrameStatus::kEmptyFrame, report);
   // The obstacle branch's points at their filtered ranges, then the map branch moves the frame.
   std::vector<Eigen::Vector3f> near_points;

@@ -43,12 +43,17 @@ void Validate(const RangeGateConfig& c) {
                 c.max_range_m, "> min_range_m");
 }
 
-std::vector<float> RangeImage(const PointCloud& cloud) {
-  std::vector<float> r(cloud.size());
+void RangeImage(const PointCloud& cloud, std::vector<float>& out) {
+  out.resize(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
-    r[i] = p.allFinite() ? p.norm() : kInvalidRange;
+    out[i] = p.allFinite() ? p.norm() : kInvalidRange;
   }
+}
+
+std::vector<float> RangeImage(const PointCloud& cloud) {
+  std::vector<float> r;
+  RangeImage(cloud, r);
   return r;
 }
 

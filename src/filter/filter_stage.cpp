@@ -23,6 +23,12 @@ void Validate(const FilterStageConfig& c) {
 
 FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& range,
                                    const FilterStageConfig& config) {
+  std::vector<float> scratch;
+  return FilterRangeImage(cloud, range, config, scratch);
+}
+
+FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& range,
+                                   const FilterStageConfig& config, std::vector<float>& out) {
   Validate(config);
   FilterStageResult r;
   r.input_valid = CountFinite(range);
@@ -47,7 +53,6 @@ FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& 
   if ((config.depth_edges || config.median) && !cloud.organized()) {
     skip(FilterStatus::kNotOrganized);
   } else {
-    std::vector<float> out;
     if (config.depth_edges) {
       note(DepthEdgesOfRanges(range, cloud.width, cloud.height, config.depth_edge_config, out),
            r.removed_depth_edges);

@@ -36,6 +36,18 @@ float MedianBySorting(float* p, std::size_t n) {
   return p[n / 2];
 }
 
+// A window filter on a cloud: `core(range, out)` on its range image, then the points moved to `out`.
+template <typename Core>
+FilterResult WindowFilter(PointCloud& cloud, const Core& core) {
+  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
+  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
+  const std::vector<float> range = RangeImage(cloud);
+  std::vector<float> out;
+  const FilterResult result = core(range, out);
+  MoveToRanges(cloud, range, out);
+  return result;
+}
+
 }  // namespace
 
 void Validate(const MedianFilterConfig& c) {
@@ -135,24 +147,16 @@ FilterResult DepthEdgesOfRanges(const std::vector<float>& range, std::uint32_t w
 
 FilterResult FilterMedian(PointCloud& cloud, const MedianFilterConfig& config) {
   Validate(config);
-  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
-  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
-  const std::vector<float> range = RangeImage(cloud);
-  std::vector<float> out;
-  const FilterResult result = MedianOfRanges(range, cloud.width, cloud.height, config, out);
-  MoveToRanges(cloud, range, out);
-  return result;
+  return WindowFilter(cloud, [&](const std::vector<float>& range, std::vector<float>& out) {
+    return MedianOfRanges(range, cloud.width, cloud.height, config, out);
+  });
 }
 
 FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config) {
   Validate(config);
-  if (cloud.empty()) return {FilterStatus::kEmpty, 0, 0};
-  if (!cloud.organized()) return {FilterStatus::kNotOrganized, 0, 0};
-  const std::vector<float> range = RangeImage(cloud);
-  std::vector<float> out;
-  const FilterResult result = DepthEdgesOfRanges(range, cloud.width, cloud.height, config, out);
-  MoveToRanges(cloud, range, out);
-  return result;
+  return WindowFilter(cloud, [&](const std::vector<float>& range, std::vector<float>& out) {
+    return DepthEdgesOfRanges(range, cloud.width, cloud.height, config, out);
+  });
 }
 
 }  // namespace facet::filter

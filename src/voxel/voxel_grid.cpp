@@ -61,7 +61,7 @@ Eigen::Vector3d VoxelGrid::Center(const VoxelKey& k) const {
   return (Eigen::Vector3d(k.x, k.y, k.z) + Eigen::Vector3d::Constant(0.5)) * config_.voxel_size_m;
 }
 
-bool VoxelGrid::Add(const Eigen::Vector3d& p, InsertResult& r) {
+bool VoxelGrid::Add(const Eigen::Vector3d& p, InsertResult& r, LastVoxel& last) {
   if (!p.allFinite()) return true;
   const Eigen::Vector3d f = (p / config_.voxel_size_m).array().floor();
   if ((f.array().abs() >= static_cast<double>(kBias)).any()) {
@@ -70,17 +70,23 @@ bool VoxelGrid::Add(const Eigen::Vector3d& p, InsertResult& r) {
   }
   const std::uint64_t key = Pack(static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
                                  static_cast<std::int64_t>(f.z()));
+  if (last.count != nullptr && last.key == key) {
+    ++*last.count;
+    ++r.inserted;
+    return true;
+  }
   auto it = counts_.find(key);
   if (it == counts_.end()) {
     if (counts_.size() >= config_.max_voxels) {
       r.status = InsertStatus::kFull;
       return false;
     }
-    counts_.emplace(key, 1u);
+    it = counts_.emplace(key, 1u).first;
     ++r.new_voxels;
   } else {
     ++it->second;
   }
+  last = {key, &it->second};
   ++r.inserted;
   return true;
 }
@@ -92,8 +98,9 @@ InsertResult VoxelGrid::Insert(const PointCloud& cloud, const Pose3& T_world_sen
     return r;
   }
   const Eigen::Matrix3d R = T_world_sensor.rotation.toRotationMatrix();
+  LastVoxel last;
   for (const Eigen::Vector3f& p : cloud.points)
-    if (p.allFinite() && !Add(R * p.cast<double>() + T_world_sensor.translation, r)) break;
+    if (p.allFinite() && !Add(R * p.cast<double>() + T_world_sensor.translation, r, last)) break;
   if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0)
     r.status = InsertStatus::kEmpty;
   return r;
@@ -101,8 +108,9 @@ InsertResult VoxelGrid::Insert(const PointCloud& cloud, const Pose3& T_world_sen
 
 InsertResult VoxelGrid::InsertWorld(const std::vector<Eigen::Vector3f>& points) {
   InsertResult r;
+  LastVoxel last;
   for (const Eigen::Vector3f& p : points)
-    if (!Add(p.cast<double>(), r)) break;
+    if (!Add(p.cast<double>(), r, last)) break;
   if (r.status == InsertStatus::kOk && r.inserted == 0 && r.out_of_range == 0)
     r.status = InsertStatus::kEmpty;
   return r;

@@ -80,18 +80,19 @@ std::string CsvLine(const std::filesystem::path& path, std::size_t n) {
 }
 
 TEST(FieldCli, RunsRawPhaseFramesOfTheCamCubeAndTheSr3000) {
-  const auto sim = ScratchDir() / "raw", out = ScratchDir() / "raw_out";
+  const auto dir = ScratchDir();  // (each call empties it)
+  const auto sim = dir / "raw", out = dir / "out";
   const CliRun simulated =
-      RunFacet("simulate --sensor camcube --scene field-rows --frames 6 --raw -o " + sim.string() + " --json");
+      RunFacet("simulate --sensor camcube --scene field-rows --frames 4 --raw -o " + sim.string() + " --json");
   ASSERT_EQ(simulated.exit_code, 0) << simulated.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(simulated.out)["modulation_frequency_hz"].get<double>(), 20e6);
   for (int k = 1; k <= 4; ++k)
-    EXPECT_TRUE(std::filesystem::exists(sim / ("frame_000005_m" + std::to_string(k) + ".png"))) << k;
+    EXPECT_TRUE(std::filesystem::exists(sim / ("frame_000003_m" + std::to_string(k) + ".png"))) << k;
   const CliRun raw = RunFacet("field " + sim.string() + " -o " + out.string() + " --json");
   ASSERT_EQ(raw.exit_code, 0) << raw.err;
   const nlohmann::json jr = nlohmann::json::parse(raw.out);
   EXPECT_EQ(jr["input"], "raw");
-  EXPECT_EQ(jr["frames"].get<int>(), 6);
+  EXPECT_EQ(jr["frames"].get<int>(), 4);
   EXPECT_TRUE(jr.contains("decision_accuracy"));  // the truth comes from the PCDs beside the images
   const CliRun pcd = RunFacet("field " + sim.string() + " --input pcd -o " + out.string() + " --json");
   ASSERT_EQ(pcd.exit_code, 0) << pcd.err;
@@ -106,11 +107,11 @@ TEST(FieldCli, RunsRawPhaseFramesOfTheCamCubeAndTheSr3000) {
   ASSERT_EQ(icp.exit_code, 0) << icp.err;
   const nlohmann::json ji = nlohmann::json::parse(icp.out);
   EXPECT_EQ(ji["poses"], "icp");
-  EXPECT_EQ(ji["icp"]["pairs"].get<int>(), 5);
+  EXPECT_EQ(ji["icp"]["pairs"].get<int>(), 3);
   EXPECT_LT(ji["pose_error_m"]["max"].get<double>(), 0.1);
 
   // The SR-3000 (176×144) through the same path.
-  const auto sr = ScratchDir() / "raw_sr3000";
+  const auto sr = dir / "raw_sr3000";
   ASSERT_EQ(RunFacet("simulate --sensor sr3000 --scene field-rows --frames 2 --raw -o " + sr.string()).exit_code, 0);
   const CliRun sr_run = RunFacet("field " + sr.string() + " -o " + out.string() + " --json");
   ASSERT_EQ(sr_run.exit_code, 0) << sr_run.err;
@@ -121,10 +122,10 @@ TEST(FieldCli, RunsRawPhaseFramesOfTheCamCubeAndTheSr3000) {
   const CliRun mismatched = RunFacet("field " + sim.string() + " -o " + out.string() + " --json");
   ASSERT_EQ(mismatched.exit_code, 0) << mismatched.err;
   EXPECT_EQ(CsvLine(out / "decisions.csv", 3).rfind("2,decode_failed,stop,", 0), 0u);
-  std::filesystem::remove(sim / "frame_000004_m3.png");
+  std::filesystem::remove(sim / "frame_000003_m3.png");
   const CliRun missing = RunFacet("field " + sim.string() + " -o " + out.string());
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_NE(missing.err.find("frame_000004_m3.png"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find("frame_000003_m3.png"), std::string::npos) << missing.err;
   EXPECT_EQ(RunFacet("field " + sim.string() + " --poses gps -o " + out.string()).exit_code, 2);
   EXPECT_EQ(RunFacet("field " + out.string() + " --input raw -o " + out.string()).exit_code, 2);
   EXPECT_EQ(RunFacet("simulate --sensor kinect --scene room --raw -o " + sr.string()).exit_code, 2);

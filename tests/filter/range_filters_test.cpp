@@ -173,7 +173,9 @@ TEST(FilterStage, FusedEqualsTheFiltersOneAfterTheOther) {
   EXPECT_GT(removed, 100u);
   for (std::size_t i = 0; i < c.size(); ++i) {
     ASSERT_EQ(fused.IsValid(i), chained.IsValid(i)) << i;
-    if (fused.IsValid(i)) EXPECT_LT((fused.points[i] - chained.points[i]).norm(), 1e-6f) << i;
+    if (fused.IsValid(i)) {
+      EXPECT_LT((fused.points[i] - chained.points[i]).norm(), 1e-6f) << i;
+    }
   }
 }
 

@@ -122,6 +122,7 @@ class FieldPipeline {
   voxel::VoxelGrid grid_;
   CameraIntrinsics rays_camera_;       // the camera of rays_ (ProcessRaw)
   std::vector<Eigen::Vector3f> rays_;  // its unit pixel rays, computed on its first frame
+  std::vector<float> range_, near_, map_, scratch_;  // Process's range images (memory reused)
   struct Odometry {                    // PoseSource::kIcp, once anchored
     PointCloud previous;               // the last registered filtered frame
     Pose3 T_world_previous;

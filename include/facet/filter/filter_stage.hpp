@@ -35,5 +35,8 @@ FilterStageResult RunFilterStage(PointCloud& cloud, const FilterStageConfig& con
 /// MoveToRanges applies a branch's result. `cloud` gives the size and the amplitudes.
 FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& range,
                                    const FilterStageConfig& config = {});
+/// The same with the window filters' working image in `scratch` (reused across frames).
+FilterStageResult FilterRangeImage(const PointCloud& cloud, std::vector<float>& range,
+                                   const FilterStageConfig& config, std::vector<float>& scratch);
 
 }  // namespace facet::filter

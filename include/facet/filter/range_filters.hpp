@@ -72,6 +72,8 @@ FilterResult RemoveDepthEdges(PointCloud& cloud, const DepthEdgeConfig& config =
 /// per-pixel filters work in place; the window filters read `range` and write `out` (resized).
 /// No validation and no status here: the cloud-level functions above check both.
 std::vector<float> RangeImage(const PointCloud& cloud);
+/// The same into `out` (its memory reused: a stream of frames allocates once).
+void RangeImage(const PointCloud& cloud, std::vector<float>& out);
 /// Moves every valid point of `cloud` along its ray from range `before` to `after`, and makes it
 /// invalid where `after` is NaN (both images of the cloud's size).
 void MoveToRanges(PointCloud& cloud, const std::vector<float>& before, const std::vector<float>& after);

@@ -59,7 +59,13 @@ class VoxelGrid {
   std::vector<VoxelKey> Occupied(std::uint32_t min_points = 1) const;
 
  private:
-  bool Add(const Eigen::Vector3d& p_world, InsertResult& result);
+  // The voxel of the previous point of a stream (neighbouring pixels mostly share one): its
+  // count is bumped without a hash lookup. Node-based map: the pointer survives rehashing.
+  struct LastVoxel {
+    std::uint64_t key = 0;
+    std::uint32_t* count = nullptr;
+  };
+  bool Add(const Eigen::Vector3d& p_world, InsertResult& result, LastVoxel& last);
 
   VoxelGridConfig config_;
   std::unordered_map<std::uint64_t, std::uint32_t> counts_;
