@@ -99,6 +99,33 @@ TEST(FieldPipeline, BadPosesEmptyFramesAndBadRawFramesStopTheRobot) {
   EXPECT_TRUE(skipped);
 }
 
+// Poses from ICP: the first usable given pose anchors the chain (a NaN one before it is a bad
+// pose), later given poses are not read (NaN there changes nothing), and the chained poses stay
+// within a few centimetres of the truth over a short drive.
+TEST(FieldPipeline, IcpPosesAreAnchoredByTheFirstUsablePoseAndFollowTheDrive) {
+  const Drive drive = SimulatedDrive(5);
+  FieldPipelineConfig config;
+  config.poses = PoseSource::kIcp;
+  FieldPipeline pipeline(config);
+  Pose3 nan_pose = drive.poses[0];
+  nan_pose.translation.x() = NAN;
+  PointCloud first = drive.frames[0];
+  const FrameReport unanchored = pipeline.Process(first, nan_pose);
+  EXPECT_EQ(unanchored.status, FrameStatus::kBadPose);
+  EXPECT_EQ(unanchored.decision.steering, voxel::Steering::kStop);
+  EXPECT_FALSE(unanchored.icp.has_value());
+  for (std::size_t i = 1; i < drive.frames.size(); ++i) {
+    PointCloud frame = drive.frames[i];
+    const FrameReport r = pipeline.Process(frame, i <= 1 ? drive.poses[i] : nan_pose);
+    ASSERT_EQ(r.status, FrameStatus::kOk) << i;
+    EXPECT_EQ(r.icp.has_value(), i > 1) << i;
+    if (r.icp) {
+      EXPECT_EQ(*r.icp, registration::IcpStatus::kConverged) << i;
+    }
+    EXPECT_LT((r.T_world_sensor.translation - drive.poses[i].translation).norm(), 0.03) << i;
+  }
+}
+
 TEST(FieldPipeline, LevelFrameLooksAlongTheHeadingWithZUp) {
   const Pose3 camera = sensor::CameraPose(sensor::FieldRowsPath(sensor::FieldRowsConfig{}, 1)[0]);
   const Pose3 level = LevelFrame(camera);
