@@ -129,7 +129,9 @@ FrameReport FieldPipeline::Process(PointCloud& frame, const Pose3& T_world_senso
   auto t = Clock::now();
   // Both branches filter the frame's range image (computed once): the obstacle branch its own copy.
   // The images are members: their memory is reused from frame to frame.
-  std::vector<float>&range = range_, &near = near_, &map = map_;
+  std::vector<float>& range = range_;
+  std::vector<float>& near = near_;
+  std::vector<float>& map = map_;
   filter::RangeImage(frame, range);
   near = range;
   map = range;
