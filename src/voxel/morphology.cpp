@@ -1,92 +1,162 @@
-// 3D binary morphology on bit-packed rows: a kernel offset (dx, dy, dz) is a shift of row
-// (y − dy, z − dz) by dx bits; dilation ORs the shifted rows, erosion ANDs them.
+// 3D binary morphology on bit-packed rows. A structuring element is a set of runs along x, one
+// per (dy, dz): offsets dx in [lo, hi]. Each distinct run is applied once per source row (an x
+// pass of word shifts), then every output row combines the x-passed rows (y − dy, z − dz) of its
+// runs with word-wide OR (dilation) or AND (erosion). The x-passed planes live in a ring of
+// 2r + 1 planes per run, so the extra memory is a few planes, and the passes run in place.
 #include "facet/voxel/morphology.hpp"
 
 #include <algorithm>
-#include <map>
+#include <array>
+#include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
-#include <utility>
+#include <tuple>
+#include <vector>
 
 namespace facet::voxel {
 namespace {
 
-// out[x] = in[x − s] for every bit x of the row (s < 0 shifts towards lower x); zeros enter.
-void ShiftRow(const std::uint64_t* in, std::uint32_t words, int s, std::uint64_t* out) {
-  const auto n = static_cast<int>(words);
-  const int t = s >= 0 ? s : -s, q = t / 64, r = t % 64;
-  for (int w = 0; w < n; ++w) {
-    std::uint64_t v = 0;
-    if (s >= 0) {
-      const int src = w - q;
-      if (src >= 0) v = in[src] << r;
-      if (r != 0 && src - 1 >= 0) v |= in[src - 1] >> (64 - r);
-    } else {
-      const int src = w + q;
-      if (src < n) v = in[src] >> r;
-      if (r != 0 && src + 1 < n) v |= in[src + 1] << (64 - r);
-    }
-    out[w] = v;
+// out[x] op= in[x − s] for every bit x of the row, |s| < 64 (kernel radii are at most 8); zeros
+// enter at the row's ends.
+template <bool kOr>
+void CombineShifted(const std::uint64_t* in, std::uint32_t words, int s, std::uint64_t* out) {
+  auto combine = [out](std::uint32_t w, std::uint64_t v) { out[w] = kOr ? out[w] | v : out[w] & v; };
+  if (s == 0) {
+    for (std::uint32_t w = 0; w < words; ++w) combine(w, in[w]);
+  } else if (s > 0) {
+    const int back = 64 - s;
+    combine(0, in[0] << s);
+    for (std::uint32_t w = 1; w < words; ++w) combine(w, (in[w] << s) | (in[w - 1] >> back));
+  } else {
+    const int t = -s, back = 64 + s;
+    for (std::uint32_t w = 0; w + 1 < words; ++w) combine(w, (in[w] >> t) | (in[w + 1] << back));
+    combine(words - 1, in[words - 1] >> t);
   }
 }
 
-// Offsets grouped by (dy, dz), each with its list of dx.
-using Groups = std::map<std::pair<int, int>, std::vector<int>>;
-Groups GroupOffsets(const KernelConfig& kernel) {
-  Groups groups;
-  for (const auto& o : KernelOffsets(kernel)) groups[{o[1], o[2]}].push_back(o[0]);
-  return groups;
+struct XRun {
+  int lo = 0, hi = 0;
+  bool operator==(const XRun&) const = default;
+};
+struct RowRun {
+  int dy = 0, dz = 0;
+  std::size_t run = 0;  // index into the distinct x runs
+};
+struct RunKernel {
+  std::vector<XRun> runs;  // distinct, the identity run (0, 0) first when present
+  std::vector<RowRun> rows;
+  int reach_z = 0;  // max |dz|
+};
+
+// Offsets (dx, dy, dz) → runs of consecutive dx per (dy, dz).
+RunKernel ToRuns(std::vector<std::array<int, 3>> offsets) {
+  std::sort(offsets.begin(), offsets.end(), [](const auto& a, const auto& b) {
+    return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+  });
+  RunKernel k;
+  k.runs.push_back({0, 0});
+  auto add = [&k](int dy, int dz, XRun run) {
+    const auto it = std::find(k.runs.begin(), k.runs.end(), run);
+    const auto index = static_cast<std::size_t>(it - k.runs.begin());
+    if (it == k.runs.end()) k.runs.push_back(run);
+    k.rows.push_back({dy, dz, index});
+    k.reach_z = std::max(k.reach_z, std::abs(dz));
+  };
+  for (std::size_t i = 0; i < offsets.size();) {
+    std::size_t j = i + 1;
+    while (j < offsets.size() && offsets[j][1] == offsets[i][1] && offsets[j][2] == offsets[i][2] &&
+           offsets[j][0] == offsets[j - 1][0] + 1)
+      ++j;
+    add(offsets[i][1], offsets[i][2], {offsets[i][0], offsets[j - 1][0]});
+    i = j;
+  }
+  return k;
 }
 
-BitGrid ApplyGroups(const BitGrid& in, const Groups& groups, bool dilate) {
-  BitGrid out(in.origin(), in.nx(), in.ny(), in.nz());
-  const std::uint32_t words = in.words_per_row();
-  const std::uint64_t last = in.LastWordMask();
-  std::vector<std::uint64_t> acc(words), shifted(words);
-  const auto ny = static_cast<int>(in.ny()), nz = static_cast<int>(in.nz());
+// Row `src` combined over the shifts of `run` (dilation reads in(x − dx), erosion in(x + dx)).
+void PassX(const std::uint64_t* src, std::uint32_t words, const XRun& run, bool dilate, std::uint64_t* out) {
+  if (run.lo == 0 && run.hi == 0) {
+    std::copy(src, src + words, out);
+    return;
+  }
+  std::fill(out, out + words, dilate ? 0 : ~std::uint64_t{0});
+  for (int dx = run.lo; dx <= run.hi; ++dx) {
+    if (dilate)
+      CombineShifted<true>(src, words, dx, out);
+    else
+      CombineShifted<false>(src, words, -dx, out);
+  }
+}
+
+// In place: every read goes through the ring, which holds the x-passed source planes
+// z − reach .. z + reach when output plane z is written, and plane z + reach + 1 is read only
+// after it. Writing in place spares a fresh grid per pass: on the VM the benchmarks run on, first
+// touching a new 2 MiB grid costs as much as the pass itself (page faults).
+void ApplyRuns(BitGrid& grid, const RunKernel& kernel, bool dilate) {
+  const std::uint32_t words = grid.words_per_row();
+  const std::uint64_t last = grid.LastWordMask();
+  const auto ny = static_cast<int>(grid.ny()), nz = static_cast<int>(grid.nz());
+  const std::size_t plane = static_cast<std::size_t>(words) * grid.ny();
+  const auto slots = static_cast<std::size_t>(2 * kernel.reach_z + 1);
+  // ring[run]: slot (sz mod slots) holds plane sz after the x pass of that run.
+  std::vector<std::vector<std::uint64_t>> ring(kernel.runs.size(), std::vector<std::uint64_t>(slots * plane));
+  std::vector<std::uint64_t> acc(words);
+  auto fill_plane = [&](int sz) {
+    if (sz < 0 || sz >= nz) return;
+    const std::size_t slot = static_cast<std::size_t>(sz) % slots;
+    for (std::size_t k = 0; k < ring.size(); ++k)
+      for (int y = 0; y < ny; ++y)
+        PassX(grid.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(sz)), words, kernel.runs[k],
+              dilate, ring[k].data() + slot * plane + static_cast<std::size_t>(y) * words);
+  };
+  for (int sz = 0; sz < kernel.reach_z && sz < nz; ++sz) fill_plane(sz);
   for (int z = 0; z < nz; ++z) {
+    fill_plane(z + kernel.reach_z);  // the planes z − reach .. z + reach are now in the ring
     for (int y = 0; y < ny; ++y) {
       std::fill(acc.begin(), acc.end(), dilate ? 0 : ~std::uint64_t{0});
-      bool empty = false;
-      for (const auto& [dydz, dxs] : groups) {
-        // Dilation reads in(p − o), erosion in(p + o).
-        const int sy = dilate ? y - dydz.first : y + dydz.first;
-        const int sz = dilate ? z - dydz.second : z + dydz.second;
+      for (const RowRun& r : kernel.rows) {
+        const int sy = dilate ? y - r.dy : y + r.dy, sz = dilate ? z - r.dz : z + r.dz;
         if (sy < 0 || sz < 0 || sy >= ny || sz >= nz) {
           if (dilate) continue;
-          empty = true;  // erosion: a neighbour outside the box is empty
+          std::fill(acc.begin(), acc.end(), 0);  // erosion: a neighbour outside the box is empty
           break;
         }
-        const std::uint64_t* src = in.Row(static_cast<std::uint32_t>(sy), static_cast<std::uint32_t>(sz));
-        for (int dx : dxs) {
-          ShiftRow(src, words, dilate ? dx : -dx, shifted.data());
-          for (std::uint32_t w = 0; w < words; ++w)
-            acc[w] = dilate ? acc[w] | shifted[w] : acc[w] & shifted[w];
-        }
+        const std::uint64_t* src = ring[r.run].data() + (static_cast<std::size_t>(sz) % slots) * plane +
+                                   static_cast<std::size_t>(sy) * words;
+        if (dilate)
+          for (std::uint32_t w = 0; w < words; ++w) acc[w] |= src[w];
+        else
+          for (std::uint32_t w = 0; w < words; ++w) acc[w] &= src[w];
       }
-      if (empty) continue;  // the row stays empty
-      std::uint64_t* dst = out.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z));
+      std::uint64_t* dst = grid.Row(static_cast<std::uint32_t>(y), static_cast<std::uint32_t>(z));
       std::copy(acc.begin(), acc.end(), dst);
       dst[words - 1] &= last;
     }
   }
-  return out;
 }
 
-// Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each (9r ops per
-// voxel instead of (2r + 1)³); exact because no pass moves voxels along another pass's axis.
-BitGrid Apply(const BitGrid& in, const KernelConfig& kernel, bool dilate) {
+// Cubes are separable: three passes along x, y and z with a segment of 2r + 1 each; exact
+// because no pass moves voxels along another pass's axis.
+void Apply(BitGrid& grid, const KernelConfig& kernel, bool dilate) {
   Validate(kernel);
-  if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26)
-    return ApplyGroups(in, GroupOffsets(kernel), dilate);
-  const int r = static_cast<int>(kernel.radius);
-  Groups along_x, along_y, along_z;
-  for (int d = -r; d <= r; ++d) {
-    along_x[{0, 0}].push_back(d);
-    along_y[{d, 0}].push_back(0);
-    along_z[{0, d}].push_back(0);
+  if (kernel.shape != KernelShape::kCube && kernel.shape != KernelShape::kNeighbourhood26) {
+    ApplyRuns(grid, ToRuns(KernelOffsets(kernel)), dilate);
+    return;
   }
-  return ApplyGroups(ApplyGroups(ApplyGroups(in, along_x, dilate), along_y, dilate), along_z, dilate);
+  const int r = static_cast<int>(kernel.radius);
+  std::vector<std::array<int, 3>> along_x, along_y, along_z;
+  for (int d = -r; d <= r; ++d) {
+    along_x.push_back({d, 0, 0});
+    along_y.push_back({0, d, 0});
+    along_z.push_back({0, 0, d});
+  }
+  for (const auto& along : {along_x, along_y, along_z}) ApplyRuns(grid, ToRuns(along), dilate);
+}
+
+BitGrid Applied(BitGrid grid, const KernelConfig& kernel, std::initializer_list<bool> dilate_steps) {
+  for (bool dilate : dilate_steps) Apply(grid, kernel, dilate);
+  return grid;
 }
 
 }  // namespace
@@ -134,9 +204,9 @@ std::vector<std::array<int, 3>> KernelOffsets(const KernelConfig& c) {
   return offsets;
 }
 
-BitGrid Dilate(const BitGrid& grid, const KernelConfig& kernel) { return Apply(grid, kernel, true); }
-BitGrid Erode(const BitGrid& grid, const KernelConfig& kernel) { return Apply(grid, kernel, false); }
-BitGrid Open(const BitGrid& grid, const KernelConfig& kernel) { return Dilate(Erode(grid, kernel), kernel); }
-BitGrid Close(const BitGrid& grid, const KernelConfig& kernel) { return Erode(Dilate(grid, kernel), kernel); }
+BitGrid Dilate(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {true}); }
+BitGrid Erode(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {false}); }
+BitGrid Open(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {false, true}); }
+BitGrid Close(const BitGrid& grid, const KernelConfig& kernel) { return Applied(grid, kernel, {true, false}); }
 
 }  // namespace facet::voxel
