@@ -120,3 +120,10 @@ if(octomap_FOUND)
   target_link_libraries(facet_bench_field PRIVATE ${OCTOMAP_LIBRARIES})
   target_compile_definitions(facet_bench_field PRIVATE FACET_BENCH_WITH_OCTOMAP=1)
 endif()
+
+# 2D scan matching (issue 4): likelihood-field matching against plain point-to-point ICP, and the Intel log.
+add_executable(facet_bench_scanmatch scanmatch/scanmatch_bench.cpp)
+target_link_libraries(facet_bench_scanmatch PRIVATE facet::scanmatch facet::registration facet::sensor facet::io
+                                                    facet_bench_report)
+target_compile_definitions(facet_bench_scanmatch PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_scanmatch)

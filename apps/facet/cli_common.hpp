@@ -53,6 +53,7 @@ void RegisterRegister(CLI::App& app, Action& action);
 void RegisterRun(CLI::App& app, Action& action);
 void RegisterDemo(CLI::App& app, Action& action);
 void RegisterScanmatch(CLI::App& app, Action& action);
+void RegisterMap3d(CLI::App& app, Action& action);
 void RegisterEvalTrajectory(CLI::App* eval, Action& action);  // facet eval trajectory (cmd_eval_trajectory.cpp)
 
 /// The stage table of a run, one line per stage, coloured when `colour`.

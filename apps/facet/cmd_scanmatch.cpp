@@ -7,6 +7,7 @@
 #include "facet/io/carmen.hpp"
 #include "facet/io/trajectory.hpp"
 #include "facet/scanmatch/log_scans.hpp"
+#include "facet/scanmatch/estimate.hpp"
 #include "facet/scanmatch/mapping.hpp"
 #include "facet/scanmatch/occupancy_grid.hpp"
 #include "facet/sensor/odometry.hpp"
@@ -20,6 +21,7 @@ struct ScanmatchOptions {
   std::uint64_t seed = 1;
   bool no_loop_closure = false, odometry_only = false, json = false;
   scanmatch::MappingConfig mapping;
+  scanmatch::LoopClosureConfig loops;
   scanmatch::ScanPointsConfig points;
 };
 
@@ -63,21 +65,24 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
   const std::vector<Pose2> prior = Prior(o, scans);
   const Pose2 origin = scans.robot_poses.front();
-  scanmatch::MappingResult result;
+  const bool close_loops = !o.no_loop_closure && !o.odometry_only;
+  scanmatch::EstimateResult estimate;
   if (o.odometry_only) {
-    result.poses = DeadReckoning(prior, origin, scans.scans.size());
+    estimate.poses = DeadReckoning(prior, origin, scans.scans.size());
   } else {
-    result = scanmatch::MapIncrementally(scans.scans, prior, origin, mapping);
+    estimate = scanmatch::EstimatePoses(scans.scans, prior, origin, mapping, o.loops, close_loops);
   }
+  const scanmatch::MappingResult& result = estimate.mapping;
+  const scanmatch::LoopClosureResult& loops = estimate.loops;
   const double match_ms = MillisecondsSince(start);
   std::vector<io::StampedPose> poses;
-  for (std::size_t i = 0; i < result.poses.size(); ++i)
-    poses.push_back({scans.times_s[i], Pose3::FromPose2(result.poses[i])});
+  for (std::size_t i = 0; i < estimate.poses.size(); ++i)
+    poses.push_back({scans.times_s[i], Pose3::FromPose2(estimate.poses[i])});
   io::WriteTumTrajectory(o.poses, poses);
   std::vector<std::string> files{o.poses};
   if (!o.map.empty()) {
     std::vector<scanmatch::WorldScan> world;
-    for (std::size_t i = 0; i < scans.scans.size(); ++i) world.push_back(scanmatch::ToWorld(scans.scans[i], result.poses[i]));
+    for (std::size_t i = 0; i < scans.scans.size(); ++i) world.push_back(scanmatch::ToWorld(scans.scans[i], estimate.poses[i]));
     const scanmatch::OccupancyGrid grid = scanmatch::BuildOccupancyGrid(world);
     if (grid.status != scanmatch::GridStatus::kOk) throw std::runtime_error("scanmatch: the map is empty or too large");
     scanmatch::WriteOccupancyMap(o.map, grid);
@@ -93,7 +98,16 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
               {"seed", o.seed},
               {"method", o.method},
               {"odometry_only", o.odometry_only},
-              {"loop_closure", false},
+              {"loop_closure", close_loops},
+              {"loop_closures", loops.closures.size()},
+              {"loop_attempts", loops.attempts},
+              {"loop_rejected", {{"match", loops.rejected_match},
+                                 {"score", loops.rejected_score},
+                                 {"overlap", loops.rejected_overlap},
+                                 {"unique", loops.rejected_unique},
+                                 {"correction", loops.rejected_correction}}},
+              {"pose_graph_optimizations", loops.optimizations},
+              {"pose_graph_converged", loops.converged},
               {"matched", result.matched},
               {"fallbacks", result.fallbacks},
               {"key_scans", result.key_scans},
@@ -111,7 +125,10 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   if (scans.skipped_backwards > 0) s << "\n  warning: " << scans.skipped_backwards << " scan(s) skipped: time went backwards";
   if (scans.empty_scans > 0) s << "\n  warning: " << scans.empty_scans << " scan(s) without usable readings";
   if (scans.dropped_invalid > 0) s << "\n  warning: " << scans.dropped_invalid << " NaN/non-positive reading(s) dropped";
-  if (!o.no_loop_closure) s << "\n  note: loop closure is not implemented yet; poses are incremental";
+  if (close_loops)
+    s << "\n  loop closure: " << loops.closures.size() << " of " << loops.attempts << " candidate(s) accepted, "
+      << loops.optimizations << " pose-graph optimization(s)";
+  if (!loops.converged) s << "\n  warning: the pose graph did not converge: " << loops.reason;
   out.summary = s.str();
   return out;
 }
@@ -134,7 +151,12 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
                   "finest likelihood-field cell [m] (default " + Number(d.field.resolution_m) + ")");
   sub->add_option("--levels", o->mapping.pyramid_levels, "pyramid levels (default " + Number(d.pyramid_levels) + ")");
   sub->add_flag("--odometry-only", o->odometry_only, "no matching: the prior integrated alone (a baseline)");
-  sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (loop closure is not implemented yet)");
+  const scanmatch::LoopClosureConfig lc;
+  sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (no loop closure, no pose graph)");
+  sub->add_option("--loop-min-travel", o->loops.min_travel_m,
+                  "loop closure: least path between a closing pair [m] (default " + Number(lc.min_travel_m) + ")");
+  sub->add_option("--loop-max-distance", o->loops.max_distance_m,
+                  "loop closure: most distance between a pair's estimates [m] (default " + Number(lc.max_distance_m) + ")");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunScanmatch(*o); }; });
 }

@@ -11,6 +11,7 @@
 #include "facet/io/carmen.hpp"
 #include "facet/io/pcd.hpp"
 #include "facet/io/trajectory.hpp"
+#include "facet/scanmatch/sweep3d.hpp"
 #include "facet/sensor/odometry.hpp"
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"
@@ -30,6 +31,7 @@ struct SimulateOptions {
   long long density = 1;
   std::string output_dir;
   bool noiseless = false;
+  bool up_laser = false;  // laser2d: also the upward laser (seed 001 §2.3) -> up.log
   bool json = false;  // read by main.cpp through the option itself
 };
 
@@ -119,7 +121,8 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
   const sensor::RayCaster caster(std::move(setup.scene));
   std::vector<std::string> files;
   std::vector<io::StampedPose> poses;
-  io::CarmenLog log;
+  if (o.up_laser && o.sensor != "laser2d") throw UsageError("simulate: --up-laser needs --sensor laser2d");
+  io::CarmenLog log, up_log;
   std::vector<Pose2> planar;
   std::vector<double> times;
   std::size_t points = 0, valid = 0;
@@ -136,6 +139,13 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
     } else {
       sensor::Laser2DFrame frame = sensor::SimulateLaser2D(caster, laser2d, T_world_sensor, frame_seed);
       frame.scan.timestamp_s = t;
+      if (o.up_laser) {  // mounted on the robot at floor level below the horizontal laser
+        const Pose3 T_world_up = Pose3::FromPose2(frame.scan.robot_pose) * scanmatch::DefaultUpwardLaserMount();
+        sensor::Laser2DFrame up = sensor::SimulateLaser2D(caster, laser2d, T_world_up, frame_seed ^ 0x5550ull);
+        up.scan.timestamp_s = t;
+        up.scan.robot_pose = up.scan.odometry_pose = frame.scan.robot_pose;
+        up_log.scans.push_back(std::move(up.scan));
+      }
       log.scans.push_back(std::move(frame.scan));
       planar.push_back(log.scans.back().robot_pose);
       times.push_back(t);
@@ -160,6 +170,11 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
     const std::filesystem::path log_file = dir / "scans.log";
     io::WriteCarmenLog(log_file, log);
     files.push_back(log_file.string());
+    if (o.up_laser) {
+      const std::filesystem::path up_file = dir / "up.log";
+      io::WriteCarmenLog(up_file, up_log);
+      files.push_back(up_file.string());
+    }
   }
 
   CommandOutput out;
@@ -193,6 +208,8 @@ void RegisterSimulate(CLI::App& app, Action& action) {
   sub->add_option("--seed", o->seed, "seed of all randomness (default 1)");
   sub->add_option("--density", o->density, "K: K×K rays per nominal pixel (K× beams and tilt rows), 1..64");
   sub->add_option("-o,--output", o->output_dir, "output folder (created if missing)")->required();
+  sub->add_flag("--up-laser", o->up_laser,
+                "laser2d: also an upward laser across the direction of travel (seed 001 §2.3) -> up.log");
   sub->add_flag("--noiseless", o->noiseless, "no range noise, outliers, mixed pixels or amplitude noise");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunSimulate(*o); }; });

@@ -30,6 +30,7 @@ int Run(int argc, char** argv) {
   RegisterTof(app, action);
   RegisterOdometry(app, action);
   RegisterScanmatch(app, action);
+  RegisterMap3d(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

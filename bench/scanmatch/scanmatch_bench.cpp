@@ -1,0 +1,159 @@
+// The scan matching benchmark (issue 4 speed): time per scan match on the likelihood-field
+// pyramid (the mapping's match: Levenberg–Marquardt with the motion prior) for 181- and 361-beam
+// simulated room scans, against a plain point-to-point ICP (registration module, no kernel, no
+// voxel, fixed 0.5 m limit) on the same scan pairs and starts, rounds interleaved in one process;
+// then the whole Intel log (incremental mapping + loop closure on noisy odometry) against its
+// real duration. Field building is timed apart (it is done once per key scan, not per match).
+// Run pinned to one core:
+//
+//   taskset -c 0 facet_bench_scanmatch [--out DIR] [--rounds N]
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <vector>
+
+#include "../report.hpp"
+#include "facet/io/carmen.hpp"
+#include "facet/registration/icp.hpp"
+#include "facet/scanmatch/estimate.hpp"
+#include "facet/scanmatch/log_scans.hpp"
+#include "facet/sensor/odometry.hpp"
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/simulate.hpp"
+
+namespace facet::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a) { return std::chrono::duration<double, std::milli>(Clock::now() - a).count(); }
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+struct Pair {
+  scanmatch::ScanPoints reference, query;
+  Pose2 T_ref, T_query;
+};
+
+/// Consecutive-ish pairs (4 frames apart, about 0.4 m) of the simulated room scans.
+std::vector<Pair> RoomPairs(unsigned beams) {
+  const sensor::RoomConfig c;
+  const sensor::RayCaster caster(sensor::MakeRoom(c));
+  const auto path = sensor::RoomPath(c, 40);
+  sensor::Laser2DConfig laser;
+  laser.beams = beams;
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i + 4 < path.size(); i += 4) {
+    const auto a = sensor::SimulateLaser2D(caster, laser, path[i], 10 + i);
+    const auto b = sensor::SimulateLaser2D(caster, laser, path[i + 4], 20 + i);
+    pairs.push_back({scanmatch::ToScanPoints(a.scan), scanmatch::ToScanPoints(b.scan), a.scan.robot_pose,
+                     b.scan.robot_pose});
+  }
+  return pairs;
+}
+
+PointCloud Cloud(const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+  PointCloud c = PointCloud::Unorganized(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector2d p = T * pts[i];
+    c.points[i] = Eigen::Vector3f(float(p.x()), float(p.y()), 0.0f);
+  }
+  return c;
+}
+
+double PositionError(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+}  // namespace
+}  // namespace facet::bench
+
+int main(int argc, char** argv) {
+  using namespace facet;
+  using namespace facet::bench;
+  CLI::App app("scan matching benchmark");
+  CommonOptions common;
+  AddCommonOptions(app, common);
+  CLI11_PARSE(app, argc, argv);
+  std::ostringstream md;
+  nlohmann::json json;
+  md << "| beams | pairs | field build [ms] | LF match [ms] | LF error [cm] | ICP p2p [ms] | ICP error [cm] | ICP / LF |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  const scanmatch::MappingConfig mapping;
+  registration::IcpConfig icp;
+  icp.metric = registration::IcpMetric::kPointToPoint;
+  icp.kernel = registration::RobustKernel::kNone;
+  icp.adaptive_limit = false;
+  icp.max_correspondence_m = 0.5;
+  icp.source_voxel_m = 0.0;
+  icp.max_iterations = 50;
+  icp.degeneracy_ratio = 1e-12;
+  const Pose2 offset(0.05, -0.05, 0.03);  // start error: 5 cm, 5 cm, 1.7°
+  for (const unsigned beams : {181u, 361u}) {
+    const auto pairs = RoomPairs(beams);
+    std::vector<scanmatch::FieldPyramid> pyramids;
+    const auto tb = Clock::now();
+    for (const Pair& p : pairs)
+      pyramids.push_back(scanmatch::BuildFieldPyramid({scanmatch::ToWorld(p.reference, p.T_ref)}, mapping.field,
+                                                      mapping.pyramid_levels));
+    const double build_ms = Ms(tb) / double(pairs.size());
+    std::vector<PointCloud> targets;
+    for (const Pair& p : pairs) targets.push_back(Cloud(p.reference.points_robot, p.T_ref));
+    std::vector<double> lf_ms, icp_ms;
+    double lf_err = 0.0, icp_err = 0.0;
+    for (int round = 0; round <= common.rounds; ++round) {
+      double lf = 0.0, ic = 0.0;
+      lf_err = icp_err = 0.0;
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const Pose2 start = pairs[k].T_query * offset;
+        auto t0 = Clock::now();
+        const auto m = scanmatch::MatchScan(pyramids[k], pairs[k].query.points_robot, start, mapping.match);
+        lf += Ms(t0);
+        lf_err += PositionError(m.T_world_robot, pairs[k].T_query);
+        const PointCloud source = Cloud(pairs[k].query.points_robot, Pose2());
+        t0 = Clock::now();
+        const auto r = registration::AlignIcp(source, targets[k], Pose3::FromPose2(start), icp);
+        ic += Ms(t0);
+        const Eigen::Vector3d t = r.T_target_source.translation;
+        icp_err += std::hypot(t.x() - pairs[k].T_query.x, t.y() - pairs[k].T_query.y);
+      }
+      if (round == 0) continue;  // warm-up
+      lf_ms.push_back(lf / double(pairs.size()));
+      icp_ms.push_back(ic / double(pairs.size()));
+    }
+    const double n = double(pairs.size());
+    md << "| " << beams << " | " << pairs.size() << " | " << build_ms << " | " << Median(lf_ms) << " | "
+       << 100.0 * lf_err / n << " | " << Median(icp_ms) << " | " << 100.0 * icp_err / n << " | "
+       << Median(icp_ms) / Median(lf_ms) << " |\n";
+    json["match"][std::to_string(beams)] = {{"pairs", pairs.size()},          {"field_build_ms", build_ms},
+                                            {"lf_match_ms", Median(lf_ms)},   {"lf_error_m", lf_err / n},
+                                            {"icp_match_ms", Median(icp_ms)}, {"icp_error_m", icp_err / n}};
+  }
+  const std::filesystem::path intel =
+      std::filesystem::path(FACET_SHARED_DATA_DIR) / "radish-carmen-corrected-2d-laser/data/carmen/intel-corrected.log.gz";
+  if (std::filesystem::exists(intel)) {
+    const io::CarmenLog log = io::ReadCarmenLog(intel);
+    const scanmatch::LogScans scans = scanmatch::PrepareLogScans(log);
+    std::vector<Pose2> prior;
+    for (const auto& r : sensor::SimulateOdometry(scans.odometry, scans.times_s, {}, 1)) prior.push_back(r.pose);
+    const double duration_s = scans.times_s.back() - scans.times_s.front();
+    md << "\n| Intel log | scans | duration [s] | mapping [s] | with loop closure [s] | real time / processing |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const bool loops : {false, true}) {
+      const auto t0 = Clock::now();
+      const auto e = scanmatch::EstimatePoses(scans.scans, prior, scans.robot_poses.front(), {}, {}, loops);
+      const double s = Ms(t0) / 1000.0;
+      json["intel"][loops ? "with_loop_closure" : "incremental"] = {
+          {"scans", scans.scans.size()}, {"duration_s", duration_s}, {"processing_s", s},
+          {"speedup", duration_s / s}, {"closures", e.loops.closures.size()}};
+      md << "| " << (loops ? "incremental + loop closure" : "incremental") << " | " << scans.scans.size() << " | "
+         << duration_s << " | " << s << " | " << (loops ? "yes" : "no") << " | " << duration_s / s << "× |\n";
+    }
+  } else {
+    md << "\n(Intel log absent: " << intel.string() << ")\n";
+  }
+  WriteReport(common, "scanmatch", md.str(), json);
+  return 0;
+}

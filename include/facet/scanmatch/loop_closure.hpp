@@ -1,0 +1,83 @@
+#pragma once
+/// \file Loop closure for 2D mapping (beyond seed 001, whose incremental method fails in cyclic
+/// environments, §2.2): key scans are matched against submaps built from key scans placed much
+/// earlier along the trajectory, each match is verified before it is trusted, and the SE(2)
+/// poses are refined by the registration module's Ceres pose graph (planar poses as SE(3) with
+/// z = 0, rotation about +z; every edge is planar, so the solution stays planar).
+///
+/// A candidate pair (j earlier, i later): both key scans, path travelled between them ≥
+/// min_travel_m, estimated positions ≤ max_distance_m apart (j: the nearest such key scan).
+/// Scan i is matched without a motion prior on the likelihood-field pyramid of the key scans
+/// around j. Checks, in order, each counted when it rejects:
+/// 1. score: mean field value ≥ min_score;
+/// 2. overlap: share of the scan's points within one fine cell of a submap obstacle (field value
+///    ≥ 0.5) ≥ min_overlap;
+/// 3. uniqueness (the second check): matches started start_offset_m away along x and y of the
+///    robot frame and start_offset_rad turned each land within max_disagreement_m /
+///    max_disagreement_rad of the first (a straight corridor, free along its axis, fails it);
+/// 4. consistency with the odometry chain: the correction of i's current estimate is at most
+///    max_correction_m + correction_per_m × travelled path (angle likewise).
+/// Accepted pairs become edges T_j_i next to the consecutive edges of the incremental poses;
+/// the graph is re-optimized as soon as an accepted correction exceeds reoptimize_m (so later
+/// candidates are searched on corrected poses) and once at the end.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "facet/core/pose.hpp"
+#include "facet/scanmatch/likelihood_field.hpp"
+#include "facet/scanmatch/scan_match.hpp"
+#include "facet/scanmatch/scan_points.hpp"
+
+namespace facet::scanmatch {
+
+struct LoopClosureConfig {
+  double key_scan_distance_m = 0.3;  ///< [m], > 0, travel between key scans (submap members)
+  double try_every_m = 1.0;          ///< [m], >= 0, travel between closure attempts
+  double min_travel_m = 8.0;         ///< [m], > 0, path between the pair's scans
+  double max_distance_m = 2.0;       ///< [m], > 0, between the pair's estimated positions
+  std::size_t submap_scans = 11;     ///< [-], >= 1, key scans around j in the submap
+  LikelihoodFieldConfig field;       ///< finest level of the submap's pyramid
+  int pyramid_levels = 4;            ///< [-], 1..8
+  MatchConfig match;                 ///< the closing match (its prior sigmas are ignored: no prior)
+  double min_score = 0.55;           ///< [-], [0, 1]
+  double min_overlap = 0.6;          ///< [-], [0, 1]
+  double start_offset_m = 0.25;      ///< [m], >= 0 (0: no uniqueness check)
+  double start_offset_rad = 0.1;     ///< [rad], >= 0
+  double max_disagreement_m = 0.05;  ///< [m], > 0
+  double max_disagreement_rad = 0.02;  ///< [rad], > 0
+  double max_correction_m = 0.5;       ///< [m], > 0
+  double correction_per_m = 0.05;      ///< [m/m], >= 0
+  double max_correction_rad = 0.15;    ///< [rad], > 0
+  double correction_rad_per_m = 0.01;  ///< [rad/m], >= 0
+  double reoptimize_m = 0.05;          ///< [m], >= 0
+  double odometry_sigma_m = 0.02;      ///< [m], > 0, σ of a consecutive edge's translation
+  double odometry_sigma_rad = 0.01;    ///< [rad], > 0, ... and rotation
+  double loop_weight = 1.0;            ///< [-], > 0, a loop edge's weight (σ / √weight)
+  double huber_scale = 3.0;            ///< [-], >= 0, Huber loss on whitened edge residuals
+};
+
+/// Throws std::invalid_argument naming the field and value.
+void Validate(const LoopClosureConfig& config);
+
+struct LoopEdge {
+  std::size_t from = 0, to = 0;  ///< scan indices, from < to
+  Pose2 T_from_to;
+};
+
+struct LoopClosureResult {
+  std::vector<Pose2> poses;   ///< optimized world ← robot, one per scan
+  std::vector<LoopEdge> closures;
+  std::size_t attempts = 0;   ///< candidate pairs matched
+  std::size_t rejected_match = 0, rejected_score = 0, rejected_overlap = 0, rejected_unique = 0,
+              rejected_correction = 0;
+  std::size_t optimizations = 0;
+  bool converged = true;      ///< every optimization converged
+  std::string reason;         ///< the last solver message when one did not
+};
+
+/// `poses`: the incremental world ← robot poses, one per scan (std::invalid_argument otherwise).
+LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::vector<Pose2>& poses,
+                             const LoopClosureConfig& config = {});
+
+}  // namespace facet::scanmatch

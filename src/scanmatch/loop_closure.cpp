@@ -1,0 +1,192 @@
+#include "facet/scanmatch/loop_closure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "facet/core/validate.hpp"
+#include "facet/registration/pose_graph.hpp"
+#include "facet/scanmatch/mapping.hpp"
+
+namespace facet::scanmatch {
+
+void Validate(const LoopClosureConfig& c) {
+  const char* n = "LoopClosureConfig";
+  Validate(c.field);
+  Validate(c.match);
+  RequireConfig(n, c.key_scan_distance_m > 0.0, "key_scan_distance_m", c.key_scan_distance_m, "> 0");
+  RequireConfig(n, c.try_every_m >= 0.0, "try_every_m", c.try_every_m, ">= 0");
+  RequireConfig(n, c.min_travel_m > 0.0, "min_travel_m", c.min_travel_m, "> 0");
+  RequireConfig(n, c.max_distance_m > 0.0, "max_distance_m", c.max_distance_m, "> 0");
+  RequireConfig(n, c.submap_scans >= 1, "submap_scans", double(c.submap_scans), ">= 1");
+  RequireConfig(n, c.pyramid_levels >= 1 && c.pyramid_levels <= 8, "pyramid_levels", c.pyramid_levels, "in 1..8");
+  RequireConfig(n, c.min_score >= 0.0 && c.min_score <= 1.0, "min_score", c.min_score, "in [0, 1]");
+  RequireConfig(n, c.min_overlap >= 0.0 && c.min_overlap <= 1.0, "min_overlap", c.min_overlap, "in [0, 1]");
+  RequireConfig(n, c.start_offset_m >= 0.0, "start_offset_m", c.start_offset_m, ">= 0");
+  RequireConfig(n, c.start_offset_rad >= 0.0, "start_offset_rad", c.start_offset_rad, ">= 0");
+  RequireConfig(n, c.max_disagreement_m > 0.0, "max_disagreement_m", c.max_disagreement_m, "> 0");
+  RequireConfig(n, c.max_disagreement_rad > 0.0, "max_disagreement_rad", c.max_disagreement_rad, "> 0");
+  RequireConfig(n, c.max_correction_m > 0.0, "max_correction_m", c.max_correction_m, "> 0");
+  RequireConfig(n, c.correction_per_m >= 0.0, "correction_per_m", c.correction_per_m, ">= 0");
+  RequireConfig(n, c.max_correction_rad > 0.0, "max_correction_rad", c.max_correction_rad, "> 0");
+  RequireConfig(n, c.correction_rad_per_m >= 0.0, "correction_rad_per_m", c.correction_rad_per_m, ">= 0");
+  RequireConfig(n, c.reoptimize_m >= 0.0, "reoptimize_m", c.reoptimize_m, ">= 0");
+  RequireConfig(n, c.odometry_sigma_m > 0.0, "odometry_sigma_m", c.odometry_sigma_m, "> 0");
+  RequireConfig(n, c.odometry_sigma_rad > 0.0, "odometry_sigma_rad", c.odometry_sigma_rad, "> 0");
+  RequireConfig(n, c.loop_weight > 0.0, "loop_weight", c.loop_weight, "> 0");
+  RequireConfig(n, c.huber_scale >= 0.0, "huber_scale", c.huber_scale, ">= 0");
+}
+
+namespace {
+
+double Separation(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// The planar pose of a Pose3 whose rotation is about +z.
+Pose2 PlanarOf(const Pose3& p) {
+  const Eigen::Vector3d x = p.rotation * Eigen::Vector3d::UnitX();
+  return Pose2(p.translation.x(), p.translation.y(), std::atan2(x.y(), x.x()));
+}
+
+/// Pose graph over every scan: consecutive edges from the incremental poses, and the closures.
+class LoopGraph {
+ public:
+  LoopGraph(const std::vector<Pose2>& incremental, const LoopClosureConfig& c) : config_(c) {
+    graph_.translation_sigma_m = c.odometry_sigma_m;
+    graph_.rotation_sigma_rad = c.odometry_sigma_rad;
+    graph_.huber_scale = c.huber_scale;
+    for (std::size_t k = 0; k + 1 < incremental.size(); ++k)
+      edges_.push_back({k, k + 1, Pose3::FromPose2(incremental[k].Inverse() * incremental[k + 1]), 1.0});
+  }
+  void Add(const LoopEdge& e) { edges_.push_back({e.from, e.to, Pose3::FromPose2(e.T_from_to), config_.loop_weight}); }
+  /// Optimizes `poses` in place.
+  void Optimize(std::vector<Pose2>& poses, LoopClosureResult& result) const {
+    std::vector<Pose3> initial;
+    initial.reserve(poses.size());
+    for (const Pose2& p : poses) initial.push_back(Pose3::FromPose2(p));
+    const registration::PoseGraphResult r = registration::OptimizePoseGraph(initial, edges_, graph_);
+    ++result.optimizations;
+    if (r.status == registration::PoseGraphStatus::kInvalidInput)
+      throw std::logic_error("CloseLoops: pose graph refused its edges: " + r.reason);
+    if (r.status != registration::PoseGraphStatus::kConverged) {
+      result.converged = false;
+      result.reason = r.reason;
+    }
+    for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = PlanarOf(r.poses[i]);
+  }
+
+ private:
+  const LoopClosureConfig& config_;
+  registration::PoseGraphConfig graph_;
+  std::vector<registration::PoseGraphEdge> edges_;
+};
+
+/// Share of the points whose field value is at least 0.5 at T.
+double NearShare(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+  std::size_t near = 0;
+  for (const auto& p : pts) near += field.Value(T * p) >= 0.5 ? 1 : 0;
+  return pts.empty() ? 0.0 : double(near) / double(pts.size());
+}
+
+/// Matches started around `match` land back on it (checks 3 of the header).
+bool LandsBack(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& pts, const Pose2& match,
+            const LoopClosureConfig& c) {
+  if (c.start_offset_m <= 0.0 && c.start_offset_rad <= 0.0) return true;
+  const double d = c.start_offset_m, a = c.start_offset_rad;
+  for (const Pose2& offset : {Pose2(d, 0, 0), Pose2(-d, 0, 0), Pose2(0, d, 0), Pose2(0, -d, 0), Pose2(0, 0, a),
+                              Pose2(0, 0, -a)}) {
+    const MatchResult m = MatchScan(pyramid, pts, match * offset, c.match);
+    if (!m.ok()) return false;
+    const Pose2 diff = match.Inverse() * m.T_world_robot;
+    if (std::hypot(diff.x, diff.y) > c.max_disagreement_m || std::abs(diff.theta) > c.max_disagreement_rad) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::vector<Pose2>& poses,
+                             const LoopClosureConfig& config) {
+  Validate(config);
+  if (poses.size() != scans.size())
+    throw std::invalid_argument("CloseLoops: " + std::to_string(poses.size()) + " poses for " +
+                                std::to_string(scans.size()) + " scans");
+  LoopClosureResult result;
+  result.poses = poses;
+  LoopGraph graph(poses, config);
+  MatchConfig match = config.match;
+  match.prior_sigma_m = match.prior_sigma_rad = 0.0;
+  LoopClosureConfig checks = config;
+  checks.match = match;
+  // Path length at each scan (of the incremental poses: it does not change with corrections).
+  std::vector<double> travel(scans.size(), 0.0);
+  for (std::size_t i = 1; i < scans.size(); ++i) travel[i] = travel[i - 1] + Separation(poses[i - 1], poses[i]);
+  std::vector<std::size_t> keys;  // key scans, in order
+  double last_try = -1e300;
+  bool pending = false;  // accepted edges not yet optimized
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    if (scans[i].points_robot.empty()) continue;
+    if (!keys.empty() && travel[i] - travel[keys.back()] < config.key_scan_distance_m) continue;
+    keys.push_back(i);
+    if (travel[i] - last_try < config.try_every_m) continue;
+    // Candidate j: the nearest earlier key scan at least min_travel_m back along the path.
+    const Pose2& Ti = result.poses[i];
+    std::size_t best = keys.size();
+    double best_d = config.max_distance_m;
+    for (std::size_t k = 0; k + 1 < keys.size() && travel[i] - travel[keys[k]] >= config.min_travel_m; ++k) {
+      const double d = Separation(Ti, result.poses[keys[k]]);
+      if (d <= best_d) {
+        best_d = d;
+        best = k;
+      }
+    }
+    if (best == keys.size()) continue;
+    last_try = travel[i];
+    ++result.attempts;
+    const std::size_t j = keys[best];
+    std::vector<WorldScan> submap;
+    const std::size_t half = config.submap_scans / 2;
+    for (std::size_t k = best >= half ? best - half : 0; k < keys.size() && k <= best + half; ++k)
+      if (travel[i] - travel[keys[k]] >= 0.5 * config.min_travel_m)
+        submap.push_back(ToWorld(scans[keys[k]], result.poses[keys[k]]));
+    const FieldPyramid pyramid = BuildFieldPyramid(submap, config.field, config.pyramid_levels);
+    const std::vector<Eigen::Vector2d>& pts = scans[i].points_robot;
+    const MatchResult m = MatchScan(pyramid, pts, Ti, match);
+    if (!m.ok()) {
+      ++result.rejected_match;
+      continue;
+    }
+    if (m.score < config.min_score) {
+      ++result.rejected_score;
+      continue;
+    }
+    if (NearShare(pyramid.levels.front(), pts, m.T_world_robot) < config.min_overlap) {
+      ++result.rejected_overlap;
+      continue;
+    }
+    if (!LandsBack(pyramid, pts, m.T_world_robot, checks)) {
+      ++result.rejected_unique;
+      continue;
+    }
+    const Pose2 correction = Ti.Inverse() * m.T_world_robot;
+    const double gap = travel[i] - travel[j];
+    const double moved = std::hypot(correction.x, correction.y);
+    if (moved > config.max_correction_m + config.correction_per_m * gap ||
+        std::abs(correction.theta) > config.max_correction_rad + config.correction_rad_per_m * gap) {
+      ++result.rejected_correction;
+      continue;
+    }
+    const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot};
+    result.closures.push_back(edge);
+    graph.Add(edge);
+    pending = true;
+    if (moved > config.reoptimize_m) {
+      graph.Optimize(result.poses, result);
+      pending = false;
+    }
+  }
+  if (pending) graph.Optimize(result.poses, result);
+  return result;
+}
+
+}  // namespace facet::scanmatch

@@ -1,0 +1,75 @@
+// `facet map3d` through the binary on the simulated corridor with both lasers (seed 001 §2.3).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
+#include "facet/io/ply.hpp"
+
+namespace facet::testing {
+namespace {
+
+class Map3dCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = ScratchDir();
+    ASSERT_EQ(RunFacet("simulate --sensor laser2d --up-laser --scene corridor --frames 150 -o " + dir_.string()).exit_code, 0);
+  }
+  static inline std::filesystem::path dir_;
+};
+
+TEST_F(Map3dCli, CorridorModelWithOpenDoorway) {
+  const std::string model = (dir_ / "model.ply").string(), raw = (dir_ / "raw.ply").string();
+  const auto r = Json(RunFacet("map3d " + dir_.string() + " -o " + model + " --raw-mesh " + raw + " --json"));
+  EXPECT_EQ(r["scans"], 150);
+  EXPECT_EQ(r["sweep_rows"], 150);
+  EXPECT_EQ(r["dropped_time"], 0);
+  // Left wall, right wall and ceiling at least; the model is far smaller than the sweep.
+  EXPECT_GE(r["planes"].get<int>(), 3);
+  EXPECT_GE(r["polygons"].get<int>(), 3);
+  EXPECT_GT(r["compression_rate"].get<double>(), 0.9);
+  EXPECT_LT(r["rms_error_m"].get<double>(), 0.03);
+  const TriangleMesh m = io::ReadPlyMesh(model);
+  EXPECT_GT(m.triangles.size(), 3u);
+  const BoundingBox box = m.vertices.Bounds();  // the corridor is 2 m wide, 2.5 m high
+  EXPECT_NEAR(box.max.y() - box.min.y(), 2.0, 0.1);
+  EXPECT_NEAR(box.max.z(), 2.5, 0.1);
+  // Raw mesh: the open doorway of the left wall (x in [2.05, 2.95], z < 2 m) has no triangle
+  // in the wall plane, while the wall beside it does.
+  const TriangleMesh mesh = io::ReadPlyMesh(raw);
+  ASSERT_GT(mesh.triangles.size(), 1000u);
+  std::size_t in_door = 0, beside = 0;
+  for (const auto& t : mesh.triangles) {
+    Eigen::Vector3f c = Eigen::Vector3f::Zero();
+    for (const auto i : t) c += mesh.vertices.points[i] / 3.0f;
+    if (c.y() < 0.95f || c.y() > 1.05f || c.z() < 0.4f || c.z() > 1.9f) continue;
+    if (c.x() > 2.15f && c.x() < 2.85f) ++in_door;
+    if (c.x() > 1.0f && c.x() < 1.8f) ++beside;
+  }
+  EXPECT_EQ(in_door, 0u);
+  EXPECT_GT(beside, 50u);
+}
+
+TEST_F(Map3dCli, BadInput) {
+  const std::string model = (dir_ / "bad.ply").string();
+  // A log without a second laser stream, a missing folder, a wrong extension: exit 2, no output.
+  EXPECT_EQ(RunFacet("map3d " + (dir_ / "scans.log").string() + " -o " + model).exit_code, 2);
+  EXPECT_EQ(RunFacet("map3d " + (dir_ / "missing").string() + " -o " + model).exit_code, 2);
+  EXPECT_EQ(RunFacet("map3d " + dir_.string() + " -o " + (dir_ / "m.obj").string()).exit_code, 2);
+  EXPECT_EQ(RunFacet("map3d " + dir_.string() + " --odometry noisy -o " + model).exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(model));
+  // Upward scans from another time span cannot be placed: exit 2 naming the file.
+  const std::filesystem::path late = dir_ / "late.log";
+  {
+    std::ofstream f(late);
+    f << "FLASER 3 1.0 1.0 1.0 0 0 0 0 0 0 1000.0 host 1000.0\n";
+  }
+  const auto run = RunFacet("map3d " + dir_.string() + " --up " + late.string() + " -o " + model);
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_NE(run.err.find("late.log"), std::string::npos) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(model));
+}
+
+}  // namespace
+}  // namespace facet::testing
