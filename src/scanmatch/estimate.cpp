@@ -11,7 +11,6 @@ EstimateResult EstimatePoses(const std::vector<ScanPoints>& scans, const std::ve
   r.loop_closure = loop_closure;
   if (!loop_closure) return r;
   LoopClosureConfig c = loops;
-  c.field = mapping.field;
   c.match.method = mapping.match.method;
   c.match.max_iterations = mapping.match.max_iterations;
   r.loops = CloseLoops(scans, r.poses, c);

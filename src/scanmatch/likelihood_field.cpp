@@ -17,6 +17,7 @@ void Validate(const LikelihoodFieldConfig& config) {
   if (!(config.max_distance_m > 0.0)) fail("max_distance_m", config.max_distance_m, "> 0");
   if (!(config.margin_m >= 0.0)) fail("margin_m", config.margin_m, ">= 0");
   if (config.max_cells == 0) fail("max_cells", 0.0, "> 0");
+  if (!(config.outside_value >= 0.0 && config.outside_value <= 1.0)) fail("outside_value", config.outside_value, "in [0, 1]");
 }
 
 namespace {
@@ -45,6 +46,7 @@ void MarkRay(int x0, int y0, int x1, int y1, int width, int height, std::vector<
 LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& config) {
   Validate(config);
   resolution_ = config.resolution_m;
+  outside_ = config.outside_value;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
   std::size_t n_points = 0;
   for (const WorldScan& s : scans) {
@@ -93,7 +95,7 @@ LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const Like
 }
 
 double LikelihoodField::Cell(int ix, int iy) const {
-  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return 1.0;
+  if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) return outside_;
   return cells_[std::size_t(iy) * width_ + ix];
 }
 
@@ -103,7 +105,7 @@ double LikelihoodField::Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* g
   if (!(std::isfinite(u) && std::isfinite(v)) || status_ != FieldStatus::kOk || u < -1.0 || v < -1.0 ||
       u > width_ || v > height_) {
     if (gradient) gradient->setZero();
-    return 1.0;
+    return outside_;
   }
   const int ix = int(std::floor(u)), iy = int(std::floor(v));
   const double fx = u - ix, fy = v - iy;

@@ -20,6 +20,8 @@ void Validate(const LoopClosureConfig& c) {
   RequireConfig(n, c.min_travel_m > 0.0, "min_travel_m", c.min_travel_m, "> 0");
   RequireConfig(n, c.max_distance_m > 0.0, "max_distance_m", c.max_distance_m, "> 0");
   RequireConfig(n, c.submap_scans >= 1, "submap_scans", double(c.submap_scans), ">= 1");
+  RequireConfig(n, c.min_coverage_m >= 0.0, "min_coverage_m", c.min_coverage_m, ">= 0");
+  RequireConfig(n, c.submap_radius_m > 0.0, "submap_radius_m", c.submap_radius_m, "> 0");
   RequireConfig(n, c.pyramid_levels >= 1 && c.pyramid_levels <= 8, "pyramid_levels", c.pyramid_levels, "in 1..8");
   RequireConfig(n, c.min_score >= 0.0 && c.min_score <= 1.0, "min_score", c.min_score, "in [0, 1]");
   RequireConfig(n, c.min_overlap >= 0.0 && c.min_overlap <= 1.0, "min_overlap", c.min_overlap, "in [0, 1]");
@@ -116,6 +118,8 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
   LoopGraph graph(poses, config);
   MatchConfig match = config.match;
   match.prior_sigma_m = match.prior_sigma_rad = 0.0;
+  LikelihoodFieldConfig field = config.field;
+  field.outside_value = 0.0;  // points slid off the submap gain nothing
   LoopClosureConfig checks = config;
   checks.match = match;
   // Path length at each scan (of the incremental poses: it does not change with corrections).
@@ -144,13 +148,35 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
     last_try = travel[i];
     ++result.attempts;
     const std::size_t j = keys[best];
+    // Submap: the submap_scans eligible key scans nearest to i's estimate, within submap_radius_m.
+    std::vector<std::pair<double, std::size_t>> near;
+    for (std::size_t k = 0; k + 1 < keys.size() && travel[i] - travel[keys[k]] >= 0.5 * config.min_travel_m; ++k) {
+      const double d = Separation(Ti, result.poses[keys[k]]);
+      if (d <= config.submap_radius_m) near.emplace_back(d, keys[k]);
+    }
+    std::sort(near.begin(), near.end());
+    if (near.size() > config.submap_scans) near.resize(config.submap_scans);
     std::vector<WorldScan> submap;
-    const std::size_t half = config.submap_scans / 2;
-    for (std::size_t k = best >= half ? best - half : 0; k < keys.size() && k <= best + half; ++k)
-      if (travel[i] - travel[keys[k]] >= 0.5 * config.min_travel_m)
-        submap.push_back(ToWorld(scans[keys[k]], result.poses[keys[k]]));
-    const FieldPyramid pyramid = BuildFieldPyramid(submap, config.field, config.pyramid_levels);
-    const std::vector<Eigen::Vector2d>& pts = scans[i].points_robot;
+    double first = travel[j], last = travel[j];
+    for (const auto& [d, k] : near) {
+      submap.push_back(ToWorld(scans[k], result.poses[k]));
+      first = std::min(first, travel[k]);
+      last = std::max(last, travel[k]);
+    }
+    if (travel[j] - first < config.min_coverage_m || last - travel[j] < config.min_coverage_m) {
+      ++result.rejected_coverage;
+      continue;
+    }
+    const FieldPyramid pyramid = BuildFieldPyramid(submap, field, config.pyramid_levels);
+    // The query: its points near submap structure at the estimate (the coarsest level's reach),
+    // so that parts of the scan the submap never saw neither pull nor push.
+    std::vector<Eigen::Vector2d> pts;
+    for (const auto& p : scans[i].points_robot)
+      if (pyramid.levels.back().Value(Ti * p) > 0.0) pts.push_back(p);
+    if (pts.size() < 10) {
+      ++result.rejected_coverage;
+      continue;
+    }
     const MatchResult m = MatchScan(pyramid, pts, Ti, match);
     if (!m.ok()) {
       ++result.rejected_match;
@@ -160,7 +186,7 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
       ++result.rejected_score;
       continue;
     }
-    if (NearShare(pyramid.levels.front(), pts, m.T_world_robot) < config.min_overlap) {
+    if (NearShare(pyramid.levels.front(), scans[i].points_robot, m.T_world_robot) < config.min_overlap) {
       ++result.rejected_overlap;
       continue;
     }

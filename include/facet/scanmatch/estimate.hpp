@@ -1,7 +1,7 @@
 #pragma once
 /// \file The whole 2D pose estimate of a log: incremental mapping (mapping.hpp), then, unless
 /// switched off, loop closure and the pose graph (loop_closure.hpp) on its poses. The closing
-/// matches use the mapping's finest field and its match method and iteration limit.
+/// matches use the mapping's match method and iteration limit.
 #include <vector>
 
 #include "facet/scanmatch/loop_closure.hpp"

@@ -5,8 +5,9 @@
 /// log-likelihood decreasing in proportion to the distance to the nearest detected obstacle"),
 /// reaching 0 at max_distance_m. Distances come from an exact Euclidean distance transform
 /// (two 1D lower-envelope passes), computed once, so that a lookup is a bilinear interpolation
-/// of four cells: continuous, with an analytic gradient. Outside the grid the value is 1 and the
-/// gradient 0 (unknown space, like occluded space, does not pull).
+/// of four cells: continuous, with an analytic gradient. Outside the grid the value is
+/// outside_value (1 by default: unknown space, like occluded space, does not pull) and the
+/// gradient 0.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
@@ -18,6 +19,9 @@ struct LikelihoodFieldConfig {
   double max_distance_m = 0.2;   ///< [m], > 0, distance at which the value reaches 0
   double margin_m = 1.0;         ///< [m], >= 0, grid border around the points and origins
   bool occluded_high = false;    ///< occluded / never-seen cells count as obstacles (value 1)
+  /// [-], [0, 1], the value outside the grid. 1 suits a local map (points beyond it cost nothing);
+  /// a submap for loop closure uses 0, so that sliding points off the submap gains nothing.
+  double outside_value = 1.0;
   std::size_t max_cells = std::size_t{1} << 24;  ///< [-], > 0, larger grids are refused (status)
 };
 
@@ -36,7 +40,7 @@ class LikelihoodField {
  public:
   LikelihoodField() = default;
   /// Builds the field of `scans`. A field without points or above max_cells has status
-  /// kNoPoints / kTooLarge and evaluates to 1 everywhere.
+  /// kNoPoints / kTooLarge and evaluates to outside_value everywhere.
   LikelihoodField(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& config);
 
   FieldStatus status() const { return status_; }
@@ -44,7 +48,7 @@ class LikelihoodField {
   int height() const { return height_; }
   double resolution_m() const { return resolution_; }
   Eigen::Vector2d origin_world() const { return origin_; }  ///< corner of cell (0, 0)
-  /// Value of cell (ix, iy) at the cell centre, in [0, 1]; 1 outside.
+  /// Value of cell (ix, iy) at the cell centre, in [0, 1]; outside_value outside.
   double Cell(int ix, int iy) const;
   /// Bilinear value at p; writes ∂value/∂p when gradient != nullptr.
   double Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient = nullptr) const;
@@ -53,6 +57,7 @@ class LikelihoodField {
   FieldStatus status_ = FieldStatus::kNoPoints;
   int width_ = 0, height_ = 0;
   double resolution_ = 0.1;
+  double outside_ = 1.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   std::vector<float> cells_;  // row-major, y rows
 };

@@ -7,10 +7,13 @@
 ///
 /// A candidate pair (j earlier, i later): both key scans, path travelled between them ≥
 /// min_travel_m, estimated positions ≤ max_distance_m apart (j: the nearest such key scan).
-/// Scan i is matched without a motion prior on the likelihood-field pyramid of the key scans
-/// around j. Checks, in order, each counted when it rejects:
+/// The submap: the key scans at least min_travel_m / 2 back whose estimates are nearest to i's
+/// (at most submap_scans, within submap_radius_m). Scan i's points within reach of the submap's
+/// coarsest level at i's estimate are matched without a motion prior on its likelihood-field
+/// pyramid, whose value outside the grid is 0 (a corridor scan whose ends the submap never saw
+/// slid along the corridor when unseen space scored 1 or the whole scan was matched). Checks, in order, each counted when it rejects:
 /// 1. score: mean field value ≥ min_score;
-/// 2. overlap: share of the scan's points within one fine cell of a submap obstacle (field value
+/// 2. overlap: share of all the scan's points within one fine cell of a submap obstacle (field value
 ///    ≥ 0.5) ≥ min_overlap;
 /// 3. uniqueness (the second check): matches started start_offset_m away along x and y of the
 ///    robot frame and start_offset_rad turned each land within max_disagreement_m /
@@ -36,9 +39,15 @@ struct LoopClosureConfig {
   double try_every_m = 1.0;          ///< [m], >= 0, travel between closure attempts
   double min_travel_m = 8.0;         ///< [m], > 0, path between the pair's scans
   double max_distance_m = 2.0;       ///< [m], > 0, between the pair's estimated positions
-  std::size_t submap_scans = 11;     ///< [-], >= 1, key scans around j in the submap
-  LikelihoodFieldConfig field;       ///< finest level of the submap's pyramid
-  int pyramid_levels = 4;            ///< [-], 1..8
+  std::size_t submap_scans = 20;     ///< [-], >= 1, most key scans in a submap (the nearest to i's estimate)
+  double submap_radius_m = 4.0;      ///< [m], > 0, submap key scans at most this far from i's estimate
+  /// [m], >= 0: the submap must hold key scans this much path before and after j (j at the start
+  /// of the run, or at a dead end, sees only one way: a corridor scan slid towards it).
+  double min_coverage_m = 1.0;
+  /// Finest level of the submap's pyramid: finer than the local map's (10 cm, 0.2 m), as a
+  /// closing edge's error goes straight into the optimized poses.
+  LikelihoodFieldConfig field{0.05, 0.1};
+  int pyramid_levels = 5;            ///< [-], 1..8 (coarsest: 0.8 m cells)
   MatchConfig match;                 ///< the closing match (its prior sigmas are ignored: no prior)
   double min_score = 0.55;           ///< [-], [0, 1]
   double min_overlap = 0.6;          ///< [-], [0, 1]
@@ -46,8 +55,8 @@ struct LoopClosureConfig {
   double start_offset_rad = 0.1;     ///< [rad], >= 0
   double max_disagreement_m = 0.05;  ///< [m], > 0
   double max_disagreement_rad = 0.02;  ///< [rad], > 0
-  double max_correction_m = 0.5;       ///< [m], > 0
-  double correction_per_m = 0.05;      ///< [m/m], >= 0
+  double max_correction_m = 0.3;       ///< [m], > 0
+  double correction_per_m = 0.03;      ///< [m/m], >= 0
   double max_correction_rad = 0.15;    ///< [rad], > 0
   double correction_rad_per_m = 0.01;  ///< [rad/m], >= 0
   double reoptimize_m = 0.05;          ///< [m], >= 0
@@ -69,6 +78,7 @@ struct LoopClosureResult {
   std::vector<Pose2> poses;   ///< optimized world ← robot, one per scan
   std::vector<LoopEdge> closures;
   std::size_t attempts = 0;   ///< candidate pairs matched
+  std::size_t rejected_coverage = 0;  ///< submap not around j, or too few query points near it
   std::size_t rejected_match = 0, rejected_score = 0, rejected_overlap = 0, rejected_unique = 0,
               rejected_correction = 0;
   std::size_t optimizations = 0;
