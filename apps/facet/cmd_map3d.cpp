@@ -62,8 +62,14 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
     io::WritePly(o.raw_mesh, raw);
     files.push_back(o.raw_mesh);
   }
-  const SegmentationResult seg = GrowRegionsOrganized(sweep.cloud);
-  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(sweep.cloud, seg, {});
+  // The sweep is organized by scan and beam, not a camera image: the model is built from its
+  // valid points as an unorganized cloud (the polygon stage's image-grid outlines need a camera).
+  std::vector<std::size_t> valid;
+  for (std::size_t i = 0; i < sweep.cloud.size(); ++i)
+    if (sweep.cloud.IsValid(i)) valid.push_back(i);
+  const PointCloud points = sweep.cloud.Select(valid);
+  const SegmentationResult seg = GrowRegionsUnorganized(points);
+  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(points, seg, {});
   io::WritePly(o.output, model.mesh);
   files.insert(files.begin(), o.output);
   CommandOutput out;
