@@ -3,12 +3,12 @@
 // simulated room scans, against a plain point-to-point ICP (registration module, no kernel, no
 // voxel, fixed 0.5 m limit) on the same scan pairs and starts, rounds interleaved in one process;
 // then the whole Intel log (incremental mapping + loop closure on noisy odometry) against its
-// real duration. Field building is timed apart (it is done once per key scan, not per match).
+// real duration. Times are this thread's CPU time. Field building is timed apart (it is done once per key scan, not per match).
 // Run pinned to one core:
 //
 //   taskset -c 0 facet_bench_scanmatch [--out DIR] [--rounds N]
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 #include <vector>
@@ -25,9 +25,12 @@
 namespace facet::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double Ms(Clock::time_point a) { return std::chrono::duration<double, std::milli>(Clock::now() - a).count(); }
+/// This thread's CPU time [ms]: the machine is shared, so wall time would count other builds.
+double CpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -82,6 +85,8 @@ int main(int argc, char** argv) {
   md << "| beams | pairs | field build [ms] | LF match [ms] | LF error [cm] | ICP p2p [ms] | ICP error [cm] | ICP / LF |\n"
         "|---|---|---|---|---|---|---|---|\n";
   const scanmatch::MappingConfig mapping;
+  scanmatch::MatchConfig match = mapping.match;  // the mapping's match, without its motion prior (the start is off)
+  match.prior_sigma_m = match.prior_sigma_rad = 0.0;
   registration::IcpConfig icp;
   icp.metric = registration::IcpMetric::kPointToPoint;
   icp.kernel = registration::RobustKernel::kNone;
@@ -94,11 +99,11 @@ int main(int argc, char** argv) {
   for (const unsigned beams : {181u, 361u}) {
     const auto pairs = RoomPairs(beams);
     std::vector<scanmatch::FieldPyramid> pyramids;
-    const auto tb = Clock::now();
+    const double tb = CpuMs();
     for (const Pair& p : pairs)
       pyramids.push_back(scanmatch::BuildFieldPyramid({scanmatch::ToWorld(p.reference, p.T_ref)}, mapping.field,
                                                       mapping.pyramid_levels));
-    const double build_ms = Ms(tb) / double(pairs.size());
+    const double build_ms = (CpuMs() - tb) / double(pairs.size());
     std::vector<PointCloud> targets;
     for (const Pair& p : pairs) targets.push_back(Cloud(p.reference.points_robot, p.T_ref));
     std::vector<double> lf_ms, icp_ms;
@@ -108,14 +113,14 @@ int main(int argc, char** argv) {
       lf_err = icp_err = 0.0;
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         const Pose2 start = pairs[k].T_query * offset;
-        auto t0 = Clock::now();
-        const auto m = scanmatch::MatchScan(pyramids[k], pairs[k].query.points_robot, start, mapping.match);
-        lf += Ms(t0);
+        double t0 = CpuMs();
+        const auto m = scanmatch::MatchScan(pyramids[k], pairs[k].query.points_robot, start, match);
+        lf += CpuMs() - t0;
         lf_err += PositionError(m.T_world_robot, pairs[k].T_query);
         const PointCloud source = Cloud(pairs[k].query.points_robot, Pose2());
-        t0 = Clock::now();
+        t0 = CpuMs();
         const auto r = registration::AlignIcp(source, targets[k], Pose3::FromPose2(start), icp);
-        ic += Ms(t0);
+        ic += CpuMs() - t0;
         const Eigen::Vector3d t = r.T_target_source.translation;
         icp_err += std::hypot(t.x() - pairs[k].T_query.x, t.y() - pairs[k].T_query.y);
       }
@@ -139,17 +144,16 @@ int main(int argc, char** argv) {
     std::vector<Pose2> prior;
     for (const auto& r : sensor::SimulateOdometry(scans.odometry, scans.times_s, {}, 1)) prior.push_back(r.pose);
     const double duration_s = scans.times_s.back() - scans.times_s.front();
-    md << "\n| Intel log | scans | duration [s] | mapping [s] | with loop closure [s] | real time / processing |\n"
-          "|---|---|---|---|---|---|\n";
+    md << "\n| Intel log | scans | duration [s] | CPU [s] | real time / CPU time |\n|---|---|---|---|---|\n";
     for (const bool loops : {false, true}) {
-      const auto t0 = Clock::now();
+      const double t0 = CpuMs();
       const auto e = scanmatch::EstimatePoses(scans.scans, prior, scans.robot_poses.front(), {}, {}, loops);
-      const double s = Ms(t0) / 1000.0;
+      const double s = (CpuMs() - t0) / 1000.0;
       json["intel"][loops ? "with_loop_closure" : "incremental"] = {
           {"scans", scans.scans.size()}, {"duration_s", duration_s}, {"processing_s", s},
           {"speedup", duration_s / s}, {"closures", e.loops.closures.size()}};
       md << "| " << (loops ? "incremental + loop closure" : "incremental") << " | " << scans.scans.size() << " | "
-         << duration_s << " | " << s << " | " << (loops ? "yes" : "no") << " | " << duration_s / s << "× |\n";
+         << duration_s << " | " << s << " | " << duration_s / s << "× |\n";
     }
   } else {
     md << "\n(Intel log absent: " << intel.string() << ")\n";

@@ -20,6 +20,7 @@ void Validate(const LoopClosureConfig& c) {
   RequireConfig(n, c.min_travel_m > 0.0, "min_travel_m", c.min_travel_m, "> 0");
   RequireConfig(n, c.max_distance_m > 0.0, "max_distance_m", c.max_distance_m, "> 0");
   RequireConfig(n, c.submap_scans >= 1, "submap_scans", double(c.submap_scans), ">= 1");
+  RequireConfig(n, c.crop_m > 0.0, "crop_m", c.crop_m, "> 0");
   RequireConfig(n, c.min_coverage_m >= 0.0, "min_coverage_m", c.min_coverage_m, ">= 0");
   RequireConfig(n, c.submap_radius_m > 0.0, "submap_radius_m", c.submap_radius_m, "> 0");
   RequireConfig(n, c.pyramid_levels >= 1 && c.pyramid_levels <= 8, "pyramid_levels", c.pyramid_levels, "in 1..8");
@@ -159,7 +160,10 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
     std::vector<WorldScan> submap;
     double first = travel[j], last = travel[j];
     for (const auto& [d, k] : near) {
-      submap.push_back(ToWorld(scans[k], result.poses[k]));
+      WorldScan w = ToWorld(scans[k], result.poses[k]);
+      const Eigen::Vector2d centre(Ti.x, Ti.y);
+      std::erase_if(w.points_world, [&](const Eigen::Vector2d& p) { return (p - centre).norm() > config.crop_m; });
+      submap.push_back(std::move(w));
       first = std::min(first, travel[k]);
       last = std::max(last, travel[k]);
     }

@@ -41,6 +41,10 @@ struct LoopClosureConfig {
   double max_distance_m = 2.0;       ///< [m], > 0, between the pair's estimated positions
   std::size_t submap_scans = 20;     ///< [-], >= 1, most key scans in a submap (the nearest to i's estimate)
   double submap_radius_m = 4.0;      ///< [m], > 0, submap key scans at most this far from i's estimate
+  /// [m], > 0: submap points farther than this from i's estimate are left out (a smaller field
+  /// to build). 10 m lost the far end walls that fix the position along a corridor: the
+  /// simulated loop's seam error rose from 4.7 to 5.6 cm.
+  double crop_m = 20.0;
   /// [m], >= 0: the submap must hold key scans this much path before and after j (j at the start
   /// of the run, or at a dead end, sees only one way: a corridor scan slid towards it).
   double min_coverage_m = 1.0;
