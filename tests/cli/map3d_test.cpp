@@ -32,8 +32,9 @@ TEST_F(Map3dCli, CorridorModelWithOpenDoorway) {
   EXPECT_LT(r["rms_error_m"].get<double>(), 0.03);
   const TriangleMesh m = io::ReadPlyMesh(model);
   EXPECT_GT(m.triangles.size(), 3u);
-  const BoundingBox box = m.vertices.Bounds();  // the corridor is 2 m wide, 2.5 m high
-  EXPECT_NEAR(box.max.y() - box.min.y(), 2.0, 0.1);
+  // The corridor is 2 m wide (2.2 m from door leaf to door leaf: 0.1 m recesses), 2.5 m high.
+  const BoundingBox box = m.vertices.Bounds();
+  EXPECT_NEAR(box.max.y() - box.min.y(), 2.2, 0.1);
   EXPECT_NEAR(box.max.z(), 2.5, 0.1);
   // Raw mesh: the open doorway of the left wall (x in [2.05, 2.95], z < 2 m) has no triangle
   // in the wall plane, while the wall beside it does.
