@@ -1,6 +1,8 @@
 // MeshOrganized (raw_mesh.hpp), seed 001 §2.3.
 #include "facet/polygon/raw_mesh.hpp"
 
+#include "facet/core/validate.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -9,14 +11,17 @@
 namespace facet::polygon {
 
 void Validate(const RawMeshConfig& c) {
-  if (!(c.max_edge_relative > 0.0) || !std::isfinite(c.max_edge_relative))
-    throw std::invalid_argument("RawMeshConfig.max_edge_relative = " + std::to_string(c.max_edge_relative) +
-                                ": must be > 0");
+  RequireConfig("RawMeshConfig", c.max_edge_relative >= 0.0 && std::isfinite(c.max_edge_relative), "max_edge_relative",
+                c.max_edge_relative, ">= 0");
+  RequireConfig("RawMeshConfig", c.max_edge_m >= 0.0 && std::isfinite(c.max_edge_m), "max_edge_m", c.max_edge_m, ">= 0");
 }
 
-TriangleMesh MeshOrganized(const PointCloud& cloud, const RawMeshConfig& config) {
+namespace {
+
+TriangleMesh MeshWithRanges(const PointCloud& cloud, const std::vector<float>* given, const RawMeshConfig& config) {
   Validate(config);
   TriangleMesh mesh;
+  mesh.vertices.frame_id = cloud.frame_id;
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> vertex_of(cloud.size(), kNone);
   std::vector<float> range(cloud.size(), 0.0f);
@@ -25,13 +30,14 @@ TriangleMesh MeshOrganized(const PointCloud& cloud, const RawMeshConfig& config)
     if (!cloud.IsValid(i)) continue;
     vertex_of[i] = static_cast<std::uint32_t>(mesh.vertices.points.size());
     mesh.vertices.points.push_back(cloud.points[i]);
-    range[i] = (cloud.points[i] - origin).norm();
+    range[i] = given != nullptr ? (*given)[i] : (cloud.points[i] - origin).norm();
   }
   mesh.vertices.width = static_cast<std::uint32_t>(mesh.vertices.points.size());
   if (!cloud.organized()) return mesh;
   const auto rel = static_cast<float>(config.max_edge_relative);
+  const auto abs = static_cast<float>(config.max_edge_m);
   auto close = [&](std::size_t a, std::size_t b) {
-    return (cloud.points[a] - cloud.points[b]).norm() <= rel * std::min(range[a], range[b]);
+    return (cloud.points[a] - cloud.points[b]).norm() <= abs + rel * std::min(range[a], range[b]);
   };
   auto triangle = [&](std::size_t a, std::size_t b, std::size_t c) {
     if (vertex_of[a] == kNone || vertex_of[b] == kNone || vertex_of[c] == kNone) return false;
@@ -57,6 +63,19 @@ TriangleMesh MeshOrganized(const PointCloud& cloud, const RawMeshConfig& config)
       }
     }
   return mesh;
+}
+
+}  // namespace
+
+TriangleMesh MeshOrganized(const PointCloud& cloud, const RawMeshConfig& config) {
+  return MeshWithRanges(cloud, nullptr, config);
+}
+
+TriangleMesh MeshOrganized(const PointCloud& cloud, const std::vector<float>& range_m, const RawMeshConfig& config) {
+  if (range_m.size() != cloud.size())
+    throw std::invalid_argument("MeshOrganized: " + std::to_string(range_m.size()) + " ranges for " +
+                                std::to_string(cloud.size()) + " points");
+  return MeshWithRanges(cloud, &range_m, config);
 }
 
 }  // namespace facet::polygon

@@ -1,9 +1,9 @@
 #include "facet/scanmatch/sweep3d.hpp"
 
+#include "facet/polygon/raw_mesh.hpp"
+
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -106,50 +106,10 @@ SweepCloud PlaceSweep(const std::vector<LaserScan2D>& upward, const std::vector<
 
 TriangleMesh MeshSweep(const SweepCloud& sweep, const SweepConfig& config) {
   Validate(config);
-  const PointCloud& c = sweep.cloud;
-  TriangleMesh mesh;
-  mesh.vertices.frame_id = c.frame_id;
-  std::vector<std::uint32_t> vertex(c.size(), std::numeric_limits<std::uint32_t>::max());
-  for (std::size_t i = 0; i < c.size(); ++i)
-    if (c.IsValid(i)) {
-      vertex[i] = std::uint32_t(mesh.vertices.points.size());
-      mesh.vertices.points.push_back(c.points[i]);
-    }
-  mesh.vertices.width = std::uint32_t(mesh.vertices.points.size());
-  if (!c.organized() || sweep.range_m.size() != c.size()) return mesh;
-  const auto close = [&](std::size_t a, std::size_t b) {
-    const double limit = config.max_edge_m + config.max_edge_relative * std::min(sweep.range_m[a], sweep.range_m[b]);
-    return (c.points[a] - c.points[b]).norm() <= limit;
-  };
-  const auto valid = [&](std::size_t i) { return vertex[i] != std::numeric_limits<std::uint32_t>::max(); };
-  const auto add = [&](std::size_t a, std::size_t b, std::size_t d) {
-    if (valid(a) && valid(b) && valid(d) && close(a, b) && close(b, d) && close(d, a))
-      mesh.triangles.push_back({vertex[a], vertex[b], vertex[d]});
-  };
-  for (std::uint32_t v = 0; v + 1 < c.height; ++v)
-    for (std::uint32_t u = 0; u + 1 < c.width; ++u) {
-      const std::size_t p00 = c.Index(u, v), p10 = c.Index(u + 1, v), p01 = c.Index(u, v + 1),
-                        p11 = c.Index(u + 1, v + 1);
-      const int present = int(valid(p00)) + int(valid(p10)) + int(valid(p01)) + int(valid(p11));
-      if (present < 3) continue;
-      if (present == 3) {  // the one triangle of the three present corners
-        std::array<std::size_t, 3> t{};
-        std::size_t k = 0;
-        for (const std::size_t p : {p00, p10, p11, p01})
-          if (valid(p)) t[k++] = p;
-        add(t[0], t[1], t[2]);
-        continue;
-      }
-      // Split along the shorter diagonal.
-      if ((c.points[p00] - c.points[p11]).squaredNorm() <= (c.points[p10] - c.points[p01]).squaredNorm()) {
-        add(p00, p10, p11);
-        add(p00, p11, p01);
-      } else {
-        add(p00, p10, p01);
-        add(p10, p11, p01);
-      }
-    }
-  return mesh;
+  polygon::RawMeshConfig mesh;
+  mesh.max_edge_m = config.max_edge_m;
+  mesh.max_edge_relative = config.max_edge_relative;
+  return polygon::MeshOrganized(sweep.cloud, sweep.range_m, mesh);
 }
 
 }  // namespace facet::scanmatch
