@@ -1,5 +1,8 @@
 #include "facet/scanmatch/likelihood_field.hpp"
 
+#include "facet/core/validate.hpp"
+#include "grid_ray.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -9,36 +12,23 @@
 namespace facet::scanmatch {
 
 void Validate(const LikelihoodFieldConfig& config) {
-  const auto fail = [](const char* field, double value, const char* rule) {
-    throw std::invalid_argument(std::string("LikelihoodFieldConfig.") + field + " must be " + rule + ", got " +
-                                std::to_string(value));
-  };
-  if (!(config.resolution_m > 0.0 && config.resolution_m <= 10.0)) fail("resolution_m", config.resolution_m, "in (0, 10]");
-  if (!(config.max_distance_m > 0.0)) fail("max_distance_m", config.max_distance_m, "> 0");
-  if (!(config.margin_m >= 0.0)) fail("margin_m", config.margin_m, ">= 0");
-  if (config.max_cells == 0) fail("max_cells", 0.0, "> 0");
-  if (!(config.outside_value >= 0.0 && config.outside_value <= 1.0)) fail("outside_value", config.outside_value, "in [0, 1]");
+  const char* n = "LikelihoodFieldConfig";
+  RequireConfig(n, config.resolution_m > 0.0 && config.resolution_m <= 10.0, "resolution_m", config.resolution_m,
+                "in (0, 10]");
+  RequireConfig(n, config.max_distance_m > 0.0, "max_distance_m", config.max_distance_m, "> 0");
+  RequireConfig(n, config.margin_m >= 0.0, "margin_m", config.margin_m, ">= 0");
+  RequireConfig(n, config.max_cells > 0, "max_cells", double(config.max_cells), "> 0");
+  RequireConfig(n, config.outside_value >= 0.0 && config.outside_value <= 1.0, "outside_value", config.outside_value,
+                "in [0, 1]");
 }
 
 namespace {
 
-/// Marks every cell on the segment from cell a to cell b, b excluded (Bresenham).
+/// Marks every cell on the segment from cell a to cell b, b excluded.
 void MarkRay(int x0, int y0, int x1, int y1, int width, int height, std::vector<unsigned char>& free) {
-  const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0);
-  const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
-  int err = dx + dy;
-  while (x0 != x1 || y0 != y1) {
-    if (x0 >= 0 && y0 >= 0 && x0 < width && y0 < height) free[std::size_t(y0) * width + x0] = 1;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      x0 += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      y0 += sy;
-    }
-  }
+  detail::ForEachCellOnRay(x0, y0, x1, y1, [&](int x, int y) {
+    if (x >= 0 && y >= 0 && x < width && y < height) free[std::size_t(y) * width + x] = 1;
+  });
 }
 
 }  // namespace

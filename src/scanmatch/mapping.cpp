@@ -1,4 +1,5 @@
 #include "facet/scanmatch/mapping.hpp"
+#include "facet/core/validate.hpp"
 
 #include <cmath>
 #include <deque>
@@ -10,15 +11,13 @@ namespace facet::scanmatch {
 void Validate(const MappingConfig& config) {
   Validate(config.field);
   Validate(config.match);
-  const auto fail = [](const char* field, double value, const char* rule) {
-    throw std::invalid_argument(std::string("MappingConfig.") + field + " must be " + rule + ", got " +
-                                std::to_string(value));
-  };
-  if (config.pyramid_levels < 1 || config.pyramid_levels > 8) fail("pyramid_levels", config.pyramid_levels, "in 1..8");
-  if (config.local_map_scans < 1) fail("local_map_scans", 0.0, ">= 1");
-  if (!(config.key_scan_distance_m >= 0.0)) fail("key_scan_distance_m", config.key_scan_distance_m, ">= 0");
-  if (!(config.key_scan_angle_rad >= 0.0)) fail("key_scan_angle_rad", config.key_scan_angle_rad, ">= 0");
-  if (!(config.min_score >= 0.0 && config.min_score <= 1.0)) fail("min_score", config.min_score, "in [0, 1]");
+  const char* n = "MappingConfig";
+  RequireConfig(n, config.pyramid_levels >= 1 && config.pyramid_levels <= 8, "pyramid_levels", config.pyramid_levels,
+                "in 1..8");
+  RequireConfig(n, config.local_map_scans >= 1, "local_map_scans", double(config.local_map_scans), ">= 1");
+  RequireConfig(n, config.key_scan_distance_m >= 0.0, "key_scan_distance_m", config.key_scan_distance_m, ">= 0");
+  RequireConfig(n, config.key_scan_angle_rad >= 0.0, "key_scan_angle_rad", config.key_scan_angle_rad, ">= 0");
+  RequireConfig(n, config.min_score >= 0.0 && config.min_score <= 1.0, "min_score", config.min_score, "in [0, 1]");
 }
 
 WorldScan ToWorld(const ScanPoints& scan, const Pose2& T_world_robot) {

@@ -1,5 +1,8 @@
 #include "facet/scanmatch/occupancy_grid.hpp"
 
+#include "facet/core/validate.hpp"
+#include "grid_ray.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -8,17 +11,15 @@
 namespace facet::scanmatch {
 
 void Validate(const OccupancyGridConfig& config) {
-  const auto fail = [](const char* field, double value, const char* rule) {
-    throw std::invalid_argument(std::string("OccupancyGridConfig.") + field + " must be " + rule + ", got " +
-                                std::to_string(value));
-  };
-  if (!(config.resolution_m > 0.0 && config.resolution_m <= 10.0)) fail("resolution_m", config.resolution_m, "in (0, 10]");
-  if (!(config.hit_log_odds > 0.0)) fail("hit_log_odds", config.hit_log_odds, "> 0");
-  if (!(config.miss_log_odds < 0.0)) fail("miss_log_odds", config.miss_log_odds, "< 0");
-  if (!(config.free_thresh > 0.0 && config.free_thresh < config.occupied_thresh))
-    fail("free_thresh", config.free_thresh, "in (0, occupied_thresh)");
-  if (!(config.occupied_thresh < 1.0)) fail("occupied_thresh", config.occupied_thresh, "< 1");
-  if (config.max_cells == 0) fail("max_cells", 0.0, "> 0");
+  const char* n = "OccupancyGridConfig";
+  RequireConfig(n, config.resolution_m > 0.0 && config.resolution_m <= 10.0, "resolution_m", config.resolution_m,
+                "in (0, 10]");
+  RequireConfig(n, config.hit_log_odds > 0.0, "hit_log_odds", config.hit_log_odds, "> 0");
+  RequireConfig(n, config.miss_log_odds < 0.0, "miss_log_odds", config.miss_log_odds, "< 0");
+  RequireConfig(n, config.free_thresh > 0.0 && config.free_thresh < config.occupied_thresh, "free_thresh",
+                config.free_thresh, "in (0, occupied_thresh)");
+  RequireConfig(n, config.occupied_thresh < 1.0, "occupied_thresh", config.occupied_thresh, "< 1");
+  RequireConfig(n, config.max_cells > 0, "max_cells", double(config.max_cells), "> 0");
 }
 
 OccupancyGrid BuildOccupancyGrid(const std::vector<WorldScan>& scans, const OccupancyGridConfig& config) {
@@ -57,22 +58,8 @@ OccupancyGrid BuildOccupancyGrid(const std::vector<WorldScan>& scans, const Occu
     const Eigen::Vector2i o = cell(s.origin_world);
     for (const auto& p : s.points_world) {
       const Eigen::Vector2i c = cell(p);
-      int x = o.x(), y = o.y();
-      const int dx = std::abs(c.x() - x), dy = -std::abs(c.y() - y);
-      const int sx = x < c.x() ? 1 : -1, sy = y < c.y() ? 1 : -1;
-      int err = dx + dy;
-      while (x != c.x() || y != c.y()) {  // Bresenham, the return's cell excluded
-        at(x, y) += float(config.miss_log_odds);
-        const int e2 = 2 * err;
-        if (e2 >= dy) {
-          err += dy;
-          x += sx;
-        }
-        if (e2 <= dx) {
-          err += dx;
-          y += sy;
-        }
-      }
+      // The beam's cells before the return (all inside: the grid holds every origin and return).
+      detail::ForEachCellOnRay(o.x(), o.y(), c.x(), c.y(), [&](int x, int y) { at(x, y) += float(config.miss_log_odds); });
       at(c.x(), c.y()) += float(config.hit_log_odds);
     }
   }

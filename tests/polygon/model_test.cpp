@@ -142,6 +142,28 @@ TEST(RawMesh, ConnectsOnlyCloseNeighbours) {
   EXPECT_THROW(Validate(bad), std::invalid_argument);
 }
 
+TEST(RawMesh, PerPointRangesAndAnAbsoluteEdgeTerm) {
+  const Plane plane{Eigen::Vector3d(0, 0, -1), 2.0};
+  const PointCloud cloud = testing::PlaneCloud(20, 10, plane);
+  // Ranges of 0 leave only the absolute term: 1 mm joins nothing on this 10 cm grid, 1 m joins all.
+  const std::vector<float> zero(cloud.size(), 0.0f);
+  RawMeshConfig tight, loose;
+  tight.max_edge_relative = loose.max_edge_relative = 0.0;
+  tight.max_edge_m = 0.001;
+  loose.max_edge_m = 1.0;
+  EXPECT_TRUE(MeshOrganized(cloud, zero, tight).triangles.empty());
+  EXPECT_EQ(MeshOrganized(cloud, zero, loose).triangles.size(), 2u * 19u * 9u);
+  // The given ranges are used, not the distances to the sensor origin.
+  RawMeshConfig relative;
+  relative.max_edge_relative = 0.2;
+  EXPECT_EQ(MeshOrganized(cloud, zero, relative).triangles.size(), 0u);
+  // Bad input: a range per point is required; a negative absolute term is refused.
+  EXPECT_THROW(MeshOrganized(cloud, std::vector<float>(3, 1.0f), relative), std::invalid_argument);
+  RawMeshConfig bad;
+  bad.max_edge_m = -0.1;
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+}
+
 TEST(ModelIo, ObjAndPolygonsJsonRoundTrip) {
   const Plane plane = Plane::FromPointNormal({0, 0, 3}, {0.2, 0.1, -1});
   const std::vector<PlanarPolygon> polygons{SquareWithHole(7, plane)};
