@@ -4,7 +4,7 @@
 #include "cli_common.hpp"
 #include "facet/io/carmen.hpp"
 #include "facet/io/trajectory.hpp"
-#include "facet/scanmatch/trajectory_error.hpp"
+#include "facet/evaluation/trajectory_error.hpp"
 
 namespace facet::cli {
 namespace {
@@ -21,7 +21,7 @@ void RegisterEvalTrajectory(CLI::App* eval, Action& action) {
   CLI::App* sub = eval->add_subcommand("trajectory", "ATE after alignment and relative errors over 1 m / 10 m");
   struct Args {
     std::string est, ref;
-    double max_dt = scanmatch::TrajectoryErrorConfig{}.max_time_difference_s;
+    double max_dt = evaluation::TrajectoryErrorConfig{}.max_time_difference_s;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("--est", a->est, "estimated poses, TUM")->required();
@@ -34,12 +34,12 @@ void RegisterEvalTrajectory(CLI::App* eval, Action& action) {
       RequireInputFile(a->est);
       RequireInputFile(a->ref);
       const auto est = io::ReadTumTrajectory(a->est);
-      const auto ref = IsCarmen(a->ref) ? scanmatch::ReferenceFromCarmen(io::ReadCarmenLog(a->ref))
+      const auto ref = IsCarmen(a->ref) ? io::ReferenceFromCarmen(io::ReadCarmenLog(a->ref))
                                         : io::ReadTumTrajectory(a->ref);
-      scanmatch::TrajectoryErrorConfig config;
+      evaluation::TrajectoryErrorConfig config;
       config.max_time_difference_s = a->max_dt;
-      const auto r = scanmatch::EvaluateTrajectory(est, ref, config);
-      if (r.status != scanmatch::TrajectoryErrorStatus::kOk)
+      const auto r = evaluation::EvaluateTrajectory(est, ref, config);
+      if (r.status != evaluation::TrajectoryErrorStatus::kOk)
         throw UsageError("eval trajectory: only " + std::to_string(r.matched) + " of " + std::to_string(est.size()) +
                          " estimated poses match a reference pose in time");
       CommandOutput out;

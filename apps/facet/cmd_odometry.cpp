@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli_common.hpp"
+#include "facet/evaluation/trajectory_error.hpp"
 #include "facet/io/trajectory.hpp"
 #include "facet/io/cloud_io.hpp"
 #include "facet/registration/icp.hpp"
@@ -42,42 +43,22 @@ std::vector<std::filesystem::path> FramesIn(const std::string& dir) {
   return frames;
 }
 
-// TUM lines "t tx ty tz qx qy qz qw"; '#' comments and blank lines skipped. Errors name file:line.
-std::vector<Pose3> ReadTum(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw UsageError("odometry: cannot read " + path.string());
-  std::vector<Pose3> poses;
-  std::string line;
-  for (std::size_t n = 1; std::getline(in, line); ++n) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    double v[8];
-    for (double& x : v)
-      if (!(s >> x) || !std::isfinite(x))
-        throw UsageError("odometry: " + path.string() + ":" + std::to_string(n) + ": want 8 numbers \"t tx ty tz qx qy qz qw\"");
-    const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
-    if (!(q.norm() > 1e-9)) throw UsageError("odometry: " + path.string() + ":" + std::to_string(n) + ": zero quaternion");
-    poses.emplace_back(q.normalized(), Eigen::Vector3d(v[1], v[2], v[3]));
-  }
-  return poses;
-}
-
 CommandOutput RunOdometry(const OdometryOptions& o) {
   registration::IcpConfig config;
   const RegistrationMethod method = RegistrationMethodOption("odometry", o.method);
   config.metric = method.metric;
   const registration::FeatureOdometryConfig feature_config = FeatureConfigFrom("odometry", o.features, config);
   const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
-  std::vector<Pose3> truth;
+  std::vector<io::StampedPose> truth;
   const std::filesystem::path truth_path = std::filesystem::path(o.dir) / "poses.txt";
   if (std::filesystem::exists(truth_path)) {
-    truth = ReadTum(truth_path);
+    truth = io::ReadTumTrajectory(truth_path);
     if (truth.size() != frames.size())
       throw UsageError("odometry: " + truth_path.string() + " has " + std::to_string(truth.size()) + " poses for " +
                        std::to_string(frames.size()) + " frames");
   }
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Pose3> poses{truth.empty() ? Pose3() : truth[0]};
+  std::vector<Pose3> poses{truth.empty() ? Pose3() : truth[0].pose};
   nlohmann::json pairs = nlohmann::json::array();
   std::size_t failed = 0;
   // --global keeps every frame for the loop-closure search; otherwise two at a time.
@@ -149,18 +130,18 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
     << " ms; poses in " << o.output;
   if (o.global) s << "\n  pose graph: " << global["loop_closures"].get<std::size_t>() << " loop closures, " << global["status"].get<std::string>();
   if (!truth.empty()) {
-    double sq = 0.0, worst = 0.0, worst_deg = 0.0;
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const double e = TranslationDistanceBetween(poses[i], truth[i]);
-      sq += e * e;
-      worst = std::max(worst, e);
-      worst_deg = std::max(worst_deg, RotationAngleBetween(poses[i], truth[i]) * 180.0 / M_PI);
+    // The chain starts at the first true pose, so the estimate is in the truth's frame: no alignment.
+    evaluation::TrajectoryErrorConfig error_config;
+    error_config.alignment = evaluation::TrajectoryAlignment::kNone;
+    error_config.association = evaluation::TrajectoryAssociation::kIndex;
+    const evaluation::TrajectoryError e = evaluation::EvaluateTrajectory(stamped, truth, error_config);
+    if (e.status == evaluation::TrajectoryErrorStatus::kOk) {
+      out.json["ate_rmse_m"] = e.ate_rmse_m;
+      out.json["ate_max_m"] = e.ate_max_m;
+      out.json["rotation_max_deg"] = e.rotation_max_deg;
+      s << "\n  ATE against poses.txt: RMSE " << e.ate_rmse_m << " m, max " << e.ate_max_m << " m, rotation max "
+        << e.rotation_max_deg << " deg";
     }
-    const double ate = std::sqrt(sq / static_cast<double>(poses.size()));
-    out.json["ate_rmse_m"] = ate;
-    out.json["ate_max_m"] = worst;
-    out.json["rotation_max_deg"] = worst_deg;
-    s << "\n  ATE against poses.txt: RMSE " << ate << " m, max " << worst << " m, rotation max " << worst_deg << " deg";
   }
   out.summary = s.str();
   return out;

@@ -1,1 +1,1 @@
-facet_add_module(evaluation DEPS facet::core)
+facet_add_module(evaluation DEPS facet::core facet::io)

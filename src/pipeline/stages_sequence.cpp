@@ -3,6 +3,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "facet/evaluation/trajectory_error.hpp"
 #include "facet/io/trajectory.hpp"
 #include "facet/registration/icp.hpp"
 #include "run_context.hpp"
@@ -64,13 +65,11 @@ void RunRegistrationStage(RunContext& ctx, StageReport& report) {
     if (truth.size() == n) {
       const Pose3 first_inv = truth.front().pose.Inverse();
       Trajectory t{"ground truth", "#2ec4b6", {}};
-      double sq = 0.0, worst = 0.0;
+      std::vector<io::StampedPose> truth_first;  // the truth in the first frame's coordinates, as the estimate
       for (std::size_t i = 0; i < n; ++i) {
         const Pose3 T = first_inv * truth[i].pose;
         t.positions.push_back(T.translation);
-        const double e = (T.translation - T_first[i].translation).norm();
-        sq += e * e;
-        worst = std::max(worst, e);
+        truth_first.push_back({static_cast<double>(i), T});
         if (i > 0) {
           const Pose3 rel_truth = (first_inv * truth[i - 1].pose).Inverse() * T;
           const Pose3 rel_est = T_first[i - 1].Inverse() * T_first[i];
@@ -80,8 +79,14 @@ void RunRegistrationStage(RunContext& ctx, StageReport& report) {
         }
       }
       ctx.trajectories.push_back(t);
-      report.summary["ate_rmse_m"] = std::sqrt(sq / static_cast<double>(n));
-      report.summary["ate_max_m"] = worst;
+      evaluation::TrajectoryErrorConfig config;
+      config.alignment = evaluation::TrajectoryAlignment::kNone;
+      config.association = evaluation::TrajectoryAssociation::kIndex;
+      const evaluation::TrajectoryError e = evaluation::EvaluateTrajectory(stamped, truth_first, config);
+      if (e.status == evaluation::TrajectoryErrorStatus::kOk) {
+        report.summary["ate_rmse_m"] = e.ate_rmse_m;
+        report.summary["ate_max_m"] = e.ate_max_m;
+      }
     } else {
       report.summary["ground_truth_note"] = "poses.txt has " + std::to_string(truth.size()) + " poses for " +
                                             std::to_string(n) + " frames: not compared";

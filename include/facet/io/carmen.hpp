@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "facet/core/laser_scan.hpp"
+#include "facet/io/trajectory.hpp"
 
 namespace facet::io {
 
@@ -48,6 +49,10 @@ CarmenLog DecodeCarmenLog(std::string_view bytes, const std::string& name,
 /// robot_front_laser_max / robot_frontlaser_offset are added from the first FLASER-shaped scan.
 void WriteCarmenLog(const std::filesystem::path& path, const CarmenLog& log);
 std::string EncodeCarmenLog(const CarmenLog& log);
+
+/// The reference trajectory of a (corrected) log: each laser scan's robot pose at its ipc time
+/// stamp, in the plane z = 0.
+std::vector<StampedPose> ReferenceFromCarmen(const CarmenLog& log);
 
 /// gzip helpers (zlib). DecompressGzip inflates streaming, concatenated members included, and
 /// throws FormatError naming `name` (and the byte offset) for corrupt or truncated data or when

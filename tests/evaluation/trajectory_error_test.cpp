@@ -1,12 +1,10 @@
-#include "facet/scanmatch/trajectory_error.hpp"
+#include "facet/evaluation/trajectory_error.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "facet/scanmatch/log_scans.hpp"
-
-namespace facet::scanmatch {
+namespace facet::evaluation {
 namespace {
 
 /// A 20 m straight line, one pose every 0.5 m, stamps 0, 1, 2, ...
@@ -58,30 +56,38 @@ TEST(TrajectoryError, AssociatesByTimeAndReportsTooFewMatches) {
   EXPECT_THROW(EvaluateTrajectory(est, ref, bad), std::invalid_argument);
 }
 
-TEST(LogScans, DropsNoReturnsNanAndSkipsTimeGoingBack) {
-  io::CarmenLog log;
-  LaserScan2D s;
-  s.angle_min_rad = -1.0;
-  s.angle_increment_rad = 0.5;
-  s.max_range_m = 50.0;
-  s.ranges_m = {1.0f, std::nanf(""), 50.0f, 0.0f, 2.0f};
-  s.timestamp_s = 1.0;
-  log.scans.push_back(s);
-  s.timestamp_s = 0.5;  // back in time
-  log.scans.push_back(s);
-  s.timestamp_s = 2.0;
-  s.ranges_m.clear();  // zero-length scan
-  log.scans.push_back(s);
-  const LogScans out = PrepareLogScans(log);
-  ASSERT_EQ(out.scans.size(), 2u);
-  EXPECT_EQ(out.skipped_backwards, 1u);
-  EXPECT_EQ(out.empty_scans, 1u);
-  EXPECT_EQ(out.dropped_no_return, 1u);
-  EXPECT_EQ(out.dropped_invalid, 2u);
-  ASSERT_EQ(out.scans[0].points_robot.size(), 2u);
-  EXPECT_NEAR(out.scans[0].points_robot[0].norm(), 1.0, 1e-6);
-  EXPECT_EQ(out.times_s, (std::vector<double>{1.0, 2.0}));
+TEST(TrajectoryError, WithoutAlignmentAnOffsetIsAnError) {
+  const auto ref = Line();
+  auto est = ref;
+  const Pose3 offset = Pose3::FromPose2(Pose2(0.3, 0.0, 0.1));
+  for (auto& p : est) p.pose = offset * p.pose;
+  TrajectoryErrorConfig config;
+  config.alignment = TrajectoryAlignment::kNone;
+  const TrajectoryError e = EvaluateTrajectory(est, ref, config);
+  ASSERT_EQ(e.status, TrajectoryErrorStatus::kOk);
+  EXPECT_GT(e.ate_rmse_m, 0.3);  // the offset, plus the rotation swinging the far poses
+  EXPECT_NEAR(e.rotation_max_deg, 0.1 * 180.0 / M_PI, 1e-6);
+  EXPECT_NEAR(e.rotation_rmse_deg, 0.1 * 180.0 / M_PI, 1e-6);
+  // The rigid alignment removes both.
+  const TrajectoryError aligned = EvaluateTrajectory(est, ref);
+  EXPECT_NEAR(aligned.ate_rmse_m, 0.0, 1e-9);
+  EXPECT_NEAR(aligned.rotation_max_deg, 0.0, 1e-6);
+}
+
+TEST(TrajectoryError, ByIndexIgnoresStampsButNeedsEqualLengths) {
+  const auto ref = Line();
+  auto est = ref;
+  for (std::size_t i = 0; i < est.size(); ++i) est[i].time_s = 1000.0 + double(i);  // unrelated stamps
+  TrajectoryErrorConfig config;
+  config.association = TrajectoryAssociation::kIndex;
+  const TrajectoryError e = EvaluateTrajectory(est, ref, config);
+  ASSERT_EQ(e.status, TrajectoryErrorStatus::kOk);
+  EXPECT_TRUE(e.by_index);
+  EXPECT_EQ(e.matched, ref.size());
+  EXPECT_EQ(EvaluateTrajectory(est, ref).status, TrajectoryErrorStatus::kTooFewMatches);  // by time: none
+  est.pop_back();
+  EXPECT_EQ(EvaluateTrajectory(est, ref, config).status, TrajectoryErrorStatus::kLengthMismatch);
 }
 
 }  // namespace
-}  // namespace facet::scanmatch
+}  // namespace facet::evaluation

@@ -1,4 +1,4 @@
-#include "facet/scanmatch/trajectory_error.hpp"
+#include "facet/evaluation/trajectory_error.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace facet::scanmatch {
+namespace facet::evaluation {
 
 void Validate(const TrajectoryErrorConfig& config) {
   for (double l : config.segment_lengths_m)
@@ -24,10 +24,13 @@ struct Pairs {
   bool by_index = false;
 };
 
-Pairs Associate(const std::vector<io::StampedPose>& est, const std::vector<io::StampedPose>& ref, double tol) {
+Pairs Associate(const std::vector<io::StampedPose>& est, const std::vector<io::StampedPose>& ref, double tol,
+                TrajectoryAssociation association) {
   Pairs p;
   bool same = est.size() == ref.size();
-  for (std::size_t i = 0; same && i < est.size(); ++i) same = std::abs(est[i].time_s - ref[i].time_s) <= tol;
+  if (association == TrajectoryAssociation::kAuto)
+    for (std::size_t i = 0; same && i < est.size(); ++i) same = std::abs(est[i].time_s - ref[i].time_s) <= tol;
+  if (association == TrajectoryAssociation::kIndex && !same) return p;
   if (same) {
     p.by_index = true;
     for (std::size_t i = 0; i < est.size(); ++i) {
@@ -65,7 +68,11 @@ TrajectoryError EvaluateTrajectory(const std::vector<io::StampedPose>& est, cons
                                    const TrajectoryErrorConfig& config) {
   Validate(config);
   TrajectoryError out;
-  const Pairs p = Associate(est, ref, config.max_time_difference_s);
+  if (config.association == TrajectoryAssociation::kIndex && est.size() != ref.size()) {
+    out.status = TrajectoryErrorStatus::kLengthMismatch;
+    return out;
+  }
+  const Pairs p = Associate(est, ref, config.max_time_difference_s, config.association);
   out.matched = p.est.size();
   out.by_index = p.by_index;
   if (out.matched < 2) return out;
@@ -75,17 +82,24 @@ TrajectoryError EvaluateTrajectory(const std::vector<io::StampedPose>& est, cons
     src.col(i) = p.est[std::size_t(i)].translation;
     dst.col(i) = p.ref[std::size_t(i)].translation;
   }
-  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, false);
-  double sum = 0.0, sum2 = 0.0;
+  const Eigen::Matrix4d T =
+      config.alignment == TrajectoryAlignment::kRigid ? Eigen::umeyama(src, dst, false) : Eigen::Matrix4d::Identity();
+  const Eigen::Quaterniond R(Eigen::Matrix3d(T.topLeftCorner<3, 3>()));
+  double sum = 0.0, sum2 = 0.0, rot2 = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     const Eigen::Vector3d aligned = T.topLeftCorner<3, 3>() * src.col(i) + T.topRightCorner<3, 1>();
     const double e = (aligned - dst.col(i)).norm();
     sum += e;
     sum2 += e * e;
     out.ate_max_m = std::max(out.ate_max_m, e);
+    const double r = (R * p.est[std::size_t(i)].rotation).angularDistance(p.ref[std::size_t(i)].rotation) *
+                     180.0 / std::numbers::pi;
+    rot2 += r * r;
+    out.rotation_max_deg = std::max(out.rotation_max_deg, r);
   }
   out.ate_mean_m = sum / double(n);
   out.ate_rmse_m = std::sqrt(sum2 / double(n));
+  out.rotation_rmse_deg = std::sqrt(rot2 / double(n));
   std::vector<double> travelled(out.matched, 0.0);
   for (std::size_t i = 1; i < out.matched; ++i)
     travelled[i] = travelled[i - 1] + (p.ref[i].translation - p.ref[i - 1].translation).norm();
@@ -122,11 +136,4 @@ TrajectoryError EvaluateTrajectory(const std::vector<io::StampedPose>& est, cons
   return out;
 }
 
-std::vector<io::StampedPose> ReferenceFromCarmen(const io::CarmenLog& log) {
-  std::vector<io::StampedPose> out;
-  out.reserve(log.scans.size());
-  for (const auto& s : log.scans) out.push_back({s.timestamp_s, Pose3::FromPose2(s.robot_pose)});
-  return out;
-}
-
-}  // namespace facet::scanmatch
+}  // namespace facet::evaluation
