@@ -74,6 +74,15 @@ struct Column {
   std::size_t extra_index = 0;  ///< index into PointCloud::extra for Target::kExtra
 };
 
+/// Appends a writer's column: `name`, one element of `type`, filled from `target`.
+inline void AddOutputColumn(std::vector<Column>& columns, const char* name, ScalarType type, Target target) {
+  Column c;
+  c.name = name;
+  c.type = type;
+  c.target = target;
+  columns.push_back(std::move(c));
+}
+
 enum class Naming { kPcd, kPly };
 
 /// Chooses each column's target from its name (see pcd.hpp / ply.hpp for the mapping; a

@@ -58,6 +58,12 @@ struct FaceRecord {
   double label = 0.0;
 };
 
+/// Whether the face element carries a colour (any of red, green, blue) and a label.
+struct FaceChannels {
+  bool colour = false, label = false;
+};
+FaceChannels FaceChannelsOf(const PlyElement& face);
+
 /// Fan-triangulates the polygon (fewer than 3 indices: no triangle) and appends per-triangle
 /// colour / label when the face element has them.
 void AddFace(const FaceRecord& face, bool has_colour, bool has_label, TriangleMesh& mesh);

@@ -10,6 +10,15 @@ namespace facet::io {
 
 namespace detail {
 
+FaceChannels FaceChannelsOf(const PlyElement& face) {
+  FaceChannels c;
+  for (const PlyProperty& p : face.properties) {
+    c.colour |= p.role == FaceRole::kRed || p.role == FaceRole::kGreen || p.role == FaceRole::kBlue;
+    c.label |= p.role == FaceRole::kLabel;
+  }
+  return c;
+}
+
 void AddFace(const FaceRecord& face, bool has_colour, bool has_label, TriangleMesh& mesh) {
   if (face.indices.size() < 3) return;  // points and edges carry no area
   std::uint32_t rgba = 0;

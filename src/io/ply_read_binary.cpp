@@ -80,11 +80,7 @@ void ReadVertices(const PlyElement& e, Reader& in, PointCloud& cloud) {
 }
 
 void ReadFaces(const PlyElement& e, std::uint64_t vertex_count, Reader& in, TriangleMesh& mesh) {
-  bool has_colour = false, has_label = false;
-  for (const PlyProperty& p : e.properties) {
-    has_colour |= p.role == FaceRole::kRed || p.role == FaceRole::kGreen || p.role == FaceRole::kBlue;
-    has_label |= p.role == FaceRole::kLabel;
-  }
+  const auto [has_colour, has_label] = FaceChannelsOf(e);
   mesh.triangles.reserve(e.count);
   FaceRecord face;
   for (std::uint64_t f = 0; f < e.count; ++f) {

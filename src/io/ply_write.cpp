@@ -23,13 +23,7 @@ struct Property {
 
 std::vector<Column> VertexColumns(const PointCloud& cloud) {
   std::vector<Column> cols;
-  auto add = [&cols](const char* name, ScalarType type, Target target) {
-    Column c;
-    c.name = name;
-    c.type = type;
-    c.target = target;
-    cols.push_back(std::move(c));
-  };
+  const auto add = [&cols](const char* name, ScalarType type, Target target) { AddOutputColumn(cols, name, type, target); };
   add("x", ScalarType::kF32, Target::kX);
   add("y", ScalarType::kF32, Target::kY);
   add("z", ScalarType::kF32, Target::kZ);
