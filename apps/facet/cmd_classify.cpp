@@ -125,11 +125,11 @@ void RegisterClassify(CLI::App& app, Action& action) {
   train
       ->add_option("--scale", t->scale,
                    "adaptive (eq. 18/20) | adaptive-grid (r* rounded to --radii, §4.4) | fixed (one radius) "
-                   "| multi (most confident of --radii, §4.5)")
+                   "| multi (most confident of --radii, §4.5) | multi-joint (naive Bayes over --radii)")
       ->capture_default_str();
   train->add_option("--radius", c.spec.fixed.radius_m,
                     "[m] radius of --scale fixed (default " + Number(c.spec.fixed.radius_m) + ")");
-  train->add_option("--radii", c.spec.multi_radii_m, "[m] radii of --scale multi and adaptive-grid")
+  train->add_option("--radii", c.spec.multi_radii_m, "[m] radii of --scale multi, multi-joint and adaptive-grid")
       ->delimiter(',');
   train->add_option(
       "--range", c.spec.selection.assumed_range_m,

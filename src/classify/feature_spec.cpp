@@ -14,22 +14,28 @@ std::string ToString(ScaleMethod m) {
       return "multi";
     case ScaleMethod::kAdaptiveGrid:
       return "adaptive-grid";
+    case ScaleMethod::kMultiJoint:
+      return "multi-joint";
   }
   return "unknown";
 }
 
 ScaleMethod ParseScaleMethod(const std::string& text) {
-  for (ScaleMethod m :
-       {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale, ScaleMethod::kAdaptiveGrid})
+  for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale,
+                        ScaleMethod::kAdaptiveGrid, ScaleMethod::kMultiJoint})
     if (text == ToString(m)) return m;
-  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed or multi, got '" + text +
-                              "'");
+  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed, multi or multi-joint, got '" +
+                              text + "'");
+}
+
+bool UsesRadii(ScaleMethod m) {
+  return m == ScaleMethod::kMultiScale || m == ScaleMethod::kMultiJoint || m == ScaleMethod::kAdaptiveGrid;
 }
 
 void Validate(const FeatureSpec& spec) {
   Validate(spec.selection);
   Validate(spec.fixed);
-  if (spec.method == ScaleMethod::kMultiScale || spec.method == ScaleMethod::kAdaptiveGrid) {
+  if (UsesRadii(spec.method)) {
     if (spec.multi_radii_m.empty() || spec.multi_radii_m.size() > 64)
       throw std::invalid_argument("FeatureSpec.multi_radii_m: needs 1..64 radii");
     for (double r : spec.multi_radii_m)
@@ -40,8 +46,7 @@ void Validate(const FeatureSpec& spec) {
 }
 
 std::size_t ClassifierCount(const FeatureSpec& spec) {
-  const bool radii = spec.method == ScaleMethod::kMultiScale || spec.method == ScaleMethod::kAdaptiveGrid;
-  return radii ? spec.multi_radii_m.size() : 1;
+  return UsesRadii(spec.method) ? spec.multi_radii_m.size() : 1;
 }
 
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
@@ -60,6 +65,7 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
       out.push_back(SelectScales(cloud, tree, queries, spec.selection));
       [[fallthrough]];
     case ScaleMethod::kMultiScale:
+    case ScaleMethod::kMultiJoint:
       for (double r : spec.multi_radii_m) {
         FixedScaleConfig c = spec.fixed;
         c.radius_m = r;

@@ -103,8 +103,7 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
   ClassifierModel& model = result.model;
   model.spec = config.spec;
   const std::size_t n_scales = ClassifierCount(config.spec);
-  const bool radii =
-      config.spec.method == ScaleMethod::kMultiScale || config.spec.method == ScaleMethod::kAdaptiveGrid;
+  const bool radii = UsesRadii(config.spec.method);
   for (std::size_t sc = 0; sc < n_scales; ++sc) {
     ScaleClassifier classifier;
     if (config.spec.method == ScaleMethod::kFixed) classifier.radius_m = config.spec.fixed.radius_m;

@@ -51,12 +51,12 @@ TEST(Classifier, SeparatesSurfacesWiresAndScatterOnAnotherSceneWithEveryScaleMet
   PointCloud train_cloud, test_cloud;
   const LabelledCloud train = Scene(train_cloud, 1);
   const LabelledCloud test = Scene(test_cloud, 101);
-  for (ScaleMethod method :
-       {ScaleMethod::kAdaptive, ScaleMethod::kAdaptiveGrid, ScaleMethod::kFixed, ScaleMethod::kMultiScale}) {
+  for (ScaleMethod method : {ScaleMethod::kAdaptive, ScaleMethod::kAdaptiveGrid, ScaleMethod::kFixed,
+                             ScaleMethod::kMultiScale, ScaleMethod::kMultiJoint}) {
     const TrainResult t = TrainClassifier({train}, SmallTraining(method));
     EXPECT_TRUE(t.missing_classes.empty());
-    ASSERT_EQ(t.model.scales.size(),
-              method == ScaleMethod::kMultiScale || method == ScaleMethod::kAdaptiveGrid ? 3u : 1u);
+    ASSERT_EQ(t.model.scales.size(), UsesRadii(method) ? 3u : 1u);
+    EXPECT_EQ(FormatModel(ParseModel(FormatModel(t.model), "m")), FormatModel(t.model)) << ToString(method);
     std::vector<std::size_t> queries;  // every 4th point
     std::vector<std::uint32_t> truth;
     for (std::size_t i = 0; i < test_cloud.size(); i += 4) {
@@ -86,6 +86,53 @@ TEST(Classifier, ModelSurvivesASaveLoadRoundTripBitForBit) {
   EXPECT_EQ(a.confidence, b.confidence);
   // deterministic training
   EXPECT_EQ(FormatModel(TrainClassifier({train}, SmallTraining(ScaleMethod::kMultiScale)).model), text);
+}
+
+/// One unit Gaussian per class at x = `means[c]` (class ids 1, 2, ...), equal priors,
+/// features used as they are (mean 0, scale 1).
+ScaleClassifier UnitGaussians(const std::vector<double>& means) {
+  ScaleClassifier sc;
+  for (std::size_t c = 0; c < means.size(); ++c) {
+    ClassModel m;
+    m.class_id = static_cast<std::uint32_t>(c + 1);
+    m.prior = 1.0 / static_cast<double>(means.size());
+    m.mixture.weights = {1.0};
+    m.mixture.means = {Eigen::Vector3d(means[c], 0, 0)};
+    m.mixture.covariances = {Eigen::Matrix3d::Identity()};
+    sc.classes.push_back(m);
+  }
+  return sc;
+}
+
+TEST(Classifier, JointScalesAddLogLikelihoodsWhereTheMostConfidentScaleWouldDecideAlone) {
+  // Three scales, classes at x = 0 (class 1) and x = 2 (class 2). Scale 0 sees x = 0: log-likelihood
+  // ratio 2 for class 1 (posterior 0.881). Scales 1 and 2 see x = 1.75: ratio 1.5 each for class 2
+  // (posterior 0.818). The most confident scale says class 1; the sum says class 2 by
+  // 1.5 + 1.5 − 2 = 1, posterior 1 / (1 + e^−1).
+  const std::vector<ScaleClassifier> scales(3, UnitGaussians({0.0, 2.0}));
+  const Eigen::Vector3d at_class1(0, 0, 0), between(1.75, 0, 0);
+  const PointClass alone = ClassifyFeature(scales[0], at_class1);
+  EXPECT_EQ(alone.class_id, 1u);
+  EXPECT_NEAR(alone.confidence, 1.0 / (1.0 + std::exp(-2.0)), 1e-6);
+  EXPECT_NEAR(ClassifyFeature(scales[1], between).confidence, 1.0 / (1.0 + std::exp(-1.5)), 1e-6);
+  const PointClass joint = ClassifyFeaturesJointly(scales, {at_class1, between, between});
+  EXPECT_EQ(joint.class_id, 2u);
+  EXPECT_NEAR(joint.confidence, 1.0 / (1.0 + std::exp(-1.0)), 1e-6);
+  // A scale without a neighbourhood does not vote: the remaining two still say class 2 ...
+  const PointClass two = ClassifyFeaturesJointly(scales, {std::nullopt, between, between});
+  EXPECT_EQ(two.class_id, 2u);
+  EXPECT_NEAR(two.confidence, 1.0 / (1.0 + std::exp(-3.0)), 1e-6);
+  // ... and one voting scale alone is Bayes rule at that scale.
+  const PointClass one = ClassifyFeaturesJointly(scales, {at_class1, std::nullopt, std::nullopt});
+  EXPECT_EQ(one.class_id, alone.class_id);
+  EXPECT_FLOAT_EQ(one.confidence, alone.confidence);
+  // No scale with features: unclassified; a class missing at a voting scale is left out.
+  EXPECT_EQ(ClassifyFeaturesJointly(scales, {std::nullopt, std::nullopt, std::nullopt}).class_id, 0u);
+  std::vector<ScaleClassifier> missing = scales;
+  missing[2].classes.pop_back();  // class 2 has no mixture at scale 2
+  EXPECT_EQ(ClassifyFeaturesJointly(missing, {at_class1, between, between}).class_id, 1u);
+  EXPECT_EQ(ClassifyFeaturesJointly(missing, {at_class1, between, std::nullopt}).class_id, 1u);  // 2 against 1.5
+  EXPECT_THROW(ClassifyFeaturesJointly(scales, {at_class1}), std::invalid_argument);
 }
 
 std::string ModelError(const std::string& text) {

@@ -2,14 +2,17 @@
 /// \file Terrain classification of seed 002 §3.2: saliency features at a scale, one Gaussian
 /// mixture per class, Bayes rule with class priors (eq. 22–23).
 ///
-/// Four ways to pick the scale (ScaleMethod): the adaptive scale of eq. 18/20 with the features
+/// Five ways to pick the scale (ScaleMethod): the adaptive scale of eq. 18/20 with the features
 /// of exactly that neighbourhood (§3.2.1); the adaptive scale rounded to the nearest of a set of
 /// radii, each with its own classifier (§4.4: "trained at scales ranging from 0.1 cm to 2 m ...
 /// rounding the given support region to the nearest subdivision"); one fixed radius (§4.4
-/// baseline, 0.4 m); or the naive multi-scale classifier of §4.5 (one classifier per radius; a
-/// point takes the label of the most confident one).
+/// baseline, 0.4 m); the naive multi-scale classifier of §4.5 (one classifier per radius; a
+/// point takes the label of the most confident one); or (ours, not the paper's) the same
+/// per-radius mixtures combined by naive Bayes: log P(C) + Σ_radius log p(f_radius | C), so that
+/// every scale votes instead of the most confident one.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,24 +22,33 @@
 
 namespace facet::classify {
 
-enum class ScaleMethod : std::uint8_t { kAdaptive = 0, kFixed = 1, kMultiScale = 2, kAdaptiveGrid = 3 };
+enum class ScaleMethod : std::uint8_t {
+  kAdaptive = 0,
+  kFixed = 1,
+  kMultiScale = 2,
+  kAdaptiveGrid = 3,
+  kMultiJoint = 4,
+};
 std::string ToString(ScaleMethod m);
-/// Parses "adaptive" / "fixed" / "multi" / "adaptive-grid"; throws std::invalid_argument otherwise.
+/// Parses "adaptive" / "fixed" / "multi" / "adaptive-grid" / "multi-joint"; throws
+/// std::invalid_argument otherwise.
 ScaleMethod ParseScaleMethod(const std::string& text);
+/// True for the methods with one classifier per radius of multi_radii_m.
+bool UsesRadii(ScaleMethod m);
 
 /// How features are computed; stored in the model so that apply computes them as train did.
 struct FeatureSpec {
   ScaleMethod method = ScaleMethod::kAdaptive;
   ScaleSelectionConfig selection;  ///< kAdaptive
   FixedScaleConfig fixed;          ///< kFixed: fixed.radius_m; kMultiScale: k_min, max_neighbors
-  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4,
-                                       0.8, 1.4, 2.0};  ///< [m] kMultiScale, kAdaptiveGrid (0.1–2 m)
+  /// [m] kMultiScale, kMultiJoint, kAdaptiveGrid (0.1–2 m)
+  std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};
   FeatureNormalization normalization = FeatureNormalization::kSum;
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const FeatureSpec& spec);
 
-/// Classifiers a model of this spec holds: one per radius (kMultiScale, kAdaptiveGrid) or one.
+/// Classifiers a model of this spec holds: one per radius (UsesRadii) or one.
 std::size_t ClassifierCount(const FeatureSpec& spec);
 /// The scale of every query under `spec`: one result per classifier, and for kAdaptiveGrid the
 /// adaptive scale first (so ClassifierCount + 1 results).
@@ -98,6 +110,12 @@ struct PointClass {
 };
 /// Bayes rule (eq. 23) on one feature vector (not standardised).
 PointClass ClassifyFeature(const ScaleClassifier& classifier, const Eigen::Vector3d& feature);
+/// kMultiJoint: naive Bayes over scales, argmax_C log P(C) + Σ_s log p(f_s | C), over the scales s
+/// with a feature (`features[s]` empty: no neighbourhood there; features not standardised). A class
+/// without a mixture at one of those scales is left out; P(C) is taken from the last of them.
+/// Unclassified when no scale has a feature. `features` has one entry per classifier.
+PointClass ClassifyFeaturesJointly(const std::vector<ScaleClassifier>& classifiers,
+                                   const std::vector<std::optional<Eigen::Vector3d>>& features);
 
 struct ClassificationResult {
   std::vector<std::uint32_t> classes;    ///< per query: class id, 0 = unclassified (degenerate)
