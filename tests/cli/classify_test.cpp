@@ -1,6 +1,7 @@
 // `facet classify train | apply` and `facet eval classification` through the binary, on simulated
 // field rows with a fence (ground = surface, plants = vegetation, posts and wires = linear): train
-// on one layout, test on another.
+// on one layout, test on another. Density 1 (not the 2 of docs/classification.md) keeps the
+// 1.4 m and 2 m radius searches of the multi-scale features within a few seconds.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -21,7 +22,7 @@ std::string WriteSimulatorMap(const std::filesystem::path& dir) {
 
 std::string Simulate(const std::filesystem::path& dir, int seed) {
   const auto out = dir / ("seed" + std::to_string(seed));
-  const CliRun run = RunFacet("simulate --sensor laser3d --scene field-fence --density 2 --frames 1 --seed " +
+  const CliRun run = RunFacet("simulate --sensor laser3d --scene field-fence --density 1 --frames 1 --seed " +
                               std::to_string(seed) + " -o " + out.string());
   EXPECT_EQ(run.exit_code, 0) << run.err;
   return (out / "frame_000000.pcd").string();
@@ -32,13 +33,13 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
   const std::string train = Simulate(dir, 1), test = Simulate(dir, 2), kSimulatorMap = WriteSimulatorMap(dir);
   const std::string model = (dir / "m.model").string(), out = (dir / "out.pcd").string();
   const CliRun t = RunFacet("classify train " + train + " --labels-field class --label-map " + kSimulatorMap +
-                            " --scale multi --radii 0.1,0.2,0.4 --max-points 3000 --max-samples 2000 -o " +
+                            " --scale multi-joint --max-points 3000 --max-samples 2000 -o " +
                             model + " --json");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto tj = nlohmann::json::parse(t.out);
   EXPECT_GT(tj["samples"]["surface"].get<int>(), 1000);
   EXPECT_GT(tj["samples"]["vegetation"].get<int>(), 1000);
-  EXPECT_GT(tj["samples"]["linear"].get<int>(), 500);
+  EXPECT_GT(tj["samples"]["linear"].get<int>(), 200);  // 287 fence samples at density 1
   const CliRun a = RunFacet("classify apply " + test + " --model " + model + " -o " + out + " --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_GT(nlohmann::json::parse(a.out)["scale_status"]["invalid_point"].get<int>(), 0);  // no-return rays
@@ -46,11 +47,10 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
                             " --gt-field class --label-map " + kSimulatorMap + " --json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const auto ej = nlohmann::json::parse(e.out);
-  EXPECT_GE(ej["classes"]["surface"]["recall"].get<double>(), 0.9) << ej.dump();
-  EXPECT_GE(ej["classes"]["vegetation"]["recall"].get<double>(), 0.9) << ej.dump();
-  // The issue asks 0.9 for every class; the fence's posts and wires reach about 0.73 (see
-  // docs/classification.md), so this guards the level reached, not the target.
-  EXPECT_GE(ej["classes"]["linear"]["recall"].get<double>(), 0.65) << ej.dump();
+  // The issue's target, per class, with the naive-Bayes combination of the default radii 0.1…2 m
+  // (the most-confident-radius rule of seed 002 §4.5 reaches about 0.63 for linear here).
+  for (const char* name : {"surface", "vegetation", "linear"})
+    EXPECT_GE(ej["classes"][name]["recall"].get<double>(), 0.9) << name << ": " << ej.dump();
   EXPECT_EQ(ej["confusion"].size(), 3u);
 
   // Bad input: unreadable / mismatched models, missing fields, bad options.
