@@ -1,3 +1,4 @@
+#include <iterator>
 #include <stdexcept>
 
 #include "facet/classify/classifier.hpp"
@@ -65,13 +66,11 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
       out.push_back(SelectScales(cloud, tree, queries, spec.selection));
       [[fallthrough]];
     case ScaleMethod::kMultiScale:
-    case ScaleMethod::kMultiJoint:
-      for (double r : spec.multi_radii_m) {
-        FixedScaleConfig c = spec.fixed;
-        c.radius_m = r;
-        out.push_back(FixedRadiusScales(cloud, tree, queries, c));
-      }
+    case ScaleMethod::kMultiJoint: {
+      auto radii = MultiRadiusScales(cloud, tree, queries, spec.multi_radii_m, spec.fixed);
+      std::move(radii.begin(), radii.end(), std::back_inserter(out));
       break;
+    }
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "facet/classify/features.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -35,45 +36,74 @@ void Validate(const FixedScaleConfig& c) {
                                 ": must be >= k_min");
 }
 
-ScaleSelectionResult FixedRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
-                                       const std::vector<std::size_t>& queries,
-                                       const FixedScaleConfig& config) {
-  Validate(config);
-  ScaleSelectionResult r;
-  r.points.resize(queries.size());
+namespace {
+
+/// The features of the nearest min(n, max_neighbors) of `nn` (sorted), as FixedRadiusScales describes.
+void FixedNeighborhood(const PointCloud& cloud, const Eigen::Vector3d& p, const std::vector<search::Neighbor>& nn,
+                       std::size_t n, const FixedScaleConfig& config, PointScale& s) {
+  n = std::min<std::size_t>(n, config.max_neighbors);
+  PlaneAccumulator m(p);
+  for (std::size_t j = 0; j < n; ++j) m.Add(cloud.points[nn[j].index].cast<double>());
+  const PlaneFit fit = m.Fit();
+  s.k = static_cast<std::uint32_t>(n);
+  s.radius_m = n == 0 ? 0.0f : std::sqrt(nn[n - 1].squared_distance);
+  s.iterations = 1;
+  if (n < config.k_min)
+    s.status = ScaleStatus::kTooFewNeighbors;
+  else if (!(s.radius_m > 0))
+    s.status = ScaleStatus::kDuplicates;
+  else
+    s.status = fit.valid ? ScaleStatus::kConverged : ScaleStatus::kCollinear;
+  if (HasEigenvalues(s.status)) s.eigenvalues = fit.eigenvalues;
+  if (s.status == ScaleStatus::kConverged) {
+    Eigen::Vector3d normal = fit.plane.normal;
+    if (normal.dot(cloud.sensor_pose.translation - p) < 0.0) normal = -normal;
+    s.normal = normal.cast<float>();
+  }
+}
+
+}  // namespace
+
+std::vector<ScaleSelectionResult> MultiRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
+                                                    const std::vector<std::size_t>& queries,
+                                                    const std::vector<double>& radii_m,
+                                                    const FixedScaleConfig& config) {
+  if (radii_m.empty()) throw std::invalid_argument("MultiRadiusScales: no radius");
+  for (double r : radii_m) {
+    FixedScaleConfig c = config;
+    c.radius_m = r;
+    Validate(c);
+  }
+  std::vector<ScaleSelectionResult> out(radii_m.size());
+  for (auto& r : out) r.points.resize(queries.size());
+  const auto largest = static_cast<float>(*std::max_element(radii_m.begin(), radii_m.end()));
   std::vector<search::Neighbor> nn;
-  const auto radius = static_cast<float>(config.radius_m);
   for (std::size_t q = 0; q < queries.size(); ++q) {
     const std::size_t i = queries[q];
     if (i >= cloud.size()) throw std::invalid_argument("FixedRadiusScales: query index out of range");
-    PointScale& s = r.points[q];
-    if (cloud.IsValid(i)) {
-      tree.Radius(cloud.points[i], radius, nn);
-      if (nn.size() > config.max_neighbors) nn.resize(config.max_neighbors);
-      const Eigen::Vector3d p = cloud.points[i].cast<double>();
-      PlaneAccumulator m(p);
-      for (const auto& n : nn) m.Add(cloud.points[n.index].cast<double>());
-      const PlaneFit fit = m.Fit();
-      s.k = static_cast<std::uint32_t>(nn.size());
-      s.radius_m = nn.empty() ? 0.0f : std::sqrt(nn.back().squared_distance);
-      s.iterations = 1;
-      if (nn.size() < config.k_min)
-        s.status = ScaleStatus::kTooFewNeighbors;
-      else if (!(s.radius_m > 0))
-        s.status = ScaleStatus::kDuplicates;
-      else
-        s.status = fit.valid ? ScaleStatus::kConverged : ScaleStatus::kCollinear;
-      if (HasEigenvalues(s.status)) s.eigenvalues = fit.eigenvalues;
-      if (s.status == ScaleStatus::kConverged) {
-        Eigen::Vector3d n = fit.plane.normal;
-        if (n.dot(cloud.sensor_pose.translation - p) < 0.0) n = -n;
-        s.normal = n.cast<float>();
-      }
+    if (!cloud.IsValid(i)) continue;  // kInvalidPoint
+    tree.Radius(cloud.points[i], largest, nn);
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    for (std::size_t s = 0; s < radii_m.size(); ++s) {
+      const auto squared = static_cast<float>(radii_m[s]) * static_cast<float>(radii_m[s]);
+      const auto within = std::upper_bound(nn.begin(), nn.end(), squared, [](float v, const search::Neighbor& n) {
+        return v < n.squared_distance;
+      });
+      FixedNeighborhood(cloud, p, nn, static_cast<std::size_t>(within - nn.begin()), config, out[s].points[q]);
     }
-    if (s.status == ScaleStatus::kConverged) ++r.converged;
-    if (!HasEigenvalues(s.status)) ++r.degenerate;
   }
-  return r;
+  for (auto& r : out)
+    for (const PointScale& s : r.points) {
+      if (s.status == ScaleStatus::kConverged) ++r.converged;
+      if (!HasEigenvalues(s.status)) ++r.degenerate;
+    }
+  return out;
+}
+
+ScaleSelectionResult FixedRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
+                                       const std::vector<std::size_t>& queries,
+                                       const FixedScaleConfig& config) {
+  return std::move(MultiRadiusScales(cloud, tree, queries, {config.radius_m}, config).front());
 }
 
 }  // namespace facet::classify

@@ -45,6 +45,43 @@ TEST(FixedRadius, ShapesGiveTheirDominantSaliency) {
   EXPECT_THROW(FixedRadiusScales(c, tree, {0}, config), std::invalid_argument);
 }
 
+TEST(FixedRadius, OneSearchAtTheLargestRadiusGivesEachRadiusItsOwnNeighbourhood) {
+  PointCloud c;
+  testing::AddPlane(c, 40, 0.03, 0.002, 4);
+  testing::AddLine(c, 150, 0.01, 0.002, 5, Eigen::Vector3f(0.3f, 0.2f, 0.4f));
+  testing::AddScatter(c, 800, 0.6, 6, Eigen::Vector3f(0.9f, 0.6f, 0.3f));
+  testing::Finish(c);
+  const search::KdTree tree(c);
+  std::vector<std::size_t> queries;
+  for (std::size_t i = 0; i < c.size(); i += 7) queries.push_back(i);
+  FixedScaleConfig config;
+  config.max_neighbors = 200;  // some large neighbourhoods are cut to their nearest 200
+  const std::vector<double> radii{0.05, 0.4, 0.15};
+  const auto multi = MultiRadiusScales(c, tree, queries, radii, config);
+  ASSERT_EQ(multi.size(), radii.size());
+  std::size_t cut = 0, too_few = 0;
+  for (std::size_t s = 0; s < radii.size(); ++s) {
+    config.radius_m = radii[s];
+    const auto one = FixedRadiusScales(c, tree, queries, config);
+    EXPECT_EQ(multi[s].converged, one.converged);
+    EXPECT_EQ(multi[s].degenerate, one.degenerate);
+    for (std::size_t q = 0; q < queries.size(); ++q) {
+      const PointScale &a = multi[s].points[q], &b = one.points[q];
+      ASSERT_EQ(a.status, b.status) << radii[s] << " " << q;
+      ASSERT_EQ(a.k, b.k);
+      EXPECT_LE(a.radius_m, static_cast<float>(radii[s]));
+      EXPECT_NEAR((a.eigenvalues - b.eigenvalues).norm(), 0.0, 1e-12 + 1e-9 * b.eigenvalues.norm());
+      cut += a.k == config.max_neighbors;
+      too_few += a.status == ScaleStatus::kTooFewNeighbors;
+    }
+  }
+  EXPECT_GT(cut, 0u);      // the test covers the cut ...
+  EXPECT_GT(too_few, 0u);  // ... and neighbourhoods too small at 5 cm
+  EXPECT_THROW(MultiRadiusScales(c, tree, queries, {}, config), std::invalid_argument);
+  EXPECT_THROW(MultiRadiusScales(c, tree, queries, {0.1, 0.0}, config), std::invalid_argument);
+  EXPECT_THROW(MultiRadiusScales(c, tree, {c.size()}, {0.1}, config), std::invalid_argument);
+}
+
 TEST(ConfusionMatrix, CountsPrecisionRecallAccuracy) {
   //                 truth:  1  1  1  2  2  3  0  3
   const std::vector<std::uint32_t> truth{1, 1, 1, 2, 2, 3, 0, 3};

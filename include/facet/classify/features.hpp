@@ -35,5 +35,12 @@ void Validate(const FixedScaleConfig& config);
 ScaleSelectionResult FixedRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
                                        const std::vector<std::size_t>& queries,
                                        const FixedScaleConfig& config);
+/// The same at several radii (config.radius_m is ignored), one result per radius: one radius
+/// search per query at the largest radius, the smaller neighbourhoods are prefixes of its sorted
+/// result. Throws std::invalid_argument for an empty list or a radius that is not > 0.
+std::vector<ScaleSelectionResult> MultiRadiusScales(const PointCloud& cloud, const search::KdTree& tree,
+                                                    const std::vector<std::size_t>& queries,
+                                                    const std::vector<double>& radii_m,
+                                                    const FixedScaleConfig& config);
 
 }  // namespace facet::classify
