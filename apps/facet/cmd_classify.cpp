@@ -129,7 +129,9 @@ void RegisterClassify(CLI::App& app, Action& action) {
       ->capture_default_str();
   train->add_option("--radius", c.spec.fixed.radius_m,
                     "[m] radius of --scale fixed (default " + Number(c.spec.fixed.radius_m) + ")");
-  train->add_option("--radii", c.spec.multi_radii_m, "[m] radii of --scale multi, multi-joint and adaptive-grid")
+  train
+      ->add_option("--radii", c.spec.multi_radii_m,
+                   "[m] radii of --scale multi, multi-joint and adaptive-grid")
       ->delimiter(',');
   train->add_option(
       "--range", c.spec.selection.assumed_range_m,

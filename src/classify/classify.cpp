@@ -121,7 +121,8 @@ ClassificationResult ClassifyCloud(const PointCloud& cloud, const ClassifierMode
       for (std::size_t s = 0; s < model.scales.size(); ++s) {
         const PointScale& ps = scales[first + s].points[i];
         joint_features[s].reset();
-        if (HasEigenvalues(ps.status)) joint_features[s] = SaliencyFeatures(ps.eigenvalues, model.spec.normalization);
+        if (HasEigenvalues(ps.status))
+          joint_features[s] = SaliencyFeatures(ps.eigenvalues, model.spec.normalization);
       }
       best = ClassifyFeaturesJointly(model.scales, joint_features);
     } else {

@@ -25,8 +25,8 @@ ScaleMethod ParseScaleMethod(const std::string& text) {
   for (ScaleMethod m : {ScaleMethod::kAdaptive, ScaleMethod::kFixed, ScaleMethod::kMultiScale,
                         ScaleMethod::kAdaptiveGrid, ScaleMethod::kMultiJoint})
     if (text == ToString(m)) return m;
-  throw std::invalid_argument("scale method must be adaptive, adaptive-grid, fixed, multi or multi-joint, got '" +
-                              text + "'");
+  throw std::invalid_argument(
+      "scale method must be adaptive, adaptive-grid, fixed, multi or multi-joint, got '" + text + "'");
 }
 
 bool UsesRadii(ScaleMethod m) {

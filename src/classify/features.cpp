@@ -39,8 +39,9 @@ void Validate(const FixedScaleConfig& c) {
 namespace {
 
 /// The features of the nearest min(n, max_neighbors) of `nn` (sorted), as FixedRadiusScales describes.
-void FixedNeighborhood(const PointCloud& cloud, const Eigen::Vector3d& p, const std::vector<search::Neighbor>& nn,
-                       std::size_t n, const FixedScaleConfig& config, PointScale& s) {
+void FixedNeighborhood(const PointCloud& cloud, const Eigen::Vector3d& p,
+                       const std::vector<search::Neighbor>& nn, std::size_t n, const FixedScaleConfig& config,
+                       PointScale& s) {
   n = std::min<std::size_t>(n, config.max_neighbors);
   PlaneAccumulator m(p);
   for (std::size_t j = 0; j < n; ++j) m.Add(cloud.points[nn[j].index].cast<double>());
@@ -86,10 +87,11 @@ std::vector<ScaleSelectionResult> MultiRadiusScales(const PointCloud& cloud, con
     const Eigen::Vector3d p = cloud.points[i].cast<double>();
     for (std::size_t s = 0; s < radii_m.size(); ++s) {
       const auto squared = static_cast<float>(radii_m[s]) * static_cast<float>(radii_m[s]);
-      const auto within = std::upper_bound(nn.begin(), nn.end(), squared, [](float v, const search::Neighbor& n) {
-        return v < n.squared_distance;
-      });
-      FixedNeighborhood(cloud, p, nn, static_cast<std::size_t>(within - nn.begin()), config, out[s].points[q]);
+      const auto within =
+          std::upper_bound(nn.begin(), nn.end(), squared,
+                           [](float v, const search::Neighbor& n) { return v < n.squared_distance; });
+      FixedNeighborhood(cloud, p, nn, static_cast<std::size_t>(within - nn.begin()), config,
+                        out[s].points[q]);
     }
   }
   for (auto& r : out)

@@ -131,7 +131,8 @@ TEST(Classifier, JointScalesAddLogLikelihoodsWhereTheMostConfidentScaleWouldDeci
   std::vector<ScaleClassifier> missing = scales;
   missing[2].classes.pop_back();  // class 2 has no mixture at scale 2
   EXPECT_EQ(ClassifyFeaturesJointly(missing, {at_class1, between, between}).class_id, 1u);
-  EXPECT_EQ(ClassifyFeaturesJointly(missing, {at_class1, between, std::nullopt}).class_id, 1u);  // 2 against 1.5
+  // Scale 2 without a feature: class 2 is back, but 2 against 1.5 for class 1.
+  EXPECT_EQ(ClassifyFeaturesJointly(missing, {at_class1, between, std::nullopt}).class_id, 1u);
   EXPECT_THROW(ClassifyFeaturesJointly(scales, {at_class1}), std::invalid_argument);
 }
 

@@ -32,9 +32,9 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
   const auto dir = ScratchDir();
   const std::string train = Simulate(dir, 1), test = Simulate(dir, 2), kSimulatorMap = WriteSimulatorMap(dir);
   const std::string model = (dir / "m.model").string(), out = (dir / "out.pcd").string();
-  const CliRun t = RunFacet("classify train " + train + " --labels-field class --label-map " + kSimulatorMap +
-                            " --scale multi-joint --max-points 3000 --max-samples 2000 -o " +
-                            model + " --json");
+  const CliRun t =
+      RunFacet("classify train " + train + " --labels-field class --label-map " + kSimulatorMap +
+               " --scale multi-joint --max-points 3000 --max-samples 2000 -o " + model + " --json");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto tj = nlohmann::json::parse(t.out);
   EXPECT_GT(tj["samples"]["surface"].get<int>(), 1000);
