@@ -30,28 +30,30 @@ struct CellSums {
 };
 
 // Fills `cell` and returns whether it is flat under `rule` (see the file comment). The valid
-// pixels are gathered once into a local array (a cell has at most 8×8 = 64 pixels).
+// pixels are gathered once into local arrays (a cell has at most 8×8 = 64 pixels); when every
+// valid pixel is an inlier (the common case on a planar surface) the rough fit is the cell's fit.
 bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c, const GrowRule& rule,
                  Cell& cell) {
   const auto& pts = cloud.points;
   const std::uint32_t w = cloud.width;
   const std::uint32_t s = grid.size();
-  struct Valid {
-    std::uint32_t pixel, bit;
-  };
-  std::array<Valid, 64> valid;
+  std::array<std::uint32_t, 64> pixel, bit_of;
   std::size_t nv = 0, area = 0;
   grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t bit) {
     ++area;
-    if (pts[i].allFinite()) valid[nv++] = {i, bit};
+    const Eigen::Vector3f& p = pts[i];
+    if (std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z())) {
+      pixel[nv] = i;
+      bit_of[nv++] = bit;
+    }
   });
   const std::size_t min_inliers = std::max<std::size_t>(3, (area + 1) / 2);
   if (nv < min_inliers) return false;
   // Pass 1: moments of the valid pixels, about the first one (keeps the sums accurate).
-  const Eigen::Vector3d origin = pts[valid[0].pixel].cast<double>();
+  const Eigen::Vector3d origin = pts[pixel[0]].cast<double>();
   CellSums all;
   for (std::size_t k = 0; k < nv; ++k) {
-    const Eigen::Vector3f& p = pts[valid[k].pixel];
+    const Eigen::Vector3f& p = pts[pixel[k]];
     all.Add(p.x() - origin.x(), p.y() - origin.y(), p.z() - origin.z());
   }
   const PlaneFit rough = all.Moments(origin).Fit();
@@ -61,15 +63,15 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
   const double gamma = rule.noise_aware ? rule.k_gamma * sigma : rule.gamma;
   const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma * sigma : rule.epsilon;
   // Pass 2: inliers near the rough plane, each δ-connected to an earlier inlier (raster order).
-  const Eigen::Vector3d& rn = rough.plane.normal;
+  const double nx = rough.plane.normal.x(), ny = rough.plane.normal.y(), nz = rough.plane.normal.z();
   const double rd = rough.plane.d;
   std::uint64_t mask = 0;
-  CellSums in;
+  std::size_t inliers = 0;
   for (std::size_t k = 0; k < nv; ++k) {
-    const auto [i, bit] = valid[k];
+    const std::uint32_t i = pixel[k], bit = bit_of[k];
     const Eigen::Vector3f& p = pts[i];
     const double px = p.x(), py = p.y(), pz = p.z();
-    if (!(std::abs(rn.x() * px + rn.y() * py + rn.z() * pz + rd) < gamma)) continue;
+    if (!(std::abs(nx * px + ny * py + nz * pz + rd) < gamma)) continue;
     if (mask != 0) {
       const std::uint32_t bu = bit % s, bv = bit / s;
       auto linked = [&](std::uint32_t nbit, std::uint32_t nidx) {
@@ -81,11 +83,23 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
         continue;
     }
     mask |= std::uint64_t{1} << bit;
-    in.Add(px - origin.x(), py - origin.y(), pz - origin.z());
+    ++inliers;
   }
-  if (static_cast<std::size_t>(std::popcount(mask)) < min_inliers) return false;
-  cell.moments = in.Moments(origin);
-  const PlaneFit fit = cell.moments.Fit();
+  if (inliers < min_inliers) return false;
+  PlaneFit fit;
+  if (inliers == nv) {  // the same sums in the same order: the rough fit is exact
+    cell.moments = all.Moments(origin);
+    fit = rough;
+  } else {
+    CellSums in;
+    for (std::size_t k = 0; k < nv; ++k) {
+      if (!((mask >> bit_of[k]) & 1u)) continue;
+      const Eigen::Vector3f& p = pts[pixel[k]];
+      in.Add(p.x() - origin.x(), p.y() - origin.y(), p.z() - origin.z());
+    }
+    cell.moments = in.Moments(origin);
+    fit = cell.moments.Fit();
+  }
   if (!fit.valid || !(fit.mse < epsilon)) return false;
   cell.inliers = mask;
   cell.centroid = fit.centroid;
@@ -93,15 +107,20 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
   cell.mse = fit.mse;
   cell.covariance = cell.moments.Covariance();
   cell.sigma_sq_sum = rule.noise_aware ? static_cast<double>(cell.moments.count()) * sigma * sigma : 0.0;
-  // Pass 3: bounds used by the grower's one-step test.
+  // Pass 3: bounds used by the grower's one-step test (scalar: no temporaries per pixel).
+  const double cx = cell.centroid.x(), cy = cell.centroid.y(), cz = cell.centroid.z();
+  const double fx = cell.normal.x(), fy = cell.normal.y(), fz = cell.normal.z();
+  const double sx = rule.sensor.x(), sy = rule.sensor.y(), sz = rule.sensor.z();
   double max_res = 0.0, max_rad_sq = 0.0, min_range_sq = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < nv; ++k) {
-    if (!((mask >> valid[k].bit) & 1u)) continue;
-    const Eigen::Vector3d p = pts[valid[k].pixel].cast<double>();
-    const Eigen::Vector3d q = p - cell.centroid;
-    max_res = std::max(max_res, std::abs(cell.normal.dot(q)));
-    max_rad_sq = std::max(max_rad_sq, q.squaredNorm());
-    min_range_sq = std::min(min_range_sq, (p - rule.sensor).squaredNorm());
+    if (!((mask >> bit_of[k]) & 1u)) continue;
+    const Eigen::Vector3f& p = pts[pixel[k]];
+    const double px = p.x(), py = p.y(), pz = p.z();
+    const double qx = px - cx, qy = py - cy, qz = pz - cz;
+    max_res = std::max(max_res, std::abs(fx * qx + fy * qy + fz * qz));
+    max_rad_sq = std::max(max_rad_sq, qx * qx + qy * qy + qz * qz);
+    const double ex = px - sx, ey = py - sy, ez = pz - sz;
+    min_range_sq = std::min(min_range_sq, ex * ex + ey * ey + ez * ez);
   }
   cell.max_residual = max_res;
   cell.radius = std::sqrt(max_rad_sq);

@@ -94,6 +94,26 @@ struct ImageNeighbors {
   }
 };
 
+/// interior[i] = 1 where pixel i of a W×H label image has all 8 neighbours and each carries its
+/// label (such a pixel is on no region border), else 0. Branch-free rows, so the compiler
+/// vectorizes it: the border passes skip interior pixels without looking at their neighbours.
+inline void MarkInterior(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height,
+                         std::vector<std::uint8_t>& interior) {
+  interior.assign(labels.size(), 0);
+  if (width < 3 || height < 3) return;
+  for (std::uint32_t v = 1; v + 1 < height; ++v) {
+    const std::uint32_t* a = labels.data() + static_cast<std::size_t>(v - 1) * width;
+    const std::uint32_t* b = a + width;
+    const std::uint32_t* c = b + width;
+    std::uint8_t* m = interior.data() + static_cast<std::size_t>(v) * width;
+    for (std::uint32_t u = 1; u + 1 < width; ++u) {
+      const std::uint32_t l = b[u];
+      m[u] = static_cast<std::uint8_t>((a[u - 1] == l) & (a[u] == l) & (a[u + 1] == l) & (b[u - 1] == l) &
+                                       (b[u + 1] == l) & (c[u - 1] == l) & (c[u] == l) & (c[u + 1] == l));
+    }
+  }
+}
+
 /// Rows of a NeighborTable.
 struct TableNeighbors {
   const std::vector<std::uint32_t>* table = nullptr;

@@ -5,9 +5,11 @@
 // Each move lowers Σ |distance to own plane|, so the worklist empties.
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "facet/core/plane_accumulator.hpp"
+#include "neighborhoods.hpp"
 #include "region_grower.hpp"
 
 namespace facet::detail {
@@ -22,13 +24,22 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
   auto is_plane = [&](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
   std::vector<std::uint32_t> work;
   std::vector<std::uint8_t> queued(points.size(), 0);
-  neighbors.ForEachPair([&](std::uint32_t i, std::uint32_t j) {
+  auto seed_pair = [&](std::uint32_t i, std::uint32_t j) {
     const std::uint32_t li = labels[i], lj = labels[j];
     if (li == lj || !is_plane(li) || !is_plane(lj)) return;
     if (!queued[i]) work.push_back(i);
     if (!queued[j]) work.push_back(j);
     queued[i] = queued[j] = 1;
-  });
+  };
+  if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, ImageNeighbors>) {
+    // The same pairs in the same order as ForEachPair: an interior pixel is in no pair of two labels.
+    std::vector<std::uint8_t> interior;
+    MarkInterior(labels, neighbors.width, neighbors.height, interior);
+    for (std::uint32_t i = 0; i < points.size(); ++i)
+      if (!interior[i]) neighbors.ForEachForward(i, [&](std::uint32_t j) { seed_pair(i, j); });
+  } else {
+    neighbors.ForEachPair(seed_pair);
+  }
   while (!work.empty()) {
     const std::uint32_t i = work.back();
     work.pop_back();

@@ -48,20 +48,15 @@ inline void AbsorbThinStrips(const std::vector<Eigen::Vector3f>& points, std::ui
       }
     return 2 * own > (2 * kHalf + 1) * (2 * kHalf + 1);
   };
+  std::vector<std::uint8_t> interior;
+  MarkInterior(before, width, height, interior);
   std::vector<std::pair<std::uint32_t, std::uint32_t>> moves;
   for (int v = 0; v < H; ++v)
     for (int u = 0; u < W; ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u);
       const std::uint32_t a = before[i];
       if (!is_plane(a)) continue;
-      // Interior points (all 8 neighbours of the region) are the common case: skip them first.
-      if (u > 0 && v > 0 && u + 1 < W && v + 1 < H) {
-        const std::uint32_t* row = before.data() + i - width;
-        const std::uint32_t* next = before.data() + i + width;
-        if (row[-1] == a && row[0] == a && row[1] == a && before[i - 1] == a && before[i + 1] == a && next[-1] == a &&
-            next[0] == a && next[1] == a)
-          continue;
-      }
+      if (interior[i]) continue;  // all 8 neighbours of the region: the common case
       // The nearest neighbouring plane (8-neighbourhood, within δ) this point lies on.
       const Eigen::Vector3d p = points[i].cast<double>();
       std::uint32_t target = 0;
