@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "detail/finalize.hpp"
 #include "detail/region_grower.hpp"
 
 namespace facet::detail {
@@ -41,8 +42,7 @@ bool AnalyseCell(const PointCloud& cloud, const CellGrid& grid, std::uint32_t c,
   std::size_t nv = 0, area = 0;
   grid.ForEachPixel(c, [&](std::uint32_t i, std::uint32_t bit) {
     ++area;
-    const Eigen::Vector3f& p = pts[i];
-    if (std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z())) {
+    if (IsFinitePoint(pts[i])) {
       pixel[nv] = i;
       bit_of[nv++] = bit;
     }

@@ -16,10 +16,9 @@ std::optional<SegmentationStatus> PrepareLabels(const PointCloud& cloud, std::si
     throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
   labels.assign(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (cloud.points[i].allFinite())
-      ++valid;
-    else
-      labels[i] = kInvalidLabel;
+    const bool finite = IsFinitePoint(cloud.points[i]);
+    valid += finite;
+    labels[i] = finite ? 0u : kInvalidLabel;
   }
   if (valid == 0) return SegmentationStatus::kNoValidPoints;
   if (valid <= theta) return SegmentationStatus::kTooFewPoints;

@@ -26,6 +26,11 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
                             const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
                             std::size_t theta);
 
+/// Whether all three coordinates are finite, branch-free: x·0 is NaN exactly for NaN and ±inf.
+inline bool IsFinitePoint(const Eigen::Vector3f& p) {
+  return p.x() * 0.0f + p.y() * 0.0f + p.z() * 0.0f == 0.0f;
+}
+
 /// The sensor origin of the cloud (PCD VIEWPOINT translation).
 inline Eigen::Vector3d SensorOrigin(const PointCloud& cloud) { return cloud.sensor_pose.translation; }
 

@@ -84,8 +84,9 @@ void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vecto
       kept.push_back(regions[k - 1]);
       new_id[k] = static_cast<std::uint32_t>(kept.size());
     }
+  for (std::uint32_t k = 1; k <= regions.size(); ++k) new_id[k] = new_id[find(k)];  // roots first, so in place
   for (auto& l : labels)
-    if (is_plane(l)) l = new_id[find(l)];
+    if (is_plane(l)) l = new_id[l];
   regions = std::move(kept);
 }
 
