@@ -6,6 +6,7 @@
 
 #include "cli_runner.hpp"
 #include "facet/io/ply.hpp"
+#include "support/test_data.hpp"
 
 namespace facet::testing {
 namespace {
