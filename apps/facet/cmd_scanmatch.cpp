@@ -63,6 +63,10 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   mapping.match.method =
       o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
+  // The motion prior's σ follow the noise model that --odometry noisy draws from, same scale.
+  mapping.motion.translation_sigma_per_m *= o.odometry_noise;
+  mapping.motion.rotation_sigma_rad_per_m *= o.odometry_noise;
+  mapping.motion.rotation_sigma_per_rad *= o.odometry_noise;
   const std::vector<Pose2> prior = Prior(o, scans);
   const Pose2 origin = scans.robot_poses.front();
   const bool close_loops = !o.no_loop_closure && !o.odometry_only;
@@ -144,7 +148,8 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_option("--map", o->map, "occupancy grid MAP.pgm (+ MAP.yaml, MAP.png; ROS map_server)");
   sub->add_option("--odometry", o->odometry, "motion prior: log | none | noisy (default log)");
   sub->add_option("--odometry-noise", o->odometry_noise,
-                  "noisy: scale of the noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step)");
+                  "scale of the odometry noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step): "
+                  "noisy draws from it, and the motion prior's weight follows it (default 1)");
   sub->add_option("--seed", o->seed, "seed of the noisy odometry (default 1)");
   sub->add_option("--method", o->method, "lm (Levenberg–Marquardt, default) | gradient (seed 001 eq. 1)");
   sub->add_option("--resolution", o->mapping.field.resolution_m,

@@ -36,6 +36,8 @@ void MarkRay(int x0, int y0, int x1, int y1, int width, int height, std::vector<
 LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& config) {
   Validate(config);
   resolution_ = config.resolution_m;
+  inv_resolution_ = 1.0 / resolution_;
+  max_distance_ = config.max_distance_m;
   outside_ = config.outside_value;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
   std::size_t n_points = 0;
@@ -90,21 +92,36 @@ double LikelihoodField::Cell(int ix, int iy) const {
 }
 
 double LikelihoodField::Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient) const {
-  const double u = (p_world.x() - origin_.x()) / resolution_ - 0.5;
-  const double v = (p_world.y() - origin_.y()) / resolution_ - 0.5;
-  if (!(std::isfinite(u) && std::isfinite(v)) || status_ != FieldStatus::kOk || u < -1.0 || v < -1.0 ||
-      u > width_ || v > height_) {
-    if (gradient) gradient->setZero();
-    return outside_;
-  }
+  double dx, dy;
+  const double v = ValueAndGradient(p_world.x(), p_world.y(), dx, dy);
+  if (gradient) *gradient = {dx, dy};
+  return v;
+}
+
+double LikelihoodField::ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const {
+  const double u = (x_world - origin_.x()) * inv_resolution_ - 0.5;
+  const double v = (y_world - origin_.y()) * inv_resolution_ - 0.5;
+  dx = dy = 0.0;
+  if (!(u >= -1.0 && v >= -1.0 && u <= width_ && v <= height_) || status_ != FieldStatus::kOk) return outside_;
   const int ix = int(std::floor(u)), iy = int(std::floor(v));
   const double fx = u - ix, fy = v - iy;
-  const double c00 = Cell(ix, iy), c10 = Cell(ix + 1, iy), c01 = Cell(ix, iy + 1), c11 = Cell(ix + 1, iy + 1);
-  if (gradient) {
-    gradient->x() = ((1.0 - fy) * (c10 - c00) + fy * (c11 - c01)) / resolution_;
-    gradient->y() = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) / resolution_;
+  double c00, c10, c01, c11;
+  if (ix >= 0 && iy >= 0 && ix + 1 < width_ && iy + 1 < height_) {  // inside: no per-corner checks
+    const float* row = cells_.data() + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
+    c00 = row[0];
+    c10 = row[1];
+    c01 = row[width_];
+    c11 = row[width_ + 1];
+  } else {
+    c00 = Cell(ix, iy);
+    c10 = Cell(ix + 1, iy);
+    c01 = Cell(ix, iy + 1);
+    c11 = Cell(ix + 1, iy + 1);
   }
-  return (1.0 - fy) * ((1.0 - fx) * c00 + fx * c10) + fy * ((1.0 - fx) * c01 + fx * c11);
+  const double ax = c10 - c00, bx = c11 - c01;
+  dx = ((1.0 - fy) * ax + fy * bx) * inv_resolution_;
+  dy = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) * inv_resolution_;
+  return (1.0 - fy) * (c00 + fx * ax) + fy * (c01 + fx * bx);
 }
 
 FieldPyramid BuildFieldPyramid(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& finest, int levels) {

@@ -18,6 +18,7 @@ void Validate(const MatchConfig& config) {
   if (!(config.lambda >= 0.0)) fail("lambda", config.lambda, ">= 0");
   if (!(config.prior_sigma_m >= 0.0)) fail("prior_sigma_m", config.prior_sigma_m, ">= 0");
   if (!(config.prior_sigma_rad >= 0.0)) fail("prior_sigma_rad", config.prior_sigma_rad, ">= 0");
+  if (!(config.shared_sigma_m >= 0.0)) fail("shared_sigma_m", config.shared_sigma_m, ">= 0");
 }
 
 double MeanScore(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points_robot,
@@ -30,45 +31,73 @@ double MeanScore(const LikelihoodField& field, const std::vector<Eigen::Vector2d
 
 namespace {
 
-/// Score, its gradient and the Gauss–Newton system of the residuals 1 − F at pose T.
-struct Linearization {
-  double score = 0.0;                              // Σ F
+constexpr double kMinResidualVariance = 1e-4;  // σ_r ≥ 0.01 (a perfect fit does not weigh infinitely)
+
+/// The points' part of the cost at pose T: Σ F, its gradient, and the Gauss–Newton system of
+/// the residuals r = 1 − F.
+struct PointTerms {
+  double score = 0.0;                                  // Σ F
   Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  // ∂ΣF/∂(x, y, θ)
   Eigen::Matrix3d H = Eigen::Matrix3d::Zero();         // Σ JᵀJ, J = ∂r/∂(x, y, θ) = −∂F/∂(x, y, θ)
   Eigen::Vector3d b = Eigen::Vector3d::Zero();         // −Σ Jᵀ r = Σ ∂F (1 − F)
-  double cost = 0.0;                                   // Σ r² = Σ (1 − F)²
+  double cost = 0.0;                                   // Σ r²
 };
 
-/// Residuals (T − prior)/σ of the motion prior; weights 1/σ² (0 when σ = 0).
-struct Prior {
-  Pose2 pose;
-  Eigen::Vector3d weight = Eigen::Vector3d::Zero();
-};
-
-Linearization Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T,
-                        const Prior& prior) {
-  Linearization lin;
-  const Eigen::Vector3d delta(T.x - prior.pose.x, T.y - prior.pose.y, WrapAngle(T.theta - prior.pose.theta));
-  const Eigen::Vector3d wd = prior.weight.cwiseProduct(delta);
-  lin.cost += delta.dot(wd);
-  lin.score -= 0.5 * delta.dot(wd);
-  lin.gradient -= wd;
-  lin.b -= wd;
-  lin.H.diagonal() += prior.weight;
+PointTerms Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+  PointTerms t;
   const double c = std::cos(T.theta), s = std::sin(T.theta);
+  // Sums of the upper triangle of JᵀJ and of the other terms, in scalars (no temporaries).
+  double gx = 0, gy = 0, gt = 0, hxx = 0, hxy = 0, hxt = 0, hyy = 0, hyt = 0, htt = 0, bx = 0, by = 0, bt = 0;
+  double score = 0, cost = 0;
   for (const auto& p : pts) {
-    const Eigen::Vector2d q = T * p;
-    Eigen::Vector2d g;
-    const double f = field.Value(q, &g);
-    lin.score += f;
-    lin.cost += (1.0 - f) * (1.0 - f);
-    const Eigen::Vector2d dq_dtheta(-s * p.x() - c * p.y(), c * p.x() - s * p.y());
-    const Eigen::Vector3d j(g.x(), g.y(), g.dot(dq_dtheta));  // ∂F/∂(x, y, θ)
-    lin.gradient += j;
-    lin.H += j * j.transpose();
-    lin.b += j * (1.0 - f);
+    const double rx = c * p.x() - s * p.y(), ry = s * p.x() + c * p.y();
+    double dfx, dfy;
+    const double f = field.ValueAndGradient(T.x + rx, T.y + ry, dfx, dfy);
+    const double jt = dfy * rx - dfx * ry;  // ∂F/∂θ: ∂q/∂θ = (−ry, rx)
+    const double r = 1.0 - f;
+    score += f;
+    cost += r * r;
+    gx += dfx;
+    gy += dfy;
+    gt += jt;
+    hxx += dfx * dfx;
+    hxy += dfx * dfy;
+    hxt += dfx * jt;
+    hyy += dfy * dfy;
+    hyt += dfy * jt;
+    htt += jt * jt;
+    bx += dfx * r;
+    by += dfy * r;
+    bt += jt * r;
   }
-  return lin;
+  t.score = score;
+  t.cost = cost;
+  t.gradient = {gx, gy, gt};
+  t.H << hxx, hxy, hxt, hxy, hyy, hyt, hxt, hyt, htt;
+  t.b = {bx, by, bt};
+  return t;
+}
+
+/// Points' weight from their cost Σ r²: (n_eff/n) / (σ_r² + n_eff σ_s²), σ_r² = Σ r²/(n − 3) the
+/// residual variance, σ_s the shared error in residual units (it does not average down over the
+/// n_eff independent points, so the weight of the whole scan stays below 1/σ_s²).
+double PointWeight(double cost, double n, double independent_share, double shared_sigma) {
+  const double variance = std::max(cost / std::max(n - 3.0, 1.0), kMinResidualVariance);
+  return independent_share / (variance + shared_sigma * shared_sigma * independent_share * n);
+}
+
+/// The prior's Mahalanobis residual at T: δ = T − prior, Λδ and δᵀΛδ.
+struct PriorTerms {
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();  // Λδ
+  double cost = 0.0;                                   // δᵀΛδ
+};
+
+PriorTerms PriorAt(const MotionPrior& prior, const Pose2& T) {
+  const Eigen::Vector3d delta(T.x - prior.pose.x, T.y - prior.pose.y, WrapAngle(T.theta - prior.pose.theta));
+  PriorTerms p;
+  p.weighted = prior.information * delta;
+  p.cost = delta.dot(p.weighted);
+  return p;
 }
 
 Pose2 Step(const Pose2& T, const Eigen::Vector3d& d) { return Pose2(T.x + d.x(), T.y + d.y(), WrapAngle(T.theta + d.z())); }
@@ -82,27 +111,46 @@ struct LevelResult {
   bool converged = false;
 };
 
-LevelResult GradientAscent(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, Pose2 T,
-                           const Prior& prior, const MatchConfig& config, double radius, double step_m) {
+/// What every level shares: the points, the prior, and how the points are weighted.
+struct Problem {
+  const std::vector<Eigen::Vector2d>& pts;
+  const MotionPrior& prior;
+  bool has_prior = false;
+  double n = 0.0;
+  double independent_share = 1.0;  // n_eff / n
+  double radius = 1.0;             // RMS radius of the points [m]
+  double shared_sigma = 0.0;       // MatchConfig::shared_sigma_m in residual units of the finest level
+  double Weight(double point_cost) const {
+    return has_prior ? PointWeight(point_cost, n, independent_share, shared_sigma) : 1.0;
+  }
+};
+
+LevelResult GradientAscent(const LikelihoodField& field, const Problem& pb, Pose2 T, const MatchConfig& config,
+                           double step_m) {
   LevelResult r;
-  Linearization lin = Linearize(field, pts, T, prior);
+  PointTerms lin = Linearize(field, pb.pts, T);
+  PriorTerms pri = PriorAt(pb.prior, T);
+  double w = pb.Weight(lin.cost);
   double eta = step_m;
   for (; r.iterations < config.max_iterations; ++r.iterations) {
     // Eq. 1 with θ scaled by the radius: a step of length η in (x, y, ρθ).
-    Eigen::Vector3d g = lin.gradient;
-    g.z() /= radius;
+    Eigen::Vector3d g = w * lin.gradient - pri.weighted;
+    g.z() /= pb.radius;
     const double norm = g.norm();
     if (norm <= 0.0) {
       r.converged = true;
       break;
     }
     Eigen::Vector3d d = eta * g / norm;
-    d.z() /= radius;
+    d.z() /= pb.radius;
     const Pose2 candidate = Step(T, d);
-    const Linearization next = Linearize(field, pts, candidate, prior);
-    if (next.score > lin.score) {
+    const PointTerms next = Linearize(field, pb.pts, candidate);
+    const PriorTerms next_pri = PriorAt(pb.prior, candidate);
+    if (w * next.score - 0.5 * next_pri.cost > w * lin.score - 0.5 * pri.cost) {
       T = candidate;
       lin = next;
+      pri = next_pri;
+      w = pb.Weight(lin.cost);
       eta *= 1.2;
     } else {
       eta *= 0.5;
@@ -116,25 +164,30 @@ LevelResult GradientAscent(const LikelihoodField& field, const std::vector<Eigen
   return r;
 }
 
-LevelResult LevenbergMarquardt(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, Pose2 T,
-                               const Prior& prior, const MatchConfig& config, double radius) {
+LevelResult LevenbergMarquardt(const LikelihoodField& field, const Problem& pb, Pose2 T, const MatchConfig& config) {
   LevelResult r;
-  Linearization lin = Linearize(field, pts, T, prior);
+  PointTerms lin = Linearize(field, pb.pts, T);
+  PriorTerms pri = PriorAt(pb.prior, T);
+  double w = pb.Weight(lin.cost);
   double lambda = config.lambda;
-  const double n = double(pts.size());
   for (; r.iterations < config.max_iterations; ++r.iterations) {
-    Eigen::Matrix3d A = lin.H;
-    A.diagonal() += lambda * lin.H.diagonal() + Eigen::Vector3d::Constant(1e-9 * n);
-    // Minimise Σ (1 − F)²: J_r = −∂F, so the damped Gauss–Newton step solves A d = Σ ∂F (1 − F).
-    const Eigen::Vector3d d = A.ldlt().solve(lin.b);
+    const Eigen::Matrix3d H = w * lin.H + pb.prior.information;
+    Eigen::Matrix3d A = H;
+    A.diagonal() += lambda * H.diagonal() + Eigen::Vector3d::Constant(1e-9 * w * pb.n);
+    // Minimise w Σ (1 − F)² + δᵀΛδ: J_r = −∂F, so the damped Gauss–Newton step solves
+    // A d = w Σ ∂F (1 − F) − Λδ.
+    const Eigen::Vector3d d = A.ldlt().solve(w * lin.b - pri.weighted);
     if (!d.allFinite()) break;
     const Pose2 candidate = Step(T, d);
-    const Linearization next = Linearize(field, pts, candidate, prior);
-    if (next.cost < lin.cost) {
+    const PointTerms next = Linearize(field, pb.pts, candidate);
+    const PriorTerms next_pri = PriorAt(pb.prior, candidate);
+    if (w * next.cost + next_pri.cost < w * lin.cost + pri.cost) {
       T = candidate;
       lin = next;
+      pri = next_pri;
+      w = pb.Weight(lin.cost);
       lambda = std::max(lambda / 10.0, 1e-7);
-      if (Motion(d, radius) < config.min_step_m) {
+      if (Motion(d, pb.radius) < config.min_step_m) {
         r.converged = true;
         break;
       }
@@ -150,40 +203,72 @@ LevelResult LevenbergMarquardt(const LikelihoodField& field, const std::vector<E
   return r;
 }
 
+/// Share of the points that start a new finest cell along the scan (consecutive beams in one
+/// cell count once): n_eff / n.
+double IndependentShare(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+  std::size_t runs = 0;
+  long long last = -1;
+  const Eigen::Vector2d o = field.origin_world();
+  for (const auto& p : pts) {
+    const Eigen::Vector2d q = T * p;
+    const long long cx = (long long)std::floor((q.x() - o.x()) / field.resolution_m());
+    const long long cy = (long long)std::floor((q.y() - o.y()) / field.resolution_m());
+    const long long cell = cy * (long long)(field.width() + 2) + cx;
+    if (cell != last) ++runs;
+    last = cell;
+  }
+  return pts.empty() ? 1.0 : double(runs) / double(pts.size());
+}
+
 }  // namespace
 
 MatchResult MatchScan(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& points_robot,
                       const Pose2& initial, const MatchConfig& config) {
   Validate(config);
+  MotionPrior prior;
+  prior.pose = initial;
+  const auto w = [](double sigma) { return sigma > 0.0 ? 1.0 / (sigma * sigma) : 0.0; };
+  prior.information.diagonal() << w(config.prior_sigma_m), w(config.prior_sigma_m), w(config.prior_sigma_rad);
+  return MatchScan(pyramid, points_robot, prior, config);
+}
+
+MatchResult MatchScan(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& points_robot,
+                      const MotionPrior& prior, const MatchConfig& config) {
+  Validate(config);
   MatchResult result;
-  result.T_world_robot = initial;
+  result.T_world_robot = prior.pose;
   if (points_robot.empty()) return result;
   if (pyramid.levels.empty() || pyramid.levels.front().status() != FieldStatus::kOk) {
     result.status = MatchStatus::kNoField;
     return result;
   }
+  if (!prior.information.allFinite())
+    throw std::invalid_argument("MatchScan: the prior's information matrix is not finite");
+  const LikelihoodField& finest = pyramid.levels.front();
+  Problem pb{points_robot, prior};
+  pb.has_prior = prior.information.cwiseAbs().maxCoeff() > 0.0;
+  pb.n = double(points_robot.size());
+  pb.independent_share = IndependentShare(finest, points_robot, prior.pose);
+  pb.shared_sigma = config.shared_sigma_m / finest.max_distance_m();  // r = 1 − F = distance / fall-off
   double r2 = 0.0;
   for (const auto& p : points_robot) r2 += p.squaredNorm();
-  const double radius = std::max(std::sqrt(r2 / double(points_robot.size())), 0.1);
-  Pose2 T = initial;
-  Prior prior;
-  prior.pose = initial;
-  const auto w = [](double sigma) { return sigma > 0.0 ? 1.0 / (sigma * sigma) : 0.0; };
-  prior.weight = {w(config.prior_sigma_m), w(config.prior_sigma_m), w(config.prior_sigma_rad)};
+  pb.radius = std::max(std::sqrt(r2 / pb.n), 0.1);
+  Pose2 T = prior.pose;
   bool converged = true;
   for (int k = int(pyramid.levels.size()) - 1; k >= 0; --k) {
     const LikelihoodField& field = pyramid.levels[std::size_t(k)];
     if (field.status() != FieldStatus::kOk) continue;
     const LevelResult level = config.method == MatchMethod::kGradientAscent
-                                  ? GradientAscent(field, points_robot, T, prior, config, radius,
-                                                   config.step_m * std::ldexp(1.0, k))
-                                  : LevenbergMarquardt(field, points_robot, T, prior, config, radius);
+                                  ? GradientAscent(field, pb, T, config, config.step_m * std::ldexp(1.0, k))
+                                  : LevenbergMarquardt(field, pb, T, config);
     T = level.T;
     result.iterations += level.iterations;
     if (k == 0) converged = level.converged;
   }
   result.T_world_robot = T;
-  result.score = MeanScore(pyramid.levels.front(), points_robot, T);
+  const PointTerms at = Linearize(finest, points_robot, T);
+  result.score = at.score / pb.n;
+  result.information = PointWeight(at.cost, pb.n, pb.independent_share, pb.shared_sigma) * at.H;
   result.status = converged ? MatchStatus::kConverged : MatchStatus::kMaxIterations;
   return result;
 }

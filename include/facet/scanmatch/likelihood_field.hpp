@@ -47,16 +47,21 @@ class LikelihoodField {
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution_m() const { return resolution_; }
+  double max_distance_m() const { return max_distance_; }
   Eigen::Vector2d origin_world() const { return origin_; }  ///< corner of cell (0, 0)
   /// Value of cell (ix, iy) at the cell centre, in [0, 1]; outside_value outside.
   double Cell(int ix, int iy) const;
   /// Bilinear value at p; writes ∂value/∂p when gradient != nullptr.
   double Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient = nullptr) const;
+  /// The same value and gradient at (x, y) without temporaries (the matcher's inner loop).
+  double ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const;
 
  private:
   FieldStatus status_ = FieldStatus::kNoPoints;
   int width_ = 0, height_ = 0;
   double resolution_ = 0.1;
+  double inv_resolution_ = 10.0;
+  double max_distance_ = 0.2;
   double outside_ = 1.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   std::vector<float> cells_;  // row-major, y rows

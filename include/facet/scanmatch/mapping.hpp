@@ -4,6 +4,13 @@
 /// increment when odometry is given, otherwise the previous step's motion (constant velocity).
 /// A match whose mean field score stays below min_score is not trusted: the prior is kept and
 /// the scan is counted as a fallback.
+///
+/// The match is a MAP estimate (scan_match.hpp) whose prior is a Kalman prediction: the previous
+/// pose's covariance P carried through the step (P' = F P Fᵀ + Q), Q the odometry noise model of
+/// this step (MotionNoise: σ grows with the distance driven and the angle turned, the model
+/// `facet scanmatch --odometry noisy` draws from); after the match P = (P'⁻¹ + I_match)⁻¹, I_match
+/// the match's information. So short, precise odometry steps (a densely sampled log) are
+/// trusted more than the field, long ones less.
 #include <cstddef>
 #include <vector>
 
@@ -14,9 +21,25 @@
 
 namespace facet::scanmatch {
 
+/// σ of one odometry step (each of dx, dy in the robot frame, and dθ): translation
+/// σ = translation_sigma_per_m · d, rotation σ = rotation_sigma_rad_per_m · d +
+/// rotation_sigma_per_rad · |Δθ| (d the step's length), as sensor::OdometryNoiseConfig; at least
+/// min_sigma_m / min_sigma_rad (a standing robot). Without odometry (constant-velocity prior)
+/// the step's σ is no_odometry_sigma_m / no_odometry_sigma_rad.
+struct MotionNoise {
+  double translation_sigma_per_m = 0.02;   ///< [m/m], >= 0
+  double rotation_sigma_rad_per_m = 0.01;  ///< [rad/m], >= 0
+  double rotation_sigma_per_rad = 0.02;    ///< [rad/rad], >= 0
+  double min_sigma_m = 0.001;              ///< [m], > 0
+  double min_sigma_rad = 0.001;            ///< [rad], > 0
+  double no_odometry_sigma_m = 0.05;       ///< [m], > 0
+  double no_odometry_sigma_rad = 0.05;     ///< [rad], > 0
+};
+
 struct MappingConfig {
   LikelihoodFieldConfig field;        ///< finest level of the local map's pyramid
-  MatchConfig match{MatchMethod::kLevenbergMarquardt, 30, 0.05, 1e-4, 1e-3, 0.05, 0.05};  ///< with a motion prior
+  MatchConfig match;                  ///< the match (its prior sigmas are ignored: `motion` gives the prior)
+  MotionNoise motion;                 ///< the motion prior's noise model
   int pyramid_levels = 4;             ///< [-], 1..8 (coarsest: 2^(levels−1) × the finest cell)
   std::size_t local_map_scans = 10;   ///< [-], >= 1, key scans in the local map
   double key_scan_distance_m = 0.3;   ///< [m], >= 0, travel that makes a scan a new key scan
