@@ -95,6 +95,10 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   }
   CommandOutput out;
   const std::size_t n = scans.scans.size();
+  nlohmann::json closures = nlohmann::json::array();  // each accepted closure, for inspection
+  for (const scanmatch::LoopEdge& e : loops.closures)
+    closures.push_back({{"from", e.from}, {"to", e.to}, {"x", e.T_from_to.x}, {"y", e.T_from_to.y},
+                        {"theta", e.T_from_to.theta}});
   out.json = {{"log", o.log},
               {"scans", n},
               {"odometry", o.odometry},
@@ -105,11 +109,13 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
               {"loop_closure", close_loops},
               {"loop_closures", loops.closures.size()},
               {"loop_attempts", loops.attempts},
+              {"loop_edges", closures},
               {"loop_rejected", {{"match", loops.rejected_match},
                                  {"score", loops.rejected_score},
                                  {"overlap", loops.rejected_overlap},
                                  {"unique", loops.rejected_unique},
-                                 {"correction", loops.rejected_correction}}},
+                                 {"correction", loops.rejected_correction},
+                                 {"residual", loops.rejected_residual}}},
               {"pose_graph_optimizations", loops.optimizations},
               {"pose_graph_converged", loops.converged},
               {"matched", result.matched},

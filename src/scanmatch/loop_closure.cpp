@@ -37,6 +37,8 @@ void Validate(const LoopClosureConfig& c) {
   RequireConfig(n, c.reoptimize_m >= 0.0, "reoptimize_m", c.reoptimize_m, ">= 0");
   RequireConfig(n, c.odometry_sigma_m > 0.0, "odometry_sigma_m", c.odometry_sigma_m, "> 0");
   RequireConfig(n, c.odometry_sigma_rad > 0.0, "odometry_sigma_rad", c.odometry_sigma_rad, "> 0");
+  RequireConfig(n, c.min_step_m > 0.0, "min_step_m", c.min_step_m, "> 0");
+  RequireConfig(n, c.max_residual > 0.0, "max_residual", c.max_residual, "> 0");
   RequireConfig(n, c.loop_weight > 0.0, "loop_weight", c.loop_weight, "> 0");
   RequireConfig(n, c.huber_scale >= 0.0, "huber_scale", c.huber_scale, ">= 0");
 }
@@ -58,15 +60,53 @@ class LoopGraph {
     graph_.translation_sigma_m = c.odometry_sigma_m;
     graph_.rotation_sigma_rad = c.odometry_sigma_rad;
     graph_.huber_scale = c.huber_scale;
-    for (std::size_t k = 0; k + 1 < incremental.size(); ++k)
-      edges_.push_back({k, k + 1, Pose3::FromPose2(incremental[k].Inverse() * incremental[k + 1]), 1.0});
+    for (std::size_t k = 0; k + 1 < incremental.size(); ++k) {
+      const Pose2 step = incremental[k].Inverse() * incremental[k + 1];
+      // σ ∝ √d: weight 1/d (σ / √weight).
+      const double d = std::max(std::hypot(step.x, step.y), c.min_step_m);
+      edges_.push_back({k, k + 1, Pose3::FromPose2(step), 1.0 / d});
+    }
+    consecutive_ = edges_.size();
   }
-  void Add(const LoopEdge& e) { edges_.push_back({e.from, e.to, Pose3::FromPose2(e.T_from_to), config_.loop_weight}); }
-  /// Optimizes `poses` in place.
-  void Optimize(std::vector<Pose2>& poses, LoopClosureResult& result) const {
+  void Add(const LoopEdge& e) {
+    edges_.push_back({e.from, e.to, Pose3::FromPose2(e.T_from_to), config_.loop_weight});
+    loops_.push_back(e);
+  }
+  const std::vector<LoopEdge>& loops() const { return loops_; }
+  /// Optimizes `poses` in place; then drops the worst loop edge while its whitened residual
+  /// exceeds max_residual, re-optimizing after each.
+  void Optimize(std::vector<Pose2>& poses, LoopClosureResult& result) {
+    const std::vector<Pose2> start = poses;
+    for (;;) {
+      Solve(start, poses, result);
+      std::size_t worst = 0;
+      double worst_r = 0.0;
+      for (std::size_t k = 0; k < loops_.size(); ++k) {
+        const double r = Residual(loops_[k], poses);
+        if (r > worst_r) {
+          worst_r = r;
+          worst = k;
+        }
+      }
+      if (worst_r <= config_.max_residual) return;
+      loops_.erase(loops_.begin() + std::ptrdiff_t(worst));
+      edges_.erase(edges_.begin() + std::ptrdiff_t(consecutive_ + worst));
+      ++result.rejected_residual;
+    }
+  }
+
+ private:
+  /// Whitened residual norm of loop edge e at `poses` (translation and rotation parts together).
+  double Residual(const LoopEdge& e, const std::vector<Pose2>& poses) const {
+    const Pose2 err = e.T_from_to.Inverse() * (poses[e.from].Inverse() * poses[e.to]);
+    const double s = 1.0 / std::sqrt(config_.loop_weight);
+    return std::hypot(std::hypot(err.x, err.y) / (config_.odometry_sigma_m * s),
+                      err.theta / (config_.odometry_sigma_rad * s));
+  }
+  void Solve(const std::vector<Pose2>& start, std::vector<Pose2>& poses, LoopClosureResult& result) const {
     std::vector<Pose3> initial;
-    initial.reserve(poses.size());
-    for (const Pose2& p : poses) initial.push_back(Pose3::FromPose2(p));
+    initial.reserve(start.size());
+    for (const Pose2& p : start) initial.push_back(Pose3::FromPose2(p));
     const registration::PoseGraphResult r = registration::OptimizePoseGraph(initial, edges_, graph_);
     ++result.optimizations;
     if (r.status == registration::PoseGraphStatus::kInvalidInput)
@@ -78,10 +118,11 @@ class LoopGraph {
     for (std::size_t i = 0; i < poses.size(); ++i) poses[i] = PlanarOf(r.poses[i]);
   }
 
- private:
   const LoopClosureConfig& config_;
   registration::PoseGraphConfig graph_;
-  std::vector<registration::PoseGraphEdge> edges_;
+  std::vector<registration::PoseGraphEdge> edges_;  // consecutive ones first, then loops_ in order
+  std::size_t consecutive_ = 0;
+  std::vector<LoopEdge> loops_;
 };
 
 /// Share of the points whose field value is at least 0.5 at T.
@@ -207,7 +248,6 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
       continue;
     }
     const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot};
-    result.closures.push_back(edge);
     graph.Add(edge);
     pending = true;
     if (moved > config.reoptimize_m) {
@@ -216,6 +256,7 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
     }
   }
   if (pending) graph.Optimize(result.poses, result);
+  result.closures = graph.loops();
   return result;
 }
 

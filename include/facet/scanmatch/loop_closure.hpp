@@ -23,6 +23,13 @@
 /// Accepted pairs become edges T_j_i next to the consecutive edges of the incremental poses;
 /// the graph is re-optimized as soon as an accepted correction exceeds reoptimize_m (so later
 /// candidates are searched on corrected poses) and once at the end.
+///
+/// Weights: a consecutive edge over a step of length d has σ = odometry_sigma_m · √d (a random
+/// walk: σ per √m, so a densely sampled log is not looser per metre than a sparse one; d at least
+/// min_step_m), a loop edge σ = odometry_sigma_m / √loop_weight. After every optimization the
+/// loop edge with the largest whitened residual is dropped while that residual exceeds
+/// max_residual (then re-optimized): a closure that slid along a corridor with repeating doors
+/// passes the checks above, but the chain of consecutive edges cannot follow it.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -64,8 +71,12 @@ struct LoopClosureConfig {
   double max_correction_rad = 0.15;    ///< [rad], > 0
   double correction_rad_per_m = 0.01;  ///< [rad/m], >= 0
   double reoptimize_m = 0.05;          ///< [m], >= 0
-  double odometry_sigma_m = 0.02;      ///< [m], > 0, σ of a consecutive edge's translation
-  double odometry_sigma_rad = 0.01;    ///< [rad], > 0, ... and rotation
+  /// [m/√m], > 0, σ of a consecutive edge's translation per √m of its length (the noisy-odometry
+  /// matching's 1 m errors are 2.3–2.7 cm on the eight logs) ...
+  double odometry_sigma_m = 0.025;
+  double odometry_sigma_rad = 0.01;    ///< [rad/√m], > 0, ... and rotation
+  double min_step_m = 0.05;            ///< [m], > 0, shortest step length in a consecutive edge's σ
+  double max_residual = 3.0;           ///< [-], > 0, largest whitened residual of a kept loop edge
   double loop_weight = 1.0;            ///< [-], > 0, a loop edge's weight (σ / √weight)
   double huber_scale = 3.0;            ///< [-], >= 0, Huber loss on whitened edge residuals
 };
@@ -85,6 +96,7 @@ struct LoopClosureResult {
   std::size_t rejected_coverage = 0;  ///< submap not around j, or too few query points near it
   std::size_t rejected_match = 0, rejected_score = 0, rejected_overlap = 0, rejected_unique = 0,
               rejected_correction = 0;
+  std::size_t rejected_residual = 0;  ///< accepted, then dropped by the optimized graph (max_residual)
   std::size_t optimizations = 0;
   bool converged = true;      ///< every optimization converged
   std::string reason;         ///< the last solver message when one did not
