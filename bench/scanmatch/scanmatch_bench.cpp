@@ -82,8 +82,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::ostringstream md;
   nlohmann::json json;
-  md << "| beams | pairs | field build [ms] | LF match [ms] | LF error [cm] | ICP p2p [ms] | ICP error [cm] | ICP / LF |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  md << "| beams | pairs | field build [ms] | LF match [ms] | LF error [cm] | LF + prior [ms] | LF + prior error [cm] | "
+        "ICP p2p [ms] | ICP error [cm] | ICP / LF | ICP / LF + prior |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n";
   const scanmatch::MappingConfig mapping;
   scanmatch::MatchConfig match = mapping.match;  // the mapping's match, without its motion prior (the start is off)
   match.prior_sigma_m = match.prior_sigma_rad = 0.0;
@@ -106,17 +107,26 @@ int main(int argc, char** argv) {
     const double build_ms = (CpuMs() - tb) / double(pairs.size());
     std::vector<PointCloud> targets;
     for (const Pair& p : pairs) targets.push_back(Cloud(p.reference.points_robot, p.T_ref));
-    std::vector<double> lf_ms, icp_ms;
-    double lf_err = 0.0, icp_err = 0.0;
+    std::vector<double> lf_ms, lfp_ms, icp_ms;
+    double lf_err = 0.0, lfp_err = 0.0, icp_err = 0.0;
     for (int round = 0; round <= common.rounds; ++round) {
-      double lf = 0.0, ic = 0.0;
-      lf_err = icp_err = 0.0;
+      double lf = 0.0, lfp = 0.0, ic = 0.0;
+      lf_err = lfp_err = icp_err = 0.0;
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         const Pose2 start = pairs[k].T_query * offset;
         double t0 = CpuMs();
         const auto m = scanmatch::MatchScan(pyramids[k], pairs[k].query.points_robot, start, match);
         lf += CpuMs() - t0;
         lf_err += PositionError(m.T_world_robot, pairs[k].T_query);
+        // As in mapping: a motion prior centred on the start whose σ is the start's error size
+        // (5 cm, 0.03 rad), which lets the match skip the coarse levels it does not need.
+        scanmatch::MotionPrior prior;
+        prior.pose = start;
+        prior.information.diagonal() << 1.0 / (0.05 * 0.05), 1.0 / (0.05 * 0.05), 1.0 / (0.03 * 0.03);
+        t0 = CpuMs();
+        const auto mp = scanmatch::MatchScan(pyramids[k], pairs[k].query.points_robot, prior, match);
+        lfp += CpuMs() - t0;
+        lfp_err += PositionError(mp.T_world_robot, pairs[k].T_query);
         const PointCloud source = Cloud(pairs[k].query.points_robot, Pose2());
         t0 = CpuMs();
         const auto r = registration::AlignIcp(source, targets[k], Pose3::FromPose2(start), icp);
@@ -126,14 +136,17 @@ int main(int argc, char** argv) {
       }
       if (round == 0) continue;  // warm-up
       lf_ms.push_back(lf / double(pairs.size()));
+      lfp_ms.push_back(lfp / double(pairs.size()));
       icp_ms.push_back(ic / double(pairs.size()));
     }
     const double n = double(pairs.size());
     md << "| " << beams << " | " << pairs.size() << " | " << build_ms << " | " << Median(lf_ms) << " | "
-       << 100.0 * lf_err / n << " | " << Median(icp_ms) << " | " << 100.0 * icp_err / n << " | "
-       << Median(icp_ms) / Median(lf_ms) << " |\n";
+       << 100.0 * lf_err / n << " | " << Median(lfp_ms) << " | " << 100.0 * lfp_err / n << " | " << Median(icp_ms)
+       << " | " << 100.0 * icp_err / n << " | " << Median(icp_ms) / Median(lf_ms) << " | "
+       << Median(icp_ms) / Median(lfp_ms) << " |\n";
     json["match"][std::to_string(beams)] = {{"pairs", pairs.size()},          {"field_build_ms", build_ms},
                                             {"lf_match_ms", Median(lf_ms)},   {"lf_error_m", lf_err / n},
+                                            {"lf_prior_match_ms", Median(lfp_ms)}, {"lf_prior_error_m", lfp_err / n},
                                             {"icp_match_ms", Median(icp_ms)}, {"icp_error_m", icp_err / n}};
   }
   const std::filesystem::path intel =

@@ -64,11 +64,41 @@ LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const Like
   height_ = int(h);
   origin_ = lo;
   const std::size_t cells = std::size_t(width_) * height_;
-  std::vector<unsigned char> occupied(cells, 0), free(cells, 0);
   const auto cell_of = [this](const Eigen::Vector2d& p) {
     return Eigen::Vector2i(int(std::floor((p.x() - origin_.x()) / resolution_)),
                            int(std::floor((p.y() - origin_.y()) / resolution_)));
   };
+  const double reach_cells = config.max_distance_m / resolution_;  // the fall-off in cells
+  const int reach = int(std::ceil(reach_cells));
+  if (!config.occluded_high && reach <= 4) {
+    // Truncated: only cells within the fall-off of an occupied cell are nonzero, so stamping a
+    // (2·reach + 1)² kernel of 1 − d/max_distance around each occupied cell (keeping the
+    // largest value) gives the distance transform's field exactly, in O(occupied) instead of
+    // O(cells) (the pyramids keep the fall-off at 2 cells on every level).
+    cells_.assign(cells, 0.0f);
+    std::vector<float> kernel;
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx)
+        kernel.push_back(float(std::max(0.0, 1.0 - std::hypot(dx, dy) / reach_cells)));
+    std::vector<unsigned char> occupied(cells, 0);
+    for (const WorldScan& s : scans)
+      for (const auto& p : s.points_world) {
+        const Eigen::Vector2i c = cell_of(p);
+        unsigned char& o = occupied[std::size_t(c.y()) * width_ + c.x()];
+        if (o) continue;
+        o = 1;
+        const int x0 = std::max(c.x() - reach, 0), x1 = std::min(c.x() + reach, width_ - 1);
+        const int y0 = std::max(c.y() - reach, 0), y1 = std::min(c.y() + reach, height_ - 1);
+        for (int y = y0; y <= y1; ++y) {
+          const float* k = kernel.data() + std::size_t(y - c.y() + reach) * (2 * reach + 1) + (x0 - c.x() + reach);
+          float* row = cells_.data() + std::size_t(y) * width_;
+          for (int x = x0; x <= x1; ++x, ++k) row[x] = std::max(row[x], *k);
+        }
+      }
+    status_ = FieldStatus::kOk;
+    return;
+  }
+  std::vector<unsigned char> occupied(cells, 0), free(cells, 0);
   for (const WorldScan& s : scans) {
     const Eigen::Vector2i o = cell_of(s.origin_world);
     for (const auto& p : s.points_world) {
@@ -96,32 +126,6 @@ double LikelihoodField::Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* g
   const double v = ValueAndGradient(p_world.x(), p_world.y(), dx, dy);
   if (gradient) *gradient = {dx, dy};
   return v;
-}
-
-double LikelihoodField::ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const {
-  const double u = (x_world - origin_.x()) * inv_resolution_ - 0.5;
-  const double v = (y_world - origin_.y()) * inv_resolution_ - 0.5;
-  dx = dy = 0.0;
-  if (!(u >= -1.0 && v >= -1.0 && u <= width_ && v <= height_) || status_ != FieldStatus::kOk) return outside_;
-  const int ix = int(std::floor(u)), iy = int(std::floor(v));
-  const double fx = u - ix, fy = v - iy;
-  double c00, c10, c01, c11;
-  if (ix >= 0 && iy >= 0 && ix + 1 < width_ && iy + 1 < height_) {  // inside: no per-corner checks
-    const float* row = cells_.data() + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
-    c00 = row[0];
-    c10 = row[1];
-    c01 = row[width_];
-    c11 = row[width_ + 1];
-  } else {
-    c00 = Cell(ix, iy);
-    c10 = Cell(ix + 1, iy);
-    c01 = Cell(ix, iy + 1);
-    c11 = Cell(ix + 1, iy + 1);
-  }
-  const double ax = c10 - c00, bx = c11 - c01;
-  dx = ((1.0 - fy) * ax + fy * bx) * inv_resolution_;
-  dy = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) * inv_resolution_;
-  return (1.0 - fy) * (c00 + fx * ax) + fy * (c01 + fx * bx);
 }
 
 FieldPyramid BuildFieldPyramid(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& finest, int levels) {

@@ -1,6 +1,7 @@
 #include "facet/scanmatch/scan_match.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,7 @@ void Validate(const MatchConfig& config) {
   if (!(config.prior_sigma_m >= 0.0)) fail("prior_sigma_m", config.prior_sigma_m, ">= 0");
   if (!(config.prior_sigma_rad >= 0.0)) fail("prior_sigma_rad", config.prior_sigma_rad, ">= 0");
   if (!(config.shared_sigma_m >= 0.0)) fail("shared_sigma_m", config.shared_sigma_m, ">= 0");
+  if (!(config.prior_levels_sigma >= 0.0)) fail("prior_levels_sigma", config.prior_levels_sigma, ">= 0");
 }
 
 double MeanScore(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& points_robot,
@@ -164,7 +166,8 @@ LevelResult GradientAscent(const LikelihoodField& field, const Problem& pb, Pose
   return r;
 }
 
-LevelResult LevenbergMarquardt(const LikelihoodField& field, const Problem& pb, Pose2 T, const MatchConfig& config) {
+LevelResult LevenbergMarquardt(const LikelihoodField& field, const Problem& pb, Pose2 T, const MatchConfig& config,
+                               double min_step_m) {
   LevelResult r;
   PointTerms lin = Linearize(field, pb.pts, T);
   PriorTerms pri = PriorAt(pb.prior, T);
@@ -187,7 +190,7 @@ LevelResult LevenbergMarquardt(const LikelihoodField& field, const Problem& pb, 
       pri = next_pri;
       w = pb.Weight(lin.cost);
       lambda = std::max(lambda / 10.0, 1e-7);
-      if (Motion(d, pb.radius) < config.min_step_m) {
+      if (Motion(d, pb.radius) < min_step_m) {
         r.converged = true;
         break;
       }
@@ -218,6 +221,23 @@ double IndependentShare(const LikelihoodField& field, const std::vector<Eigen::V
     last = cell;
   }
   return pts.empty() ? 1.0 : double(runs) / double(pts.size());
+}
+
+/// The coarsest level the match needs: all of them without a (full-rank) prior; with one, the
+/// finest level whose fall-off covers prior_levels_sigma × the prior's largest point
+/// displacement σ (translation σ along its worst axis + RMS radius × θ σ).
+int CoarsestLevel(const FieldPyramid& pyramid, const MotionPrior& prior, double radius, const MatchConfig& config) {
+  const int coarsest = int(pyramid.levels.size()) - 1;
+  if (config.prior_levels_sigma <= 0.0) return coarsest;
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(prior.information);
+  if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return coarsest;
+  const Eigen::Matrix3d covariance = ldlt.solve(Eigen::Matrix3d::Identity());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> xy(covariance.topLeftCorner<2, 2>());
+  const double sigma = std::sqrt(std::max(xy.eigenvalues().maxCoeff(), 0.0)) +
+                       radius * std::sqrt(std::max(covariance(2, 2), 0.0));
+  for (int k = 0; k < coarsest; ++k)
+    if (pyramid.levels[std::size_t(k)].max_distance_m() >= config.prior_levels_sigma * sigma) return k;
+  return coarsest;
 }
 
 }  // namespace
@@ -255,12 +275,15 @@ MatchResult MatchScan(const FieldPyramid& pyramid, const std::vector<Eigen::Vect
   pb.radius = std::max(std::sqrt(r2 / pb.n), 0.1);
   Pose2 T = prior.pose;
   bool converged = true;
-  for (int k = int(pyramid.levels.size()) - 1; k >= 0; --k) {
+  for (int k = CoarsestLevel(pyramid, prior, pb.radius, config); k >= 0; --k) {
     const LikelihoodField& field = pyramid.levels[std::size_t(k)];
     if (field.status() != FieldStatus::kOk) continue;
+    // Coarser levels only have to land within reach of the next finer one: their stop
+    // threshold grows with their cell (2^k × min_step_m).
+    const double scale = std::ldexp(1.0, k);
     const LevelResult level = config.method == MatchMethod::kGradientAscent
-                                  ? GradientAscent(field, pb, T, config, config.step_m * std::ldexp(1.0, k))
-                                  : LevenbergMarquardt(field, pb, T, config);
+                                  ? GradientAscent(field, pb, T, config, config.step_m * scale)
+                                  : LevenbergMarquardt(field, pb, T, config, config.min_step_m * scale);
     T = level.T;
     result.iterations += level.iterations;
     if (k == 0) converged = level.converged;

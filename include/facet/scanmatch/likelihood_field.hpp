@@ -9,6 +9,7 @@
 /// outside_value (1 by default: unknown space, like occluded space, does not pull) and the
 /// gradient 0.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -66,6 +67,32 @@ class LikelihoodField {
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
   std::vector<float> cells_;  // row-major, y rows
 };
+
+inline double LikelihoodField::ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const {
+  const double u = (x_world - origin_.x()) * inv_resolution_ - 0.5;
+  const double v = (y_world - origin_.y()) * inv_resolution_ - 0.5;
+  dx = dy = 0.0;
+  if (!(u >= -1.0 && v >= -1.0 && u <= width_ && v <= height_) || status_ != FieldStatus::kOk) return outside_;
+  const int ix = int(std::floor(u)), iy = int(std::floor(v));
+  const double fx = u - ix, fy = v - iy;
+  double c00, c10, c01, c11;
+  if (ix >= 0 && iy >= 0 && ix + 1 < width_ && iy + 1 < height_) {  // inside: no per-corner checks
+    const float* row = cells_.data() + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
+    c00 = row[0];
+    c10 = row[1];
+    c01 = row[width_];
+    c11 = row[width_ + 1];
+  } else {
+    c00 = Cell(ix, iy);
+    c10 = Cell(ix + 1, iy);
+    c01 = Cell(ix, iy + 1);
+    c11 = Cell(ix + 1, iy + 1);
+  }
+  const double ax = c10 - c00, bx = c11 - c01;
+  dx = ((1.0 - fy) * ax + fy * bx) * inv_resolution_;
+  dy = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) * inv_resolution_;
+  return (1.0 - fy) * (c00 + fx * ax) + fy * (c01 + fx * bx);
+}
 
 /// Coarse-to-fine fields: level k has resolution and max distance scaled by 2^k; levels[0] is
 /// the finest.

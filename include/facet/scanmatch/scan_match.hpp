@@ -31,7 +31,7 @@ struct MatchConfig {
   MatchMethod method = MatchMethod::kLevenbergMarquardt;
   int max_iterations = 30;          ///< [-], >= 1, per pyramid level
   double step_m = 0.05;             ///< [m], > 0, gradient ascent: initial step length
-  double min_step_m = 1e-4;         ///< [m], > 0, stop when a step moves points less than this
+  double min_step_m = 1e-4;         ///< [m], > 0, stop when a step moves points less than this (level k: 2^k ×)
   double lambda = 1e-3;             ///< [-], >= 0, Levenberg–Marquardt initial damping
   /// A fixed diagonal motion prior (σ per axis) for MatchScan without a MotionPrior: the start
   /// pose weighs in as residuals Δx/σ, Δy/σ, Δθ/σθ, so that a degenerate scene (a straight
@@ -45,6 +45,10 @@ struct MatchConfig {
   /// independent) 0.081 / 0.074 / 0.079 m; 0.01 → 0.062 / 0.071 / 0.070 m; 0.029 (the
   /// 10 cm grid's quantization, cell/√12) 0.061 / 0.094 / 0.099 m.
   double shared_sigma_m = 0.01;
+  /// [-], >= 0: with a full-rank prior, levels coarser than needed are skipped: the match starts
+  /// on the finest level whose fall-off (max_distance_m) covers this many σ of the prior's
+  /// largest point displacement. 0: always all levels.
+  double prior_levels_sigma = 3.0;
 };
 
 /// Throws std::invalid_argument naming the field and value.
