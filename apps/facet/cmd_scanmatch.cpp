@@ -168,6 +168,11 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
                   "loop closure: least path between a closing pair [m] (default " + Number(lc.min_travel_m) + ")");
   sub->add_option("--loop-max-distance", o->loops.max_distance_m,
                   "loop closure: most distance between a pair's estimates [m] (default " + Number(lc.max_distance_m) + ")");
+  sub->add_option("--loop-weight", o->loops.loop_weight,
+                  "loop closure: a loop edge's weight against a 1 m chain segment (default " + Number(lc.loop_weight) + ")");
+  sub->add_option("--loop-max-residual", o->loops.max_residual,
+                  "loop closure: loop edges whose whitened residual in the optimized graph exceeds this are dropped "
+                  "(default " + Number(lc.max_residual) + ")");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunScanmatch(*o); }; });
 }
