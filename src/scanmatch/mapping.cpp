@@ -86,7 +86,10 @@ MappingResult MapIncrementally(const std::vector<ScanPoints>& scans, const std::
           odometry.empty() ? noise.no_odometry_sigma_rad
                            : std::max(noise.rotation_sigma_rad_per_m * d + noise.rotation_sigma_per_rad * std::abs(step.theta),
                                       noise.min_sigma_rad);
-      P = Predict(P, previous, step, sigma_m, sigma_rad);
+      // Without odometry the step is itself estimated from the last two poses; carrying P
+      // would let a weak match along a corridor feed back into the next step (the run drifted
+      // 0.65 m instead of 0.1 m on the simulated corridor), so the prior is that step's σ alone.
+      P = Predict(odometry.empty() ? Eigen::Matrix3d::Zero() : P, previous, step, sigma_m, sigma_rad);
     }
     Pose2 pose = prior.pose;
     if (scans[i].points_robot.empty()) {
