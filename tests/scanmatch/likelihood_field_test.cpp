@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <random>
 
 namespace facet::scanmatch {
@@ -86,6 +88,33 @@ TEST(LikelihoodField, PyramidDoublesResolution) {
   ASSERT_EQ(p.levels.size(), 3u);
   EXPECT_DOUBLE_EQ(p.levels[2].resolution_m(), 0.4);
   EXPECT_THROW(BuildFieldPyramid(Wall(), {}, 0), std::invalid_argument);
+}
+
+// The truncated field (a kernel stamped around each occupied cell) equals the exact distance
+// transform's field on every cell, for random points and a fall-off of 2 and 3.5 cells.
+TEST(LikelihoodField, TruncatedStampEqualsExactTransform) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  WorldScan scan;
+  for (int i = 0; i < 300; ++i) scan.points_world.emplace_back(u(rng), u(rng));
+  for (const double fall_off : {0.2, 0.35}) {
+    LikelihoodFieldConfig c;
+    c.max_distance_m = fall_off;
+    c.margin_m = 0.0;  // the kernel reaches the grid's border
+    const LikelihoodField field({scan}, c);
+    ASSERT_EQ(field.status(), FieldStatus::kOk);
+    std::vector<unsigned char> occupied(std::size_t(field.width()) * field.height());
+    for (int y = 0; y < field.height(); ++y)
+      for (int x = 0; x < field.width(); ++x) occupied[std::size_t(y) * field.width() + x] = field.Cell(x, y) == 1.0;
+    const std::vector<double> d2 = SquaredDistanceTransform(occupied, field.width(), field.height());
+    double worst = 0.0;
+    for (int y = 0; y < field.height(); ++y)
+      for (int x = 0; x < field.width(); ++x) {
+        const double expected = std::max(0.0, 1.0 - std::sqrt(d2[std::size_t(y) * field.width() + x]) * 0.1 / fall_off);
+        worst = std::max(worst, std::abs(field.Cell(x, y) - expected));
+      }
+    EXPECT_LT(worst, 1e-6) << fall_off;
+  }
 }
 
 }  // namespace
