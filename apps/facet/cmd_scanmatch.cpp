@@ -63,6 +63,10 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   mapping.match.method =
       o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
+  // The motion prior's σ follow the noise model that --odometry noisy draws from, same scale.
+  mapping.motion.translation_sigma_per_m *= o.odometry_noise;
+  mapping.motion.rotation_sigma_rad_per_m *= o.odometry_noise;
+  mapping.motion.rotation_sigma_per_rad *= o.odometry_noise;
   const std::vector<Pose2> prior = Prior(o, scans);
   const Pose2 origin = scans.robot_poses.front();
   const bool close_loops = !o.no_loop_closure && !o.odometry_only;
@@ -91,6 +95,10 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   }
   CommandOutput out;
   const std::size_t n = scans.scans.size();
+  nlohmann::json closures = nlohmann::json::array();  // each accepted closure, for inspection
+  for (const scanmatch::LoopEdge& e : loops.closures)
+    closures.push_back({{"from", e.from}, {"to", e.to}, {"x", e.T_from_to.x}, {"y", e.T_from_to.y},
+                        {"theta", e.T_from_to.theta}});
   out.json = {{"log", o.log},
               {"scans", n},
               {"odometry", o.odometry},
@@ -101,11 +109,13 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
               {"loop_closure", close_loops},
               {"loop_closures", loops.closures.size()},
               {"loop_attempts", loops.attempts},
+              {"loop_edges", closures},
               {"loop_rejected", {{"match", loops.rejected_match},
                                  {"score", loops.rejected_score},
                                  {"overlap", loops.rejected_overlap},
                                  {"unique", loops.rejected_unique},
-                                 {"correction", loops.rejected_correction}}},
+                                 {"correction", loops.rejected_correction},
+                                 {"residual", loops.rejected_residual}}},
               {"pose_graph_optimizations", loops.optimizations},
               {"pose_graph_converged", loops.converged},
               {"matched", result.matched},
@@ -144,7 +154,8 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_option("--map", o->map, "occupancy grid MAP.pgm (+ MAP.yaml, MAP.png; ROS map_server)");
   sub->add_option("--odometry", o->odometry, "motion prior: log | none | noisy (default log)");
   sub->add_option("--odometry-noise", o->odometry_noise,
-                  "noisy: scale of the noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step)");
+                  "scale of the odometry noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step): "
+                  "noisy draws from it, and the motion prior's weight follows it (default 1)");
   sub->add_option("--seed", o->seed, "seed of the noisy odometry (default 1)");
   sub->add_option("--method", o->method, "lm (Levenberg–Marquardt, default) | gradient (seed 001 eq. 1)");
   sub->add_option("--resolution", o->mapping.field.resolution_m,
@@ -157,6 +168,11 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
                   "loop closure: least path between a closing pair [m] (default " + Number(lc.min_travel_m) + ")");
   sub->add_option("--loop-max-distance", o->loops.max_distance_m,
                   "loop closure: most distance between a pair's estimates [m] (default " + Number(lc.max_distance_m) + ")");
+  sub->add_option("--loop-weight", o->loops.loop_weight,
+                  "loop closure: a loop edge's weight against a 1 m chain segment (default " + Number(lc.loop_weight) + ")");
+  sub->add_option("--loop-max-residual", o->loops.max_residual,
+                  "loop closure: loop edges whose whitened residual in the optimized graph exceeds this are dropped "
+                  "(default " + Number(lc.max_residual) + ")");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() -> CommandOutput { return RunScanmatch(*o); }; });
 }

@@ -36,6 +36,8 @@ void MarkRay(int x0, int y0, int x1, int y1, int width, int height, std::vector<
 LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& config) {
   Validate(config);
   resolution_ = config.resolution_m;
+  inv_resolution_ = 1.0 / resolution_;
+  max_distance_ = config.max_distance_m;
   outside_ = config.outside_value;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = Eigen::Vector2d::Constant(-1e300);
   std::size_t n_points = 0;
@@ -62,11 +64,41 @@ LikelihoodField::LikelihoodField(const std::vector<WorldScan>& scans, const Like
   height_ = int(h);
   origin_ = lo;
   const std::size_t cells = std::size_t(width_) * height_;
-  std::vector<unsigned char> occupied(cells, 0), free(cells, 0);
   const auto cell_of = [this](const Eigen::Vector2d& p) {
     return Eigen::Vector2i(int(std::floor((p.x() - origin_.x()) / resolution_)),
                            int(std::floor((p.y() - origin_.y()) / resolution_)));
   };
+  const double reach_cells = config.max_distance_m / resolution_;  // the fall-off in cells
+  const int reach = int(std::ceil(reach_cells));
+  if (!config.occluded_high && reach <= 4) {
+    // Truncated: only cells within the fall-off of an occupied cell are nonzero, so stamping a
+    // (2·reach + 1)² kernel of 1 − d/max_distance around each occupied cell (keeping the
+    // largest value) gives the distance transform's field exactly, in O(occupied) instead of
+    // O(cells) (the pyramids keep the fall-off at 2 cells on every level).
+    cells_.assign(cells, 0.0f);
+    std::vector<float> kernel;
+    for (int dy = -reach; dy <= reach; ++dy)
+      for (int dx = -reach; dx <= reach; ++dx)
+        kernel.push_back(float(std::max(0.0, 1.0 - std::hypot(dx, dy) / reach_cells)));
+    std::vector<unsigned char> occupied(cells, 0);
+    for (const WorldScan& s : scans)
+      for (const auto& p : s.points_world) {
+        const Eigen::Vector2i c = cell_of(p);
+        unsigned char& o = occupied[std::size_t(c.y()) * width_ + c.x()];
+        if (o) continue;
+        o = 1;
+        const int x0 = std::max(c.x() - reach, 0), x1 = std::min(c.x() + reach, width_ - 1);
+        const int y0 = std::max(c.y() - reach, 0), y1 = std::min(c.y() + reach, height_ - 1);
+        for (int y = y0; y <= y1; ++y) {
+          const float* k = kernel.data() + std::size_t(y - c.y() + reach) * (2 * reach + 1) + (x0 - c.x() + reach);
+          float* row = cells_.data() + std::size_t(y) * width_;
+          for (int x = x0; x <= x1; ++x, ++k) row[x] = std::max(row[x], *k);
+        }
+      }
+    status_ = FieldStatus::kOk;
+    return;
+  }
+  std::vector<unsigned char> occupied(cells, 0), free(cells, 0);
   for (const WorldScan& s : scans) {
     const Eigen::Vector2i o = cell_of(s.origin_world);
     for (const auto& p : s.points_world) {
@@ -90,21 +122,10 @@ double LikelihoodField::Cell(int ix, int iy) const {
 }
 
 double LikelihoodField::Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient) const {
-  const double u = (p_world.x() - origin_.x()) / resolution_ - 0.5;
-  const double v = (p_world.y() - origin_.y()) / resolution_ - 0.5;
-  if (!(std::isfinite(u) && std::isfinite(v)) || status_ != FieldStatus::kOk || u < -1.0 || v < -1.0 ||
-      u > width_ || v > height_) {
-    if (gradient) gradient->setZero();
-    return outside_;
-  }
-  const int ix = int(std::floor(u)), iy = int(std::floor(v));
-  const double fx = u - ix, fy = v - iy;
-  const double c00 = Cell(ix, iy), c10 = Cell(ix + 1, iy), c01 = Cell(ix, iy + 1), c11 = Cell(ix + 1, iy + 1);
-  if (gradient) {
-    gradient->x() = ((1.0 - fy) * (c10 - c00) + fy * (c11 - c01)) / resolution_;
-    gradient->y() = ((1.0 - fx) * (c01 - c00) + fx * (c11 - c10)) / resolution_;
-  }
-  return (1.0 - fy) * ((1.0 - fx) * c00 + fx * c10) + fy * ((1.0 - fx) * c01 + fx * c11);
+  double dx, dy;
+  const double v = ValueAndGradient(p_world.x(), p_world.y(), dx, dy);
+  if (gradient) *gradient = {dx, dy};
+  return v;
 }
 
 FieldPyramid BuildFieldPyramid(const std::vector<WorldScan>& scans, const LikelihoodFieldConfig& finest, int levels) {
