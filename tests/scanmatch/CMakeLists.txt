@@ -1,1 +1,1 @@
-facet_add_test_suite(scanmatch DEPS facet::scanmatch facet::sensor facet::io)
+facet_add_test_suite(scanmatch DEPS facet::scanmatch facet::sensor facet::io facet::evaluation)

@@ -12,7 +12,7 @@
 #include "facet/scanmatch/estimate.hpp"
 #include "facet/scanmatch/log_scans.hpp"
 #include "facet/scanmatch/scan_match.hpp"
-#include "facet/scanmatch/trajectory_error.hpp"
+#include "facet/evaluation/trajectory_error.hpp"
 #include "facet/sensor/odometry.hpp"
 #include "sim_scans.hpp"
 #include "support/test_data.hpp"
@@ -97,7 +97,7 @@ double TenMetreError(const std::vector<Pose2>& poses, const LogScans& scans) {
     est.push_back({scans.times_s[i], Pose3::FromPose2(poses[i])});
     ref.push_back({scans.times_s[i], Pose3::FromPose2(scans.robot_poses[i])});
   }
-  for (const auto& s : EvaluateTrajectory(est, ref).segments)
+  for (const auto& s : evaluation::EvaluateTrajectory(est, ref).segments)
     if (std::abs(s.length_m - 10.0) < 1e-9) return s.translation_mean_m;
   return -1.0;
 }
