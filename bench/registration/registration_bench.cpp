@@ -98,13 +98,19 @@ Run Timed(F&& f) {
   return {T, std::chrono::duration<double, std::milli>(Clock::now() - t0).count()};
 }
 
-Method FacetIcp(registration::IcpMetric metric) {
-  const char* name =
-      metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane" : "facet point-to-point (Horn)";
-  return {name, [metric](const BenchPair& p) {
+// fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
+Method FacetIcp(registration::IcpMetric metric, bool fast = false) {
+  const char* name = fast ? "facet point-to-plane, voxel planes"
+                     : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
+                                                                         : "facet point-to-point (Horn)";
+  return {name, [metric, fast](const BenchPair& p) {
             return Timed([&] {
               registration::IcpConfig c;
               c.metric = metric;
+              if (fast) {
+                c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
+                c.max_match_points = 5000;
+              }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;
               c.max_iterations = kIterations;
@@ -185,6 +191,7 @@ Method Open3dIcp(const char* name, int kind) {
 
 std::vector<Method> Methods() {
   std::vector<Method> m;
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
 #ifdef FACET_BENCH_WITH_PCL
@@ -212,6 +219,8 @@ int Main(int argc, char** argv) {
   CLI::App app("Facet's ICP against PCL and Open3D on the same pairs");
   CommonOptions options;
   AddCommonOptions(app, options);
+  std::string only;
+  app.add_option("--only", only, "run only the methods whose name contains this text (e.g. facet, for profiling)");
   CLI11_PARSE(app, argc, argv);
   std::vector<BenchPair> pairs;
   pairs.push_back(Simulated("sim SR-3000 room, 25k-point frames", sensor::Sr3000Camera()));
@@ -221,7 +230,12 @@ int Main(int argc, char** argv) {
     pairs.push_back({"gicp LiDAR pair (70k points)", Voxelise(io::ReadPcd(gicp / "data/251371071.pcd")),
                      io::ReadPcd(gicp / "data/251370668.pcd"), ReadMatrix(gicp / "small_gicp/T_target_source.txt"),
                      "small_gicp's estimate"});
-  const std::vector<Method> methods = Methods();
+  std::vector<Method> methods = Methods();
+  std::erase_if(methods, [&](const Method& m) { return m.name.find(only) == std::string::npos; });
+  if (methods.empty()) {
+    std::fprintf(stderr, "no method name contains '%s'\n", only.c_str());
+    return 2;
+  }
   std::ostringstream md;
   md << "| pair | source points (reduced) | target points | method | median ms | × facet point-to-plane |"
         " translation error cm | rotation error deg | against |\n"

@@ -5,12 +5,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <stdexcept>
-#include <unordered_map>
 
+#include "facet/core/validate.hpp"
 #include "facet/registration/horn.hpp"
 #include "facet/registration/normals.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "voxel_planes.hpp"
 
 namespace facet::registration {
 
@@ -51,6 +54,14 @@ void Validate(const IcpConfig& c) {
   positive(c.degeneracy_ratio, "degeneracy_ratio");
   if (!(c.limit_shrink > 0.0 && c.limit_shrink <= 1.0)) fail("limit_shrink", "in (0, 1]", c.limit_shrink);
   if (c.max_source_points < 6) fail("max_source_points", ">= 6", static_cast<double>(c.max_source_points));
+  constexpr const char* kName = "IcpConfig";
+  RequireConfig(kName, c.plane_cell_voxels > 0.0 && std::isfinite(c.plane_cell_voxels), "plane_cell_voxels",
+                c.plane_cell_voxels, "finite and > 0");
+  RequireConfig(kName, c.coarse_match_points >= 6, "coarse_match_points", static_cast<double>(c.coarse_match_points),
+                ">= 6");
+  RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
+  RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
+                static_cast<double>(c.max_match_points), "0 or >= 6");
 }
 
 namespace {
@@ -70,22 +81,35 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     std::size_t n = 0;
   };
-  std::unordered_map<std::uint64_t, std::size_t> slot;
   std::vector<Acc> acc;
+  detail::CellIndex slot(cloud.points.size() / 2);
   for (const auto& p : cloud.points) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d q = p.cast<double>();
-    // 21 bits per axis (±2^20 voxels): far enough for any scan at centimetre voxels.
-    auto cell = [&](double v) { return static_cast<std::uint64_t>(std::floor(v / voxel) + 1048576.0) & 0x1FFFFFu; };
-    const std::uint64_t key = cell(q.x()) << 42 | cell(q.y()) << 21 | cell(q.z());
-    auto [it, inserted] = slot.try_emplace(key, acc.size());
-    if (inserted) acc.emplace_back();
-    acc[it->second].sum += q;
-    ++acc[it->second].n;
+    const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, 1.0 / voxel)));
+    if (s == acc.size()) acc.emplace_back();
+    acc[s].sum += q;
+    ++acc[s].n;
   }
   out.reserve(acc.size());
   for (const Acc& a : acc) out.push_back(a.sum / static_cast<double>(a.n));
   return out;
+}
+
+// At most `most` of `points`, every n-th: deterministic, spread like the reduction's order.
+std::vector<Eigen::Vector3d> EveryNth(const std::vector<Eigen::Vector3d>& points, std::size_t most) {
+  if (points.size() <= most) return points;
+  const std::size_t stride = (points.size() + most - 1) / most;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(most);
+  for (std::size_t i = 0; i < points.size(); i += stride) out.push_back(points[i]);
+  return out;
+}
+
+// The automatic voxel: the bounding-box diagonal / 500 (0 for an empty or single-point cloud).
+double AutomaticVoxel(const PointCloud& cloud) {
+  const BoundingBox box = cloud.Bounds();
+  return box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
 }
 
 double Median(std::vector<double> v) {
@@ -158,8 +182,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   double voxel = config.source_voxel_m;
   std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
-    const BoundingBox box = source.Bounds();
-    voxel = box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
+    voxel = AutomaticVoxel(source);
     src = ReduceSource(source, voxel);
     // Dense and noisy frames (a Kinect's 307k points, σ ≈ 5 cm at 5 m) get coarser voxels, so
     // that k neighbours span a patch wide enough for a usable normal (and matching stays cheap).
@@ -170,6 +193,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   } else {
     src = ReduceSource(source, voxel);
   }
+  if (config.max_match_points > 0) src = EveryNth(src, config.max_match_points);
   r.source_points = src.size();
   if (src.size() < 6 || target.CountValid() < 6) {
     r.status = IcpStatus::kTooFewPoints;
@@ -179,16 +203,39 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   }
   // The target is reduced like the source: partners and normals come from voxel centroids, so
   // normals of noisy far surfaces (a Kinect's wall at 5 m has σ ≈ 5 cm) average over a wider patch.
-  PointCloud reduced_target;
-  reduced_target.sensor_pose = target.sensor_pose;
-  for (const Eigen::Vector3d& q : ReduceSource(target, voxel)) reduced_target.points.push_back(q.cast<float>());
-  reduced_target.width = static_cast<std::uint32_t>(reduced_target.points.size());
-  reduced_target.height = 1;
-  const PointCloud& tgt = reduced_target;
-  const search::KdTree tree(tgt);
-  // Normals of the target: the point-to-plane metric, and the conditioning test of both metrics.
-  const NormalEstimate normals = EstimateNormals(tgt, tree, config.normal_neighbors);
+  const std::vector<Eigen::Vector3d> target_points = ReduceSource(target, voxel);
   const bool to_plane = config.metric == IcpMetric::kPointToPlane;
+  const bool use_planes = to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes;
+  PointCloud tgt;
+  std::unique_ptr<search::KdTree> tree;
+  NormalEstimate normals;
+  std::optional<detail::VoxelPlanes> planes;
+  if (use_planes) {
+    const double scale = voxel > 0.0 ? voxel : AutomaticVoxel(source);
+    if (!(scale > 0.0)) {
+      r.status = IcpStatus::kTooFewPoints;
+      r.reason = "the source points all coincide; ICP needs an extent";
+      return r;
+    }
+    planes.emplace(target_points, config.plane_cell_voxels * scale, config.max_correspondence_m,
+                   config.plane_min_points, target.sensor_pose.translation);
+    if (planes->finest().size() < 6) {
+      r.status = IcpStatus::kDegenerate;
+      r.reason = "only " + std::to_string(planes->finest().size()) +
+                 " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
+      return r;
+    }
+    for (const Eigen::Vector3d& a : planes->anchors()) tgt.points.push_back(a.cast<float>());
+    tgt.width = static_cast<std::uint32_t>(tgt.points.size());
+    tree = std::make_unique<search::KdTree>(tgt);
+  } else {
+    tgt.sensor_pose = target.sensor_pose;
+    for (const Eigen::Vector3d& q : target_points) tgt.points.push_back(q.cast<float>());
+    tgt.width = static_cast<std::uint32_t>(tgt.points.size());
+    tree = std::make_unique<search::KdTree>(tgt);
+    // Normals of the target: the point-to-plane metric, and the conditioning test of both metrics.
+    normals = EstimateNormals(tgt, *tree, config.normal_neighbors);
+  }
   Pose3 T = initial;
   double limit = config.max_correspondence_m;
   std::vector<Pair> pairs;
@@ -196,20 +243,46 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   std::vector<double> residuals, distances, weights;
   bool settled = false, lost = false;
   double spread = 0.0;  // 1.4826 · median pair distance of the last iteration [m]
+  // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
+  bool far = use_planes;
+  std::size_t active_points = src.size();
+  const std::vector<Eigen::Vector3d> src_far = use_planes ? EveryNth(src, config.coarse_match_points)
+                                                          : std::vector<Eigen::Vector3d>{};
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     r.iterations = it + 1;
     pairs.clear();
     const double limit_sq = limit * limit;
-    for (const Eigen::Vector3d& p : src) {
+    const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
+    active_points = active.size();
+    for (const Eigen::Vector3d& p : active) {
       const Eigen::Vector3d pw = T * p;
-      tree.Nearest(pw.cast<float>(), 1, nn);
+      if (far) {
+        tree->Nearest(pw.cast<float>(), 1, nn);
+        if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
+        const Eigen::Vector3d& q = planes->anchors()[nn[0].index];
+        const detail::PlaneMatch m = planes->Find(q);
+        if (m.plane == nullptr) continue;
+        pairs.push_back({p, pw, q, m.plane->normal, std::sqrt(nn[0].squared_distance)});
+        continue;
+      }
+      if (use_planes) {
+        // The plane distance is the pair's distance; the centroid may lie up to a cell away.
+        const detail::PlaneMatch m = planes->Find(pw);
+        if (m.plane == nullptr) continue;
+        const double d = std::abs(m.plane->normal.cast<double>().dot(pw - m.plane->centroid));
+        const double reach = limit + 1.7320508075688772 * m.cell_m;
+        if (!(d <= limit) || (pw - m.plane->centroid).squaredNorm() > reach * reach) continue;
+        pairs.push_back({p, pw, m.plane->centroid, m.plane->normal, d});
+        continue;
+      }
+      tree->Nearest(pw.cast<float>(), 1, nn);
       if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
       const Eigen::Vector3f& n = normals.normals[nn[0].index];
       if (to_plane && !n.allFinite()) continue;
       pairs.push_back({p, pw, tgt.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
     }
     r.inliers = pairs.size();
-    r.overlap = static_cast<double>(pairs.size()) / static_cast<double>(src.size());
+    r.overlap = static_cast<double>(pairs.size()) / static_cast<double>(active.size());
     r.final_limit_m = limit;
     if (pairs.size() < 6 || r.overlap < config.min_overlap) {
       lost = true;
@@ -272,8 +345,12 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     spread = 1.4826 * Median(distances);
     if (config.adaptive_limit)
       limit = std::clamp(config.adaptive_sigmas * spread, std::max(config.min_correspondence_m, config.limit_shrink * limit), limit);
-    if (step.translation.norm() < config.translation_tolerance_m &&
-        RotationAngleBetween(step, Pose3()) < config.rotation_tolerance_rad) {
+    const double moved = step.translation.norm(), turned = RotationAngleBetween(step, Pose3());
+    if (far) {  // settled among the centroids: refine on the cells' planes
+      if (moved < 100.0 * config.translation_tolerance_m && turned < 100.0 * config.rotation_tolerance_rad) far = false;
+      continue;
+    }
+    if (moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) {
       settled = true;
       break;
     }
@@ -282,7 +359,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   if (!lost) r.conditioning = Conditioning(pairs);  // of the last iteration's pairs
   if (lost) {
     r.status = IcpStatus::kNoOverlap;
-    r.reason = std::to_string(r.inliers) + " of " + std::to_string(src.size()) + " source points (" +
+    r.reason = std::to_string(r.inliers) + " of " + std::to_string(active_points) + " source points (" +
                std::to_string(static_cast<int>(100.0 * r.overlap)) + " %) have a target point within " +
                std::to_string(r.final_limit_m) + " m; min_overlap needs " +
                std::to_string(static_cast<int>(100.0 * config.min_overlap)) + " %";

@@ -21,6 +21,19 @@ enum class IcpMetric : std::uint8_t {
   kPointToPlane,  ///< Σ (n_q · (T·p − q))², Gauss–Newton step on the target normals
 };
 
+/// How point-to-plane ICP finds each source point's partner (point to point always uses the kd-tree).
+enum class IcpTargetSearch : std::uint8_t {
+  /// The target's cells at plane_cell_voxels × the voxel, doubled level by level up to the first
+  /// distance limit; each occupied cell keeps the plane of its points; a source point takes the
+  /// plane of the finest cell it falls in: one hash probe per level, no kd-tree, no k-NN normals.
+  /// Until the pose settles to 1 mm / 0.06° per iteration, the partner is instead the nearest
+  /// centroid of the target's points per cell of plane_cell_voxels (kd-tree), with the plane of its
+  /// cell, for coarse_match_points of the source: a kd-tree's reach far from the solution.
+  kVoxelPlanes,
+  /// The nearest target point (kd-tree) and its normal from the normal_neighbors nearest.
+  kKdTree,
+};
+
 enum class RobustKernel : std::uint8_t {
   kNone,   ///< least squares
   kHuber,  ///< w = 1 for |r| <= k, k/|r| beyond
@@ -61,6 +74,15 @@ struct IcpConfig {
   /// [-], > 0: the alignment is degenerate when the smallest eigenvalue of the scaled 6×6 normal
   /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
   double degeneracy_ratio = 1e-2;
+  IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
+  /// [-], > 0: kVoxelPlanes' finest cell in voxels (the reduction voxel, or diagonal / 500 when
+  /// source_voxel_m = 0); 3 voxels hold about 9 points of a surface sampled once per voxel.
+  double plane_cell_voxels = 3.0;
+  std::size_t plane_min_points = 5;  ///< [points], >= 3: kVoxelPlanes' least points for a cell's plane
+  std::size_t coarse_match_points = 1000;  ///< [points], >= 6: kVoxelPlanes' source points while far (see there)
+  /// [points], 0 or >= 6: the iterations use at most this many of the reduced source points
+  /// (every n-th, in the reduction's deterministic order); 0 = all.
+  std::size_t max_match_points = 0;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const IcpConfig& config);

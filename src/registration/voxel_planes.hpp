@@ -1,0 +1,76 @@
+#pragma once
+// Private to the registration module: a hash grid of the target for point-to-plane ICP
+// (KISS-ICP's voxel hash, with one plane per cell instead of raw points). Each level of a pyramid
+// of cells (size h, 2h, 4h, ...) keeps the moments of the target points inside each cell
+// (PlaneAccumulator) and the plane they fit; a query looks up its own cell, finest level first,
+// one hash probe per level, instead of a kd-tree search per source point per iteration.
+#include <Eigen/Core>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "facet/core/plane_accumulator.hpp"
+
+namespace facet::registration::detail {
+
+/// Integer cell coordinates packed into 21 bits per axis (±2^20 cells).
+std::uint64_t PackCell(const Eigen::Vector3i& cell);
+Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m);
+
+/// Open addressing (linear probing, power-of-two capacity) from a packed cell to a dense slot
+/// 0, 1, 2, ... in order of first insertion. Faster than std::unordered_map here (no node
+/// allocation, one cache line per probe).
+class CellIndex {
+ public:
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  explicit CellIndex(std::size_t expected = 16);
+  /// The slot of `key`, a new one (== size() before the call) when it was absent.
+  std::uint32_t Insert(std::uint64_t key);
+  std::uint32_t Find(std::uint64_t key) const;  ///< kNone when absent
+  std::size_t size() const { return size_; }
+
+ private:
+  void Grow();
+  std::vector<std::uint64_t> keys_;  ///< kEmpty where free
+  std::vector<std::uint32_t> slots_;
+  std::size_t mask_ = 0, size_ = 0;
+};
+
+/// One target plane: the centroid and unit normal of the target points of a cell [m].
+struct CellPlane {
+  Eigen::Vector3d centroid;
+  Eigen::Vector3f normal;
+};
+struct PlaneMatch {
+  const CellPlane* plane = nullptr;  ///< nullptr: no plane in any level's cell of the query
+  double cell_m = 0.0;               ///< size of the cell it came from [m]
+};
+
+class VoxelPlanes {
+ public:
+  /// `cell_m` > 0: the finest cell; levels double it until a cell spans `reach_m` (at most 12
+  /// levels). A cell needs `min_points` (>= 3) non-collinear points for a plane. Normals point
+  /// towards `viewpoint`.
+  VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell_m, double reach_m, std::size_t min_points,
+              const Eigen::Vector3d& viewpoint);
+  PlaneMatch Find(const Eigen::Vector3d& p) const;
+  std::size_t levels() const { return levels_.size(); }
+  /// The planes of the finest level; empty without points.
+  const std::vector<CellPlane>& finest() const;
+  /// The centroid of every cell of size cell_m (the constructor's) that holds a point, planar or not:
+  /// a thinned copy of the target for a nearest-point search far from the solution.
+  const std::vector<Eigen::Vector3d>& anchors() const { return anchors_; }
+  double cell_m() const { return levels_.empty() ? 0.0 : levels_.front().cell_m; }
+
+ private:
+  struct Level {
+    double cell_m = 0.0;
+    CellIndex index;
+    std::vector<std::uint32_t> plane_of_slot;  ///< index into planes, CellIndex::kNone: none
+    std::vector<CellPlane> planes;
+  };
+  std::vector<Level> levels_;
+  std::vector<Eigen::Vector3d> anchors_;
+};
+
+}  // namespace facet::registration::detail
