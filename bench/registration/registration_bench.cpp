@@ -9,7 +9,7 @@
 //
 //   facet_bench_registration [--out DIR] [--rounds N]
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -41,7 +41,6 @@
 namespace facet::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 constexpr double kLimit = 0.5;
 constexpr int kIterations = 50;
 
@@ -91,11 +90,20 @@ struct Method {
   std::function<Run(const BenchPair&)> run;
 };
 
+// Process CPU time, not wall time: the VM is shared with other builds, and a preempted run must
+// not count the other processes' time; all of this process's threads count (run with
+// OMP_NUM_THREADS=1 and taskset -c 0 for one thread), the peers are timed the same way.
+double CpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
 template <class F>
 Run Timed(F&& f) {
-  const auto t0 = Clock::now();
+  const double t0 = CpuMs();
   const Pose3 T = f();
-  return {T, std::chrono::duration<double, std::milli>(Clock::now() - t0).count()};
+  return {T, CpuMs() - t0};
 }
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
@@ -237,7 +245,7 @@ int Main(int argc, char** argv) {
     return 2;
   }
   std::ostringstream md;
-  md << "| pair | source points (reduced) | target points | method | median ms | × facet point-to-plane |"
+  md << "| pair | source points (reduced) | target points | method | median ms | × first method |"
         " translation error cm | rotation error deg | against |\n"
      << "|---|---:|---:|---|---:|---:|---:|---:|---|\n";
   nlohmann::json json = nlohmann::json::array();

@@ -316,10 +316,10 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
         const Eigen::Vector3d n = pairs[i].n.cast<double>();
         Eigen::Matrix<double, 6, 1> J;
         J << pairs[i].p_world.cross(n), n;
-        H.noalias() += weights[i] * J * J.transpose();
+        H.selfadjointView<Eigen::Upper>().rankUpdate(J, weights[i]);
         g.noalias() += weights[i] * residuals[i] * J;
       }
-      Eigen::Matrix<double, 6, 1> x = H.ldlt().solve(-g);
+      Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
       if (!x.allFinite()) break;  // singular: the conditioning test below reports it
       // Trust region: far from the solution the linearisation (small angles, closest points as
       // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.

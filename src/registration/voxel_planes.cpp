@@ -6,24 +6,9 @@
 namespace facet::registration::detail {
 namespace {
 
-constexpr std::uint64_t kEmptyCell = ~std::uint64_t{0};  // PackCell never yields it (bit 63 is 0)
-constexpr int kCellBias = 1 << 20;
 constexpr std::size_t kMaxLevels = 12;
 
-std::size_t CellHash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
-
 }  // namespace
-
-std::uint64_t PackCell(const Eigen::Vector3i& c) {
-  auto axis = [](int v) { return static_cast<std::uint64_t>(std::clamp(v + kCellBias, 0, 2 * kCellBias - 1)); };
-  return axis(c.x()) << 42 | axis(c.y()) << 21 | axis(c.z());
-}
-
-Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m) {
-  // Clamped before the cast: a point 10^30 m away must not be undefined behaviour.
-  auto axis = [&](double v) { return static_cast<int>(std::clamp(std::floor(v * inv_cell_m), -2.0e9, 2.0e9)); };
-  return {axis(p.x()), axis(p.y()), axis(p.z())};
-}
 
 CellIndex::CellIndex(std::size_t expected) {
   std::size_t capacity = 16;
@@ -47,27 +32,6 @@ void CellIndex::Grow() {
   keys_.swap(keys);
   slots_.swap(slots);
   mask_ = mask;
-}
-
-std::uint32_t CellIndex::Insert(std::uint64_t key) {
-  if (2 * (size_ + 1) > keys_.size()) Grow();  // load factor <= 1/2
-  std::size_t h = CellHash(key) & mask_;
-  while (keys_[h] != kEmptyCell) {
-    if (keys_[h] == key) return slots_[h];
-    h = (h + 1) & mask_;
-  }
-  keys_[h] = key;
-  slots_[h] = static_cast<std::uint32_t>(size_);
-  return static_cast<std::uint32_t>(size_++);
-}
-
-std::uint32_t CellIndex::Find(std::uint64_t key) const {
-  std::size_t h = CellHash(key) & mask_;
-  while (keys_[h] != kEmptyCell) {
-    if (keys_[h] == key) return slots_[h];
-    h = (h + 1) & mask_;
-  }
-  return kNone;
 }
 
 namespace {

@@ -5,6 +5,8 @@
 // (PlaneAccumulator) and the plane they fit; a query looks up its own cell, finest level first,
 // one hash probe per level, instead of a kd-tree search per source point per iteration.
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -13,9 +15,19 @@
 
 namespace facet::registration::detail {
 
-/// Integer cell coordinates packed into 21 bits per axis (±2^20 cells).
-std::uint64_t PackCell(const Eigen::Vector3i& cell);
-Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m);
+/// Integer cell coordinates packed into 21 bits per axis (±2^20 cells; beyond, clamped).
+inline std::uint64_t PackCell(const Eigen::Vector3i& c) {  // inline: called per point per iteration
+  constexpr int kBias = 1 << 20;
+  auto axis = [](int v) { return static_cast<std::uint64_t>(std::clamp(v + kBias, 0, 2 * kBias - 1)); };
+  return axis(c.x()) << 42 | axis(c.y()) << 21 | axis(c.z());
+}
+/// floor(p / cell); clamped before the cast, so a point 10^30 m away is not undefined behaviour.
+inline Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m) {
+  auto axis = [&](double v) { return static_cast<int>(std::clamp(std::floor(v * inv_cell_m), -2.0e9, 2.0e9)); };
+  return {axis(p.x()), axis(p.y()), axis(p.z())};
+}
+inline std::size_t CellHash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
+inline constexpr std::uint64_t kEmptyCell = ~std::uint64_t{0};  ///< PackCell never yields it (bit 63 is 0)
 
 /// Open addressing (linear probing, power-of-two capacity) from a packed cell to a dense slot
 /// 0, 1, 2, ... in order of first insertion. Faster than std::unordered_map here (no node
@@ -25,8 +37,25 @@ class CellIndex {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   explicit CellIndex(std::size_t expected = 16);
   /// The slot of `key`, a new one (== size() before the call) when it was absent.
-  std::uint32_t Insert(std::uint64_t key);
-  std::uint32_t Find(std::uint64_t key) const;  ///< kNone when absent
+  std::uint32_t Insert(std::uint64_t key) {
+    if (2 * (size_ + 1) > keys_.size()) Grow();  // load factor <= 1/2
+    std::size_t h = CellHash(key) & mask_;
+    while (keys_[h] != kEmptyCell) {
+      if (keys_[h] == key) return slots_[h];
+      h = (h + 1) & mask_;
+    }
+    keys_[h] = key;
+    slots_[h] = static_cast<std::uint32_t>(size_);
+    return static_cast<std::uint32_t>(size_++);
+  }
+  std::uint32_t Find(std::uint64_t key) const {  ///< kNone when absent
+    std::size_t h = CellHash(key) & mask_;
+    while (keys_[h] != kEmptyCell) {
+      if (keys_[h] == key) return slots_[h];
+      h = (h + 1) & mask_;
+    }
+    return kNone;
+  }
   std::size_t size() const { return size_; }
 
  private:

@@ -1,13 +1,15 @@
 // Real scans without ground truth (issue 5's evaluations; numbers in docs/registration.md):
 // pcl-registration-pairs, the pairwise tutorial's Kinect captures 1→2, 2→3 and 1→3; the chained
-// 1→2·2→3 must agree with the direct 1→3 (cycle consistency). (3dtk-kurt3d-scans is measured in
-// the docs only: ICP lands 4–10 cm / 0.9–1.9° from slam6d's frames whatever the metric or voxel,
-// unexplained so far, so there is no assertion to make yet.)
+// 1→2·2→3 must agree with the direct 1→3 (cycle consistency). 3dtk-kurt3d-scans: the .frames
+// reading (column-major, left-handed axes converted) against the row-major misreading, and ICP
+// from the .pose against slam6d's frames by how much of scan001/002 lies on scan000 (the frames
+// are one slam6d run, not truth: docs/registration.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "facet/io/pcd.hpp"
+#include "facet/io/threedtk.hpp"
 #include "facet/registration/icp.hpp"
 #include "support/test_data.hpp"
 
@@ -33,6 +35,40 @@ TEST(RealScans, PclCapturesAreCycleConsistent) {
   std::printf("[ pcl ] cycle 1->2->3 vs 1->3: %.1f mm, %.3f deg\n", 1e3 * dm, ddeg);
   EXPECT_LT(dm, 0.02);
   EXPECT_LT(ddeg, 0.5);
+}
+
+// The share of `source` within 20 cm of `target` at `pose` (one ICP iteration's pairs, before its step).
+double OverlapAt(const PointCloud& source, const PointCloud& target, const Pose3& pose) {
+  IcpConfig c;
+  c.max_iterations = 1;
+  c.max_correspondence_m = 0.2;
+  c.min_overlap = 1e-3;
+  return AlignIcp(source, target, pose, c).overlap;
+}
+
+TEST(RealScans, ThreeDtkFramesReadColumnMajorAndIcpAlignsAtLeastAsWell) {
+  FACET_REQUIRE_SHARED(dir, "3dtk-kurt3d-scans/dat");
+  const PointCloud target = io::Read3dtkScan(dir / "scan000.3d");
+  for (const char* name : {"scan001", "scan002"}) {
+    SCOPED_TRACE(name);
+    const std::string stem = (dir / name).string();
+    const PointCloud source = io::Read3dtkScan(stem + ".3d");
+    const Pose3 frames = io::Read3dtkFrames(stem + ".frames").back();  // scan000's frames are the identity
+    const Pose3 odometry = io::Read3dtkPose(stem + ".pose");
+    Pose3 row_major = frames;  // the rotation read as if the file were row-major
+    row_major.rotation = frames.rotation.conjugate();
+    const IcpResult icp = AlignIcp(source, target, odometry);
+    const double at_frames = OverlapAt(source, target, frames), at_row_major = OverlapAt(source, target, row_major);
+    const double at_icp = OverlapAt(source, target, icp.T_target_source);
+    std::printf("[ 3dtk ] %s: within 20 cm at the frames %.3f, row-major %.3f, odometry %.3f, ICP %.3f (%s, "
+                "%.1f cm / %.2f deg from the frames)\n",
+                name, at_frames, at_row_major, OverlapAt(source, target, odometry), at_icp,
+                ToString(icp.status).c_str(), 100 * TranslationDistanceBetween(icp.T_target_source, frames),
+                DegreesOf(RotationAngleBetween(icp.T_target_source, frames)));
+    EXPECT_GT(at_frames, at_row_major + 0.03) << "the column-major reading must align the scans better";
+    EXPECT_TRUE(icp.converged) << icp.reason;
+    EXPECT_GE(at_icp, at_frames) << "ICP's pose puts less of the scan on scan000 than slam6d's";
+  }
 }
 
 }  // namespace
