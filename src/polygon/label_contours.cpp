@@ -1,4 +1,5 @@
 // Marching squares over a label grid (detail/label_contours.hpp).
+#include <algorithm>
 #include <array>
 
 #include "detail/label_contours.hpp"
@@ -16,43 +17,40 @@ constexpr std::array<int, 4> kDirDv{0, 1, 0, -1};
 class Grid {
  public:
   Grid(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height)
-      : labels_(labels), w_(static_cast<int>(width)), h_(static_cast<int>(height)) {}
+      : labels_(labels.data()), w_(static_cast<int>(width)), h_(static_cast<int>(height)) {}
   std::uint32_t At(int u, int v) const {
     if (u < 0 || v < 0 || u >= w_ || v >= h_) return 0;
     return labels_[static_cast<std::size_t>(v) * static_cast<std::size_t>(w_) + static_cast<std::size_t>(u)];
   }
+  const std::uint32_t* Row(int v) const { return labels_ + static_cast<std::size_t>(v) * static_cast<std::size_t>(w_); }
   int width() const { return w_; }
   int height() const { return h_; }
 
  private:
-  const std::vector<std::uint32_t>& labels_;
+  const std::uint32_t* labels_;
   int w_, h_;
 };
 
-ContourRing Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::vector<std::uint8_t>& visited) {
-  ContourRing ring;
-  ring.label = label;
+// One step of a walk: in cell (i, j), entered through edge k (corner k = F is the label's pixel),
+// left through edge `exit`; `saddle`: the diagonal corner k+2 is the label too.
+struct Step {
+  int i, j, k, exit;
+  bool saddle;
+};
+
+// Walks the ring through (i0, j0, k0), marking visited[F] bit k and calling on_step for every step.
+template <class OnStep>
+void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::vector<std::uint8_t>& visited,
+          OnStep&& on_step) {
   int i = i0, j = j0, k = k0;
-  long long twice_area_x4 = 0;  // shoelace on doubled coordinates
-  long long first_x = 0, first_y = 0, prev_x = 0, prev_y = 0;
-  bool first = true;
   do {
     const int fu = i + kCornerDu[k], fv = j + kCornerDv[k];
-    const auto pixel = static_cast<std::uint32_t>(fv * grid.width() + fu);
-    ring.vertices.push_back({pixel, static_cast<std::uint8_t>(k)});
-    visited[static_cast<std::size_t>(pixel) * 4 + static_cast<std::size_t>(k)] = 1;
-    const long long x = 2LL * fu + kDirDu[k], y = 2LL * fv + kDirDv[k];
-    if (first) {
-      first_x = x;
-      first_y = y;
-      first = false;
-    } else {
-      twice_area_x4 += prev_x * y - prev_y * x;
-    }
-    prev_x = x;
-    prev_y = y;
+    visited[static_cast<std::size_t>(fv) * static_cast<std::size_t>(grid.width()) + static_cast<std::size_t>(fu)] |=
+        static_cast<std::uint8_t>(1u << k);
     auto bg = [&](int c) { return grid.At(i + kCornerDu[c & 3], j + kCornerDv[c & 3]) != label; };
-    const int exit = bg(k + 3) ? (k + 3) & 3 : bg(k + 2) ? (k + 2) & 3 : (k + 1) & 3;
+    const bool b3 = bg(k + 3), b2 = bg(k + 2);
+    const int exit = b3 ? (k + 3) & 3 : b2 ? (k + 2) & 3 : (k + 1) & 3;
+    on_step(Step{i, j, k, exit, b3 && !b2});
     switch (exit) {
       case 0: --j; break;
       case 1: ++i; break;
@@ -61,9 +59,39 @@ ContourRing Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, 
     }
     k = (exit + 2) & 3;
   } while (!(i == i0 && j == j0 && k == k0));
-  twice_area_x4 += prev_x * first_y - prev_y * first_x;
-  ring.signed_area_px = static_cast<double>(twice_area_x4) / 8.0;
-  return ring;
+}
+
+// Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) once
+// and starts a walk at each unvisited one. start(label, i, j, k) walks one ring.
+template <class Start>
+void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& start) {
+  const int w = grid.width();
+  constexpr int kBlock = 8;
+  for (int v = 0; v < grid.height(); ++v) {
+    const std::uint32_t* row = grid.Row(v);
+    const std::uint8_t* seen = visited.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
+    auto pair = [&](int u, std::uint32_t left, std::uint32_t right) {  // pixels u and u + 1 differ
+      if (left != 0 && !(seen[u] & 1u)) start(left, u, v, 0);            // F = (u, v), edge 0 of cell (u, v)
+      if (right != 0 && !(seen[u + 1] & 4u)) start(right, u, v - 1, 2);  // F = (u+1, v), edge 2 of cell (u, v−1)
+    };
+    if (row[0] != 0) pair(-1, 0, row[0]);
+    int u = 0;
+    while (u + 1 < w) {
+      // Skip blocks of equal neighbours without branching on each pair.
+      if (u + kBlock < w) {
+        std::uint32_t diff = 0;
+        for (int b = 0; b < kBlock; ++b) diff |= row[u + b] ^ row[u + b + 1];
+        if (diff == 0) {
+          u += kBlock;
+          continue;
+        }
+      }
+      const int end = std::min(u + kBlock, w - 1);
+      for (; u < end; ++u)
+        if (row[u] != row[u + 1]) pair(u, row[u], row[u + 1]);
+    }
+    if (row[w - 1] != 0) pair(w - 1, row[w - 1], 0);
+  }
 }
 
 }  // namespace
@@ -71,23 +99,65 @@ ContourRing Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, 
 std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& labels, std::uint32_t width,
                                             std::uint32_t height) {
   const Grid grid(labels, width, height);
-  std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height * 4, 0);
+  std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
   std::vector<ContourRing> rings;
-  // Every ring has a vertex between two horizontal neighbours: scan those pairs, −1 ≤ u < W.
-  for (int v = 0; v < grid.height(); ++v) {
-    std::uint32_t left = 0;
-    for (int u = -1; u < grid.width(); ++u) {
-      const std::uint32_t right = grid.At(u + 1, v);
-      if (left != right) {
-        if (left != 0 && !visited[(static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u)) * 4 + 0])
-          rings.push_back(Walk(grid, left, u, v, 0, visited));  // F = (u, v), entering edge 0 of cell (u, v)
-        if (right != 0 && !visited[(static_cast<std::size_t>(v) * width + static_cast<std::size_t>(u + 1)) * 4 + 2])
-          rings.push_back(Walk(grid, right, u, v - 1, 2, visited));  // F = (u+1, v), edge 2 of cell (u, v−1)
+  ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
+    ContourRing ring;
+    ring.label = label;
+    long long twice_area_x4 = 0;  // shoelace on doubled coordinates
+    long long first_x = 0, first_y = 0, prev_x = 0, prev_y = 0;
+    Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
+      const int fu = s.i + kCornerDu[s.k], fv = s.j + kCornerDv[s.k];
+      ring.vertices.push_back({static_cast<std::uint32_t>(fv * grid.width() + fu), static_cast<std::uint8_t>(s.k)});
+      const long long x = 2LL * fu + kDirDu[s.k], y = 2LL * fv + kDirDv[s.k];
+      if (ring.vertices.size() == 1) {
+        first_x = x;
+        first_y = y;
+      } else {
+        twice_area_x4 += prev_x * y - prev_y * x;
       }
-      left = right;
-    }
-  }
+      prev_x = x;
+      prev_y = y;
+    });
+    twice_area_x4 += prev_x * first_y - prev_y * first_x;
+    ring.signed_area_px = static_cast<double>(twice_area_x4) / 8.0;
+    rings.push_back(std::move(ring));
+  });
   return rings;
+}
+
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height) {
+  const Grid grid(labels, width, height);
+  std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
+  CornerRings out;
+  ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
+    CornerRing ring;
+    ring.label = label;
+    ring.first = static_cast<std::uint32_t>(out.vertices.size());
+    Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
+      if (s.exit == ((s.k + 2) & 3)) return;  // straight on: no corner
+      // The cell's centre is the pixel corner; at a saddle, 1/64 px towards F's centre.
+      const int fu = s.i + kCornerDu[s.k], fv = s.j + kCornerDv[s.k];
+      constexpr int kHalf = kCornerScale / 2;
+      CornerVertex c{kCornerScale * s.i + kHalf, kCornerScale * s.j + kHalf,
+                     static_cast<std::uint32_t>(fv * grid.width() + fu)};
+      if (s.saddle) {
+        c.x += kCornerDu[s.k] == 1 ? 1 : -1;
+        c.y += kCornerDv[s.k] == 1 ? 1 : -1;
+      }
+      out.vertices.push_back(c);
+    });
+    ring.count = static_cast<std::uint32_t>(out.vertices.size()) - ring.first;
+    long long twice_area = 0;  // [px² / kCornerScale²]
+    for (std::uint32_t a = 0; a < ring.count; ++a) {
+      const CornerVertex& p = out.vertices[ring.first + a];
+      const CornerVertex& q = out.vertices[ring.first + (a + 1) % ring.count];
+      twice_area += static_cast<long long>(p.x) * q.y - static_cast<long long>(p.y) * q.x;
+    }
+    ring.signed_area_px = static_cast<double>(twice_area) / (2.0 * kCornerScale * kCornerScale);
+    out.rings.push_back(ring);
+  });
+  return out;
 }
 
 Eigen::Vector2d ImagePosition(const ContourVertex& v, std::uint32_t width) {

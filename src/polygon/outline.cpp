@@ -1,6 +1,7 @@
 // ExtractOutlines: per-region statistics, method dispatch, degenerate regions (outline.hpp).
 #include "facet/polygon/outline.hpp"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,6 +61,7 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
 
 void Validate(const OutlineConfig& c) {
   RequireConfig("OutlineConfig", c.simplify_pixels >= 0.0, "simplify_pixels", c.simplify_pixels, ">= 0");
+  RequireConfig("OutlineConfig", c.max_area_change >= 0.0, "max_area_change", c.max_area_change, ">= 0");
   RequireConfig("OutlineConfig", c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
   RequireConfig("OutlineConfig", c.min_tolerance_m >= 0.0, "min_tolerance_m", c.min_tolerance_m, ">= 0");
   RequireConfig("OutlineConfig", c.min_polygon_area_m2 >= 0.0, "min_polygon_area_m2", c.min_polygon_area_m2,
@@ -107,24 +109,62 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
   const std::size_t k_max = planes.size();
   std::vector<std::size_t> count(k_max + 1, 0);
   std::vector<double> sum2(k_max + 1, 0.0);
-  std::vector<std::uint32_t> usable(labels.size(), 0);  // labels of valid points on usable planes
   std::vector<char> plane_ok(k_max + 1, 0);
-  for (std::size_t k = 1; k <= k_max; ++k) plane_ok[k] = UsablePlane(planes[k - 1]) ? 1 : 0;
-  for (std::size_t i = 0; i < labels.size(); ++i) {
-    const std::uint32_t l = labels[i];
-    if (l == 0) continue;
+  // The planes as (n, d) rows for the per-point pass; an unusable plane gets no distances.
+  std::vector<std::array<double, 4>> coeff(k_max + 1, {0.0, 0.0, 0.0, 0.0});
+  bool all_usable = true;
+  for (std::size_t k = 1; k <= k_max; ++k) {
+    const Plane& p = planes[k - 1];
+    plane_ok[k] = UsablePlane(p) ? 1 : 0;
+    if (plane_ok[k]) coeff[k] = {p.normal.x(), p.normal.y(), p.normal.z(), p.d};
+  }
+  // One pass over the labels: counts, RMS plane distances, and whether any labelled point is
+  // not usable (not finite, or on an unusable plane), which needs a masked copy of the labels.
+  // Runs of one label are summed in registers (labels come in long runs along the rows).
+  const std::uint32_t* lab = labels.data();
+  const Eigen::Vector3f* pts = cloud.points.data();
+  const std::size_t n = labels.size();
+  for (std::size_t i = 0; i < n;) {
+    const std::uint32_t l = lab[i];
+    std::size_t end = i + 1;
+    while (end < n && lab[end] == l) ++end;
+    if (l == 0) {
+      i = end;
+      continue;
+    }
     if (l > k_max)
       throw std::invalid_argument("ExtractOutlines: label " + std::to_string(l) + " of point " + std::to_string(i) +
                                   " exceeds the " + std::to_string(k_max) + " planes");
-    const Eigen::Vector3f& pf = cloud.points[i];
-    if (!std::isfinite(pf.x() + pf.y() + pf.z())) continue;  // NaN or ±inf in any coordinate
-    ++count[l];
-    if (!plane_ok[l]) continue;
-    usable[i] = l;
-    const Eigen::Vector3d p = pf.cast<double>();
-    const double e = planes[l - 1].SignedDistance(p);
-    sum2[l] += e * e;
+    const std::array<double, 4>& c = coeff[l];
+    const std::size_t run = end - i;
+    double s0 = 0.0, s1 = 0.0;
+    std::size_t valid = 0;
+    auto add = [&](const Eigen::Vector3f& pf, double& sum) {
+      if (!std::isfinite(pf.x() + pf.y() + pf.z())) return false;  // NaN or ±inf in any coordinate
+      const double e = c[0] * pf.x() + c[1] * pf.y() + c[2] * pf.z() + c[3];
+      sum += e * e;
+      return true;
+    };
+    for (; i + 1 < end; i += 2) {  // two sums: independent additions
+      const bool a = add(pts[i], s0), b = add(pts[i + 1], s1);
+      valid += static_cast<std::size_t>(a) + static_cast<std::size_t>(b);
+    }
+    if (i < end) valid += add(pts[i++], s0) ? 1 : 0;
+    all_usable = all_usable && valid == run;
+    count[l] += valid;
+    sum2[l] += s0 + s1;
   }
+  for (std::size_t k = 1; k <= k_max; ++k) all_usable = all_usable && (plane_ok[k] || count[k] == 0);
+  std::vector<std::uint32_t> masked;  // labels of valid points on usable planes, when they differ
+  if (!all_usable) {
+    masked.assign(labels.size(), 0);
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const std::uint32_t l = lab[i];
+      const Eigen::Vector3f& pf = pts[i];
+      if (l != 0 && plane_ok[l] && std::isfinite(pf.x() + pf.y() + pf.z())) masked[i] = l;
+    }
+  }
+  const std::vector<std::uint32_t>& usable = all_usable ? labels : masked;
   for (std::size_t k = 1; k <= k_max; ++k) {
     RegionOutline& region = result.regions[k - 1];
     region.plane_id = static_cast<std::uint32_t>(k);

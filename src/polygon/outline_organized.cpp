@@ -1,8 +1,9 @@
-// Concave outlines of organized clouds: label-grid contours lifted onto the planes along the
-// viewing rays (outline.hpp).
+// Concave outlines of organized clouds: the pixel-corner rings of the label grid lifted onto the
+// planes along the viewing rays (outline.hpp).
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <span>
 
 #include "detail/label_contours.hpp"
 #include "detail/outline_internal.hpp"
@@ -11,7 +12,9 @@
 namespace facet::polygon::detail {
 namespace {
 
-// The viewing ray through an image position, from the camera model or the pixels' points.
+using Span2 = std::span<const Eigen::Vector2d>;
+
+// The viewing ray through a pixel corner, from the camera model or the pixels' points.
 class RayField {
  public:
   explicit RayField(const PointCloud& cloud) : cloud_(cloud), origin_(cloud.sensor_pose.translation) {
@@ -19,35 +22,27 @@ class RayField {
     if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) intrinsics_ = *k;
   }
 
-  /// Direction of the ray through vertex `v` (not normalised); nullopt when unknown.
-  std::optional<Eigen::Vector3d> Direction(const ContourVertex& v) const {
+  /// Direction of the ray through corner `c` (not normalised); nullopt when unknown.
+  std::optional<Eigen::Vector3d> Direction(const CornerVertex& c) const {
     if (intrinsics_) {
-      const Eigen::Vector2d x = ImagePosition(v, cloud_.width);
+      const Eigen::Vector2d x = c.Image();
       return cloud_.sensor_pose.rotation * intrinsics_->RayThroughPixel(x.x(), x.y());
     }
-    const int fu = static_cast<int>(v.pixel % cloud_.width), fv = static_cast<int>(v.pixel / cloud_.width);
-    if (v.corner()) {  // the mean direction of the cell's valid pixels
-      const Eigen::Vector2d x = ImagePosition(v, cloud_.width);
-      const int su = x.x() > fu ? 1 : -1, sv = x.y() > fv ? 1 : -1;
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      int n = 0;
-      for (const auto& [du, dv] : {std::pair{0, 0}, std::pair{su, 0}, std::pair{0, sv}, std::pair{su, sv}})
-        if (const auto d = PixelDirection(fu + du, fv + dv)) {
-          sum += *d;
-          ++n;
-        }
-      if (n == 0) return std::nullopt;
-      return sum / n;
-    }
+    // Bilinear in the 2×2 pixels around the corner; a missing one extrapolated from F.
+    const int fu = static_cast<int>(c.pixel % cloud_.width), fv = static_cast<int>(c.pixel / cloud_.width);
+    const int su = c.x > kCornerScale * fu ? 1 : -1, sv = c.y > kCornerScale * fv ? 1 : -1;
+    const double tu = std::abs(c.x - kCornerScale * fu) / double(kCornerScale);
+    const double tv = std::abs(c.y - kCornerScale * fv) / double(kCornerScale);
     const auto f = PixelDirection(fu, fv);
     if (!f) return std::nullopt;
-    const Eigen::Vector2i g = OtherPixel(v, cloud_.width);
-    if (const auto gd = PixelDirection(g.x(), g.y())) return (*f + *gd) * 0.5;
-    // G unknown: extrapolate half a pixel from F and the pixel opposite G.
-    const Eigen::Vector2i f_px(static_cast<int>(v.pixel % cloud_.width), static_cast<int>(v.pixel / cloud_.width));
-    const Eigen::Vector2i opposite = 2 * f_px - g;
-    if (const auto od = PixelDirection(opposite.x(), opposite.y())) return *f + 0.5 * (*f - *od);
-    return f;
+    const auto a = PixelDirection(fu + su, fv), b = PixelDirection(fu, fv + sv), ab = PixelDirection(fu + su, fv + sv);
+    if (a && b && ab) return (1 - tu) * (1 - tv) * *f + tu * (1 - tv) * *a + (1 - tu) * tv * *b + tu * tv * *ab;
+    auto gradient = [&](const std::optional<Eigen::Vector3d>& ahead, int du, int dv) -> Eigen::Vector3d {
+      if (ahead) return *ahead - *f;
+      if (const auto behind = PixelDirection(fu - du, fv - dv)) return *f - *behind;
+      return Eigen::Vector3d::Zero();
+    };
+    return *f + tu * gradient(a, su, 0) + tv * gradient(b, 0, sv);
   }
   const Eigen::Vector3d& origin() const { return origin_; }
 
@@ -69,9 +64,9 @@ class RayField {
 
 // Ray–plane intersection in plane coordinates; nullopt for rays (nearly) parallel to the plane or
 // meeting it behind the sensor.
-std::optional<Eigen::Vector2d> Lift(const RayField& rays, const ContourVertex& v, const Plane& plane,
-                                    const PlaneFrame& frame) {
-  const auto dir = rays.Direction(v);
+std::optional<Eigen::Vector2d> LiftCorner(const RayField& rays, const CornerVertex& c, const Plane& plane,
+                                          const PlaneFrame& frame) {
+  const auto dir = rays.Direction(c);
   if (!dir) return std::nullopt;
   const double denom = plane.normal.dot(*dir);
   if (std::abs(denom) <= 1e-6 * dir->norm()) return std::nullopt;
@@ -80,38 +75,47 @@ std::optional<Eigen::Vector2d> Lift(const RayField& rays, const ContourVertex& v
   return frame.ToPlane(rays.origin() + t * *dir);
 }
 
+// The rings of one region as views into the frame-wide image and lifted vertex arrays.
 struct RegionRings {
-  std::vector<Ring2> image;  // image positions: exact containment tests and the simplification
-  std::vector<Ring2> plane;  // the same vertices lifted, in plane coordinates
+  std::vector<Span2> image;  // image positions: containment tests and the simplification
+  std::vector<Span2> plane;  // the same vertices lifted, in plane coordinates
   std::vector<char> outer;
+  std::vector<double> plane_area;  // |signed area| of the lifted rings [m²]
   bool mirrored = false;     // the lift reverses orientations (seen from behind the normal)
 };
 
-// Lifts every ring of a region; false when a vertex cannot be lifted or orientations disagree.
-bool LiftRings(const std::vector<const ContourRing*>& rings, const RayField& rays, const PointCloud& cloud,
-               const Plane& plane, const PlaneFrame& frame, RegionRings& out) {
+// Lifts every ring of a region into `image` / `lifted` (frame-wide, indexed like the traced
+// vertices); false when a vertex cannot be lifted or orientations disagree.
+bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
+               const Plane& plane, const PlaneFrame& frame, std::vector<Eigen::Vector2d>& image,
+               std::vector<Eigen::Vector2d>& lifted, RegionRings& out) {
   double largest = 0.0;
-  for (const ContourRing* ring : rings) {
-    Ring2 image, lifted;
-    for (const ContourVertex& v : RemoveCollinearVertices(ring->vertices, cloud.width)) {
-      const auto p = Lift(rays, v, plane, frame);
+  for (const std::uint32_t r : ring_ids) {
+    const CornerRing& ring = traced.rings[r];
+    for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) {
+      const auto p = LiftCorner(rays, traced.vertices[a], plane, frame);
       if (!p) return false;
-      image.push_back(ImagePosition(v, cloud.width));
-      lifted.push_back(*p);
+      image[a] = traced.vertices[a].Image();
+      lifted[a] = *p;
     }
-    const bool outer = ring->signed_area_px > 0.0;
-    if (outer && ring->signed_area_px > largest) {
-      largest = ring->signed_area_px;
-      out.mirrored = SignedArea(lifted) < 0.0;
+    const Span2 im(image.data() + ring.first, ring.count), pl(lifted.data() + ring.first, ring.count);
+    const bool outer = ring.signed_area_px > 0.0;
+    const double area = SignedArea(pl);
+    if (outer && ring.signed_area_px > largest) {
+      largest = ring.signed_area_px;
+      out.mirrored = area < 0.0;
     }
-    out.image.push_back(std::move(image));
-    out.plane.push_back(std::move(lifted));
+    out.image.push_back(im);
+    out.plane.push_back(pl);
     out.outer.push_back(outer ? 1 : 0);
+    out.plane_area.push_back(area);
   }
   if (largest == 0.0) return false;
   // A perspective map keeps or mirrors every orientation: all rings must agree.
-  for (std::size_t r = 0; r < out.plane.size(); ++r)
-    if ((SignedArea(out.plane[r]) > 0.0) != (static_cast<bool>(out.outer[r]) != out.mirrored)) return false;
+  for (std::size_t r = 0; r < out.plane.size(); ++r) {
+    if ((out.plane_area[r] > 0.0) != (static_cast<bool>(out.outer[r]) != out.mirrored)) return false;
+    out.plane_area[r] = std::abs(out.plane_area[r]);
+  }
   return true;
 }
 
@@ -120,7 +124,7 @@ struct Part {
   std::vector<std::size_t> holes;
 };
 
-Ring2 Pick(const Ring2& ring, const std::vector<std::size_t>& idx, bool reverse) {
+Ring2 Pick(Span2 ring, const std::vector<std::size_t>& idx, bool reverse) {
   Ring2 out;
   out.reserve(idx.size());
   for (const std::size_t k : idx) out.push_back(ring[k]);
@@ -132,7 +136,7 @@ Ring2 Pick(const Ring2& ring, const std::vector<std::size_t>& idx, bool reverse)
 // about τ/2 along the boundary). Each simplified edge is refitted as the least-squares line of the
 // original vertices it replaces, and each vertex moved to the intersection of its two lines when
 // that is well conditioned and near the kept vertex.
-Ring2 Refit(const Ring2& full, const std::vector<std::size_t>& idx) {
+Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   const std::size_t m = idx.size(), n = full.size();
   std::vector<Eigen::Vector2d> centre(m), dir(m);
   for (std::size_t j = 0; j < m; ++j) {
@@ -160,49 +164,51 @@ Ring2 Refit(const Ring2& full, const std::vector<std::size_t>& idx) {
     const double reach = 0.25 * std::min((full[idx[i]] - kept).norm(), (full[idx[(j + 1) % m]] - kept).norm());
     if ((x - kept).norm() <= reach) out[j] = x;
   }
+  if (reverse) std::reverse(out.begin(), out.end());
   return out;
 }
 
-// Douglas–Peucker in the image (τ [px]), halving τ until image and lifted polygons are valid.
-bool SimplifyPart(const RegionRings& rr, const Part& part, double tolerance_px, Polygon2& result, double& used) {
+// Douglas–Peucker in the image (τ [px]), halving τ until the lifted polygon is valid (a
+// perspective map keeps simplicity, so the image polygon is valid with it) and its area within
+// max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the one
+// on the kept vertices.
+bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const OutlineConfig& config,
+                  Polygon2& result, double& used) {
   std::vector<std::size_t> rings{part.outer};
   rings.insert(rings.end(), part.holes.begin(), part.holes.end());
-  for (double tol = tolerance_px; tol > 1e-3; tol *= 0.5) {
-    Polygon2 image, lifted;
+  const auto qualifies = [&](const Polygon2& p) {
+    return std::abs(Area(p) - area) <= config.max_area_change * area && IsValid(p);
+  };
+  for (double tol = config.simplify_pixels; tol > 1e-3; tol *= 0.5) {
+    Polygon2 lifted, refit;
     bool ok = true;
     for (std::size_t j = 0; j < rings.size() && ok; ++j) {
       const std::vector<std::size_t> idx = SimplifyRingIndices(rr.image[rings[j]], tol);
-      Ring2 im = Pick(rr.image[rings[j]], idx, false);
+      const Ring2 im = Pick(rr.image[rings[j]], idx, false);
       const double a = SignedArea(im);
       if (j == 0) {
         ok = im.size() >= 3 && a > 0.0;
-        image.outer = std::move(im);
         lifted.outer = Pick(rr.plane[rings[j]], idx, rr.mirrored);
+        refit.outer = Refit(rr.plane[rings[j]], idx, rr.mirrored);
       } else if (im.size() >= 3 && a < 0.0) {  // a hole that collapses is dropped
-        image.holes.push_back(std::move(im));
         lifted.holes.push_back(Pick(rr.plane[rings[j]], idx, rr.mirrored));
+        refit.holes.push_back(Refit(rr.plane[rings[j]], idx, rr.mirrored));
       }
     }
-    if (ok && IsValid(image) && IsValid(lifted)) {
-      // Unbiased vertices where they keep the polygon valid.
-      Polygon2 refit;
-      refit.outer = Refit(rr.plane[rings[0]], SimplifyRingIndices(rr.image[rings[0]], tol));
-      if (rr.mirrored) std::reverse(refit.outer.begin(), refit.outer.end());
-      for (std::size_t j = 1; j < rings.size(); ++j) {
-        const std::vector<std::size_t> idx = SimplifyRingIndices(rr.image[rings[j]], tol);
-        const Ring2 im = Pick(rr.image[rings[j]], idx, false);
-        if (im.size() < 3 || !(SignedArea(im) < 0.0)) continue;
-        refit.holes.push_back(Refit(rr.plane[rings[j]], idx));
-        if (rr.mirrored) std::reverse(refit.holes.back().begin(), refit.holes.back().end());
-      }
-      result = IsValid(refit) ? std::move(refit) : std::move(lifted);
-      used = tol;
-      return true;
+    if (!ok) continue;
+    if (qualifies(refit)) {
+      result = std::move(refit);
+    } else if (qualifies(lifted)) {
+      result = std::move(lifted);
+    } else {
+      continue;
     }
+    used = tol;
+    return true;
   }
   Polygon2 full;
   for (std::size_t j = 0; j < rings.size(); ++j) {
-    Ring2 r = rr.plane[rings[j]];
+    Ring2 r(rr.plane[rings[j]].begin(), rr.plane[rings[j]].end());
     if (rr.mirrored) std::reverse(r.begin(), r.end());
     (j == 0 ? full.outer : full.holes.emplace_back()) = std::move(r);
   }
@@ -213,21 +219,24 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double tolerance_px, 
 }
 
 // The polygons of one region; false when its rings do not lift to valid polygons.
-bool BuildRegion(const std::vector<const ContourRing*>& rings, const RayField& rays, const PointCloud& cloud,
-                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config, RegionOutline& region) {
+bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
+                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config,
+                 std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
-  if (!LiftRings(rings, rays, cloud, plane, frame, rr)) return false;
+  if (!LiftRings(traced, ring_ids, rays, plane, frame, image, lifted, rr)) return false;
   std::vector<std::size_t> outers;
   for (std::size_t r = 0; r < rr.image.size(); ++r)
     if (rr.outer[r]) outers.push_back(r);
+  // Smallest first: a hole belongs to the smallest outer ring around it.
   std::sort(outers.begin(), outers.end(), [&](std::size_t a, std::size_t b) {
-    return SignedArea(rr.image[a]) < SignedArea(rr.image[b]);
+    const double sa = traced.rings[ring_ids[a]].signed_area_px, sb = traced.rings[ring_ids[b]].signed_area_px;
+    return sa != sb ? sa < sb : a < b;
   });
   std::vector<Part> parts(outers.size());
   for (std::size_t o = 0; o < outers.size(); ++o) parts[o].outer = outers[o];
   for (std::size_t r = 0; r < rr.image.size(); ++r) {
-    if (rr.outer[r] || std::abs(SignedArea(rr.plane[r])) < config.min_hole_area_m2) continue;
-    // The smallest outer ring around the hole (rings never touch: one vertex decides).
+    if (rr.outer[r] || rr.plane_area[r] < config.min_hole_area_m2) continue;
+    // Rings never touch: one vertex decides.
     for (std::size_t o = 0; o < outers.size(); ++o)
       if (PointInRing(rr.image[outers[o]], rr.image[r][0])) {
         parts[o].holes.push_back(r);
@@ -237,13 +246,13 @@ bool BuildRegion(const std::vector<const ContourRing*>& rings, const RayField& r
   std::vector<Polygon2> polygons;
   bool any = false;
   for (const Part& part : parts) {
-    double area = std::abs(SignedArea(rr.plane[part.outer]));
-    for (const std::size_t h : part.holes) area -= std::abs(SignedArea(rr.plane[h]));
+    double area = rr.plane_area[part.outer];
+    for (const std::size_t h : part.holes) area -= rr.plane_area[h];
     any = true;
     if (area < config.min_polygon_area_m2) continue;
     Polygon2 p;
     double used = 0.0;
-    if (!SimplifyPart(rr, part, config.simplify_pixels, p, used)) return false;
+    if (!SimplifyPart(rr, part, area, config, p, used)) return false;
     region.tolerance = std::max(region.tolerance, used);
     polygons.push_back(std::move(p));
   }
@@ -258,16 +267,17 @@ bool BuildRegion(const std::vector<const ContourRing*>& rings, const RayField& r
 void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                       const std::vector<Plane>& planes, const OutlineConfig& config,
                       std::vector<RegionOutline>& regions) {
-  const std::vector<ContourRing> rings = TraceLabelContours(labels, cloud.width, cloud.height);
-  std::vector<std::vector<const ContourRing*>> by_label(planes.size() + 1);
-  for (const ContourRing& ring : rings) by_label[ring.label].push_back(&ring);
+  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height);
+  std::vector<std::vector<std::uint32_t>> by_label(planes.size() + 1);
+  for (std::uint32_t r = 0; r < traced.rings.size(); ++r) by_label[traced.rings[r].label].push_back(r);
+  std::vector<Eigen::Vector2d> image(traced.vertices.size()), lifted(traced.vertices.size());
   const RayField rays(cloud);
   for (std::size_t k = 1; k <= planes.size(); ++k) {
     RegionOutline& region = regions[k - 1];
     if (by_label[k].empty() || region.status != OutlineStatus::kOk) continue;
     const Plane& plane = planes[k - 1];
     const PlaneFrame frame = PlaneFrame::Of(plane);
-    if (!BuildRegion(by_label[k], rays, cloud, plane, frame, config, region)) {
+    if (!BuildRegion(traced, by_label[k], rays, plane, frame, config, image, lifted, region)) {
       region.polygons.clear();
       region.tolerance = 0.0;
       region.status = OutlineStatus::kOk;

@@ -6,7 +6,9 @@
 
 namespace facet::polygon {
 
-double SignedArea(const Ring2& ring) {
+double SignedArea(const Ring2& ring) { return SignedArea(std::span<const Eigen::Vector2d>(ring)); }
+
+double SignedArea(std::span<const Eigen::Vector2d> ring) {
   const std::size_t n = ring.size();
   if (n < 3) return 0.0;
   // Shoelace relative to the first vertex: keeps precision for rings far from the origin.
@@ -33,6 +35,10 @@ std::size_t VertexCount(const Polygon2& polygon) {
 }
 
 bool PointInRing(const Ring2& ring, const Eigen::Vector2d& p) {
+  return PointInRing(std::span<const Eigen::Vector2d>(ring), p);
+}
+
+bool PointInRing(std::span<const Eigen::Vector2d> ring, const Eigen::Vector2d& p) {
   bool inside = false;
   const std::size_t n = ring.size();
   for (std::size_t i = 0, j = n - 1; i < n; j = i++) {

@@ -18,7 +18,7 @@ double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 }
 
 // Marks the vertices kept between ring indices first and last (last may exceed n: wraps).
-void SimplifyPiece(const Ring2& ring, std::size_t first, std::size_t last, double tolerance,
+void SimplifyPiece(std::span<const Eigen::Vector2d> ring, std::size_t first, std::size_t last, double tolerance,
                    std::vector<char>& keep) {
   const std::size_t n = ring.size();
   std::vector<std::pair<std::size_t, std::size_t>> stack{{first, last}};
@@ -48,6 +48,10 @@ void SimplifyPiece(const Ring2& ring, std::size_t first, std::size_t last, doubl
 }  // namespace
 
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m) {
+  return SimplifyRingIndices(std::span<const Eigen::Vector2d>(ring), tolerance_m);
+}
+
+std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m) {
   const std::size_t n = ring.size();
   std::vector<std::size_t> out;
   if (n <= 3) {

@@ -2,6 +2,7 @@
 #include "facet/polygon/triangulate.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 
@@ -94,6 +95,7 @@ class Clipper {
   }
 
   void Clip(std::uint32_t start, std::size_t count, Triangulation& out) {
+    BuildGrid(start, count);
     std::uint32_t ear = start;
     std::size_t remaining = count;
     std::size_t stall = 0;
@@ -142,17 +144,71 @@ class Clipper {
     if (Orient(a, b, c) >= 0.0) return Orient(b, c, p) >= 0.0 && Orient(a, b, p) >= 0.0;
     return Orient(b, c, p) >= 0.0 || Orient(a, b, p) >= 0.0;
   }
+  // No reflex (or collinear) vertex of the remaining ring inside triangle (a, b, c): for a
+  // (weakly) simple ring, a convex vertex is then an ear. Large rings look the candidates up in a
+  // grid of their vertices over the triangle's bounding box.
   bool IsEar(std::uint32_t b) const {
     const std::uint32_t a = nodes_[b].prev, c = nodes_[b].next;
     const Vec &pa = P(a), &pb = P(b), &pc = P(c);
-    for (std::uint32_t k = nodes_[c].next; k != a; k = nodes_[k].next) {
+    auto blocks = [&](std::uint32_t k) {
       const Vec& q = P(k);
-      if (q == pa || q == pb || q == pc) continue;
-      if (Orient(pa, pb, q) >= 0.0 && Orient(pb, pc, q) >= 0.0 && Orient(pc, pa, q) >= 0.0) return false;
+      if (q == pa || q == pb || q == pc) return false;
+      return Orient(pa, pb, q) >= 0.0 && Orient(pb, pc, q) >= 0.0 && Orient(pc, pa, q) >= 0.0 &&
+             Orient(P(nodes_[k].prev), q, P(nodes_[k].next)) <= 0.0;
+    };
+    if (cell_start_.empty()) {
+      for (std::uint32_t k = nodes_[c].next; k != a; k = nodes_[k].next)
+        if (blocks(k)) return false;
+      return true;
     }
+    const Vec lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
+    const std::uint32_t u0 = CellX(lo.x()), u1 = CellX(hi.x()), v0 = CellY(lo.y()), v1 = CellY(hi.y());
+    for (std::uint32_t v = v0; v <= v1; ++v)
+      for (std::uint32_t u = u0; u <= u1; ++u) {
+        const std::size_t cell = static_cast<std::size_t>(v) * grid_w_ + u;
+        for (std::uint32_t e = cell_start_[cell]; e < cell_start_[cell + 1]; ++e) {
+          const std::uint32_t k = cell_nodes_[e];
+          if (alive_[k] && k != a && k != b && k != c && blocks(k)) return false;
+        }
+      }
     return true;
   }
-  void Unlink(std::uint32_t k) {
+  // Buckets the vertices of the ring through `start` in a grid of about one per cell.
+  void BuildGrid(std::uint32_t start, std::size_t count) {
+    if (count < kGridMin) return;
+    Vec lo = P(start), hi = lo;
+    std::vector<std::uint32_t> ring_nodes;
+    std::uint32_t k = start;
+    do {
+      lo = lo.cwiseMin(P(k));
+      hi = hi.cwiseMax(P(k));
+      ring_nodes.push_back(k);
+      k = nodes_[k].next;
+    } while (k != start);
+    const Vec size = (hi - lo).cwiseMax(Vec::Constant(1e-300));
+    const double cells = std::max<double>(1.0, static_cast<double>(ring_nodes.size()));
+    const double side = std::sqrt(size.x() * size.y() / cells);
+    grid_w_ = static_cast<std::uint32_t>(std::clamp(std::ceil(size.x() / side), 1.0, 1024.0));
+    grid_h_ = static_cast<std::uint32_t>(std::clamp(std::ceil(size.y() / side), 1.0, 1024.0));
+    grid_lo_ = lo;
+    inv_cell_ = Vec(grid_w_ / size.x(), grid_h_ / size.y());
+    cell_start_.assign(static_cast<std::size_t>(grid_w_) * grid_h_ + 1, 0);
+    for (const std::uint32_t r : ring_nodes) ++cell_start_[Cell(P(r)) + 1];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    cell_nodes_.resize(ring_nodes.size());
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (const std::uint32_t r : ring_nodes) cell_nodes_[fill[Cell(P(r))]++] = r;
+    alive_.assign(nodes_.size(), 1);
+  }
+  std::uint32_t CellX(double x) const {
+    return static_cast<std::uint32_t>(std::clamp((x - grid_lo_.x()) * inv_cell_.x(), 0.0, grid_w_ - 1.0));
+  }
+  std::uint32_t CellY(double y) const {
+    return static_cast<std::uint32_t>(std::clamp((y - grid_lo_.y()) * inv_cell_.y(), 0.0, grid_h_ - 1.0));
+  }
+  std::size_t Cell(const Vec& p) const { return static_cast<std::size_t>(CellY(p.y())) * grid_w_ + CellX(p.x()); }
+    void Unlink(std::uint32_t k) {
+    if (!alive_.empty()) alive_[k] = 0;
     nodes_[nodes_[k].prev].next = nodes_[k].next;
     nodes_[nodes_[k].next].prev = nodes_[k].prev;
   }
@@ -173,8 +229,15 @@ class Clipper {
     nodes_[b2].prev = bp;
   }
 
+  static constexpr std::size_t kGridMin = 48;  // smaller rings: a linear scan is cheaper
+
   const std::vector<Vec>& v_;
   std::vector<Node> nodes_;
+  // Reflex-vertex grid of the bridged ring (empty: linear scan).
+  std::vector<std::uint32_t> cell_start_, cell_nodes_;
+  std::vector<char> alive_;
+  std::uint32_t grid_w_ = 0, grid_h_ = 0;
+  Vec grid_lo_ = Vec::Zero(), inv_cell_ = Vec::Zero();
 };
 
 }  // namespace

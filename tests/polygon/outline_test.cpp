@@ -46,9 +46,9 @@ TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
   ASSERT_EQ(r.regions[0].polygons.size(), 1u);
   const Polygon2& p = r.regions[0].polygons[0].polygon;
   const double px2 = 9.0 / (cloud.intrinsics->fx * cloud.intrinsics->fy);
-  // Marching squares cuts the four corners by 1/8 pixel each; collinear vertices are dropped.
-  EXPECT_NEAR(Area(p), (50.0 * 30.0 - 0.5) * px2, 1e-6);
-  EXPECT_EQ(p.outer.size(), 8u);
+  // The outline runs along the pixel edges: the four corners of the block, its area exactly.
+  EXPECT_NEAR(Area(p), 50.0 * 30.0 * px2, 1e-6);
+  EXPECT_EQ(p.outer.size(), 4u);
   EXPECT_TRUE(p.holes.empty());
   // Default simplification (τ = 1 px, edges refitted) stays within 3 % on this small region.
   const OutlineResult simplified = ExtractOutlines(cloud, labels, {plane});

@@ -75,6 +75,8 @@ TEST(SceneOutlines, ThreeWallsAreasWithinTwoPercentOfTheFrustumClippedWalls) {
   }
 }
 
+// Outlines run along the pixel edges, so every face's area is that of its pixels' footprints,
+// within 2 %, down to faces of a few dozen pixels (the simplification keeps the area within 1 %).
 TEST(SceneOutlines, RoomAreasMatchThePixelFootprintsAndTheDoorStaysOpen) {
   const sensor::RoomConfig config;
   const sensor::Scene scene = sensor::MakeRoom(config);
@@ -84,22 +86,23 @@ TEST(SceneOutlines, RoomAreasMatchThePixelFootprintsAndTheDoorStaysOpen) {
     const testing::GroundTruthFrame f = testing::Simulate(scene, sensor::RoomPath(config, 1)[0], camera);
     const OutlineResult r = ExtractOutlines(f.cloud, f.labels, f.planes);
     const auto areas = OutlineAreas(r);
-    // Nearly unsimplified outlines (τ = 0.3 px keeps every staircase step).
-    OutlineConfig fine;
-    fine.simplify_pixels = 0.3;
-    const auto fine_areas = OutlineAreas(ExtractOutlines(f.cloud, f.labels, f.planes, fine));
+    // Every part and hole kept (no area filters): the area of every face, however small.
+    OutlineConfig all_parts;
+    all_parts.min_polygon_area_m2 = 0.0;
+    all_parts.min_hole_area_m2 = 0.0;
+    const auto all_areas = OutlineAreas(ExtractOutlines(f.cloud, f.labels, f.planes, all_parts));
     const auto truth = testing::PixelFootprintAreas(f);
     std::size_t checked = 0;
     for (const auto& [id, t] : truth) {
-      const std::size_t pixels = static_cast<std::size_t>(std::count(f.labels.begin(), f.labels.end(), id));
-      if (pixels < 500) continue;  // small faces: pixel quantisation dominates
       ++checked;
-      ASSERT_TRUE(areas.count(id)) << id;
-      EXPECT_NEAR(fine_areas.at(id), t, 0.02 * t) << "plane " << id << " noisy " << noisy;
-      // The default τ = 1 px: 2 % on the large planes, 5 % on thin grazing ones.
-      EXPECT_NEAR(areas.at(id), t, (pixels >= 2000 ? 0.02 : 0.05) * t) << "plane " << id << " noisy " << noisy;
+      ASSERT_TRUE(all_areas.count(id)) << id;
+      EXPECT_NEAR(all_areas.at(id), t, 0.02 * t) << "plane " << id << " noisy " << noisy;
+      // The default drops parts under 10 cm²: faces of 100 cm² or more.
+      if (t >= 0.01) {
+        EXPECT_NEAR(areas.at(id), t, 0.02 * t) << "plane " << id << " noisy " << noisy;
+      }
     }
-    EXPECT_GE(checked, 5u);
+    EXPECT_GE(checked, 8u);
     // The door (plane 4, x = length): its centre is outside the outline, inside the convex hull.
     const Eigen::Vector3d door_world(config.length_m, config.door_center_y_m, 0.5 * config.door_height_m);
     const Eigen::Vector3d door = f.T_world_sensor.Inverse() * door_world;

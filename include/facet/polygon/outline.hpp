@@ -42,6 +42,7 @@ enum class OutlineMethod : std::uint8_t { kConcave, kConvex };
 struct OutlineConfig {
   OutlineMethod method = OutlineMethod::kConcave;
   double simplify_pixels = 1.0;       ///< [px or grid cells], >= 0: Douglas–Peucker τ (0: no simplification)
+  double max_area_change = 0.01;      ///< [-], >= 0: organized: simplified area within this fraction of the traced one
   double simplify_sigmas = 2.0;       ///< [-], >= 0: grid method: τ term in units of the region's RMS plane distance
   double min_tolerance_m = 0.0;       ///< [m], >= 0: grid method: lower bound of τ
   double min_polygon_area_m2 = 1e-3;  ///< [m²], >= 0: smaller connected parts are dropped

@@ -3,6 +3,7 @@
 /// module satisfies: simple rings of >= 3 distinct vertices, no two rings touching or crossing,
 /// outer ring counter-clockwise, holes clockwise, strictly inside the outer ring and disjoint.
 #include <Eigen/Core>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,12 +19,15 @@ struct Polygon2 {
 
 /// Signed area by the shoelace formula [m²]: > 0 counter-clockwise.
 double SignedArea(const Ring2& ring);
+/// The same on a view of a ring's vertices.
+double SignedArea(std::span<const Eigen::Vector2d> ring);
 /// Area of the outer ring minus the areas of the holes [m²].
 double Area(const Polygon2& polygon);
 /// Vertices of all rings.
 std::size_t VertexCount(const Polygon2& polygon);
 /// Even-odd point in ring; points on the boundary count as either.
 bool PointInRing(const Ring2& ring, const Eigen::Vector2d& p);
+bool PointInRing(std::span<const Eigen::Vector2d> ring, const Eigen::Vector2d& p);
 /// Inside the outer ring and inside no hole.
 bool PointInPolygon(const Polygon2& polygon, const Eigen::Vector2d& p);
 /// Distance from p to the nearest edge of any ring [m].

@@ -12,6 +12,7 @@ namespace facet::polygon {
 Ring2 SimplifyRing(const Ring2& ring, double tolerance_m);
 /// The same, as the ascending indices of the kept vertices.
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m);
+std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m);
 
 /// Removes vertices whose two edges are collinear within |cross| <= eps·|e1|·|e2| (also spikes).
 Ring2 RemoveCollinear(const Ring2& ring, double eps = 1e-12);
