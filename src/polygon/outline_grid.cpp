@@ -8,29 +8,7 @@
 namespace facet::polygon {
 namespace {
 
-struct GridShape {
-  Eigen::Vector2d min;
-  double cell = 0.0;
-  std::uint32_t width = 0, height = 0;
-};
-
-constexpr std::uint32_t kMargin = 2;  // empty cells around the points: room for the closing step
-
-bool Shape(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double cell, std::size_t max_cells, GridShape& g) {
-  for (int grow = 0; grow < 64; ++grow, cell *= 1.25) {
-    const double w = std::ceil((hi.x() - lo.x()) / cell) + 1.0 + 2.0 * kMargin;
-    const double h = std::ceil((hi.y() - lo.y()) / cell) + 1.0 + 2.0 * kMargin;
-    if (!std::isfinite(w) || !std::isfinite(h)) return false;
-    if (w * h <= static_cast<double>(max_cells)) {
-      g.cell = cell;
-      g.width = static_cast<std::uint32_t>(w);
-      g.height = static_cast<std::uint32_t>(h);
-      g.min = lo - Eigen::Vector2d::Constant(static_cast<double>(kMargin) * cell);
-      return true;
-    }
-  }
-  return false;
-}
+using detail::GridShape;
 
 std::vector<std::uint32_t> Occupancy(const std::vector<Eigen::Vector2d>& pts, const GridShape& g, std::size_t& occupied) {
   std::vector<std::uint32_t> grid(static_cast<std::size_t>(g.width) * g.height, 0);
@@ -64,6 +42,70 @@ void Close(std::vector<std::uint32_t>& grid, std::uint32_t w, std::uint32_t h) {
 }
 
 }  // namespace
+
+namespace detail {
+
+bool FitGrid(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double cell, std::size_t max_cells, GridShape& g) {
+  for (int grow = 0; grow < 64; ++grow, cell *= 1.25) {
+    const double w = std::ceil((hi.x() - lo.x()) / cell) + 1.0 + 2.0 * kGridMargin;
+    const double h = std::ceil((hi.y() - lo.y()) / cell) + 1.0 + 2.0 * kGridMargin;
+    if (!std::isfinite(w) || !std::isfinite(h)) return false;
+    if (w * h <= static_cast<double>(max_cells)) {
+      g.cell = cell;
+      g.width = static_cast<std::uint32_t>(w);
+      g.height = static_cast<std::uint32_t>(h);
+      g.min = lo - Eigen::Vector2d::Constant(static_cast<double>(kGridMargin) * cell);
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<RawPolygon> TraceOccupancy(const std::vector<std::uint32_t>& grid, std::uint32_t width,
+                                       std::uint32_t height, const Eigen::Vector2d& min, double cell) {
+  // Trace the occupied cells like a label grid; cell centres map affinely to the plane.
+  const std::vector<ContourRing> rings = TraceLabelContours(grid, width, height);
+  std::vector<RawPolygon> raw;
+  std::vector<const ContourRing*> holes;
+  std::vector<Ring2> outer_cells;
+  auto to_plane = [&](const Eigen::Vector2d& c) { return Eigen::Vector2d(min + (c + Eigen::Vector2d::Constant(0.5)) * cell); };
+  for (const ContourRing& ring : rings) {
+    if (ring.signed_area_px < 0.0) {
+      holes.push_back(&ring);
+      continue;
+    }
+    Ring2 cells, plane;
+    for (const ContourVertex& v : RemoveCollinearVertices(ring.vertices, width)) {
+      cells.push_back(ImagePosition(v, width));
+      plane.push_back(to_plane(cells.back()));
+    }
+    raw.push_back({Polygon2{std::move(plane), {}}, cell});
+    outer_cells.push_back(std::move(cells));
+  }
+  for (const ContourRing* hole : holes) {
+    const Eigen::Vector2d probe = ImagePosition(hole->vertices[0], width);
+    std::size_t best = raw.size();
+    double best_area = std::numeric_limits<double>::infinity();
+    for (std::size_t o = 0; o < raw.size(); ++o) {
+      const double a = std::abs(SignedArea(outer_cells[o]));
+      if (a < best_area && PointInRing(outer_cells[o], probe)) {
+        best = o;
+        best_area = a;
+      }
+    }
+    if (best == raw.size()) continue;
+    Ring2 plane;
+    for (const ContourVertex& v : RemoveCollinearVertices(hole->vertices, width))
+      plane.push_back(to_plane(ImagePosition(v, width)));
+    raw[best].polygon.holes.push_back(std::move(plane));
+  }
+  std::vector<RawPolygon> valid;
+  for (RawPolygon& r : raw)
+    if (IsValid(r.polygon)) valid.push_back(std::move(r));
+  return valid;
+}
+
+}  // namespace detail
 
 PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, const OutlineConfig& config, double rms_m) {
   Validate(config);
@@ -104,7 +146,7 @@ PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, cons
     // Mean spacing from the occupied area at a first cell of √(bbox area / n).
     const double c0 = std::sqrt((hi.x() - lo.x()) * (hi.y() - lo.y()) / static_cast<double>(pts.size()));
     std::size_t occupied = 0;
-    if (!(c0 > 0.0) || !Shape(lo, hi, c0, config.max_grid_cells, g)) {
+    if (!(c0 > 0.0) || !detail::FitGrid(lo, hi, c0, config.max_grid_cells, g)) {
       out.status = OutlineStatus::kCollinear;
       return out;
     }
@@ -112,7 +154,7 @@ PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, cons
     const double spacing = std::sqrt(static_cast<double>(occupied) * g.cell * g.cell / static_cast<double>(pts.size()));
     cell = config.grid_cell_factor * spacing;
   }
-  if (!(cell > 0.0) || !Shape(lo, hi, cell, config.max_grid_cells, g)) {
+  if (!(cell > 0.0) || !detail::FitGrid(lo, hi, cell, config.max_grid_cells, g)) {
     out.status = OutlineStatus::kCollinear;
     return out;
   }
@@ -120,45 +162,7 @@ PointSetOutline OutlinePointSet(const std::vector<Eigen::Vector2d>& points, cons
   std::size_t occupied = 0;
   std::vector<std::uint32_t> grid = Occupancy(pts, g, occupied);
   Close(grid, g.width, g.height);
-  // Trace the occupied cells like a label grid; cell centres map affinely to the plane.
-  const std::vector<detail::ContourRing> rings = detail::TraceLabelContours(grid, g.width, g.height);
-  std::vector<detail::RawPolygon> raw;
-  std::vector<const detail::ContourRing*> holes;
-  std::vector<Ring2> outer_cells;
-  auto to_plane = [&](const Eigen::Vector2d& c) { return Eigen::Vector2d(g.min + (c + Eigen::Vector2d::Constant(0.5)) * g.cell); };
-  for (const detail::ContourRing& ring : rings) {
-    if (ring.signed_area_px < 0.0) {
-      holes.push_back(&ring);
-      continue;
-    }
-    Ring2 cells, plane;
-    for (const detail::ContourVertex& v : detail::RemoveCollinearVertices(ring.vertices, g.width)) {
-      cells.push_back(detail::ImagePosition(v, g.width));
-      plane.push_back(to_plane(cells.back()));
-    }
-    raw.push_back({Polygon2{std::move(plane), {}}, g.cell});
-    outer_cells.push_back(std::move(cells));
-  }
-  for (const detail::ContourRing* hole : holes) {
-    const Eigen::Vector2d probe = detail::ImagePosition(hole->vertices[0], g.width);
-    std::size_t best = raw.size();
-    double best_area = std::numeric_limits<double>::infinity();
-    for (std::size_t o = 0; o < raw.size(); ++o) {
-      const double a = std::abs(SignedArea(outer_cells[o]));
-      if (a < best_area && PointInRing(outer_cells[o], probe)) {
-        best = o;
-        best_area = a;
-      }
-    }
-    if (best == raw.size()) continue;
-    Ring2 plane;
-    for (const detail::ContourVertex& v : detail::RemoveCollinearVertices(hole->vertices, g.width))
-      plane.push_back(to_plane(detail::ImagePosition(v, g.width)));
-    raw[best].polygon.holes.push_back(std::move(plane));
-  }
-  std::vector<detail::RawPolygon> valid;
-  for (detail::RawPolygon& r : raw)
-    if (IsValid(r.polygon)) valid.push_back(std::move(r));
+  std::vector<detail::RawPolygon> valid = detail::TraceOccupancy(grid, g.width, g.height, g.min, g.cell);
   detail::FinishedPolygons done = detail::FinishPolygons(std::move(valid), rms_m, config);
   out.polygons = std::move(done.polygons);
   if (out.polygons.empty()) out.status = OutlineStatus::kTooSmall;
