@@ -13,6 +13,7 @@
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/model_io.hpp"
 #include "facet/segmentation/region_growing.hpp"
+#include "model_map.hpp"
 
 namespace facet::cli {
 namespace {
@@ -22,6 +23,7 @@ struct ModelOptions {
   std::string outline = "concave";
   std::string surface = "polygons";
   double simplify_px = polygon::OutlineConfig{}.simplify_pixels;
+  double merge_cell_m = polygon::MapMergeConfig{}.cell_m;
   bool merge = false;
   bool json = false;
 };
@@ -42,10 +44,27 @@ void WriteMesh(const std::string& path, const TriangleMesh& mesh) {
     throw UsageError(path + ": the mesh is written as .ply or .obj");
 }
 
+pipeline::PolygonStageConfig ModelStageConfig(const ModelOptions& o) {
+  pipeline::PolygonStageConfig config;
+  config.merge = o.merge;
+  config.outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
+  config.outline.simplify_pixels = o.simplify_px;
+  config.mesh.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
+  return config;
+}
+
 CommandOutput RunModel(const ModelOptions& o) {
-  RequireInputFile(o.input);
   if (Extension(o.output) != ".ply" && Extension(o.output) != ".obj")
     throw UsageError(o.output + ": the mesh is written as .ply or .obj");
+  std::error_code ec;
+  if (std::filesystem::is_directory(o.input, ec)) {  // a map: frames and poses.txt
+    if (!o.merge) throw UsageError(o.input + ": a folder of frames is modelled with --merge (polygons merged across frames)");
+    if (!o.image_path.empty()) throw UsageError("model: --image-out needs one frame, not a folder");
+    MapModelOptions map{o.input, o.output, o.polygons_path, ModelStageConfig(o), {}};
+    map.merge.cell_m = o.merge_cell_m;
+    return RunMapModel(map);
+  }
+  RequireInputFile(o.input);
   const PointCloud cloud = io::ReadCloud(o.input);
   std::optional<CameraIntrinsics> camera;  // the view of --image-out
   if (!o.image_path.empty()) {
@@ -58,12 +77,7 @@ CommandOutput RunModel(const ModelOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
   const double segmentation_ms = MillisecondsSince(start);
-  pipeline::PolygonStageConfig config;
-  config.merge = o.merge;
-  config.outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
-  config.outline.simplify_pixels = o.simplify_px;
-  config.mesh.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
-  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, config);
+  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, ModelStageConfig(o));
   const double polygon_ms = model.time_ms;
   const double time_ms = segmentation_ms + polygon_ms;
   const polygon::ModelStatistics& s = model.statistics;
@@ -100,7 +114,7 @@ CommandOutput RunModel(const ModelOptions& o) {
 void RegisterModel(CLI::App& app, Action& action) {
   CLI::App* sub = app.add_subcommand("model", "plane segmentation, then polygons: a compact labelled mesh model");
   auto o = std::make_shared<ModelOptions>();
-  sub->add_option("IN", o->input, "point file")->required();
+  sub->add_option("IN", o->input, "point file, or with --merge a folder of frames (.pcd/.ply) and poses.txt")->required();
   sub->add_option("-o,--output", o->output, "model mesh (.ply with per-face colour and plane id, or .obj)")->required();
   sub->add_option("--outline", o->outline, "concave (default: outlines with holes) or convex (seed 000: Graham scan)")
       ->check(CLI::IsMember({"concave", "convex"}));
@@ -108,7 +122,12 @@ void RegisterModel(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"polygons", "quadtree"}));
   sub->add_option("--simplify-px", o->simplify_px, "Douglas-Peucker tolerance of the outlines [px or grid cells] (default 1)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_flag("--merge", o->merge, "merge neighbouring coplanar regions first (seed 001 §3.2; organized input)");
+  sub->add_flag("--merge", o->merge,
+                "merge neighbouring coplanar regions first (seed 001 §3.2; organized input); on a folder, also "
+                "merge the frames' coplanar, touching or overlapping polygons in the world frame of poses.txt");
+  sub->add_option("--merge-cell", o->merge_cell_m,
+                  "folder: raster cell of the merged polygons' union [m] (default " + Number(o->merge_cell_m) + ")")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--polygons", o->polygons_path, "also write the polygons as JSON");
   sub->add_option("--image-out", o->image_path,
                   "also write a PNG of the model seen by the input's camera (organized input)");

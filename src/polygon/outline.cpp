@@ -136,23 +136,36 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
       throw std::invalid_argument("ExtractOutlines: label " + std::to_string(l) + " of point " + std::to_string(i) +
                                   " exceeds the " + std::to_string(k_max) + " planes");
     const std::array<double, 4>& c = coeff[l];
-    const std::size_t run = end - i;
+    auto distance = [&c](const Eigen::Vector3f& pf) { return c[0] * pf.x() + c[1] * pf.y() + c[2] * pf.z() + c[3]; };
+    // Fast path: no check per point; a NaN or infinite coordinate makes the run's sum non-finite
+    // (floats squared stay finite in double), and then the run is summed again point by point.
     double s0 = 0.0, s1 = 0.0;
-    std::size_t valid = 0;
-    auto add = [&](const Eigen::Vector3f& pf, double& sum) {
-      if (!std::isfinite(pf.x() + pf.y() + pf.z())) return false;  // NaN or ±inf in any coordinate
-      const double e = c[0] * pf.x() + c[1] * pf.y() + c[2] * pf.z() + c[3];
-      sum += e * e;
-      return true;
-    };
-    for (; i + 1 < end; i += 2) {  // two sums: independent additions
-      const bool a = add(pts[i], s0), b = add(pts[i + 1], s1);
-      valid += static_cast<std::size_t>(a) + static_cast<std::size_t>(b);
+    std::size_t k = i;
+    for (; k + 1 < end; k += 2) {  // two sums: independent additions
+      const double a = distance(pts[k]), b = distance(pts[k + 1]);
+      s0 += a * a;
+      s1 += b * b;
     }
-    if (i < end) valid += add(pts[i++], s0) ? 1 : 0;
-    all_usable = all_usable && valid == run;
-    count[l] += valid;
-    sum2[l] += s0 + s1;
+    if (k < end) {
+      const double a = distance(pts[k]);
+      s0 += a * a;
+    }
+    if (std::isfinite(s0 + s1)) {
+      count[l] += end - i;
+      sum2[l] += s0 + s1;
+    } else {
+      for (k = i; k < end; ++k) {
+        const Eigen::Vector3f& pf = pts[k];
+        if (!std::isfinite(pf.x() + pf.y() + pf.z())) {  // NaN or ±inf in any coordinate
+          all_usable = false;
+          continue;
+        }
+        ++count[l];
+        const double e = distance(pf);
+        sum2[l] += e * e;
+      }
+    }
+    i = end;
   }
   for (std::size_t k = 1; k <= k_max; ++k) all_usable = all_usable && (plane_ok[k] || count[k] == 0);
   std::vector<std::uint32_t> masked;  // labels of valid points on usable planes, when they differ

@@ -168,10 +168,41 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   return out;
 }
 
+// Moves every edge of every ring of `p` by δ to its right (away from the polygon's material: outer
+// rings are counter-clockwise, holes clockwise), δ chosen so that the area becomes `area` (two
+// Newton steps on A(δ) ≈ A + δ·perimeter). Vertices move along their corners' miters; a corner
+// sharper than about 130° keeps its vertex.
+Polygon2 CalibrateArea(Polygon2 p, double area) {
+  auto rings = [&](auto&& fn) {
+    fn(p.outer);
+    for (Ring2& h : p.holes) fn(h);
+  };
+  for (int step = 0; step < 2; ++step) {
+    double perimeter = 0.0;
+    rings([&](Ring2& r) {
+      for (std::size_t i = 0; i < r.size(); ++i) perimeter += (r[(i + 1) % r.size()] - r[i]).norm();
+    });
+    if (!(perimeter > 0.0)) break;
+    const double delta = (area - Area(p)) / perimeter;
+    rings([&](Ring2& r) {
+      const std::size_t n = r.size();
+      Ring2 moved(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d d1 = (r[i] - r[(i + n - 1) % n]).normalized(), d2 = (r[(i + 1) % n] - r[i]).normalized();
+        const Eigen::Vector2d r1(d1.y(), -d1.x()), r2(d2.y(), -d2.x());
+        const double c = 1.0 + r1.dot(r2);
+        moved[i] = c > 0.1 ? Eigen::Vector2d(r[i] + delta * (r1 + r2) / c) : r[i];
+      }
+      r = std::move(moved);
+    });
+  }
+  return p;
+}
+
 // Douglas–Peucker in the image (τ [px]), halving τ until the lifted polygon is valid (a
 // perspective map keeps simplicity, so the image polygon is valid with it) and its area within
-// max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the one
-// on the kept vertices.
+// max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the
+// refitted one with its area calibrated (CalibrateArea), else the one on the kept vertices.
 bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const OutlineConfig& config,
                   Polygon2& result, double& used) {
   std::vector<std::size_t> rings{part.outer};
@@ -198,6 +229,8 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const Ou
     if (!ok) continue;
     if (qualifies(refit)) {
       result = std::move(refit);
+    } else if (Polygon2 calibrated = CalibrateArea(refit, area); qualifies(calibrated)) {
+      result = std::move(calibrated);
     } else if (qualifies(lifted)) {
       result = std::move(lifted);
     } else {

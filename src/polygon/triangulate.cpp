@@ -11,7 +11,7 @@ namespace {
 
 using Vec = Eigen::Vector2d;
 
-double Orient(const Vec& a, const Vec& b, const Vec& c) {
+double TurnOrient(const Vec& a, const Vec& b, const Vec& c) {
   return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
 }
 
@@ -101,7 +101,7 @@ class Clipper {
     std::size_t stall = 0;
     while (remaining > 3) {
       const std::uint32_t a = nodes_[ear].prev, c = nodes_[ear].next;
-      const double o = Orient(P(a), P(ear), P(c));
+      const double o = TurnOrient(P(a), P(ear), P(c));
       if (o == 0.0) {  // collinear or spike: drop without a triangle
         Unlink(ear);
         --remaining;
@@ -121,7 +121,7 @@ class Clipper {
       if (++stall > remaining) return;  // no ear in a full pass: invalid input
     }
     const std::uint32_t a = nodes_[ear].prev, c = nodes_[ear].next;
-    if (Orient(P(a), P(ear), P(c)) > 0.0) out.triangles.push_back({nodes_[a].vertex, nodes_[ear].vertex, nodes_[c].vertex});
+    if (TurnOrient(P(a), P(ear), P(c)) > 0.0) out.triangles.push_back({nodes_[a].vertex, nodes_[ear].vertex, nodes_[c].vertex});
     out.complete = true;
   }
 
@@ -132,17 +132,17 @@ class Clipper {
   const Vec& P(std::uint32_t node) const { return v_[nodes_[node].vertex]; }
 
   static bool InTriangleClosed(const Vec& a, const Vec& b, const Vec& c, const Vec& p) {
-    const double o1 = Orient(a, b, p), o2 = Orient(b, c, p), o3 = Orient(c, a, p);
+    const double o1 = TurnOrient(a, b, p), o2 = TurnOrient(b, c, p), o3 = TurnOrient(c, a, p);
     return (o1 >= 0 && o2 >= 0 && o3 >= 0) || (o1 <= 0 && o2 <= 0 && o3 <= 0);
   }
-  bool IsReflex(std::uint32_t k) const { return Orient(P(nodes_[k].prev), P(k), P(nodes_[k].next)) < 0.0; }
+  bool IsReflex(std::uint32_t k) const { return TurnOrient(P(nodes_[k].prev), P(k), P(nodes_[k].next)) < 0.0; }
   // The diagonal from node k towards p starts inside the polygon's wedge at k.
   bool LocallyInside(std::uint32_t k, const Vec& p) const {
     const Vec& a = P(nodes_[k].prev);
     const Vec& b = P(k);
     const Vec& c = P(nodes_[k].next);
-    if (Orient(a, b, c) >= 0.0) return Orient(b, c, p) >= 0.0 && Orient(a, b, p) >= 0.0;
-    return Orient(b, c, p) >= 0.0 || Orient(a, b, p) >= 0.0;
+    if (TurnOrient(a, b, c) >= 0.0) return TurnOrient(b, c, p) >= 0.0 && TurnOrient(a, b, p) >= 0.0;
+    return TurnOrient(b, c, p) >= 0.0 || TurnOrient(a, b, p) >= 0.0;
   }
   // No reflex (or collinear) vertex of the remaining ring inside triangle (a, b, c): for a
   // (weakly) simple ring, a convex vertex is then an ear. Large rings look the candidates up in a
@@ -153,8 +153,8 @@ class Clipper {
     auto blocks = [&](std::uint32_t k) {
       const Vec& q = P(k);
       if (q == pa || q == pb || q == pc) return false;
-      return Orient(pa, pb, q) >= 0.0 && Orient(pb, pc, q) >= 0.0 && Orient(pc, pa, q) >= 0.0 &&
-             Orient(P(nodes_[k].prev), q, P(nodes_[k].next)) <= 0.0;
+      return TurnOrient(pa, pb, q) >= 0.0 && TurnOrient(pb, pc, q) >= 0.0 && TurnOrient(pc, pa, q) >= 0.0 &&
+             TurnOrient(P(nodes_[k].prev), q, P(nodes_[k].next)) <= 0.0;
     };
     if (cell_start_.empty()) {
       for (std::uint32_t k = nodes_[c].next; k != a; k = nodes_[k].next)

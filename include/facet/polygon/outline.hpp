@@ -5,13 +5,15 @@
 /// and the planes (planes[k − 1] for label k, n·p + d = 0).
 ///
 /// Concave (default):
-/// - Organized clouds: the region boundaries are traced on the label grid by marching squares over
-///   pixel centres (4-connected regions, vertices at the midpoints between a region pixel and its
-///   non-region neighbour), which gives simple, mutually disjoint rings by construction. Each
-///   vertex is lifted onto the plane along the viewing ray through that image position (the
-///   camera rays when the cloud carries matching intrinsics, else the directions of the two
-///   pixels' points, interpolated), so the outline runs halfway between the last region point and
-///   the first other one. A region whose lifted rings are not valid falls back to the grid method.
+/// - Organized clouds: the region boundaries are traced on the label grid in one pass (4-connected
+///   regions, every region's rings together), along the pixel edges: a vertex at each pixel corner
+///   where the boundary turns, so a ring encloses exactly its pixels' squares (where two diagonal
+///   pixels of a region touch, each ring's corner moves 1/64 px towards its own pixel: simple,
+///   mutually disjoint rings by construction). Each vertex is lifted onto the plane along the
+///   viewing ray through that pixel corner (the camera rays when the cloud carries matching
+///   intrinsics, else the directions of the corner's pixels' points, interpolated), so the lifted
+///   ring encloses the union of the pixels' footprints on the plane: its area is theirs. A region
+///   whose lifted rings are not valid falls back to the grid method.
 /// - Unorganized clouds: the points, in the plane frame, fill an occupancy grid whose cell is
 ///   `grid_cell_factor` × the mean point spacing (estimated from the occupied area); one closing
 ///   step bridges sampling gaps; the grid is traced like the label grid.
@@ -19,7 +21,8 @@
 /// known to: the sampling step (a label boundary is only known to ±½ pixel, and segmentation
 /// noise makes it ragged by about a pixel) and the range noise:
 /// - organized: in the image, τ = simplify_pixels [px]; the simplified rings are lifted as above
-///   (a perspective map keeps them simple);
+///   (a perspective map keeps them simple), each edge refitted to the vertices it replaces; τ is
+///   also halved while the polygon's area moves by more than max_area_change;
 /// - grid: in the plane, τ = max(min_tolerance_m, simplify_pixels · cell, simplify_sigmas · rms)
 ///   with rms the region's RMS point-to-plane distance.
 /// A simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp), down

@@ -1,8 +1,10 @@
 #pragma once
 /// \file Triangulation of a polygon with holes by ear clipping: holes are bridged into the outer
 /// ring (rightmost hole vertex first, to the visible vertex found by a ray towards +u), then ears
-/// are clipped from the resulting weakly simple ring. Triangles are counter-clockwise; their
-/// areas sum to the polygon's area.
+/// are clipped from the resulting weakly simple ring. An ear test looks only at reflex (or
+/// collinear) vertices; rings of 48 vertices or more find them in a uniform grid of about one
+/// vertex per cell over the ear's bounding box instead of scanning the ring. Triangles are
+/// counter-clockwise; their areas sum to the polygon's area.
 #include <array>
 #include <cstdint>
 #include <vector>
