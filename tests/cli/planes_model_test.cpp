@@ -2,6 +2,7 @@
 // through the binary, on a simulated SR-3000 room (its ground truth is the plane_id field).
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -88,6 +89,46 @@ TEST_F(PlanesCli, ModelAndMesh) {
   EXPECT_EQ(no_camera.exit_code, 2);
   EXPECT_NE(no_camera.err.find("camera"), std::string::npos) << no_camera.err;
   EXPECT_GT(std::filesystem::file_size(mesh), 1000u);
+}
+
+// facet model DIR --merge: the frames of a simulated sequence merged into one model by their poses.
+TEST(ModelMapCli, MergesTheFramesPolygonsAndRejectsBadFolders) {
+  const std::filesystem::path dir = ScratchDir() / "model_map";
+  ASSERT_EQ(RunFacet("simulate --sensor sr3000 --scene room --frames 4 --seed 5 -o " + dir.string()).exit_code, 0);
+  const auto model = dir / "map_model.ply", polygons = dir / "map_polygons.json";
+  const nlohmann::json j = Json(RunFacet("model " + dir.string() + " --merge -o " + model.string() + " --polygons " +
+                                         polygons.string() + " --json"));
+  EXPECT_EQ(j.at("frames").get<int>(), 4);
+  EXPECT_EQ(j.at("merge_status").get<std::string>(), "ok");
+  for (const char* key : {"polygons", "triangles", "compression_rate", "rms_error_m", "time_ms"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  // Every wall, floor and ceiling is seen in all four frames: far fewer polygons after merging.
+  EXPECT_GT(j.at("merged_groups").get<int>(), 3);
+  EXPECT_LT(j.at("polygons").get<double>(), 0.5 * j.at("input_polygons").get<double>());
+  EXPECT_LT(j.at("rms_error_m").get<double>(), 0.03);
+  EXPECT_TRUE(std::filesystem::exists(model));
+  EXPECT_TRUE(std::filesystem::exists(polygons));
+  // A folder without --merge, a folder without poses.txt, and one pose too few: usage errors.
+  EXPECT_EQ(RunFacet("model " + dir.string() + " -o " + model.string()).exit_code, 2);
+  const std::filesystem::path bare = ScratchDir() / "model_map_bare";
+  std::filesystem::create_directories(bare);
+  std::filesystem::copy_file(dir / "frame_000000.pcd", bare / "frame_000000.pcd",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::remove(bare / "poses.txt");
+  const CliRun no_poses = RunFacet("model " + bare.string() + " --merge -o " + model.string());
+  EXPECT_EQ(no_poses.exit_code, 2);
+  EXPECT_NE(no_poses.err.find("poses.txt"), std::string::npos) << no_poses.err;
+  std::filesystem::copy_file(dir / "frame_000001.pcd", bare / "frame_000001.pcd",
+                             std::filesystem::copy_options::overwrite_existing);
+  {
+    std::ifstream in(dir / "poses.txt");
+    std::string first;
+    std::getline(in, first);
+    std::ofstream(bare / "poses.txt") << first << "\n";
+  }
+  const CliRun short_poses = RunFacet("model " + bare.string() + " --merge -o " + model.string());
+  EXPECT_EQ(short_poses.exit_code, 2);
+  EXPECT_NE(short_poses.err.find("1 poses for 2 frames"), std::string::npos) << short_poses.err;
 }
 
 }  // namespace
