@@ -93,7 +93,7 @@ TEST_F(PlanesCli, ModelAndMesh) {
 
 // facet model DIR --merge: the frames of a simulated sequence merged into one model by their poses.
 TEST(ModelMapCli, MergesTheFramesPolygonsAndRejectsBadFolders) {
-  const std::filesystem::path dir = ScratchDir() / "model_map";
+  const std::filesystem::path scratch = ScratchDir(), dir = scratch / "model_map";
   ASSERT_EQ(RunFacet("simulate --sensor sr3000 --scene room --frames 4 --seed 5 -o " + dir.string()).exit_code, 0);
   const auto model = dir / "map_model.ply", polygons = dir / "map_polygons.json";
   const nlohmann::json j = Json(RunFacet("model " + dir.string() + " --merge -o " + model.string() + " --polygons " +
@@ -110,7 +110,7 @@ TEST(ModelMapCli, MergesTheFramesPolygonsAndRejectsBadFolders) {
   EXPECT_TRUE(std::filesystem::exists(polygons));
   // A folder without --merge, a folder without poses.txt, and one pose too few: usage errors.
   EXPECT_EQ(RunFacet("model " + dir.string() + " -o " + model.string()).exit_code, 2);
-  const std::filesystem::path bare = ScratchDir() / "model_map_bare";
+  const std::filesystem::path bare = scratch / "model_map_bare";
   std::filesystem::create_directories(bare);
   std::filesystem::copy_file(dir / "frame_000000.pcd", bare / "frame_000000.pcd",
                              std::filesystem::copy_options::overwrite_existing);
