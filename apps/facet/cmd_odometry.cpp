@@ -131,10 +131,8 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   if (o.global) s << "\n  pose graph: " << global["loop_closures"].get<std::size_t>() << " loop closures, " << global["status"].get<std::string>();
   if (!truth.empty()) {
     // The chain starts at the first true pose, so the estimate is in the truth's frame: no alignment.
-    evaluation::TrajectoryErrorConfig error_config;
-    error_config.alignment = evaluation::TrajectoryAlignment::kNone;
-    error_config.association = evaluation::TrajectoryAssociation::kIndex;
-    const evaluation::TrajectoryError e = evaluation::EvaluateTrajectory(stamped, truth, error_config);
+    const evaluation::TrajectoryError e =
+        evaluation::EvaluateTrajectory(stamped, truth, evaluation::FramewiseErrorConfig());
     if (e.status == evaluation::TrajectoryErrorStatus::kOk) {
       out.json["ate_rmse_m"] = e.ate_rmse_m;
       out.json["ate_max_m"] = e.ate_max_m;

@@ -79,10 +79,8 @@ void RunRegistrationStage(RunContext& ctx, StageReport& report) {
         }
       }
       ctx.trajectories.push_back(t);
-      evaluation::TrajectoryErrorConfig config;
-      config.alignment = evaluation::TrajectoryAlignment::kNone;
-      config.association = evaluation::TrajectoryAssociation::kIndex;
-      const evaluation::TrajectoryError e = evaluation::EvaluateTrajectory(stamped, truth_first, config);
+      const evaluation::TrajectoryError e =
+          evaluation::EvaluateTrajectory(stamped, truth_first, evaluation::FramewiseErrorConfig());
       if (e.status == evaluation::TrajectoryErrorStatus::kOk) {
         report.summary["ate_rmse_m"] = e.ate_rmse_m;
         report.summary["ate_max_m"] = e.ate_max_m;

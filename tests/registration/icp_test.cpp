@@ -8,6 +8,7 @@
 
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"
+#include "sheet_cloud.hpp"
 
 namespace facet::registration {
 namespace {
@@ -71,20 +72,8 @@ TEST(Icp, InverseOfThePairIsTheInversePose) {
   EXPECT_LT(TranslationDistanceBetween(round_trip, Pose3()), 0.02);
 }
 
-PointCloud Grid(int n, double spacing, bool flat) {
-  PointCloud c;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = i * spacing, y = j * spacing;
-      const double z = flat ? 2.0 : 2.0 + 0.3 * std::sin(3 * x) * std::cos(2 * y);
-      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-    }
-  c.width = static_cast<std::uint32_t>(c.size());
-  return c;
-}
-
 TEST(Icp, SinglePlaneIsDegenerateNotConverged) {
-  const PointCloud plane = Grid(40, 0.05, true);
+  const PointCloud plane = SheetCloud(40, 0.05, true);
   for (const IcpMetric metric : {IcpMetric::kPointToPlane, IcpMetric::kPointToPoint}) {
     IcpConfig config;
     config.metric = metric;
@@ -105,7 +94,7 @@ TEST(Icp, LinesEmptyAndDisjointInputAreReported) {
 
   EXPECT_EQ(AlignIcp(PointCloud{}, line).status, IcpStatus::kTooFewPoints);
 
-  const PointCloud surface = Grid(30, 0.05, false);
+  const PointCloud surface = SheetCloud(30, 0.05, false);
   PointCloud far = surface;
   for (auto& p : far.points) p.x() += 50.0f;
   const IcpResult d = AlignIcp(far, surface);
@@ -122,7 +111,7 @@ TEST(Icp, LinesEmptyAndDisjointInputAreReported) {
 TEST(Icp, RejectsBadConfig) {
   IcpConfig c;
   c.max_correspondence_m = -1;
-  EXPECT_THROW(AlignIcp(Grid(5, 0.1, false), Grid(5, 0.1, false), {}, c), std::invalid_argument);
+  EXPECT_THROW(AlignIcp(SheetCloud(5, 0.1, false), SheetCloud(5, 0.1, false), {}, c), std::invalid_argument);
   c = {};
   c.min_overlap = 0;
   EXPECT_THROW(Validate(c), std::invalid_argument);

@@ -9,6 +9,7 @@
 #include "facet/registration/icp.hpp"
 #include "facet/sensor/scenes.hpp"
 #include "facet/sensor/simulate.hpp"
+#include "sheet_cloud.hpp"
 #include "voxel_planes.hpp"
 
 namespace facet::registration {
@@ -104,21 +105,9 @@ TEST(VoxelPlanesIcp, RoomPairFromPerturbedStartsForwardAndInverse) {
   }
 }
 
-PointCloud Sheet(int n, double spacing, bool flat) {
-  PointCloud c;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = i * spacing, y = j * spacing;
-      const double z = flat ? 2.0 : 2.0 + 0.3 * std::sin(3 * x) * std::cos(2 * y);
-      c.points.emplace_back(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
-    }
-  c.width = static_cast<std::uint32_t>(c.size());
-  return c;
-}
-
 TEST(VoxelPlanesIcp, BadInputIsReported) {
   const IcpConfig config = VoxelPlaneConfig();
-  const PointCloud plane = Sheet(40, 0.05, true);
+  const PointCloud plane = SheetCloud(40, 0.05, true);
   const IcpResult p = AlignIcp(plane, plane, Pose3(Eigen::Quaterniond::Identity(), {0.02, 0.01, 0.0}), config);
   EXPECT_EQ(p.status, IcpStatus::kDegenerate) << p.reason;
   EXPECT_FALSE(p.converged);
@@ -133,7 +122,7 @@ TEST(VoxelPlanesIcp, BadInputIsReported) {
   EXPECT_EQ(AlignIcp(PointCloud{}, plane, {}, config).status, IcpStatus::kTooFewPoints);
   EXPECT_EQ(AlignIcp(plane, PointCloud{}, {}, config).status, IcpStatus::kTooFewPoints);
 
-  const PointCloud surface = Sheet(30, 0.05, false);
+  const PointCloud surface = SheetCloud(30, 0.05, false);
   PointCloud far = surface;
   for (auto& q : far.points) q.x() += 50.0f;
   const IcpResult d = AlignIcp(far, surface, {}, config);

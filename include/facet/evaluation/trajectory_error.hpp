@@ -34,6 +34,15 @@ struct TrajectoryErrorConfig {
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const TrajectoryErrorConfig& config);
 
+/// For a chain of frame poses that starts at the reference's first pose (odometry over a folder
+/// of frames with its poses.txt): one pose per frame, paired by index, no alignment.
+inline TrajectoryErrorConfig FramewiseErrorConfig() {
+  TrajectoryErrorConfig c;
+  c.alignment = TrajectoryAlignment::kNone;
+  c.association = TrajectoryAssociation::kIndex;
+  return c;
+}
+
 struct SegmentError {
   double length_m = 0.0;
   std::size_t pairs = 0;
