@@ -89,6 +89,22 @@ inline RegistrationMethod RegistrationMethodOption(const std::string& command, c
   throw UsageError(command + ": --method must be icp, point-to-plane or features, got '" + method + "'");
 }
 
+/// `--search` of register and odometry: how point-to-plane ICP finds its partners.
+inline constexpr const char* kIcpSearchHelp =
+    "point-to-plane partners: kd-tree (default; nearest point, k-NN normals) or voxel-planes (the target's cell "
+    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin; docs/registration.md)";
+/// Sets `config`'s target search from `--search` (kd-tree, voxel-planes; voxel-planes also caps the
+/// matched source points at 5000, the setting of bench/registration). UsageError otherwise.
+inline void ApplyIcpSearchOption(const std::string& command, const std::string& search,
+                                 registration::IcpConfig& config) {
+  if (search == "voxel-planes") {
+    config.target_search = registration::IcpTargetSearch::kVoxelPlanes;
+    config.max_match_points = 5000;
+  } else if (search != "kd-tree") {
+    throw UsageError(command + ": --search wants kd-tree or voxel-planes, got '" + search + "'");
+  }
+}
+
 /// Milliseconds elapsed since `start`.
 /// A default value for a help text, shortest form ("0.1", "0.001").
 inline std::string Number(double value) {

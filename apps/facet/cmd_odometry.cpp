@@ -24,6 +24,7 @@ namespace {
 struct OdometryOptions {
   std::string dir, output;
   std::string method = "point-to-plane";
+  std::string search = "kd-tree";
   FeatureOptions features;
   bool global = false;
   bool json = false;
@@ -47,6 +48,7 @@ CommandOutput RunOdometry(const OdometryOptions& o) {
   registration::IcpConfig config;
   const RegistrationMethod method = RegistrationMethodOption("odometry", o.method);
   config.metric = method.metric;
+  ApplyIcpSearchOption("odometry", o.search, config);
   const registration::FeatureOdometryConfig feature_config = FeatureConfigFrom("odometry", o.features, config);
   const std::vector<std::filesystem::path> frames = FramesIn(o.dir);
   std::vector<io::StampedPose> truth;
@@ -156,6 +158,7 @@ void RegisterOdometry(CLI::App& app, Action& action) {
   sub->add_option("--method", o->method,
                   "icp (point to point), point-to-plane (default) or features (range-camera frames: amplitude-image "
                   "keypoints, RANSAC, Horn; seed 004)");
+  sub->add_option("--search", o->search, kIcpSearchHelp);
   AddFeatureOptions(*sub, o->features);
   sub->add_flag("--global", o->global,
                 "then loop closures (ICP between non-consecutive frames whose poses are within " +

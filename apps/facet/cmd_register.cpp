@@ -84,12 +84,7 @@ CommandOutput RunRegister(const RegisterOptions& o) {
   }
   if (o.voxel) config.source_voxel_m = *o.voxel;
   if (o.max_iterations) config.max_iterations = *o.max_iterations;
-  if (o.search == "voxel-planes") {
-    config.target_search = registration::IcpTargetSearch::kVoxelPlanes;
-    config.max_match_points = 5000;  // as in bench/registration
-  } else if (o.search != "kd-tree") {
-    throw UsageError("register: --search wants kd-tree or voxel-planes, got '" + o.search + "'");
-  }
+  ApplyIcpSearchOption("register", o.search, config);
   const Pose3 initial = o.init.empty() ? Pose3() : ParseInit(o.init);
   RequireInputFile(o.source);
   RequireInputFile(o.target);
@@ -138,10 +133,7 @@ void RegisterRegister(CLI::App& app, Action& action) {
   sub->add_option("--voxel", o->voxel, "reduce source and target to one point per voxel of this size [m]; 0 keeps every point (default: bounding-box diagonal / 500, grown until the source has at most " + std::to_string(defaults.max_source_points) + " points)");
   sub->add_option("--max-iterations", o->max_iterations,
                   "iteration limit (default " + std::to_string(defaults.max_iterations) + ")");
-  sub->add_option("--search", o->search,
-                  "point-to-plane partners: kd-tree (default; nearest point, k-NN normals) or voxel-planes (the "
-                  "target's cell planes, one hash probe per point, at most 5000 source points: much faster, "
-                  "smaller basin; docs/registration.md)");
+  sub->add_option("--search", o->search, kIcpSearchHelp);
   AddFeatureOptions(*sub, o->features);
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([&action, o] { action = [o]() { return RunRegister(*o); }; });

@@ -43,6 +43,14 @@ TEST(OdometryCli, ChainsTheSimulatedWalkWithinACentimetre) {
   EXPECT_EQ(g["global"]["status"], "converged") << g.dump();
   EXPECT_LT(g["ate_rmse_m"].get<double>(), 0.01) << g.dump();
   EXPECT_EQ(CountTumLines(poses), 6u);
+
+  // --search voxel-planes: the target's cell planes instead of the kd-tree; every pair converges and
+  // the chain stays within the voxel-plane pair test's 2 cm (tests/registration/voxel_planes_test.cpp).
+  const CliRun voxel = RunFacet("odometry " + frames.string() + " -o " + poses.string() + " --search voxel-planes --json");
+  ASSERT_EQ(voxel.exit_code, 0) << voxel.err;
+  const nlohmann::json v = nlohmann::json::parse(voxel.out);
+  EXPECT_EQ(v["failed_pairs"], 0) << v.dump();
+  EXPECT_LT(v["ate_rmse_m"].get<double>(), 0.02) << v.dump();
 }
 
 TEST(OdometryCli, BadInputIsAUsageError) {
@@ -66,6 +74,7 @@ TEST(OdometryCli, BadInputIsAUsageError) {
   EXPECT_EQ(RunFacet("odometry " + two.string() + " -o " + out).exit_code, 2);  // 1 pose for 2 frames
   std::filesystem::remove(two / "poses.txt");
   EXPECT_EQ(RunFacet("odometry " + two.string() + " -o " + out + " --method nope").exit_code, 2);
+  EXPECT_EQ(RunFacet("odometry " + two.string() + " -o " + out + " --search nope").exit_code, 2);
   EXPECT_EQ(RunFacet("odometry " + two.string() + " -o " + out).exit_code, 0);
   EXPECT_EQ(CountTumLines(out), 2u);
 }
