@@ -7,14 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+
 namespace facet::evaluation {
 
 void Validate(const TrajectoryErrorConfig& config) {
   for (double l : config.segment_lengths_m)
-    if (!(l > 0.0)) throw std::invalid_argument("TrajectoryErrorConfig.segment_lengths_m must be > 0, got " + std::to_string(l));
-  if (!(config.max_time_difference_s >= 0.0))
-    throw std::invalid_argument("TrajectoryErrorConfig.max_time_difference_s must be >= 0, got " +
-                                std::to_string(config.max_time_difference_s));
+    RequireConfig("TrajectoryErrorConfig", l > 0.0, "segment_lengths_m", l, "> 0");
+  RequireConfig("TrajectoryErrorConfig", config.max_time_difference_s >= 0.0, "max_time_difference_s",
+                config.max_time_difference_s, ">= 0");
 }
 
 namespace {
