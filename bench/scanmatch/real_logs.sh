@@ -2,7 +2,7 @@
 # The per-log table of docs/scanmatch.md: for each corrected CARMEN log, noisy odometry alone and
 # scan matching with --odometry none / noisy, each without and with loop closure, evaluated
 # against the log's corrected poses (1 m and 10 m relative errors, ATE). Prints one markdown row
-# per run. Usage: bench/scanmatch/real_logs.sh FACET_BINARY DATA_DIR OUT_DIR [LOG_NAME...]
+# per run. Usage: [MODES="noisy noisy-lc"] bench/scanmatch/real_logs.sh FACET_BINARY DATA_DIR OUT_DIR [LOG_NAME...]
 set -eu
 facet=$1 data=$2 out=$3
 shift 3
@@ -10,7 +10,7 @@ mkdir -p "$out"
 logs=${*:-aces csail fhw freiburg-079 freiburg-101 intel orebro seattle}
 for name in $logs; do
   log="$data/$name-corrected.log.gz"
-  for mode in odometry none none-lc noisy noisy-lc; do
+  for mode in ${MODES:-odometry none none-lc noisy noisy-lc}; do
     case $mode in
       odometry) args="--odometry noisy --odometry-only" ;;
       none) args="--odometry none --no-loop-closure" ;;

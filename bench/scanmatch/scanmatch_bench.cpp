@@ -83,8 +83,9 @@ int main(int argc, char** argv) {
   std::ostringstream md;
   nlohmann::json json;
   md << "| beams | pairs | field build [ms] | LF match [ms] | LF error [cm] | LF + prior [ms] | LF + prior error [cm] | "
-        "ICP p2p [ms] | ICP error [cm] | ICP / LF | ICP / LF + prior |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "ICP p2p [ms] | ICP error [cm] | ICP / LF | ICP / LF + prior | from truth: sub-cell [cm] | "
+        "from truth: cell-centre field [cm] |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   const scanmatch::MappingConfig mapping;
   scanmatch::MatchConfig match = mapping.match;  // the mapping's match, without its motion prior (the start is off)
   match.prior_sigma_m = match.prior_sigma_rad = 0.0;
@@ -105,6 +106,20 @@ int main(int argc, char** argv) {
       pyramids.push_back(scanmatch::BuildFieldPyramid({scanmatch::ToWorld(p.reference, p.T_ref)}, mapping.field,
                                                       mapping.pyramid_levels));
     const double build_ms = (CpuMs() - tb) / double(pairs.size());
+    // The field's own bias: the match started at the true pose (no prior), on the sub-cell field
+    // and on the cell-centre field (the seed's grid), mean position error over the pairs.
+    double truth_err = 0.0, truth_err_centre = 0.0;
+    scanmatch::LikelihoodFieldConfig centre = mapping.field;
+    centre.sub_cell = false;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto& q = pairs[k].query.points_robot;
+      truth_err += PositionError(scanmatch::MatchScan(pyramids[k], q, pairs[k].T_query, match).T_world_robot,
+                                 pairs[k].T_query);
+      const auto grid = scanmatch::BuildFieldPyramid({scanmatch::ToWorld(pairs[k].reference, pairs[k].T_ref)}, centre,
+                                                     mapping.pyramid_levels);
+      truth_err_centre +=
+          PositionError(scanmatch::MatchScan(grid, q, pairs[k].T_query, match).T_world_robot, pairs[k].T_query);
+    }
     std::vector<PointCloud> targets;
     for (const Pair& p : pairs) targets.push_back(Cloud(p.reference.points_robot, p.T_ref));
     std::vector<double> lf_ms, lfp_ms, icp_ms;
@@ -143,11 +158,14 @@ int main(int argc, char** argv) {
     md << "| " << beams << " | " << pairs.size() << " | " << build_ms << " | " << Median(lf_ms) << " | "
        << 100.0 * lf_err / n << " | " << Median(lfp_ms) << " | " << 100.0 * lfp_err / n << " | " << Median(icp_ms)
        << " | " << 100.0 * icp_err / n << " | " << Median(icp_ms) / Median(lf_ms) << " | "
-       << Median(icp_ms) / Median(lfp_ms) << " |\n";
+       << Median(icp_ms) / Median(lfp_ms) << " | " << 100.0 * truth_err / n << " | " << 100.0 * truth_err_centre / n
+       << " |\n";
     json["match"][std::to_string(beams)] = {{"pairs", pairs.size()},          {"field_build_ms", build_ms},
                                             {"lf_match_ms", Median(lf_ms)},   {"lf_error_m", lf_err / n},
                                             {"lf_prior_match_ms", Median(lfp_ms)}, {"lf_prior_error_m", lfp_err / n},
-                                            {"icp_match_ms", Median(icp_ms)}, {"icp_error_m", icp_err / n}};
+                                            {"icp_match_ms", Median(icp_ms)}, {"icp_error_m", icp_err / n},
+                                            {"from_truth_error_m", truth_err / n},
+                                            {"from_truth_cell_centre_error_m", truth_err_centre / n}};
   }
   const std::filesystem::path intel =
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "radish-carmen-corrected-2d-laser/data/carmen/intel-corrected.log.gz";

@@ -45,7 +45,8 @@ struct PointTerms {
   double cost = 0.0;                                   // Σ r²
 };
 
-PointTerms Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+template <bool kSubCell>
+PointTerms LinearizeWith(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
   PointTerms t;
   const double c = std::cos(T.theta), s = std::sin(T.theta);
   // Sums of the upper triangle of JᵀJ and of the other terms, in scalars (no temporaries).
@@ -54,7 +55,7 @@ PointTerms Linearize(const LikelihoodField& field, const std::vector<Eigen::Vect
   for (const auto& p : pts) {
     const double rx = c * p.x() - s * p.y(), ry = s * p.x() + c * p.y();
     double dfx, dfy;
-    const double f = field.ValueAndGradient(T.x + rx, T.y + ry, dfx, dfy);
+    const double f = field.Lookup<kSubCell>(T.x + rx, T.y + ry, dfx, dfy);
     const double jt = dfy * rx - dfx * ry;  // ∂F/∂θ: ∂q/∂θ = (−ry, rx)
     const double r = 1.0 - f;
     score += f;
@@ -78,6 +79,10 @@ PointTerms Linearize(const LikelihoodField& field, const std::vector<Eigen::Vect
   t.H << hxx, hxy, hxt, hxy, hyy, hyt, hxt, hyt, htt;
   t.b = {bx, by, bt};
   return t;
+}
+
+PointTerms Linearize(const LikelihoodField& field, const std::vector<Eigen::Vector2d>& pts, const Pose2& T) {
+  return field.sub_cell() ? LinearizeWith<true>(field, pts, T) : LinearizeWith<false>(field, pts, T);
 }
 
 /// Points' weight from their cost Σ r²: (n_eff/n) / (σ_r² + n_eff σ_s²), σ_r² = Σ r²/(n − 3) the

@@ -71,6 +71,53 @@ TEST(LikelihoodField, GradientMatchesNumericalDerivative) {
   }
 }
 
+// The sub-cell field measures to the wall itself: a wall at x = 2.03 (off every cell centre) has
+// the value 1 on it and falls linearly with the point-to-line distance, to 1 mm, on both sides;
+// the gradient is the line's normal / fall-off (±5 per metre for 0.2 m).
+TEST(LikelihoodField, SubCellFieldPeaksOnTheWall) {
+  WorldScan s;
+  for (int i = -40; i <= 40; ++i) s.points_world.emplace_back(2.03, 0.025 * i);
+  const LikelihoodField f({s}, {});
+  ASSERT_TRUE(f.sub_cell());
+  for (const double y : {-0.31, 0.0, 0.17, 0.52}) {
+    EXPECT_NEAR(f.Value({2.03, y}), 1.0, 0.005) << y;
+    for (const double dx : {-0.15, -0.07, -0.02, 0.02, 0.07, 0.15}) {
+      Eigen::Vector2d g;
+      EXPECT_NEAR(f.Value({2.03 + dx, y}, &g), 1.0 - std::abs(dx) / 0.2, 0.005) << dx << " " << y;
+      EXPECT_NEAR(g.x(), dx < 0 ? 5.0 : -5.0, 0.1) << dx << " " << y;
+      EXPECT_NEAR(g.y(), 0.0, 0.1) << dx << " " << y;
+    }
+  }
+  // The cell-centre field (the seed's grid) is off by up to half a cell next to the same wall.
+  LikelihoodFieldConfig centre;
+  centre.sub_cell = false;
+  const LikelihoodField g({s}, centre);
+  double worst = 0.0;
+  for (const double dx : {-0.15, -0.07, -0.02, 0.0, 0.02, 0.07, 0.15})
+    worst = std::max(worst, std::abs(g.Value({2.03 + dx, 0.1}) - (1.0 - std::abs(dx) / 0.2)));
+  EXPECT_GT(worst, 0.05);
+}
+
+// Returns that do not lie on a line (clutter) count as points: the field is 1 at each, falls
+// monotonically along a ray from it (the corners' tangent planes of the distance cone, blended:
+// at most the true distance) and is 0 beyond the fall-off of all of them.
+TEST(LikelihoodField, SubCellFieldAtIsolatedPoints) {
+  WorldScan s;
+  s.points_world = {{0.0, 0.0}, {1.013, 0.52}, {-0.77, 1.234}};
+  const LikelihoodField f({s}, {});
+  for (const auto& p : s.points_world) {
+    EXPECT_NEAR(f.Value(p), 1.0, 1e-6);
+    double last = 1.0;
+    for (int k = 1; k <= 9; ++k) {  // up to 0.18 m, inside the 0.2 m fall-off
+      const double d = 0.02 * k, v = f.Value(p + d * Eigen::Vector2d(0.6, 0.8));
+      EXPECT_LT(v, last) << d;
+      EXPECT_GE(v, std::max(0.0, 1.0 - d / 0.2) - 1e-9) << d;
+      last = v;
+    }
+  }
+  EXPECT_DOUBLE_EQ(f.Value({0.5, 0.6}), 0.0);  // beyond the fall-off of all three
+}
+
 TEST(LikelihoodField, EmptyAndTooLarge) {
   const LikelihoodField empty({}, {});
   EXPECT_EQ(empty.status(), FieldStatus::kNoPoints);
@@ -101,6 +148,7 @@ TEST(LikelihoodField, TruncatedStampEqualsExactTransform) {
     LikelihoodFieldConfig c;
     c.max_distance_m = fall_off;
     c.margin_m = 0.0;  // the kernel reaches the grid's border
+    c.sub_cell = false;  // the cell-centre field (the sub-cell one measures to the points)
     const LikelihoodField field({scan}, c);
     ASSERT_EQ(field.status(), FieldStatus::kOk);
     std::vector<unsigned char> occupied(std::size_t(field.width()) * field.height());

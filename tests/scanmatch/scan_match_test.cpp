@@ -61,6 +61,32 @@ TEST(MatchScan, FinerSingleLevelGaussNewtonFromSmallError) {
   EXPECT_LT(std::abs(e.theta), 0.5 * kDeg);
 }
 
+// The field's own bias: matched from the true pose (no prior), simulated room scans 0.4 m apart
+// (noise on) land within 1 cm on the sub-cell field; the cell-centre field's mean error is
+// several times larger (its optimum lies on the centres of occupied cells).
+TEST(MatchScan, SubCellFieldIsUnbiasedFromTheTruePose) {
+  const auto scans = test::SimulatedScans(false, 20);
+  LikelihoodFieldConfig centre;
+  centre.sub_cell = false;
+  double sum = 0.0, sum_centre = 0.0;
+  int pairs = 0;
+  for (std::size_t i = 0; i + 4 < scans.size(); i += 4, ++pairs) {
+    const std::vector<WorldScan> map = {ToWorld(ToScanPoints(scans[i]), scans[i].robot_pose)};
+    const auto& q = ToScanPoints(scans[i + 4]).points_robot;
+    const Pose2 truth = scans[i + 4].robot_pose;
+    const auto error = [&](const LikelihoodFieldConfig& c) {
+      const Pose2 e = truth.Inverse() * MatchScan(BuildFieldPyramid(map, c, 4), q, truth).T_world_robot;
+      return std::hypot(e.x, e.y);
+    };
+    const double sub = error({});
+    EXPECT_LT(sub, 0.01) << "pair " << i;
+    sum += sub;
+    sum_centre += error(centre);
+  }
+  EXPECT_LT(sum / pairs, 0.005);
+  EXPECT_GT(sum_centre, 3.0 * sum);
+}
+
 TEST(MatchScan, DegenerateInputsAreStatuses) {
   const auto scans = test::SimulatedScans(false, 2, true);
   const FieldPyramid pyramid = BuildFieldPyramid({ToWorld(ToScanPoints(scans[0]), scans[0].robot_pose)}, {}, 2);

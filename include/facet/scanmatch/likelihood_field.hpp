@@ -8,7 +8,17 @@
 /// of four cells: continuous, with an analytic gradient. Outside the grid the value is
 /// outside_value (1 by default: unknown space, like occluded space, does not pull) and the
 /// gradient 0.
+///
+/// Sub-cell field (`sub_cell`, default): each occupied cell gets the segment fitted to the
+/// returns of its 3×3 block of cells (through their mean along their principal direction, ±√3 σ
+/// long; where the block's scatter is not flat, a corner or clutter, its returns count as
+/// points), and each cell stores the line of the segment nearest to its centre (through the
+/// segment's closest point, normal towards the centre). A lookup blends the four corners'
+/// distances |n·p − o| (each capped at max_distance_m) bilinearly, so that next to a straight
+/// wall the distance is the point-to-line distance and the field peaks on the wall itself, not
+/// at the centre of the occupied cell (the cell-centre field biases matches by up to half a cell).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <vector>
@@ -24,6 +34,9 @@ struct LikelihoodFieldConfig {
   /// a submap for loop closure uses 0, so that sliding points off the submap gains nothing.
   double outside_value = 1.0;
   std::size_t max_cells = std::size_t{1} << 24;  ///< [-], > 0, larger grids are refused (status)
+  /// Sub-cell distances (segment lines per cell, see above); false: distances between cell
+  /// centres (the seed's grid field). Ignored with occluded_high (occluded cells have no line).
+  bool sub_cell = true;
 };
 
 /// Throws std::invalid_argument naming the field and value.
@@ -55,7 +68,15 @@ class LikelihoodField {
   /// Bilinear value at p; writes ∂value/∂p when gradient != nullptr.
   double Value(const Eigen::Vector2d& p_world, Eigen::Vector2d* gradient = nullptr) const;
   /// The same value and gradient at (x, y) without temporaries (the matcher's inner loop).
-  double ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const;
+  double ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const {
+    return sub_cell() ? Lookup<true>(x_world, y_world, dx, dy) : Lookup<false>(x_world, y_world, dx, dy);
+  }
+  /// Whether this field was built with sub-cell lines (LikelihoodFieldConfig::sub_cell).
+  bool sub_cell() const { return !lines_.empty(); }
+  /// ValueAndGradient for a field whose sub_cell() is kSubCell (the matcher picks it once per
+  /// level, so that the lookup inlines into its loop).
+  template <bool kSubCell>
+  [[gnu::always_inline]] double Lookup(double x_world, double y_world, double& dx, double& dy) const;
 
  private:
   FieldStatus status_ = FieldStatus::kNoPoints;
@@ -63,19 +84,34 @@ class LikelihoodField {
   double resolution_ = 0.1;
   double inv_resolution_ = 10.0;
   double max_distance_ = 0.2;
+  double inv_max_distance_ = 5.0;
   double outside_ = 1.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  /// A cell's line in grid-local metres (p − origin_): distance |nx·x + ny·y − o|; n = 0 and
+  /// o = −d gives the constant d (no return within reach: d = max_distance_m).
+  struct Line {
+    float nx = 0.0f, ny = 0.0f, o = 0.0f;
+  };
+  Line LineOf(int ix, int iy) const;
+  void BuildSubCell(const std::vector<WorldScan>& scans);
+  double LineReach() const { return max_distance_ + std::sqrt(2.0) * resolution_; }
+  void StampSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, std::vector<double>& best);
+  [[gnu::always_inline]] double SubCellValueAndGradient(double lx, double ly, int ix, int iy, double fx, double fy,
+                                                         double& dx, double& dy) const;
   std::vector<float> cells_;  // row-major, y rows
+  std::vector<Line> lines_;   // sub-cell field only, same layout
 };
 
-inline double LikelihoodField::ValueAndGradient(double x_world, double y_world, double& dx, double& dy) const {
+template <bool kSubCell>
+inline double LikelihoodField::Lookup(double x_world, double y_world, double& dx, double& dy) const {
   const double u = (x_world - origin_.x()) * inv_resolution_ - 0.5;
   const double v = (y_world - origin_.y()) * inv_resolution_ - 0.5;
   dx = dy = 0.0;
   if (!(u >= -1.0 && v >= -1.0 && u <= width_ && v <= height_) || status_ != FieldStatus::kOk) return outside_;
   const int ix = int(std::floor(u)), iy = int(std::floor(v));
   const double fx = u - ix, fy = v - iy;
-  double c00, c10, c01, c11;
+  if constexpr (kSubCell) return SubCellValueAndGradient(x_world - origin_.x(), y_world - origin_.y(), ix, iy, fx, fy, dx, dy);
+  double c00 = 0, c10 = 0, c01 = 0, c11 = 0;
   if (ix >= 0 && iy >= 0 && ix + 1 < width_ && iy + 1 < height_) {  // inside: no per-corner checks
     const float* row = cells_.data() + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
     c00 = row[0];
@@ -94,8 +130,43 @@ inline double LikelihoodField::ValueAndGradient(double x_world, double y_world, 
   return (1.0 - fy) * (c00 + fx * ax) + fy * (c01 + fx * bx);
 }
 
+inline double LikelihoodField::SubCellValueAndGradient(double lx, double ly, int ix, int iy, double fx, double fy,
+                                                       double& dx, double& dy) const {
+  Line l[4];
+  if (ix >= 0 && iy >= 0 && ix + 1 < width_ && iy + 1 < height_) {
+    const Line* row = lines_.data() + std::size_t(iy) * std::size_t(width_) + std::size_t(ix);
+    l[0] = row[0];
+    l[1] = row[1];
+    l[2] = row[width_];
+    l[3] = row[width_ + 1];
+  } else {
+    l[0] = LineOf(ix, iy);
+    l[1] = LineOf(ix + 1, iy);
+    l[2] = LineOf(ix, iy + 1);
+    l[3] = LineOf(ix + 1, iy + 1);
+  }
+  // Corner k's capped distance m[k] and its gradient sign·n (zero beyond the cap); four lanes at
+  // once and branch-free (which side of a line a point lies on is a coin flip next to the wall).
+  // Bilinear weights (1 − fx)(1 − fy), fx(1 − fy), (1 − fx)fy, fx·fy.
+  const Eigen::Array4d nx(l[0].nx, l[1].nx, l[2].nx, l[3].nx), ny(l[0].ny, l[1].ny, l[2].ny, l[3].ny);
+  const Eigen::Array4d o(l[0].o, l[1].o, l[2].o, l[3].o);
+  const Eigen::Array4d sd = nx * lx + ny * ly - o;
+  const Eigen::Array4d a = sd.abs();
+  const Eigen::Array4d m = a.min(max_distance_);
+  const Eigen::Array4d sign = (a < max_distance_).select((sd < 0.0).select(-1.0, Eigen::Array4d::Ones()), 0.0);
+  const Eigen::Array4d w((1.0 - fx) * (1.0 - fy), fx * (1.0 - fy), (1.0 - fx) * fy, fx * fy);
+  const Eigen::Array4d ws = w * sign;
+  const double d = (w * m).sum();
+  const double ddx = ((1.0 - fy) * (m[1] - m[0]) + fy * (m[3] - m[2])) * inv_resolution_ + (ws * nx).sum();
+  const double ddy = ((1.0 - fx) * (m[2] - m[0]) + fx * (m[3] - m[1])) * inv_resolution_ + (ws * ny).sum();
+  dx = -ddx * inv_max_distance_;
+  dy = -ddy * inv_max_distance_;
+  return 1.0 - d * inv_max_distance_;
+}
+
 /// Coarse-to-fine fields: level k has resolution and max distance scaled by 2^k; levels[0] is
-/// the finest.
+/// the finest and the only one built with `finest.sub_cell` (the coarser levels only have to
+/// bring the match within reach of the next finer one; they use the cell-centre field).
 struct FieldPyramid {
   std::vector<LikelihoodField> levels;
 };
