@@ -19,7 +19,7 @@ struct ScanmatchOptions {
   std::string log, poses, map, odometry = "log", method = "lm";
   double odometry_noise = 1.0;
   std::uint64_t seed = 1;
-  bool no_loop_closure = false, odometry_only = false, json = false;
+  bool no_loop_closure = false, odometry_only = false, json = false, sub_cell = false;
   scanmatch::MappingConfig mapping;
   scanmatch::LoopClosureConfig loops;
   scanmatch::ScanPointsConfig points;
@@ -60,6 +60,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   const scanmatch::LogScans scans = scanmatch::PrepareLogScans(log, o.points);
   if (scans.scans.empty()) throw UsageError(o.log + ": no laser scans");
   scanmatch::MappingConfig mapping = o.mapping;
+  if (o.sub_cell) mapping.field.sub_cell = true;
   mapping.match.method =
       o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
@@ -74,7 +75,9 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
   if (o.odometry_only) {
     estimate.poses = DeadReckoning(prior, origin, scans.scans.size());
   } else {
-    estimate = scanmatch::EstimatePoses(scans.scans, prior, origin, mapping, o.loops, close_loops);
+    scanmatch::LoopClosureConfig loop_config = o.loops;
+    if (o.sub_cell) loop_config.field.sub_cell = true;
+    estimate = scanmatch::EstimatePoses(scans.scans, prior, origin, mapping, loop_config, close_loops);
   }
   const scanmatch::MappingResult& result = estimate.mapping;
   const scanmatch::LoopClosureResult& loops = estimate.loops;
@@ -161,6 +164,9 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_option("--resolution", o->mapping.field.resolution_m,
                   "finest likelihood-field cell [m] (default " + Number(d.field.resolution_m) + ")");
   sub->add_option("--levels", o->mapping.pyramid_levels, "pyramid levels (default " + Number(d.pyramid_levels) + ")");
+  sub->add_flag("--sub-cell", o->sub_cell,
+                "sub-cell likelihood field (point-to-line distances; docs/scanmatch.md) for the local map and the "
+                "loop-closure submaps");
   sub->add_flag("--odometry-only", o->odometry_only, "no matching: the prior integrated alone (a baseline)");
   const scanmatch::LoopClosureConfig lc;
   sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (no loop closure, no pose graph)");

@@ -2,7 +2,8 @@
 # The per-log table of docs/scanmatch.md: for each corrected CARMEN log, noisy odometry alone and
 # scan matching with --odometry none / noisy, each without and with loop closure, evaluated
 # against the log's corrected poses (1 m and 10 m relative errors, ATE). Prints one markdown row
-# per run. Usage: [MODES="noisy noisy-lc"] bench/scanmatch/real_logs.sh FACET_BINARY DATA_DIR OUT_DIR [LOG_NAME...]
+# per run. FLAGS are added to every scanmatch run (e.g. FLAGS=--sub-cell).
+# Usage: [MODES="noisy noisy-lc"] [FLAGS=...] bench/scanmatch/real_logs.sh FACET_BINARY DATA_DIR OUT_DIR [LOG_NAME...]
 set -eu
 facet=$1 data=$2 out=$3
 shift 3
@@ -18,7 +19,7 @@ for name in $logs; do
       noisy) args="--odometry noisy --no-loop-closure" ;;
       noisy-lc) args="--odometry noisy --map $out/$name-map.pgm" ;;
     esac
-    "$facet" scanmatch "$log" $args -o "$out/$name-$mode.txt" --json > "$out/$name-$mode.json"
+    "$facet" scanmatch "$log" $args ${FLAGS:-} -o "$out/$name-$mode.txt" --json > "$out/$name-$mode.json"
     "$facet" eval trajectory --est "$out/$name-$mode.txt" --ref "$log" --json > "$out/$name-$mode-eval.json"
     python3 - "$name" "$mode" "$out/$name-$mode.json" "$out/$name-$mode-eval.json" <<'PY'
 import json, sys

@@ -109,12 +109,16 @@ int main(int argc, char** argv) {
     // The field's own bias: the match started at the true pose (no prior), on the sub-cell field
     // and on the cell-centre field (the seed's grid), mean position error over the pairs.
     double truth_err = 0.0, truth_err_centre = 0.0;
-    scanmatch::LikelihoodFieldConfig centre = mapping.field;
+    scanmatch::LikelihoodFieldConfig centre = mapping.field, sub = mapping.field;
     centre.sub_cell = false;
+    sub.sub_cell = true;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const auto& q = pairs[k].query.points_robot;
-      truth_err += PositionError(scanmatch::MatchScan(pyramids[k], q, pairs[k].T_query, match).T_world_robot,
-                                 pairs[k].T_query);
+      const std::vector<scanmatch::WorldScan> ref = {scanmatch::ToWorld(pairs[k].reference, pairs[k].T_ref)};
+      truth_err += PositionError(
+          scanmatch::MatchScan(scanmatch::BuildFieldPyramid(ref, sub, mapping.pyramid_levels), q, pairs[k].T_query, match)
+              .T_world_robot,
+          pairs[k].T_query);
       const auto grid = scanmatch::BuildFieldPyramid({scanmatch::ToWorld(pairs[k].reference, pairs[k].T_ref)}, centre,
                                                      mapping.pyramid_levels);
       truth_err_centre +=

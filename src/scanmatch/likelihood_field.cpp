@@ -157,8 +157,10 @@ void LikelihoodField::BuildSubCell(const std::vector<WorldScan>& scans) {
       const Eigen::Vector2d local = p - origin_;
       if (as_points[std::size_t(slot[cell_of(local)])]) StampSegment(local, local, best);
     }
-  cells_.resize(cells);
-  for (std::size_t k = 0; k < cells; ++k) cells_[k] = float(std::max(0.0, 1.0 - std::sqrt(best[k]) * inv_max_distance_));
+  cells_.assign(cells, 0.0f);
+  const double fall_off2 = max_distance_ * max_distance_;
+  for (std::size_t k = 0; k < cells; ++k)
+    if (best[k] < fall_off2) cells_[k] = float(1.0 - std::sqrt(best[k]) * inv_max_distance_);
 }
 
 LikelihoodField::Line LikelihoodField::LineOf(int ix, int iy) const {

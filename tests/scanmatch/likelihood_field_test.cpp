@@ -77,7 +77,9 @@ TEST(LikelihoodField, GradientMatchesNumericalDerivative) {
 TEST(LikelihoodField, SubCellFieldPeaksOnTheWall) {
   WorldScan s;
   for (int i = -40; i <= 40; ++i) s.points_world.emplace_back(2.03, 0.025 * i);
-  const LikelihoodField f({s}, {});
+  LikelihoodFieldConfig sub;
+  sub.sub_cell = true;
+  const LikelihoodField f({s}, sub);
   ASSERT_TRUE(f.sub_cell());
   for (const double y : {-0.31, 0.0, 0.17, 0.52}) {
     EXPECT_NEAR(f.Value({2.03, y}), 1.0, 0.005) << y;
@@ -104,7 +106,10 @@ TEST(LikelihoodField, SubCellFieldPeaksOnTheWall) {
 TEST(LikelihoodField, SubCellFieldAtIsolatedPoints) {
   WorldScan s;
   s.points_world = {{0.0, 0.0}, {1.013, 0.52}, {-0.77, 1.234}};
-  const LikelihoodField f({s}, {});
+  LikelihoodFieldConfig sub;
+  sub.sub_cell = true;
+  const LikelihoodField f({s}, sub);
+  ASSERT_TRUE(f.sub_cell());
   for (const auto& p : s.points_world) {
     EXPECT_NEAR(f.Value(p), 1.0, 1e-6);
     double last = 1.0;

@@ -66,8 +66,9 @@ TEST(MatchScan, FinerSingleLevelGaussNewtonFromSmallError) {
 // several times larger (its optimum lies on the centres of occupied cells).
 TEST(MatchScan, SubCellFieldIsUnbiasedFromTheTruePose) {
   const auto scans = test::SimulatedScans(false, 20);
-  LikelihoodFieldConfig centre;
+  LikelihoodFieldConfig centre, sub;
   centre.sub_cell = false;
+  sub.sub_cell = true;
   double sum = 0.0, sum_centre = 0.0;
   int pairs = 0;
   for (std::size_t i = 0; i + 4 < scans.size(); i += 4, ++pairs) {
@@ -78,9 +79,9 @@ TEST(MatchScan, SubCellFieldIsUnbiasedFromTheTruePose) {
       const Pose2 e = truth.Inverse() * MatchScan(BuildFieldPyramid(map, c, 4), q, truth).T_world_robot;
       return std::hypot(e.x, e.y);
     };
-    const double sub = error({});
-    EXPECT_LT(sub, 0.01) << "pair " << i;
-    sum += sub;
+    const double e = error(sub);
+    EXPECT_LT(e, 0.01) << "pair " << i;
+    sum += e;
     sum_centre += error(centre);
   }
   EXPECT_LT(sum / pairs, 0.005);

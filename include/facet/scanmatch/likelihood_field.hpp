@@ -9,7 +9,7 @@
 /// outside_value (1 by default: unknown space, like occluded space, does not pull) and the
 /// gradient 0.
 ///
-/// Sub-cell field (`sub_cell`, default): each occupied cell gets the segment fitted to the
+/// Sub-cell field (`sub_cell`, opt-in): each occupied cell gets the segment fitted to the
 /// returns of its 3×3 block of cells (through their mean along their principal direction, ±√3 σ
 /// long; where the block's scatter is not flat, a corner or clutter, its returns count as
 /// points), and each cell stores the line of the segment nearest to its centre (through the
@@ -36,7 +36,10 @@ struct LikelihoodFieldConfig {
   std::size_t max_cells = std::size_t{1} << 24;  ///< [-], > 0, larger grids are refused (status)
   /// Sub-cell distances (segment lines per cell, see above); false: distances between cell
   /// centres (the seed's grid field). Ignored with occluded_high (occluded cells have no line).
-  bool sub_cell = true;
+  /// Off by default: it removes the grid's bias in simulation (5 cm → 2 mm from the true pose),
+  /// but on the real logs it was mixed (docs/scanmatch.md), 1.5× the match's instructions, and the
+  /// simulated corridor without odometry drifts past the CLI test's 0.2 m ATE with it.
+  bool sub_cell = false;
 };
 
 /// Throws std::invalid_argument naming the field and value.
