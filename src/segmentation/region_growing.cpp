@@ -14,6 +14,7 @@
 #include "detail/thin_strips.hpp"
 #include "detail/region_grower.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "facet/segmentation/cell_growing.hpp"
 #include "detail/validate_options.hpp"
 
 namespace facet {
@@ -42,6 +43,9 @@ void Validate(const GrowThresholds& t) {
 void Validate(const GrowConfig& config) {
   Validate(config.thresholds);
   detail::ValidateNeighborhoodOptions("GrowConfig", config.cell_size_px, config.max_neighbors);
+  if (config.grow_cell_size_px == 1 || config.grow_cell_size_px > 16)
+    throw std::invalid_argument("GrowConfig.grow_cell_size_px must be 0 or in 2..16, got " +
+                                std::to_string(config.grow_cell_size_px));
 }
 
 namespace {
@@ -101,6 +105,10 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
 SegmentationResult GrowRegionsOrganized(const PointCloud& cloud, const GrowConfig& config) {
   Validate(config);
   if (!cloud.organized()) return GrowRegionsUnorganized(cloud, config);
+  if (config.grow_cells) {
+    CellGrowWorkspace workspace;
+    return GrowRegionsCells(cloud, config, workspace);
+  }
   cloud.CheckConsistent();
   std::vector<std::uint32_t> labels;
   std::size_t valid = 0;

@@ -16,6 +16,12 @@ using Segmenter = std::function<SegmentationResult(const PointCloud&)>;
 
 std::vector<std::pair<std::string, Segmenter>> AllMethods() {
   return {{"grow", [](const PointCloud& c) { return GrowRegionsOrganized(c, GrowConfig{}); }},
+          {"grow-cells",
+           [](const PointCloud& c) {
+             GrowConfig g;
+             g.grow_cells = true;
+             return GrowRegionsOrganized(c, g);
+           }},
           {"grow-unorganized", [](const PointCloud& c) { return GrowRegionsUnorganized(c, GrowConfig{}); }},
           {"grow-largest", [](const PointCloud& c) { return GrowLargestPlanes(c, GrowLargestConfig{}); }},
           {"ransac-icp", [](const PointCloud& c) { return ExtractPlanesRansacIcp(c, RansacIcpConfig{}); }}};
@@ -109,6 +115,9 @@ TEST(SegmentationValidate, NanAndNegativeParametersNameTheField) {
   g = GrowConfig{};
   g.cell_size_px = 9;
   ExpectThrowsNaming([&] { Validate(g); }, "cell_size_px");
+  g = GrowConfig{};
+  g.grow_cell_size_px = 17;
+  ExpectThrowsNaming([&] { Validate(g); }, "grow_cell_size_px");
   g = GrowConfig{};
   g.thresholds.noise_aware = true;
   g.thresholds.noise.b = -1.0;

@@ -14,20 +14,21 @@ namespace {
 
 constexpr const char* kDir = "pcl-mOSD-kinect-objects/segmentation/mOSD/test/";
 
-GrowConfig KinectConfig() {
+GrowConfig KinectConfig(bool cells) {
   GrowConfig config;
+  config.grow_cells = cells;
   config.thresholds.noise_aware = true;
   config.thresholds.noise = RangeNoiseModel::Kinect();
   return config;
 }
 
-void CheckFrame(const std::filesystem::path& path) {
-  SCOPED_TRACE(path.string());
+void CheckFrame(const std::filesystem::path& path, bool cells = false) {
+  SCOPED_TRACE(path.string() + (cells ? " (cells)" : ""));
   const PointCloud cloud = io::ReadPcd(path);
   ASSERT_EQ(cloud.width, 640u);
   ASSERT_EQ(cloud.height, 480u);
   ASSERT_EQ(cloud.labels.size(), cloud.size());
-  const SegmentationResult r = GrowRegionsOrganized(cloud, KinectConfig());
+  const SegmentationResult r = GrowRegionsOrganized(cloud, KinectConfig(cells));
   ASSERT_EQ(r.status, SegmentationStatus::kOk);
   std::map<std::uint32_t, std::size_t> on_table, plane_size;
   std::size_t table = 0;
@@ -61,6 +62,7 @@ TEST(MosdKinectFrames, TableFoundAndObjectsKeptApart) {
   for (const char* name : {"test0.pcd", "test24.pcd", "test36.pcd"}) {
     FACET_REQUIRE_SHARED(path, std::string(kDir) + name);
     CheckFrame(path);
+    CheckFrame(path, true);
   }
 }
 
@@ -70,6 +72,7 @@ TEST(MosdKinectFrames, AllFramesTableFoundAndObjectsKeptApart) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".pcd") continue;
     CheckFrame(entry.path());
+    CheckFrame(entry.path(), true);
     ++frames;
   }
   EXPECT_GE(frames, 30u);

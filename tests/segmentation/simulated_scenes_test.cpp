@@ -47,6 +47,10 @@ void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_wo
     const auto g = GrowRegionsOrganized(cloud, grow);
     ASSERT_EQ(g.status, SegmentationStatus::kOk);
     for (double o : testing::BestOverlaps(truth, g, min_points)) EXPECT_GE(o, 0.8) << "grow";
+    grow.grow_cells = true;  // the cell-level fast path
+    const auto cells = GrowRegionsOrganized(cloud, grow);
+    ASSERT_EQ(cells.status, SegmentationStatus::kOk);
+    for (double o : testing::BestOverlaps(truth, cells, min_points)) EXPECT_GE(o, 0.8) << "grow cells";
     if (!with_ransac) continue;
     RansacIcpConfig ransac;
     ransac.noise_aware = true;

@@ -68,6 +68,12 @@ struct GrowConfig {
   /// Unorganized clouds only: candidates of a point are its k nearest neighbours (kd-tree) that
   /// lie within δ; a large k gives the radius-δ neighbourhood.
   std::size_t max_neighbors = 8;  ///< k [points], 1..64
+  /// Organized clouds: grow over cells instead of pixels, the fast path (GrowRegionsCells,
+  /// facet/segmentation/cell_growing.hpp). seed_order, cell_size_px, refine_boundaries and
+  /// share_intersection_points do not apply to it.
+  bool grow_cells = false;
+  /// Cell side of the cell grower [px]: 0 = AutoCellSize(width, height, θ), else 2..16.
+  std::uint32_t grow_cell_size_px = 0;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const GrowConfig& config);

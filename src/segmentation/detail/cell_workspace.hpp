@@ -1,0 +1,72 @@
+#pragma once
+// The buffers of the cell-level grower (cell_growing.hpp), kept by CellGrowWorkspace across frames.
+#include <Eigen/Core>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "facet/core/plane.hpp"
+#include "facet/core/plane_accumulator.hpp"
+#include "facet/segmentation/cell_growing.hpp"
+
+namespace facet::detail {
+
+/// Raw float sums of one cell from the raster pass, about `ref` (its first valid pixel).
+struct CellSums {
+  Eigen::Vector3f ref = Eigen::Vector3f::Zero();
+  float n = 0.0f;
+  float sx = 0.0f, sy = 0.0f, sz = 0.0f;
+  float sxx = 0.0f, sxy = 0.0f, sxz = 0.0f, syy = 0.0f, syz = 0.0f, szz = 0.0f;
+  std::uint32_t jumps = 0;       ///< neighbouring pixel pairs inside the cell farther apart than δ
+  std::uint16_t left_pairs = 0;  ///< valid pixel pairs across the cell's left border
+  std::uint16_t left_near = 0;   ///< ... of them closer than δ
+  std::uint16_t top_pairs = 0;   ///< same across the upper border
+  std::uint16_t top_near = 0;
+};
+
+/// A planar cell's statistics in double.
+struct PlanarCell {
+  PlaneAccumulator moments;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  Plane plane;
+  double mse = 0.0;
+  double gamma = 0.0;     ///< γ at the cell's centroid [m]
+  double sigma_sq = 0.0;  ///< σ²(r) at the centroid (noise-aware ε) [m²]
+};
+
+/// One region of the cell graph.
+struct CellRegion {
+  PlaneAccumulator moments;  ///< the region's cells
+  Plane plane;               ///< refitted after growing by refit_fraction
+  std::uint64_t fitted_count = 0;
+  double sigma_sq_sum = 0.0;  ///< Σ n·σ² over its cells
+};
+
+struct CellEntry {
+  float dist_sq;
+  std::uint32_t cell;
+  bool operator<(const CellEntry& o) const { return dist_sq > o.dist_sq; }  // nearest on top
+};
+
+}  // namespace facet::detail
+
+namespace facet {
+
+struct CellGrowWorkspace::Buffers {
+  std::vector<detail::CellSums> sums;
+  std::vector<detail::PlanarCell> planar;       ///< index: cell (only planar cells are filled)
+  std::vector<std::uint8_t> is_planar;          ///< per cell
+  std::vector<std::uint32_t> cell_region;       ///< per cell: region id (1-based) or 0
+  std::vector<std::uint8_t> seed_tried;         ///< per cell
+  std::vector<std::pair<float, std::uint32_t>> flat_order;  ///< (mse, cell), ascending
+  std::vector<detail::CellEntry> heap;
+  std::vector<std::uint32_t> region_cells;
+  std::vector<detail::CellRegion> regions;
+  std::vector<PlaneAccumulator> region_moments;  ///< the regions' moments for Merge / Finalize
+  std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
+  std::vector<std::uint32_t> stack;
+  std::vector<std::uint8_t> cell_mode;           ///< per cell: 0 none, 1 direct, 2 tested per pixel
+};
+
+}  // namespace facet
