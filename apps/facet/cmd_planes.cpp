@@ -23,6 +23,7 @@ struct PlanesOptions {
   std::optional<std::size_t> theta;
   std::string noise = "none";
   std::uint64_t seed = 0;
+  bool cells = false;
   std::string labels_out;
   std::string image_out;
   std::string planes_out;
@@ -44,6 +45,7 @@ pipeline::PlaneStageConfig StageConfig(const PlanesOptions& o) {
     c.thresholds.theta = *o.theta;
     c.ransac_icp.min_points = *o.theta;
   }
+  c.grow.grow_cells = o.cells;
   c.seed = o.seed;
   return c;
 }
@@ -53,6 +55,7 @@ void CheckOptions(const PlanesOptions& o) {
     throw UsageError("planes: --method must be grow, grow-largest or ransac-icp, got '" + o.method + "'");
   if (o.method == "ransac-icp" && (o.delta || o.gamma))
     throw UsageError("planes: --delta and --gamma do not apply to --method ransac-icp");
+  if (o.cells && o.method != "grow") throw UsageError("planes: --cells applies to --method grow only");
   if (o.noise != "auto" && o.noise != "none" && o.noise != "tof" && o.noise != "kinect" && o.noise != "laser")
     throw UsageError("planes: --noise must be auto, none, tof, kinect or laser, got '" + o.noise + "'");
 }
@@ -116,6 +119,9 @@ void RegisterPlanes(CLI::App& app, Action& action) {
   sub->add_option("--noise", o->noise,
                   "thresholds from the range noise σ(r) instead of ε and γ: auto (estimated from IN), tof, "
                   "kinect, laser, or none for the fixed ε and γ (default " + o->noise + ")");
+  sub->add_flag("--cells", o->cells,
+                "--method grow: grow over cells of the range image, the fast path (organized input; "
+                "docs/planes.md)");
   sub->add_option("--seed", o->seed, "random seed (results are deterministic for a seed)");
   sub->add_option("--labels-out", o->labels_out,
                   "write x y z label (uint32, 0 = unexplained) as PCD, same layout as IN");

@@ -1,6 +1,8 @@
 // Facet's methods in the planes benchmark, with the CLI's defaults.
 #include <chrono>
+#include <memory>
 
+#include "facet/segmentation/cell_growing.hpp"
 #include "facet/segmentation/grow_largest.hpp"
 #include "facet/segmentation/noise_estimation.hpp"
 #include "facet/segmentation/ransac_icp.hpp"
@@ -30,6 +32,20 @@ std::vector<Method> FacetMethods() {
   std::vector<Method> m;
   m.push_back({"facet grow (seed 000 thresholds)", false, false, [](const BenchFrame& f) {
                  return Timed([&] { return GrowRegionsOrganized(f.cloud); });
+               }});
+  // The cell-level grower with one workspace kept across frames and rounds (its steady state).
+  auto workspace = std::make_shared<CellGrowWorkspace>();
+  m.push_back({"facet grow cells (seed 000 thresholds)", true, false, [workspace](const BenchFrame& f) {
+                 GrowConfig c;
+                 c.grow_cells = true;
+                 return Timed([&] { return GrowRegionsCells(f.cloud, c, *workspace); });
+               }});
+  m.push_back({"facet grow cells noise-aware (sensor's model)", true, false, [workspace](const BenchFrame& f) {
+                 GrowConfig c;
+                 c.grow_cells = true;
+                 c.thresholds.noise_aware = true;
+                 c.thresholds.noise = NoiseOf(f);
+                 return Timed([&] { return GrowRegionsCells(f.cloud, c, *workspace); });
                }});
   m.push_back({"facet grow noise-aware (sensor's model)", false, false, [](const BenchFrame& f) {
                  GrowConfig c;

@@ -32,62 +32,86 @@ namespace {
 
 // Step 1: float sums per cell and the δ tests between each pixel and its left and upper
 // neighbour; labels become 0 (valid) or kInvalidLabel. Returns the number of valid pixels.
-std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq, std::vector<CellSums>& sums,
+std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq, std::vector<RasterSums>& sums,
                      std::vector<std::uint32_t>& labels) {
-  sums.assign(L.count(), CellSums{});
+  sums.assign(L.count(), RasterSums{});
   labels.resize(cloud.size());
   std::size_t valid = 0;
   const Eigen::Vector3f* pts = cloud.points.data();
   for (std::uint32_t v = 0; v < L.height; ++v) {
     const std::size_t row = static_cast<std::size_t>(v) * L.width;
-    CellSums* cell_row = sums.data() + static_cast<std::size_t>(v / L.size) * L.cols;
+    RasterSums* cell_row = sums.data() + static_cast<std::size_t>(v / L.size) * L.cols;
     const bool top_border = v % L.size == 0;
+    const bool has_up = v > 0;
     bool left_valid = false;
     for (std::uint32_t cu = 0; cu < L.cols; ++cu) {
-      CellSums& c = cell_row[cu];
+      RasterSums& c = cell_row[cu];
       const std::uint32_t u0 = cu * L.size, u1 = std::min(u0 + L.size, L.width);
+      // This row's part of the cell in locals (the compiler cannot keep c's floats in registers:
+      // they might alias the points).
+      Eigen::Vector3f ref = c.ref;
+      bool have_ref = c.n != 0.0f;
+      float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+      std::uint32_t inner = 0, jumps = 0, left_pairs = 0, left_near = 0, top_pairs = 0, top_near = 0;
       for (std::uint32_t u = u0; u < u1; ++u) {
         const std::size_t i = row + u;
-        const Eigen::Vector3f& p = pts[i];
+        const Eigen::Vector3f p = pts[i];
         const bool ok = IsFinitePoint(p);
         labels[i] = ok ? 0u : kInvalidLabel;
         if (!ok) {
           left_valid = false;
           continue;
         }
-        ++valid;
-        if (c.n == 0.0f) c.ref = p;
-        const Eigen::Vector3f q = p - c.ref;
-        c.n += 1.0f;
-        c.sx += q.x();
-        c.sy += q.y();
-        c.sz += q.z();
-        c.sxx += q.x() * q.x();
-        c.sxy += q.x() * q.y();
-        c.sxz += q.x() * q.z();
-        c.syy += q.y() * q.y();
-        c.syz += q.y() * q.z();
-        c.szz += q.z() * q.z();
+        if (!have_ref) {
+          ref = p;
+          have_ref = true;
+        }
+        const float x = p.x() - ref.x(), y = p.y() - ref.y(), z = p.z() - ref.z();
+        n += 1.0f;
+        sx += x;
+        sy += y;
+        sz += z;
+        sxx += x * x;
+        sxy += x * y;
+        sxz += x * z;
+        syy += y * y;
+        syz += y * z;
+        szz += z * z;
         if (left_valid) {
           const bool near = (p - pts[i - 1]).squaredNorm() < delta_sq;
-          if (u == u0) {
-            ++c.left_pairs;
-            c.left_near = static_cast<std::uint16_t>(c.left_near + near);
-          } else {
-            c.jumps += !near;
-          }
+          const bool border = u == u0;
+          left_pairs += border;
+          left_near += border & near;
+          inner += !border;
+          jumps += !border & !near;
         }
-        if (v > 0 && labels[i - L.width] != kInvalidLabel) {
+        if (has_up && labels[i - L.width] != kInvalidLabel) {
           const bool near = (p - pts[i - L.width]).squaredNorm() < delta_sq;
-          if (top_border) {
-            ++c.top_pairs;
-            c.top_near = static_cast<std::uint16_t>(c.top_near + near);
-          } else {
-            c.jumps += !near;
-          }
+          top_pairs += top_border;
+          top_near += top_border & near;
+          inner += !top_border;
+          jumps += !top_border & !near;
         }
         left_valid = true;
       }
+      valid += static_cast<std::size_t>(n);
+      c.ref = ref;
+      c.n += n;
+      c.sx += sx;
+      c.sy += sy;
+      c.sz += sz;
+      c.sxx += sxx;
+      c.sxy += sxy;
+      c.sxz += sxz;
+      c.syy += syy;
+      c.syz += syz;
+      c.szz += szz;
+      c.inner_pairs += inner;
+      c.jumps += jumps;
+      c.left_pairs = static_cast<std::uint16_t>(c.left_pairs + left_pairs);
+      c.left_near = static_cast<std::uint16_t>(c.left_near + left_near);
+      c.top_pairs = static_cast<std::uint16_t>(c.top_pairs + top_pairs);
+      c.top_near = static_cast<std::uint16_t>(c.top_near + top_near);
     }
   }
   return valid;
@@ -100,9 +124,12 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
   b.planar.resize(n_cells);
   b.flat_order.clear();
   for (std::uint32_t c = 0; c < n_cells; ++c) {
-    const CellSums& s = b.sums[c];
+    const RasterSums& s = b.sums[c];
     const std::uint32_t area = (L.U1(c) - L.U0(c)) * (L.V1(c) - L.V0(c));
-    if (s.jumps != 0 || s.n < 3.0f || 2.0f * s.n < static_cast<float>(area)) continue;
+    // A depth discontinuity: more than 1/8 of the pixel pairs inside the cell are δ apart. Fewer
+    // (outliers, or range noise and quantisation near δ, as on far Kinect walls) leave the cell
+    // planar but not clean: its pixels are then tested one by one (cell_pixels.cpp).
+    if (8 * s.jumps > s.inner_pairs || s.n < 3.0f || 2.0f * s.n < static_cast<float>(area)) continue;
     Eigen::Matrix3d sq;
     sq << s.sxx, s.sxy, s.sxz, s.sxy, s.syy, s.syz, s.sxz, s.syz, s.szz;
     const PlaneAccumulator m = PlaneAccumulator::FromSums(s.ref.cast<double>(), static_cast<std::uint64_t>(s.n),
@@ -120,6 +147,7 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     p.mse = fit.mse;
     p.gamma = rule.noise_aware ? rule.k_gamma * sigma : rule.gamma;
     p.sigma_sq = sigma * sigma;
+    p.clean = s.jumps == 0;
     b.is_planar[c] = 1;
     b.flat_order.emplace_back(static_cast<float>(fit.mse), c);
   }
@@ -128,9 +156,9 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
 
 // δ between cells a and b (4-neighbours): at least half of the valid pixel pairs across their
 // shared border, and at least one, closer than δ.
-bool Connected(const CellLayout& L, const std::vector<CellSums>& sums, std::uint32_t a, std::uint32_t b) {
+bool Connected(const CellLayout& L, const std::vector<RasterSums>& sums, std::uint32_t a, std::uint32_t b) {
   const std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-  const CellSums& s = sums[hi];
+  const RasterSums& s = sums[hi];
   const bool horizontal = hi == lo + 1 && hi % L.cols != 0;
   const unsigned pairs = horizontal ? s.left_pairs : s.top_pairs;
   const unsigned near = horizontal ? s.left_near : s.top_near;
@@ -204,6 +232,27 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
   }
 }
 
+// Step 4's candidates: pairs of regions whose cells are 4-neighbours or one cell apart (a row
+// or column of non-planar cells along a crease or a thin object between them), sorted, unique.
+void AdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& cell_region,
+                         std::vector<std::uint64_t>& pairs) {
+  pairs.clear();
+  auto pair = [&](std::uint32_t a, std::uint32_t b) {
+    if (a != 0 && b != 0 && a != b) pairs.push_back(std::uint64_t{std::min(a, b)} << 32 | std::max(a, b));
+  };
+  for (std::uint32_t cv = 0; cv < L.rows; ++cv)
+    for (std::uint32_t cu = 0; cu < L.cols; ++cu) {
+      const std::uint32_t c = cv * L.cols + cu, a = cell_region[c];
+      if (a == 0) continue;
+      for (std::uint32_t step = 1; step <= 2; ++step) {
+        if (cu + step < L.cols) pair(a, cell_region[c + step]);
+        if (cv + step < L.rows) pair(a, cell_region[c + step * L.cols]);
+      }
+    }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -239,8 +288,17 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   b.region_moments.clear();
   for (const auto& r : b.regions) b.region_moments.push_back(r.moments);
   if (config.merge_coplanar) {
-    const detail::ImageNeighbors unused{layout.cols, layout.rows};
-    detail::MergeCoplanarRegions(cloud.points, b.cell_region, b.region_moments, rule, unused);
+    // Every pair, as the pixel grower does (parts of a surface cut apart by an object in front),
+    // while that is cheap; with more regions (fragmented noisy surfaces) only neighbouring ones.
+    constexpr std::size_t kAllPairsUpTo = 128;
+    if (b.region_moments.size() <= kAllPairsUpTo) {
+      b.pairs.clear();
+      for (std::uint32_t a = 1; a <= b.region_moments.size(); ++a)
+        for (std::uint32_t c = a + 1; c <= b.region_moments.size(); ++c) b.pairs.push_back(std::uint64_t{a} << 32 | c);
+    } else {
+      detail::AdjacentRegionPairs(layout, b.cell_region, b.pairs);
+    }
+    detail::MergeRegionPairs(b.cell_region, b.region_moments, rule, b.pairs);
   }
   std::vector<Plane> planes(b.region_moments.size() + 1);
   for (std::size_t k = 0; k < b.region_moments.size(); ++k) {

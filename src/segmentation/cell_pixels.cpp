@@ -11,7 +11,12 @@ namespace facet::detail {
 
 namespace {
 
-enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2 };
+// kWhole: tested per pixel, but every valid pixel took the cell's own region (moments from the cell).
+// tentative[] of the pixels of cells next to no region: not tested yet; the flood tests them
+// against the plane of the region that reaches them.
+constexpr std::uint32_t kUntested = 0xFFFFFFFFu;
+
+enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2, kWhole = 3 };
 
 // The distinct region ids of cell c and its 8 neighbouring cells; returns how many (<= 9).
 int RegionsAround(const CellLayout& L, const std::vector<std::uint32_t>& cell_region, std::uint32_t c,
@@ -44,7 +49,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   const auto& points = cloud.points;
   const std::uint32_t cells = layout.count();
   b.cell_mode.assign(cells, kNoRegion);
-  b.tentative.assign(points.size(), 0);
+  b.tentative.assign(points.size(), kUntested);
   b.stack.clear();
   auto gamma_at = [&](const Eigen::Vector3f& p) {
     return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm()) : rule.gamma;
@@ -56,7 +61,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     const int n = RegionsAround(layout, b.cell_region, c, around, all_own);
     if (n == 0) continue;
     const std::uint32_t own = b.cell_region[c];
-    if (own != 0 && all_own) {
+    if (own != 0 && all_own && b.planar[c].clean) {
       b.cell_mode[c] = kDirect;
       moments[own - 1] += b.planar[c].moments;
       layout.ForEachPixel(c, [&](std::uint32_t i) {
@@ -65,8 +70,10 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
       continue;
     }
     b.cell_mode[c] = kPerPixel;
+    std::uint64_t own_count = 0;
     layout.ForEachPixel(c, [&](std::uint32_t i) {
       if (labels[i] != 0) return;
+      b.tentative[i] = 0;
       const Eigen::Vector3d p = points[i].cast<double>();
       double best = std::numeric_limits<double>::infinity();
       std::uint32_t best_region = 0;
@@ -78,14 +85,22 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
         }
       }
       if (!(best < gamma_at(points[i]))) return;
-      if (best_region == own)
-        labels[i] = own;  // a pixel of the region's own planar cell (no δ discontinuity inside it)
-      else
+      if (best_region == own) {
+        labels[i] = own;  // a pixel of its region's own planar cell
+        ++own_count;
+      } else {
         b.tentative[i] = best_region;
+      }
     });
+    if (own != 0 && own_count == b.planar[c].moments.count()) {
+      b.cell_mode[c] = kWhole;
+      moments[own - 1] += b.planar[c].moments;
+    }
   }
   // δ-connectivity: a tentative pixel joins when next to a pixel of its region within δ; a flood
-  // from the pixels that join.
+  // from the pixels that join, which also enters the cells next to no region (pixels there join
+  // the region that reaches them when within γ of its plane: non-planar cells in the middle of a
+  // noisy surface).
   const ImageNeighbors neighbors{layout.width, layout.height};
   auto joins = [&](std::uint32_t i) {
     const std::uint32_t want = b.tentative[i];
@@ -106,16 +121,23 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   while (!b.stack.empty()) {
     const std::uint32_t i = b.stack.back();
     b.stack.pop_back();
+    const std::uint32_t l = labels[i];
     neighbors(i, [&](std::uint32_t j) {
-      if (labels[j] != 0 || b.tentative[j] != labels[i]) return;
+      if (labels[j] != 0) return;
+      const std::uint32_t t = b.tentative[j];
+      if (t != l && t != kUntested) return;
       if (!((points[j] - points[i]).squaredNorm() < rule.delta_sq)) return;
-      labels[j] = labels[i];
+      if (t == kUntested) {
+        b.tentative[j] = 0;  // tested once, by the first region that reaches it
+        if (!(std::abs(planes[l].SignedDistance(points[j].cast<double>())) < gamma_at(points[j]))) return;
+      }
+      labels[j] = l;
       b.stack.push_back(j);
     });
   }
   // The moments of the pixels labelled one by one.
   for (std::uint32_t c = 0; c < cells; ++c) {
-    if (b.cell_mode[c] != kPerPixel) continue;
+    if (b.cell_mode[c] != kPerPixel && b.cell_mode[c] != kNoRegion) continue;
     layout.ForEachPixel(c, [&](std::uint32_t i) {
       const std::uint32_t l = labels[i];
       if (l != 0 && l != kInvalidLabel) moments[l - 1].Add(points[i].cast<double>());

@@ -52,6 +52,16 @@ TEST_F(PlanesCli, JsonLabelsAndEvaluation) {
   EXPECT_GE(e.at("correct").get<int>(), 4) << e.dump();
 }
 
+TEST_F(PlanesCli, CellGrowerFindsTheRoomsPlanes) {
+  const auto labels = *dir_ / "labels_cells.pcd";
+  const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --cells --labels-out " + labels.string() + " --json"));
+  EXPECT_GE(j.at("planes").size(), 4u);
+  const nlohmann::json e = Json(RunFacet("eval segmentation --pred " + labels.string() + " --gt " + Frame() +
+                                         " --gt-field plane_id --json"));
+  EXPECT_GE(e.at("correct").get<int>(), 4) << e.dump();
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --cells --method ransac-icp").exit_code, 2);
+}
+
 TEST_F(PlanesCli, EstimatedNoiseIsReported) {
   const nlohmann::json j = Json(RunFacet("planes " + Frame() + " --noise auto --json"));
   ASSERT_TRUE(j.at("noise_model").is_object());

@@ -12,12 +12,13 @@
 namespace facet::detail {
 
 /// Raw float sums of one cell from the raster pass, about `ref` (its first valid pixel).
-struct CellSums {
+struct RasterSums {
   Eigen::Vector3f ref = Eigen::Vector3f::Zero();
   float n = 0.0f;
   float sx = 0.0f, sy = 0.0f, sz = 0.0f;
   float sxx = 0.0f, sxy = 0.0f, sxz = 0.0f, syy = 0.0f, syz = 0.0f, szz = 0.0f;
-  std::uint32_t jumps = 0;       ///< neighbouring pixel pairs inside the cell farther apart than δ
+  std::uint32_t inner_pairs = 0;  ///< valid neighbouring pixel pairs inside the cell (left, up)
+  std::uint32_t jumps = 0;        ///< ... of them farther apart than δ
   std::uint16_t left_pairs = 0;  ///< valid pixel pairs across the cell's left border
   std::uint16_t left_near = 0;   ///< ... of them closer than δ
   std::uint16_t top_pairs = 0;   ///< same across the upper border
@@ -33,6 +34,7 @@ struct PlanarCell {
   double mse = 0.0;
   double gamma = 0.0;     ///< γ at the cell's centroid [m]
   double sigma_sq = 0.0;  ///< σ²(r) at the centroid (noise-aware ε) [m²]
+  bool clean = false;     ///< no pixel pair inside the cell farther apart than δ
 };
 
 /// One region of the cell graph.
@@ -54,7 +56,7 @@ struct CellEntry {
 namespace facet {
 
 struct CellGrowWorkspace::Buffers {
-  std::vector<detail::CellSums> sums;
+  std::vector<detail::RasterSums> sums;
   std::vector<detail::PlanarCell> planar;       ///< index: cell (only planar cells are filled)
   std::vector<std::uint8_t> is_planar;          ///< per cell
   std::vector<std::uint32_t> cell_region;       ///< per cell: region id (1-based) or 0
@@ -63,10 +65,11 @@ struct CellGrowWorkspace::Buffers {
   std::vector<detail::CellEntry> heap;
   std::vector<std::uint32_t> region_cells;
   std::vector<detail::CellRegion> regions;
+  std::vector<std::uint64_t> pairs;              ///< merge candidates (a << 32 | b)
   std::vector<PlaneAccumulator> region_moments;  ///< the regions' moments for Merge / Finalize
   std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
   std::vector<std::uint32_t> stack;
-  std::vector<std::uint8_t> cell_mode;           ///< per cell: 0 none, 1 direct, 2 tested per pixel
+  std::vector<std::uint8_t> cell_mode;           ///< per cell: see CellMode in cell_pixels.cpp
 };
 
 }  // namespace facet

@@ -21,18 +21,11 @@ inline double MeanSquaredDistance(const PlaneAccumulator& m, const Plane& plane)
   return plane.normal.dot(m.Covariance() * plane.normal) + offset * offset;
 }
 
-template <class ForEachNeighbor>
-void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
-                          std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
-                          ForEachNeighbor&& neighbors) {
-  if (regions.size() < 2) return;
+/// Merges the given candidate pairs (a << 32 | b, region ids 1-based, a < b) where they are one
+/// plane, best (lowest union MSE) first, and relabels `labels` (ids; 0 and kInvalidLabel stay).
+inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& regions,
+                             const GrowRule& rule, const std::vector<std::uint64_t>& pairs) {
   auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
-  // Every pair: parts of one surface may be cut apart in the image by an object in front.
-  std::vector<std::uint64_t> pairs;  // (a << 32 | b), a < b, region ids 1-based
-  for (std::uint32_t a = 1; a <= regions.size(); ++a)
-    for (std::uint32_t b = a + 1; b <= regions.size(); ++b) pairs.push_back(std::uint64_t{a} << 32 | b);
-  (void)points;
-  (void)neighbors;
   auto epsilon_of = [&](const PlaneAccumulator& m) {
     if (!rule.noise_aware) return rule.epsilon;
     const double s = rule.noise.Sigma((m.Centroid() - rule.sensor).norm());
@@ -88,6 +81,20 @@ void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vecto
   for (auto& l : labels)
     if (is_plane(l)) l = new_id[l];
   regions = std::move(kept);
+}
+
+template <class ForEachNeighbor>
+void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                          std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
+                          ForEachNeighbor&& neighbors) {
+  if (regions.size() < 2) return;
+  // Every pair: parts of one surface may be cut apart in the image by an object in front.
+  std::vector<std::uint64_t> pairs;  // (a << 32 | b), a < b, region ids 1-based
+  for (std::uint32_t a = 1; a <= regions.size(); ++a)
+    for (std::uint32_t b = a + 1; b <= regions.size(); ++b) pairs.push_back(std::uint64_t{a} << 32 | b);
+  (void)points;
+  (void)neighbors;
+  MergeRegionPairs(labels, regions, rule, pairs);
 }
 
 }  // namespace facet::detail
