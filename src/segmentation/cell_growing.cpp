@@ -232,6 +232,52 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
   }
 }
 
+// After the merge: a region's cell next to another region's cell joins that region when the
+// RMS distance of its pixels to that plane is below γ and below the distance to its own plane
+// (δ-connected cells only; planes fixed during the pass). Growth hands the cells along a crease
+// or at the far edge of a surface to whichever region reached them first; this returns them, as
+// the pixel grower's boundary refinement does for points. Each move lowers the sum of the cells'
+// squared distances to their planes, so the worklist empties. Then the regions' moments are
+// summed again from their cells.
+void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, CellGrowWorkspace::Buffers& b) {
+  auto& region = b.cell_region;
+  b.stack.clear();
+  for (std::uint32_t c = 0; c < L.count(); ++c)
+    if (region[c] != 0) b.stack.push_back(c);
+  auto neighbours = [&](std::uint32_t c, auto&& f) {
+    const std::uint32_t cu = c % L.cols, cv = c / L.cols;
+    if (cu > 0) f(c - 1);
+    if (cu + 1 < L.cols) f(c + 1);
+    if (cv > 0) f(c - L.cols);
+    if (cv + 1 < L.rows) f(c + L.cols);
+  };
+  while (!b.stack.empty()) {
+    const std::uint32_t c = b.stack.back();
+    b.stack.pop_back();
+    const std::uint32_t a = region[c];
+    const PlanarCell& cell = b.planar[c];
+    double best = MeanSquaredDistance(cell.moments, planes[a]);
+    std::uint32_t to = a;
+    neighbours(c, [&](std::uint32_t d) {
+      const std::uint32_t r = region[d];
+      if (r == 0 || r == a || r == to || !Connected(L, b.sums, c, d)) return;
+      const double msd = MeanSquaredDistance(cell.moments, planes[r]);
+      if (msd < best && msd < cell.gamma * cell.gamma) {
+        best = msd;
+        to = r;
+      }
+    });
+    if (to == a) continue;
+    region[c] = to;
+    neighbours(c, [&](std::uint32_t d) {
+      if (region[d] == a) b.stack.push_back(d);
+    });
+  }
+  for (auto& m : b.region_moments) m = PlaneAccumulator(m.Centroid());
+  for (std::uint32_t c = 0; c < L.count(); ++c)
+    if (region[c] != 0) b.region_moments[region[c] - 1] += b.planar[c].moments;
+}
+
 // Step 4's candidates: pairs of regions whose cells are 4-neighbours or one cell apart (a row
 // or column of non-planar cells along a crease or a thin object between them), sorted, unique.
 void AdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& cell_region,
@@ -301,6 +347,8 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     detail::MergeRegionPairs(b.cell_region, b.region_moments, rule, b.pairs);
   }
   std::vector<Plane> planes(b.region_moments.size() + 1);
+  for (std::size_t k = 0; k < b.region_moments.size(); ++k) planes[k + 1] = b.region_moments[k].Fit().plane;
+  if (config.refine_boundaries) detail::RefineCellRegions(layout, planes, b);
   for (std::size_t k = 0; k < b.region_moments.size(); ++k) {
     planes[k + 1] = b.region_moments[k].Fit().plane;
     b.region_moments[k] = PlaneAccumulator(b.region_moments[k].Centroid());  // refilled from the labels
