@@ -233,12 +233,12 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
 }
 
 // After the merge: a region's cell next to another region's cell joins that region when the
-// RMS distance of its pixels to that plane is below γ and below the distance to its own plane
-// (δ-connected cells only; planes fixed during the pass). Growth hands the cells along a crease
-// or at the far edge of a surface to whichever region reached them first; this returns them, as
-// the pixel grower's boundary refinement does for points. Each move lowers the sum of the cells'
-// squared distances to their planes, so the worklist empties. Then the regions' moments are
-// summed again from their cells.
+// RMS distance of its pixels to that plane is below γ and at most half the RMS distance to its own
+// plane (δ-connected cells only; planes fixed during the pass). Growth hands the cells along a
+// crease or at the far edge of a surface to whichever region reached them first; this returns
+// them, as the pixel grower's boundary refinement does for points. Each move lowers the sum of
+// the cells' squared distances to their planes, so the worklist empties. Then the regions'
+// moments are summed again from their cells.
 void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, CellGrowWorkspace::Buffers& b) {
   auto& region = b.cell_region;
   b.stack.clear();
@@ -256,7 +256,8 @@ void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, Ce
     b.stack.pop_back();
     const std::uint32_t a = region[c];
     const PlanarCell& cell = b.planar[c];
-    double best = MeanSquaredDistance(cell.moments, planes[a]);
+    const double own = MeanSquaredDistance(cell.moments, planes[a]);
+    double best = own / 4.0;  // clearly nearer (half the RMS distance): noise does not move cells to and fro
     std::uint32_t to = a;
     neighbours(c, [&](std::uint32_t d) {
       const std::uint32_t r = region[d];
