@@ -2,7 +2,7 @@
 // process, rounds interleaved (frame by frame, method by method), medians reported. Run it pinned
 // to one core (`taskset -c 0`), as scripts/bench-planes.sh does. Writes planes.md and planes.json.
 //
-//   facet_bench_planes [--out DIR] [--rounds N] [--no-real] [--only SUBSTRING]
+//   facet_bench_planes [--out DIR] [--rounds N] [--no-real] [--only SUBSTRING[,SUBSTRING...]]
 //                      [--dump-frames DIR] [--external NAME=DIR]
 //
 // --dump-frames writes the organized frames as DIR/frame_KK.raw (uint32 width, height, then
@@ -136,7 +136,8 @@ int Main(int argc, char** argv) {
   std::filesystem::path dump;
   std::vector<std::string> external;
   app.add_flag("--no-real", no_real, "simulated frames only");
-  app.add_option("--only", only, "keep the methods whose name contains this (and Facet's default)");
+  app.add_option("--only", only,
+                 "keep the methods whose name contains one of these comma-separated strings (and Facet's default)");
   app.add_option("--dump-frames", dump, "write the organized frames for an external peer's driver and exit");
   app.add_option("--external", external, "NAME=DIR: add a peer's results written into DIR/NAME/");
   CLI11_PARSE(app, argc, argv);
@@ -151,8 +152,15 @@ int Main(int argc, char** argv) {
   for (auto* peers : {&PclMethods, &Open3dMethods, &OpencvMethods})
     for (Method& m : peers()) methods.push_back(std::move(m));
   for (const std::string& spec : external) methods.push_back(External(spec));
-  if (!only.empty())
-    std::erase_if(methods, [&](const Method& m) { return m.name.find(only) == std::string::npos && m.name.rfind("facet grow (", 0) != 0; });
+  if (!only.empty()) {
+    std::vector<std::string> keep;
+    std::stringstream list(only);
+    for (std::string part; std::getline(list, part, ',');) keep.push_back(part);
+    std::erase_if(methods, [&](const Method& m) {
+      if (m.name.rfind("facet grow (", 0) == 0) return false;
+      return std::none_of(keep.begin(), keep.end(), [&](const std::string& k) { return m.name.find(k) != std::string::npos; });
+    });
+  }
 
   std::vector<std::vector<Cell>> cells(frames.size(), std::vector<Cell>(methods.size()));
   for (int round = 0; round <= rounds; ++round) {  // round 0: warm-up and quality
