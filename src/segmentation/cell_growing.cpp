@@ -300,6 +300,31 @@ void AdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& 
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
 
+// Step 5b: surfaces too thin or too small to hold a planar cell (a box top seen at a grazing
+// angle: a strip a few pixels high) get no seed from the cells. If more than θ valid pixels are
+// left unlabelled, the pixel grower (seed 000's algorithm 1, the same RegionGrower) grows over
+// them, seeds in raster order; regions of more than θ pixels are added.
+void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::vector<std::uint32_t>& labels,
+                   std::vector<PlaneAccumulator>& moments) {
+  std::size_t free = 0;
+  for (std::uint32_t l : labels) free += l == 0;
+  if (free <= theta) return;
+  const CellGrid no_cells;
+  RegionGrower grower(cloud.points, labels, rule, no_cells);
+  const ImageNeighbors neighbors{cloud.width, cloud.height};
+  std::vector<std::uint8_t> tried(labels.size(), 0);
+  for (std::uint32_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] != 0 || tried[i]) continue;
+    if (grower.Grow(i, neighbors) > theta && grower.moments().Fit().valid) {
+      moments.push_back(grower.moments());
+      const auto id = static_cast<std::uint32_t>(moments.size());
+      for (std::uint32_t m : grower.members()) labels[m] = id;
+    } else {
+      for (std::uint32_t m : grower.members()) tried[m] = 1;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -355,6 +380,7 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     b.region_moments[k] = PlaneAccumulator(b.region_moments[k].Centroid());  // refilled from the labels
   }
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
+  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b.region_moments);
   result = detail::Finalize(cloud, std::move(labels), b.region_moments, {}, config.thresholds.theta);
 }
 

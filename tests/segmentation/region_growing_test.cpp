@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "facet/segmentation/cell_growing.hpp"
 #include "synthetic_scene.hpp"
 
 namespace facet {
@@ -111,6 +112,62 @@ TEST(GrowRegionsOrganized, SharedIntersectionPointsJoinBothPlanes) {
     // γ held against the plane while it grew; the final refit moves it a little.
     EXPECT_LT(std::abs(r.planes[s.plane_id - 1].plane.SignedDistance(p)), 1.25 * config.thresholds.gamma_m);
   }
+}
+
+// The cell-level grower (GrowConfig::grow_cells) on the same frames.
+TEST(GrowRegionsCells, FindsEveryPlaneOfNoisyRoomsAndIsConsistent) {
+  GrowConfig config;
+  config.grow_cells = true;
+  const auto tof = Render(RoomWithBox(), 176, 144, kHfov, RangeNoiseModel::TimeOfFlight(), 0.02, 0.01, 1);
+  const SegmentationResult r = GrowRegionsOrganized(tof.cloud, config);
+  ExpectAllPlanesFound(tof, r, config.thresholds.theta);
+  ExpectConsistent(tof.cloud, r, config.thresholds.theta);
+  const auto kinect = Render(RoomWithBox(0.65), 320, 240, kHfov, RangeNoiseModel::Kinect(), 0.01, 0.02, 2);
+  config.thresholds.noise_aware = true;
+  config.thresholds.noise = RangeNoiseModel::Kinect();
+  const SegmentationResult k = GrowRegionsOrganized(kinect.cloud, config);
+  ExpectAllPlanesFound(kinect, k, config.thresholds.theta);
+  ExpectConsistent(kinect.cloud, k, config.thresholds.theta);
+}
+
+TEST(GrowRegionsCells, AReusedWorkspaceGivesTheSameLabels) {
+  const auto a = Render(RoomWithBox(), 176, 144, kHfov, RangeNoiseModel::TimeOfFlight(), 0.02, 0.01, 4);
+  const auto b = Render(RoomWithBox(0.65), 320, 240, kHfov, RangeNoiseModel::Kinect(), 0.01, 0.02, 5);
+  GrowConfig config;
+  config.grow_cells = true;
+  CellGrowWorkspace workspace;
+  SegmentationResult first, other, again;
+  GrowRegionsCells(a.cloud, config, workspace, first);
+  GrowRegionsCells(b.cloud, config, workspace, other);  // another size in between
+  GrowRegionsCells(a.cloud, config, workspace, again);
+  ASSERT_EQ(first.status, SegmentationStatus::kOk);
+  EXPECT_EQ(again.labels, first.labels);
+  ASSERT_EQ(again.planes.size(), first.planes.size());
+  for (std::size_t k = 0; k < first.planes.size(); ++k) EXPECT_EQ(again.planes[k].point_count, first.planes[k].point_count);
+  EXPECT_EQ(GrowRegionsOrganized(a.cloud, config).labels, first.labels) << "a fresh workspace differs";
+}
+
+TEST(GrowRegionsCells, CellSizeFollowsImageSizeAndTheta) {
+  EXPECT_EQ(AutoCellSize(640, 480, 100), 8u);
+  EXPECT_EQ(AutoCellSize(176, 144, 100), 4u);
+  EXPECT_EQ(AutoCellSize(361, 181, 100), 4u);
+  EXPECT_EQ(AutoCellSize(640, 480, 50), 4u);  // s² <= θ
+  EXPECT_EQ(AutoCellSize(40, 30, 100), 2u);
+  // An explicit size is used as given and still finds the room's planes.
+  const auto frame = Render(RoomWithBox(), 176, 144, kHfov, RangeNoiseModel::TimeOfFlight(), 0.02, 0.01, 1);
+  GrowConfig config;
+  config.grow_cells = true;
+  config.grow_cell_size_px = 8;
+  ExpectAllPlanesFound(frame, GrowRegionsOrganized(frame.cloud, config), config.thresholds.theta);
+}
+
+TEST(GrowRegionsCells, UnorganizedCloudIsRefused) {
+  PointCloud cloud;
+  cloud.points.assign(200, Eigen::Vector3f(1.0f, 2.0f, 3.0f));
+  cloud.width = 200;
+  cloud.height = 1;
+  CellGrowWorkspace workspace;
+  EXPECT_THROW(GrowRegionsCells(cloud, GrowConfig{}, workspace), std::invalid_argument);
 }
 
 }  // namespace
