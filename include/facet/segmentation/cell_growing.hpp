@@ -7,9 +7,9 @@
 ///    pixel, no gather copy) and tests δ between each pixel and its left and upper neighbour:
 ///    a pair inside a cell farther apart than δ is a depth discontinuity, pairs across a cell
 ///    border count towards that border's δ-connectivity.
-/// 2. A cell is planar when at least half its pixels are valid, it has no discontinuity, its
-///    points define a plane (not collinear) and its plane MSE is below ε (noise-aware: ε from σ at
-///    the cell's centroid range).
+/// 2. A cell is planar when at least half its pixels are valid, at most 1/8 of its inner pixel
+///    pairs are δ apart (more: a depth discontinuity), its points define a plane (not collinear)
+///    and its plane MSE is below ε (noise-aware: ε from σ at the cell's centroid range).
 /// 3. Regions grow over the 4-connected cell graph from the flattest free planar cell, a priority
 ///    queue of cells nearest (centroid distance) first. A neighbouring planar cell joins when seed
 ///    000's three tests hold on the cells: δ (at least half of the pixel pairs across the shared
@@ -17,16 +17,22 @@
 ///    region's plane, from the moments, is below γ) and ε (MSE of the merged moments below ε; an
 ///    upper bound from the current plane first, the eigen solve only when it does not decide).
 ///    The plane is refitted after the region grew by refit_fraction.
-/// 4. Coplanar regions merge (the same rule as the pixel grower, on the cells' moments).
-/// 5. Per-pixel labels: the valid pixels of a planar cell whose 8 neighbouring cells are all of
-///    its region take its label without a test. Every other pixel of a cell that is, or touches, a
+/// 4. Coplanar regions merge (the same rule as the pixel grower, on the cells' moments; all pairs
+///    up to 128 regions, else regions at most one cell apart), then a border cell moves to a
+///    neighbouring region whose plane is at most half as far (RMS) as its own and within γ
+///    (refine_boundaries).
+/// 5. Per-pixel labels: the valid pixels of a clean planar cell (no δ jump inside) whose 8
+///    neighbouring cells are all of its region take its label without a test. Every other pixel of a cell that is, or touches, a
 ///    region is tested against the planes of the regions of its cell and the 8 neighbouring
 ///    cells: it takes the nearest plane within γ, if it is δ-connected (8-neighbourhood) to a pixel
-///    of that region (a flood from the labelled pixels).
-/// 6. Regions of at most θ pixels are dissolved (Finalize, as in the pixel grower).
+///    of that region (a flood from the labelled pixels, which also enters cells next to no region).
+/// 6. More than θ valid pixels still unlabelled: the pixel grower grows over them (surfaces too
+///    thin to hold a planar cell).
+/// 7. Regions of at most θ pixels are dissolved (Finalize, as in the pixel grower).
 ///
-/// Not done on this path: boundary refinement by nearest plane over whole regions, the thin-strip
-/// pass, shared intersection points, seed order (always flattest cell first, deterministic).
+/// Not done on this path: the pixel grower's nearest-plane refinement of single points, the
+/// thin-strip pass, shared intersection points, seed order (always flattest cell first, then raster
+/// order: deterministic, config.seed unused).
 #include <cstdint>
 #include <memory>
 
@@ -42,7 +48,7 @@ namespace facet {
 std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_t theta);
 
 /// The buffers of the cell grower. Keep one across frames of the same size: then a frame
-/// allocates nothing but the planes of its result.
+/// allocates nothing in steps 1-5 (step 6, when it runs, still allocates the pixel grower's state).
 class CellGrowWorkspace {
  public:
   CellGrowWorkspace();
