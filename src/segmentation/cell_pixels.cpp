@@ -1,0 +1,148 @@
+// The cell grower's per-pixel labels (step 5 of cell_growing.hpp): pixels of planar cells inside
+// a region take its label directly; the pixels of border and non-planar cells next to regions
+// take the nearest plane within γ when δ-connected to that region's pixels.
+#include <cmath>
+#include <limits>
+
+#include "detail/cell_layout.hpp"
+#include "detail/neighborhoods.hpp"
+
+namespace facet::detail {
+
+namespace {
+
+// kWhole: tested per pixel, but every valid pixel took the cell's own region (moments from the cell).
+// tentative[] of the pixels of cells next to no region: not tested yet; the flood tests them
+// against the plane of the region that reaches them.
+constexpr std::uint32_t kUntested = 0xFFFFFFFFu;
+
+enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2, kWhole = 3 };
+
+// The distinct region ids of cell c and its 8 neighbouring cells; returns how many (<= 9).
+int RegionsAround(const CellLayout& L, const std::vector<std::uint32_t>& cell_region, std::uint32_t c,
+                  std::uint32_t (&out)[9], bool& all_own) {
+  const std::uint32_t own = cell_region[c];
+  const auto cu = static_cast<int>(c % L.cols), cv = static_cast<int>(c / L.cols);
+  int n = 0;
+  all_own = true;
+  if (own != 0) out[n++] = own;
+  for (int dv = -1; dv <= 1; ++dv)
+    for (int du = -1; du <= 1; ++du) {
+      const int u = cu + du, v = cv + dv;
+      if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= static_cast<int>(L.cols) || v >= static_cast<int>(L.rows))
+        continue;
+      const std::uint32_t r = cell_region[static_cast<std::uint32_t>(v) * L.cols + static_cast<std::uint32_t>(u)];
+      if (r != own) all_own = false;
+      if (r == 0) continue;
+      bool seen = false;
+      for (int k = 0; k < n; ++k) seen = seen || out[k] == r;
+      if (!seen) out[n++] = r;
+    }
+  return n;
+}
+
+}  // namespace
+
+void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const GrowRule& rule,
+                     const std::vector<Plane>& planes, CellGrowWorkspace::Buffers& b,
+                     std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& moments) {
+  const auto& points = cloud.points;
+  const std::uint32_t cells = layout.count();
+  b.cell_mode.assign(cells, kNoRegion);
+  b.tentative.assign(points.size(), kUntested);
+  b.stack.clear();
+  auto gamma_at = [&](const Eigen::Vector3f& p) {
+    return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm()) : rule.gamma;
+  };
+  // Direct cells and the nearest plane of every other pixel next to a region.
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    std::uint32_t around[9];
+    bool all_own = false;
+    const int n = RegionsAround(layout, b.cell_region, c, around, all_own);
+    if (n == 0) continue;
+    const std::uint32_t own = b.cell_region[c];
+    if (own != 0 && all_own && b.planar[c].clean) {
+      b.cell_mode[c] = kDirect;
+      moments[own - 1] += b.planar[c].moments;
+      layout.ForEachPixel(c, [&](std::uint32_t i) {
+        if (labels[i] == 0) labels[i] = own;
+      });
+      continue;
+    }
+    b.cell_mode[c] = kPerPixel;
+    std::uint64_t own_count = 0;
+    layout.ForEachPixel(c, [&](std::uint32_t i) {
+      if (labels[i] != 0) return;
+      b.tentative[i] = 0;
+      const Eigen::Vector3d p = points[i].cast<double>();
+      double best = std::numeric_limits<double>::infinity();
+      std::uint32_t best_region = 0;
+      for (int k = 0; k < n; ++k) {
+        const double d = std::abs(planes[around[k]].SignedDistance(p));
+        if (d < best) {
+          best = d;
+          best_region = around[k];
+        }
+      }
+      if (!(best < gamma_at(points[i]))) return;
+      if (best_region == own) {
+        labels[i] = own;  // a pixel of its region's own planar cell
+        ++own_count;
+      } else {
+        b.tentative[i] = best_region;
+      }
+    });
+    if (own != 0 && own_count == b.planar[c].moments.count()) {
+      b.cell_mode[c] = kWhole;
+      moments[own - 1] += b.planar[c].moments;
+    }
+  }
+  // δ-connectivity: a tentative pixel joins when next to a pixel of its region within δ; a flood
+  // from the pixels that join, which also enters the cells next to no region (pixels there join
+  // the region that reaches them when within γ of its plane: non-planar cells in the middle of a
+  // noisy surface).
+  const ImageNeighbors neighbors{layout.width, layout.height};
+  auto joins = [&](std::uint32_t i) {
+    const std::uint32_t want = b.tentative[i];
+    bool near = false;
+    neighbors(i, [&](std::uint32_t j) {
+      near = near || (labels[j] == want && (points[j] - points[i]).squaredNorm() < rule.delta_sq);
+    });
+    return near;
+  };
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    if (b.cell_mode[c] != kPerPixel) continue;
+    layout.ForEachPixel(c, [&](std::uint32_t i) {
+      if (labels[i] != 0 || b.tentative[i] == 0 || !joins(i)) return;
+      labels[i] = b.tentative[i];
+      b.stack.push_back(i);
+    });
+  }
+  while (!b.stack.empty()) {
+    const std::uint32_t i = b.stack.back();
+    b.stack.pop_back();
+    const std::uint32_t l = labels[i];
+    neighbors(i, [&](std::uint32_t j) {
+      if (labels[j] != 0) return;
+      const std::uint32_t t = b.tentative[j];
+      if (t != l && t != kUntested) return;
+      if (!((points[j] - points[i]).squaredNorm() < rule.delta_sq)) return;
+      if (t == kUntested) {
+        b.tentative[j] = 0;  // tested once, by the first region that reaches it
+        if (!(std::abs(planes[l].SignedDistance(points[j].cast<double>())) < gamma_at(points[j]))) return;
+      }
+      labels[j] = l;
+      b.stack.push_back(j);
+    });
+  }
+  // The moments of the pixels labelled one by one.
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    if (b.cell_mode[c] != kPerPixel && b.cell_mode[c] != kNoRegion) continue;
+    layout.ForEachPixel(c, [&](std::uint32_t i) {
+      const std::uint32_t l = labels[i];
+      if (l != 0 && l != kInvalidLabel) moments[l - 1].Add(points[i].cast<double>());
+    });
+  }
+}
+
+}  // namespace facet::detail
