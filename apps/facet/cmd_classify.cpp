@@ -14,6 +14,7 @@ struct TrainArgs {
   std::vector<std::string> clouds;
   std::string labels_field = "label", label_map, output, scale = "adaptive", normalization = "sum";
   classify::TrainConfig config;
+  std::string neighborhoods = classify::ToString(config.spec.neighborhoods);
   bool json = false;  // read by main.cpp through the option
 };
 
@@ -31,6 +32,7 @@ CommandOutput RunTrain(TrainArgs a) {
       a.label_map.empty() ? classify::IdentityLabelMap() : classify::ReadLabelMap(a.label_map);
   a.config.spec.method = classify::ParseScaleMethod(a.scale);
   a.config.spec.normalization = classify::ParseFeatureNormalization(a.normalization);
+  a.config.spec.neighborhoods = classify::ParseNeighborhoodMode(a.neighborhoods);
   classify::Validate(a.config);
   std::vector<PointCloud> clouds;
   std::vector<classify::LabelledCloud> labelled;
@@ -50,6 +52,7 @@ CommandOutput RunTrain(TrainArgs a) {
   CommandOutput out;
   out.json = {{"model", a.output},
               {"scale", a.scale},
+              {"neighborhoods", a.neighborhoods},
               {"samples", ClassCounts(r.samples)},
               {"degenerate", r.degenerate},
               {"missing_classes", r.missing_classes},
@@ -140,6 +143,13 @@ void RegisterClassify(CLI::App& app, Action& action) {
       ->add_option("--normalization", t->normalization,
                    "features: sum (eigenvalues / their sum) | raw (eq. 21 as written)")
       ->capture_default_str();
+  train
+      ->add_option("--neighborhoods", t->neighborhoods,
+                   "exact (kd-tree searches) | grid (voxel-grid moments, fast; docs/classification.md)")
+      ->capture_default_str();
+  train->add_option("--share-cell", c.spec.grid.share_cell_m,
+                    "[m] grid: points of one cell this size share their scale, 0 = per point (default " +
+                        Number(c.spec.grid.share_cell_m) + ")");
   train->add_option("--components", c.em.components,
                     "Gaussians per class (default " + Number(c.em.components) + ")");
   train->add_option("--max-points", c.max_queries_per_cloud,

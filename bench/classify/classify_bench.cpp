@@ -1,6 +1,9 @@
 // Scale selection + saliency features (seed 002 eq. 18/20/21) on Oakland 3-D files, points per
-// second on one thread, against PCL 1.13's NormalEstimation at a fixed k on the same cloud (its
-// kd-tree build included, as Facet's is). Rounds interleaved, medians. Pin it for stable numbers:
+// second on one thread: the grid fast path (GridSelectScales) and the exact kd-tree path
+// (SelectScales) against PCL 1.13's NormalEstimation at a fixed k on the same cloud (every
+// structure's build included: grids, kd-trees). Also the multi-joint neighbourhoods (radii
+// 0.1…2 m), grid against exact, the exact one on every 50th point only (it is slow). Rounds
+// interleaved, medians. Pin it for stable numbers:
 //   taskset -c 0 facet_bench_classify [--out DIR] [--rounds N] [--k 15]
 #include <algorithm>
 #include <chrono>
@@ -9,6 +12,7 @@
 
 #include "../report.hpp"
 #include "facet/classify/features.hpp"
+#include "facet/classify/grid_scales.hpp"
 #include "facet/classify/scale_selection.hpp"
 #include "facet/io/text_formats.hpp"
 
@@ -32,14 +36,42 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-/// Scale selection and features of every point, tree build included; returns a checksum.
-double FacetAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config) {
-  const search::KdTree tree(cloud);
-  const auto r = classify::SelectScales(cloud, tree, config);
+double Checksum(const classify::ScaleSelectionResult& r) {
   double sum = 0.0;
   for (const auto& p : r.points)
     if (classify::HasEigenvalues(p.status))
       sum += classify::SaliencyFeatures(p.eigenvalues, classify::FeatureNormalization::kSum)(1);
+  return sum;
+}
+
+std::vector<std::size_t> EveryNth(std::size_t n, std::size_t step) {
+  std::vector<std::size_t> q;
+  for (std::size_t i = 0; i < n; i += step) q.push_back(i);
+  return q;
+}
+
+/// Scale selection and features of every point, tree build included; returns a checksum.
+double FacetAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config) {
+  const search::KdTree tree(cloud);
+  return Checksum(classify::SelectScales(cloud, tree, config));
+}
+
+/// The same on grid moments (grid builds included).
+double FacetGridAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config) {
+  return Checksum(classify::GridSelectScales(cloud, EveryNth(cloud.size(), 1), config, {}));
+}
+
+const std::vector<double> kJointRadii = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};
+
+/// The multi-joint neighbourhoods (features at six radii) of `queries`, exact or on the grid.
+double FacetMultiRadius(const PointCloud& cloud, const std::vector<std::size_t>& queries, bool grid) {
+  double sum = 0.0;
+  if (grid) {
+    for (const auto& r : classify::GridMultiRadiusScales(cloud, queries, kJointRadii, {}, {})) sum += Checksum(r);
+  } else {
+    const search::KdTree tree(cloud);
+    for (const auto& r : classify::MultiRadiusScales(cloud, tree, queries, kJointRadii, {})) sum += Checksum(r);
+  }
   return sum;
 }
 
@@ -71,8 +103,9 @@ int main(int argc, char** argv) {
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "oakland-3d-cvpr09/Data/cmu_oakland_data";
   nlohmann::json json = nlohmann::json::array();
   std::ostringstream md;
-  md << "| file | points | Facet scale selection + features [pts/s] | mean k | PCL NormalEstimation k=" << k
-     << " [pts/s] | Facet / PCL time |\n|---|---|---|---|---|---|\n";
+  md << "| file | points | grid scale selection + features [pts/s] | exact (kd-tree) [pts/s] | mean k exact "
+        "| PCL NormalEstimation k=" << k << " [pts/s] | grid / PCL time | exact / PCL time | multi-joint "
+        "grid [pts/s] | multi-joint exact [pts/s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"oakland_part2_ac.xyz_label_conf", "oakland_part2_ai.xyz_label_conf"}) {
     if (!std::filesystem::exists(dir / name)) continue;
     const PointCloud cloud = io::ReadOakland(dir / name);
@@ -86,12 +119,22 @@ int main(int argc, char** argv) {
     pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud(new pcl::PointCloud<pcl::PointXYZ>);
     for (const auto& p : cloud.points) pcl_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
 #endif
-    std::vector<double> facet_s, pcl_s;
+    std::vector<double> facet_s, grid_s, pcl_s, joint_grid_s, joint_exact_s;
     double sink = 0.0;
+    const std::vector<std::size_t> all = EveryNth(cloud.size(), 1), sparse = EveryNth(cloud.size(), 50);
     for (int round = 0; round <= common.rounds; ++round) {  // round 0 warms up
       auto t = Clock::now();
       sink += FacetAdaptive(cloud, config);
       if (round > 0) facet_s.push_back(Seconds(t));
+      t = Clock::now();
+      sink += FacetGridAdaptive(cloud, config);
+      if (round > 0) grid_s.push_back(Seconds(t));
+      t = Clock::now();
+      sink += FacetMultiRadius(cloud, all, true);
+      if (round > 0) joint_grid_s.push_back(Seconds(t));
+      t = Clock::now();
+      sink += FacetMultiRadius(cloud, sparse, false);
+      if (round > 0) joint_exact_s.push_back(Seconds(t));
 #ifdef FACET_BENCH_WITH_PCL
       t = Clock::now();
       sink += PclNormals(pcl_cloud, k);
@@ -99,14 +142,22 @@ int main(int argc, char** argv) {
 #endif
     }
     const double n = static_cast<double>(cloud.size());
-    const double f = Median(facet_s);
+    const double f = Median(facet_s), g = Median(grid_s);
+    const double jg = Median(joint_grid_s), je = Median(joint_exact_s);
     const double p = pcl_s.empty() ? 0.0 : Median(pcl_s);
-    md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / f) << " | " << mean_k
-       << " | " << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
-       << (p > 0 ? std::to_string(f / p) : "-") << " |\n";
+    md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / g) << " | "
+       << static_cast<long>(n / f) << " | " << mean_k << " | "
+       << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
+       << (p > 0 ? std::to_string(g / p) : "-") << " | " << (p > 0 ? std::to_string(f / p) : "-") << " | "
+       << static_cast<long>(n / jg) << " | " << static_cast<long>(static_cast<double>(sparse.size()) / je)
+       << " |\n";
     json.push_back({{"file", name},
                     {"points", cloud.size()},
                     {"facet_s", f},
+                    {"grid_s", g},
+                    {"joint_grid_s", jg},
+                    {"joint_exact_sparse_s", je},
+                    {"joint_exact_queries", sparse.size()},
                     {"pcl_s", p},
                     {"mean_k", mean_k},
                     {"checksum", sink}});

@@ -103,8 +103,7 @@ ClassificationResult ClassifyCloud(const PointCloud& cloud, const ClassifierMode
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   }
   const std::vector<std::size_t>& q = queries.empty() ? all : queries;
-  const search::KdTree tree(cloud);
-  const auto scales = ComputeScales(cloud, tree, q, model.spec);
+  const auto scales = ComputeScales(cloud, q, model.spec);
   const std::size_t first = scales.size() - ClassifierCount(model.spec);  // kAdaptiveGrid: r* first
   if (ClassifierCount(model.spec) != model.scales.size())
     throw std::invalid_argument("ClassifyCloud: the model has " + std::to_string(model.scales.size()) +

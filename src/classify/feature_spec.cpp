@@ -29,6 +29,14 @@ ScaleMethod ParseScaleMethod(const std::string& text) {
       "scale method must be adaptive, adaptive-grid, fixed, multi or multi-joint, got '" + text + "'");
 }
 
+std::string ToString(NeighborhoodMode m) { return m == NeighborhoodMode::kGrid ? "grid" : "exact"; }
+
+NeighborhoodMode ParseNeighborhoodMode(const std::string& text) {
+  if (text == "exact") return NeighborhoodMode::kExact;
+  if (text == "grid") return NeighborhoodMode::kGrid;
+  throw std::invalid_argument("neighborhoods must be 'exact' or 'grid', got '" + text + "'");
+}
+
 bool UsesRadii(ScaleMethod m) {
   return m == ScaleMethod::kMultiScale || m == ScaleMethod::kMultiJoint || m == ScaleMethod::kAdaptiveGrid;
 }
@@ -36,6 +44,7 @@ bool UsesRadii(ScaleMethod m) {
 void Validate(const FeatureSpec& spec) {
   Validate(spec.selection);
   Validate(spec.fixed);
+  Validate(spec.grid);
   if (UsesRadii(spec.method)) {
     if (spec.multi_radii_m.empty() || spec.multi_radii_m.size() > 64)
       throw std::invalid_argument("FeatureSpec.multi_radii_m: needs 1..64 radii");
@@ -54,25 +63,41 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
                                                 const std::vector<std::size_t>& queries,
                                                 const FeatureSpec& spec) {
   Validate(spec);
+  const bool grid = spec.neighborhoods == NeighborhoodMode::kGrid;
+  const auto adaptive = [&] {
+    return grid ? GridSelectScales(cloud, queries, spec.selection, spec.grid)
+                : SelectScales(cloud, tree, queries, spec.selection);
+  };
+  const auto radii = [&](const std::vector<double>& r) {
+    return grid ? GridMultiRadiusScales(cloud, queries, r, spec.fixed, spec.grid)
+                : MultiRadiusScales(cloud, tree, queries, r, spec.fixed);
+  };
   std::vector<ScaleSelectionResult> out;
   switch (spec.method) {
     case ScaleMethod::kAdaptive:
-      out.push_back(SelectScales(cloud, tree, queries, spec.selection));
+      out.push_back(adaptive());
       break;
     case ScaleMethod::kFixed:
-      out.push_back(FixedRadiusScales(cloud, tree, queries, spec.fixed));
+      out = radii({spec.fixed.radius_m});
       break;
     case ScaleMethod::kAdaptiveGrid:
-      out.push_back(SelectScales(cloud, tree, queries, spec.selection));
+      out.push_back(adaptive());
       [[fallthrough]];
     case ScaleMethod::kMultiScale:
     case ScaleMethod::kMultiJoint: {
-      auto radii = MultiRadiusScales(cloud, tree, queries, spec.multi_radii_m, spec.fixed);
-      std::move(radii.begin(), radii.end(), std::back_inserter(out));
+      auto per_radius = radii(spec.multi_radii_m);
+      std::move(per_radius.begin(), per_radius.end(), std::back_inserter(out));
       break;
     }
   }
   return out;
+}
+
+std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
+                                                const FeatureSpec& spec) {
+  if (spec.neighborhoods == NeighborhoodMode::kGrid) return ComputeScales(cloud, search::KdTree(PointCloud{}), queries, spec);
+  const search::KdTree tree(cloud);
+  return ComputeScales(cloud, tree, queries, spec);
 }
 
 }  // namespace facet::classify

@@ -52,6 +52,8 @@ class Reader {
   }
   std::string Word(std::size_t i) const { return std::string(current_->tokens.at(i)); }
   bool AtEnd() const { return pos_ >= lines_.size(); }
+  /// True when the next line starts with `keyword`.
+  bool NextIs(const char* keyword) const { return pos_ < lines_.size() && lines_[pos_].tokens[0] == keyword; }
   [[noreturn]] void Fail(const std::string& message) const {
     throw FormatError::AtLine(name_, line_, message);
   }
@@ -103,6 +105,15 @@ FeatureSpec ReadSpec(Reader& in) {
   const detail::Line& radii = in.Next("multi_radii", -1);
   s.multi_radii_m.clear();
   for (std::size_t i = 1; i < radii.tokens.size(); ++i) s.multi_radii_m.push_back(in.Number(i));
+  if (in.NextIs("neighborhoods")) {  // absent in the first models: exact searches
+    in.Next("neighborhoods", 4);
+    try {
+      s.neighborhoods = ParseNeighborhoodMode(in.Word(1));
+    } catch (const std::invalid_argument& e) {
+      in.Fail(e.what());
+    }
+    s.grid = {in.Number(2), in.Number(3), in.Number(4)};
+  }
   try {
     Validate(s);
   } catch (const std::invalid_argument& e) {
@@ -152,6 +163,8 @@ std::string FormatModel(const ClassifierModel& model) {
     << c.noise.range_far_m << "\nfixed " << s.fixed.radius_m << ' ' << s.fixed.max_neighbors << ' '
     << s.fixed.k_min << "\nmulti_radii";
   for (double r : s.multi_radii_m) o << ' ' << r;
+  o << "\n# neighborhoods share_cell_m min_radius_m max_radius_m\nneighborhoods " << ToString(s.neighborhoods) << ' '
+    << s.grid.share_cell_m << ' ' << s.grid.min_radius_m << ' ' << s.grid.max_radius_m;
   o << "\nscales " << model.scales.size() << '\n';
   for (const ScaleClassifier& sc : model.scales) {
     o << "# radius mean[3] scale[3] classes\nscale " << sc.radius_m;

@@ -74,8 +74,7 @@ TrainResult TrainClassifier(const std::vector<LabelledCloud>& clouds, const Trai
       queries.insert(queries.end(), of_class[c].begin(), of_class[c].end());
     }
     std::sort(queries.begin(), queries.end());  // tree locality
-    const search::KdTree tree(*lc.cloud);
-    const auto scales = ComputeScales(*lc.cloud, tree, queries, config.spec);
+    const auto scales = ComputeScales(*lc.cloud, queries, config.spec);
     const std::size_t first = scales.size() - ClassifierCount(config.spec);  // kAdaptiveGrid: skip r*
     for (std::size_t q = 0; q < queries.size(); ++q) {
       Sample s{lc.classes[queries[q]], {}, {}};

@@ -18,6 +18,7 @@
 
 #include "facet/classify/features.hpp"
 #include "facet/classify/gmm.hpp"
+#include "facet/classify/grid_scales.hpp"
 #include "facet/classify/scale_selection.hpp"
 
 namespace facet::classify {
@@ -36,6 +37,15 @@ ScaleMethod ParseScaleMethod(const std::string& text);
 /// True for the methods with one classifier per radius of multi_radii_m.
 bool UsesRadii(ScaleMethod m);
 
+/// Where the neighbourhoods' moments come from.
+enum class NeighborhoodMode : std::uint8_t {
+  kExact = 0,  ///< kNN / radius searches in the kd-tree (SelectScales, MultiRadiusScales)
+  kGrid = 1,   ///< multi-resolution voxel-grid moments (GridSelectScales, GridMultiRadiusScales)
+};
+std::string ToString(NeighborhoodMode m);
+/// Parses "exact" / "grid"; throws std::invalid_argument otherwise.
+NeighborhoodMode ParseNeighborhoodMode(const std::string& text);
+
 /// How features are computed; stored in the model so that apply computes them as train did.
 struct FeatureSpec {
   ScaleMethod method = ScaleMethod::kAdaptive;
@@ -44,6 +54,8 @@ struct FeatureSpec {
   /// [m] kMultiScale, kMultiJoint, kAdaptiveGrid (0.1–2 m)
   std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};
   FeatureNormalization normalization = FeatureNormalization::kSum;
+  NeighborhoodMode neighborhoods = NeighborhoodMode::kExact;
+  GridScaleConfig grid;  ///< kGrid
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const FeatureSpec& spec);
@@ -52,8 +64,12 @@ void Validate(const FeatureSpec& spec);
 std::size_t ClassifierCount(const FeatureSpec& spec);
 /// The scale of every query under `spec`: one result per classifier, and for kAdaptiveGrid the
 /// adaptive scale first (so ClassifierCount + 1 results).
+/// kGrid ignores `tree`.
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const search::KdTree& tree,
                                                 const std::vector<std::size_t>& queries,
+                                                const FeatureSpec& spec);
+/// The same, building the kd-tree only for kExact.
+std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                                 const FeatureSpec& spec);
 
 struct ClassModel {
