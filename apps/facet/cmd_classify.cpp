@@ -150,6 +150,9 @@ void RegisterClassify(CLI::App& app, Action& action) {
   train->add_option("--share-cell", c.spec.grid.share_cell_m,
                     "[m] grid: points of one cell this size share their scale, 0 = per point (default " +
                         Number(c.spec.grid.share_cell_m) + ")");
+  train->add_option("--grid-cells", c.spec.grid.cells_per_side,
+                    "grid: cells per side of a neighbourhood's cube, 2..8 (default " +
+                        Number(c.spec.grid.cells_per_side) + ")");
   train->add_option("--components", c.em.components,
                     "Gaussians per class (default " + Number(c.em.components) + ")");
   train->add_option("--max-points", c.max_queries_per_cloud,

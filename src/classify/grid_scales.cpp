@@ -21,6 +21,9 @@ using detail::MomentGrid;
 using detail::Moments;
 
 constexpr double kHalfWidthPerRadius = 0.88622692545275801;  // √π / 2: square and disc of equal area
+/// [m] the cell size whose cube of `block` cells per side holds the neighbourhood of radius r, and back.
+double CellOfRadius(double r, int block) { return 2.0 * kHalfWidthPerRadius * r / block; }
+double RadiusOfCell(double cell, int block) { return cell * block / (2.0 * kHalfWidthPerRadius); }
 constexpr double kGridCurvatureFloor = 1e-9;                  // [1/m], as the exact path's floor
 constexpr double kMaxCellsPerAxis = 1073741824.0;             // 2^30: cell indices stay in int32
 /// Most adaptive levels: max_radius_m <= 1000 min_radius_m gives at most 2 log2(1000) + 1 = 20.
@@ -93,7 +96,7 @@ PointScale FromMoments(const Moments& m, double radius_m, std::uint32_t k_min, P
 
 /// The adaptive levels: half-widths h0·√2^j, j = 0..L−1, two chains of doublings.
 std::vector<MomentGrid> BuildLevels(const RelativeCloud& rc, const GridScaleConfig& g) {
-  const double h0 = kHalfWidthPerRadius * g.min_radius_m;
+  const double h0 = CellOfRadius(g.min_radius_m, g.cells_per_side);
   CheckCell(rc, h0);
   const std::size_t count = std::min(
       kMaxLevels, static_cast<std::size_t>(std::floor(2.0 * std::log2(g.max_radius_m / g.min_radius_m))) + 1);
@@ -108,17 +111,18 @@ std::vector<MomentGrid> BuildLevels(const RelativeCloud& rc, const GridScaleConf
 /// One query position's cube moments per level, computed on first use.
 class LevelMoments {
  public:
-  LevelMoments(const std::vector<MomentGrid>& levels, const Eigen::Vector3d& q) : levels_(levels), q_(q) {}
+  LevelMoments(const std::vector<MomentGrid>& levels, const Eigen::Vector3d& q, int block)
+      : levels_(levels), q_(q), block_(block) {}
   std::size_t size() const { return levels_.size(); }
   const Moments& At(std::size_t j) {
     if (!have_[j]) {
-      moments_[j] = levels_[j].BoxAround(q_);
+      moments_[j] = levels_[j].BoxAround(q_, block_);
       log_count_[j] = std::log(std::max(moments_[j].n, 1e-3));
       have_[j] = true;
     }
     return moments_[j];
   }
-  double Radius(std::size_t j) const { return levels_[j].cell() / kHalfWidthPerRadius; }
+  double Radius(std::size_t j) const { return RadiusOfCell(levels_[j].cell(), block_); }
   /// Count within radius r [m]: linear between levels, ∝ r² (surface) beyond the ends.
   double CountAt(double r) {
     const double x = 2.0 * std::log2(r / Radius(0));
@@ -129,21 +133,22 @@ class LevelMoments {
     const double t = x - static_cast<double>(a);
     return (1.0 - t) * At(a).n + t * At(a + 1).n;
   }
-  /// The level whose count is nearest `target` (in ratio), searched from `j`.
+  /// The level whose count is nearest `target` (in ratio), searched from `j`: up to the first
+  /// level with at least `target` (counts grow with the level), then the nearer of it and the
+  /// one below.
   std::size_t Nearest(double target, std::size_t j) {
+    while (j + 1 < size() && At(j).n < target) ++j;
+    while (j > 0 && At(j - 1).n >= target) --j;
     const double log_target = std::log(target);
-    const auto cost = [&](std::size_t l) {
-      At(l);
-      return std::abs(log_count_[l] - log_target);
-    };
-    while (j + 1 < size() && cost(j + 1) < cost(j)) ++j;
-    while (j > 0 && cost(j - 1) < cost(j)) --j;
+    if (j > 0 && At(j - 1).n > 0 && std::abs(log_count_[j - 1] - log_target) < std::abs(log_count_[j] - log_target))
+      --j;
     return j;
   }
 
  private:
   const std::vector<MomentGrid>& levels_;
   Eigen::Vector3d q_;
+  int block_;
   std::array<Moments, kMaxLevels> moments_;
   std::array<double, kMaxLevels> log_count_{};
   std::array<bool, kMaxLevels> have_{};
@@ -151,8 +156,8 @@ class LevelMoments {
 
 /// Eq. 18/20 on the levels at relative position q (sensor noise σ at q's range).
 PointScale AdaptiveAt(const std::vector<MomentGrid>& levels, const Eigen::Vector3d& q, double sigma,
-                      const ScaleSelectionConfig& c) {
-  LevelMoments lm(levels, q);
+                      const ScaleSelectionConfig& c, int block) {
+  LevelMoments lm(levels, q, block);
   const std::size_t top = lm.size() - 1;
   if (lm.At(top).n < static_cast<double>(c.k_min)) {
     PointScale s;
@@ -249,6 +254,8 @@ void Validate(const GridScaleConfig& g) {
                 g.min_radius_m, "> 0");
   RequireConfig("GridScaleConfig", g.max_radius_m > g.min_radius_m && g.max_radius_m <= 1000 * g.min_radius_m,
                 "max_radius_m", g.max_radius_m, "> min_radius_m and <= 1000 min_radius_m");
+  RequireConfig("GridScaleConfig", g.cells_per_side >= 2 && g.cells_per_side <= 8, "cells_per_side",
+                g.cells_per_side, "in [2, 8]");
 }
 
 ScaleSelectionResult GridSelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
@@ -261,7 +268,7 @@ ScaleSelectionResult GridSelectScales(const PointCloud& cloud, const std::vector
   const Eigen::Vector3d sensor = cloud.sensor_pose.translation - rc.origin;
   ForEachShared(cloud, rc, queries, grid, out, [&](const Eigen::Vector3d& q, PointScale* scale) {
     const double range = selection.assumed_range_m > 0 ? selection.assumed_range_m : (q - sensor).norm();
-    *scale = AdaptiveAt(levels, q, NoiseSigma(selection.noise, range), selection);
+    *scale = AdaptiveAt(levels, q, NoiseSigma(selection.noise, range), selection, grid.cells_per_side);
   });
   return std::move(out[0]);
 }
@@ -282,12 +289,12 @@ std::vector<ScaleSelectionResult> GridMultiRadiusScales(const PointCloud& cloud,
   std::vector<MomentGrid> grids;
   if (!rc.points.empty())
     for (double r : radii_m) {
-      CheckCell(rc, kHalfWidthPerRadius * r);
-      grids.emplace_back(rc.points, kHalfWidthPerRadius * r);
+      CheckCell(rc, CellOfRadius(r, grid.cells_per_side));
+      grids.emplace_back(rc.points, CellOfRadius(r, grid.cells_per_side));
     }
   std::vector<ScaleSelectionResult> out(radii_m.size());
   ForEachShared(cloud, rc, queries, grid, out, [&](const Eigen::Vector3d& q, PointScale* scales) {
-    for (std::size_t j = 0; j < grids.size(); ++j) scales[j] = FromMoments(grids[j].BoxAround(q), radii_m[j], fixed.k_min);
+    for (std::size_t j = 0; j < grids.size(); ++j) scales[j] = FromMoments(grids[j].BoxAround(q, grid.cells_per_side), radii_m[j], fixed.k_min);
   });
   return out;
 }

@@ -105,14 +105,15 @@ FeatureSpec ReadSpec(Reader& in) {
   const detail::Line& radii = in.Next("multi_radii", -1);
   s.multi_radii_m.clear();
   for (std::size_t i = 1; i < radii.tokens.size(); ++i) s.multi_radii_m.push_back(in.Number(i));
-  if (in.NextIs("neighborhoods")) {  // absent in the first models: exact searches
-    in.Next("neighborhoods", 4);
+  s.neighborhoods = NeighborhoodMode::kExact;  // the first models have no such line: exact searches
+  if (in.NextIs("neighborhoods")) {
+    in.Next("neighborhoods", 5);
     try {
       s.neighborhoods = ParseNeighborhoodMode(in.Word(1));
     } catch (const std::invalid_argument& e) {
       in.Fail(e.what());
     }
-    s.grid = {in.Number(2), in.Number(3), in.Number(4)};
+    s.grid = {in.Number(2), in.Number(3), in.Number(4), static_cast<int>(in.Count(5, 1000))};
   }
   try {
     Validate(s);
@@ -163,8 +164,9 @@ std::string FormatModel(const ClassifierModel& model) {
     << c.noise.range_far_m << "\nfixed " << s.fixed.radius_m << ' ' << s.fixed.max_neighbors << ' '
     << s.fixed.k_min << "\nmulti_radii";
   for (double r : s.multi_radii_m) o << ' ' << r;
-  o << "\n# neighborhoods share_cell_m min_radius_m max_radius_m\nneighborhoods " << ToString(s.neighborhoods) << ' '
-    << s.grid.share_cell_m << ' ' << s.grid.min_radius_m << ' ' << s.grid.max_radius_m;
+  o << "\n# neighborhoods share_cell_m min_radius_m max_radius_m cells_per_side\nneighborhoods "
+    << ToString(s.neighborhoods) << ' ' << s.grid.share_cell_m << ' ' << s.grid.min_radius_m << ' '
+    << s.grid.max_radius_m << ' ' << s.grid.cells_per_side;
   o << "\nscales " << model.scales.size() << '\n';
   for (const ScaleClassifier& sc : model.scales) {
     o << "# radius mean[3] scale[3] classes\nscale " << sc.radius_m;

@@ -72,6 +72,29 @@ TEST(Classifier, SeparatesSurfacesWiresAndScatterOnAnotherSceneWithEveryScaleMet
   }
 }
 
+TEST(Classifier, GridNeighbourhoodsSeparateTheSameSceneAndTheModelRecordsThem) {
+  PointCloud train_cloud, test_cloud;
+  const LabelledCloud train = Scene(train_cloud, 1);
+  const LabelledCloud test = Scene(test_cloud, 101);
+  for (ScaleMethod method : {ScaleMethod::kAdaptive, ScaleMethod::kMultiJoint}) {
+    TrainConfig config = SmallTraining(method);
+    config.spec.neighborhoods = NeighborhoodMode::kGrid;
+    const TrainResult t = TrainClassifier({train}, config);
+    EXPECT_TRUE(t.missing_classes.empty());
+    EXPECT_EQ(ParseModel(FormatModel(t.model), "m").spec.neighborhoods, NeighborhoodMode::kGrid);
+    std::vector<std::size_t> queries;  // every 4th point
+    std::vector<std::uint32_t> truth;
+    for (std::size_t i = 0; i < test_cloud.size(); i += 4) {
+      queries.push_back(i);
+      truth.push_back(test.classes[i]);
+    }
+    const ClassificationScores s = ScoreClassification(ClassifyCloud(test_cloud, t.model, queries).classes, truth);
+    for (const ClassScores& c : s.classes)
+      EXPECT_GE(*c.recall, 0.85) << ToString(method) << " class " << ClassName(c.class_id);
+    EXPECT_GE(s.accuracy, 0.9) << ToString(method);
+  }
+}
+
 TEST(Classifier, ModelSurvivesASaveLoadRoundTripBitForBit) {
   PointCloud cloud;
   const LabelledCloud train = Scene(cloud, 1);

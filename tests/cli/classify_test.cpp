@@ -70,6 +70,12 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
   EXPECT_NE(field.err.find("no integer field 'nope'"), std::string::npos) << field.err;
   EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --scale huge -o " + model).exit_code,
             2);
+  EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --neighborhoods mesh -o " + model).exit_code,
+            2);
+  EXPECT_EQ(RunFacet("classify train " + train + " --labels-field class --neighborhoods grid --grid-cells 1 -o " +
+                     model)
+                .exit_code,
+            2);
   EXPECT_EQ(RunFacet("eval classification --pred " + out + " --pred-field nope --gt " + test).exit_code, 2);
   std::ofstream(dir / "bad-map.txt") << "1 trees\n";
   const CliRun map = RunFacet("eval classification --pred " + out + " --gt " + test +

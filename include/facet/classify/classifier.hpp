@@ -54,6 +54,7 @@ struct FeatureSpec {
   /// [m] kMultiScale, kMultiJoint, kAdaptiveGrid (0.1–2 m)
   std::vector<double> multi_radii_m = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};
   FeatureNormalization normalization = FeatureNormalization::kSum;
+  /// kExact by default: kGrid (fast) misses the fence target at density 1 (docs/classification.md)
   NeighborhoodMode neighborhoods = NeighborhoodMode::kExact;
   GridScaleConfig grid;  ///< kGrid
 };

@@ -36,6 +36,10 @@ struct GridScaleConfig {
   double share_cell_m = 0.05;
   double min_radius_m = 0.02;  ///< [m], > 0: smallest adaptive level (radius, not half-width)
   double max_radius_m = 4.0;   ///< [m], > min_radius_m, <= 1000 min_radius_m: largest adaptive level
+  /// [cells], in [2, 8]: a neighbourhood is a cube of this many cells per side, centred within
+  /// half a cell of the point: more is closer to a centred neighbourhood and costs cells³
+  /// lookups (on the simulated fence 2 and 3 lost vegetation recall, see docs/classification.md).
+  int cells_per_side = 4;
 };
 /// Throws std::invalid_argument naming the field.
 void Validate(const GridScaleConfig& config);

@@ -42,18 +42,26 @@ class MomentGrid {
   /// Dense index of an occupied cell (in [0, cells())); cells() when empty.
   std::size_t IndexOf(const CellKey& key) const;
   const Moments& At(std::size_t index) const { return moments_[index]; }
-  /// Moments of the 2×2×2 cells nearest to q: q's cell and, per axis, the neighbour on q's side.
-  Moments BoxAround(const Eigen::Vector3d& q) const;
+  /// Moments of the block of `block`³ cells whose centre is nearest to q (a cube of side
+  /// block · cell centred within half a cell of q per axis).
+  Moments BoxAround(const Eigen::Vector3d& q, int block) const;
 
  private:
   explicit MomentGrid(double cell_m) : cell_(cell_m), inverse_cell_(1.0 / cell_m) {}
   Moments& Insert(const CellKey& key);
   void Grow();
+  /// Sorts the cells by (x, y, z) and indexes the columns (x, y), so that a block costs one
+  /// lookup per column instead of one per cell.
+  void Finish();
   double cell_;
   double inverse_cell_;
   std::vector<CellKey> keys_;     ///< dense, one per occupied cell
   std::vector<Moments> moments_;  ///< parallel to keys_
   std::vector<std::int32_t> slots_;  ///< index into keys_, −1 empty; size a power of two
+  std::vector<std::int32_t> z_;       ///< per cell (sorted): its z, for the search within a column
+  std::vector<std::uint32_t> column_begin_, column_end_;  ///< per column: its cells [begin, end)
+  std::vector<CellKey> column_keys_;                       ///< per column: (x, y, 0)
+  std::vector<std::int32_t> column_slots_;                 ///< index into column_keys_, −1 empty
 };
 
 }  // namespace facet::classify::detail
