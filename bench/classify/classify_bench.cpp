@@ -56,9 +56,11 @@ double FacetAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConf
   return Checksum(classify::SelectScales(cloud, tree, config));
 }
 
-/// The same on grid moments (grid builds included).
-double FacetGridAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config) {
-  return Checksum(classify::GridSelectScales(cloud, EveryNth(cloud.size(), 1), config, {}));
+/// The same on grid moments (grid builds included), cubes of `cells`³ cells.
+double FacetGridAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config, int cells) {
+  classify::GridScaleConfig grid;
+  grid.cells_per_side = cells;
+  return Checksum(classify::GridSelectScales(cloud, EveryNth(cloud.size(), 1), config, grid));
 }
 
 const std::vector<double> kJointRadii = {0.1, 0.2, 0.4, 0.8, 1.4, 2.0};
@@ -103,9 +105,10 @@ int main(int argc, char** argv) {
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "oakland-3d-cvpr09/Data/cmu_oakland_data";
   nlohmann::json json = nlohmann::json::array();
   std::ostringstream md;
-  md << "| file | points | grid scale selection + features [pts/s] | exact (kd-tree) [pts/s] | mean k exact "
-        "| PCL NormalEstimation k=" << k << " [pts/s] | grid / PCL time | exact / PCL time | multi-joint "
-        "grid [pts/s] | multi-joint exact [pts/s] |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md << "| file | points | grid 4³ scale selection + features [pts/s] | grid 2³ [pts/s] | exact (kd-tree) [pts/s] "
+        "| mean k exact | PCL NormalEstimation k=" << k << " [pts/s] | grid 4³ / PCL time | grid 2³ / PCL time "
+        "| exact / PCL time | multi-joint grid 4³ [pts/s] | multi-joint exact [pts/s] |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"oakland_part2_ac.xyz_label_conf", "oakland_part2_ai.xyz_label_conf"}) {
     if (!std::filesystem::exists(dir / name)) continue;
     const PointCloud cloud = io::ReadOakland(dir / name);
@@ -119,7 +122,7 @@ int main(int argc, char** argv) {
     pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud(new pcl::PointCloud<pcl::PointXYZ>);
     for (const auto& p : cloud.points) pcl_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
 #endif
-    std::vector<double> facet_s, grid_s, pcl_s, joint_grid_s, joint_exact_s;
+    std::vector<double> facet_s, grid_s, grid2_s, pcl_s, joint_grid_s, joint_exact_s;
     double sink = 0.0;
     const std::vector<std::size_t> all = EveryNth(cloud.size(), 1), sparse = EveryNth(cloud.size(), 50);
     for (int round = 0; round <= common.rounds; ++round) {  // round 0 warms up
@@ -127,8 +130,11 @@ int main(int argc, char** argv) {
       sink += FacetAdaptive(cloud, config);
       if (round > 0) facet_s.push_back(Seconds(t));
       t = Clock::now();
-      sink += FacetGridAdaptive(cloud, config);
+      sink += FacetGridAdaptive(cloud, config, classify::GridScaleConfig{}.cells_per_side);
       if (round > 0) grid_s.push_back(Seconds(t));
+      t = Clock::now();
+      sink += FacetGridAdaptive(cloud, config, 2);
+      if (round > 0) grid2_s.push_back(Seconds(t));
       t = Clock::now();
       sink += FacetMultiRadius(cloud, all, true);
       if (round > 0) joint_grid_s.push_back(Seconds(t));
@@ -142,19 +148,21 @@ int main(int argc, char** argv) {
 #endif
     }
     const double n = static_cast<double>(cloud.size());
-    const double f = Median(facet_s), g = Median(grid_s);
+    const double f = Median(facet_s), g = Median(grid_s), g2 = Median(grid2_s);
     const double jg = Median(joint_grid_s), je = Median(joint_exact_s);
     const double p = pcl_s.empty() ? 0.0 : Median(pcl_s);
     md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / g) << " | "
-       << static_cast<long>(n / f) << " | " << mean_k << " | "
+       << static_cast<long>(n / g2) << " | " << static_cast<long>(n / f) << " | " << mean_k << " | "
        << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
-       << (p > 0 ? std::to_string(g / p) : "-") << " | " << (p > 0 ? std::to_string(f / p) : "-") << " | "
+       << (p > 0 ? std::to_string(g / p) : "-") << " | " << (p > 0 ? std::to_string(g2 / p) : "-") << " | "
+       << (p > 0 ? std::to_string(f / p) : "-") << " | "
        << static_cast<long>(n / jg) << " | " << static_cast<long>(static_cast<double>(sparse.size()) / je)
        << " |\n";
     json.push_back({{"file", name},
                     {"points", cloud.size()},
                     {"facet_s", f},
                     {"grid_s", g},
+                    {"grid2_s", g2},
                     {"joint_grid_s", jg},
                     {"joint_exact_sparse_s", je},
                     {"joint_exact_queries", sparse.size()},
