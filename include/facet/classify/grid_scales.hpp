@@ -4,13 +4,13 @@
 /// docs/classification.md "Speed").
 ///
 /// Every level is a hash map from cell to (count, Σ q, Σ q qᵀ), built once in O(n). A point's
-/// neighbourhood "of radius r" is the cube of 2×2×2 cells of size h = (√π / 2) r nearest to it
-/// (its cell and, per axis, the neighbour on its side: a cube of half-width h whose centre is
-/// within h/2 of the point per axis; a square of side 2h has the area of the disc of radius r,
-/// so a surface has about the same count in both). So a point costs 8 lookups and a 3×3 eigen
-/// solve per scale, not a search. (Trilinear weights over 3×3×3 cells, which would centre the
-/// cube on the point, were tried first: weighting whole cells inflates the spread along the axes
-/// where the point is mid-cell, so planes got a spurious curve-ness.)
+/// neighbourhood "of radius r" is the cube of B³ cells (B = cells_per_side) of size 2h / B,
+/// h = (√π / 2) r, whose centre is nearest to the point (within h / B per axis; a square of side
+/// 2h has the area of the disc of radius r, so a surface has about the same count in both). The
+/// cells are indexed by column (x, y), so a cube costs B² lookups, a search in z and one 3×3
+/// eigen solve per scale, not a kNN search. (Trilinear weights over 3×3×3 cells, which would
+/// centre the cube on the point, were tried first: weighting whole cells inflates the spread
+/// along the axes where the point is mid-cell, so planes got a spurious curve-ness.)
 ///
 /// The adaptive scale (eq. 18/20) runs on levels √2 apart in h: k is the count of a level's cube,
 /// ρ = k / (π r²) with r the level's radius, the curvature κ = 2d/μ² with d the distance of the
