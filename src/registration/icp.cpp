@@ -25,6 +25,7 @@ std::string ToString(IcpStatus status) {
     case IcpStatus::kNoOverlap: return "no_overlap";
     case IcpStatus::kDegenerate: return "degenerate";
     case IcpStatus::kMisaligned: return "misaligned";
+    case IcpStatus::kAmbiguous: return "ambiguous";
   }
   return "unknown";
 }
@@ -53,6 +54,8 @@ void Validate(const IcpConfig& c) {
   if (!(c.min_overlap > 0.0 && c.min_overlap <= 1.0)) fail("min_overlap", "in (0, 1]", c.min_overlap);
   positive(c.degeneracy_ratio, "degeneracy_ratio");
   if (!(c.limit_shrink > 0.0 && c.limit_shrink <= 1.0)) fail("limit_shrink", "in (0, 1]", c.limit_shrink);
+  RequireConfig("IcpConfig", c.symmetry_margin >= 0.0 && c.symmetry_margin < 1.0, "symmetry_margin", c.symmetry_margin,
+                "in [0, 1)");
   if (c.max_source_points < 6) fail("max_source_points", ">= 6", static_cast<double>(c.max_source_points));
   constexpr const char* kName = "IcpConfig";
   RequireConfig(kName, c.plane_cell_voxels > 0.0 && std::isfinite(c.plane_cell_voxels), "plane_cell_voxels",
@@ -66,7 +69,9 @@ void Validate(const IcpConfig& c) {
 
 namespace {
 
-constexpr double kMaxRotationStep = 10.0 * 3.14159265358979323846 / 180.0;  ///< [rad] per point-to-plane step
+constexpr double kIcpPi = 3.14159265358979323846;
+constexpr double kMaxRotationStep = 10.0 * kIcpPi / 180.0;  ///< [rad] per point-to-plane step
+constexpr double kDistinctRad = 10.0 * kIcpPi / 180.0;      ///< symmetry check: a different minimum [rad]
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -139,6 +144,7 @@ struct Pair {
   Eigen::Vector3d q;        ///< closest target point
   Eigen::Vector3f n;        ///< target normal there (NaN: none)
   double distance = 0.0;
+  double prior = 1.0;  ///< weight factor before the kernel
 };
 
 // Smallest over largest eigenvalue of the point-to-plane normal matrix of the pairs, in coordinates
@@ -169,6 +175,209 @@ double Conditioning(const std::vector<Pair>& pairs) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> es(H, Eigen::EigenvaluesOnly);
   const double top = es.eigenvalues()(5);
   return top > 0.0 ? std::max(0.0, es.eigenvalues()(0)) / top : 0.0;
+}
+
+}  // namespace
+
+namespace {
+
+// The target as the iterations search it: a kd-tree of its (reduced) points with their normals, or
+// (kVoxelPlanes) its cells' planes with a kd-tree of the cells' centroids for the far phase.
+struct Matcher {
+  bool to_plane = true;
+  bool use_planes = false;
+  PointCloud tgt;  ///< the kd-tree's points: the target's, or the planes' anchors
+  std::unique_ptr<search::KdTree> tree;
+  NormalEstimate normals;
+  std::optional<detail::VoxelPlanes> planes;
+};
+
+// The voxel planes of `target_points` with their anchors' kd-tree; empty `planes` when the target
+// holds fewer than 6 planar cells.
+void BuildPlanes(Matcher& m, const std::vector<Eigen::Vector3d>& target_points, double scale, const IcpConfig& config,
+                 const Eigen::Vector3d& viewpoint) {
+  m.use_planes = true;
+  m.planes.emplace(target_points, config.plane_cell_voxels * scale, config.max_correspondence_m, config.plane_min_points,
+                   viewpoint);
+  if (m.planes->finest().size() < 6) return;
+  for (const Eigen::Vector3d& a : m.planes->anchors()) m.tgt.points.push_back(a.cast<float>());
+  m.tgt.width = static_cast<std::uint32_t>(m.tgt.points.size());
+  m.tree = std::make_unique<search::KdTree>(m.tgt);
+}
+
+// What the iterations ended with.
+struct Outcome {
+  Pose3 T;
+  std::vector<Pair> pairs;  ///< of the last iteration
+  std::size_t iterations = 0, inliers = 0, active_points = 0;
+  double overlap = 0.0, rmse_m = 0.0, limit_m = 0.0;
+  double spread = 0.0;  ///< 1.4826 · median pair distance of the last iteration [m]
+  bool settled = false, lost = false;
+};
+
+// The ICP iterations from `initial`: `src` matched each iteration, `src_far` (kVoxelPlanes) while far.
+Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& src_far,
+                const Pose3& initial, const IcpConfig& config) {
+  Outcome o;
+  Pose3 T = initial;
+  double limit = config.max_correspondence_m;
+  std::vector<Pair>& pairs = o.pairs;
+  std::vector<search::Neighbor> nn;
+  std::vector<double> residuals, distances, weights;
+  // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
+  bool far = m.use_planes;
+  // kVoxelPlanes once settled on the pyramid: a last phase that solves on the pairs of the source
+  // points' own finest cells only (a coarser cell's plane averages more of the room: 7.4 mm → 0.8 mm
+  // on the inverse SR-3000 pair); the coarser pairs still count for the overlap and the conditioning.
+  bool finest_only = false;
+  for (std::size_t it = 0; it < config.max_iterations; ++it) {
+    o.iterations = it + 1;
+    pairs.clear();
+    const double limit_sq = limit * limit;
+    const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
+    o.active_points = active.size();
+    for (const Eigen::Vector3d& p : active) {
+      const Eigen::Vector3d pw = T * p;
+      if (far) {
+        m.tree->Nearest(pw.cast<float>(), 1, nn);
+        if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
+        const Eigen::Vector3d& q = m.planes->anchors()[nn[0].index];
+        const detail::PlaneMatch pm = m.planes->Find(q);
+        if (pm.plane == nullptr) continue;
+        pairs.push_back({p, pw, q, pm.plane->normal, std::sqrt(nn[0].squared_distance)});
+        continue;
+      }
+      if (m.use_planes) {
+        // The plane distance is the pair's distance; the centroid may lie up to a cell away.
+        const detail::PlaneMatch pm = m.planes->Find(pw);
+        if (pm.plane == nullptr) continue;
+        const double d = std::abs(pm.plane->normal.cast<double>().dot(pw - pm.plane->centroid));
+        const double reach = limit + 1.7320508075688772 * pm.cell_m;
+        if (!(d <= limit) || (pw - pm.plane->centroid).squaredNorm() > reach * reach) continue;
+        const double prior = finest_only && pm.cell_m > m.planes->cell_m() ? 0.0 : 1.0;
+        pairs.push_back({p, pw, pm.plane->centroid, pm.plane->normal, d, prior});
+        continue;
+      }
+      m.tree->Nearest(pw.cast<float>(), 1, nn);
+      if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
+      const Eigen::Vector3f& n = m.normals.normals[nn[0].index];
+      if (m.to_plane && !n.allFinite()) continue;
+      pairs.push_back({p, pw, m.tgt.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
+    }
+    o.inliers = pairs.size();
+    o.overlap = static_cast<double>(pairs.size()) / static_cast<double>(active.size());
+    o.limit_m = limit;
+    if (pairs.size() < 6 || o.overlap < config.min_overlap) {
+      o.lost = true;
+      break;
+    }
+    if (finest_only) {  // too few finest-cell pairs for a solve of their own: all of them
+      const auto finest = static_cast<std::size_t>(
+          std::count_if(pairs.begin(), pairs.end(), [](const Pair& pr) { return pr.prior > 0.0; }));
+      if (finest < std::max<std::size_t>(6, pairs.size() / 10))
+        for (Pair& pr : pairs) pr.prior = 1.0;
+    }
+    residuals.clear();
+    distances.clear();
+    for (const Pair& pr : pairs) {
+      distances.push_back(pr.distance);
+      residuals.push_back(m.to_plane ? pr.n.cast<double>().dot(pr.p_world - pr.q) : pr.distance);
+    }
+    double k = config.kernel_scale_m;
+    if (k == 0.0) {
+      std::vector<double> abs_r(residuals.size());
+      for (std::size_t i = 0; i < residuals.size(); ++i) abs_r[i] = std::abs(residuals[i]);
+      const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
+      k = std::max(c * 1.4826 * Median(abs_r), 1e-6);
+    }
+    weights.resize(pairs.size());
+    double sq = 0.0;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      weights[i] = pairs[i].prior * KernelWeight(config.kernel, residuals[i], k);
+      sq += residuals[i] * residuals[i];
+    }
+    o.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
+    Pose3 next = T;
+    if (m.to_plane) {
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const Eigen::Vector3d n = pairs[i].n.cast<double>();
+        Eigen::Matrix<double, 6, 1> J;
+        J << pairs[i].p_world.cross(n), n;
+        H.selfadjointView<Eigen::Upper>().rankUpdate(J, weights[i]);
+        g.noalias() += weights[i] * residuals[i] * J;
+      }
+      Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
+      if (!x.allFinite()) break;  // singular: the conditioning test reports it
+      // Trust region: far from the solution the linearisation (small angles, closest points as
+      // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
+      const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
+                                     limit / std::max(x.tail<3>().norm(), 1e-300)});
+      x *= scale;
+      const Eigen::Vector3d w = x.head<3>();
+      const double angle = w.norm();
+      const Eigen::Quaterniond dq =
+          angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
+      next = Pose3(dq, x.tail<3>()) * T;
+    } else {
+      std::vector<Eigen::Vector3d> ps(pairs.size()), qs(pairs.size());
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        ps[i] = pairs[i].p;
+        qs[i] = pairs[i].q;
+      }
+      const HornResult h = HornAlign(ps, qs, weights);
+      if (h.valid) next = h.T_target_source;
+    }
+    const Pose3 step = next * T.Inverse();
+    T = next;
+    o.spread = 1.4826 * Median(distances);
+    if (config.adaptive_limit)
+      limit = std::clamp(config.adaptive_sigmas * o.spread, std::max(config.min_correspondence_m, config.limit_shrink * limit),
+                         limit);
+    const double moved = step.translation.norm(), turned = RotationAngleBetween(step, Pose3());
+    if (far) {  // settled among the centroids: refine on the cells' planes
+      if (moved < 100.0 * config.translation_tolerance_m && turned < 100.0 * config.rotation_tolerance_rad) far = false;
+      continue;
+    }
+    if (moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) {
+      if (m.use_planes && !finest_only) {
+        finest_only = true;
+        continue;
+      }
+      o.settled = true;
+      break;
+    }
+  }
+  o.T = T;
+  return o;
+}
+
+// Share of `points` (mapped by T) within `tolerance` of their voxel plane (IcpTargetSearch::kVoxelPlanes'
+// match, finest level first): how much of the source lies on the target's surfaces at T.
+double FitShare(const detail::VoxelPlanes& planes, const std::vector<Eigen::Vector3d>& points, const Pose3& T,
+                double tolerance) {
+  std::size_t on = 0;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d pw = T * p;
+    const detail::PlaneMatch pm = planes.Find(pw);
+    if (pm.plane == nullptr) continue;
+    const double reach = tolerance + 1.7320508075688772 * pm.cell_m;
+    if (std::abs(pm.plane->normal.cast<double>().dot(pw - pm.plane->centroid)) <= tolerance &&
+        (pw - pm.plane->centroid).squaredNorm() <= reach * reach)
+      ++on;
+  }
+  return points.empty() ? 0.0 : static_cast<double>(on) / static_cast<double>(points.size());
+}
+
+// The unit eigenvector of Σ n nᵀ over the pairs' normals with the largest eigenvalue: the
+// direction most of the matched surfaces face (a room's floor and ceiling, or its main walls).
+Eigen::Vector3d DominantNormal(const std::vector<Pair>& pairs) {
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  for (const Pair& pr : pairs)
+    if (pr.n.allFinite()) M.noalias() += pr.n.cast<double>() * pr.n.cast<double>().transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(M);
+  return es.eigenvectors().col(2);
 }
 
 }  // namespace
@@ -204,180 +413,116 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   // The target is reduced like the source: partners and normals come from voxel centroids, so
   // normals of noisy far surfaces (a Kinect's wall at 5 m has σ ≈ 5 cm) average over a wider patch.
   const std::vector<Eigen::Vector3d> target_points = ReduceSource(target, voxel);
-  const bool to_plane = config.metric == IcpMetric::kPointToPlane;
-  const bool use_planes = to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes;
-  PointCloud tgt;
-  std::unique_ptr<search::KdTree> tree;
-  NormalEstimate normals;
-  std::optional<detail::VoxelPlanes> planes;
-  if (use_planes) {
-    const double scale = voxel > 0.0 ? voxel : AutomaticVoxel(source);
-    if (!(scale > 0.0)) {
+  Matcher matcher;
+  matcher.to_plane = config.metric == IcpMetric::kPointToPlane;
+  const double plane_scale = voxel > 0.0 ? voxel : AutomaticVoxel(source);  // kVoxelPlanes' cell unit [m]
+  if (matcher.to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes) {
+    if (!(plane_scale > 0.0)) {
       r.status = IcpStatus::kTooFewPoints;
       r.reason = "the source points all coincide; ICP needs an extent";
       return r;
     }
-    planes.emplace(target_points, config.plane_cell_voxels * scale, config.max_correspondence_m,
-                   config.plane_min_points, target.sensor_pose.translation);
-    if (planes->finest().size() < 6) {
+    BuildPlanes(matcher, target_points, plane_scale, config, target.sensor_pose.translation);
+    if (matcher.tree == nullptr) {
       r.status = IcpStatus::kDegenerate;
-      r.reason = "only " + std::to_string(planes->finest().size()) +
+      r.reason = "only " + std::to_string(matcher.planes->finest().size()) +
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
-    for (const Eigen::Vector3d& a : planes->anchors()) tgt.points.push_back(a.cast<float>());
-    tgt.width = static_cast<std::uint32_t>(tgt.points.size());
-    tree = std::make_unique<search::KdTree>(tgt);
   } else {
-    tgt.sensor_pose = target.sensor_pose;
-    for (const Eigen::Vector3d& q : target_points) tgt.points.push_back(q.cast<float>());
-    tgt.width = static_cast<std::uint32_t>(tgt.points.size());
-    tree = std::make_unique<search::KdTree>(tgt);
+    matcher.tgt.sensor_pose = target.sensor_pose;
+    for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());
+    matcher.tgt.width = static_cast<std::uint32_t>(matcher.tgt.points.size());
+    matcher.tree = std::make_unique<search::KdTree>(matcher.tgt);
     // Normals of the target: the point-to-plane metric, and the conditioning test of both metrics.
-    normals = EstimateNormals(tgt, *tree, config.normal_neighbors);
+    matcher.normals = EstimateNormals(matcher.tgt, *matcher.tree, config.normal_neighbors);
   }
-  Pose3 T = initial;
-  double limit = config.max_correspondence_m;
-  std::vector<Pair> pairs;
-  std::vector<search::Neighbor> nn;
-  std::vector<double> residuals, distances, weights;
-  bool settled = false, lost = false;
-  double spread = 0.0;  // 1.4826 · median pair distance of the last iteration [m]
-  // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
-  bool far = use_planes;
-  std::size_t active_points = src.size();
-  const std::vector<Eigen::Vector3d> src_far = use_planes ? EveryNth(src, config.coarse_match_points)
-                                                          : std::vector<Eigen::Vector3d>{};
-  for (std::size_t it = 0; it < config.max_iterations; ++it) {
-    r.iterations = it + 1;
-    pairs.clear();
-    const double limit_sq = limit * limit;
-    const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
-    active_points = active.size();
-    for (const Eigen::Vector3d& p : active) {
-      const Eigen::Vector3d pw = T * p;
-      if (far) {
-        tree->Nearest(pw.cast<float>(), 1, nn);
-        if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
-        const Eigen::Vector3d& q = planes->anchors()[nn[0].index];
-        const detail::PlaneMatch m = planes->Find(q);
-        if (m.plane == nullptr) continue;
-        pairs.push_back({p, pw, q, m.plane->normal, std::sqrt(nn[0].squared_distance)});
-        continue;
-      }
-      if (use_planes) {
-        // The plane distance is the pair's distance; the centroid may lie up to a cell away.
-        const detail::PlaneMatch m = planes->Find(pw);
-        if (m.plane == nullptr) continue;
-        const double d = std::abs(m.plane->normal.cast<double>().dot(pw - m.plane->centroid));
-        const double reach = limit + 1.7320508075688772 * m.cell_m;
-        if (!(d <= limit) || (pw - m.plane->centroid).squaredNorm() > reach * reach) continue;
-        pairs.push_back({p, pw, m.plane->centroid, m.plane->normal, d});
-        continue;
-      }
-      tree->Nearest(pw.cast<float>(), 1, nn);
-      if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
-      const Eigen::Vector3f& n = normals.normals[nn[0].index];
-      if (to_plane && !n.allFinite()) continue;
-      pairs.push_back({p, pw, tgt.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
-    }
-    r.inliers = pairs.size();
-    r.overlap = static_cast<double>(pairs.size()) / static_cast<double>(active.size());
-    r.final_limit_m = limit;
-    if (pairs.size() < 6 || r.overlap < config.min_overlap) {
-      lost = true;
-      break;
-    }
-    residuals.clear();
-    distances.clear();
-    for (const Pair& pr : pairs) {
-      distances.push_back(pr.distance);
-      residuals.push_back(to_plane ? pr.n.cast<double>().dot(pr.p_world - pr.q) : pr.distance);
-    }
-    double k = config.kernel_scale_m;
-    if (k == 0.0) {
-      std::vector<double> abs_r(residuals.size());
-      for (std::size_t i = 0; i < residuals.size(); ++i) abs_r[i] = std::abs(residuals[i]);
-      const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
-      k = std::max(c * 1.4826 * Median(abs_r), 1e-6);
-    }
-    weights.resize(pairs.size());
-    double sq = 0.0;
-    for (std::size_t i = 0; i < pairs.size(); ++i) {
-      weights[i] = KernelWeight(config.kernel, residuals[i], k);
-      sq += residuals[i] * residuals[i];
-    }
-    r.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
-    Pose3 next = T;
-    if (to_plane) {
-      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
-      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        const Eigen::Vector3d n = pairs[i].n.cast<double>();
-        Eigen::Matrix<double, 6, 1> J;
-        J << pairs[i].p_world.cross(n), n;
-        H.selfadjointView<Eigen::Upper>().rankUpdate(J, weights[i]);
-        g.noalias() += weights[i] * residuals[i] * J;
-      }
-      Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
-      if (!x.allFinite()) break;  // singular: the conditioning test below reports it
-      // Trust region: far from the solution the linearisation (small angles, closest points as
-      // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
-      const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
-                                     limit / std::max(x.tail<3>().norm(), 1e-300)});
-      x *= scale;
-      const Eigen::Vector3d w = x.head<3>();
-      const double angle = w.norm();
-      const Eigen::Quaterniond dq =
-          angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
-      next = Pose3(dq, x.tail<3>()) * T;
+  const std::vector<Eigen::Vector3d> src_far =
+      matcher.use_planes ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
+  Outcome o = Iterate(matcher, src, src_far, initial, config);
+  const double misaligned_m = std::max(config.min_correspondence_m, 2.0 * voxel);
+  // The status of an outcome; `r` takes the outcome's numbers.
+  auto classify = [&](const Outcome& out) {
+    r.T_target_source = out.T;
+    r.iterations = out.iterations;
+    r.inliers = out.inliers;
+    r.overlap = out.overlap;
+    r.rmse_m = out.rmse_m;
+    r.final_limit_m = out.limit_m;
+    r.conditioning = out.lost ? 0.0 : Conditioning(out.pairs);  // of the last iteration's pairs
+    r.reason.clear();
+    if (out.lost) {
+      r.status = IcpStatus::kNoOverlap;
+      r.reason = std::to_string(r.inliers) + " of " + std::to_string(out.active_points) + " source points (" +
+                 std::to_string(static_cast<int>(100.0 * r.overlap)) + " %) have a target point within " +
+                 std::to_string(r.final_limit_m) + " m; min_overlap needs " +
+                 std::to_string(static_cast<int>(100.0 * config.min_overlap)) + " %";
+    } else if (r.conditioning < config.degeneracy_ratio) {
+      r.status = IcpStatus::kDegenerate;
+      r.reason = "the matched surfaces leave a motion unconstrained (conditioning " + std::to_string(r.conditioning) +
+                 " < " + std::to_string(config.degeneracy_ratio) + "): e.g. one plane, or points on a line";
+    } else if (out.spread > misaligned_m) {
+      // Settled, but the surfaces do not coincide: e.g. a 30° start that turned the room's floor
+      // onto a wall (measured: 118° off, 87 % "overlap" within a 0.78 m limit, RMSE 23 cm).
+      r.status = IcpStatus::kMisaligned;
+      r.reason = "the matched points lie " + std::to_string(out.spread) + " m apart (robust spread), more than " +
+                 std::to_string(misaligned_m) + " m: the surfaces do not coincide";
+    } else if (!out.settled) {
+      r.status = IcpStatus::kMaxIterations;
+      r.reason = "still moving after " + std::to_string(r.iterations) + " iterations";
     } else {
-      std::vector<Eigen::Vector3d> ps(pairs.size()), qs(pairs.size());
-      for (std::size_t i = 0; i < pairs.size(); ++i) {
-        ps[i] = pairs[i].p;
-        qs[i] = pairs[i].q;
+      r.status = IcpStatus::kConverged;
+    }
+  };
+  classify(o);
+  if (r.status == IcpStatus::kConverged && config.symmetry_check) {
+    // IcpConfig::symmetry_check: the result turned by ±90° about the dominant normal of its pairs
+    // (about their centroid), re-aligned on the voxel planes (1000 source points, <= 30 iterations).
+    // Each pose is scored by the share of those points within misaligned_m of a target plane.
+    Matcher own_planes;
+    if (!matcher.use_planes && plane_scale > 0.0)
+      BuildPlanes(own_planes, target_points, plane_scale, config, target.sensor_pose.translation);
+    const Matcher& check = matcher.use_planes ? matcher : own_planes;
+    if (check.tree != nullptr) {
+      const std::vector<Eigen::Vector3d> probe = EveryNth(src, config.coarse_match_points);
+      IcpConfig probe_config = config;
+      probe_config.max_iterations = std::min<std::size_t>(config.max_iterations, 30);
+      const Eigen::Vector3d axis = DominantNormal(o.pairs);
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const Pair& pr : o.pairs) c += pr.p_world;
+      c /= static_cast<double>(o.pairs.size());
+      r.fit_share = FitShare(*check.planes, probe, o.T, misaligned_m);
+      Pose3 best;
+      for (const double turn : {0.5 * kIcpPi, -0.5 * kIcpPi}) {
+        const Eigen::Quaterniond q(Eigen::AngleAxisd(turn, axis));
+        const Outcome alt = Iterate(check, probe, probe, Pose3(q, c - q * c) * o.T, probe_config);
+        // Back at the result, lost, or not settled on the surfaces: no competing pose.
+        if (alt.lost || alt.spread > misaligned_m || RotationAngleBetween(alt.T, o.T) < kDistinctRad) continue;
+        const double share = FitShare(*check.planes, probe, alt.T, misaligned_m);
+        if (share > r.alternative_fit_share) {
+          r.alternative_fit_share = share;
+          best = alt.T;
+        }
       }
-      const HornResult h = HornAlign(ps, qs, weights);
-      if (h.valid) next = h.T_target_source;
+      if (r.alternative_fit_share > r.fit_share + config.symmetry_margin) {
+        // The result was the worse of two minima (measured: a 20° start that settled 90° off in the
+        // box-shaped room, share 0.68–0.77 against 0.90–1.00 from the alternative): start again there.
+        const double was = r.fit_share, rotated = RotationAngleBetween(best, o.T);
+        o = Iterate(matcher, src, src_far, best, config);
+        classify(o);
+        r.fit_share = FitShare(*check.planes, probe, o.T, misaligned_m);
+        r.alternative_fit_share = was;
+        if (r.status == IcpStatus::kConverged)
+          r.reason = "replaced a minimum " + std::to_string(static_cast<int>(std::lround(rotated * 180.0 / kIcpPi))) +
+                     " deg away whose fit share was " + std::to_string(was);
+      } else if (r.alternative_fit_share >= r.fit_share - config.symmetry_margin) {
+        r.status = IcpStatus::kAmbiguous;
+        r.reason = "a pose " + std::to_string(static_cast<int>(std::lround(RotationAngleBetween(best, o.T) * 180.0 / kIcpPi))) +
+                   " deg away about the dominant normal fits as well (share of the source on the target's planes " +
+                   std::to_string(r.alternative_fit_share) + " against " + std::to_string(r.fit_share) +
+                   "): a symmetric scene";
+      }
     }
-    const Pose3 step = next * T.Inverse();
-    T = next;
-    spread = 1.4826 * Median(distances);
-    if (config.adaptive_limit)
-      limit = std::clamp(config.adaptive_sigmas * spread, std::max(config.min_correspondence_m, config.limit_shrink * limit), limit);
-    const double moved = step.translation.norm(), turned = RotationAngleBetween(step, Pose3());
-    if (far) {  // settled among the centroids: refine on the cells' planes
-      if (moved < 100.0 * config.translation_tolerance_m && turned < 100.0 * config.rotation_tolerance_rad) far = false;
-      continue;
-    }
-    if (moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) {
-      settled = true;
-      break;
-    }
-  }
-  r.T_target_source = T;
-  if (!lost) r.conditioning = Conditioning(pairs);  // of the last iteration's pairs
-  if (lost) {
-    r.status = IcpStatus::kNoOverlap;
-    r.reason = std::to_string(r.inliers) + " of " + std::to_string(active_points) + " source points (" +
-               std::to_string(static_cast<int>(100.0 * r.overlap)) + " %) have a target point within " +
-               std::to_string(r.final_limit_m) + " m; min_overlap needs " +
-               std::to_string(static_cast<int>(100.0 * config.min_overlap)) + " %";
-  } else if (r.conditioning < config.degeneracy_ratio) {
-    r.status = IcpStatus::kDegenerate;
-    r.reason = "the matched surfaces leave a motion unconstrained (conditioning " + std::to_string(r.conditioning) +
-               " < " + std::to_string(config.degeneracy_ratio) + "): e.g. one plane, or points on a line";
-  } else if (spread > std::max(config.min_correspondence_m, 2.0 * voxel)) {
-    // Settled, but the surfaces do not coincide: e.g. a 30° start that turned the room's floor
-    // onto a wall (measured: 118° off, 87 % "overlap" within a 0.78 m limit, RMSE 23 cm).
-    r.status = IcpStatus::kMisaligned;
-    r.reason = "the matched points lie " + std::to_string(spread) + " m apart (robust spread), more than " +
-               std::to_string(std::max(config.min_correspondence_m, 2.0 * voxel)) + " m: the surfaces do not coincide";
-  } else if (!settled) {
-    r.status = IcpStatus::kMaxIterations;
-    r.reason = "still moving after " + std::to_string(r.iterations) + " iterations";
-  } else {
-    r.status = IcpStatus::kConverged;
   }
   r.converged = r.status == IcpStatus::kConverged;
   return r;

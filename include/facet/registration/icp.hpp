@@ -83,6 +83,15 @@ struct IcpConfig {
   /// [points], 0 or >= 6: the iterations use at most this many of the reduced source points
   /// (every n-th, in the reduction's deterministic order); 0 = all.
   std::size_t max_match_points = 0;
+  /// After convergence (either metric, either search), the result is turned by ±90° about the
+  /// dominant normal of its pairs and re-aligned from there on the target's voxel planes (1000
+  /// source points, at most 30 iterations): a box-shaped room also fits a quarter turn off. Each
+  /// pose is scored by its fit share (IcpResult::fit_share). An alternative better by more than
+  /// symmetry_margin replaces the result (ICP is run again from it); one within the margin makes the
+  /// result kAmbiguous. Costs two short voxel-plane runs (and, with the kd-tree search, one pass to
+  /// build the planes).
+  bool symmetry_check = true;
+  double symmetry_margin = 0.05;  ///< [-], [0, 1): fit-share difference that decides (see above)
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const IcpConfig& config);
@@ -94,8 +103,9 @@ enum class IcpStatus : std::uint8_t {
   kNoOverlap,      ///< fewer than min_overlap of the source found a partner within the limit
   kDegenerate,     ///< the matched geometry leaves a motion free (see degeneracy_ratio)
   kMisaligned,     ///< 1.4826 · median pair distance above max(min_correspondence_m, 2 voxels): surfaces apart
+  kAmbiguous,      ///< converged, but a pose ±90° about the dominant normal fits as well (symmetry_check)
 };
-/// "converged", "max_iterations", "too_few_points", "no_overlap", "degenerate", "misaligned".
+/// "converged", "max_iterations", "too_few_points", "no_overlap", "degenerate", "misaligned", "ambiguous".
 std::string ToString(IcpStatus status);
 
 struct IcpResult {
@@ -110,6 +120,11 @@ struct IcpResult {
   double rmse_m = 0.0;               ///< RMS of the inliers' distances (point to point) or residuals (point to plane) [m]
   double final_limit_m = 0.0;        ///< the distance limit of the last iteration [m]
   double conditioning = 0.0;         ///< smallest / largest eigenvalue of the scaled normal matrix [-]
+  /// symmetry_check: share of (up to coarse_match_points) source points within
+  /// max(min_correspondence_m, 2 voxels) of a target voxel plane at the result, and at the best
+  /// alternative minimum found ±90° away (the replaced result's when it was replaced); 0: not checked.
+  double fit_share = 0.0;
+  double alternative_fit_share = 0.0;
 };
 
 /// Aligns `source` to `target` starting from `initial` (T_target_source). Invalid (NaN) points
