@@ -477,7 +477,8 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   classify(o);
   if (r.status == IcpStatus::kConverged && config.symmetry_check) {
     // IcpConfig::symmetry_check: the result turned by ±90° about the dominant normal of its pairs
-    // (about their centroid), re-aligned on the voxel planes (1000 source points, <= 30 iterations).
+    // (about their centroid and the target's), re-aligned on the voxel planes (1000 source points,
+    // <= 30 iterations).
     // Each pose is scored by the share of those points within misaligned_m of a target plane.
     Matcher own_planes;
     if (!matcher.use_planes && plane_scale > 0.0)
@@ -492,10 +493,15 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       for (const Pair& pr : o.pairs) c += pr.p_world;
       c /= static_cast<double>(o.pairs.size());
       r.fit_share = FitShare(*check.planes, probe, o.T, misaligned_m);
+      // About the pairs' centroid, and about the target's (for a box, the turn is about the room's centre).
+      Eigen::Vector3d c_target = Eigen::Vector3d::Zero();
+      for (const Eigen::Vector3d& t : target_points) c_target += t;
+      c_target /= static_cast<double>(target_points.size());
       Pose3 best;
-      for (const double turn : {0.5 * kIcpPi, -0.5 * kIcpPi}) {
-        const Eigen::Quaterniond q(Eigen::AngleAxisd(turn, axis));
-        const Outcome alt = Iterate(check, probe, probe, Pose3(q, c - q * c) * o.T, probe_config);
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Quaterniond q(Eigen::AngleAxisd((k % 2 == 0 ? 0.5 : -0.5) * kIcpPi, axis));
+        const Eigen::Vector3d& centre = k < 2 ? c : c_target;
+        const Outcome alt = Iterate(check, probe, probe, Pose3(q, centre - q * centre) * o.T, probe_config);
         // Back at the result, lost, or not settled on the surfaces: no competing pose.
         if (alt.lost || alt.spread > misaligned_m || RotationAngleBetween(alt.T, o.T) < kDistinctRad) continue;
         const double share = FitShare(*check.planes, probe, alt.T, misaligned_m);

@@ -81,9 +81,11 @@ TEST(VoxelPlanesIcp, RoomPairFromPerturbedStartsForwardAndInverse) {
   std::normal_distribution<double> n(0.0, 1.0);
   for (const bool inverse : {false, true}) {
     const Pose3 want = inverse ? truth.Inverse() : truth;
-    // From 20° / 0.3 m (this seed) both searches can settle 90° off in the box-shaped room and call
-    // it converged (docs/registration.md); the voxel planes are asserted up to 10° / 0.2 m.
-    for (const auto& [angle_deg, shift] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}}) {
+    // From 20° / 0.3 m and 30° / 0.5 m (this seed) the iterations settle 90° off in the box-shaped
+    // room (forward both, inverse 20°); the symmetry check finds the better minimum a quarter turn
+    // away (SymmetryCheck.* asserts the trap without it).
+    for (const auto& [angle_deg, shift] :
+         std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
       SCOPED_TRACE((inverse ? "a onto b, " : "b onto a, ") + std::to_string(angle_deg) + " deg " +
                    std::to_string(shift) + " m");
       const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
@@ -146,6 +148,104 @@ TEST(VoxelPlanesIcp, BadInputIsReported) {
   bad = config;
   bad.coarse_match_points = 0;
   EXPECT_THROW(Validate(bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace facet::registration
+
+namespace facet::registration {
+namespace {
+
+// The inside of a square room (4 × 4 m, 1 m high, centred on the origin), floor and ceiling
+// sampled every 5 cm, walls too: a quarter turn about the vertical maps it onto itself.
+PointCloud SquareRoom() {
+  PointCloud c;
+  for (int i = 0; i <= 80; ++i)
+    for (int j = 0; j <= 80; ++j) {
+      const float x = -2.0f + 0.05f * static_cast<float>(i), y = -2.0f + 0.05f * static_cast<float>(j);
+      c.points.emplace_back(x, y, -0.5f);
+      c.points.emplace_back(x, y, 0.5f);
+    }
+  for (int i = 0; i <= 80; ++i)
+    for (int k = 1; k < 20; ++k) {
+      const float t = -2.0f + 0.05f * static_cast<float>(i), z = -0.5f + 0.05f * static_cast<float>(k);
+      for (const float side : {-2.0f, 2.0f}) {
+        c.points.emplace_back(side, t, z);
+        c.points.emplace_back(t, side, z);
+      }
+    }
+  c.width = static_cast<std::uint32_t>(c.points.size());
+  return c;
+}
+
+TEST(SymmetryCheck, SquareRoomIsAmbiguousWithEitherSearch) {
+  const PointCloud room = SquareRoom();
+  const Pose3 start(Eigen::Quaterniond(Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ())), {0.03, -0.02, 0.01});
+  for (const IcpTargetSearch search : {IcpTargetSearch::kKdTree, IcpTargetSearch::kVoxelPlanes}) {
+    SCOPED_TRACE(search == IcpTargetSearch::kKdTree ? "kd-tree" : "voxel planes");
+    IcpConfig config;
+    config.target_search = search;
+    const IcpResult r = AlignIcp(room, room, start, config);
+    EXPECT_EQ(r.status, IcpStatus::kAmbiguous) << ToString(r.status) << ": " << r.reason;
+    EXPECT_FALSE(r.converged);
+    EXPECT_NE(r.reason.find("fits as well"), std::string::npos) << r.reason;
+    EXPECT_GT(r.fit_share, 0.9);
+    EXPECT_GE(r.alternative_fit_share, r.fit_share - config.symmetry_margin);
+    // The pose itself is the identity: the flag says the scene cannot tell, not that ICP failed.
+    EXPECT_LT(r.T_target_source.translation.norm(), 0.005);
+    config.symmetry_check = false;
+    const IcpResult unchecked = AlignIcp(room, room, start, config);
+    EXPECT_TRUE(unchecked.converged) << unchecked.reason;
+    EXPECT_EQ(unchecked.fit_share, 0.0);
+  }
+  IcpConfig bad;
+  bad.symmetry_margin = 1.0;
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+}
+
+TEST(SymmetryCheck, QuarterTurnTrapIsReplacedNotReportedConverged) {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const auto path = sensor::RoomPath(room, 12);
+  const Pose3 T_world_a = sensor::CameraPose(path[3]), T_world_b = sensor::CameraPose(path[5]);
+  const PointCloud a = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_a, 11);
+  const PointCloud b = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_b, 12);
+  const Pose3 truth = T_world_a.Inverse() * T_world_b;
+  // The start RoomPairFromPerturbedStartsForwardAndInverse draws for its forward 20° / 0.3 m case.
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Vector3d axis, dir;
+  for (int k = 0; k < 3; ++k) {
+    axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  }
+  const Pose3 start = Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, axis)), 0.3 * dir) * truth;
+  for (const IcpTargetSearch search : {IcpTargetSearch::kVoxelPlanes, IcpTargetSearch::kKdTree}) {
+    SCOPED_TRACE(search == IcpTargetSearch::kKdTree ? "kd-tree" : "voxel planes");
+    IcpConfig config = VoxelPlaneConfig();
+    config.target_search = search;
+    config.max_correspondence_m = 1.6;
+    config.symmetry_check = false;
+    const IcpResult trapped = AlignIcp(b, a, start, config);
+    const double trapped_deg = RotationAngleBetween(trapped.T_target_source, truth) * 180.0 / M_PI;
+    config.symmetry_check = true;
+    const IcpResult r = AlignIcp(b, a, start, config);
+    const double err_deg = RotationAngleBetween(r.T_target_source, truth) * 180.0 / M_PI;
+    std::printf("[ symmetry ] %s: unchecked %s %.1f deg off; checked %s %.3f deg, fit share %.3f (alternative %.3f)\n",
+                search == IcpTargetSearch::kKdTree ? "kd-tree" : "voxel planes", ToString(trapped.status).c_str(),
+                trapped_deg, ToString(r.status).c_str(), err_deg, r.fit_share, r.alternative_fit_share);
+    if (search == IcpTargetSearch::kVoxelPlanes) {  // the trap (measured: 90.0° off, "converged")
+      EXPECT_TRUE(trapped.converged);
+      EXPECT_GT(trapped_deg, 80.0);
+    }
+    EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+    EXPECT_LT(TranslationDistanceBetween(r.T_target_source, truth), 0.02);
+    EXPECT_LT(err_deg, 0.5);
+    if (trapped_deg > 80.0) {
+      EXPECT_NE(r.reason.find("replaced"), std::string::npos) << r.reason;
+      EXPECT_GT(r.fit_share, r.alternative_fit_share + config.symmetry_margin);
+    }
+  }
 }
 
 }  // namespace
