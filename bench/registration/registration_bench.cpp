@@ -107,14 +107,17 @@ Run Timed(F&& f) {
 }
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false) {
-  const char* name = fast ? "facet point-to-plane, voxel planes"
+// unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
+Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false) {
+  const char* name = fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
+                                       : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
                                                                          : "facet point-to-point (Horn)";
-  return {name, [metric, fast](const BenchPair& p) {
+  return {name, [metric, fast, unchecked](const BenchPair& p) {
             return Timed([&] {
               registration::IcpConfig c;
               c.metric = metric;
+              c.symmetry_check = !unchecked;
               if (fast) {
                 c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
                 c.max_match_points = 5000;
@@ -200,6 +203,7 @@ Method Open3dIcp(const char* name, int kind) {
 std::vector<Method> Methods() {
   std::vector<Method> m;
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
 #ifdef FACET_BENCH_WITH_PCL

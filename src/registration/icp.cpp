@@ -72,6 +72,8 @@ namespace {
 constexpr double kIcpPi = 3.14159265358979323846;
 constexpr double kMaxRotationStep = 10.0 * kIcpPi / 180.0;  ///< [rad] per point-to-plane step
 constexpr double kDistinctRad = 10.0 * kIcpPi / 180.0;      ///< symmetry check: a different minimum [rad]
+constexpr std::size_t kSymmetryProbePoints = 1000;         ///< symmetry check: source points per alternative
+constexpr std::size_t kSymmetryProbeIterations = 30;       ///< symmetry check: iterations per alternative
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -477,17 +479,17 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   classify(o);
   if (r.status == IcpStatus::kConverged && config.symmetry_check) {
     // IcpConfig::symmetry_check: the result turned by ±90° about the dominant normal of its pairs
-    // (about their centroid and the target's), re-aligned on the voxel planes (1000 source points,
-    // <= 30 iterations).
+    // (about their centroid; about the target's centroid too unless both of those found a minimum of
+    // their own), re-aligned on the voxel planes (1000 source points, <= 30 iterations).
     // Each pose is scored by the share of those points within misaligned_m of a target plane.
     Matcher own_planes;
     if (!matcher.use_planes && plane_scale > 0.0)
       BuildPlanes(own_planes, target_points, plane_scale, config, target.sensor_pose.translation);
     const Matcher& check = matcher.use_planes ? matcher : own_planes;
     if (check.tree != nullptr) {
-      const std::vector<Eigen::Vector3d> probe = EveryNth(src, config.coarse_match_points);
+      const std::vector<Eigen::Vector3d> probe = EveryNth(src, kSymmetryProbePoints);
       IcpConfig probe_config = config;
-      probe_config.max_iterations = std::min<std::size_t>(config.max_iterations, 30);
+      probe_config.max_iterations = std::min<std::size_t>(config.max_iterations, kSymmetryProbeIterations);
       const Eigen::Vector3d axis = DominantNormal(o.pairs);
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (const Pair& pr : o.pairs) c += pr.p_world;
@@ -498,12 +500,15 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       for (const Eigen::Vector3d& t : target_points) c_target += t;
       c_target /= static_cast<double>(target_points.size());
       Pose3 best;
+      int distinct = 0;  // alternatives that settled on a different minimum
       for (int k = 0; k < 4; ++k) {
+        if (k == 2 && distinct == 2) break;  // both turns about the pairs' centroid found their own minimum
         const Eigen::Quaterniond q(Eigen::AngleAxisd((k % 2 == 0 ? 0.5 : -0.5) * kIcpPi, axis));
         const Eigen::Vector3d& centre = k < 2 ? c : c_target;
         const Outcome alt = Iterate(check, probe, probe, Pose3(q, centre - q * centre) * o.T, probe_config);
         // Back at the result, lost, or not settled on the surfaces: no competing pose.
         if (alt.lost || alt.spread > misaligned_m || RotationAngleBetween(alt.T, o.T) < kDistinctRad) continue;
+        ++distinct;
         const double share = FitShare(*check.planes, probe, alt.T, misaligned_m);
         if (share > r.alternative_fit_share) {
           r.alternative_fit_share = share;

@@ -84,12 +84,12 @@ struct IcpConfig {
   /// (every n-th, in the reduction's deterministic order); 0 = all.
   std::size_t max_match_points = 0;
   /// After convergence (either metric, either search), the result is turned by ±90° about the
-  /// dominant normal of its pairs, about their centroid and about the target's centroid, and
-  /// re-aligned from each of these 4 poses on the target's voxel planes (1000 source points, at
-  /// most 30 iterations): a box-shaped room also fits a quarter turn off. Each
+  /// dominant normal of its pairs, about their centroid (and about the target's centroid when one
+  /// of those two came back to the result), and re-aligned from each on the target's voxel planes
+  /// (1000 source points, at most 30 iterations): a box-shaped room also fits a quarter turn off. Each
   /// pose is scored by its fit share (IcpResult::fit_share). An alternative better by more than
   /// symmetry_margin replaces the result (ICP is run again from it); one within the margin makes the
-  /// result kAmbiguous. Costs four short voxel-plane runs (and, with the kd-tree search, one pass to
+  /// result kAmbiguous. Costs two to four short voxel-plane runs (and, with the kd-tree search, one pass to
   /// build the planes).
   bool symmetry_check = true;
   double symmetry_margin = 0.05;  ///< [-], [0, 1): fit-share difference that decides (see above)
@@ -121,7 +121,7 @@ struct IcpResult {
   double rmse_m = 0.0;               ///< RMS of the inliers' distances (point to point) or residuals (point to plane) [m]
   double final_limit_m = 0.0;        ///< the distance limit of the last iteration [m]
   double conditioning = 0.0;         ///< smallest / largest eigenvalue of the scaled normal matrix [-]
-  /// symmetry_check: share of (up to coarse_match_points) source points within
+  /// symmetry_check: share of (up to 1000) source points within
   /// max(min_correspondence_m, 2 voxels) of a target voxel plane at the result, and at the best
   /// alternative minimum found ±90° away (the replaced result's when it was replaced); 0: not checked.
   double fit_share = 0.0;
