@@ -526,7 +526,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
         if (r.status == IcpStatus::kConverged)
           r.reason = "replaced a minimum " + std::to_string(static_cast<int>(std::lround(rotated * 180.0 / kIcpPi))) +
                      " deg away whose fit share was " + std::to_string(was);
-      } else if (r.alternative_fit_share >= r.fit_share - config.symmetry_margin) {
+      } else if (distinct > 0 && r.alternative_fit_share >= r.fit_share - config.symmetry_margin) {
         r.status = IcpStatus::kAmbiguous;
         r.reason = "a pose " + std::to_string(static_cast<int>(std::lround(RotationAngleBetween(best, o.T) * 180.0 / kIcpPi))) +
                    " deg away about the dominant normal fits as well (share of the source on the target's planes " +
