@@ -4,7 +4,12 @@
 // touches or crosses itself: PCL issue 1457) with Facet's validity check. Run pinned to one core.
 // Writes polygons.md and polygons.json.
 //
-//   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M]
+//   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M] [--only NAME] [--no-peer]
+//
+// Facet's time is split in two, both reported: "outlines+triangles" (ExtractOutlines given the
+// regions' statistics, then BuildModelMesh) and "region statistics" (ComputeRegionStatistics: the
+// per-point pass for each region's point count and RMS plane distance, which the model statistics
+// report and the grid method's tolerance uses; the segmentation has them too).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -109,15 +114,20 @@ int Main(int argc, char** argv) {
   AddCommonOptions(app, options);
   double alpha = 0.1;
   app.add_option("--alpha", alpha, "PCL ConcaveHull alpha [m] (default 0.1)")->check(CLI::PositiveNumber);
+  std::string only;
+  app.add_option("--only", only, "run only the frames whose name contains this");
+  bool no_peer = false;
+  app.add_flag("--no-peer", no_peer, "skip PCL (profiling Facet alone)");
   CLI11_PARSE(app, argc, argv);
   const int rounds = options.rounds;
   std::ostringstream md;
-  md << "| frame | planes | points in planes | Facet outlines+triangles ms | polygons | vertices | triangles |"
-        " PCL ConcaveHull ms (α = " << alpha << " m) | PCL rings | PCL rings not simple | PCL ÷ Facet |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| frame | planes | points in planes | Facet outlines+triangles ms | Facet region statistics ms | polygons | vertices | triangles |"
+        " PCL ConcaveHull ms (α = " << alpha << " m) | PCL rings | PCL rings not simple | PCL ÷ Facet (both parts) |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   nlohmann::json json = nlohmann::json::array();
   for (BenchFrame& frame : LoadFrames(FACET_SHARED_DATA_DIR, true)) {
     if (!frame.cloud.organized() || frame.sensor == "laser") continue;
+    if (!only.empty() && frame.name.find(only) == std::string::npos) continue;
     GrowConfig config;
     config.thresholds.noise_aware = true;
     config.thresholds.noise = frame.sensor == "kinect" ? RangeNoiseModel::Kinect() : RangeNoiseModel::TimeOfFlight();
@@ -127,12 +137,14 @@ int Main(int argc, char** argv) {
     const std::vector<Region> regions = Regions(frame.cloud, seg);
     std::size_t points = 0;
     for (const Region& r : regions) points += r.points.size();
-    std::vector<double> facet_ms, pcl_ms;
+    std::vector<double> facet_ms, stats_ms, pcl_ms;
     std::size_t polygons = 0, vertices = 0, triangles = 0;
     PclResult pcl;
     for (int round = 0; round <= rounds; ++round) {
+      const auto ts = Clock::now();
+      const polygon::RegionStatistics stats = polygon::ComputeRegionStatistics(frame.cloud, seg.labels, planes);
       const auto t0 = Clock::now();
-      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes);
+      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats);
       const auto all = outlines.AllPolygons();
       const TriangleMesh mesh = polygon::BuildModelMesh(all);
       const double t = Ms(t0, Clock::now());
@@ -144,20 +156,25 @@ int Main(int argc, char** argv) {
       }
       triangles = mesh.triangles.size();
 #ifdef FACET_BENCH_WITH_PCL
-      pcl = PclConcaveHulls(regions, alpha);
-      if (round > 0) pcl_ms.push_back(pcl.ms);
+      if (!no_peer) {
+        pcl = PclConcaveHulls(regions, alpha);
+        if (round > 0) pcl_ms.push_back(pcl.ms);
+      }
 #endif
-      if (round > 0) facet_ms.push_back(t);
+      if (round > 0) {
+        facet_ms.push_back(t);
+        stats_ms.push_back(Ms(ts, t0));
+      }
     }
-    const double f = Median(facet_ms), p = Median(pcl_ms);
+    const double f = Median(facet_ms), st = Median(stats_ms), p = Median(pcl_ms);
     char line[512];
-    std::snprintf(line, sizeof line, "| %s | %zu | %zu | %.2f | %zu | %zu | %zu | %.1f | %zu | %zu | %.0f |\n",
-                  frame.name.c_str(), seg.planes.size(), points, f, polygons, vertices, triangles, p, pcl.rings,
-                  pcl.invalid_rings, f > 0 ? p / f : 0.0);
+    std::snprintf(line, sizeof line, "| %s | %zu | %zu | %.2f | %.2f | %zu | %zu | %zu | %.1f | %zu | %zu | %.0f |\n",
+                  frame.name.c_str(), seg.planes.size(), points, f, st, polygons, vertices, triangles, p, pcl.rings,
+                  pcl.invalid_rings, f + st > 0 ? p / (f + st) : 0.0);
     md << line;
     std::fputs(line, stderr);
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
-                    {"facet_ms", f}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
+                    {"facet_ms", f}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
                     {"alpha_m", alpha}});
   }

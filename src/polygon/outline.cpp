@@ -98,26 +98,25 @@ std::vector<PlanarPolygon> OutlineResult::AllPolygons() const {
   return all;
 }
 
-OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
-                              const std::vector<Plane>& planes, const OutlineConfig& config) {
-  Validate(config);
+RegionStatistics ComputeRegionStatistics(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                                         const std::vector<Plane>& planes) {
   if (labels.size() != cloud.size())
     throw std::invalid_argument("ExtractOutlines: " + std::to_string(labels.size()) + " labels for " +
                                 std::to_string(cloud.size()) + " points");
-  OutlineResult result;
-  result.regions.resize(planes.size());
   const std::size_t k_max = planes.size();
-  std::vector<std::size_t> count(k_max + 1, 0);
+  RegionStatistics stats;
+  stats.point_count.assign(k_max + 1, 0);
   std::vector<double> sum2(k_max + 1, 0.0);
   std::vector<char> plane_ok(k_max + 1, 0);
   // The planes as (n, d) rows for the per-point pass; an unusable plane gets no distances.
   std::vector<std::array<double, 4>> coeff(k_max + 1, {0.0, 0.0, 0.0, 0.0});
-  bool all_usable = true;
   for (std::size_t k = 1; k <= k_max; ++k) {
     const Plane& p = planes[k - 1];
     plane_ok[k] = UsablePlane(p) ? 1 : 0;
     if (plane_ok[k]) coeff[k] = {p.normal.x(), p.normal.y(), p.normal.z(), p.d};
   }
+  std::vector<std::size_t>& count = stats.point_count;
+  bool all_usable = true;
   // One pass over the labels: counts, RMS plane distances, and whether any labelled point is
   // not usable (not finite, or on an unusable plane), which needs a masked copy of the labels.
   // Runs of one label are summed in registers (labels come in long runs along the rows).
@@ -168,6 +167,38 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
     i = end;
   }
   for (std::size_t k = 1; k <= k_max; ++k) all_usable = all_usable && (plane_ok[k] || count[k] == 0);
+  stats.all_usable = all_usable;
+  stats.rms_plane_distance_m.assign(k_max + 1, 0.0);
+  for (std::size_t k = 1; k <= k_max; ++k)
+    if (plane_ok[k] && count[k] > 0) stats.rms_plane_distance_m[k] = std::sqrt(sum2[k] / static_cast<double>(count[k]));
+  return stats;
+}
+
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const OutlineConfig& config) {
+  Validate(config);
+  return ExtractOutlines(cloud, labels, planes, ComputeRegionStatistics(cloud, labels, planes), config);
+}
+
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const RegionStatistics& stats,
+                              const OutlineConfig& config) {
+  Validate(config);
+  if (labels.size() != cloud.size())
+    throw std::invalid_argument("ExtractOutlines: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(cloud.size()) + " points");
+  const std::size_t k_max = planes.size();
+  if (stats.point_count.size() != k_max + 1 || stats.rms_plane_distance_m.size() != k_max + 1)
+    throw std::invalid_argument("ExtractOutlines: statistics for " + std::to_string(stats.point_count.size()) +
+                                " labels, " + std::to_string(k_max + 1) + " expected (planes + 1)");
+  const std::vector<std::size_t>& count = stats.point_count;
+  const bool all_usable = stats.all_usable;
+  std::vector<char> plane_ok(k_max + 1, 0);
+  for (std::size_t k = 1; k <= k_max; ++k) plane_ok[k] = UsablePlane(planes[k - 1]) ? 1 : 0;
+  const std::uint32_t* lab = labels.data();
+  const Eigen::Vector3f* pts = cloud.points.data();
+  OutlineResult result;
+  result.regions.resize(k_max);
   std::vector<std::uint32_t> masked;  // labels of valid points on usable planes, when they differ
   if (!all_usable) {
     masked.assign(labels.size(), 0);
@@ -186,7 +217,7 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
       region.status = OutlineStatus::kBadPlane;
       continue;
     }
-    region.rms_plane_distance_m = count[k] == 0 ? 0.0 : std::sqrt(sum2[k] / static_cast<double>(count[k]));
+    region.rms_plane_distance_m = stats.rms_plane_distance_m[k];
     if (count[k] == 0) region.status = OutlineStatus::kNoPoints;
     else if (count[k] < 3) region.status = OutlineStatus::kTooFewPoints;
   }
@@ -204,8 +235,11 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
   std::vector<std::vector<std::size_t>> members(k_max + 1);
   for (std::size_t k = 1; k <= k_max; ++k)
     if (wanted[k]) members[k].reserve(count[k]);
-  for (std::size_t i = 0; i < usable.size(); ++i)
+  for (std::size_t i = 0; i < usable.size(); ++i) {
+    if (usable[i] > k_max)  // statistics not of these labels
+      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(usable[i]) + " exceeds the planes");
     if (wanted[usable[i]]) members[usable[i]].push_back(i);
+  }
   for (std::size_t k = 1; k <= k_max; ++k)
     if (wanted[k])
       FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), result.regions[k - 1]);

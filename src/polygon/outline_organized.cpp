@@ -1,9 +1,12 @@
 // Concave outlines of organized clouds: the pixel-corner rings of the label grid lifted onto the
 // planes along the viewing rays (outline.hpp).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <span>
+#include <stdexcept>
+#include <string>
 
 #include "detail/label_contours.hpp"
 #include "detail/outline_internal.hpp"
@@ -17,9 +20,22 @@ using Span2 = std::span<const Eigen::Vector2d>;
 // The viewing ray through a pixel corner, from the camera model or the pixels' points.
 class RayField {
  public:
-  explicit RayField(const PointCloud& cloud) : cloud_(cloud), origin_(cloud.sensor_pose.translation) {
+  explicit RayField(const PointCloud& cloud)
+      : cloud_(cloud), origin_(cloud.sensor_pose.translation), rotation_(cloud.sensor_pose.rotation.toRotationMatrix()) {
     const auto& k = cloud.intrinsics;
     if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) intrinsics_ = *k;
+    else intrinsics_ = FitPinhole();
+  }
+  /// The camera model (given, or fitted to the points); nullopt: rays from the pixels' points.
+  const std::optional<CameraIntrinsics>& intrinsics() const { return intrinsics_; }
+  const Eigen::Matrix3d& rotation() const { return rotation_; }
+  /// The pixel whose centre is nearest to corner position (x, y) [1/kCornerScale px], clamped.
+  std::uint32_t PixelNear(std::int32_t x, std::int32_t y) const {
+    auto nearest = [](std::int32_t c, std::uint32_t size) {
+      const std::int64_t i = (std::int64_t{c} + kCornerScale / 2) / kCornerScale - (c + kCornerScale / 2 < 0 ? 1 : 0);
+      return static_cast<std::uint32_t>(std::clamp<std::int64_t>(i, 0, std::int64_t{size} - 1));
+    };
+    return nearest(y, cloud_.height) * cloud_.width + nearest(x, cloud_.width);
   }
 
   /// Direction of the ray through corner `c` (not normalised); nullopt when unknown.
@@ -57,8 +73,63 @@ class RayField {
     return d / len;
   }
 
+  // An organized cloud without intrinsics is often a pinhole back-projection (Kinect PCD files):
+  // fit u = fx·x/z + cx, v = fy·y/z + cy (sensor frame) by least squares to a grid of about 64×48
+  // of its valid points, and accept it only when it reproduces every sample's pixel within
+  // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
+  // Else (lens distortion, resampled clouds) nullopt: the rays come from the points.
+  std::optional<CameraIntrinsics> FitPinhole() const {
+    constexpr double kPinholeFitPx = 0.05;
+    const std::uint32_t w = cloud_.width, h = cloud_.height;
+    if (w < 8 || h < 8 || cloud_.points.size() != std::size_t{w} * h) return std::nullopt;
+    const std::uint32_t su = std::max<std::uint32_t>(1, w / 64), sv = std::max<std::uint32_t>(1, h / 48);
+    struct Sample {
+      double u, v, x, y;
+    };
+    std::vector<Sample> samples;
+    const Eigen::Matrix3d rt = rotation_.transpose();
+    for (std::uint32_t v = sv / 2; v < h; v += sv)
+      for (std::uint32_t u = su / 2; u < w; u += su) {
+        const std::size_t i = cloud_.Index(u, v);
+        if (!cloud_.IsValid(i)) continue;
+        const Eigen::Vector3d q = rt * (cloud_.points[i].cast<double>() - origin_);
+        if (!(q.z() > 0.0)) return std::nullopt;  // not a forward-looking camera
+        samples.push_back({double(u), double(v), q.x() / q.z(), q.y() / q.z()});
+      }
+    if (samples.size() < 16) return std::nullopt;
+    // One least-squares line per axis: pixel = f·ratio + c.
+    auto fit = [&](auto pixel, auto ratio, double& f, double& c) {
+      double mp = 0.0, mr = 0.0;
+      for (const Sample& s : samples) {
+        mp += pixel(s);
+        mr += ratio(s);
+      }
+      mp /= double(samples.size());
+      mr /= double(samples.size());
+      double srr = 0.0, srp = 0.0;
+      for (const Sample& s : samples) {
+        srr += (ratio(s) - mr) * (ratio(s) - mr);
+        srp += (ratio(s) - mr) * (pixel(s) - mp);
+      }
+      if (!(srr > 0.0)) return false;
+      f = srp / srr;
+      c = mp - f * mr;
+      if (!(f > 0.0) || !std::isfinite(f) || !std::isfinite(c)) return false;
+      for (const Sample& s : samples)
+        if (!(std::abs(f * ratio(s) + c - pixel(s)) <= kPinholeFitPx)) return false;
+      return true;
+    };
+    CameraIntrinsics k;
+    k.width = w;
+    k.height = h;
+    if (!fit([](const Sample& s) { return s.u; }, [](const Sample& s) { return s.x; }, k.fx, k.cx)) return std::nullopt;
+    if (!fit([](const Sample& s) { return s.v; }, [](const Sample& s) { return s.y; }, k.fy, k.cy)) return std::nullopt;
+    return k;
+  }
+
   const PointCloud& cloud_;
   Eigen::Vector3d origin_;
+  Eigen::Matrix3d rotation_;
   std::optional<CameraIntrinsics> intrinsics_;
 };
 
@@ -75,44 +146,134 @@ std::optional<Eigen::Vector2d> LiftCorner(const RayField& rays, const CornerVert
   return frame.ToPlane(rays.origin() + t * *dir);
 }
 
+// Lifts pixel corners onto one plane. With a distortion-free camera model the ray through image
+// point x = (x, y, 1) is R·K⁻¹·x, so its intersection with the plane, in plane coordinates, is a
+// ratio of linear forms of x (a homography) set up once per plane; otherwise LiftCorner.
+class PlaneLifter {
+ public:
+  PlaneLifter(const RayField& rays, const Plane& plane, const PlaneFrame& frame)
+      : rays_(rays), plane_(plane), frame_(frame) {
+    const auto& k = rays.intrinsics();
+    if (!k || k->HasDistortion()) return;
+    Eigen::Matrix3d kinv;
+    kinv << 1.0 / k->fx, 0.0, -k->cx / k->fx, 0.0, 1.0 / k->fy, -k->cy / k->fy, 0.0, 0.0, 1.0;
+    const Eigen::Matrix3d mt = (rays.rotation() * kinv).transpose();
+    kinv_ = kinv;
+    hn_ = mt * plane.normal;
+    hu_ = mt * frame.axis_u;
+    hv_ = mt * frame.axis_v;
+    const Eigen::Vector3d q0 = rays.origin() - frame.origin;
+    au_ = frame.axis_u.dot(q0);
+    av_ = frame.axis_v.dot(q0);
+    s_ = -plane.SignedDistance(rays.origin());
+    homography_ = true;
+  }
+  std::optional<Eigen::Vector2d> Lift(const CornerVertex& c) const {
+    if (!homography_) return LiftCorner(rays_, c, plane_, frame_);
+    const Eigen::Vector3d x(c.x / double(kCornerScale), c.y / double(kCornerScale), 1.0);
+    const double denom = hn_.dot(x);
+    // The same parallel test as LiftCorner: |n·dir| <= 1e-6·|dir|, dir = R·K⁻¹·x.
+    if (denom * denom <= 1e-12 * (kinv_ * x).squaredNorm()) return std::nullopt;
+    const double t = s_ / denom;
+    if (!(t > 0.0) || !std::isfinite(t)) return std::nullopt;
+    return Eigen::Vector2d(au_ + t * hu_.dot(x), av_ + t * hv_.dot(x));
+  }
+  /// True when the lift is a homography (a perspective map: straight lines stay straight).
+  bool exact() const { return homography_; }
+  const RayField& rays() const { return rays_; }
+
+ private:
+  const RayField& rays_;
+  const Plane& plane_;
+  const PlaneFrame& frame_;
+  bool homography_ = false;
+  Eigen::Matrix3d kinv_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d hn_, hu_, hv_;
+  double au_ = 0.0, av_ = 0.0, s_ = 0.0;
+};
+
 // The rings of one region as views into the frame-wide image and lifted vertex arrays.
 struct RegionRings {
   std::vector<Span2> image;  // image positions: containment tests and the simplification
-  std::vector<Span2> plane;  // the same vertices lifted, in plane coordinates
+  std::vector<Span2> plane;  // the same vertices lifted, in plane coordinates (empty when skipped)
   std::vector<char> outer;
+  std::vector<char> skipped;       // below its area filter by its bounding box: not lifted, dropped
   std::vector<double> plane_area;  // |signed area| of the lifted rings [m²]
   bool mirrored = false;     // the lift reverses orientations (seen from behind the normal)
 };
 
+// Whether a ring is certainly below `min_area` [m²] on the plane: the lift of its image bounding
+// box encloses the lifted ring (a lift maps the box's inside onto the inside of its image), and
+// with a homography the box lifts to the quadrilateral of its lifted corners, so that
+// quadrilateral's area bounds the ring's. The interpolated rays (no camera model) are only close
+// to a perspective map: there the box must be below half the area. False when a corner does not lift.
+bool CertainlyBelow(const CornerRings& traced, const CornerRing& ring, const PlaneLifter& lift, double min_area) {
+  if (!(min_area > 0.0)) return false;
+  std::int32_t x0 = traced.vertices[ring.first].x, x1 = x0, y0 = traced.vertices[ring.first].y, y1 = y0;
+  for (std::uint32_t a = ring.first + 1; a < ring.first + ring.count; ++a) {
+    const CornerVertex& c = traced.vertices[a];
+    x0 = std::min(x0, c.x);
+    x1 = std::max(x1, c.x);
+    y0 = std::min(y0, c.y);
+    y1 = std::max(y1, c.y);
+  }
+  // Corners of the box, each with its nearest pixel (for the interpolated rays).
+  const std::array<CornerVertex, 4> box{{{x0, y0, lift.rays().PixelNear(x0, y0)},
+                                         {x1, y0, lift.rays().PixelNear(x1, y0)},
+                                         {x1, y1, lift.rays().PixelNear(x1, y1)},
+                                         {x0, y1, lift.rays().PixelNear(x0, y1)}}};
+  std::array<Eigen::Vector2d, 4> q;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto p = lift.Lift(box[k]);
+    if (!p) return false;
+    q[k] = *p;
+  }
+  const double area = std::abs(SignedArea(Span2(q.data(), q.size())));
+  return area < (lift.exact() ? 1.0 : 0.5) * min_area;
+}
+
 // Lifts every ring of a region into `image` / `lifted` (frame-wide, indexed like the traced
-// vertices); false when a vertex cannot be lifted or orientations disagree.
-bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
-               const Plane& plane, const PlaneFrame& frame, std::vector<Eigen::Vector2d>& image,
-               std::vector<Eigen::Vector2d>& lifted, RegionRings& out) {
+// vertices), except rings certainly below their area filter (holes: min_hole_area_m2, outer
+// rings: min_polygon_area_m2), which are marked skipped; false when a vertex cannot be lifted or
+// orientations disagree.
+bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const PlaneLifter& lift,
+               const OutlineConfig& config, std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted,
+               RegionRings& out) {
   double largest = 0.0;
   for (const std::uint32_t r : ring_ids) {
     const CornerRing& ring = traced.rings[r];
+    const bool outer = ring.signed_area_px > 0.0;
+    for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) image[a] = traced.vertices[a].Image();
+    const Span2 im(image.data() + ring.first, ring.count), pl(lifted.data() + ring.first, ring.count);
+    out.image.push_back(im);
+    out.outer.push_back(outer ? 1 : 0);
+    if (CertainlyBelow(traced, ring, lift, outer ? config.min_polygon_area_m2 : config.min_hole_area_m2)) {
+      out.plane.push_back({});
+      out.skipped.push_back(1);
+      out.plane_area.push_back(0.0);
+      continue;
+    }
     for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) {
-      const auto p = LiftCorner(rays, traced.vertices[a], plane, frame);
+      const auto p = lift.Lift(traced.vertices[a]);
       if (!p) return false;
-      image[a] = traced.vertices[a].Image();
       lifted[a] = *p;
     }
-    const Span2 im(image.data() + ring.first, ring.count), pl(lifted.data() + ring.first, ring.count);
-    const bool outer = ring.signed_area_px > 0.0;
     const double area = SignedArea(pl);
     if (outer && ring.signed_area_px > largest) {
       largest = ring.signed_area_px;
       out.mirrored = area < 0.0;
     }
-    out.image.push_back(im);
     out.plane.push_back(pl);
-    out.outer.push_back(outer ? 1 : 0);
+    out.skipped.push_back(0);
     out.plane_area.push_back(area);
   }
-  if (largest == 0.0) return false;
-  // A perspective map keeps or mirrors every orientation: all rings must agree.
+  if (largest == 0.0) {  // no outer ring lifted: every part is below the area filter (or none)
+    for (std::size_t r = 0; r < out.plane.size(); ++r) out.skipped[r] = 1;
+    return true;
+  }
+  // A perspective map keeps or mirrors every orientation: all lifted rings must agree.
   for (std::size_t r = 0; r < out.plane.size(); ++r) {
+    if (out.skipped[r]) continue;
     if ((out.plane_area[r] > 0.0) != (static_cast<bool>(out.outer[r]) != out.mirrored)) return false;
     out.plane_area[r] = std::abs(out.plane_area[r]);
   }
@@ -256,7 +417,8 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
                  const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config,
                  std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
-  if (!LiftRings(traced, ring_ids, rays, plane, frame, image, lifted, rr)) return false;
+  const PlaneLifter lift(rays, plane, frame);
+  if (!LiftRings(traced, ring_ids, lift, config, image, lifted, rr)) return false;
   std::vector<std::size_t> outers;
   for (std::size_t r = 0; r < rr.image.size(); ++r)
     if (rr.outer[r]) outers.push_back(r);
@@ -268,8 +430,8 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
   std::vector<Part> parts(outers.size());
   for (std::size_t o = 0; o < outers.size(); ++o) parts[o].outer = outers[o];
   for (std::size_t r = 0; r < rr.image.size(); ++r) {
-    if (rr.outer[r] || rr.plane_area[r] < config.min_hole_area_m2) continue;
-    // Rings never touch: one vertex decides.
+    if (rr.outer[r] || rr.skipped[r] || rr.plane_area[r] < config.min_hole_area_m2) continue;
+    // Rings never touch: one vertex decides (a hole of a skipped outer ring is dropped with it).
     for (std::size_t o = 0; o < outers.size(); ++o)
       if (PointInRing(rr.image[outers[o]], rr.image[r][0])) {
         parts[o].holes.push_back(r);
@@ -279,9 +441,10 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
   std::vector<Polygon2> polygons;
   bool any = false;
   for (const Part& part : parts) {
+    any = true;
+    if (rr.skipped[part.outer]) continue;
     double area = rr.plane_area[part.outer];
     for (const std::size_t h : part.holes) area -= rr.plane_area[h];
-    any = true;
     if (area < config.min_polygon_area_m2) continue;
     Polygon2 p;
     double used = 0.0;
@@ -302,7 +465,12 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
                       std::vector<RegionOutline>& regions) {
   const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height);
   std::vector<std::vector<std::uint32_t>> by_label(planes.size() + 1);
-  for (std::uint32_t r = 0; r < traced.rings.size(); ++r) by_label[traced.rings[r].label].push_back(r);
+  for (std::uint32_t r = 0; r < traced.rings.size(); ++r) {
+    if (traced.rings[r].label > planes.size())  // statistics given for other labels
+      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(traced.rings[r].label) +
+                                  " exceeds the " + std::to_string(planes.size()) + " planes");
+    by_label[traced.rings[r].label].push_back(r);
+  }
   std::vector<Eigen::Vector2d> image(traced.vertices.size()), lifted(traced.vertices.size());
   const RayField rays(cloud);
   for (std::size_t k = 1; k <= planes.size(); ++k) {

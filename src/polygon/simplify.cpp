@@ -18,26 +18,42 @@ double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
 }
 
 // Marks the vertices kept between ring indices first and last (last may exceed n: wraps).
+// Compares squared distances to the chord segment (the same order as the distances, no root).
 void SimplifyPiece(std::span<const Eigen::Vector2d> ring, std::size_t first, std::size_t last, double tolerance,
                    std::vector<char>& keep) {
   const std::size_t n = ring.size();
+  const double tol2 = tolerance > 0.0 ? tolerance * tolerance : -1.0;  // τ <= 0: keep every vertex
   std::vector<std::pair<std::size_t, std::size_t>> stack{{first, last}};
   while (!stack.empty()) {
     const auto [i, j] = stack.back();
     stack.pop_back();
     if (j <= i + 1) continue;
-    const Eigen::Vector2d& a = ring[i % n];
-    const Eigen::Vector2d& b = ring[j % n];
+    const Eigen::Vector2d a = ring[i % n];
+    const Eigen::Vector2d ab = ring[j % n] - a;
+    const double len2 = ab.squaredNorm();
+    const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
     double worst = -1.0;
     std::size_t worst_k = i;
+    // Without wrap-around the piece is contiguous: index the span directly.
+    const bool wraps = j >= n;
     for (std::size_t k = i + 1; k < j; ++k) {
-      const double dist = DistanceToChord(ring[k % n], a, b);
-      if (dist > worst) {
-        worst = dist;
+      const Eigen::Vector2d ap = ring[wraps ? k % n : k] - a;
+      const double t = ap.dot(ab);
+      double d2;
+      if (t <= 0.0 || len2 == 0.0) {
+        d2 = ap.squaredNorm();
+      } else if (t >= len2) {
+        d2 = (ap - ab).squaredNorm();
+      } else {
+        const double cross = ab.x() * ap.y() - ab.y() * ap.x();
+        d2 = cross * cross * inv_len2;
+      }
+      if (d2 > worst) {
+        worst = d2;
         worst_k = k;
       }
     }
-    if (worst > tolerance) {
+    if (worst > tol2) {
       keep[worst_k % n] = 1;
       stack.emplace_back(i, worst_k);
       stack.emplace_back(worst_k, j);

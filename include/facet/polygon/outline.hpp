@@ -94,10 +94,28 @@ struct OutlineResult {
   std::vector<PlanarPolygon> AllPolygons() const;
 };
 
+/// The per-point pass over the labelled points: each region's valid point count and RMS plane
+/// distance (the figures the segmentation and the model statistics report; the grid method's τ
+/// uses the RMS), and whether any labelled point is unusable (not finite, or on an unusable plane).
+/// Kept apart from the outlines so that its cost is measured apart (it reads every point).
+struct RegionStatistics {
+  std::vector<std::size_t> point_count;      ///< [label]: index 0 unused, size planes.size() + 1
+  std::vector<double> rms_plane_distance_m;  ///< [label] [m]: 0 where no point or unusable plane
+  bool all_usable = true;                    ///< every labelled point finite and on a usable plane
+};
+/// Throws std::invalid_argument when labels.size() != cloud.size() or a label exceeds planes.size().
+RegionStatistics ComputeRegionStatistics(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                                         const std::vector<Plane>& planes);
+
 /// Throws std::invalid_argument when labels.size() != cloud.size() or a label exceeds
 /// planes.size(); degenerate regions get a status instead (never an invalid polygon).
 OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                               const std::vector<Plane>& planes, const OutlineConfig& config = {});
+/// The same with the statistics computed beforehand by ComputeRegionStatistics(cloud, labels,
+/// planes) (the same inputs); throws std::invalid_argument when their sizes do not match planes.
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const RegionStatistics& statistics,
+                              const OutlineConfig& config = {});
 
 /// The concave outline of one region from its points in the plane frame (the grid method).
 struct PointSetOutline {
