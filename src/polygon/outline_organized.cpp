@@ -74,7 +74,7 @@ class RayField {
   }
 
   // An organized cloud without intrinsics is often a pinhole back-projection (Kinect PCD files):
-  // fit u = fx·x/z + cx, v = fy·y/z + cy (sensor frame) by least squares to a grid of about 64×48
+  // fit u = fx·x/z + cx, v = fy·y/z + cy (sensor frame) by least squares to a grid of about 32×24
   // of its valid points, and accept it only when it reproduces every sample's pixel within
   // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
   // Else (lens distortion, resampled clouds) nullopt: the rays come from the points.
@@ -82,7 +82,7 @@ class RayField {
     constexpr double kPinholeFitPx = 0.05;
     const std::uint32_t w = cloud_.width, h = cloud_.height;
     if (w < 8 || h < 8 || cloud_.points.size() != std::size_t{w} * h) return std::nullopt;
-    const std::uint32_t su = std::max<std::uint32_t>(1, w / 64), sv = std::max<std::uint32_t>(1, h / 48);
+    const std::uint32_t su = std::max<std::uint32_t>(1, w / 32), sv = std::max<std::uint32_t>(1, h / 24);
     struct Sample {
       double u, v, x, y;
     };

@@ -57,8 +57,9 @@ TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
   EXPECT_NEAR(Area(s), Area(p), 0.03 * Area(p));
 }
 
-// Thousands of random regions with holes, with and without a camera model, with noise: every
-// output polygon is valid and the total area matches the pixels' footprint.
+// Thousands of random regions with holes, with a camera model, without (a pinhole fitted to the
+// points) and without a pinhole cloud (lateral noise: rays from the points), with noise along the
+// rays: every output polygon is valid and every region with points has a status ok.
 TEST(Outline, RandomBlobsGiveValidPolygons) {
   std::mt19937_64 rng(1);
   const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.3, -0.2, -1.0));
@@ -66,7 +67,8 @@ TEST(Outline, RandomBlobsGiveValidPolygons) {
   for (int trial = 0; trial < 400; ++trial) {
     const bool intrinsics = trial % 2 == 0;
     const double noise = trial % 4 < 2 ? 0.0 : 0.01;
-    const PointCloud cloud = testing::PlaneCloud(60, 40, plane, intrinsics, noise, trial);
+    const double lateral = trial % 4 == 3 ? 0.004 : 0.0;  // about 0.1 px: no pinhole fits
+    const PointCloud cloud = testing::PlaneCloud(60, 40, plane, intrinsics, noise, trial, lateral);
     const auto labels = testing::RandomBlobs(60, 40, 4, rng);
     OutlineConfig config;
     config.min_polygon_area_m2 = 0.0;
@@ -88,6 +90,75 @@ TEST(Outline, RandomBlobsGiveValidPolygons) {
   }
   EXPECT_GT(polygons, 2000u);
   EXPECT_GT(holes, 300u);
+}
+
+// An organized cloud without intrinsics that is a pinhole back-projection gets the pinhole fitted
+// to its points: the same outlines as with the camera model (areas within 1e-6); with lateral
+// noise no pinhole fits and the rays come from the points: still every pixel's footprint, close.
+TEST(Outline, PinholeFittedToACloudWithoutIntrinsics) {
+  const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.3, -0.2, -1.0));
+  std::mt19937_64 rng(7);
+  OutlineConfig exact;
+  exact.simplify_pixels = 0.0;
+  exact.min_polygon_area_m2 = 0.0;
+  exact.min_hole_area_m2 = 0.0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto labels = testing::RandomBlobs(80, 60, 3, rng);
+    const std::vector<Plane> planes(3, plane);
+    const PointCloud with = testing::PlaneCloud(80, 60, plane, true, 0.01, trial);
+    const PointCloud without = testing::PlaneCloud(80, 60, plane, false, 0.01, trial);
+    const PointCloud lateral = testing::PlaneCloud(80, 60, plane, false, 0.0, trial, 0.004);
+    const auto a = ExtractOutlines(with, labels, planes, exact).AllPolygons();
+    const auto b = ExtractOutlines(without, labels, planes, exact).AllPolygons();
+    const auto c = ExtractOutlines(lateral, labels, planes, exact).AllPolygons();
+    ASSERT_EQ(a.size(), b.size()) << "trial " << trial;
+    double area_a = 0.0, area_c = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_NEAR(Area(a[k].polygon), Area(b[k].polygon), 1e-6 * Area(a[k].polygon) + 1e-12) << "trial " << trial;
+      EXPECT_EQ(a[k].polygon.outer.size(), b[k].polygon.outer.size());
+      area_a += Area(a[k].polygon);
+    }
+    for (const PlanarPolygon& p : c) {
+      ASSERT_TRUE(IsValid(p.polygon));
+      area_c += Area(p.polygon);
+    }
+    EXPECT_NEAR(area_c, area_a, 0.02 * area_a) << "trial " << trial;
+  }
+}
+
+// The statistics computed beforehand give the same outlines; statistics of other planes throw.
+TEST(Outline, PrecomputedRegionStatistics) {
+  std::mt19937_64 rng(3);
+  const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.3, -0.2, -1.0));
+  PointCloud cloud = testing::PlaneCloud(60, 40, plane, true, 0.01, 3);
+  const auto labels = testing::RandomBlobs(60, 40, 3, rng);
+  const std::vector<Plane> planes(3, plane);
+  const RegionStatistics stats = ComputeRegionStatistics(cloud, labels, planes);
+  ASSERT_EQ(stats.point_count.size(), 4u);
+  EXPECT_TRUE(stats.all_usable);
+  for (std::uint32_t l = 1; l <= 3; ++l) {
+    EXPECT_EQ(stats.point_count[l], CountLabel(labels, l));
+    if (stats.point_count[l] > 0) {
+      EXPECT_GT(stats.rms_plane_distance_m[l], 0.001);  // noise of 1 cm along the rays
+      EXPECT_LT(stats.rms_plane_distance_m[l], 0.02);
+    }
+  }
+  const OutlineResult a = ExtractOutlines(cloud, labels, planes);
+  const OutlineResult b = ExtractOutlines(cloud, labels, planes, stats);
+  ASSERT_EQ(a.AllPolygons().size(), b.AllPolygons().size());
+  for (std::size_t k = 0; k < a.regions.size(); ++k) {
+    EXPECT_EQ(a.regions[k].status, b.regions[k].status);
+    EXPECT_EQ(a.regions[k].point_count, b.regions[k].point_count);
+    EXPECT_DOUBLE_EQ(a.regions[k].rms_plane_distance_m, b.regions[k].rms_plane_distance_m);
+  }
+  EXPECT_THROW(ExtractOutlines(cloud, labels, {plane}, stats), std::invalid_argument);
+  // A NaN point with a label: not counted, not usable.
+  std::vector<std::uint32_t> one(cloud.size(), 0);
+  one[0] = one[1] = 1;
+  cloud.points[0] = Eigen::Vector3f(NAN, 0, 0);
+  const RegionStatistics nan = ComputeRegionStatistics(cloud, one, {plane});
+  EXPECT_FALSE(nan.all_usable);
+  EXPECT_EQ(nan.point_count[1], 1u);
 }
 
 TEST(Outline, RandomPointSetsGiveValidPolygons) {

@@ -11,9 +11,10 @@ namespace facet::polygon::testing {
 
 /// A W×H camera (60°×45°) at the origin looking along +z at `plane` (points where the rays hit it
 /// in front, NaN elsewhere); intrinsics are set unless `with_intrinsics` is false. `noise_m` adds
-/// Gaussian noise along the ray.
+/// Gaussian noise along the ray; `lateral_m` adds Gaussian noise across it (x and y), which makes
+/// the cloud no pinhole back-projection (the outlines then take their rays from the points).
 inline PointCloud PlaneCloud(std::uint32_t w, std::uint32_t h, const Plane& plane, bool with_intrinsics = true,
-                             double noise_m = 0.0, std::uint64_t seed = 1) {
+                             double noise_m = 0.0, std::uint64_t seed = 1, double lateral_m = 0.0) {
   PointCloud cloud = PointCloud::Organized(w, h);
   const CameraIntrinsics k = CameraIntrinsics::FromFieldOfView(w, h, 60.0 * M_PI / 180.0, 45.0 * M_PI / 180.0);
   std::mt19937_64 rng(seed);
@@ -25,7 +26,8 @@ inline PointCloud PlaneCloud(std::uint32_t w, std::uint32_t h, const Plane& plan
       if (std::abs(denom) < 1e-9) continue;
       const double t = -plane.d / denom;
       if (t <= 0) continue;
-      const Eigen::Vector3d p = t * dir + noise_m * n(rng) * dir.normalized();
+      Eigen::Vector3d p = t * dir + noise_m * n(rng) * dir.normalized();
+      if (lateral_m > 0.0) p += lateral_m * Eigen::Vector3d(n(rng), n(rng), 0.0);
       cloud.points[cloud.Index(u, v)] = p.cast<float>();
     }
   if (with_intrinsics) cloud.intrinsics = k;
