@@ -11,9 +11,11 @@
 ///   pixels of a region touch, each ring's corner moves 1/64 px towards its own pixel: simple,
 ///   mutually disjoint rings by construction). Each vertex is lifted onto the plane along the
 ///   viewing ray through that pixel corner (the camera rays when the cloud carries matching
-///   intrinsics, else the directions of the corner's pixels' points, interpolated), so the lifted
-///   ring encloses the union of the pixels' footprints on the plane: its area is theirs. A region
-///   whose lifted rings are not valid falls back to the grid method.
+///   intrinsics; else those of a pinhole fitted to the points when it reproduces them within
+///   0.05 px; else the directions of the corner's pixels' points, interpolated), so the lifted
+///   ring encloses the union of the pixels' footprints on the plane: its area is theirs. Rings
+///   certainly below their area filter (the lift of their image bounding box is) are dropped
+///   before lifting. A region whose lifted rings are not valid falls back to the grid method.
 /// - Unorganized clouds: the points, in the plane frame, fill an occupancy grid whose cell is
 ///   `grid_cell_factor` × the mean point spacing (estimated from the occupied area); one closing
 ///   step bridges sampling gaps; the grid is traced like the label grid.
