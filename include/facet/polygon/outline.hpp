@@ -11,9 +11,11 @@
 ///   pixels of a region touch, each ring's corner moves 1/64 px towards its own pixel: simple,
 ///   mutually disjoint rings by construction). Each vertex is lifted onto the plane along the
 ///   viewing ray through that pixel corner (the camera rays when the cloud carries matching
-///   intrinsics, else the directions of the corner's pixels' points, interpolated), so the lifted
-///   ring encloses the union of the pixels' footprints on the plane: its area is theirs. A region
-///   whose lifted rings are not valid falls back to the grid method.
+///   intrinsics; else those of a pinhole fitted to the points when it reproduces them within
+///   0.05 px; else the directions of the corner's pixels' points, interpolated), so the lifted
+///   ring encloses the union of the pixels' footprints on the plane: its area is theirs. Rings
+///   certainly below their area filter (the lift of their image bounding box is) are dropped
+///   before lifting. A region whose lifted rings are not valid falls back to the grid method.
 /// - Unorganized clouds: the points, in the plane frame, fill an occupancy grid whose cell is
 ///   `grid_cell_factor` × the mean point spacing (estimated from the occupied area); one closing
 ///   step bridges sampling gaps; the grid is traced like the label grid.
@@ -94,10 +96,28 @@ struct OutlineResult {
   std::vector<PlanarPolygon> AllPolygons() const;
 };
 
+/// The per-point pass over the labelled points: each region's valid point count and RMS plane
+/// distance (the figures the segmentation and the model statistics report; the grid method's τ
+/// uses the RMS), and whether any labelled point is unusable (not finite, or on an unusable plane).
+/// Kept apart from the outlines so that its cost is measured apart (it reads every point).
+struct RegionStatistics {
+  std::vector<std::size_t> point_count;      ///< [label]: index 0 unused, size planes.size() + 1
+  std::vector<double> rms_plane_distance_m;  ///< [label] [m]: 0 where no point or unusable plane
+  bool all_usable = true;                    ///< every labelled point finite and on a usable plane
+};
+/// Throws std::invalid_argument when labels.size() != cloud.size() or a label exceeds planes.size().
+RegionStatistics ComputeRegionStatistics(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                                         const std::vector<Plane>& planes);
+
 /// Throws std::invalid_argument when labels.size() != cloud.size() or a label exceeds
 /// planes.size(); degenerate regions get a status instead (never an invalid polygon).
 OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                               const std::vector<Plane>& planes, const OutlineConfig& config = {});
+/// The same with the statistics computed beforehand by ComputeRegionStatistics(cloud, labels,
+/// planes) (the same inputs); throws std::invalid_argument when their sizes do not match planes.
+OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
+                              const std::vector<Plane>& planes, const RegionStatistics& statistics,
+                              const OutlineConfig& config = {});
 
 /// The concave outline of one region from its points in the plane frame (the grid method).
 struct PointSetOutline {
