@@ -62,6 +62,22 @@ TEST(VoxelPlanes, CellsHoldThePlaneOfTheirPoints) {
   EXPECT_TRUE(detail::VoxelPlanes(line, 0.1, 0.8, 5, Eigen::Vector3d::Zero()).finest().empty());
 }
 
+// Frames 3 and 5 of the simulated SR-3000 room walk and their true relative pose.
+struct SimulatedRoomPair {
+  PointCloud a, b;
+  Pose3 T_a_b;
+};
+
+SimulatedRoomPair MakeSimulatedRoomPair() {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const auto path = sensor::RoomPath(room, 12);
+  const Pose3 T_world_a = sensor::CameraPose(path[3]), T_world_b = sensor::CameraPose(path[5]);
+  return {sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_a, 11),
+          sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_b, 12),
+          T_world_a.Inverse() * T_world_b};
+}
+
 IcpConfig VoxelPlaneConfig() {
   IcpConfig c;
   c.target_search = IcpTargetSearch::kVoxelPlanes;
@@ -70,13 +86,9 @@ IcpConfig VoxelPlaneConfig() {
 }
 
 TEST(VoxelPlanesIcp, RoomPairFromPerturbedStartsForwardAndInverse) {
-  const sensor::RoomConfig room;
-  const sensor::RayCaster caster(sensor::MakeRoom(room));
-  const auto path = sensor::RoomPath(room, 12);
-  const Pose3 T_world_a = sensor::CameraPose(path[3]), T_world_b = sensor::CameraPose(path[5]);
-  const PointCloud a = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_a, 11);
-  const PointCloud b = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_b, 12);
-  const Pose3 truth = T_world_a.Inverse() * T_world_b;  // T_a_b
+  const SimulatedRoomPair pair = MakeSimulatedRoomPair();
+  const PointCloud &a = pair.a, &b = pair.b;
+  const Pose3 truth = pair.T_a_b;
   std::mt19937_64 rng(41);
   std::normal_distribution<double> n(0.0, 1.0);
   for (const bool inverse : {false, true}) {
@@ -204,13 +216,9 @@ TEST(SymmetryCheck, SquareRoomIsAmbiguousWithEitherSearch) {
 }
 
 TEST(SymmetryCheck, QuarterTurnTrapIsReplacedNotReportedConverged) {
-  const sensor::RoomConfig room;
-  const sensor::RayCaster caster(sensor::MakeRoom(room));
-  const auto path = sensor::RoomPath(room, 12);
-  const Pose3 T_world_a = sensor::CameraPose(path[3]), T_world_b = sensor::CameraPose(path[5]);
-  const PointCloud a = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_a, 11);
-  const PointCloud b = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), T_world_b, 12);
-  const Pose3 truth = T_world_a.Inverse() * T_world_b;
+  const SimulatedRoomPair pair = MakeSimulatedRoomPair();
+  const PointCloud &a = pair.a, &b = pair.b;
+  const Pose3 truth = pair.T_a_b;
   // The start RoomPairFromPerturbedStartsForwardAndInverse draws for its forward 20° / 0.3 m case.
   std::mt19937_64 rng(41);
   std::normal_distribution<double> n(0.0, 1.0);
