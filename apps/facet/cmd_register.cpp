@@ -106,6 +106,8 @@ CommandOutput RunRegister(const RegisterOptions& o) {
                    {"conditioning", r.conditioning},
                    {"iterations", r.iterations},
                    {"final_limit_m", r.final_limit_m},
+                   {"fit_share", r.fit_share},
+                   {"alternative_fit_share", r.alternative_fit_share},
                    {"time_ms", time_ms}});
   std::ostringstream s;
   s << PoseLine(r.T_target_source) << "  " << registration::ToString(r.status)

@@ -36,6 +36,10 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     for (const char* key : {"translation", "quaternion", "converged", "rmse", "inliers", "time_ms"})
       EXPECT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j["converged"].get<bool>()) << j.dump();
+    // The symmetry check scored the result against its quarter-turn alternatives: the true
+    // motion fits more of the source than any of them (0 = no alternative settled).
+    EXPECT_GT(j["fit_share"].get<double>(), j["alternative_fit_share"].get<double>()) << j.dump();
+    EXPECT_LE(j["fit_share"].get<double>(), 1.0);
     const auto t = j["translation"], q = j["quaternion"];
     const Pose3 got(Eigen::Quaterniond(q[3], q[0], q[1], q[2]), Eigen::Vector3d(t[0], t[1], t[2]));
     // Point to point is biased by the two scans sampling the walls at different places under
