@@ -85,6 +85,15 @@ IcpConfig VoxelPlaneConfig() {
   return c;
 }
 
+// `want` turned by angle_deg about a random axis and shifted by shift_m along a random direction
+// (axis, then direction, drawn from `rng` through `n`).
+Pose3 PerturbedStart(std::mt19937_64& rng, std::normal_distribution<double>& n, double angle_deg, double shift_m,
+                     const Pose3& want) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  return Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis)), shift_m * dir) * want;
+}
+
 TEST(VoxelPlanesIcp, RoomPairFromPerturbedStartsForwardAndInverse) {
   const SimulatedRoomPair pair = MakeSimulatedRoomPair();
   const PointCloud &a = pair.a, &b = pair.b;
@@ -100,9 +109,7 @@ TEST(VoxelPlanesIcp, RoomPairFromPerturbedStartsForwardAndInverse) {
          std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
       SCOPED_TRACE((inverse ? "a onto b, " : "b onto a, ") + std::to_string(angle_deg) + " deg " +
                    std::to_string(shift) + " m");
-      const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-      const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-      const Pose3 start = Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(angle_deg * M_PI / 180.0, axis)), shift * dir) * want;
+      const Pose3 start = PerturbedStart(rng, n, angle_deg, shift, want);
       IcpConfig config = VoxelPlaneConfig();
       config.max_correspondence_m = std::max(0.5, 2.0 * shift + 0.05 * angle_deg);
       const IcpResult r = inverse ? AlignIcp(a, b, start, config) : AlignIcp(b, a, start, config);
@@ -222,12 +229,8 @@ TEST(SymmetryCheck, QuarterTurnTrapIsReplacedNotReportedConverged) {
   // The start RoomPairFromPerturbedStartsForwardAndInverse draws for its forward 20° / 0.3 m case.
   std::mt19937_64 rng(41);
   std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Vector3d axis, dir;
-  for (int k = 0; k < 3; ++k) {
-    axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-    dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-  }
-  const Pose3 start = Pose3(Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, axis)), 0.3 * dir) * truth;
+  Pose3 start;
+  for (int k = 0; k < 3; ++k) start = PerturbedStart(rng, n, 20.0, 0.3, truth);
   for (const IcpTargetSearch search : {IcpTargetSearch::kVoxelPlanes, IcpTargetSearch::kKdTree}) {
     SCOPED_TRACE(search == IcpTargetSearch::kKdTree ? "kd-tree" : "voxel planes");
     IcpConfig config = VoxelPlaneConfig();
