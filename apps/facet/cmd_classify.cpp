@@ -5,6 +5,7 @@
 #include "facet/classify/classifier.hpp"
 #include "facet/classify/label_map.hpp"
 #include "facet/classify/model_io.hpp"
+#include "facet/classify/noise_constants.hpp"
 #include "facet/io/cloud_io.hpp"
 
 namespace facet::cli {
@@ -110,6 +111,53 @@ CommandOutput RunApply(const ApplyArgs& a) {
   return out;
 }
 
+struct CalibrateArgs {
+  std::vector<std::string> clouds;
+  classify::NoiseConstantsConfig config;
+  std::size_t queries = 2000;  // per cloud
+  bool json = false;           // read by main.cpp through the option
+};
+
+nlohmann::json ConstantsJson(const classify::NoiseConstants& k) {
+  return {{"d1", k.d1}, {"d2", k.d2}, {"inliers", k.inliers}, {"valid", k.valid}, {"usable", classify::Usable(k)}};
+}
+
+// Seed 002 §3.1.4: d1, d2 of eq. 18 from clouds with known normals (e.g. facet simulate --true-normals).
+CommandOutput RunCalibrate(const CalibrateArgs& a) {
+  const auto start = std::chrono::steady_clock::now();
+  classify::Validate(a.config);
+  classify::NoiseConstantsSystem system;
+  nlohmann::json per_cloud = nlohmann::json::array();
+  for (const std::string& path : a.clouds) {
+    RequireInputFile(path);
+    const PointCloud cloud = io::ReadCloud(path);
+    if (!cloud.HasNormals())
+      throw UsageError(path + ": no known normals (fields normal_x normal_y normal_z; facet simulate --true-normals writes them)");
+    const classify::NoiseConstantsSystem s = classify::BuildNoiseConstantsSystem(cloud, a.queries, a.config);
+    per_cloud.push_back({{"cloud", path}, {"rows", s.rows.size()}});
+    classify::Append(system, s);
+  }
+  const classify::NoiseConstantsResult r = classify::FitNoiseConstants(system, a.config);
+  CommandOutput out;
+  out.json = {{"clouds", per_cloud},
+              {"rows", system.rows.size()},
+              {"least_squares", ConstantsJson(r.least_squares)},
+              {"ransac", ConstantsJson(r.ransac)},
+              {"time_ms", MillisecondsSince(start)}};
+  std::ostringstream s;
+  s << system.rows.size() << " rows (eq. 19) from " << a.clouds.size() << " cloud(s): least squares d1 = "
+    << r.least_squares.d1 << ", d2 = " << r.least_squares.d2 << "; RANSAC d1 = " << r.ransac.d1
+    << ", d2 = " << r.ransac.d2 << " (" << r.ransac.inliers << " inliers)";
+  if (!classify::Usable(r.ransac)) s << "\n  warning: the RANSAC constants are not usable (need d1 > 0, d2 >= 0)";
+  if (!r.ransac.valid) {  // printed, exit 1: too few rows (flat or unlabelled surfaces only)
+    s << "\n  error: no fit; curved surfaces with known normals are needed";
+    out.summary = s.str();
+    throw PartialFailure(out);
+  }
+  out.summary = s.str();
+  return out;
+}
+
 }  // namespace
 
 void RegisterClassify(CLI::App& app, Action& action) {
@@ -153,6 +201,11 @@ void RegisterClassify(CLI::App& app, Action& action) {
   train->add_option("--grid-cells", c.spec.grid.cells_per_side,
                     "grid: cells per side of a neighbourhood's cube, 2..8 (default " +
                         Number(c.spec.grid.cells_per_side) + ")");
+  train->add_option("--d1", c.spec.selection.d1,
+                    "eq. 18 noise-term constant, e.g. from facet classify calibrate (default " +
+                        Number(c.spec.selection.d1) + ")");
+  train->add_option("--d2", c.spec.selection.d2,
+                    "eq. 18 sigma^2-term constant (default " + Number(c.spec.selection.d2) + ")");
   train->add_option("--components", c.em.components,
                     "Gaussians per class (default " + Number(c.em.components) + ")");
   train->add_option("--max-points", c.max_queries_per_cloud,
@@ -166,6 +219,21 @@ void RegisterClassify(CLI::App& app, Action& action) {
                     "sampling and initialisation seed (default " + Number(static_cast<double>(c.seed)) + ")");
   train->add_flag("--json", t->json, "print one JSON object");  // read by main.cpp through the option
   train->callback([&action, t] { action = [t] { return RunTrain(*t); }; });
+
+  CLI::App* calibrate = sub->add_subcommand(
+      "calibrate", "estimate d1, d2 of eq. 18 from clouds with known normals (seed 002 §3.1.4)");
+  auto k = std::make_shared<CalibrateArgs>();
+  calibrate->add_option("clouds", k->clouds, "clouds with known normals (normal_x/y/z), e.g. facet simulate --true-normals")
+      ->required();
+  calibrate->add_option("--queries", k->queries,
+                        "points used per cloud, evenly spaced; 0 = all (default " +
+                            Number(static_cast<double>(k->queries)) + ")");
+  calibrate->add_option("--range", k->config.selection.assumed_range_m,
+                        "[m] range for the noise model; 0 = distance to the cloud's sensor origin (default 0)");
+  calibrate->add_option("--seed", k->config.seed,
+                        "RANSAC seed (default " + Number(static_cast<double>(k->config.seed)) + ")");
+  calibrate->add_flag("--json", k->json, "print one JSON object");  // read by main.cpp through the option
+  calibrate->callback([&action, k] { action = [k] { return RunCalibrate(*k); }; });
 
   CLI::App* apply = sub->add_subcommand(
       "apply", "classify a cloud: adds fields class, confidence, support_radius and normals");

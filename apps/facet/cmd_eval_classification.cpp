@@ -5,6 +5,7 @@
 #include "cli_common.hpp"
 #include "facet/classify/confusion.hpp"
 #include "facet/classify/label_map.hpp"
+#include "facet/classify/voxel_votes.hpp"
 #include "facet/io/cloud_io.hpp"
 
 namespace facet::cli {
@@ -12,6 +13,7 @@ namespace {
 
 struct Args {
   std::string pred, gt, pred_field = "class", gt_field = "label", label_map;
+  double voxel_m = 0.0;  // > 0: score voxels of this edge (majority classes), seed 002 §4
 };
 
 std::vector<std::uint32_t> FieldOf(const PointCloud& cloud, const std::string& field,
@@ -44,7 +46,13 @@ CommandOutput Run(const Args& a) {
       throw UsageError(a.pred + ": point " + std::to_string(i) + " has " + a.pred_field + " " +
                        std::to_string(predicted[i]) + " (expected 0..3)");
   const auto truth = classify::MapLabels(FieldOf(gt, a.gt_field, a.gt), map);
-  const classify::ClassificationScores s = classify::ScoreClassification(predicted, truth);
+  if (!(a.voxel_m >= 0) || !std::isfinite(a.voxel_m))
+    throw UsageError("eval classification: --voxel must be >= 0, got " + Number(a.voxel_m));
+  classify::VoxelVotes votes;
+  if (a.voxel_m > 0) votes = classify::VoteInVoxels(gt, predicted, truth, a.voxel_m);
+  const classify::ClassificationScores s = a.voxel_m > 0 ? classify::ScoreClassification(votes.predicted, votes.truth)
+                                                         : classify::ScoreClassification(predicted, truth);
+  const char* unit = a.voxel_m > 0 ? "voxels" : "points";
   CommandOutput out;
   nlohmann::json matrix = nlohmann::json::array();
   for (std::uint32_t t = 1; t <= classify::kClassCount; ++t) {
@@ -58,10 +66,17 @@ CommandOutput Run(const Args& a) {
               {"unclassified", s.unclassified},
               {"confusion", matrix},
               {"confusion_rows", "truth vegetation, surface, linear"},
-              {"confusion_columns", "predicted unclassified, vegetation, surface, linear"}};
+              {"confusion_columns", "predicted unclassified, vegetation, surface, linear"},
+              {"unit", unit}};
+  if (a.voxel_m > 0) {
+    out.json["voxel_m"] = a.voxel_m;
+    out.json["skipped_points"] = votes.skipped_points;
+  }
   std::ostringstream text;
-  text << std::fixed << std::setprecision(4) << "accuracy " << s.accuracy << " over " << s.evaluated
-       << " points (" << s.ignored << " ignored, " << s.unclassified << " unclassified)\n"
+  text << std::fixed << std::setprecision(4) << "accuracy " << s.accuracy << " over " << s.evaluated << " "
+       << unit;
+  if (a.voxel_m > 0) text << " of " << a.voxel_m << " m";
+  text << " (" << s.ignored << " ignored, " << s.unclassified << " unclassified)\n"
        << "truth \\ pred   none  vegetation  surface  linear   precision  recall\n";
   for (const classify::ClassScores& c : s.classes) {
     out.json["classes"][classify::ClassName(c.class_id)] = {{"truth", c.truth},
@@ -91,6 +106,8 @@ void AddEvalClassification(CLI::App& eval, Action& action) {
   sub->add_option("--pred-field", a->pred_field, "prediction field (class ids 0..3)")->capture_default_str();
   sub->add_option("--label-map", a->label_map,
                   "maps ground-truth ids to classes (default: they are 1..3 already)");
+  sub->add_option("--voxel", a->voxel_m,
+                  "[m] score voxels of this edge instead of points (majority classes; seed 002 uses 0.1); 0 = points");
   auto json_flag = std::make_shared<bool>(false);
   sub->add_flag("--json", *json_flag, "print one JSON object");
   sub->callback([&action, a, json_flag] { action = [a] { return Run(*a); }; });

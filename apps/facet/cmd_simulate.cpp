@@ -33,6 +33,7 @@ struct SimulateOptions {
   long long density = 1;
   std::string output_dir;
   bool noiseless = false;
+  bool true_normals = false;  // normal_x/y/z fields with the hit surfaces' normals
   bool raw = false;  // also the four phase images per frame (ToF cameras)
   bool up_laser = false;  // laser2d: also the upward laser (seed 001 §2.3) -> up.log
   bool json = false;  // read by main.cpp through the option itself
@@ -106,6 +107,7 @@ CommandOutput RunSimulate(const SimulateOptions& o) {
   sensor::Laser3DConfig laser3d;
   laser3d.scan.density = density;
   sensor::Laser2DConfig laser2d = laser3d.scan;
+  camera.true_normals = laser3d.scan.true_normals = laser2d.true_normals = o.true_normals;
   if (o.noiseless) {
     camera.noise = sensor::Noiseless();
     laser2d.noise = laser3d.scan.noise = sensor::Noiseless();
@@ -224,6 +226,8 @@ void RegisterSimulate(CLI::App& app, Action& action) {
   sub->add_option("-o,--output", o->output_dir, "output folder (created if missing)")->required();
   sub->add_flag("--up-laser", o->up_laser,
                 "laser2d: also an upward laser across the direction of travel (seed 001 §2.3) -> up.log");
+  sub->add_flag("--true-normals", o->true_normals,
+                "also write the true surface normal of every point with ground truth (normal_x/y/z; NaN elsewhere)");
   sub->add_flag("--noiseless", o->noiseless, "no range noise, outliers, mixed pixels or amplitude noise");
   sub->add_flag("--raw", o->raw,
                 "camcube/sr3000: also write the four 16-bit PNG phase images frame_N_m1..m4.png of each frame (" +

@@ -2,7 +2,9 @@
 #include "facet/classify/noise_constants.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -24,7 +26,25 @@ NoiseConstants Solve(const NoiseConstantsSystem& s, const std::vector<std::size_
   }
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(a);  // pseudo-inverse (§3.1.4 step 3)
   if (cod.rank() < 2) return out;
-  const Eigen::Vector2d d = cod.solve(b);
+  Eigen::Vector2d d = cod.solve(b);
+  if (!(d(0) >= 0 && d(1) >= 0)) {
+    // Both terms of eq. 18 are non-negative by construction: the constrained minimum then lies on
+    // an edge of the quadrant, one constant at 0 (two-variable non-negative least squares).
+    Eigen::Vector2d best = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    double best_cost = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < 2; ++j) {
+      const double den = a.col(j).squaredNorm();
+      if (!(den > 0)) continue;
+      Eigen::Vector2d e = Eigen::Vector2d::Zero();
+      e(j) = std::max(0.0, a.col(j).dot(b) / den);
+      const double cost = (a * e - b).squaredNorm();
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = e;
+      }
+    }
+    d = best;
+  }
   out.d1 = d(0);
   out.d2 = d(1);
   out.valid = std::isfinite(out.d1) && std::isfinite(out.d2);
@@ -71,15 +91,19 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
     if (!(kappa > 0)) continue;
     // (a): the support whose normal is closest to the known one
     double best_cos = -1.0, best_r = 0.0;
+    std::size_t best_k = 0;
     for (std::size_t k = c.k0; k <= hood.cached(); ++k) {
       const PlaneFit fit = hood.Moments(k).Fit();
       const double cos = fit.valid ? std::abs(fit.plane.normal.dot(truth)) : -1.0;
       if (cos > best_cos) {
         best_cos = cos;
         best_r = hood.Distance(k);
+        best_k = k;
       }
     }
-    if (!(best_r > 0)) continue;
+    // Censored: the best support is the largest one searched (a flat surface, where any larger
+    // support would do as well), so r_i is only a lower bound, not a measurement.
+    if (!(best_r > 0) || best_k == hood.cached()) continue;
     const double range =
         c.assumed_range_m > 0 ? c.assumed_range_m : (p - cloud.sensor_pose.translation).norm();
     const double sigma = NoiseSigma(c.noise, range);
@@ -87,6 +111,34 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
     s.radii.push_back(best_r);
   }
   return s;
+}
+
+NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, std::size_t max_queries,
+                                               const NoiseConstantsConfig& config) {
+  if (cloud.normals.size() != cloud.size())
+    throw std::invalid_argument("BuildNoiseConstantsSystem: the cloud needs its known normals");
+  std::vector<std::size_t> known;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.IsValid(i) && cloud.normals[i].allFinite()) known.push_back(i);
+  std::vector<std::size_t> queries;
+  if (max_queries == 0 || known.size() <= max_queries) {
+    queries = std::move(known);
+  } else {  // evenly spaced: deterministic, and spread over the whole cloud
+    queries.reserve(max_queries);
+    for (std::size_t q = 0; q < max_queries; ++q) queries.push_back(known[q * known.size() / max_queries]);
+  }
+  if (queries.empty()) return {};
+  const search::KdTree tree(cloud);
+  return BuildNoiseConstantsSystem(cloud, tree, queries, config);
+}
+
+void Append(NoiseConstantsSystem& system, const NoiseConstantsSystem& more) {
+  system.rows.insert(system.rows.end(), more.rows.begin(), more.rows.end());
+  system.radii.insert(system.radii.end(), more.radii.begin(), more.radii.end());
+}
+
+bool Usable(const NoiseConstants& k) {
+  return k.valid && std::isfinite(k.d1) && std::isfinite(k.d2) && k.d1 > 0 && k.d2 >= 0;
 }
 
 NoiseConstantsResult FitNoiseConstants(const NoiseConstantsSystem& s, const NoiseConstantsConfig& config) {

@@ -91,6 +91,7 @@ PointCloud MeasureGrid(const RayCaster& caster, const GridSpec& spec, const Nois
   std::vector<double>& object = cloud.FindExtra("object_id")->values;
   std::vector<double>& cls = cloud.FindExtra("class")->values;
   if (spec.amplitude) cloud.intensity.assign(n, 0.0f);
+  if (spec.true_normals) cloud.normals.assign(n, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> gauss(0.0, 1.0);
@@ -122,6 +123,7 @@ PointCloud MeasureGrid(const RayCaster& caster, const GridSpec& spec, const Nois
       plane[i] = ideal[i].labels.plane_id;
       object[i] = ideal[i].labels.object_id;
       cls[i] = static_cast<double>(ideal[i].labels.surface_class);
+      if (spec.true_normals) cloud.normals[i] = ideal[i].normal_sensor;
     }
     if (!spec.amplitude) continue;
     double a = 0.0;

@@ -23,6 +23,7 @@ struct GridSpec {
   double min_value_m = 0.0;  ///< valid interval of the measured value
   double max_value_m = 0.0;
   bool amplitude = false;  ///< fill cloud.intensity
+  bool true_normals = false;  ///< fill cloud.normals with the hit surfaces' normals (NaN without ground truth)
 };
 
 /// Returns an organized width × height cloud (height 1 for a single scan line) with NaN for

@@ -27,6 +27,7 @@ PointCloud SimulateRangeCamera(const RayCaster& caster, const RangeCameraConfig&
   spec.min_value_m = config.min_range_m;
   spec.max_value_m = config.max_range_m;
   spec.amplitude = config.amplitude;
+  spec.true_normals = config.true_normals;
   spec.directions.reserve(static_cast<std::size_t>(spec.width) * spec.height);
   for (std::uint32_t v = 0; v < spec.height; ++v)
     for (std::uint32_t u = 0; u < spec.width; ++u)
@@ -45,6 +46,7 @@ detail::GridSpec LaserSpec(const Laser2DConfig& scan, std::uint32_t rows, const 
   spec.height = rows;
   spec.min_value_m = scan.min_range_m;
   spec.max_value_m = scan.max_range_m;
+  spec.true_normals = scan.true_normals;
   const double first = FirstBearingRad(scan), step = BearingIncrementRad(scan);
   spec.directions.reserve(static_cast<std::size_t>(spec.width) * rows);
   for (std::uint32_t v = 0; v < rows; ++v) {

@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
+#include "facet/sensor/ray_caster.hpp"
+#include "facet/sensor/scenes.hpp"
+#include "facet/sensor/simulate.hpp"
 #include "synthetic_clouds.hpp"
 
 namespace facet::classify {
@@ -58,6 +62,72 @@ TEST(BuildNoiseConstantsSystem, NoisySphereWithKnownNormalsGivesUsableRows) {
   PointCloud no_normals = c;
   no_normals.normals.clear();
   EXPECT_THROW(BuildNoiseConstantsSystem(no_normals, tree, queries, config), std::invalid_argument);
+}
+
+// A laser frame of the simulated field with a fence, its true normals attached (seed 002 §3.1.4's
+// calibration scene: every point on a surface of known orientation).
+PointCloud FieldFrameWithTrueNormals(std::uint64_t layout_seed) {
+  sensor::FieldRowsConfig scene;
+  scene.layout_seed = layout_seed;
+  scene.fence_posts = 9;
+  const sensor::RayCaster caster(sensor::MakeFieldRows(scene));
+  sensor::Laser3DConfig laser;
+  laser.scan.true_normals = true;
+  return sensor::SimulateLaser3D(caster, laser, sensor::FieldRowsPath(scene, 1).front(), layout_seed);
+}
+
+// Mean angle [rad] between the scale-selected normals and the true ones.
+double MeanNormalError(const PointCloud& cloud, const ScaleSelectionConfig& config) {
+  const search::KdTree tree(cloud);
+  std::vector<std::size_t> queries;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (cloud.IsValid(i) && cloud.normals[i].allFinite()) queries.push_back(i);
+  const ScaleSelectionResult r = SelectScales(cloud, tree, queries, config);
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const Eigen::Vector3f& est = r.points[q].normal;
+    if (!est.allFinite()) continue;
+    sum += std::acos(std::min(1.0, std::abs(static_cast<double>(est.dot(cloud.normals[queries[q]])))));
+    ++n;
+  }
+  return n == 0 ? 0.0 : sum / static_cast<double>(n);
+}
+
+// Median of |r(d1, d2) − r_i| / r_i over a system's rows (r from eq. 19's row).
+double MedianRadiusError(const NoiseConstantsSystem& s, double d1, double d2) {
+  std::vector<double> e;
+  for (std::size_t i = 0; i < s.rows.size(); ++i)
+    e.push_back(std::abs(std::cbrt(s.rows[i].dot(Eigen::Vector2d(d1, d2))) - s.radii[i]) / s.radii[i]);
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+// Calibrated on one plant layout, the constants predict the best supports of another layout
+// better than the paper's d1 = 1, d2 = 4 (what the fit is for). The normals they give are not
+// asserted: on this scene they are no better (docs/classification.md).
+TEST(CalibrateNoiseConstants, ConstantsFromOneFieldLayoutOnAnother) {
+  const PointCloud calibration = FieldFrameWithTrueNormals(1), test = FieldFrameWithTrueNormals(2);
+  NoiseConstantsConfig config;
+  const NoiseConstantsSystem s = BuildNoiseConstantsSystem(calibration, 2000, config);
+  ASSERT_GT(s.rows.size(), 1000u);
+  const NoiseConstantsResult r = FitNoiseConstants(s, config);
+  ASSERT_TRUE(Usable(r.ransac));
+  ScaleSelectionConfig fitted = config.selection;
+  fitted.d1 = r.ransac.d1;
+  fitted.d2 = r.ransac.d2;
+  const double before = MeanNormalError(test, config.selection), after = MeanNormalError(test, fitted);
+  const NoiseConstantsSystem held_out = BuildNoiseConstantsSystem(test, 2000, config);
+  ASSERT_GT(held_out.rows.size(), 1000u);
+  const double paper_error = MedianRadiusError(held_out, config.selection.d1, config.selection.d2);
+  const double fitted_error = MedianRadiusError(held_out, fitted.d1, fitted.d2);
+  std::cout << "[ calibrate ] RANSAC d1 " << r.ransac.d1 << " d2 " << r.ransac.d2 << " (" << r.ransac.inliers << " of "
+            << s.rows.size() << " rows), least squares d1 " << r.least_squares.d1 << " d2 " << r.least_squares.d2
+            << "; mean normal error on another layout: paper's constants " << before * 180 / 3.14159265 << " deg, fitted "
+            << after * 180 / 3.14159265 << " deg; median radius error on it: paper's " << paper_error << ", fitted "
+            << fitted_error << "\n";
+  EXPECT_LT(fitted_error, paper_error);
+  EXPECT_GT(r.ransac.inliers, held_out.rows.size() / 20);
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "facet/classify/confusion.hpp"
 #include "facet/classify/features.hpp"
 #include "facet/classify/label_map.hpp"
+#include "facet/classify/voxel_votes.hpp"
 #include "facet/core/error.hpp"
 #include "synthetic_clouds.hpp"
 
@@ -101,6 +104,38 @@ TEST(ConfusionMatrix, CountsPrecisionRecallAccuracy) {
   EXPECT_DOUBLE_EQ(*s.classes[2].recall, 0.0);
   EXPECT_THROW(ScoreClassification({1}, {1, 2}), std::invalid_argument);
   EXPECT_THROW(ScoreClassification({7}, {1}), std::invalid_argument);
+}
+
+// Seed 002 §4's voxel scores: one vote per cube, majority classes, ties to the lower id.
+TEST(VoxelVotes, OneEntryPerVoxelWithItsMajorities) {
+  PointCloud c;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  // voxel (0,0,0): truth 2,2,1 -> 2; predicted 3,2,3 -> 3. voxel (-1,0,0): truth 1,3 (tie -> 1),
+  // predicted 0,1 (tie -> 0). (1,0,0): only an unevaluated point -> no voxel. Then a NaN point.
+  for (const Eigen::Vector3f& p : {Eigen::Vector3f(0.01f, 0.02f, 0.03f), Eigen::Vector3f(0.09f, 0.09f, 0.09f),
+                                  Eigen::Vector3f(0.05f, 0.0f, 0.0f), Eigen::Vector3f(-0.05f, 0.0f, 0.0f),
+                                  Eigen::Vector3f(-0.01f, 0.05f, 0.05f), Eigen::Vector3f(0.15f, 0.0f, 0.0f),
+                                  Eigen::Vector3f(nan, nan, nan)})
+    c.points.push_back(p);
+  c.width = static_cast<std::uint32_t>(c.points.size());
+  c.height = 1;
+  const std::vector<std::uint32_t> truth{2, 2, 1, 1, 3, 0, 2}, predicted{3, 2, 3, 0, 1, 2, 2};
+  const VoxelVotes v = VoteInVoxels(c, predicted, truth, 0.1);
+  ASSERT_EQ(v.truth.size(), 2u);
+  EXPECT_EQ(v.truth, (std::vector<std::uint32_t>{1, 2}));      // key order: (-1,0,0) then (0,0,0)
+  EXPECT_EQ(v.predicted, (std::vector<std::uint32_t>{0, 3}));
+  EXPECT_EQ(v.skipped_points, 1u);                               // the NaN point with a true class
+  const ClassificationScores s = ScoreClassification(v.predicted, v.truth);
+  EXPECT_EQ(s.evaluated, 2u);
+  EXPECT_DOUBLE_EQ(s.accuracy, 0.0);
+  EXPECT_THROW(VoteInVoxels(c, predicted, truth, 0.0), std::invalid_argument);
+  EXPECT_THROW(VoteInVoxels(c, predicted, truth, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  EXPECT_THROW(VoteInVoxels(c, {1, 2}, truth, 0.1), std::invalid_argument);
+  // A huge coordinate is skipped, not wrapped into another voxel.
+  c.points[5] = Eigen::Vector3f(1e30f, 0, 0);
+  std::vector<std::uint32_t> t2 = truth;
+  t2[5] = 1;
+  EXPECT_EQ(VoteInVoxels(c, predicted, t2, 0.1).skipped_points, 2u);
 }
 
 TEST(LabelMap, ParsesAndRejectsBadLines) {

@@ -52,6 +52,16 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
   for (const char* name : {"surface", "vegetation", "linear"})
     EXPECT_GE(ej["classes"][name]["recall"].get<double>(), 0.9) << name << ": " << ej.dump();
   EXPECT_EQ(ej["confusion"].size(), 3u);
+  // Seed 002's evaluation on 10 cm voxels: fewer entries than points, the same classes present.
+  const CliRun ev = RunFacet("eval classification --pred " + out + " --gt " + test + " --gt-field class --label-map " +
+                             kSimulatorMap + " --voxel 0.1 --json");
+  ASSERT_EQ(ev.exit_code, 0) << ev.err;
+  const auto vj = nlohmann::json::parse(ev.out);
+  EXPECT_EQ(vj["unit"], "voxels");
+  EXPECT_GT(vj["evaluated"].get<int>(), 100);
+  EXPECT_LT(vj["evaluated"].get<int>(), ej["evaluated"].get<int>());
+  for (const char* name : {"surface", "vegetation", "linear"}) EXPECT_GT(vj["classes"][name]["truth"].get<int>(), 0);
+  EXPECT_EQ(RunFacet("eval classification --pred " + out + " --gt " + test + " --voxel -1").exit_code, 2);
 
   // Bad input: unreadable / mismatched models, missing fields, bad options.
   std::ofstream(dir / "junk.model") << "ply\n";
@@ -82,6 +92,36 @@ TEST(ClassifyCli, TrainApplyEvalOnSimulatedFieldWithFence) {
                               " --gt-field class --label-map " + (dir / "bad-map.txt").string());
   EXPECT_EQ(map.exit_code, 2);
   EXPECT_NE(map.err.find("bad-map.txt:1: unknown class 'trees'"), std::string::npos) << map.err;
+}
+
+// seed 002 §3.1.4 through the binary: simulate with the true normals, estimate d1 and d2, use them.
+TEST(ClassifyCli, CalibrateOnSimulatedTrueNormals) {
+  const auto dir = ScratchDir();
+  const auto sim = dir / "sim";
+  const CliRun s = RunFacet("simulate --sensor laser3d --scene field-fence --true-normals -o " + sim.string());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const std::string cloud = (sim / "frame_000000.pcd").string();
+  const CliRun c = RunFacet("classify calibrate " + cloud + " --queries 1500 --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto j = nlohmann::json::parse(c.out);
+  EXPECT_GT(j["rows"].get<int>(), 1000);
+  EXPECT_EQ(j["clouds"][0]["rows"], j["rows"]);
+  ASSERT_TRUE(j["ransac"]["usable"].get<bool>()) << j.dump();
+  EXPECT_GE(j["ransac"]["inliers"].get<int>(), j["least_squares"]["inliers"].get<int>());
+  const double d1 = j["ransac"]["d1"].get<double>(), d2 = j["ransac"]["d2"].get<double>();
+  EXPECT_GE(d2, 0.0);
+  // The fitted constants are accepted by train (a cloud with the labels and normals fields).
+  const CliRun t = RunFacet("classify train " + cloud + " --labels-field class --max-points 500 --d1 " +
+                            std::to_string(d1) + " --d2 " + std::to_string(d2) + " -o " + (dir / "m.model").string());
+  EXPECT_EQ(t.exit_code, 0) << t.err;
+  // Bad input: a cloud without normals names itself; a non-positive d1 names the field.
+  const std::string plain = Simulate(dir, 1);
+  const CliRun none = RunFacet("classify calibrate " + plain);
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find(plain + ": no known normals"), std::string::npos) << none.err;
+  const CliRun bad = RunFacet("classify train " + cloud + " --labels-field class --d1 -1 -o " + (dir / "x.model").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("d1"), std::string::npos) << bad.err;
 }
 
 }  // namespace

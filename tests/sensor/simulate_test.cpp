@@ -85,6 +85,34 @@ TEST(RangeCamera, GroundTruthAndBackProjectionAreConsistent) {
   EXPECT_FALSE(cloud.IsValid(cloud.Index(88, 72)));
 }
 
+// true_normals: the hit surface's normal in the sensor frame, facing the sensor, on every point
+// with ground truth; NaN on the others; no normals at all without the option.
+TEST(RangeCamera, TrueNormalsAreTheHitSurfacesNormals) {
+  const RayCaster caster(MakeRoom(RoomConfig{}));
+  const Pose3 T_world_camera = CameraPose(RoomPath(RoomConfig{}, 1).front());
+  EXPECT_FALSE(SimulateRangeCamera(caster, Sr3000Camera(), T_world_camera, 3).HasNormals());
+  RangeCameraConfig config = Sr3000Camera();
+  config.true_normals = true;
+  const PointCloud cloud = SimulateRangeCamera(caster, config, T_world_camera, 3);
+  ASSERT_EQ(cloud.normals.size(), cloud.size());
+  const Eigen::Matrix3d R = T_world_camera.rotation.toRotationMatrix();
+  std::size_t with = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const bool truth = cloud.IsValid(i) && Truth(cloud, "object_id", i) != 0;
+    ASSERT_EQ(cloud.normals[i].allFinite(), truth) << i;
+    if (!truth) continue;
+    ++with;
+    const V3 n = cloud.normals[i].cast<double>();
+    EXPECT_NEAR(n.norm(), 1.0, 1e-5);
+    EXPECT_LT(n.dot(cloud.points[i].cast<double>()), 0.0);  // faces the sensor at the origin
+    const V3 world = T_world_camera * cloud.points[i].cast<double>();
+    const Hit hit = caster.Cast(T_world_camera.translation, world - T_world_camera.translation);
+    ASSERT_TRUE(hit.hit);
+    EXPECT_NEAR((R * n - hit.normal).norm(), 0.0, 1e-5);
+  }
+  EXPECT_GT(with, cloud.size() / 2);
+}
+
 TEST(RangeCamera, SameSeedSameBytesOtherSeedOtherNoise) {
   const RayCaster caster(MakeRoom(RoomConfig{}));
   const Pose3 pose = CameraPose(RoomPath(RoomConfig{}, 1).front());

@@ -3,8 +3,10 @@
 /// §3.1.4), by least squares on the linear system of eq. 19 and by RANSAC.
 ///
 /// Per point: r_i is the support (k from k0 to k_threshold) whose PCA normal is closest to the
-/// known normal; ρ_i and κ_i are estimated at k0 as in SelectScales; σ_i from the noise model.
-/// Eq. 19 row: [σ_i / (κ_i √(ε ρ_i)),  σ_i² / κ_i] · [d1 d2]ᵀ = r_i³.
+/// known normal (no row when that is the largest support searched: a censored value, typical of
+/// flat surfaces); ρ_i and κ_i are estimated at k0 as in SelectScales; σ_i from the noise model.
+/// Eq. 19 row: [σ_i / (κ_i √(ε ρ_i)),  σ_i² / κ_i] · [d1 d2]ᵀ = r_i³. Fits are constrained to
+/// d1, d2 >= 0 (both terms of eq. 18 are non-negative).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -40,6 +42,18 @@ struct NoiseConstantsSystem {
 NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& tree,
                                                const std::vector<std::size_t>& queries,
                                                const NoiseConstantsConfig& config);
+
+/// The same over up to `max_queries` points of `cloud` (evenly spaced in index order among the
+/// valid points with a finite known normal; 0 = all), with a kd-tree built here. Throws
+/// std::invalid_argument when the cloud has no normals.
+NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, std::size_t max_queries,
+                                               const NoiseConstantsConfig& config);
+
+/// Appends `more`'s rows to `system` (several calibration clouds make one system).
+void Append(NoiseConstantsSystem& system, const NoiseConstantsSystem& more);
+
+/// True when the constants can be used in ScaleSelectionConfig (d1 > 0, d2 >= 0, finite).
+bool Usable(const NoiseConstants& constants);
 
 struct NoiseConstantsResult {
   NoiseConstants least_squares;  ///< pseudo-inverse solution over every row

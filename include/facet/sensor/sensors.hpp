@@ -27,6 +27,7 @@ struct RangeCameraConfig {
   double max_range_m = 7.5;              ///< [m], > min_range_m, farther readings are invalid
   DepthKind depth = DepthKind::kRadial;  ///< what min/max range and the noise apply to
   bool amplitude = true;                 ///< fill cloud.intensity with a ToF amplitude image
+  bool true_normals = false;             ///< fill cloud.normals with the true surface normals (see simulate.hpp)
   double frame_rate_hz = 25.0;           ///< [Hz], > 0, for time stamps of sequences
   std::uint32_t density = 1;             ///< [-], 1..64: K, K×K rays per nominal pixel (seed 000 §V)
   NoiseConfig noise;
@@ -52,6 +53,7 @@ struct Laser2DConfig {
   double max_range_m = 30.0;   ///< [m], > min_range_m, no return beyond
   double scan_rate_hz = 10.0;  ///< [Hz], > 0
   std::uint32_t density = 1;   ///< [-], 1..64: (beams − 1)·K + 1 beams
+  bool true_normals = false;   ///< fill cloud.normals with the true surface normals (see simulate.hpp)
   NoiseConfig noise;
 };
 

@@ -7,6 +7,10 @@
 /// points are NaN. cloud.sensor_pose stays identity (points are in frame "sensor"); the pose
 /// of the frame is the T_world_sensor passed in. Randomness: one std::mt19937_64 seeded with
 /// `seed`, so equal inputs give identical clouds (use FrameSeed for sequences).
+///
+/// With `true_normals` in the sensor's config, cloud.normals holds the unit normal of the surface
+/// each ray hit (sensor frame, facing the sensor) where the point has ground truth, NaN elsewhere
+/// (invalid points, outliers, mixed pixels): the known normals of seed 002 §3.1.4.
 #include <cstdint>
 
 #include "facet/core/laser_scan.hpp"
