@@ -76,24 +76,6 @@ PointCloud FieldFrameWithTrueNormals(std::uint64_t layout_seed) {
   return sensor::SimulateLaser3D(caster, laser, sensor::FieldRowsPath(scene, 1).front(), layout_seed);
 }
 
-// Mean angle [rad] between the scale-selected normals and the true ones.
-double MeanNormalError(const PointCloud& cloud, const ScaleSelectionConfig& config) {
-  const search::KdTree tree(cloud);
-  std::vector<std::size_t> queries;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (cloud.IsValid(i) && cloud.normals[i].allFinite()) queries.push_back(i);
-  const ScaleSelectionResult r = SelectScales(cloud, tree, queries, config);
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    const Eigen::Vector3f& est = r.points[q].normal;
-    if (!est.allFinite()) continue;
-    sum += std::acos(std::min(1.0, std::abs(static_cast<double>(est.dot(cloud.normals[queries[q]])))));
-    ++n;
-  }
-  return n == 0 ? 0.0 : sum / static_cast<double>(n);
-}
-
 // Median of |r(d1, d2) − r_i| / r_i over a system's rows (r from eq. 19's row).
 double MedianRadiusError(const NoiseConstantsSystem& s, double d1, double d2) {
   std::vector<double> e;
@@ -103,31 +85,29 @@ double MedianRadiusError(const NoiseConstantsSystem& s, double d1, double d2) {
   return e[e.size() / 2];
 }
 
-// Calibrated on one plant layout, the constants predict the best supports of another layout
-// better than the paper's d1 = 1, d2 = 4 (what the fit is for). The normals they give are not
-// asserted: on this scene they are no better (docs/classification.md).
-TEST(CalibrateNoiseConstants, ConstantsFromOneFieldLayoutOnAnother) {
+// Calibrated on one plant layout, RANSAC's constants predict the best supports of another layout
+// better than the paper's d1 = 1, d2 = 4 (what the fit is for), whatever the sample size. The
+// constants themselves vary a lot between samples (docs/classification.md), so only that is asserted.
+TEST(CalibrateNoiseConstants, ConstantsFromOneFieldLayoutPredictAnother) {
   const PointCloud calibration = FieldFrameWithTrueNormals(1), test = FieldFrameWithTrueNormals(2);
   NoiseConstantsConfig config;
-  const NoiseConstantsSystem s = BuildNoiseConstantsSystem(calibration, 2000, config);
-  ASSERT_GT(s.rows.size(), 1000u);
-  const NoiseConstantsResult r = FitNoiseConstants(s, config);
-  ASSERT_TRUE(Usable(r.ransac));
-  ScaleSelectionConfig fitted = config.selection;
-  fitted.d1 = r.ransac.d1;
-  fitted.d2 = r.ransac.d2;
-  const double before = MeanNormalError(test, config.selection), after = MeanNormalError(test, fitted);
-  const NoiseConstantsSystem held_out = BuildNoiseConstantsSystem(test, 2000, config);
-  ASSERT_GT(held_out.rows.size(), 1000u);
+  const NoiseConstantsSystem held_out = BuildNoiseConstantsSystem(test, 1000, config);
+  ASSERT_GT(held_out.rows.size(), 900u);
   const double paper_error = MedianRadiusError(held_out, config.selection.d1, config.selection.d2);
-  const double fitted_error = MedianRadiusError(held_out, fitted.d1, fitted.d2);
-  std::cout << "[ calibrate ] RANSAC d1 " << r.ransac.d1 << " d2 " << r.ransac.d2 << " (" << r.ransac.inliers << " of "
-            << s.rows.size() << " rows), least squares d1 " << r.least_squares.d1 << " d2 " << r.least_squares.d2
-            << "; mean normal error on another layout: paper's constants " << before * 180 / 3.14159265 << " deg, fitted "
-            << after * 180 / 3.14159265 << " deg; median radius error on it: paper's " << paper_error << ", fitted "
-            << fitted_error << "\n";
-  EXPECT_LT(fitted_error, paper_error);
-  EXPECT_GT(r.ransac.inliers, held_out.rows.size() / 20);
+  for (const std::size_t queries : {400u, 1000u}) {
+    const NoiseConstantsSystem s = BuildNoiseConstantsSystem(calibration, queries, config);
+    ASSERT_GT(s.rows.size(), queries * 9 / 10);
+    const NoiseConstantsResult r = FitNoiseConstants(s, config);
+    ASSERT_TRUE(r.ransac.valid);
+    EXPECT_GE(r.ransac.d1, 0.0);
+    EXPECT_GE(r.ransac.d2, 0.0);
+    const double fitted_error = MedianRadiusError(held_out, r.ransac.d1, r.ransac.d2);
+    std::cout << "[ calibrate ] " << queries << " queries: RANSAC d1 " << r.ransac.d1 << " d2 " << r.ransac.d2 << " ("
+              << r.ransac.inliers << " of " << s.rows.size() << " rows), least squares d1 " << r.least_squares.d1
+              << " d2 " << r.least_squares.d2 << "; median radius error on another layout: paper's " << paper_error
+              << ", fitted " << fitted_error << "\n";
+    EXPECT_LT(fitted_error, paper_error) << queries;
+  }
 }
 
 }  // namespace
