@@ -30,10 +30,7 @@ struct ScanmatchOptions {
 std::vector<Pose2> Prior(const ScanmatchOptions& o, const scanmatch::LogScans& scans) {
   if (o.odometry == "none") return {};
   if (o.odometry == "log") return scans.odometry;
-  sensor::OdometryNoiseConfig noise;
-  noise.translation_sigma_per_m *= o.odometry_noise;
-  noise.rotation_sigma_rad_per_m *= o.odometry_noise;
-  noise.rotation_sigma_per_rad *= o.odometry_noise;
+  const sensor::OdometryNoiseConfig noise = sensor::Scaled(o.mapping.motion.odometry, o.odometry_noise);
   std::vector<Pose2> out;
   for (const auto& r : sensor::SimulateOdometry(scans.odometry, scans.times_s, noise, o.seed)) out.push_back(r.pose);
   return out;
@@ -65,9 +62,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
       o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
   // The motion prior's σ follow the noise model that --odometry noisy draws from, same scale.
-  mapping.motion.translation_sigma_per_m *= o.odometry_noise;
-  mapping.motion.rotation_sigma_rad_per_m *= o.odometry_noise;
-  mapping.motion.rotation_sigma_per_rad *= o.odometry_noise;
+  mapping.motion.odometry = sensor::Scaled(mapping.motion.odometry, o.odometry_noise);
   const std::vector<Pose2> prior = Prior(o, scans);
   const Pose2 origin = scans.robot_poses.front();
   const bool close_loops = !o.no_loop_closure && !o.odometry_only;
@@ -157,8 +152,11 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_option("--map", o->map, "occupancy grid MAP.pgm (+ MAP.yaml, MAP.png; ROS map_server)");
   sub->add_option("--odometry", o->odometry, "motion prior: log | none | noisy (default log)");
   sub->add_option("--odometry-noise", o->odometry_noise,
-                  "scale of the odometry noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step): "
-                  "noisy draws from it, and the motion prior's weight follows it (default 1)");
+                  "scale of the odometry noise model (1 = per step σ " + Number(d.motion.odometry.translation_sigma_m_per_sqrt_m) +
+                      " m/√m, " + Number(d.motion.odometry.rotation_sigma_rad_per_sqrt_m) + " rad/√m, " +
+                      Number(d.motion.odometry.rotation_sigma_rad_per_sqrt_rad) +
+                      " rad/√rad: variance ∝ distance and turn): noisy draws from it, and the motion prior's weight "
+                      "follows it (default 1)");
   sub->add_option("--seed", o->seed, "seed of the noisy odometry (default 1)");
   sub->add_option("--method", o->method, "lm (Levenberg–Marquardt, default) | gradient (seed 001 eq. 1)");
   sub->add_option("--resolution", o->mapping.field.resolution_m,

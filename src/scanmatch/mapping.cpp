@@ -19,10 +19,7 @@ void Validate(const MappingConfig& config) {
   RequireConfig(n, config.key_scan_distance_m >= 0.0, "key_scan_distance_m", config.key_scan_distance_m, ">= 0");
   RequireConfig(n, config.key_scan_angle_rad >= 0.0, "key_scan_angle_rad", config.key_scan_angle_rad, ">= 0");
   const MotionNoise& m = config.motion;
-  RequireConfig(n, m.translation_sigma_per_m >= 0.0, "motion.translation_sigma_per_m", m.translation_sigma_per_m, ">= 0");
-  RequireConfig(n, m.rotation_sigma_rad_per_m >= 0.0, "motion.rotation_sigma_rad_per_m", m.rotation_sigma_rad_per_m,
-                ">= 0");
-  RequireConfig(n, m.rotation_sigma_per_rad >= 0.0, "motion.rotation_sigma_per_rad", m.rotation_sigma_per_rad, ">= 0");
+  sensor::Validate(m.odometry);
   RequireConfig(n, m.min_sigma_m > 0.0, "motion.min_sigma_m", m.min_sigma_m, "> 0");
   RequireConfig(n, m.min_sigma_rad > 0.0, "motion.min_sigma_rad", m.min_sigma_rad, "> 0");
   RequireConfig(n, m.no_odometry_sigma_m > 0.0, "motion.no_odometry_sigma_m", m.no_odometry_sigma_m, "> 0");
@@ -79,13 +76,10 @@ MappingResult MapIncrementally(const std::vector<ScanPoints>& scans, const std::
                          : i > 1          ? result.poses[i - 2].Inverse() * previous
                                           : Pose2();
       prior.pose = previous * step;
-      const double d = std::hypot(step.x, step.y);
-      const double sigma_m = odometry.empty() ? noise.no_odometry_sigma_m
-                                              : std::max(noise.translation_sigma_per_m * d, noise.min_sigma_m);
+      const sensor::OdometryStepSigma sigma = sensor::StepSigma(noise.odometry, step);
+      const double sigma_m = odometry.empty() ? noise.no_odometry_sigma_m : std::max(sigma.translation_m, noise.min_sigma_m);
       const double sigma_rad =
-          odometry.empty() ? noise.no_odometry_sigma_rad
-                           : std::max(noise.rotation_sigma_rad_per_m * d + noise.rotation_sigma_per_rad * std::abs(step.theta),
-                                      noise.min_sigma_rad);
+          odometry.empty() ? noise.no_odometry_sigma_rad : std::max(sigma.rotation_rad, noise.min_sigma_rad);
       // Without odometry the step is itself estimated from the last two poses; carrying P
       // would let a weak match along a corridor feed back into the next step (the run drifted
       // 0.65 m instead of 0.1 m on the simulated corridor), so the prior is that step's σ alone.

@@ -5,17 +5,32 @@
 #include <stdexcept>
 #include <string>
 
+#include "facet/core/validate.hpp"
+
 namespace facet::sensor {
 
 void Validate(const OdometryNoiseConfig& c) {
-  auto require = [](double value, const char* field) {
-    if (!(value >= 0.0) || !std::isfinite(value))
-      throw std::invalid_argument(std::string("OdometryNoiseConfig.") + field + " = " +
-                                  std::to_string(value) + " must be >= 0");
-  };
-  require(c.translation_sigma_per_m, "translation_sigma_per_m");
-  require(c.rotation_sigma_rad_per_m, "rotation_sigma_rad_per_m");
-  require(c.rotation_sigma_per_rad, "rotation_sigma_per_rad");
+  const char* n = "OdometryNoiseConfig";
+  const auto nonnegative = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  RequireConfig(n, nonnegative(c.translation_sigma_m_per_sqrt_m), "translation_sigma_m_per_sqrt_m",
+                c.translation_sigma_m_per_sqrt_m, "finite and >= 0");
+  RequireConfig(n, nonnegative(c.rotation_sigma_rad_per_sqrt_m), "rotation_sigma_rad_per_sqrt_m",
+                c.rotation_sigma_rad_per_sqrt_m, "finite and >= 0");
+  RequireConfig(n, nonnegative(c.rotation_sigma_rad_per_sqrt_rad), "rotation_sigma_rad_per_sqrt_rad",
+                c.rotation_sigma_rad_per_sqrt_rad, "finite and >= 0");
+}
+
+OdometryStepSigma StepSigma(const OdometryNoiseConfig& c, const Pose2& step) {
+  const double length = std::hypot(step.x, step.y), turn = std::abs(step.theta);
+  const double a = c.rotation_sigma_rad_per_sqrt_m, b = c.rotation_sigma_rad_per_sqrt_rad;
+  return {c.translation_sigma_m_per_sqrt_m * std::sqrt(length), std::sqrt(a * a * length + b * b * turn)};
+}
+
+OdometryNoiseConfig Scaled(OdometryNoiseConfig c, double factor) {
+  c.translation_sigma_m_per_sqrt_m *= factor;
+  c.rotation_sigma_rad_per_sqrt_m *= factor;
+  c.rotation_sigma_rad_per_sqrt_rad *= factor;
+  return c;
 }
 
 std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth,
@@ -38,12 +53,9 @@ std::vector<OdometryReading> SimulateOdometry(const std::vector<Pose2>& truth,
       continue;
     }
     const Pose2 step = truth[i - 1].Inverse() * truth[i];
-    const double length = std::hypot(step.x, step.y);
-    const double sigma_t = config.translation_sigma_per_m * length;
-    const double sigma_r =
-        config.rotation_sigma_rad_per_m * length + config.rotation_sigma_per_rad * std::abs(step.theta);
-    const Pose2 noisy(step.x + sigma_t * gauss(rng), step.y + sigma_t * gauss(rng),
-                      step.theta + sigma_r * gauss(rng));
+    const OdometryStepSigma sigma = StepSigma(config, step);
+    const Pose2 noisy(step.x + sigma.translation_m * gauss(rng), step.y + sigma.translation_m * gauss(rng),
+                      step.theta + sigma.rotation_rad * gauss(rng));
     r.pose = readings.back().pose * noisy;
     const double dt = timestamps_s[i] - timestamps_s[i - 1];
     if (dt > 0.0) {

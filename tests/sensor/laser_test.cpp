@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "facet/sensor/odometry.hpp"
 #include "facet/sensor/scenes.hpp"
@@ -159,6 +162,62 @@ TEST(Odometry, StartsAtTruthAndDriftsWithDistance) {
   EXPECT_EQ(SimulateOdometry(truth, times, OdometryNoiseConfig{}, 3).back().pose.x, odom.back().pose.x);
   EXPECT_THROW(SimulateOdometry(truth, {}, OdometryNoiseConfig{}, 3), std::invalid_argument);
   EXPECT_THROW(SimulateOdometry(truth, times, OdometryNoiseConfig{-1, 0, 0}, 3), std::invalid_argument);
+}
+
+/// σ over `seeds` runs of the end pose's x, y and θ error of odometry along `truth`.
+Eigen::Vector3d EndErrorSigma(const std::vector<Pose2>& truth, const OdometryNoiseConfig& config, int seeds) {
+  const std::vector<double> times(truth.size(), 0.0);
+  Eigen::Vector3d sum_sq = Eigen::Vector3d::Zero();
+  for (int seed = 1; seed <= seeds; ++seed) {
+    const Pose2 end = SimulateOdometry(truth, times, config, std::uint64_t(seed)).back().pose;
+    const Eigen::Vector3d e(end.x - truth.back().x, end.y - truth.back().y,
+                            std::remainder(end.theta - truth.back().theta, 2.0 * kPi));
+    sum_sq += e.cwiseProduct(e);
+  }
+  return (sum_sq / double(seeds)).cwiseSqrt();
+}
+
+/// Poses every `step` along a straight `length` metres (x axis) or, with `turn`, turning on the spot.
+std::vector<Pose2> Steps(double length, double step, bool turn) {
+  std::vector<Pose2> poses;
+  const int n = int(std::lround(length / step));
+  for (int i = 0; i <= n; ++i) poses.push_back(turn ? Pose2(0.0, 0.0, i * step) : Pose2(i * step, 0.0, 0.0));
+  return poses;
+}
+
+// The noise is a random walk in distance and turn: a step's variance ∝ its length, so the error
+// accumulated over a path is the same whether the path is cut into 0.1 m or 1 m steps (with
+// σ ∝ step length, the earlier model, 0.1 m steps gave √10 times less error over the same path).
+TEST(Odometry, AccumulatedErrorDoesNotDependOnTheStepLength) {
+  const OdometryNoiseConfig c;
+  const OdometryStepSigma metre = StepSigma(c, Pose2(1.0, 0.0, 0.0)), radian = StepSigma(c, Pose2(0.0, 0.0, 1.0));
+  EXPECT_DOUBLE_EQ(metre.translation_m, 0.02);  // a 1 m step keeps the earlier model's σ
+  EXPECT_DOUBLE_EQ(metre.rotation_rad, 0.01);
+  EXPECT_DOUBLE_EQ(radian.translation_m, 0.0);
+  EXPECT_DOUBLE_EQ(radian.rotation_rad, 0.02);
+  EXPECT_NEAR(StepSigma(c, Pose2(0.1, 0.0, 0.0)).translation_m, 0.02 * std::sqrt(0.1), 1e-12);
+  EXPECT_DOUBLE_EQ(StepSigma(Scaled(c, 3.0), Pose2(1.0, 0.0, 1.0)).rotation_rad,
+                   3.0 * StepSigma(c, Pose2(1.0, 0.0, 1.0)).rotation_rad);
+  // Translation only, 10 m straight: σ of x = 0.02 √10 m whatever the step (1000 runs: ±5 % is
+  // > 2 standard errors of a σ estimate).
+  const OdometryNoiseConfig translation{0.02, 0.0, 0.0};
+  const double expected_m = 0.02 * std::sqrt(10.0);
+  for (double step : {0.1, 1.0}) {
+    SCOPED_TRACE(step);
+    const Eigen::Vector3d sigma = EndErrorSigma(Steps(10.0, step, false), translation, 1000);
+    EXPECT_NEAR(sigma.x(), expected_m, 0.05 * expected_m);
+    EXPECT_NEAR(sigma.z(), 0.0, 1e-12);
+  }
+  // Rotation: 10 m straight gives σ_θ = 0.01 √10 rad, 6 rad on the spot 0.02 √6 rad, whatever the step.
+  const OdometryNoiseConfig rotation{0.0, 0.01, 0.02};
+  for (double step : {0.1, 1.0}) {
+    SCOPED_TRACE(step);
+    EXPECT_NEAR(EndErrorSigma(Steps(10.0, step, false), rotation, 1000).z(), 0.01 * std::sqrt(10.0),
+                0.05 * 0.01 * std::sqrt(10.0));
+    EXPECT_NEAR(EndErrorSigma(Steps(6.0, step, true), rotation, 1000).z(), 0.02 * std::sqrt(6.0),
+                0.05 * 0.02 * std::sqrt(6.0));
+  }
+  EXPECT_THROW(Validate(OdometryNoiseConfig{0.0, std::nan(""), 0.0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -18,22 +18,21 @@
 #include "facet/scanmatch/likelihood_field.hpp"
 #include "facet/scanmatch/scan_match.hpp"
 #include "facet/scanmatch/scan_points.hpp"
+#include "facet/sensor/odometry.hpp"
 
 namespace facet::scanmatch {
 
-/// σ of one odometry step (each of dx, dy in the robot frame, and dθ): translation
-/// σ = translation_sigma_per_m · d, rotation σ = rotation_sigma_rad_per_m · d +
-/// rotation_sigma_per_rad · |Δθ| (d the step's length), as sensor::OdometryNoiseConfig; at least
-/// min_sigma_m / min_sigma_rad (a standing robot). Without odometry (constant-velocity prior)
-/// the step's σ is no_odometry_sigma_m / no_odometry_sigma_rad.
+/// σ of one odometry step (each of dx, dy in the robot frame, and dθ): sensor::StepSigma of
+/// `odometry`, the model `facet scanmatch --odometry noisy` draws from (variance ∝ the step's length
+/// and turn, so that the prior's covariance over a path does not depend on how densely the log
+/// samples it); at least min_sigma_m / min_sigma_rad (a standing robot). Without odometry
+/// (constant-velocity prior) the step's σ is no_odometry_sigma_m / no_odometry_sigma_rad.
 struct MotionNoise {
-  double translation_sigma_per_m = 0.02;   ///< [m/m], >= 0
-  double rotation_sigma_rad_per_m = 0.01;  ///< [rad/m], >= 0
-  double rotation_sigma_per_rad = 0.02;    ///< [rad/rad], >= 0
-  double min_sigma_m = 0.001;              ///< [m], > 0
-  double min_sigma_rad = 0.001;            ///< [rad], > 0
-  double no_odometry_sigma_m = 0.05;       ///< [m], > 0
-  double no_odometry_sigma_rad = 0.05;     ///< [rad], > 0
+  sensor::OdometryNoiseConfig odometry;  ///< per-step model: 0.02 m/√m, 0.01 rad/√m, 0.02 rad/√rad
+  double min_sigma_m = 0.001;            ///< [m], > 0
+  double min_sigma_rad = 0.001;          ///< [rad], > 0
+  double no_odometry_sigma_m = 0.05;     ///< [m], > 0
+  double no_odometry_sigma_rad = 0.05;   ///< [rad], > 0
 };
 
 struct MappingConfig {
