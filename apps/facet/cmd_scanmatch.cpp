@@ -19,7 +19,7 @@ struct ScanmatchOptions {
   std::string log, poses, map, odometry = "log", method = "lm";
   double odometry_noise = 1.0;
   std::uint64_t seed = 1;
-  bool no_loop_closure = false, odometry_only = false, json = false, sub_cell = false;
+  bool no_loop_closure = false, odometry_only = false, json = false, sub_cell = false, pose_is_laser = false;
   scanmatch::MappingConfig mapping;
   scanmatch::LoopClosureConfig loops;
   scanmatch::ScanPointsConfig points;
@@ -53,7 +53,11 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
     throw UsageError("scanmatch: --odometry-noise must be in [0, 100], got " + Number(o.odometry_noise));
   if (o.odometry_only && o.odometry == "none") throw UsageError("scanmatch: --odometry-only needs --odometry log|noisy");
   RequireInputFile(o.log);
-  const io::CarmenLog log = io::ReadCarmenLog(o.log);
+  io::CarmenLog log = io::ReadCarmenLog(o.log);
+  // CARMEN's FLASER x y θ is the laser's pose: with --pose-is-laser the poses are estimated (and
+  // compared) in that frame, the laser at its origin, instead of a frame robot_frontlaser_offset behind it.
+  if (o.pose_is_laser)
+    for (LaserScan2D& scan : log.scans) scan.laser_offset = Pose2();
   const scanmatch::LogScans scans = scanmatch::PrepareLogScans(log, o.points);
   if (scans.scans.empty()) throw UsageError(o.log + ": no laser scans");
   scanmatch::MappingConfig mapping = o.mapping;
@@ -104,6 +108,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
               {"seed", o.seed},
               {"method", o.method},
               {"odometry_only", o.odometry_only},
+              {"pose_is_laser", o.pose_is_laser},
               {"loop_closure", close_loops},
               {"loop_closures", loops.closures.size()},
               {"loop_attempts", loops.attempts},
@@ -165,6 +170,9 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_flag("--sub-cell", o->sub_cell,
                 "sub-cell likelihood field (point-to-line distances; docs/scanmatch.md) for the local map and the "
                 "loop-closure submaps");
+  sub->add_flag("--pose-is-laser", o->pose_is_laser,
+                "take the log's scan poses as the laser's pose (laser offset 0), as CARMEN's FLASER convention has "
+                "it; default: the robot's, the laser robot_frontlaser_offset ahead (docs/scanmatch.md)");
   sub->add_flag("--odometry-only", o->odometry_only, "no matching: the prior integrated alone (a baseline)");
   const scanmatch::LoopClosureConfig lc;
   sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (no loop closure, no pose graph)");

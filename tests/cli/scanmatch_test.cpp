@@ -122,6 +122,60 @@ TEST(ScanmatchBadInput, NanRangesEmptyScansAndTimeGoingBackAreCounted) {
   EXPECT_NE(human.out.find("time went backwards"), std::string::npos) << human.out;
 }
 
+/// 181 ranges of a laser at (x, y, θ) inside the square room [−2, 2]² plus a 0.6 m box whose
+/// corner is at (0.8, 0.8) (so that the room is not symmetric).
+std::vector<std::string> RoomRanges(double x, double y, double theta) {
+  std::vector<std::string> r;
+  for (int i = 0; i < 181; ++i) {
+    const double a = theta - M_PI / 2 + i * M_PI / 180.0, c = std::cos(a), s = std::sin(a);
+    double t = 99.0;
+    if (std::abs(c) > 1e-9) t = std::min(t, ((c > 0 ? 2.0 : -2.0) - x) / c);
+    if (std::abs(s) > 1e-9) t = std::min(t, ((s > 0 ? 2.0 : -2.0) - y) / s);
+    for (int k = 0; k < 4; ++k) {  // the box's sides x, y ∈ [0.8, 1.4]
+      const double wall = k % 2 == 0 ? 0.8 : 1.4;
+      const bool vertical = k < 2;
+      const double d = vertical ? c : s;
+      if (std::abs(d) < 1e-9) continue;
+      const double u = (wall - (vertical ? x : y)) / d, other = vertical ? y + u * s : x + u * c;
+      if (u > 0 && other >= 0.8 && other <= 1.4) t = std::min(t, u);
+    }
+    r.push_back(std::to_string(t));
+  }
+  return r;
+}
+
+// A laser turning on the spot at (−0.5, −0.3), its FLASER poses being the laser's own (CARMEN's
+// convention) in a log that declares robot_frontlaser_offset −0.04. With --pose-is-laser the
+// estimate follows those poses; by default the points are placed 4 cm behind each pose, so the
+// estimated frame swings round the laser and its rotation-induced error shows in the ATE. The
+// sub-cell field, whose bias from the true pose is ~2 mm (the cell-centre field's, ~2 cm in this
+// small room, would hide the 4 cm lever arm's effect).
+TEST(ScanmatchFrames, PoseIsLaserEstimatesTheLogsPoseFrame) {
+  const auto dir = ScratchDir();
+  std::ostringstream text;
+  text << "PARAM robot_frontlaser_offset -0.04 host 0\n";
+  for (int k = 0; k <= 12; ++k) {
+    const double theta = 0.1 * k;
+    const auto r = RoomRanges(-0.5, -0.3, theta);
+    text << "FLASER 181";
+    for (const auto& v : r) text << " " << v;
+    text << " -0.5 -0.3 " << theta << " -0.5 -0.3 " << theta << " " << k << " host " << k << "\n";
+  }
+  std::ofstream(dir / "turn.log") << text.str();
+  const std::string log = (dir / "turn.log").string();
+  double ate[2] = {0, 0};
+  for (int laser = 0; laser < 2; ++laser) {
+    const std::string est = (dir / ("p" + std::to_string(laser) + ".txt")).string();
+    const auto run = Json(RunFacet("scanmatch " + log + " --odometry none --no-loop-closure --sub-cell -o " + est + " --json" +
+                                   (laser ? " --pose-is-laser" : "")));
+    EXPECT_EQ(run["pose_is_laser"].get<bool>(), laser == 1);
+    EXPECT_EQ(run["fallbacks"], 0);
+    ate[laser] = Json(RunFacet("eval trajectory --est " + est + " --ref " + log + " --json"))["ate_rmse_m"].get<double>();
+  }
+  EXPECT_LT(ate[1], 0.01);          // measured 6.3 mm
+  EXPECT_GT(ate[0], 2.0 * ate[1]);  // measured 19.8 mm
+}
+
 TEST(ScanmatchBadInput, GarbageAndUsageErrorsExitTwo) {
   const auto dir = ScratchDir();
   std::ofstream(dir / "garbage.log") << Flaser(BoxRanges(), 0.0, 1.0) << "FLASER 3 1.0 xx\n";
