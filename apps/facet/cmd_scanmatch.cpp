@@ -19,7 +19,7 @@ struct ScanmatchOptions {
   std::string log, poses, map, odometry = "log", method = "lm";
   double odometry_noise = 1.0;
   std::uint64_t seed = 1;
-  bool no_loop_closure = false, odometry_only = false, json = false, sub_cell = false;
+  bool no_loop_closure = false, odometry_only = false, json = false, sub_cell = false, pose_is_laser = false;
   scanmatch::MappingConfig mapping;
   scanmatch::LoopClosureConfig loops;
   scanmatch::ScanPointsConfig points;
@@ -30,10 +30,7 @@ struct ScanmatchOptions {
 std::vector<Pose2> Prior(const ScanmatchOptions& o, const scanmatch::LogScans& scans) {
   if (o.odometry == "none") return {};
   if (o.odometry == "log") return scans.odometry;
-  sensor::OdometryNoiseConfig noise;
-  noise.translation_sigma_per_m *= o.odometry_noise;
-  noise.rotation_sigma_rad_per_m *= o.odometry_noise;
-  noise.rotation_sigma_per_rad *= o.odometry_noise;
+  const sensor::OdometryNoiseConfig noise = sensor::Scaled(o.mapping.motion.odometry, o.odometry_noise);
   std::vector<Pose2> out;
   for (const auto& r : sensor::SimulateOdometry(scans.odometry, scans.times_s, noise, o.seed)) out.push_back(r.pose);
   return out;
@@ -56,7 +53,11 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
     throw UsageError("scanmatch: --odometry-noise must be in [0, 100], got " + Number(o.odometry_noise));
   if (o.odometry_only && o.odometry == "none") throw UsageError("scanmatch: --odometry-only needs --odometry log|noisy");
   RequireInputFile(o.log);
-  const io::CarmenLog log = io::ReadCarmenLog(o.log);
+  io::CarmenLog log = io::ReadCarmenLog(o.log);
+  // CARMEN's FLASER x y θ is the laser's pose: with --pose-is-laser the poses are estimated (and
+  // compared) in that frame, the laser at its origin, instead of a frame robot_frontlaser_offset behind it.
+  if (o.pose_is_laser)
+    for (LaserScan2D& scan : log.scans) scan.laser_offset = Pose2();
   const scanmatch::LogScans scans = scanmatch::PrepareLogScans(log, o.points);
   if (scans.scans.empty()) throw UsageError(o.log + ": no laser scans");
   scanmatch::MappingConfig mapping = o.mapping;
@@ -65,9 +66,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
       o.method == "lm" ? scanmatch::MatchMethod::kLevenbergMarquardt : scanmatch::MatchMethod::kGradientAscent;
   if (o.method == "gradient") mapping.match.max_iterations = std::max(mapping.match.max_iterations, 100);
   // The motion prior's σ follow the noise model that --odometry noisy draws from, same scale.
-  mapping.motion.translation_sigma_per_m *= o.odometry_noise;
-  mapping.motion.rotation_sigma_rad_per_m *= o.odometry_noise;
-  mapping.motion.rotation_sigma_per_rad *= o.odometry_noise;
+  mapping.motion.odometry = sensor::Scaled(mapping.motion.odometry, o.odometry_noise);
   const std::vector<Pose2> prior = Prior(o, scans);
   const Pose2 origin = scans.robot_poses.front();
   const bool close_loops = !o.no_loop_closure && !o.odometry_only;
@@ -109,6 +108,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
               {"seed", o.seed},
               {"method", o.method},
               {"odometry_only", o.odometry_only},
+              {"pose_is_laser", o.pose_is_laser},
               {"loop_closure", close_loops},
               {"loop_closures", loops.closures.size()},
               {"loop_attempts", loops.attempts},
@@ -157,8 +157,11 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_option("--map", o->map, "occupancy grid MAP.pgm (+ MAP.yaml, MAP.png; ROS map_server)");
   sub->add_option("--odometry", o->odometry, "motion prior: log | none | noisy (default log)");
   sub->add_option("--odometry-noise", o->odometry_noise,
-                  "scale of the odometry noise model (1 = σ 0.02 m/m, 0.01 rad/m, 0.02 rad/rad per step): "
-                  "noisy draws from it, and the motion prior's weight follows it (default 1)");
+                  "scale of the odometry noise model (1 = per step σ " + Number(d.motion.odometry.translation_sigma_m_per_sqrt_m) +
+                      " m/√m, " + Number(d.motion.odometry.rotation_sigma_rad_per_sqrt_m) + " rad/√m, " +
+                      Number(d.motion.odometry.rotation_sigma_rad_per_sqrt_rad) +
+                      " rad/√rad: variance ∝ distance and turn): noisy draws from it, and the motion prior's weight "
+                      "follows it (default 1)");
   sub->add_option("--seed", o->seed, "seed of the noisy odometry (default 1)");
   sub->add_option("--method", o->method, "lm (Levenberg–Marquardt, default) | gradient (seed 001 eq. 1)");
   sub->add_option("--resolution", o->mapping.field.resolution_m,
@@ -167,6 +170,9 @@ void RegisterScanmatch(CLI::App& app, Action& action) {
   sub->add_flag("--sub-cell", o->sub_cell,
                 "sub-cell likelihood field (point-to-line distances; docs/scanmatch.md) for the local map and the "
                 "loop-closure submaps");
+  sub->add_flag("--pose-is-laser", o->pose_is_laser,
+                "take the log's scan poses as the laser's pose (laser offset 0), as CARMEN's FLASER convention has "
+                "it; default: the robot's, the laser robot_frontlaser_offset ahead (docs/scanmatch.md)");
   sub->add_flag("--odometry-only", o->odometry_only, "no matching: the prior integrated alone (a baseline)");
   const scanmatch::LoopClosureConfig lc;
   sub->add_flag("--no-loop-closure", o->no_loop_closure, "incremental poses only (no loop closure, no pose graph)");
