@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "detail/label_contours.hpp"
 #include "detail/outline_internal.hpp"
 #include "facet/polygon/simplify.hpp"
@@ -23,8 +25,18 @@ class RayField {
   explicit RayField(const PointCloud& cloud)
       : cloud_(cloud), origin_(cloud.sensor_pose.translation), rotation_(cloud.sensor_pose.rotation.toRotationMatrix()) {
     const auto& k = cloud.intrinsics;
-    if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) intrinsics_ = *k;
-    else intrinsics_ = FitPinhole();
+    if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) {
+      intrinsics_ = *k;
+      return;
+    }
+    intrinsics_ = FitPinhole(rotation_);
+    // Some files carry a sensor orientation their points were never rotated by (PCL grabber PCD
+    // files: VIEWPOINT with qx = 1, points in the camera frame). Only the rays from the origin
+    // matter, so a pinhole in the cloud's own axes that reproduces the points serves as well.
+    if (!intrinsics_ && !rotation_.isIdentity()) {
+      intrinsics_ = FitPinhole(Eigen::Matrix3d::Identity());
+      if (intrinsics_) rotation_ = Eigen::Matrix3d::Identity();
+    }
   }
   /// The camera model (given, or fitted to the points); nullopt: rays from the pixels' points.
   const std::optional<CameraIntrinsics>& intrinsics() const { return intrinsics_; }
@@ -42,7 +54,7 @@ class RayField {
   std::optional<Eigen::Vector3d> Direction(const CornerVertex& c) const {
     if (intrinsics_) {
       const Eigen::Vector2d x = c.Image();
-      return cloud_.sensor_pose.rotation * intrinsics_->RayThroughPixel(x.x(), x.y());
+      return rotation_ * intrinsics_->RayThroughPixel(x.x(), x.y());
     }
     // Bilinear in the 2×2 pixels around the corner; a missing one extrapolated from F.
     const int fu = static_cast<int>(c.pixel % cloud_.width), fv = static_cast<int>(c.pixel / cloud_.width);
@@ -78,7 +90,7 @@ class RayField {
   // of its valid points, and accept it only when it reproduces every sample's pixel within
   // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
   // Else (lens distortion, resampled clouds) nullopt: the rays come from the points.
-  std::optional<CameraIntrinsics> FitPinhole() const {
+  std::optional<CameraIntrinsics> FitPinhole(const Eigen::Matrix3d& rotation) const {
     constexpr double kPinholeFitPx = 0.05;
     const std::uint32_t w = cloud_.width, h = cloud_.height;
     if (w < 8 || h < 8 || cloud_.points.size() != std::size_t{w} * h) return std::nullopt;
@@ -87,7 +99,7 @@ class RayField {
       double u, v, x, y;
     };
     std::vector<Sample> samples;
-    const Eigen::Matrix3d rt = rotation_.transpose();
+    const Eigen::Matrix3d rt = rotation.transpose();
     for (std::uint32_t v = sv / 2; v < h; v += sv)
       for (std::uint32_t u = su / 2; u < w; u += su) {
         const std::size_t i = cloud_.Index(u, v);
@@ -302,15 +314,26 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   std::vector<Eigen::Vector2d> centre(m), dir(m);
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t a = idx[j], b = idx[(j + 1) % m] + (j + 1 == m ? n : 0);
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (std::size_t k = a; k <= b; ++k) c += full[k % n];
-    c /= static_cast<double>(b - a + 1);
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (std::size_t k = a; k <= b; ++k) cov += (full[k % n] - c) * (full[k % n] - c).transpose();
-    // Principal direction of the symmetric 2×2 covariance.
-    const double angle = 0.5 * std::atan2(2.0 * cov(0, 1), cov(0, 0) - cov(1, 1));
-    centre[j] = c;
-    dir[j] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    // One pass of sums, relative to the first vertex (no cancellation at large coordinates).
+    const Eigen::Vector2d o = full[a];
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
+    for (std::size_t k = a; k <= b; ++k) {
+      const Eigen::Vector2d d = full[k < n ? k : k - n] - o;
+      sx += d.x();
+      sy += d.y();
+      sxx += d.x() * d.x();
+      sxy += d.x() * d.y();
+      syy += d.y() * d.y();
+    }
+    const double cnt = static_cast<double>(b - a + 1), mx = sx / cnt, my = sy / cnt;
+    // Principal direction of the covariance [[p, q], [q, r]] without trigonometry: with
+    // h = (p − r)/2 and s = √(h² + q²), (h + s, q) (or (q, s − h) when h < 0) is its eigenvector.
+    const double h = 0.5 * ((sxx / cnt - mx * mx) - (syy / cnt - my * my)), q = sxy / cnt - mx * my;
+    const double root = std::hypot(h, q);
+    Eigen::Vector2d v = h >= 0.0 ? Eigen::Vector2d(h + root, q) : Eigen::Vector2d(q, root - h);
+    const double len = v.norm();
+    centre[j] = o + Eigen::Vector2d(mx, my);
+    dir[j] = len > 0.0 ? Eigen::Vector2d(v / len) : Eigen::Vector2d(1.0, 0.0);
   }
   Ring2 out(m);
   for (std::size_t j = 0; j < m; ++j) {
@@ -428,12 +451,17 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
     return sa != sb ? sa < sb : a < b;
   });
   std::vector<Part> parts(outers.size());
-  for (std::size_t o = 0; o < outers.size(); ++o) parts[o].outer = outers[o];
+  std::vector<Eigen::AlignedBox2d> boxes(outers.size());  // image bounding boxes: most tests end there
+  for (std::size_t o = 0; o < outers.size(); ++o) {
+    parts[o].outer = outers[o];
+    for (const Eigen::Vector2d& x : rr.image[outers[o]]) boxes[o].extend(x);
+  }
   for (std::size_t r = 0; r < rr.image.size(); ++r) {
     if (rr.outer[r] || rr.skipped[r] || rr.plane_area[r] < config.min_hole_area_m2) continue;
     // Rings never touch: one vertex decides (a hole of a skipped outer ring is dropped with it).
+    const Eigen::Vector2d& probe = rr.image[r][0];
     for (std::size_t o = 0; o < outers.size(); ++o)
-      if (PointInRing(rr.image[outers[o]], rr.image[r][0])) {
+      if (boxes[o].contains(probe) && PointInRing(rr.image[outers[o]], probe)) {
         parts[o].holes.push_back(r);
         break;
       }

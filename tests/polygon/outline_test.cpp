@@ -110,14 +110,22 @@ TEST(Outline, PinholeFittedToACloudWithoutIntrinsics) {
     const PointCloud with = testing::PlaneCloud(80, 60, plane, true, 0.01, trial);
     const PointCloud without = testing::PlaneCloud(80, 60, plane, false, 0.01, trial);
     const PointCloud lateral = testing::PlaneCloud(80, 60, plane, false, 0.0, trial, 0.004);
+    // A sensor orientation the points were never rotated by (as PCL grabber files carry:
+    // VIEWPOINT 0 0 0 0 1 0 0): the pinhole is fitted in the cloud's own axes.
+    PointCloud flipped = without;
+    flipped.sensor_pose.rotation = Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0);
     const auto a = ExtractOutlines(with, labels, planes, exact).AllPolygons();
     const auto b = ExtractOutlines(without, labels, planes, exact).AllPolygons();
     const auto c = ExtractOutlines(lateral, labels, planes, exact).AllPolygons();
+    const auto f = ExtractOutlines(flipped, labels, planes, exact).AllPolygons();
     ASSERT_EQ(a.size(), b.size()) << "trial " << trial;
+    ASSERT_EQ(a.size(), f.size()) << "trial " << trial;
     double area_a = 0.0, area_c = 0.0;
     for (std::size_t k = 0; k < a.size(); ++k) {
       EXPECT_NEAR(Area(a[k].polygon), Area(b[k].polygon), 1e-6 * Area(a[k].polygon) + 1e-12) << "trial " << trial;
+      EXPECT_NEAR(Area(a[k].polygon), Area(f[k].polygon), 1e-6 * Area(a[k].polygon) + 1e-12) << "trial " << trial;
       EXPECT_EQ(a[k].polygon.outer.size(), b[k].polygon.outer.size());
+      EXPECT_EQ(a[k].polygon.outer.size(), f[k].polygon.outer.size());
       area_a += Area(a[k].polygon);
     }
     for (const PlanarPolygon& p : c) {
