@@ -23,6 +23,7 @@ struct ModelOptions {
   std::string outline = "concave";
   std::string surface = "polygons";
   double simplify_px = polygon::OutlineConfig{}.simplify_pixels;
+  bool simplify_given = false;  // --simplify-px: a fixed τ instead of the sensor model's
   double merge_cell_m = polygon::MapMergeConfig{}.cell_m;
   bool merge = false;
   bool json = false;
@@ -49,6 +50,7 @@ pipeline::PolygonStageConfig ModelStageConfig(const ModelOptions& o) {
   config.merge = o.merge;
   config.outline.method = o.outline == "convex" ? polygon::OutlineMethod::kConvex : polygon::OutlineMethod::kConcave;
   config.outline.simplify_pixels = o.simplify_px;
+  if (o.simplify_given) config.outline.noise_tolerance = false;
   config.mesh.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
   return config;
 }
@@ -120,7 +122,10 @@ void RegisterModel(CLI::App& app, Action& action) {
       ->check(CLI::IsMember({"concave", "convex"}));
   sub->add_option("--surface", o->surface, "polygons (default: triangulated outlines) or quadtree (seed 003)")
       ->check(CLI::IsMember({"polygons", "quadtree"}));
-  sub->add_option("--simplify-px", o->simplify_px, "Douglas-Peucker tolerance of the outlines [px or grid cells] (default 1)")
+  sub->add_option("--simplify-px", o->simplify_px,
+                  "fixed Douglas-Peucker tolerance of the outlines [px or grid cells] (default: traced outlines from "
+                  "the sensor noise model, at least " + Number(polygon::OutlineConfig{}.footprint_pixels) +
+                      " px; grid outlines " + Number(o->simplify_px) + " cells)")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--merge", o->merge,
                 "merge neighbouring coplanar regions first (seed 001 §3.2; organized input); on a folder, also "
@@ -132,7 +137,10 @@ void RegisterModel(CLI::App& app, Action& action) {
   sub->add_option("--image-out", o->image_path,
                   "also write a PNG of the model seen by the input's camera (organized input)");
   sub->add_flag("--json", o->json, "print one JSON object");
-  sub->callback([&action, o] { action = [o]() { return RunModel(*o); }; });
+  sub->callback([&action, o, sub] {
+    o->simplify_given = sub->count("--simplify-px") > 0;
+    action = [o]() { return RunModel(*o); };
+  });
 }
 
 }  // namespace facet::cli

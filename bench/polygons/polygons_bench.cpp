@@ -4,12 +4,13 @@
 // touches or crosses itself: PCL issue 1457) with Facet's validity check. Run pinned to one core.
 // Writes polygons.md and polygons.json.
 //
-//   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M] [--only NAME] [--no-peer]
+//   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M] [--only NAME] [--no-peer] [--simplify-px PX]
 //
 // Facet's time is split in two, both reported: "outlines+triangles" (ExtractOutlines given the
-// regions' statistics, then BuildModelMesh) and "region statistics" (ComputeRegionStatistics: the
-// per-point pass for each region's point count and RMS plane distance, which the model statistics
-// report and the grid method's tolerance uses; the segmentation has them too).
+// regions' statistics, with the segmentation's σ(r) for the outlines' tolerance, then
+// BuildModelMesh) and "region statistics" (ComputeRegionStatistics: the per-point pass for each
+// region's point count and RMS plane distance, which the model statistics report and the grid
+// method's tolerance uses; the segmentation has them too).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -116,6 +117,8 @@ int Main(int argc, char** argv) {
   app.add_option("--alpha", alpha, "PCL ConcaveHull alpha [m] (default 0.1)")->check(CLI::PositiveNumber);
   std::string only;
   app.add_option("--only", only, "run only the frames whose name contains this");
+  double fixed_px = -1.0;
+  app.add_option("--simplify-px", fixed_px, "a fixed outline tolerance [px] instead of the sensor model's");
   bool no_peer = false;
   app.add_flag("--no-peer", no_peer, "skip PCL (profiling Facet alone)");
   CLI11_PARSE(app, argc, argv);
@@ -132,6 +135,12 @@ int Main(int argc, char** argv) {
     config.thresholds.noise_aware = true;
     config.thresholds.noise = frame.sensor == "kinect" ? RangeNoiseModel::Kinect() : RangeNoiseModel::TimeOfFlight();
     const SegmentationResult seg = GrowRegionsOrganized(frame.cloud, config);
+    polygon::OutlineConfig outline;  // the outlines' τ from the same σ(r) as the segmentation's
+    outline.noise = config.thresholds.noise;
+    if (fixed_px >= 0.0) {
+      outline.noise_tolerance = false;
+      outline.simplify_pixels = fixed_px;
+    }
     std::vector<Plane> planes;
     for (const SegmentedPlane& p : seg.planes) planes.push_back(p.plane);
     const std::vector<Region> regions = Regions(frame.cloud, seg);
@@ -139,12 +148,13 @@ int Main(int argc, char** argv) {
     for (const Region& r : regions) points += r.points.size();
     std::vector<double> facet_ms, stats_ms, pcl_ms;
     std::size_t polygons = 0, vertices = 0, triangles = 0;
+    double tau_min = 0.0, tau_max = 0.0;  // [px] the regions' outline tolerances
     PclResult pcl;
     for (int round = 0; round <= rounds; ++round) {
       const auto ts = Clock::now();
       const polygon::RegionStatistics stats = polygon::ComputeRegionStatistics(frame.cloud, seg.labels, planes);
       const auto t0 = Clock::now();
-      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats);
+      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
       const auto all = outlines.AllPolygons();
       const TriangleMesh mesh = polygon::BuildModelMesh(all);
       const double t = Ms(t0, Clock::now());
@@ -155,6 +165,13 @@ int Main(int argc, char** argv) {
         for (const auto& h : p.polygon.holes) vertices += h.size();
       }
       triangles = mesh.triangles.size();
+      tau_min = 1e300;
+      tau_max = 0.0;
+      for (const auto& r : outlines.regions)
+        if (!r.polygons.empty()) {
+          tau_min = std::min(tau_min, r.tolerance);
+          tau_max = std::max(tau_max, r.tolerance);
+        }
 #ifdef FACET_BENCH_WITH_PCL
       if (!no_peer) {
         pcl = PclConcaveHulls(regions, alpha);
@@ -173,8 +190,9 @@ int Main(int argc, char** argv) {
                   pcl.invalid_rings, f + st > 0 ? p / (f + st) : 0.0);
     md << line;
     std::fputs(line, stderr);
+    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px\n", tau_min, tau_max);
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
-                    {"facet_ms", f}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
+                    {"facet_ms", f}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles}, {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
                     {"alpha_m", alpha}});
   }

@@ -82,6 +82,9 @@ void VisitPolygons(V&& v, C& c) {
   {
     auto o = v.Child("outline");
     o.Enum("method", c.outline.method, kOutlines);
+    o.Field("noise_tolerance", c.outline.noise_tolerance);
+    o.Field("footprint_pixels", c.outline.footprint_pixels);
+    o.Field("max_simplify_pixels", c.outline.max_simplify_pixels);
     o.Field("simplify_pixels", c.outline.simplify_pixels);
     o.Field("simplify_sigmas", c.outline.simplify_sigmas);
     o.Field("min_tolerance_m", c.outline.min_tolerance_m);

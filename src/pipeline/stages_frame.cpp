@@ -150,7 +150,9 @@ void RunEvaluationStage(RunContext& ctx, StageReport& report) {
 }
 
 void RunPolygonStage(RunContext& ctx, StageReport& report) {
-  ctx.model = BuildPolygonModel(ctx.cloud, ctx.planes->segmentation, ctx.config->polygons);
+  PolygonStageConfig polygons = ctx.config->polygons;
+  if (ctx.planes->noise) polygons.outline.noise = *ctx.planes->noise;  // the outlines' τ: the planes' σ(r)
+  ctx.model = BuildPolygonModel(ctx.cloud, ctx.planes->segmentation, polygons);
   const TriangleMesh& mesh = ctx.model->mesh;
   WriteOutput(ctx, report, "model.ply", io::EncodePly(mesh));
   WriteOutput(ctx, report, "polygons.json", polygon::EncodePolygonsJson(ctx.model->polygons));

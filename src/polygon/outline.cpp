@@ -1,6 +1,7 @@
 // ExtractOutlines: per-region statistics, method dispatch, degenerate regions (outline.hpp).
 #include "facet/polygon/outline.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -60,6 +61,10 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
 }  // namespace
 
 void Validate(const OutlineConfig& c) {
+  RequireConfig("OutlineConfig", c.footprint_pixels > 0.0, "footprint_pixels", c.footprint_pixels, "> 0");
+  RequireConfig("OutlineConfig", c.max_simplify_pixels >= c.footprint_pixels, "max_simplify_pixels",
+                c.max_simplify_pixels, ">= footprint_pixels");
+  facet::Validate(c.noise);
   RequireConfig("OutlineConfig", c.simplify_pixels >= 0.0, "simplify_pixels", c.simplify_pixels, ">= 0");
   RequireConfig("OutlineConfig", c.max_area_change >= 0.0, "max_area_change", c.max_area_change, ">= 0");
   RequireConfig("OutlineConfig", c.simplify_sigmas >= 0.0, "simplify_sigmas", c.simplify_sigmas, ">= 0");
@@ -71,6 +76,18 @@ void Validate(const OutlineConfig& c) {
   RequireConfig("OutlineConfig", c.grid_cell_m >= 0.0, "grid_cell_m", c.grid_cell_m, ">= 0");
   RequireConfig("OutlineConfig", c.max_grid_cells >= 16, "max_grid_cells",
                 static_cast<double>(c.max_grid_cells), ">= 16");
+}
+
+double NoiseTolerancePixels(double range_m, double cos_incidence, double footprint_m, const OutlineConfig& config) {
+  const double q = config.footprint_pixels;
+  if (!(range_m > 0.0) || !(footprint_m > 0.0) || !std::isfinite(range_m) || !std::isfinite(footprint_m) ||
+      !std::isfinite(cos_incidence))
+    return q;
+  const double c = std::clamp(std::abs(cos_incidence), 1e-3, 1.0);
+  const double s = std::sqrt(1.0 - c * c);
+  const double alpha_r = footprint_m * std::sqrt(c);  // [m]: α·r
+  const double noise_px = config.noise.Sigma(range_m) * s * c / alpha_r;
+  return std::min(std::sqrt(q * q + noise_px * noise_px), std::max(config.max_simplify_pixels, q));
 }
 
 std::string ToString(OutlineStatus status) {

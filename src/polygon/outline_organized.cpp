@@ -170,7 +170,10 @@ class PlaneLifter {
     Eigen::Matrix3d kinv;
     kinv << 1.0 / k->fx, 0.0, -k->cx / k->fx, 0.0, 1.0 / k->fy, -k->cy / k->fy, 0.0, 0.0, 1.0;
     const Eigen::Matrix3d mt = (rays.rotation() * kinv).transpose();
-    kinv_ = kinv;
+    cx_ = k->cx;
+    cy_ = k->cy;
+    inv_fx_ = 1.0 / k->fx;
+    inv_fy_ = 1.0 / k->fy;
     hn_ = mt * plane.normal;
     hu_ = mt * frame.axis_u;
     hv_ = mt * frame.axis_v;
@@ -185,7 +188,8 @@ class PlaneLifter {
     const Eigen::Vector3d x(c.x / double(kCornerScale), c.y / double(kCornerScale), 1.0);
     const double denom = hn_.dot(x);
     // The same parallel test as LiftCorner: |n·dir| <= 1e-6·|dir|, dir = R·K⁻¹·x.
-    if (denom * denom <= 1e-12 * (kinv_ * x).squaredNorm()) return std::nullopt;
+    const double rx = (x.x() - cx_) * inv_fx_, ry = (x.y() - cy_) * inv_fy_;  // K⁻¹·x = (rx, ry, 1)
+    if (denom * denom <= 1e-12 * (rx * rx + ry * ry + 1.0)) return std::nullopt;
     const double t = s_ / denom;
     if (!(t > 0.0) || !std::isfinite(t)) return std::nullopt;
     return Eigen::Vector2d(au_ + t * hu_.dot(x), av_ + t * hv_.dot(x));
@@ -199,7 +203,7 @@ class PlaneLifter {
   const Plane& plane_;
   const PlaneFrame& frame_;
   bool homography_ = false;
-  Eigen::Matrix3d kinv_ = Eigen::Matrix3d::Identity();
+  double cx_ = 0.0, cy_ = 0.0, inv_fx_ = 1.0, inv_fy_ = 1.0;
   Eigen::Vector3d hn_, hu_, hv_;
   double au_ = 0.0, av_ = 0.0, s_ = 0.0;
 };
@@ -387,14 +391,14 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
 // perspective map keeps simplicity, so the image polygon is valid with it) and its area within
 // max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the
 // refitted one with its area calibrated (CalibrateArea), else the one on the kept vertices.
-bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const OutlineConfig& config,
+bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double tolerance, const OutlineConfig& config,
                   Polygon2& result, double& used) {
   std::vector<std::size_t> rings{part.outer};
   rings.insert(rings.end(), part.holes.begin(), part.holes.end());
   const auto qualifies = [&](const Polygon2& p) {
     return std::abs(Area(p) - area) <= config.max_area_change * area && IsValid(p);
   };
-  for (double tol = config.simplify_pixels; tol > 1e-3; tol *= 0.5) {
+  for (double tol = tolerance; tol > 1e-3; tol *= 0.5) {
     Polygon2 lifted, refit;
     bool ok = true;
     for (std::size_t j = 0; j < rings.size() && ok; ++j) {
@@ -433,6 +437,22 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const Ou
   result = std::move(full);
   used = 0.0;
   return true;
+}
+
+// The sensor model's τ [px] for one part (NoiseTolerancePixels), at the centroid of its lifted
+// outer ring's vertices, with the mean pixel footprint of that ring (√(area on the plane / area
+// in pixels)).
+double PartTolerance(const RegionRings& rr, const Part& part, double outer_area_px, const Plane& plane,
+                     const PlaneFrame& frame, const Eigen::Vector3d& origin, const OutlineConfig& config) {
+  const Span2 ring = rr.plane[part.outer];
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& x : ring) mean += x;
+  mean /= static_cast<double>(std::max<std::size_t>(ring.size(), 1));
+  const Eigen::Vector3d ray = frame.ToWorld(mean) - origin;
+  const double range = ray.norm();
+  const double cos_incidence = range > 0.0 ? std::abs(plane.normal.dot(ray)) / range : 1.0;
+  const double footprint = outer_area_px > 0.0 ? std::sqrt(rr.plane_area[part.outer] / outer_area_px) : 0.0;
+  return NoiseTolerancePixels(range, cos_incidence, footprint, config);
 }
 
 // The polygons of one region; false when its rings do not lift to valid polygons.
@@ -476,7 +496,11 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
     if (area < config.min_polygon_area_m2) continue;
     Polygon2 p;
     double used = 0.0;
-    if (!SimplifyPart(rr, part, area, config, p, used)) return false;
+    const double tolerance =
+        config.noise_tolerance ? PartTolerance(rr, part, traced.rings[ring_ids[part.outer]].signed_area_px, plane,
+                                               frame, rays.origin(), config)
+                               : config.simplify_pixels;
+    if (!SimplifyPart(rr, part, area, tolerance, config, p, used)) return false;
     region.tolerance = std::max(region.tolerance, used);
     polygons.push_back(std::move(p));
   }

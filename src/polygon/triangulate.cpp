@@ -69,10 +69,14 @@ class Clipper {
     std::uint32_t chosen = candidate;
     double best_tan = std::numeric_limits<double>::infinity();
     k = outer;
+    // The triangle's bounding box first: most of a long ring is far from it.
+    const double tri_y0 = std::min({mp.y(), cp.y()}), tri_y1 = std::max({mp.y(), cp.y()});
+    const double tri_x1 = std::max(i_pt.x(), cp.x());
     // When the ray meets P itself (I == P) nothing can hide it.
     if (cp != i_pt) do {
       const Vec& q = P(k);
-      if (k != candidate && q != cp && q.x() >= mp.x() && InTriangleClosed(mp, i_pt, cp, q) && IsReflex(k)) {
+      if (q.x() >= mp.x() && q.x() <= tri_x1 && q.y() >= tri_y0 && q.y() <= tri_y1 && k != candidate && q != cp &&
+          InTriangleClosed(mp, i_pt, cp, q) && IsReflex(k)) {
         const double tan = std::abs(q.y() - mp.y()) / std::max(q.x() - mp.x(), 1e-300);
         if (tan < best_tan || (tan == best_tan && q.x() < P(chosen).x())) {
           best_tan = tan;
@@ -173,7 +177,9 @@ class Clipper {
       }
     return true;
   }
-  // Buckets the vertices of the ring through `start` in a grid of about one per cell.
+  // Buckets the reflex (and collinear) vertices of the ring through `start` in a grid of about one
+  // per cell. Only they can block an ear, and clipping never makes a vertex reflex (it only cuts
+  // the angles of the clipped ear's neighbours), so the initial ones are all that is ever needed.
   void BuildGrid(std::uint32_t start, std::size_t count) {
     if (count < kGridMin) return;
     Vec lo = P(start), hi = lo;
@@ -182,7 +188,7 @@ class Clipper {
     do {
       lo = lo.cwiseMin(P(k));
       hi = hi.cwiseMax(P(k));
-      ring_nodes.push_back(k);
+      if (TurnOrient(P(nodes_[k].prev), P(k), P(nodes_[k].next)) <= 0.0) ring_nodes.push_back(k);
       k = nodes_[k].next;
     } while (k != start);
     const Vec size = (hi - lo).cwiseMax(Vec::Constant(1e-300));

@@ -40,6 +40,7 @@ TEST(Outline, RectangleRegionHasTheAreaOfItsPixels) {
   for (std::uint32_t v = 10; v < 40; ++v)
     for (std::uint32_t u = 20; u < 70; ++u) labels[cloud.Index(u, v)] = 1;
   OutlineConfig exact;
+  exact.noise_tolerance = false;
   exact.simplify_pixels = 0.0;
   exact.simplify_sigmas = 0.0;
   const OutlineResult r = ExtractOutlines(cloud, labels, {plane}, exact);
@@ -101,6 +102,7 @@ TEST(Outline, PinholeFittedToACloudWithoutIntrinsics) {
   const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.3, -0.2, -1.0));
   std::mt19937_64 rng(7);
   OutlineConfig exact;
+  exact.noise_tolerance = false;
   exact.simplify_pixels = 0.0;
   exact.min_polygon_area_m2 = 0.0;
   exact.min_hole_area_m2 = 0.0;
@@ -148,6 +150,77 @@ TEST(Outline, PinholeFittedToACloudWithoutIntrinsics) {
       }
     EXPECT_NEAR(total_c, total_a, 0.02 * total_a) << "trial " << trial;
   }
+}
+
+// The sensor model's τ (NoiseTolerancePixels) against the error budget written out in metres: a
+// camera of α rad/px at range r looking at a plane under incidence θ.
+TEST(NoiseTolerance, FollowsThePixelFootprintAndTheRangeNoise) {
+  const OutlineConfig tof;  // σ(r) of a time-of-flight camera: 4 mm + 0.002·r
+  const double alpha = 0.004, r = 3.0;
+  auto tau = [&](double theta, const OutlineConfig& c) {
+    const double mean_footprint = alpha * r / std::sqrt(std::cos(theta));  // √(pixel area on the plane)
+    return NoiseTolerancePixels(r, std::cos(theta), mean_footprint, c);
+  };
+  // Frontal: the range noise lies along the normal, τ is one pixel footprint.
+  EXPECT_NEAR(tau(0.0, tof), tof.footprint_pixels, 1e-12);
+  for (const double deg : {20.0, 45.0, 60.0, 75.0}) {
+    const double theta = deg * M_PI / 180.0;
+    const double along_tilt = alpha * r / std::cos(theta);  // [m] one pixel on the plane, along the tilt
+    const double sigma = 0.004 + 0.002 * r;
+    const double e = std::hypot(tof.footprint_pixels * along_tilt, sigma * std::sin(theta));  // [m]
+    EXPECT_NEAR(tau(theta, tof), e / along_tilt, 1e-9) << deg;
+    EXPECT_GT(tau(theta, tof), tof.footprint_pixels) << deg;
+  }
+  // A noisier sensor (Kinect-class σ(3 m) = 15 mm against 10 mm) gets a larger τ.
+  OutlineConfig kinect;
+  kinect.noise = RangeNoiseModel::Kinect();
+  EXPECT_GT(tau(M_PI / 4, kinect), tau(M_PI / 4, tof));
+  // The cap, and inputs that say nothing: one footprint.
+  OutlineConfig loud;
+  loud.noise = {1.0, 0.0, 0.0};
+  EXPECT_EQ(tau(M_PI / 4, loud), loud.max_simplify_pixels);
+  EXPECT_EQ(NoiseTolerancePixels(std::nan(""), 1.0, 0.01, tof), tof.footprint_pixels);
+  EXPECT_EQ(NoiseTolerancePixels(3.0, 0.5, 0.0, tof), tof.footprint_pixels);
+  // Bad configurations name the field.
+  OutlineConfig bad;
+  bad.footprint_pixels = 0.0;
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+  bad = {};
+  bad.max_simplify_pixels = 0.5;
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+  bad = {};
+  bad.noise = {0.0, 0.0, 0.0};
+  EXPECT_THROW(Validate(bad), std::invalid_argument);
+}
+
+// Traced outlines get the sensor model's τ per polygon: one footprint on a plane facing the
+// camera, more on a tilted one (range noise in the plane), simplify_pixels when it is turned off.
+TEST(NoiseTolerance, TracedOutlinesUseIt) {
+  auto region_tau = [](const Plane& plane, const OutlineConfig& config) {
+    const PointCloud cloud = testing::PlaneCloud(80, 60, plane);
+    std::vector<std::uint32_t> labels(cloud.size(), 0);
+    for (std::uint32_t v = 20; v < 40; ++v)
+      for (std::uint32_t u = 30; u < 50; ++u) labels[cloud.Index(u, v)] = 1;
+    const OutlineResult r = ExtractOutlines(cloud, labels, {plane}, config);
+    EXPECT_EQ(r.regions[0].status, OutlineStatus::kOk);
+    return r.regions[0].tolerance;
+  };
+  const Plane facing{Eigen::Vector3d(0, 0, -1), 2.0};
+  const Plane tilted = Plane::FromPointNormal({0, 0, 2.0}, Eigen::Vector3d(0.0, std::sin(1.1), -std::cos(1.1)));
+  const OutlineConfig defaults;
+  EXPECT_NEAR(region_tau(facing, defaults), defaults.footprint_pixels, 0.01);
+  // This 80×60 camera has 13 mrad pixels (≈ 3 cm at 2.3 m): a 3 cm σ makes the term visible.
+  OutlineConfig noisy;
+  noisy.noise = {0.03, 0.0, 0.0};
+  EXPECT_NEAR(region_tau(facing, noisy), noisy.footprint_pixels, 0.01);
+  const double t = region_tau(tilted, noisy);
+  EXPECT_GT(t, noisy.footprint_pixels + 0.05);
+  EXPECT_LE(t, noisy.max_simplify_pixels);
+  EXPECT_GT(t, region_tau(tilted, defaults));
+  OutlineConfig fixed;
+  fixed.noise_tolerance = false;
+  fixed.simplify_pixels = 2.5;
+  EXPECT_EQ(region_tau(tilted, fixed), 2.5);
 }
 
 // The statistics computed beforehand give the same outlines; statistics of other planes throw.

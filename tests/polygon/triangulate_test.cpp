@@ -62,6 +62,7 @@ TEST(Triangulate, RandomTracedPolygonsWithHoles) {
     OutlineConfig config;
     config.min_polygon_area_m2 = 0.0;
     config.min_hole_area_m2 = 0.0;
+    config.noise_tolerance = trial % 4 == 3;  // else a fixed τ: unsimplified or 1.5 px
     config.simplify_pixels = trial % 2 == 0 ? 0.0 : 1.5;
     const OutlineResult r = ExtractOutlines(cloud, labels, {plane, plane, plane}, config);
     for (const PlanarPolygon& p : r.AllPolygons()) {

@@ -22,9 +22,11 @@
 /// Rings are then simplified by Douglas–Peucker, with a tolerance tied to what the boundary is
 /// known to: the sampling step (a label boundary is only known to ±½ pixel, and segmentation
 /// noise makes it ragged by about a pixel) and the range noise:
-/// - organized: in the image, τ = simplify_pixels [px]; the simplified rings are lifted as above
-///   (a perspective map keeps them simple), each edge refitted to the vertices it replaces; τ is
-///   also halved while the polygon's area moves by more than max_area_change;
+/// - organized: in the image, τ [px] per polygon from the sensor model (NoiseTolerancePixels,
+///   below; `noise_tolerance`), or τ = simplify_pixels when `noise_tolerance` is false; the
+///   simplified rings are lifted as above (a perspective map keeps them simple), each edge
+///   refitted to the vertices it replaces; τ is also halved while the polygon's area moves by more
+///   than max_area_change;
 /// - grid: in the plane, τ = max(min_tolerance_m, simplify_pixels · cell, simplify_sigmas · rms)
 ///   with rms the region's RMS point-to-plane distance.
 /// A simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp), down
@@ -39,6 +41,7 @@
 #include "facet/core/point_cloud.hpp"
 #include "facet/polygon/plane_frame.hpp"
 #include "facet/polygon/polygon2d.hpp"
+#include "facet/segmentation/noise_model.hpp"
 
 namespace facet::polygon {
 
@@ -46,7 +49,14 @@ enum class OutlineMethod : std::uint8_t { kConcave, kConvex };
 
 struct OutlineConfig {
   OutlineMethod method = OutlineMethod::kConcave;
+  /// Organized clouds: τ of each polygon from the sensor model (NoiseTolerancePixels: pixel
+  /// footprint and σ(range) at the polygon's range and incidence); false: τ = simplify_pixels.
+  bool noise_tolerance = true;
+  RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) [m] along the ray (as GrowConfig::noise)
+  double footprint_pixels = 1.0;      ///< [px], > 0: term (i) of the noise τ, in pixel footprints
+  double max_simplify_pixels = 4.0;   ///< [px], >= footprint_pixels: cap of the noise τ (grazing planes)
   double simplify_pixels = 1.0;       ///< [px or grid cells], >= 0: Douglas–Peucker τ (0: no simplification)
+                                      ///< of the grid method, and of traced outlines unless noise_tolerance
   double max_area_change = 0.01;      ///< [-], >= 0: organized: simplified area within this fraction of the traced one
   double simplify_sigmas = 2.0;       ///< [-], >= 0: grid method: τ term in units of the region's RMS plane distance
   double min_tolerance_m = 0.0;       ///< [m], >= 0: grid method: lower bound of τ
@@ -58,6 +68,23 @@ struct OutlineConfig {
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const OutlineConfig& config);
+
+/// The Douglas–Peucker τ [px] of a traced polygon from the sensor model. A boundary vertex on
+/// the plane is uncertain by
+///   (i)  the pixel footprint along the plane's tilt, α·r / cos θ [m] (α: angular resolution
+///        [rad/px], r: range [m], θ: incidence angle between the ray and the plane's normal),
+///        times footprint_pixels, and
+///   (ii) the range noise σ(r) [m] of `noise` (along the ray) projected onto the plane, σ(r)·sin θ
+///        (the part that lies in the plane: largest at grazing incidence);
+/// e = √((footprint_pixels · α·r / cos θ)² + (σ(r)·sin θ)²) [m]. In the image, one pixel spans at
+/// most α·r / cos θ on the plane (along the tilt), so τ = e / (α·r / cos θ) [px] keeps the
+/// simplified boundary within e of the traced one in every direction:
+///   τ = √(footprint_pixels² + (σ(r)·sin θ·cos θ / (α·r))²), capped at max_simplify_pixels.
+/// `range_m` and `cos_incidence` are taken at the polygon's centroid; `footprint_m` = √(area on
+/// the plane / area in pixels) [m/px] of the polygon's pixels, the mean footprint, α·r/√cos θ, from
+/// which α·r = footprint_m·√cos θ (no camera model needed). Non-finite or non-positive inputs
+/// give footprint_pixels.
+double NoiseTolerancePixels(double range_m, double cos_incidence, double footprint_m, const OutlineConfig& config);
 
 /// One polygon on its plane. Rings are in the seed 000 frame of `plane` (plane_frame.hpp).
 struct PlanarPolygon {
