@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "detail/label_contours.hpp"
 #include "detail/outline_internal.hpp"
 #include "facet/polygon/simplify.hpp"
@@ -23,8 +25,18 @@ class RayField {
   explicit RayField(const PointCloud& cloud)
       : cloud_(cloud), origin_(cloud.sensor_pose.translation), rotation_(cloud.sensor_pose.rotation.toRotationMatrix()) {
     const auto& k = cloud.intrinsics;
-    if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) intrinsics_ = *k;
-    else intrinsics_ = FitPinhole();
+    if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) {
+      intrinsics_ = *k;
+      return;
+    }
+    intrinsics_ = FitPinhole(rotation_);
+    // Some files carry a sensor orientation their points were never rotated by (PCL grabber PCD
+    // files: VIEWPOINT with qx = 1, points in the camera frame). Only the rays from the origin
+    // matter, so a pinhole in the cloud's own axes that reproduces the points serves as well.
+    if (!intrinsics_ && !rotation_.isIdentity()) {
+      intrinsics_ = FitPinhole(Eigen::Matrix3d::Identity());
+      if (intrinsics_) rotation_ = Eigen::Matrix3d::Identity();
+    }
   }
   /// The camera model (given, or fitted to the points); nullopt: rays from the pixels' points.
   const std::optional<CameraIntrinsics>& intrinsics() const { return intrinsics_; }
@@ -42,7 +54,7 @@ class RayField {
   std::optional<Eigen::Vector3d> Direction(const CornerVertex& c) const {
     if (intrinsics_) {
       const Eigen::Vector2d x = c.Image();
-      return cloud_.sensor_pose.rotation * intrinsics_->RayThroughPixel(x.x(), x.y());
+      return rotation_ * intrinsics_->RayThroughPixel(x.x(), x.y());
     }
     // Bilinear in the 2×2 pixels around the corner; a missing one extrapolated from F.
     const int fu = static_cast<int>(c.pixel % cloud_.width), fv = static_cast<int>(c.pixel / cloud_.width);
@@ -78,7 +90,7 @@ class RayField {
   // of its valid points, and accept it only when it reproduces every sample's pixel within
   // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
   // Else (lens distortion, resampled clouds) nullopt: the rays come from the points.
-  std::optional<CameraIntrinsics> FitPinhole() const {
+  std::optional<CameraIntrinsics> FitPinhole(const Eigen::Matrix3d& rotation) const {
     constexpr double kPinholeFitPx = 0.05;
     const std::uint32_t w = cloud_.width, h = cloud_.height;
     if (w < 8 || h < 8 || cloud_.points.size() != std::size_t{w} * h) return std::nullopt;
@@ -87,7 +99,7 @@ class RayField {
       double u, v, x, y;
     };
     std::vector<Sample> samples;
-    const Eigen::Matrix3d rt = rotation_.transpose();
+    const Eigen::Matrix3d rt = rotation.transpose();
     for (std::uint32_t v = sv / 2; v < h; v += sv)
       for (std::uint32_t u = su / 2; u < w; u += su) {
         const std::size_t i = cloud_.Index(u, v);
@@ -158,7 +170,10 @@ class PlaneLifter {
     Eigen::Matrix3d kinv;
     kinv << 1.0 / k->fx, 0.0, -k->cx / k->fx, 0.0, 1.0 / k->fy, -k->cy / k->fy, 0.0, 0.0, 1.0;
     const Eigen::Matrix3d mt = (rays.rotation() * kinv).transpose();
-    kinv_ = kinv;
+    cx_ = k->cx;
+    cy_ = k->cy;
+    inv_fx_ = 1.0 / k->fx;
+    inv_fy_ = 1.0 / k->fy;
     hn_ = mt * plane.normal;
     hu_ = mt * frame.axis_u;
     hv_ = mt * frame.axis_v;
@@ -173,7 +188,8 @@ class PlaneLifter {
     const Eigen::Vector3d x(c.x / double(kCornerScale), c.y / double(kCornerScale), 1.0);
     const double denom = hn_.dot(x);
     // The same parallel test as LiftCorner: |n·dir| <= 1e-6·|dir|, dir = R·K⁻¹·x.
-    if (denom * denom <= 1e-12 * (kinv_ * x).squaredNorm()) return std::nullopt;
+    const double rx = (x.x() - cx_) * inv_fx_, ry = (x.y() - cy_) * inv_fy_;  // K⁻¹·x = (rx, ry, 1)
+    if (denom * denom <= 1e-12 * (rx * rx + ry * ry + 1.0)) return std::nullopt;
     const double t = s_ / denom;
     if (!(t > 0.0) || !std::isfinite(t)) return std::nullopt;
     return Eigen::Vector2d(au_ + t * hu_.dot(x), av_ + t * hv_.dot(x));
@@ -187,7 +203,7 @@ class PlaneLifter {
   const Plane& plane_;
   const PlaneFrame& frame_;
   bool homography_ = false;
-  Eigen::Matrix3d kinv_ = Eigen::Matrix3d::Identity();
+  double cx_ = 0.0, cy_ = 0.0, inv_fx_ = 1.0, inv_fy_ = 1.0;
   Eigen::Vector3d hn_, hu_, hv_;
   double au_ = 0.0, av_ = 0.0, s_ = 0.0;
 };
@@ -302,15 +318,26 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   std::vector<Eigen::Vector2d> centre(m), dir(m);
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t a = idx[j], b = idx[(j + 1) % m] + (j + 1 == m ? n : 0);
-    Eigen::Vector2d c = Eigen::Vector2d::Zero();
-    for (std::size_t k = a; k <= b; ++k) c += full[k % n];
-    c /= static_cast<double>(b - a + 1);
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (std::size_t k = a; k <= b; ++k) cov += (full[k % n] - c) * (full[k % n] - c).transpose();
-    // Principal direction of the symmetric 2×2 covariance.
-    const double angle = 0.5 * std::atan2(2.0 * cov(0, 1), cov(0, 0) - cov(1, 1));
-    centre[j] = c;
-    dir[j] = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    // One pass of sums, relative to the first vertex (no cancellation at large coordinates).
+    const Eigen::Vector2d o = full[a];
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
+    for (std::size_t k = a; k <= b; ++k) {
+      const Eigen::Vector2d d = full[k < n ? k : k - n] - o;
+      sx += d.x();
+      sy += d.y();
+      sxx += d.x() * d.x();
+      sxy += d.x() * d.y();
+      syy += d.y() * d.y();
+    }
+    const double cnt = static_cast<double>(b - a + 1), mx = sx / cnt, my = sy / cnt;
+    // Principal direction of the covariance [[p, q], [q, r]] without trigonometry: with
+    // h = (p − r)/2 and s = √(h² + q²), (h + s, q) (or (q, s − h) when h < 0) is its eigenvector.
+    const double h = 0.5 * ((sxx / cnt - mx * mx) - (syy / cnt - my * my)), q = sxy / cnt - mx * my;
+    const double root = std::hypot(h, q);
+    Eigen::Vector2d v = h >= 0.0 ? Eigen::Vector2d(h + root, q) : Eigen::Vector2d(q, root - h);
+    const double len = v.norm();
+    centre[j] = o + Eigen::Vector2d(mx, my);
+    dir[j] = len > 0.0 ? Eigen::Vector2d(v / len) : Eigen::Vector2d(1.0, 0.0);
   }
   Ring2 out(m);
   for (std::size_t j = 0; j < m; ++j) {
@@ -364,14 +391,14 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
 // perspective map keeps simplicity, so the image polygon is valid with it) and its area within
 // max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the
 // refitted one with its area calibrated (CalibrateArea), else the one on the kept vertices.
-bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const OutlineConfig& config,
+bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double tolerance, const OutlineConfig& config,
                   Polygon2& result, double& used) {
   std::vector<std::size_t> rings{part.outer};
   rings.insert(rings.end(), part.holes.begin(), part.holes.end());
   const auto qualifies = [&](const Polygon2& p) {
     return std::abs(Area(p) - area) <= config.max_area_change * area && IsValid(p);
   };
-  for (double tol = config.simplify_pixels; tol > 1e-3; tol *= 0.5) {
+  for (double tol = tolerance; tol > 1e-3; tol *= 0.5) {
     Polygon2 lifted, refit;
     bool ok = true;
     for (std::size_t j = 0; j < rings.size() && ok; ++j) {
@@ -412,6 +439,22 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, const Ou
   return true;
 }
 
+// The sensor model's τ [px] for one part (NoiseTolerancePixels), at the centroid of its lifted
+// outer ring's vertices, with the mean pixel footprint of that ring (√(area on the plane / area
+// in pixels)).
+double PartTolerance(const RegionRings& rr, const Part& part, double outer_area_px, const Plane& plane,
+                     const PlaneFrame& frame, const Eigen::Vector3d& origin, const OutlineConfig& config) {
+  const Span2 ring = rr.plane[part.outer];
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& x : ring) mean += x;
+  mean /= static_cast<double>(std::max<std::size_t>(ring.size(), 1));
+  const Eigen::Vector3d ray = frame.ToWorld(mean) - origin;
+  const double range = ray.norm();
+  const double cos_incidence = range > 0.0 ? std::abs(plane.normal.dot(ray)) / range : 1.0;
+  const double footprint = outer_area_px > 0.0 ? std::sqrt(rr.plane_area[part.outer] / outer_area_px) : 0.0;
+  return NoiseTolerancePixels(range, cos_incidence, footprint, config);
+}
+
 // The polygons of one region; false when its rings do not lift to valid polygons.
 bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
                  const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config,
@@ -428,12 +471,17 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
     return sa != sb ? sa < sb : a < b;
   });
   std::vector<Part> parts(outers.size());
-  for (std::size_t o = 0; o < outers.size(); ++o) parts[o].outer = outers[o];
+  std::vector<Eigen::AlignedBox2d> boxes(outers.size());  // image bounding boxes: most tests end there
+  for (std::size_t o = 0; o < outers.size(); ++o) {
+    parts[o].outer = outers[o];
+    for (const Eigen::Vector2d& x : rr.image[outers[o]]) boxes[o].extend(x);
+  }
   for (std::size_t r = 0; r < rr.image.size(); ++r) {
     if (rr.outer[r] || rr.skipped[r] || rr.plane_area[r] < config.min_hole_area_m2) continue;
     // Rings never touch: one vertex decides (a hole of a skipped outer ring is dropped with it).
+    const Eigen::Vector2d& probe = rr.image[r][0];
     for (std::size_t o = 0; o < outers.size(); ++o)
-      if (PointInRing(rr.image[outers[o]], rr.image[r][0])) {
+      if (boxes[o].contains(probe) && PointInRing(rr.image[outers[o]], probe)) {
         parts[o].holes.push_back(r);
         break;
       }
@@ -448,7 +496,11 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
     if (area < config.min_polygon_area_m2) continue;
     Polygon2 p;
     double used = 0.0;
-    if (!SimplifyPart(rr, part, area, config, p, used)) return false;
+    const double tolerance =
+        config.noise_tolerance ? PartTolerance(rr, part, traced.rings[ring_ids[part.outer]].signed_area_px, plane,
+                                               frame, rays.origin(), config)
+                               : config.simplify_pixels;
+    if (!SimplifyPart(rr, part, area, tolerance, config, p, used)) return false;
     region.tolerance = std::max(region.tolerance, used);
     polygons.push_back(std::move(p));
   }
