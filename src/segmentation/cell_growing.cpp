@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "detail/cell_layout.hpp"
+#include "detail/cell_raster.hpp"
 #include "detail/cell_workspace.hpp"
 #include "detail/finalize.hpp"
 #include "detail/merge.hpp"
@@ -29,93 +30,6 @@ std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_
 
 namespace detail {
 namespace {
-
-// Step 1: float sums per cell and the δ tests between each pixel and its left and upper
-// neighbour; labels become 0 (valid) or kInvalidLabel. Returns the number of valid pixels.
-std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq, std::vector<RasterSums>& sums,
-                     std::vector<std::uint32_t>& labels) {
-  sums.assign(L.count(), RasterSums{});
-  labels.resize(cloud.size());
-  std::size_t valid = 0;
-  const Eigen::Vector3f* pts = cloud.points.data();
-  for (std::uint32_t v = 0; v < L.height; ++v) {
-    const std::size_t row = static_cast<std::size_t>(v) * L.width;
-    RasterSums* cell_row = sums.data() + static_cast<std::size_t>(v / L.size) * L.cols;
-    const bool top_border = v % L.size == 0;
-    const bool has_up = v > 0;
-    bool left_valid = false;
-    for (std::uint32_t cu = 0; cu < L.cols; ++cu) {
-      RasterSums& c = cell_row[cu];
-      const std::uint32_t u0 = cu * L.size, u1 = std::min(u0 + L.size, L.width);
-      // This row's part of the cell in locals (the compiler cannot keep c's floats in registers:
-      // they might alias the points).
-      Eigen::Vector3f ref = c.ref;
-      bool have_ref = c.n != 0.0f;
-      float n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-      std::uint32_t inner = 0, jumps = 0, left_pairs = 0, left_near = 0, top_pairs = 0, top_near = 0;
-      for (std::uint32_t u = u0; u < u1; ++u) {
-        const std::size_t i = row + u;
-        const Eigen::Vector3f p = pts[i];
-        const bool ok = IsFinitePoint(p);
-        labels[i] = ok ? 0u : kInvalidLabel;
-        if (!ok) {
-          left_valid = false;
-          continue;
-        }
-        if (!have_ref) {
-          ref = p;
-          have_ref = true;
-        }
-        const float x = p.x() - ref.x(), y = p.y() - ref.y(), z = p.z() - ref.z();
-        n += 1.0f;
-        sx += x;
-        sy += y;
-        sz += z;
-        sxx += x * x;
-        sxy += x * y;
-        sxz += x * z;
-        syy += y * y;
-        syz += y * z;
-        szz += z * z;
-        if (left_valid) {
-          const bool near = (p - pts[i - 1]).squaredNorm() < delta_sq;
-          const bool border = u == u0;
-          left_pairs += border;
-          left_near += border & near;
-          inner += !border;
-          jumps += !border & !near;
-        }
-        if (has_up && labels[i - L.width] != kInvalidLabel) {
-          const bool near = (p - pts[i - L.width]).squaredNorm() < delta_sq;
-          top_pairs += top_border;
-          top_near += top_border & near;
-          inner += !top_border;
-          jumps += !top_border & !near;
-        }
-        left_valid = true;
-      }
-      valid += static_cast<std::size_t>(n);
-      c.ref = ref;
-      c.n += n;
-      c.sx += sx;
-      c.sy += sy;
-      c.sz += sz;
-      c.sxx += sxx;
-      c.sxy += sxy;
-      c.sxz += sxz;
-      c.syy += syy;
-      c.syz += syz;
-      c.szz += szz;
-      c.inner_pairs += inner;
-      c.jumps += jumps;
-      c.left_pairs = static_cast<std::uint16_t>(c.left_pairs + left_pairs);
-      c.left_near = static_cast<std::uint16_t>(c.left_near + left_near);
-      c.top_pairs = static_cast<std::uint16_t>(c.top_pairs + top_pairs);
-      c.top_near = static_cast<std::uint16_t>(c.top_near + top_near);
-    }
-  }
-  return valid;
-}
 
 // Step 2: which cells are planar, and their statistics in double.
 void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buffers& b) {
@@ -279,23 +193,64 @@ void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, Ce
     if (region[c] != 0) b.region_moments[region[c] - 1] += b.planar[c].moments;
 }
 
-// Step 4's candidates: pairs of regions whose cells are 4-neighbours or one cell apart (a row
-// or column of non-planar cells along a crease or a thin object between them), sorted, unique.
-void AdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& cell_region,
-                         std::vector<std::uint64_t>& pairs) {
+// Step 4's candidates, from the cell graph alone: every cell of no region goes to the region
+// whose cells reach it first in a breadth-first flood over the 4-connected cell graph (its
+// nearest region in cell steps, ties to the lower cell index); two regions are neighbours when
+// their zones touch. The zones partition the grid, so the neighbours form a planar graph (at most
+// 3R − 6 edges for R regions). Candidates are the neighbours (a crease, a row of non-planar cells
+// or a small object between two parts of a surface) and the pairs with a common neighbour (a
+// surface cut apart by an object in front that has a region of its own, as a box on a table):
+// at most E + Σ deg²/2 pairs, sorted and unique.
+void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& cell_region,
+                             std::vector<std::uint32_t>& zone, std::vector<std::uint32_t>& queue,
+                             std::vector<std::uint64_t>& pairs) {
+  zone = cell_region;
+  queue.clear();
+  for (std::uint32_t c = 0; c < L.count(); ++c)
+    if (zone[c] != 0) queue.push_back(c);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::uint32_t c = queue[head], cu = c % L.cols, cv = c / L.cols;
+    auto reach = [&](std::uint32_t d) {
+      if (zone[d] != 0) return;
+      zone[d] = zone[c];
+      queue.push_back(d);
+    };
+    if (cu > 0) reach(c - 1);
+    if (cu + 1 < L.cols) reach(c + 1);
+    if (cv > 0) reach(c - L.cols);
+    if (cv + 1 < L.rows) reach(c + L.cols);
+  }
   pairs.clear();
   auto pair = [&](std::uint32_t a, std::uint32_t b) {
     if (a != 0 && b != 0 && a != b) pairs.push_back(std::uint64_t{std::min(a, b)} << 32 | std::max(a, b));
   };
-  for (std::uint32_t cv = 0; cv < L.rows; ++cv)
-    for (std::uint32_t cu = 0; cu < L.cols; ++cu) {
-      const std::uint32_t c = cv * L.cols + cu, a = cell_region[c];
-      if (a == 0) continue;
-      for (std::uint32_t step = 1; step <= 2; ++step) {
-        if (cu + step < L.cols) pair(a, cell_region[c + step]);
-        if (cv + step < L.rows) pair(a, cell_region[c + step * L.cols]);
-      }
-    }
+  for (std::uint32_t c = 0; c < L.count(); ++c) {
+    if (c % L.cols + 1 < L.cols) pair(zone[c], zone[c + 1]);
+    if (c / L.cols + 1 < L.rows) pair(zone[c], zone[c + L.cols]);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  // Pairs two steps apart: the neighbour lists (CSR over `queue`, in `zone`'s storage: the zones
+  // are no longer needed), then every two neighbours of a region.
+  std::uint32_t regions = 0;
+  for (std::uint64_t p : pairs) regions = std::max(regions, static_cast<std::uint32_t>(p & 0xFFFFFFFFu));
+  auto& offset = zone;
+  offset.assign(regions + 2, 0);
+  for (std::uint64_t p : pairs) ++offset[(p >> 32) + 1], ++offset[(p & 0xFFFFFFFFu) + 1];
+  for (std::uint32_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
+  queue.assign(offset.back(), 0);
+  for (std::uint64_t p : pairs) {
+    const auto a = static_cast<std::uint32_t>(p >> 32), b = static_cast<std::uint32_t>(p & 0xFFFFFFFFu);
+    queue[offset[a]++] = b;
+    queue[offset[b]++] = a;
+  }
+  for (std::uint32_t r = regions + 1; r > 0; --r) offset[r] = offset[r - 1];  // back to the starts
+  offset[0] = 0;
+  const std::size_t direct = pairs.size();
+  for (std::uint32_t r = 1; r <= regions; ++r)
+    for (std::uint32_t i = offset[r]; i < offset[r + 1]; ++i)
+      for (std::uint32_t j = i + 1; j < offset[r + 1]; ++j) pair(queue[i], queue[j]);
+  if (pairs.size() == direct) return;
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
@@ -305,14 +260,16 @@ void AdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& 
 // left unlabelled, the pixel grower (seed 000's algorithm 1, the same RegionGrower) grows over
 // them, seeds in raster order; regions of more than θ pixels are added.
 void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::vector<std::uint32_t>& labels,
-                   std::vector<PlaneAccumulator>& moments) {
+                   CellGrowWorkspace::Buffers& b) {
   std::size_t free = 0;
   for (std::uint32_t l : labels) free += l == 0;
   if (free <= theta) return;
+  auto& moments = b.region_moments;
   const CellGrid no_cells;
-  RegionGrower grower(cloud.points, labels, rule, no_cells);
+  RegionGrower grower(cloud.points, labels, rule, no_cells, std::move(b.leftover_grower));
   const ImageNeighbors neighbors{cloud.width, cloud.height};
-  std::vector<std::uint8_t> tried(labels.size(), 0);
+  auto& tried = b.leftover_tried;
+  tried.assign(labels.size(), 0);
   for (std::uint32_t i = 0; i < labels.size(); ++i) {
     if (labels[i] != 0 || tried[i]) continue;
     if (grower.Grow(i, neighbors) > theta && grower.moments().Fit().valid) {
@@ -323,6 +280,7 @@ void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t th
       for (std::uint32_t m : grower.members()) tried[m] = 1;
     }
   }
+  b.leftover_grower = grower.Release();
 }
 
 }  // namespace
@@ -349,7 +307,7 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   layout.cols = (cloud.width + layout.size - 1) / layout.size;
   layout.rows = (cloud.height + layout.size - 1) / layout.size;
   std::vector<std::uint32_t> labels = std::move(result.labels);
-  const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b.sums, labels);
+  const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   if (valid == 0 || valid <= config.thresholds.theta) {
     result = detail::EmptyResult(cloud, valid == 0 ? SegmentationStatus::kNoValidPoints
                                                    : SegmentationStatus::kTooFewPoints);
@@ -360,19 +318,11 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   b.region_moments.clear();
   for (const auto& r : b.regions) b.region_moments.push_back(r.moments);
   if (config.merge_coplanar) {
-    // Every pair, as the pixel grower does (parts of a surface cut apart by an object in front),
-    // while that is cheap; with more regions (fragmented noisy surfaces) only neighbouring ones.
-    constexpr std::size_t kAllPairsUpTo = 128;
-    if (b.region_moments.size() <= kAllPairsUpTo) {
-      b.pairs.clear();
-      for (std::uint32_t a = 1; a <= b.region_moments.size(); ++a)
-        for (std::uint32_t c = a + 1; c <= b.region_moments.size(); ++c) b.pairs.push_back(std::uint64_t{a} << 32 | c);
-    } else {
-      detail::AdjacentRegionPairs(layout, b.cell_region, b.pairs);
-    }
-    detail::MergeRegionPairs(b.cell_region, b.region_moments, rule, b.pairs);
+    detail::ZoneAdjacentRegionPairs(layout, b.cell_region, b.zone, b.stack, b.pairs);
+    detail::MergeRegionPairs(b.cell_region, b.region_moments, rule, b.pairs, b.merge);
   }
-  std::vector<Plane> planes(b.region_moments.size() + 1);
+  auto& planes = b.planes;
+  planes.resize(b.region_moments.size() + 1);
   for (std::size_t k = 0; k < b.region_moments.size(); ++k) planes[k + 1] = b.region_moments[k].Fit().plane;
   if (config.refine_boundaries) detail::RefineCellRegions(layout, planes, b);
   for (std::size_t k = 0; k < b.region_moments.size(); ++k) {
@@ -380,8 +330,10 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     b.region_moments[k] = PlaneAccumulator(b.region_moments[k].Centroid());  // refilled from the labels
   }
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
-  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b.region_moments);
-  result = detail::Finalize(cloud, std::move(labels), b.region_moments, {}, config.thresholds.theta);
+  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b);
+  result.shared.clear();
+  detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared), config.thresholds.theta,
+                   b.finalize, result);
 }
 
 SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace) {

@@ -52,14 +52,25 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
                             const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
                             std::size_t theta) {
   SegmentationResult r;
+  FinalizeScratch scratch;
+  Finalize(cloud, std::move(labels), regions, std::move(shared), theta, scratch, r);
+  return r;
+}
+
+void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, const std::vector<PlaneAccumulator>& regions,
+              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& r) {
   const Eigen::Vector3d viewpoint = SensorOrigin(cloud);
-  std::vector<std::uint32_t> order;
+  auto& order = scratch.order;
+  order.clear();
   for (std::uint32_t k = 0; k < regions.size(); ++k)
     if (regions[k].count() > theta) order.push_back(k);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return regions[a].count() > regions[b].count(); });
-  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
-  r.planes.reserve(regions.size());
+  // Largest first, ties in id order (std::sort with the tie-break: std::stable_sort would allocate).
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return regions[a].count() != regions[b].count() ? regions[a].count() > regions[b].count() : a < b;
+  });
+  auto& new_id = scratch.new_id;
+  new_id.assign(regions.size() + 1, 0);
+  r.planes.clear();
   for (std::uint32_t rank = 0; rank < order.size(); ++rank) {
     new_id[order[rank] + 1] = rank + 1;
     r.planes.push_back(DescribePlane(regions[order[rank]], viewpoint));
@@ -79,7 +90,6 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
   r.shared = std::move(shared);
   r.unexplained_count = unexplained;
   r.status = r.planes.empty() ? NoPlaneStatus(cloud) : SegmentationStatus::kOk;
-  return r;
 }
 
 }  // namespace facet::detail

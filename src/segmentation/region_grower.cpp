@@ -22,15 +22,32 @@ GrowRule GrowRule::From(const GrowThresholds& t, bool share, const Eigen::Vector
 
 RegionGrower::RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
                            const GrowRule& rule, const CellGrid& cells)
+    : RegionGrower(points, labels, rule, cells, GrowerBuffers{}) {}
+
+RegionGrower::RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                           const GrowRule& rule, const CellGrid& cells, GrowerBuffers&& reuse)
     : points_(points),
       labels_(labels),
       rule_(rule),
       cells_(cells),
-      state_(points.size()),
-      cell_state_(cells.count()),
-      cell_blocked_(cells.count(), 0) {
+      state_(std::move(reuse.state)),
+      cell_state_(std::move(reuse.cell_state)),
+      cell_blocked_(std::move(reuse.cell_blocked)),
+      touched_cells_(std::move(reuse.touched_cells)),
+      stamp_(reuse.stamp),
+      heap_(std::move(reuse.heap)),
+      members_(std::move(reuse.members)) {
+  // Entries kept from an earlier cloud hold stamps below stamp_: they read as "not this region".
+  state_.resize(points.size());
+  cell_state_.resize(cells.count());
+  cell_blocked_.assign(cells.count(), 0);
   heap_.reserve(4096);
   members_.reserve(4096);
+}
+
+GrowerBuffers RegionGrower::Release() {
+  return {std::move(state_), std::move(cell_state_), std::move(cell_blocked_), std::move(touched_cells_),
+          std::move(heap_),  std::move(members_),    stamp_};
 }
 
 void RegionGrower::NextStamp() {

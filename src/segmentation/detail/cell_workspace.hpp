@@ -8,6 +8,9 @@
 #include "facet/core/plane.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/segmentation/cell_growing.hpp"
+#include "finalize.hpp"
+#include "merge.hpp"
+#include "region_grower.hpp"
 
 namespace facet::detail {
 
@@ -70,6 +73,12 @@ struct CellGrowWorkspace::Buffers {
   std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
   std::vector<std::uint32_t> stack;
   std::vector<std::uint8_t> cell_mode;           ///< per cell: see CellMode in cell_pixels.cpp
+  std::vector<std::uint32_t> zone;               ///< per cell: nearest region (merge candidates)
+  std::vector<Plane> planes;                     ///< region k's plane at index k (0 unused)
+  detail::MergeScratch merge;
+  detail::GrowerBuffers leftover_grower;         ///< the pixel grower of step 6
+  std::vector<std::uint8_t> leftover_tried;      ///< per pixel (step 6)
+  detail::FinalizeScratch finalize;
 };
 
 }  // namespace facet

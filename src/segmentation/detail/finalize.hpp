@@ -26,6 +26,14 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
                             const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
                             std::size_t theta);
 
+/// Scratch of Finalize, kept across frames by callers that allocate nothing in steady state.
+struct FinalizeScratch {
+  std::vector<std::uint32_t> order, new_id;
+};
+/// The same into `out`, whose plane list keeps its capacity (no allocation once it is large enough).
+void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, const std::vector<PlaneAccumulator>& regions,
+              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& out);
+
 /// Whether all three coordinates are finite, branch-free: x·0 is NaN exactly for NaN and ±inf.
 inline bool IsFinitePoint(const Eigen::Vector3f& p) {
   return p.x() * 0.0f + p.y() * 0.0f + p.z() * 0.0f == 0.0f;

@@ -21,10 +21,17 @@ inline double MeanSquaredDistance(const PlaneAccumulator& m, const Plane& plane)
   return plane.normal.dot(m.Covariance() * plane.normal) + offset * offset;
 }
 
+/// Scratch of MergeRegionPairs (kept across frames by the cell grower: no allocation in steady state).
+struct MergeScratch {
+  std::vector<std::pair<double, std::uint64_t>> ranked;
+  std::vector<std::uint32_t> root, new_id;
+  std::vector<PlaneAccumulator> kept;
+};
+
 /// Merges the given candidate pairs (a << 32 | b, region ids 1-based, a < b) where they are one
 /// plane, best (lowest union MSE) first, and relabels `labels` (ids; 0 and kInvalidLabel stay).
 inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& regions,
-                             const GrowRule& rule, const std::vector<std::uint64_t>& pairs) {
+                             const GrowRule& rule, const std::vector<std::uint64_t>& pairs, MergeScratch& scratch) {
   auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
   auto epsilon_of = [&](const PlaneAccumulator& m) {
     if (!rule.noise_aware) return rule.epsilon;
@@ -38,13 +45,15 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     es.computeDirect(m.Covariance(), Eigen::EigenvaluesOnly);
     return es.eigenvalues()(0);
   };
-  std::vector<std::pair<double, std::uint64_t>> ranked;
+  auto& ranked = scratch.ranked;
+  ranked.clear();
   for (std::uint64_t p : pairs) {
     const auto a = static_cast<std::uint32_t>(p >> 32), b = static_cast<std::uint32_t>(p & 0xFFFFFFFFu);
     ranked.emplace_back(merged_mse(regions[a - 1], regions[b - 1]), p);
   }
   std::sort(ranked.begin(), ranked.end());
-  std::vector<std::uint32_t> root(regions.size() + 1);
+  auto& root = scratch.root;
+  root.resize(regions.size() + 1);
   std::iota(root.begin(), root.end(), 0u);
   auto find = [&](std::uint32_t x) {
     while (root[x] != x) x = root[x] = root[root[x]];
@@ -70,8 +79,10 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     any = true;
   }
   if (!any) return;
-  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
-  std::vector<PlaneAccumulator> kept;
+  auto& new_id = scratch.new_id;
+  new_id.assign(regions.size() + 1, 0);
+  auto& kept = scratch.kept;
+  kept.clear();
   for (std::uint32_t k = 1; k <= regions.size(); ++k)
     if (find(k) == k) {
       kept.push_back(regions[k - 1]);
@@ -80,7 +91,7 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
   for (std::uint32_t k = 1; k <= regions.size(); ++k) new_id[k] = new_id[find(k)];  // roots first, so in place
   for (auto& l : labels)
     if (is_plane(l)) l = new_id[l];
-  regions = std::move(kept);
+  regions.swap(kept);  // both keep their capacity
 }
 
 template <class ForEachNeighbor>
@@ -94,7 +105,8 @@ void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vecto
     for (std::uint32_t b = a + 1; b <= regions.size(); ++b) pairs.push_back(std::uint64_t{a} << 32 | b);
   (void)points;
   (void)neighbors;
-  MergeRegionPairs(labels, regions, rule, pairs);
+  MergeScratch scratch;
+  MergeRegionPairs(labels, regions, rule, pairs, scratch);
 }
 
 }  // namespace facet::detail

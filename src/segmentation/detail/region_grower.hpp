@@ -44,12 +44,39 @@ struct FartherFirst {
   bool operator()(const Candidate& a, const Candidate& b) const { return a.dist_sq > b.dist_sq; }
 };
 
+struct GrowerPointState {
+  std::uint32_t queued = 0;  ///< == stamp: queued for (or member of) the current region
+  std::uint32_t member = 0;  ///< == stamp: member of the current region
+};
+struct GrowerCellState {
+  std::uint32_t tried = 0;   ///< == stamp: one-step join tried, or the cell has members
+  std::uint32_t joined = 0;  ///< == stamp: joined in one step
+};
+
+/// A RegionGrower's buffers, handed from one grower to the next (RegionGrower::Release): the
+/// stamps keep increasing, so the per-point state needs no clearing and nothing is allocated
+/// once the buffers have the cloud's size.
+struct GrowerBuffers {
+  std::vector<GrowerPointState> state;
+  std::vector<GrowerCellState> cell_state;
+  std::vector<std::uint8_t> cell_blocked;
+  std::vector<std::uint32_t> touched_cells;
+  std::vector<Candidate> heap;
+  std::vector<std::uint32_t> members;
+  std::uint32_t stamp = 0;
+};
+
 class RegionGrower {
  public:
   /// `labels`: 0 = free, kInvalidLabel = NaN, else the id of a committed plane. `cells` may be
   /// disabled. Both must outlive the grower.
   RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
                const GrowRule& rule, const CellGrid& cells);
+  /// The same, reusing the buffers a previous grower released.
+  RegionGrower(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+               const GrowRule& rule, const CellGrid& cells, GrowerBuffers&& reuse);
+  /// Gives the buffers back for the next grower (this grower is not used afterwards).
+  GrowerBuffers Release();
 
   /// Grows one region from `seed`; `for_each_neighbor(i, f)` calls f(j) for each neighbour j of i.
   /// Afterwards members() lists the region (seed first), moments() holds its sums.
@@ -90,14 +117,8 @@ class RegionGrower {
   }
 
  private:
-  struct PointState {
-    std::uint32_t queued = 0;  ///< == stamp_: queued for (or member of) the current region
-    std::uint32_t member = 0;  ///< == stamp_: member of the current region
-  };
-  struct CellState {
-    std::uint32_t tried = 0;   ///< == stamp_: one-step join tried, or the cell has members
-    std::uint32_t joined = 0;  ///< == stamp_: joined in one step
-  };
+  using PointState = GrowerPointState;
+  using CellState = GrowerCellState;
 
   bool Eligible(std::uint32_t j) const {
     const std::uint32_t l = labels_[j];

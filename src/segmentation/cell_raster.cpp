@@ -1,0 +1,184 @@
+// The cell grower's raster pass (detail/cell_raster.hpp). Written so that GCC and Clang vectorise
+// the per-pixel loops at the baseline ISA (SSE2 on x86-64): structure-of-arrays rows, no branch
+// on validity (an invalid pixel has zero coordinates and weight 0), sums per pixel column.
+#include "detail/cell_raster.hpp"
+
+#include <algorithm>
+
+#include "detail/finalize.hpp"
+#include "detail/region_grower.hpp"
+
+namespace facet::detail {
+
+namespace {
+
+// The image is processed in strips of one cell row (size image rows) by at most kStrip pixel
+// columns, a whole number of cells. Fixed-size member arrays: the compiler sees that they do not
+// overlap (no runtime alias checks, which GCC gives up on beyond ten pointers) and they stay in L1.
+constexpr std::uint32_t kStrip = 128;
+
+struct StripRow {  // one image row of the strip; index 0 is the pixel left of the strip
+  float x[kStrip + 1], y[kStrip + 1], z[kStrip + 1], w[kStrip + 1];
+};
+
+struct Strip {
+  StripRow row[2];  // the current and the previous image row
+  float rx[kStrip], ry[kStrip], rz[kStrip];  // the reference (first valid pixel) of each column's cell
+  struct ColumnSums {  // over the cell row's image rows
+    float n[kStrip], sx[kStrip], sy[kStrip], sz[kStrip], sxx[kStrip], sxy[kStrip], sxz[kStrip], syy[kStrip],
+        syz[kStrip], szz[kStrip];
+    float left_pairs[kStrip], left_near[kStrip];  // valid pairs with the left neighbour, ... closer than δ
+    float up_pairs[kStrip], up_near[kStrip];      // same with the upper neighbour, rows after the first
+    float top_pairs[kStrip], top_near[kStrip];    // same on the cell row's first row (across the top border)
+  } sum;
+};
+
+// Copies pixels [u0 − 1, u0 + count) of image row v into r (invalid pixels: zeros, weight 0; the
+// pixel left of the image: weight 0) and, when `labels` is given, writes their labels.
+void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint32_t u0, std::uint32_t count,
+              StripRow& r, std::uint32_t* labels) {
+  const std::size_t first = static_cast<std::size_t>(v) * width + u0;
+  const float* p = xyz + 3 * first;
+  for (std::uint32_t u = 0; u < count; ++u) {
+    const float px = p[3 * u], py = p[3 * u + 1], pz = p[3 * u + 2];
+    const bool ok = px * 0.0f + py * 0.0f + pz * 0.0f == 0.0f;  // IsFinitePoint
+    r.x[u + 1] = ok ? px : 0.0f;
+    r.y[u + 1] = ok ? py : 0.0f;
+    r.z[u + 1] = ok ? pz : 0.0f;
+    r.w[u + 1] = ok ? 1.0f : 0.0f;
+  }
+  if (labels != nullptr)
+    for (std::uint32_t u = 0; u < count; ++u) labels[first + u] = r.w[u + 1] != 0.0f ? 0u : kInvalidLabel;
+  if (u0 == 0) {
+    r.x[0] = r.y[0] = r.z[0] = r.w[0] = 0.0f;
+  } else {
+    const float px = p[-3], py = p[-2], pz = p[-1];
+    const bool ok = px * 0.0f + py * 0.0f + pz * 0.0f == 0.0f;
+    r.x[0] = ok ? px : 0.0f;
+    r.y[0] = ok ? py : 0.0f;
+    r.z[0] = ok ? pz : 0.0f;
+    r.w[0] = ok ? 1.0f : 0.0f;
+  }
+}
+
+// Each column's reference: the first valid pixel (raster order) of its cell, zero if none.
+void FindReferences(const Eigen::Vector3f* pts, const CellLayout& L, std::uint32_t v0, std::uint32_t u0,
+                    std::uint32_t count, Strip& s) {
+  const std::uint32_t v1 = std::min(v0 + L.size, L.height);
+  for (std::uint32_t c0 = 0; c0 < count; c0 += L.size) {
+    const std::uint32_t c1 = std::min(c0 + L.size, count);
+    Eigen::Vector3f ref = Eigen::Vector3f::Zero();
+    bool found = false;
+    for (std::uint32_t v = v0; v < v1 && !found; ++v)
+      for (std::uint32_t u = c0; u < c1 && !found; ++u) {
+        const Eigen::Vector3f& p = pts[static_cast<std::size_t>(v) * L.width + u0 + u];
+        if (IsFinitePoint(p)) ref = p, found = true;
+      }
+    for (std::uint32_t u = c0; u < c1; ++u) s.rx[u] = ref.x(), s.ry[u] = ref.y(), s.rz[u] = ref.z();
+  }
+}
+
+// Adds the current row to the column sums: moments about the references, pairs with the left and
+// the upper neighbour (into top_* on the cell row's first row). Branch-free: the vectoriser's loop.
+void AccumulateRow(Strip& s, int cur, std::uint32_t count, float delta_sq, bool first_row) {
+  const StripRow& r = s.row[cur];
+  const StripRow& up = s.row[1 - cur];
+  float* up_pairs = first_row ? s.sum.top_pairs : s.sum.up_pairs;
+  float* up_near = first_row ? s.sum.top_near : s.sum.up_near;
+  for (std::uint32_t u = 0; u < count; ++u) {
+    const float wt = r.w[u + 1];
+    const float dx = (r.x[u + 1] - s.rx[u]) * wt, dy = (r.y[u + 1] - s.ry[u]) * wt, dz = (r.z[u + 1] - s.rz[u]) * wt;
+    s.sum.n[u] += wt;
+    s.sum.sx[u] += dx;
+    s.sum.sy[u] += dy;
+    s.sum.sz[u] += dz;
+    s.sum.sxx[u] += dx * dx;
+    s.sum.sxy[u] += dx * dy;
+    s.sum.sxz[u] += dx * dz;
+    s.sum.syy[u] += dy * dy;
+    s.sum.syz[u] += dy * dz;
+    s.sum.szz[u] += dz * dz;
+    const float lx = r.x[u + 1] - r.x[u], ly = r.y[u + 1] - r.y[u], lz = r.z[u + 1] - r.z[u];
+    const float left = wt * r.w[u];
+    s.sum.left_pairs[u] += left;
+    s.sum.left_near[u] += lx * lx + ly * ly + lz * lz < delta_sq ? left : 0.0f;
+    const float ax = r.x[u + 1] - up.x[u + 1], ay = r.y[u + 1] - up.y[u + 1], az = r.z[u + 1] - up.z[u + 1];
+    const float pair = wt * up.w[u + 1];
+    up_pairs[u] += pair;
+    up_near[u] += ax * ax + ay * ay + az * az < delta_sq ? pair : 0.0f;
+  }
+}
+
+float SumRange(const float* a, std::uint32_t u0, std::uint32_t u1) {
+  float sum = 0.0f;
+  for (std::uint32_t u = u0; u < u1; ++u) sum += a[u];
+  return sum;
+}
+
+// The strip's column sums into its cells' RasterSums.
+void ReduceStrip(const Strip& s, std::uint32_t size, std::uint32_t count, RasterSums* cells) {
+  for (std::uint32_t c0 = 0, k = 0; c0 < count; c0 += size, ++k) {
+    const std::uint32_t c1 = std::min(c0 + size, count);
+    RasterSums& c = cells[k];
+    c.ref = Eigen::Vector3f(s.rx[c0], s.ry[c0], s.rz[c0]);
+    c.n = SumRange(s.sum.n, c0, c1);
+    c.sx = SumRange(s.sum.sx, c0, c1);
+    c.sy = SumRange(s.sum.sy, c0, c1);
+    c.sz = SumRange(s.sum.sz, c0, c1);
+    c.sxx = SumRange(s.sum.sxx, c0, c1);
+    c.sxy = SumRange(s.sum.sxy, c0, c1);
+    c.sxz = SumRange(s.sum.sxz, c0, c1);
+    c.syy = SumRange(s.sum.syy, c0, c1);
+    c.syz = SumRange(s.sum.syz, c0, c1);
+    c.szz = SumRange(s.sum.szz, c0, c1);
+    // Column c0's left pairs cross the cell's left border; the others are inside the cell.
+    const float inner = SumRange(s.sum.left_pairs, c0 + 1, c1) + SumRange(s.sum.up_pairs, c0, c1);
+    const float near = SumRange(s.sum.left_near, c0 + 1, c1) + SumRange(s.sum.up_near, c0, c1);
+    c.inner_pairs = static_cast<std::uint32_t>(inner);
+    c.jumps = static_cast<std::uint32_t>(inner - near);
+    c.left_pairs = static_cast<std::uint16_t>(s.sum.left_pairs[c0]);
+    c.left_near = static_cast<std::uint16_t>(s.sum.left_near[c0]);
+    c.top_pairs = static_cast<std::uint16_t>(SumRange(s.sum.top_pairs, c0, c1));
+    c.top_near = static_cast<std::uint16_t>(SumRange(s.sum.top_near, c0, c1));
+  }
+}
+
+}  // namespace
+
+std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq, CellGrowWorkspace::Buffers& b,
+                     std::vector<std::uint32_t>& labels) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are read as packed x y z floats");
+  b.sums.resize(L.count());
+  labels.resize(cloud.size());
+  const Eigen::Vector3f* pts = cloud.points.data();
+  const float* xyz = pts->data();
+  const std::uint32_t strip = (kStrip / L.size) * L.size;  // whole cells (size <= 16)
+  Strip s;
+  for (std::uint32_t v0 = 0; v0 < L.height; v0 += L.size) {
+    const std::uint32_t v1 = std::min(v0 + L.size, L.height);
+    RasterSums* cell_row = b.sums.data() + static_cast<std::size_t>(v0 / L.size) * L.cols;
+    for (std::uint32_t u0 = 0; u0 < L.width; u0 += strip) {
+      const std::uint32_t count = std::min(strip, L.width - u0);
+      s.sum = Strip::ColumnSums{};
+      FindReferences(pts, L, v0, u0, count, s);
+      int cur = 0;
+      // The row above the cell row (its pixels' upper neighbours; weight 0 above the image).
+      if (v0 > 0) {
+        SplitRow(xyz, L.width, v0 - 1, u0, count, s.row[1], nullptr);
+      } else {
+        std::fill_n(s.row[1].w, kStrip + 1, 0.0f);
+      }
+      for (std::uint32_t v = v0; v < v1; ++v) {
+        SplitRow(xyz, L.width, v, u0, count, s.row[cur], labels.data());
+        AccumulateRow(s, cur, count, delta_sq, v == v0);
+        cur = 1 - cur;
+      }
+      ReduceStrip(s, L.size, count, cell_row + u0 / L.size);
+    }
+  }
+  std::size_t valid = 0;
+  for (const RasterSums& c : b.sums) valid += static_cast<std::size_t>(c.n);
+  return valid;
+}
+
+}  // namespace facet::detail
