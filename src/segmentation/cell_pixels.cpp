@@ -64,9 +64,10 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     if (own != 0 && all_own && b.planar[c].clean) {
       b.cell_mode[c] = kDirect;
       moments[own - 1] += b.planar[c].moments;
-      layout.ForEachPixel(c, [&](std::uint32_t i) {
-        if (labels[i] == 0) labels[i] = own;
-      });
+      for (std::uint32_t v = layout.V0(c); v < layout.V1(c); ++v) {  // branch-free rows (invalid pixels stay)
+        std::uint32_t* row = labels.data() + static_cast<std::size_t>(v) * layout.width;
+        for (std::uint32_t u = layout.U0(c), u1 = layout.U1(c); u < u1; ++u) row[u] = row[u] == 0 ? own : row[u];
+      }
       continue;
     }
     b.cell_mode[c] = kPerPixel;

@@ -91,7 +91,7 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
   for (std::uint32_t k = 1; k <= regions.size(); ++k) new_id[k] = new_id[find(k)];  // roots first, so in place
   for (auto& l : labels)
     if (is_plane(l)) l = new_id[l];
-  regions.swap(kept);  // both keep their capacity
+  regions.assign(kept.begin(), kept.end());  // fewer than before: no allocation
 }
 
 template <class ForEachNeighbor>

@@ -1,0 +1,6 @@
+# The cell grower's internals, in an executable of its own: steady_state_test.cpp replaces the
+# global operator new to count allocations, which must not reach the other segmentation tests.
+facet_add_test_suite(segmentation_cells DEPS facet::segmentation facet::sensor)
+target_sources(facet_segmentation_cells_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/segmentation/synthetic_scene.cpp)
+target_include_directories(facet_segmentation_cells_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/segmentation
+                                                                  ${PROJECT_SOURCE_DIR}/tests/segmentation)

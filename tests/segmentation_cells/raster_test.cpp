@@ -1,0 +1,102 @@
+// The vectorised raster pass of the cell grower (detail/cell_raster.hpp) against a plain scalar
+// computation of the same sums, on frames with invalid pixels, partial cells and several strips.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "detail/cell_raster.hpp"
+#include "synthetic_scene.hpp"
+
+namespace facet {
+namespace {
+
+struct ReferenceSums {
+  double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  unsigned inner = 0, jumps = 0, left_pairs = 0, left_near = 0, top_pairs = 0, top_near = 0;
+};
+
+void ExpectRasterMatchesScalar(const PointCloud& cloud, std::uint32_t size, float delta) {
+  detail::CellLayout L;
+  L.width = cloud.width;
+  L.height = cloud.height;
+  L.size = size;
+  L.cols = (L.width + size - 1) / size;
+  L.rows = (L.height + size - 1) / size;
+  CellGrowWorkspace workspace;
+  std::vector<std::uint32_t> labels;
+  const float delta_sq = delta * delta;
+  const std::size_t valid = detail::SumCells(cloud, L, delta_sq, workspace.buffers(), labels);
+  EXPECT_EQ(valid, cloud.CountValid());
+  const auto& pts = cloud.points;
+  auto ok = [&](std::uint32_t u, std::uint32_t v) { return pts[v * L.width + u].allFinite(); };
+  auto near = [&](std::uint32_t a, std::uint32_t b) { return (pts[a] - pts[b]).squaredNorm() < delta_sq; };
+  for (std::uint32_t c = 0; c < L.count(); ++c) {
+    ReferenceSums r;
+    Eigen::Vector3f ref = Eigen::Vector3f::Zero();
+    bool have_ref = false;
+    for (std::uint32_t v = L.V0(c); v < L.V1(c); ++v)
+      for (std::uint32_t u = L.U0(c); u < L.U1(c); ++u) {
+        const std::uint32_t i = v * L.width + u;
+        ASSERT_EQ(labels[i], ok(u, v) ? 0u : detail::kInvalidLabel);
+        if (!ok(u, v)) continue;
+        if (!have_ref) ref = pts[i], have_ref = true;
+        const Eigen::Vector3d q = (pts[i] - ref).cast<double>();
+        r.n += 1;
+        r.sx += q.x(), r.sy += q.y(), r.sz += q.z();
+        r.sxx += q.x() * q.x(), r.sxy += q.x() * q.y(), r.sxz += q.x() * q.z();
+        r.syy += q.y() * q.y(), r.syz += q.y() * q.z(), r.szz += q.z() * q.z();
+        if (u > 0 && ok(u - 1, v)) {
+          const bool n = near(i, i - 1);
+          if (u == L.U0(c)) {
+            ++r.left_pairs, r.left_near += n;
+          } else {
+            ++r.inner, r.jumps += !n;
+          }
+        }
+        if (v > 0 && ok(u, v - 1)) {
+          const bool n = near(i, i - L.width);
+          if (v == L.V0(c)) {
+            ++r.top_pairs, r.top_near += n;
+          } else {
+            ++r.inner, r.jumps += !n;
+          }
+        }
+      }
+    const detail::RasterSums& s = workspace.buffers().sums[c];
+    SCOPED_TRACE(::testing::Message() << "cell " << c << " of " << L.cols << "x" << L.rows << ", size " << size);
+    ASSERT_EQ(s.n, r.n);
+    if (have_ref) {
+      EXPECT_EQ(s.ref, ref);
+    }
+    auto expect_close = [](float got, double want) { EXPECT_NEAR(got, want, 1e-4 * (1.0 + std::abs(want))); };
+    expect_close(s.sx, r.sx), expect_close(s.sy, r.sy), expect_close(s.sz, r.sz);
+    expect_close(s.sxx, r.sxx), expect_close(s.sxy, r.sxy), expect_close(s.sxz, r.sxz);
+    expect_close(s.syy, r.syy), expect_close(s.syz, r.syz), expect_close(s.szz, r.szz);
+    EXPECT_EQ(s.inner_pairs, r.inner);
+    EXPECT_EQ(s.jumps, r.jumps);
+    EXPECT_EQ(s.left_pairs, r.left_pairs);
+    EXPECT_EQ(s.left_near, r.left_near);
+    EXPECT_EQ(s.top_pairs, r.top_pairs);
+    EXPECT_EQ(s.top_near, r.top_near);
+  }
+}
+
+TEST(CellRaster, SumsMatchAScalarReference) {
+  // Outliers and dropouts give invalid pixels and depth jumps; 323×241 gives partial cells at the
+  // right and bottom and three strips per cell row for every size (strips are ≤ 128 px).
+  const auto frame = testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
+  for (std::uint32_t size : {8u, 4u, 5u, 16u}) ExpectRasterMatchesScalar(frame.cloud, size, 0.1f);
+  // A δ near the noise: many pairs on either side of it.
+  ExpectRasterMatchesScalar(frame.cloud, 8, 0.01f);
+}
+
+TEST(CellRaster, AllInvalidCellsAreEmpty) {
+  PointCloud cloud = PointCloud::Organized(20, 10);
+  for (auto& p : cloud.points) p = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  cloud.points[5 * 20 + 13] = Eigen::Vector3f(1.0f, 2.0f, 3.0f);  // one valid pixel, in cell (1, 0) of 8 px
+  ExpectRasterMatchesScalar(cloud, 8, 0.1f);
+}
+
+}  // namespace
+}  // namespace facet

@@ -1,0 +1,60 @@
+// The cell grower allocates nothing per frame once its workspace and result have held a frame
+// of the size (issue 10): counted through a replaced global operator new (this executable only).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "facet/segmentation/cell_growing.hpp"
+#include "synthetic_scene.hpp"
+
+namespace {
+std::atomic<std::size_t> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace facet {
+namespace {
+
+using testing::RoomWithBox;
+
+TEST(CellGrowSteadyState, NoAllocationOnceTheWorkspaceIsWarm) {
+  // Two different Kinect-like frames of one size (outliers, dropouts: non-planar cells, the
+  // leftover pixel pass and the merge all run), each segmented once to warm the buffers.
+  const auto a = testing::Render(RoomWithBox(0.65), 320, 240, 1.0, RangeNoiseModel::Kinect(), 0.01, 0.02, 2);
+  const auto b = testing::Render(RoomWithBox(0.65), 320, 240, 1.0, RangeNoiseModel::Kinect(), 0.02, 0.03, 3);
+  GrowConfig config;
+  config.grow_cells = true;
+  CellGrowWorkspace workspace;
+  SegmentationResult result;
+  GrowRegionsCells(a.cloud, config, workspace, result);
+  const std::vector<std::uint32_t> first = result.labels;
+  const std::size_t planes = result.planes.size();
+  ASSERT_EQ(result.status, SegmentationStatus::kOk);
+  ASSERT_GE(planes, 4u);
+  GrowRegionsCells(b.cloud, config, workspace, result);
+  const std::size_t before = g_allocations.load();
+  GrowRegionsCells(a.cloud, config, workspace, result);
+  const bool same = result.labels == first && result.planes.size() == planes;  // compared without allocating
+  GrowRegionsCells(b.cloud, config, workspace, result);
+  const std::size_t after = g_allocations.load();
+  EXPECT_EQ(after - before, 0u) << "allocations in two warm frames";
+  EXPECT_TRUE(same) << "a warm workspace changed the result";
+  // The counter counts: a fresh workspace allocates.
+  CellGrowWorkspace fresh;
+  SegmentationResult other;
+  GrowRegionsCells(a.cloud, config, fresh, other);
+  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_EQ(other.labels, first);
+}
+
+}  // namespace
+}  // namespace facet
