@@ -4,9 +4,10 @@
 /// (GrowConfig::grow_cells).
 ///
 /// 1. One raster pass over the image sums float moments per cell (about the cell's first valid
-///    pixel, no gather copy) and tests δ between each pixel and its left and upper neighbour:
-///    a pair inside a cell farther apart than δ is a depth discontinuity, pairs across a cell
-///    border count towards that border's δ-connectivity.
+///    pixel; branch-free loops over structure-of-arrays rows that the compiler vectorises at the
+///    baseline ISA) and tests δ between each pixel and its left and upper neighbour: a pair
+///    inside a cell farther apart than δ is a depth discontinuity, pairs across a cell border
+///    count towards that border's δ-connectivity.
 /// 2. A cell is planar when at least half its pixels are valid, at most 1/8 of its inner pixel
 ///    pairs are δ apart (more: a depth discontinuity), its points define a plane (not collinear)
 ///    and its plane MSE is below ε (noise-aware: ε from σ at the cell's centroid range).
@@ -17,8 +18,9 @@
 ///    region's plane, from the moments, is below γ) and ε (MSE of the merged moments below ε; an
 ///    upper bound from the current plane first, the eigen solve only when it does not decide).
 ///    The plane is refitted after the region grew by refit_fraction.
-/// 4. Coplanar regions merge (the same rule as the pixel grower, on the cells' moments; all pairs
-///    up to 128 regions, else regions at most one cell apart), then a border cell moves to a
+/// 4. Coplanar regions merge (the same rule as the pixel grower, on the cells' moments; candidate
+///    pairs from the cell graph: regions whose zones, the cells nearest to each region, touch, and
+///    pairs with a common such neighbour), then a border cell moves to a
 ///    neighbouring region whose plane is at most half as far (RMS) as its own and within γ
 ///    (refine_boundaries).
 /// 5. Per-pixel labels: the valid pixels of a clean planar cell (no δ jump inside) whose 8
@@ -47,8 +49,8 @@ namespace facet {
 /// θ pixels then still holds whole cells). 640×480 → 8; 176×144, 204×204, 361×181 → 4.
 std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_t theta);
 
-/// The buffers of the cell grower. Keep one across frames of the same size: then a frame
-/// allocates nothing in steps 1-5 (step 6, when it runs, still allocates the pixel grower's state).
+/// The buffers of the cell grower. Keep one (and the SegmentationResult) across frames of the
+/// same size: then a frame allocates nothing.
 class CellGrowWorkspace {
  public:
   CellGrowWorkspace();

@@ -38,11 +38,21 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     const double s = rule.noise.Sigma((m.Centroid() - rule.sensor).norm());
     return rule.k_epsilon_sq * s * s;
   };
-  auto merged_mse = [](const PlaneAccumulator& a, const PlaneAccumulator& b) {
+  // Both parts within ε of the union's plane P imply λ1(union) <= MSD(union, P) < ε, and
+  // λ1 = det C / (λ2 λ3) >= det C / (tr C / 2)² for the covariance C: a pair whose bound is at
+  // least ε cannot merge, and needs no eigen solve (most candidates of a fragmented image).
+  auto no_plane_bound = [](const Eigen::Matrix3d& c) {
+    const double half_trace = 0.5 * c.trace();
+    return half_trace > 0.0 ? c.determinant() / (half_trace * half_trace) : 0.0;
+  };
+  auto merged_mse = [&](const PlaneAccumulator& a, const PlaneAccumulator& b) {
     PlaneAccumulator m = a;
     m += b;
+    const Eigen::Matrix3d c = m.Covariance();
+    const double bound = no_plane_bound(c);
+    if (bound >= epsilon_of(m)) return bound;  // ranked after every pair that may merge
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    es.computeDirect(m.Covariance(), Eigen::EigenvaluesOnly);
+    es.computeDirect(c, Eigen::EigenvaluesOnly);
     return es.eigenvalues()(0);
   };
   auto& ranked = scratch.ranked;
@@ -66,11 +76,12 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     if (a == b) continue;
     PlaneAccumulator m = regions[a - 1];
     m += regions[b - 1];
+    const double epsilon = epsilon_of(m);
+    if (no_plane_bound(m.Covariance()) >= epsilon) continue;  // cannot merge (see no_plane_bound)
     // Each part must fit the union's plane within ε on its own: the union MSE alone hardly moves
     // when a small region joins a large one.
     const PlaneFit fit = m.Fit();
     if (!fit.valid) continue;
-    const double epsilon = epsilon_of(m);
     if (!(MeanSquaredDistance(regions[a - 1], fit.plane) < epsilon) ||
         !(MeanSquaredDistance(regions[b - 1], fit.plane) < epsilon))
       continue;
