@@ -1,25 +1,10 @@
 // The cell grower allocates nothing per frame once its workspace and result have held a frame
-// of the size (issue 10): counted through a replaced global operator new (this executable only).
+// of the size (issue 10): counted through the replaced global operator new of this executable.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "counting_new.hpp"
 #include "facet/segmentation/cell_growing.hpp"
 #include "synthetic_scene.hpp"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace facet {
 namespace {
@@ -41,18 +26,18 @@ TEST(CellGrowSteadyState, NoAllocationOnceTheWorkspaceIsWarm) {
   ASSERT_EQ(result.status, SegmentationStatus::kOk);
   ASSERT_GE(planes, 4u);
   GrowRegionsCells(b.cloud, config, workspace, result);
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = testing::AllocationCount();
   GrowRegionsCells(a.cloud, config, workspace, result);
   const bool same = result.labels == first && result.planes.size() == planes;  // compared without allocating
   GrowRegionsCells(b.cloud, config, workspace, result);
-  const std::size_t after = g_allocations.load();
+  const std::size_t after = testing::AllocationCount();
   EXPECT_EQ(after - before, 0u) << "allocations in two warm frames";
   EXPECT_TRUE(same) << "a warm workspace changed the result";
   // The counter counts: a fresh workspace allocates.
   CellGrowWorkspace fresh;
   SegmentationResult other;
   GrowRegionsCells(a.cloud, config, fresh, other);
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(testing::AllocationCount(), after);
   EXPECT_EQ(other.labels, first);
 }
 
