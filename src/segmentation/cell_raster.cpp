@@ -5,7 +5,6 @@
 
 #include <algorithm>
 
-#include "detail/finalize.hpp"
 #include "detail/region_grower.hpp"
 
 namespace facet::detail {
@@ -61,21 +60,23 @@ void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint3
   }
 }
 
-// Each column's reference: the first valid pixel (raster order) of its cell, zero if none.
-void FindReferences(const Eigen::Vector3f* pts, const CellLayout& L, std::uint32_t v0, std::uint32_t u0,
-                    std::uint32_t count, Strip& s) {
-  const std::uint32_t v1 = std::min(v0 + L.size, L.height);
-  for (std::uint32_t c0 = 0; c0 < count; c0 += L.size) {
-    const std::uint32_t c1 = std::min(c0 + L.size, count);
-    Eigen::Vector3f ref = Eigen::Vector3f::Zero();
-    bool found = false;
-    for (std::uint32_t v = v0; v < v1 && !found; ++v)
-      for (std::uint32_t u = c0; u < c1 && !found; ++u) {
-        const Eigen::Vector3f& p = pts[static_cast<std::size_t>(v) * L.width + u0 + u];
-        if (IsFinitePoint(p)) ref = p, found = true;
-      }
-    for (std::uint32_t u = c0; u < c1; ++u) s.rx[u] = ref.x(), s.ry[u] = ref.y(), s.rz[u] = ref.z();
+// Gives each cell of the strip that has no reference yet the first valid pixel of the current
+// row in it: its earlier rows had no valid pixel and added only zeros, whatever the reference,
+// so this is the cell's first valid pixel in raster order. Returns how many cells still have none.
+std::uint32_t TakeReferences(const StripRow& r, std::uint32_t size, std::uint32_t count, bool* has_ref,
+                             std::uint32_t missing, Strip& s) {
+  for (std::uint32_t c0 = 0, k = 0; c0 < count && missing > 0; c0 += size, ++k) {
+    if (has_ref[k]) continue;
+    const std::uint32_t c1 = std::min(c0 + size, count);
+    std::uint32_t u = c0;
+    while (u < c1 && r.w[u + 1] == 0.0f) ++u;
+    if (u == c1) continue;
+    const float x = r.x[u + 1], y = r.y[u + 1], z = r.z[u + 1];
+    for (std::uint32_t c = c0; c < c1; ++c) s.rx[c] = x, s.ry[c] = y, s.rz[c] = z;
+    has_ref[k] = true;
+    --missing;
   }
+  return missing;
 }
 
 // Adds the current row to the column sums: moments about the references, pairs with the left and
@@ -150,8 +151,7 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are read as packed x y z floats");
   b.sums.resize(L.count());
   labels.resize(cloud.size());
-  const Eigen::Vector3f* pts = cloud.points.data();
-  const float* xyz = pts->data();
+  const float* xyz = cloud.points.data()->data();
   const std::uint32_t strip = (kStrip / L.size) * L.size;  // whole cells (size <= 16)
   Strip s;
   for (std::uint32_t v0 = 0; v0 < L.height; v0 += L.size) {
@@ -160,7 +160,11 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
     for (std::uint32_t u0 = 0; u0 < L.width; u0 += strip) {
       const std::uint32_t count = std::min(strip, L.width - u0);
       s.sum = Strip::ColumnSums{};
-      FindReferences(pts, L, v0, u0, count, s);
+      std::fill_n(s.rx, kStrip, 0.0f);  // a cell without a valid pixel keeps the zero reference
+      std::fill_n(s.ry, kStrip, 0.0f);
+      std::fill_n(s.rz, kStrip, 0.0f);
+      bool has_ref[kStrip] = {};
+      std::uint32_t missing = (count + L.size - 1) / L.size;
       int cur = 0;
       // The row above the cell row (its pixels' upper neighbours; weight 0 above the image).
       if (v0 > 0) {
@@ -170,6 +174,7 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
       }
       for (std::uint32_t v = v0; v < v1; ++v) {
         SplitRow(xyz, L.width, v, u0, count, s.row[cur], labels.data());
+        if (missing > 0) missing = TakeReferences(s.row[cur], L.size, count, has_ref, missing, s);
         AccumulateRow(s, cur, count, delta_sq, v == v0);
         cur = 1 - cur;
       }
