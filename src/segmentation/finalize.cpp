@@ -75,15 +75,15 @@ void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, cons
     new_id[order[rank] + 1] = rank + 1;
     r.planes.push_back(DescribePlane(regions[order[rank]], viewpoint));
   }
-  std::size_t unexplained = 0;
+  // Branch-free: new_id[0] is 0, an invalid point reads it too and is not counted.
+  std::size_t invalid = 0, zero = 0;
   for (auto& l : labels) {
-    if (l == kInvalidLabel) {
-      l = 0;
-    } else {
-      if (l != 0) l = new_id[l];  // 0 for a dissolved region
-      if (l == 0) ++unexplained;
-    }
+    const bool is_invalid = l == kInvalidLabel;
+    l = new_id[is_invalid ? 0u : l];  // 0 for a dissolved region
+    invalid += is_invalid;
+    zero += l == 0;
   }
+  const std::size_t unexplained = zero - invalid;
   for (auto& s : shared) s.plane_id = new_id[s.plane_id];
   std::erase_if(shared, [](const SharedPoint& s) { return s.plane_id == 0; });
   r.labels = std::move(labels);
