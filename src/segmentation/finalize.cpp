@@ -52,34 +52,44 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
                             const std::vector<PlaneAccumulator>& regions, std::vector<SharedPoint>&& shared,
                             std::size_t theta) {
   SegmentationResult r;
+  FinalizeScratch scratch;
+  Finalize(cloud, std::move(labels), regions, std::move(shared), theta, scratch, r);
+  return r;
+}
+
+void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, const std::vector<PlaneAccumulator>& regions,
+              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& r) {
   const Eigen::Vector3d viewpoint = SensorOrigin(cloud);
-  std::vector<std::uint32_t> order;
+  auto& order = scratch.order;
+  order.clear();
   for (std::uint32_t k = 0; k < regions.size(); ++k)
     if (regions[k].count() > theta) order.push_back(k);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return regions[a].count() > regions[b].count(); });
-  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
-  r.planes.reserve(regions.size());
+  // Largest first, ties in id order (std::sort with the tie-break: std::stable_sort would allocate).
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return regions[a].count() != regions[b].count() ? regions[a].count() > regions[b].count() : a < b;
+  });
+  auto& new_id = scratch.new_id;
+  new_id.assign(regions.size() + 1, 0);
+  r.planes.clear();
   for (std::uint32_t rank = 0; rank < order.size(); ++rank) {
     new_id[order[rank] + 1] = rank + 1;
     r.planes.push_back(DescribePlane(regions[order[rank]], viewpoint));
   }
-  std::size_t unexplained = 0;
+  // Branch-free: new_id[0] is 0, an invalid point reads it too and is not counted.
+  std::size_t invalid = 0, zero = 0;
   for (auto& l : labels) {
-    if (l == kInvalidLabel) {
-      l = 0;
-    } else {
-      if (l != 0) l = new_id[l];  // 0 for a dissolved region
-      if (l == 0) ++unexplained;
-    }
+    const bool is_invalid = l == kInvalidLabel;
+    l = new_id[is_invalid ? 0u : l];  // 0 for a dissolved region
+    invalid += is_invalid;
+    zero += l == 0;
   }
+  const std::size_t unexplained = zero - invalid;
   for (auto& s : shared) s.plane_id = new_id[s.plane_id];
   std::erase_if(shared, [](const SharedPoint& s) { return s.plane_id == 0; });
   r.labels = std::move(labels);
   r.shared = std::move(shared);
   r.unexplained_count = unexplained;
   r.status = r.planes.empty() ? NoPlaneStatus(cloud) : SegmentationStatus::kOk;
-  return r;
 }
 
 }  // namespace facet::detail

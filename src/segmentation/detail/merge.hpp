@@ -21,30 +21,49 @@ inline double MeanSquaredDistance(const PlaneAccumulator& m, const Plane& plane)
   return plane.normal.dot(m.Covariance() * plane.normal) + offset * offset;
 }
 
+/// Scratch of MergeRegionPairs (kept across frames by the cell grower: no allocation in steady state).
+struct MergeScratch {
+  std::vector<std::pair<double, std::uint64_t>> ranked;
+  std::vector<std::uint32_t> root, new_id;
+  std::vector<PlaneAccumulator> kept;
+};
+
 /// Merges the given candidate pairs (a << 32 | b, region ids 1-based, a < b) where they are one
 /// plane, best (lowest union MSE) first, and relabels `labels` (ids; 0 and kInvalidLabel stay).
 inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& regions,
-                             const GrowRule& rule, const std::vector<std::uint64_t>& pairs) {
+                             const GrowRule& rule, const std::vector<std::uint64_t>& pairs, MergeScratch& scratch) {
   auto is_plane = [](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
   auto epsilon_of = [&](const PlaneAccumulator& m) {
     if (!rule.noise_aware) return rule.epsilon;
     const double s = rule.noise.Sigma((m.Centroid() - rule.sensor).norm());
     return rule.k_epsilon_sq * s * s;
   };
-  auto merged_mse = [](const PlaneAccumulator& a, const PlaneAccumulator& b) {
+  // Both parts within ε of the union's plane P imply λ1(union) <= MSD(union, P) < ε, and
+  // λ1 = det C / (λ2 λ3) >= det C / (tr C / 2)² for the covariance C: a pair whose bound is at
+  // least ε cannot merge, and needs no eigen solve (most candidates of a fragmented image).
+  auto no_plane_bound = [](const Eigen::Matrix3d& c) {
+    const double half_trace = 0.5 * c.trace();
+    return half_trace > 0.0 ? c.determinant() / (half_trace * half_trace) : 0.0;
+  };
+  auto merged_mse = [&](const PlaneAccumulator& a, const PlaneAccumulator& b) {
     PlaneAccumulator m = a;
     m += b;
+    const Eigen::Matrix3d c = m.Covariance();
+    const double bound = no_plane_bound(c);
+    if (bound >= epsilon_of(m)) return bound;  // ranked after every pair that may merge
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    es.computeDirect(m.Covariance(), Eigen::EigenvaluesOnly);
+    es.computeDirect(c, Eigen::EigenvaluesOnly);
     return es.eigenvalues()(0);
   };
-  std::vector<std::pair<double, std::uint64_t>> ranked;
+  auto& ranked = scratch.ranked;
+  ranked.clear();
   for (std::uint64_t p : pairs) {
     const auto a = static_cast<std::uint32_t>(p >> 32), b = static_cast<std::uint32_t>(p & 0xFFFFFFFFu);
     ranked.emplace_back(merged_mse(regions[a - 1], regions[b - 1]), p);
   }
   std::sort(ranked.begin(), ranked.end());
-  std::vector<std::uint32_t> root(regions.size() + 1);
+  auto& root = scratch.root;
+  root.resize(regions.size() + 1);
   std::iota(root.begin(), root.end(), 0u);
   auto find = [&](std::uint32_t x) {
     while (root[x] != x) x = root[x] = root[root[x]];
@@ -57,11 +76,12 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     if (a == b) continue;
     PlaneAccumulator m = regions[a - 1];
     m += regions[b - 1];
+    const double epsilon = epsilon_of(m);
+    if (no_plane_bound(m.Covariance()) >= epsilon) continue;  // cannot merge (see no_plane_bound)
     // Each part must fit the union's plane within ε on its own: the union MSE alone hardly moves
     // when a small region joins a large one.
     const PlaneFit fit = m.Fit();
     if (!fit.valid) continue;
-    const double epsilon = epsilon_of(m);
     if (!(MeanSquaredDistance(regions[a - 1], fit.plane) < epsilon) ||
         !(MeanSquaredDistance(regions[b - 1], fit.plane) < epsilon))
       continue;
@@ -70,8 +90,10 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     any = true;
   }
   if (!any) return;
-  std::vector<std::uint32_t> new_id(regions.size() + 1, 0);
-  std::vector<PlaneAccumulator> kept;
+  auto& new_id = scratch.new_id;
+  new_id.assign(regions.size() + 1, 0);
+  auto& kept = scratch.kept;
+  kept.clear();
   for (std::uint32_t k = 1; k <= regions.size(); ++k)
     if (find(k) == k) {
       kept.push_back(regions[k - 1]);
@@ -80,7 +102,7 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
   for (std::uint32_t k = 1; k <= regions.size(); ++k) new_id[k] = new_id[find(k)];  // roots first, so in place
   for (auto& l : labels)
     if (is_plane(l)) l = new_id[l];
-  regions = std::move(kept);
+  regions.assign(kept.begin(), kept.end());  // fewer than before: no allocation
 }
 
 template <class ForEachNeighbor>
@@ -94,7 +116,8 @@ void MergeCoplanarRegions(const std::vector<Eigen::Vector3f>& points, std::vecto
     for (std::uint32_t b = a + 1; b <= regions.size(); ++b) pairs.push_back(std::uint64_t{a} << 32 | b);
   (void)points;
   (void)neighbors;
-  MergeRegionPairs(labels, regions, rule, pairs);
+  MergeScratch scratch;
+  MergeRegionPairs(labels, regions, rule, pairs, scratch);
 }
 
 }  // namespace facet::detail
