@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -50,6 +51,7 @@ struct BenchPair {
   PointCloud target;
   Pose3 truth;
   std::string truth_name;
+  std::optional<Pose3> second_truth;  ///< a second published estimate (the LiDAR pair's fast_gicp one)
 };
 
 PointCloud Voxelise(const PointCloud& c) {
@@ -83,7 +85,8 @@ BenchPair Simulated(const char* name, const sensor::RangeCameraConfig& camera) {
 struct Run {
   Pose3 T;
   double ms = 0.0;
-  bool ran = true;  ///< false: the method cannot run on this pair (see its note)
+  bool ran = true;     ///< false: the method cannot run on this pair (see its note)
+  std::string status;  ///< Facet's IcpStatus; empty for the peers
 };
 struct Method {
   std::string name;
@@ -105,6 +108,11 @@ Run Timed(F&& f) {
   const Pose3 T = f();
   return {T, CpuMs() - t0};
 }
+Run TimedIcp(const std::function<registration::IcpResult()>& f) {
+  const double t0 = CpuMs();
+  const registration::IcpResult r = f();
+  return {r.T_target_source, CpuMs() - t0, true, registration::ToString(r.status)};
+}
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
 // unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
@@ -114,7 +122,7 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
                                                                          : "facet point-to-point (Horn)";
   return {name, [metric, fast, unchecked](const BenchPair& p) {
-            return Timed([&] {
+            return TimedIcp([&] {
               registration::IcpConfig c;
               c.metric = metric;
               c.symmetry_check = !unchecked;
@@ -125,7 +133,7 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;
               c.max_iterations = kIterations;
-              return registration::AlignIcp(p.source, p.target, Pose3(), c).T_target_source;
+              return registration::AlignIcp(p.source, p.target, Pose3(), c);
             });
           }};
 }
@@ -233,15 +241,20 @@ int Main(int argc, char** argv) {
   AddCommonOptions(app, options);
   std::string only;
   app.add_option("--only", only, "run only the methods whose name contains this text (e.g. facet, for profiling)");
+  std::string pair_filter;
+  app.add_option("--pair", pair_filter, "run only the pairs whose name contains this text (SR-3000, Kinect, LiDAR)");
   CLI11_PARSE(app, argc, argv);
+  auto wanted = [&](const char* name) { return std::string(name).find(pair_filter) != std::string::npos; };
   std::vector<BenchPair> pairs;
-  pairs.push_back(Simulated("sim SR-3000 room, 25k-point frames", sensor::Sr3000Camera()));
-  pairs.push_back(Simulated("sim Kinect room, 307k-point frames", sensor::KinectCamera()));
+  if (wanted("sim SR-3000 room, 25k-point frames"))
+    pairs.push_back(Simulated("sim SR-3000 room, 25k-point frames", sensor::Sr3000Camera()));
+  if (wanted("sim Kinect room, 307k-point frames"))
+    pairs.push_back(Simulated("sim Kinect room, 307k-point frames", sensor::KinectCamera()));
   const std::filesystem::path gicp = std::filesystem::path(FACET_SHARED_DATA_DIR) / "gicp-lidar-scan-pair";
-  if (std::filesystem::exists(gicp / "data/251371071.pcd"))
+  if (wanted("gicp LiDAR pair (70k points)") && std::filesystem::exists(gicp / "data/251371071.pcd"))
     pairs.push_back({"gicp LiDAR pair (70k points)", Voxelise(io::ReadPcd(gicp / "data/251371071.pcd")),
                      io::ReadPcd(gicp / "data/251370668.pcd"), ReadMatrix(gicp / "small_gicp/T_target_source.txt"),
-                     "small_gicp's estimate"});
+                     "small_gicp's estimate", ReadMatrix(gicp / "data/relative.txt")});
   std::vector<Method> methods = Methods();
   std::erase_if(methods, [&](const Method& m) { return m.name.find(only) == std::string::npos; });
   if (methods.empty()) {
@@ -250,26 +263,28 @@ int Main(int argc, char** argv) {
   }
   std::ostringstream md;
   md << "| pair | source points (reduced) | target points | method | median ms | × first method |"
-        " translation error cm | rotation error deg | against |\n"
-     << "|---|---:|---:|---|---:|---:|---:|---:|---|\n";
+        " translation error cm | rotation error deg | against | second estimate cm / deg | status |\n"
+     << "|---|---:|---:|---|---:|---:|---:|---:|---|---:|---|\n";
   nlohmann::json json = nlohmann::json::array();
   for (const BenchPair& p : pairs) {
     std::vector<std::vector<double>> times(methods.size());
     std::vector<Pose3> result(methods.size());
     std::vector<bool> ran(methods.size(), true);
+    std::vector<std::string> status(methods.size());
     for (int round = 0; round <= options.rounds; ++round)
       for (std::size_t m = 0; m < methods.size(); ++m) {
         if (round == 0) std::fprintf(stderr, "%s: %s\n", p.name.c_str(), methods[m].name.c_str());
         const Run r = methods[m].run(p);
         ran[m] = r.ran;
         result[m] = r.T;
+        status[m] = r.status;
         if (round > 0) times[m].push_back(r.ms);
       }
     double base = 0.0;
     for (std::size_t m = 0; m < methods.size(); ++m) {
       if (!ran[m]) {
         md << "| " << p.name << " | " << p.source.size() << " | " << p.target.CountValid() << " | " << methods[m].name
-           << " | aborts | – | – | – | " << p.truth_name << " |\n";
+           << " | aborts | – | – | – | " << p.truth_name << " | – | |\n";
         continue;
       }
       std::sort(times[m].begin(), times[m].end());
@@ -278,18 +293,31 @@ int Main(int argc, char** argv) {
       const double dt = 100.0 * TranslationDistanceBetween(result[m], p.truth);
       const double dr = RotationAngleBetween(result[m], p.truth) * 180.0 / 3.14159265358979323846;
       char line[512];
-      std::snprintf(line, sizeof line, "| %s | %zu | %zu | %s | %.1f | %.2f | %.2f | %.3f | %s |\n", p.name.c_str(),
-                    p.source.size(), p.target.CountValid(), methods[m].name.c_str(), t, t / base, dt, dr,
-                    p.truth_name.c_str());
+      char second[64] = "–";
+      double dt2 = 0.0, dr2 = 0.0;
+      if (p.second_truth) {
+        dt2 = 100.0 * TranslationDistanceBetween(result[m], *p.second_truth);
+        dr2 = RotationAngleBetween(result[m], *p.second_truth) * 180.0 / 3.14159265358979323846;
+        std::snprintf(second, sizeof second, "%.2f / %.3f", dt2, dr2);
+      }
+      std::snprintf(line, sizeof line, "| %s | %zu | %zu | %s | %.1f | %.2f | %.2f | %.3f | %s | %s | %s |\n",
+                    p.name.c_str(), p.source.size(), p.target.CountValid(), methods[m].name.c_str(), t, t / base, dt,
+                    dr, p.truth_name.c_str(), second, status[m].c_str());
       md << line;
       std::fputs(line, stderr);
-      json.push_back({{"pair", p.name},
-                      {"method", methods[m].name},
-                      {"median_ms", t},
-                      {"translation_error_m", dt / 100},
-                      {"rotation_error_deg", dr},
-                      {"source_points", p.source.size()},
-                      {"target_points", p.target.CountValid()}});
+      nlohmann::json row = {{"pair", p.name},
+                            {"method", methods[m].name},
+                            {"median_ms", t},
+                            {"translation_error_m", dt / 100},
+                            {"rotation_error_deg", dr},
+                            {"source_points", p.source.size()},
+                            {"target_points", p.target.CountValid()}};
+      if (p.second_truth) {
+        row["second_translation_error_m"] = dt2 / 100;
+        row["second_rotation_error_deg"] = dr2;
+      }
+      if (!status[m].empty()) row["status"] = status[m];
+      json.push_back(row);
     }
   }
   WriteReport(options, "registration", md.str(), json);

@@ -74,6 +74,10 @@ constexpr double kMaxRotationStep = 10.0 * kIcpPi / 180.0;  ///< [rad] per point
 constexpr double kDistinctRad = 10.0 * kIcpPi / 180.0;      ///< symmetry check: a different minimum [rad]
 constexpr std::size_t kSymmetryProbePoints = 1000;         ///< symmetry check: source points per alternative
 constexpr std::size_t kSymmetryProbeIterations = 30;       ///< symmetry check: iterations per alternative
+/// Symmetry check: of those, the points of the far phase (nearest cell centroids, a kd-tree query
+/// each): a fifth, as the main run's far phase takes coarse_match_points (1000) of max_match_points
+/// (5000). The far phase was 60 % of the check's instructions with all 1000.
+constexpr std::size_t kSymmetryProbeFarPoints = 200;
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -218,8 +222,10 @@ struct Outcome {
 };
 
 // The ICP iterations from `initial`: `src` matched each iteration, `src_far` (kVoxelPlanes) while far.
+// `probe` (the symmetry check's re-alignments, scored by a fit share within max(5 cm, 2 voxels)): stop
+// once settled on the planes to 100 × the tolerances (1 mm / 0.06°), without the thin-plane phase.
 Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const std::vector<Eigen::Vector3d>& src_far,
-                const Pose3& initial, const IcpConfig& config) {
+                const Pose3& initial, const IcpConfig& config, bool probe = false) {
   Outcome o;
   Pose3 T = initial;
   double limit = config.max_correspondence_m;
@@ -228,10 +234,13 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   std::vector<double> residuals, distances, weights;
   // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
   bool far = m.use_planes;
-  // kVoxelPlanes once settled on the pyramid: a last phase that solves on the pairs of the source
-  // points' own finest cells only (a coarser cell's plane averages more of the room: 7.4 mm → 0.8 mm
-  // on the inverse SR-3000 pair); the coarser pairs still count for the overlap and the conditioning.
-  bool finest_only = false;
+  // kVoxelPlanes once settled on the pyramid: a last phase that solves without the pairs whose plane
+  // came from a coarser cell and is thicker than the typical finest plane (such a plane averages over
+  // an edge or a corner of the room: 7.4 mm → 0.95 mm on the inverse SR-3000 pair); coarser planes as
+  // thin stay (a LiDAR's finest cells hold one or two scan lines: dropping every coarser plane left the
+  // real pair dithering at 0.95 cm instead of converging at 0.76 cm). The dropped pairs still count
+  // for the overlap and the conditioning.
+  bool thin_only = false;
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
     pairs.clear();
@@ -256,7 +265,10 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         const double d = std::abs(pm.plane->normal.cast<double>().dot(pw - pm.plane->centroid));
         const double reach = limit + 1.7320508075688772 * pm.cell_m;
         if (!(d <= limit) || (pw - pm.plane->centroid).squaredNorm() > reach * reach) continue;
-        const double prior = finest_only && pm.cell_m > m.planes->cell_m() ? 0.0 : 1.0;
+        // The last phase drops a coarser cell's plane thicker than the typical finest one (it spans an
+        // edge or a corner); a coarser plane as thin is the same surface, seen over more scan lines.
+        const bool thick = pm.cell_m > m.planes->cell_m() && pm.plane->sigma2 > m.planes->typical_sigma2();
+        const double prior = thin_only && thick ? 0.0 : 1.0;
         pairs.push_back({p, pw, pm.plane->centroid, pm.plane->normal, d, prior});
         continue;
       }
@@ -273,10 +285,10 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       o.lost = true;
       break;
     }
-    if (finest_only) {  // too few finest-cell pairs for a solve of their own: all of them
-      const auto finest = static_cast<std::size_t>(
+    if (thin_only) {  // too few thin-plane pairs for a solve of their own: all of them
+      const auto thin = static_cast<std::size_t>(
           std::count_if(pairs.begin(), pairs.end(), [](const Pair& pr) { return pr.prior > 0.0; }));
-      if (finest < std::max<std::size_t>(6, pairs.size() / 10))
+      if (thin < std::max<std::size_t>(6, pairs.size() / 10))
         for (Pair& pr : pairs) pr.prior = 1.0;
     }
     residuals.clear();
@@ -307,7 +319,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         const Eigen::Vector3d n = pairs[i].n.cast<double>();
         Eigen::Matrix<double, 6, 1> J;
         J << pairs[i].p_world.cross(n), n;
-        H.selfadjointView<Eigen::Upper>().rankUpdate(J, weights[i]);
+        // H += w J Jᵀ, upper triangle only (Eigen's rankUpdate is not inlined: ~190 instructions a pair).
+        for (int row = 0; row < 6; ++row) {
+          const double wj = weights[i] * J(row);
+          for (int col = row; col < 6; ++col) H(row, col) += wj * J(col);
+        }
         g.noalias() += weights[i] * residuals[i] * J;
       }
       Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
@@ -338,13 +354,18 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       limit = std::clamp(config.adaptive_sigmas * o.spread, std::max(config.min_correspondence_m, config.limit_shrink * limit),
                          limit);
     const double moved = step.translation.norm(), turned = RotationAngleBetween(step, Pose3());
+    const bool coarse_settled = moved < 100.0 * config.translation_tolerance_m && turned < 100.0 * config.rotation_tolerance_rad;
     if (far) {  // settled among the centroids: refine on the cells' planes
-      if (moved < 100.0 * config.translation_tolerance_m && turned < 100.0 * config.rotation_tolerance_rad) far = false;
+      if (coarse_settled) far = false;
       continue;
     }
+    if (probe && coarse_settled) {
+      o.settled = true;
+      break;
+    }
     if (moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) {
-      if (m.use_planes && !finest_only) {
-        finest_only = true;
+      if (m.use_planes && !thin_only) {
+        thin_only = true;
         continue;
       }
       o.settled = true;
@@ -488,6 +509,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     const Matcher& check = matcher.use_planes ? matcher : own_planes;
     if (check.tree != nullptr) {
       const std::vector<Eigen::Vector3d> probe = EveryNth(src, kSymmetryProbePoints);
+      const std::vector<Eigen::Vector3d> probe_far = EveryNth(probe, kSymmetryProbeFarPoints);
       IcpConfig probe_config = config;
       probe_config.max_iterations = std::min<std::size_t>(config.max_iterations, kSymmetryProbeIterations);
       const Eigen::Vector3d axis = DominantNormal(o.pairs);
@@ -505,7 +527,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
         if (k == 2 && distinct == 2) break;  // both turns about the pairs' centroid found their own minimum
         const Eigen::Quaterniond q(Eigen::AngleAxisd((k % 2 == 0 ? 0.5 : -0.5) * kIcpPi, axis));
         const Eigen::Vector3d& centre = k < 2 ? c : c_target;
-        const Outcome alt = Iterate(check, probe, probe, Pose3(q, centre - q * centre) * o.T, probe_config);
+        const Outcome alt = Iterate(check, probe, probe_far, Pose3(q, centre - q * centre) * o.T, probe_config, true);
         // Back at the result, lost, or not settled on the surfaces: no competing pose.
         if (alt.lost || alt.spread > misaligned_m || RotationAngleBetween(alt.T, o.T) < kDistinctRad) continue;
         ++distinct;

@@ -91,7 +91,9 @@ VoxelPlanes::VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell
       Eigen::Vector3d n = fit.plane.normal;
       if (n.dot(viewpoint - fit.centroid) < 0.0) n = -n;
       level.plane_of_slot[s] = static_cast<std::uint32_t>(level.planes.size());
-      level.planes.push_back({fit.centroid, n.cast<float>()});
+      const double count = static_cast<double>(moments[s].count());  // >= min_points >= 3
+      level.planes.push_back(
+          {fit.centroid, n.cast<float>(), static_cast<float>(count * fit.mse / std::max(count - 3.0, 1.0))});
       planar_points += moments[s].count();
     }
     const bool more = level.cell_m < reach_m && levels_.size() < kMaxLevels && moments.size() > 1;
@@ -108,6 +110,14 @@ VoxelPlanes::VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell
     parent.cell_m = 2.0 * level.cell_m;
     parent.index = MergeIntoParents(moments, cells, origin);
     levels_.push_back(std::move(parent));
+  }
+  std::vector<float> thickness;
+  thickness.reserve(levels_.front().planes.size());
+  for (const CellPlane& plane : levels_.front().planes) thickness.push_back(plane.sigma2);
+  if (!thickness.empty()) {
+    const auto mid = thickness.begin() + static_cast<std::ptrdiff_t>(thickness.size() / 2);
+    std::nth_element(thickness.begin(), mid, thickness.end());
+    typical_sigma2_ = *mid;
   }
 }
 

@@ -21,9 +21,14 @@ inline std::uint64_t PackCell(const Eigen::Vector3i& c) {  // inline: called per
   auto axis = [](int v) { return static_cast<std::uint64_t>(std::clamp(v + kBias, 0, 2 * kBias - 1)); };
   return axis(c.x()) << 42 | axis(c.y()) << 21 | axis(c.z());
 }
-/// floor(p / cell); clamped before the cast, so a point 10^30 m away is not undefined behaviour.
+/// floor(p / cell); clamped before the cast, so a point 10^30 m away is not undefined behaviour. The
+/// floor is a truncation corrected for negative values: std::floor is a libm call on baseline x86-64.
 inline Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m) {
-  auto axis = [&](double v) { return static_cast<int>(std::clamp(std::floor(v * inv_cell_m), -2.0e9, 2.0e9)); };
+  auto axis = [&](double v) {
+    const double s = std::clamp(v * inv_cell_m, -2.0e9, 2.0e9);
+    const int t = static_cast<int>(s);  // towards zero
+    return s < static_cast<double>(t) ? t - 1 : t;
+  };
   return {axis(p.x()), axis(p.y()), axis(p.z())};
 }
 inline std::size_t CellHash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
@@ -69,6 +74,9 @@ class CellIndex {
 struct CellPlane {
   Eigen::Vector3d centroid;
   Eigen::Vector3f normal;
+  /// n·λ1 / (n − 3) of the cell's n points: their scatter about the plane (noise, and the curvature
+  /// or edge a cell straddles) [m²].
+  float sigma2 = 0.0f;
 };
 struct PlaneMatch {
   const CellPlane* plane = nullptr;  ///< nullptr: no plane in any level's cell of the query
@@ -90,6 +98,10 @@ class VoxelPlanes {
   /// a thinned copy of the target for a nearest-point search far from the solution.
   const std::vector<Eigen::Vector3d>& anchors() const { return anchors_; }
   double cell_m() const { return levels_.empty() ? 0.0 : levels_.front().cell_m; }
+  /// The median sigma2 of the finest level's planes [m²]: how thick a target plane is at the
+  /// finest cells (noise and sampling); 0 without planes.
+  double typical_sigma2() const { return typical_sigma2_; }
+
 
  private:
   struct Level {
@@ -100,6 +112,7 @@ class VoxelPlanes {
   };
   std::vector<Level> levels_;
   std::vector<Eigen::Vector3d> anchors_;
+  double typical_sigma2_ = 0.0;
 };
 
 }  // namespace facet::registration::detail
