@@ -5,6 +5,7 @@
 // must give the inverse pose.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "facet/io/pcd.hpp"
@@ -44,6 +45,31 @@ TEST(RealLidarPair, AgreesWithThePublishedEstimates) {
     EXPECT_TRUE(inverse.converged) << inverse.reason;
     EXPECT_LT(TranslationDistanceBetween(inverse.T_target_source, r.T_target_source.Inverse()), 0.02);
   }
+}
+
+// The voxel-plane search (IcpTargetSearch::kVoxelPlanes, the bench's fast row) on the same pair. Its
+// last phase once dropped every coarser cell's plane: the LiDAR's finest cells hold one or two scan
+// lines, and the pose dithered (max_iterations) 0.95 cm / 0.245° from small_gicp's estimate.
+TEST(RealLidarPair, VoxelPlanesConvergeWithinTheReferences) {
+  FACET_REQUIRE_SHARED(dir, "gicp-lidar-scan-pair");
+  const PointCloud target = io::ReadPcd(dir / "data/251370668.pcd");
+  const PointCloud source = io::ReadPcd(dir / "data/251371071.pcd");
+  const Pose3 small_gicp = ReadMatrix(dir / "small_gicp/T_target_source.txt");
+  const Pose3 fast_gicp = ReadMatrix(dir / "data/relative.txt");
+  IcpConfig config;
+  config.target_search = IcpTargetSearch::kVoxelPlanes;
+  config.max_match_points = 5000;
+  config.max_correspondence_m = 0.5;  // the bench's limit and iterations
+  config.max_iterations = 50;
+  const IcpResult r = AlignIcp(source, target, Pose3(), config);
+  std::printf("[ lidar voxel planes ] %s, %zu it: %.2f cm %.3f deg from small_gicp, %.2f cm %.3f deg from fast_gicp\n",
+              ToString(r.status).c_str(), r.iterations, 100 * TranslationDistanceBetween(r.T_target_source, small_gicp),
+              RotationAngleBetween(r.T_target_source, small_gicp) * 180.0 / M_PI,
+              100 * TranslationDistanceBetween(r.T_target_source, fast_gicp),
+              RotationAngleBetween(r.T_target_source, fast_gicp) * 180.0 / M_PI);
+  EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, small_gicp), 0.02);
+  EXPECT_LT(RotationAngleBetween(r.T_target_source, small_gicp) * 180.0 / M_PI, 0.25);
 }
 
 }  // namespace
