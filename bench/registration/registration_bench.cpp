@@ -79,7 +79,7 @@ BenchPair Simulated(const char* name, const sensor::RangeCameraConfig& camera) {
   const auto path = sensor::RoomPath(room, 12);
   const Pose3 Tt = sensor::CameraPose(path[3]), Ts = sensor::CameraPose(path[5]);
   return {name, Voxelise(sensor::SimulateRangeCamera(caster, camera, Ts, 12)),
-          sensor::SimulateRangeCamera(caster, camera, Tt, 11), Tt.Inverse() * Ts, "simulator"};
+          sensor::SimulateRangeCamera(caster, camera, Tt, 11), Tt.Inverse() * Ts, "simulator", std::nullopt};
 }
 
 struct Run {
@@ -106,7 +106,7 @@ template <class F>
 Run Timed(F&& f) {
   const double t0 = CpuMs();
   const Pose3 T = f();
-  return {T, CpuMs() - t0};
+  return {T, CpuMs() - t0, true, {}};
 }
 Run TimedIcp(const std::function<registration::IcpResult()>& f) {
   const double t0 = CpuMs();
@@ -182,7 +182,7 @@ Method Open3dIcp(const char* name, int kind) {
   return {name, [kind](const BenchPair& p) {
             // Debian's Open3D 0.16 aborts (an Eigen assertion in its covariance code) in
             // registration_generalized_icp on the real LiDAR pair: left out there.
-            if (kind == 2 && p.truth_name != "simulator") return Run{Pose3(), 0.0, false};
+            if (kind == 2 && p.truth_name != "simulator") return Run{Pose3(), 0.0, false, {}};
             const reg::ICPConvergenceCriteria criteria(1e-6, 1e-6, kIterations);
             return Timed([&] {
               auto src = Open3dCloud(p.source), tgt = Open3dCloud(p.target);

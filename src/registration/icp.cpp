@@ -247,8 +247,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     const double limit_sq = limit * limit;
     const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
     o.active_points = active.size();
+    const Eigen::Matrix3d R = T.rotation.toRotationMatrix();  // one matrix per iteration, not a quaternion per point
     for (const Eigen::Vector3d& p : active) {
-      const Eigen::Vector3d pw = T * p;
+      const Eigen::Vector3d pw = R * p + T.translation;
       if (far) {
         m.tree->Nearest(pw.cast<float>(), 1, nn);
         if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;

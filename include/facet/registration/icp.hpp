@@ -86,7 +86,8 @@ struct IcpConfig {
   /// After convergence (either metric, either search), the result is turned by ±90° about the
   /// dominant normal of its pairs, about their centroid (and about the target's centroid when one
   /// of those two came back to the result), and re-aligned from each on the target's voxel planes
-  /// (1000 source points, at most 30 iterations): a box-shaped room also fits a quarter turn off. Each
+  /// (1000 source points, 200 of them in the far phase, at most 30 iterations, stopped once settled to
+  /// 1 mm / 0.06° per iteration): a box-shaped room also fits a quarter turn off. Each
   /// pose is scored by its fit share (IcpResult::fit_share). An alternative better by more than
   /// symmetry_margin replaces the result (ICP is run again from it); one within the margin makes the
   /// result kAmbiguous. Costs two to four short voxel-plane runs (and, with the kd-tree search, one pass to
