@@ -24,12 +24,19 @@ Pose3 ReadMatrix(const std::filesystem::path& path) {
   return Pose3::FromMatrix(m);
 }
 
+/// The gicp-lidar-scan-pair clouds and its two published estimates of T_target_source.
+struct LidarPair {
+  PointCloud source, target;
+  Pose3 small_gicp, fast_gicp;
+};
+LidarPair ReadLidarPair(const std::filesystem::path& dir) {
+  return {io::ReadPcd(dir / "data/251371071.pcd"), io::ReadPcd(dir / "data/251370668.pcd"),
+          ReadMatrix(dir / "small_gicp/T_target_source.txt"), ReadMatrix(dir / "data/relative.txt")};
+}
+
 TEST(RealLidarPair, AgreesWithThePublishedEstimates) {
   FACET_REQUIRE_SHARED(dir, "gicp-lidar-scan-pair");
-  const PointCloud target = io::ReadPcd(dir / "data/251370668.pcd");
-  const PointCloud source = io::ReadPcd(dir / "data/251371071.pcd");
-  const Pose3 small_gicp = ReadMatrix(dir / "small_gicp/T_target_source.txt");
-  const Pose3 fast_gicp = ReadMatrix(dir / "data/relative.txt");
+  const auto [source, target, small_gicp, fast_gicp] = ReadLidarPair(dir);
   EXPECT_LT(TranslationDistanceBetween(small_gicp, fast_gicp), 0.025) << "the two references";
   for (const IcpMetric metric : {IcpMetric::kPointToPlane, IcpMetric::kPointToPoint}) {
     SCOPED_TRACE(metric == IcpMetric::kPointToPlane ? "point-to-plane" : "point-to-point");
@@ -52,10 +59,7 @@ TEST(RealLidarPair, AgreesWithThePublishedEstimates) {
 // lines, and the pose dithered (max_iterations) 0.95 cm / 0.245° from small_gicp's estimate.
 TEST(RealLidarPair, VoxelPlanesConvergeWithinTheReferences) {
   FACET_REQUIRE_SHARED(dir, "gicp-lidar-scan-pair");
-  const PointCloud target = io::ReadPcd(dir / "data/251370668.pcd");
-  const PointCloud source = io::ReadPcd(dir / "data/251371071.pcd");
-  const Pose3 small_gicp = ReadMatrix(dir / "small_gicp/T_target_source.txt");
-  const Pose3 fast_gicp = ReadMatrix(dir / "data/relative.txt");
+  const auto [source, target, small_gicp, fast_gicp] = ReadLidarPair(dir);
   IcpConfig config;
   config.target_search = IcpTargetSearch::kVoxelPlanes;
   config.max_match_points = 5000;
