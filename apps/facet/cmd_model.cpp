@@ -24,6 +24,7 @@ struct ModelOptions {
   std::string surface = "polygons";
   double simplify_px = polygon::OutlineConfig{}.simplify_pixels;
   bool simplify_given = false;  // --simplify-px: a fixed τ instead of the sensor model's
+  std::string noise = "none";   // --noise: as facet planes
   double merge_cell_m = polygon::MapMergeConfig{}.cell_m;
   bool merge = false;
   bool json = false;
@@ -56,13 +57,15 @@ pipeline::PolygonStageConfig ModelStageConfig(const ModelOptions& o) {
 }
 
 CommandOutput RunModel(const ModelOptions& o) {
+  const std::optional<pipeline::NoiseSource> noise = pipeline::ParseNoiseSource(o.noise);
+  if (!noise) throw UsageError("model: --noise must be auto, none, tof, kinect or laser, got '" + o.noise + "'");
   if (Extension(o.output) != ".ply" && Extension(o.output) != ".obj")
     throw UsageError(o.output + ": the mesh is written as .ply or .obj");
   std::error_code ec;
   if (std::filesystem::is_directory(o.input, ec)) {  // a map: frames and poses.txt
     if (!o.merge) throw UsageError(o.input + ": a folder of frames is modelled with --merge (polygons merged across frames)");
     if (!o.image_path.empty()) throw UsageError("model: --image-out needs one frame, not a folder");
-    MapModelOptions map{o.input, o.output, o.polygons_path, ModelStageConfig(o), {}};
+    MapModelOptions map{o.input, o.output, o.polygons_path, ModelStageConfig(o), {}, *noise};
     map.merge.cell_m = o.merge_cell_m;
     return RunMapModel(map);
   }
@@ -77,9 +80,10 @@ CommandOutput RunModel(const ModelOptions& o) {
     if (!camera) throw UsageError("model: --image-out needs a camera: " + o.input + " is not an organized pinhole image");
   }
   const auto start = std::chrono::steady_clock::now();
-  const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
+  pipeline::PolygonStageConfig stage = ModelStageConfig(o);
+  const SegmentationResult seg = SegmentForModel(cloud, *noise, stage);
   const double segmentation_ms = MillisecondsSince(start);
-  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, ModelStageConfig(o));
+  const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, stage);
   const double polygon_ms = model.time_ms;
   const double time_ms = segmentation_ms + polygon_ms;
   const polygon::ModelStatistics& s = model.statistics;
@@ -93,6 +97,7 @@ CommandOutput RunModel(const ModelOptions& o) {
                    {"output", o.output},
                    {"outline", o.outline},
                    {"surface", o.surface},
+                   {"noise", o.noise},
                    {"segmentation_status", ToString(seg.status)},
                    {"planes", model.planes.size()},
                    {"segmentation_ms", segmentation_ms},
@@ -127,6 +132,10 @@ void RegisterModel(CLI::App& app, Action& action) {
                   "the sensor noise model, at least " + Number(polygon::OutlineConfig{}.footprint_pixels) +
                       " px; grid outlines " + Number(o->simplify_px) + " cells)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_option("--noise", o->noise,
+                  "segmentation thresholds and outline tolerance from the range noise σ(r): auto (estimated "
+                  "from IN), tof, kinect, laser; none: the paper's fixed ε and γ, outlines with the ToF model "
+                  "(default none; as facet planes --noise)");
   sub->add_flag("--merge", o->merge,
                 "merge neighbouring coplanar regions first (seed 001 §3.2; organized input); on a folder, also "
                 "merge the frames' coplanar, touching or overlapping polygons in the world frame of poses.txt");

@@ -28,6 +28,15 @@ std::vector<std::filesystem::path> MapFrameFiles(const std::filesystem::path& di
 
 }  // namespace
 
+SegmentationResult SegmentForModel(const PointCloud& cloud, pipeline::NoiseSource noise,
+                                   pipeline::PolygonStageConfig& stage) {
+  pipeline::PlaneStageConfig planes;
+  planes.noise = noise;
+  pipeline::PlaneStageResult r = pipeline::SegmentPlanes(cloud, planes);
+  if (r.noise) stage.outline.noise = *r.noise;
+  return std::move(r.segmentation);
+}
+
 CommandOutput RunMapModel(const MapModelOptions& o) {
   const std::filesystem::path dir(o.dir);
   const std::vector<std::filesystem::path> files = MapFrameFiles(dir);
@@ -46,8 +55,9 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
   double frame_polygon_ms = 0.0;
   for (std::size_t i = 0; i < files.size(); ++i) {
     const PointCloud cloud = io::ReadCloud(files[i]);
-    const SegmentationResult seg = cloud.organized() ? GrowRegionsOrganized(cloud) : GrowRegionsUnorganized(cloud);
-    const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, o.stage);
+    pipeline::PolygonStageConfig stage = o.stage;
+    const SegmentationResult seg = SegmentForModel(cloud, o.noise, stage);
+    const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, stage);
     frame_polygon_ms += model.time_ms;
     input_points += model.statistics.input_points;
     for (std::size_t k = 0; k < cloud.size(); ++k)

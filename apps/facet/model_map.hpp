@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli_common.hpp"
+#include "facet/pipeline/plane_stage.hpp"
 #include "facet/pipeline/polygon_stage.hpp"
 #include "facet/polygon/map_merge.hpp"
 
@@ -16,7 +17,14 @@ struct MapModelOptions {
   std::string polygons_path;  ///< also the merged polygons as JSON (empty: not written)
   pipeline::PolygonStageConfig stage;
   polygon::MapMergeConfig merge;
+  pipeline::NoiseSource noise = pipeline::NoiseSource::kNone;  ///< as `facet model --noise`
 };
+
+/// The segmentation of `facet model` (region growing with the paper's thresholds, or noise-aware
+/// ones whose σ(r) comes from `noise`, as `facet planes --noise`); with a σ(r), `stage`'s outlines
+/// take it for their simplification tolerance (else they keep OutlineConfig's default model).
+SegmentationResult SegmentForModel(const PointCloud& cloud, pipeline::NoiseSource noise,
+                                   pipeline::PolygonStageConfig& stage);
 
 /// UsageError for a folder without frames or poses.txt, or a pose count that differs from the
 /// frame count.
