@@ -101,18 +101,17 @@ TEST_F(PlanesCli, ModelAndMesh) {
   EXPECT_GT(std::filesystem::file_size(mesh), 1000u);
 }
 
-// facet model --noise: the noise-aware thresholds of facet planes --noise; on the simulated Kinect
-// room the Kinect model explains more of the far, noisy walls than the paper's fixed ε and γ
-// (docs/planes.md: 99.6 % against 90.4 %), so more points are modelled.
+// facet model --noise: the noise-aware thresholds of facet planes --noise. On the simulated Kinect
+// room the Kinect model explains the far, noisy walls that the paper's fixed ε and γ partly leave
+// out (docs/planes.md: 99.6 % against 90.4 % of the points; here 99.6 % against 91.2 % modelled;
+// the fixed run is not repeated here, it costs ~20 s under the sanitizers).
 TEST(ModelCli, NoiseAwareModelOfAKinectFrame) {
   const auto dir = ScratchDir();
   ASSERT_EQ(RunFacet("simulate --sensor kinect --scene room -o " + dir.string()).exit_code, 0);
   const std::string frame = (dir / "frame_000000.pcd").string(), model = (dir / "m.ply").string();
-  const nlohmann::json fixed = Json(RunFacet("model " + frame + " -o " + model + " --json"));
   const nlohmann::json aware = Json(RunFacet("model " + frame + " --noise kinect -o " + model + " --json"));
-  EXPECT_EQ(fixed.at("noise"), "none");
   EXPECT_EQ(aware.at("noise"), "kinect");
-  EXPECT_GT(aware.at("modelled_points").get<double>(), 1.03 * fixed.at("modelled_points").get<double>());
+  EXPECT_GT(aware.at("modelled_points").get<double>(), 0.97 * aware.at("input_points").get<double>());
   const CliRun bad = RunFacet("model " + frame + " --noise sonar -o " + model);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--noise"), std::string::npos) << bad.err;
