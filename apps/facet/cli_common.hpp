@@ -4,10 +4,12 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "facet/pipeline/plane_stage.hpp"
 #include "facet/pipeline/run.hpp"
 #include "facet/registration/icp.hpp"
 
@@ -73,6 +75,15 @@ inline void RequireInputFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw UsageError(path + ": no such file");
   if (std::filesystem::is_directory(path, ec)) throw UsageError(path + ": is a directory, not a file");
+}
+
+/// `--noise` of planes and model: the plane stage's noise source, by its name in
+/// pipeline::kNoiseSourceNames. UsageError (naming every valid value) otherwise.
+inline pipeline::NoiseSource NoiseSourceOption(const std::string& command, const std::string& name) {
+  if (const std::optional<pipeline::NoiseSource> source = pipeline::ParseNoiseSource(name)) return *source;
+  std::string names;
+  for (const auto& [source, n] : pipeline::kNoiseSourceNames) names += (names.empty() ? "" : ", ") + std::string(n);
+  throw UsageError(command + ": --noise must be one of " + names + ", got '" + name + "'");
 }
 
 /// What `--method` names for `command` (register, odometry): ICP (icp = point to point,

@@ -57,15 +57,14 @@ pipeline::PolygonStageConfig ModelStageConfig(const ModelOptions& o) {
 }
 
 CommandOutput RunModel(const ModelOptions& o) {
-  const std::optional<pipeline::NoiseSource> noise = pipeline::ParseNoiseSource(o.noise);
-  if (!noise) throw UsageError("model: --noise must be auto, none, tof, kinect or laser, got '" + o.noise + "'");
+  const pipeline::NoiseSource noise = NoiseSourceOption("model", o.noise);
   if (Extension(o.output) != ".ply" && Extension(o.output) != ".obj")
     throw UsageError(o.output + ": the mesh is written as .ply or .obj");
   std::error_code ec;
   if (std::filesystem::is_directory(o.input, ec)) {  // a map: frames and poses.txt
     if (!o.merge) throw UsageError(o.input + ": a folder of frames is modelled with --merge (polygons merged across frames)");
     if (!o.image_path.empty()) throw UsageError("model: --image-out needs one frame, not a folder");
-    MapModelOptions map{o.input, o.output, o.polygons_path, ModelStageConfig(o), {}, *noise};
+    MapModelOptions map{o.input, o.output, o.polygons_path, ModelStageConfig(o), {}, noise};
     map.merge.cell_m = o.merge_cell_m;
     return RunMapModel(map);
   }
@@ -81,7 +80,7 @@ CommandOutput RunModel(const ModelOptions& o) {
   }
   const auto start = std::chrono::steady_clock::now();
   pipeline::PolygonStageConfig stage = ModelStageConfig(o);
-  const SegmentationResult seg = SegmentForModel(cloud, *noise, stage);
+  const SegmentationResult seg = SegmentForModel(cloud, noise, stage);
   const double segmentation_ms = MillisecondsSince(start);
   const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, stage);
   const double polygon_ms = model.time_ms;

@@ -34,7 +34,7 @@ struct PlanesOptions {
 pipeline::PlaneStageConfig StageConfig(const PlanesOptions& o) {
   pipeline::PlaneStageConfig c;
   c.method = *pipeline::ParsePlaneMethod(o.method);  // checked by CheckOptions
-  c.noise = *pipeline::ParseNoiseSource(o.noise);
+  c.noise = NoiseSourceOption("planes", o.noise);
   if (o.delta) c.thresholds.delta_m = *o.delta;
   if (o.gamma) c.thresholds.gamma_m = *o.gamma;
   if (o.epsilon) {
@@ -51,13 +51,12 @@ pipeline::PlaneStageConfig StageConfig(const PlanesOptions& o) {
 }
 
 void CheckOptions(const PlanesOptions& o) {
-  if (o.method != "grow" && o.method != "grow-largest" && o.method != "ransac-icp")
+  if (!pipeline::ParsePlaneMethod(o.method))
     throw UsageError("planes: --method must be grow, grow-largest or ransac-icp, got '" + o.method + "'");
   if (o.method == "ransac-icp" && (o.delta || o.gamma))
     throw UsageError("planes: --delta and --gamma do not apply to --method ransac-icp");
   if (o.cells && o.method != "grow") throw UsageError("planes: --cells applies to --method grow only");
-  if (o.noise != "auto" && o.noise != "none" && o.noise != "tof" && o.noise != "kinect" && o.noise != "laser")
-    throw UsageError("planes: --noise must be auto, none, tof, kinect or laser, got '" + o.noise + "'");
+  NoiseSourceOption("planes", o.noise);
 }
 
 CommandOutput RunPlanes(const PlanesOptions& o) {
