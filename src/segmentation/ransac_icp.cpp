@@ -27,6 +27,8 @@ void Validate(const RansacIcpConfig& c) {
     fail("min_local_support", "in [0, 1]", c.min_local_support);
   if (!(c.epsilon_sigmas > 0.0) || !std::isfinite(c.epsilon_sigmas))
     fail("epsilon_sigmas", "finite and > 0", c.epsilon_sigmas);
+  if (!(c.max_normalized_mse > 0.0) || !std::isfinite(c.max_normalized_mse))
+    fail("max_normalized_mse", "finite and > 0", c.max_normalized_mse);
   if (c.noise_aware) Validate(c.noise);
 }
 
@@ -61,21 +63,21 @@ class Extractor {
     if (inliers_.size() <= config_.min_points) return;
     // Point-to-plane ICP: the closest point on the plane is the projection, so each iteration is
     // a least-squares plane fit to the collected points followed by a new collection.
-    PlaneAccumulator moments;
     for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
-      moments = PlaneAccumulator(Point(inliers_.front()));
-      for (std::uint32_t j : inliers_) moments.Add(Point(j));
-      const PlaneFit fit = moments.Fit();
-      if (!fit.valid) return;
+      const std::optional<Plane> fit = FitInliers();
+      if (!fit) return;
       const std::size_t before = inliers_.size();
-      plane = fit.plane;
+      plane = *fit;
       Collect(plane);
       if (inliers_.size() == before || inliers_.size() <= config_.min_points) break;
     }
     if (inliers_.size() <= config_.min_points) return;
-    moments = PlaneAccumulator(Point(inliers_.front()));
+    if (config_.noise_aware) {  // one plane under the noise model, or a slab across surfaces?
+      const std::optional<Plane> fit = FitInliers();
+      if (!fit || NormalizedMse(*fit) > config_.max_normalized_mse) return;
+    }
+    PlaneAccumulator moments(Point(inliers_.front()));
     for (std::uint32_t j : inliers_) moments.Add(Point(j));
-    if (!moments.Fit().valid) return;
     regions_.push_back(moments);
     const auto id = static_cast<std::uint32_t>(regions_.size());
     for (std::uint32_t j : inliers_) labels_[j] = id;
@@ -89,6 +91,26 @@ class Extractor {
   bool Within(const Plane& plane, std::uint32_t j) const {
     const double tol = config_.noise_aware ? tolerance_[j] : config_.epsilon_m;
     return std::abs(plane.SignedDistance(Point(j))) < tol;
+  }
+
+  // The least-squares plane of the inliers (point-to-plane ICP against a plane: the closest point
+  // is the projection).
+  std::optional<Plane> FitInliers() const {
+    PlaneAccumulator moments(Point(inliers_.front()));
+    for (std::uint32_t j : inliers_) moments.Add(Point(j));
+    const PlaneFit fit = moments.Fit();
+    return fit.valid ? std::optional<Plane>(fit.plane) : std::nullopt;
+  }
+
+  // Mean of (distance / σ)² over the inliers: about 1 for one plane under the noise model, larger
+  // for a plane bridging two surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
+  double NormalizedMse(const Plane& plane) const {
+    double sum = 0.0;
+    for (std::uint32_t j : inliers_) {
+      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / tolerance_[j];
+      sum += z * z;
+    }
+    return sum / static_cast<double>(inliers_.size());
   }
 
   // The seed's free neighbours: pixels `pixel_step` away (organized) or its kd-tree neighbours.

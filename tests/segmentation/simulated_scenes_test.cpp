@@ -1,7 +1,9 @@
 // Simulator scenes (three walls, room) with σ(range) noise, outliers and mixed pixels: every
 // ground-truth plane of more than `min_points` points must be found with >= 80 % overlap both
-// ways by noise-aware region growing. Known gaps (not asserted): RANSAC + ICP's unbounded planes
-// fall below 80 % on these scenes, and on the Kinect room one large plane reaches only ~72 %.
+// ways by noise-aware region growing (pixels and cells) and noise-aware RANSAC + ICP. Known gaps
+// (not asserted): on the Kinect room the left wall's strip near the far corner goes to the back
+// wall (~71 % overlap) with growing, and RANSAC + ICP's unbounded ceiling takes the top of the back
+// wall (~77 %); the table's 3 cm side faces (< 2000 points) are absorbed into its top.
 #include <gtest/gtest.h>
 
 #include "facet/segmentation/ransac_icp.hpp"
@@ -64,12 +66,12 @@ void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_wo
 TEST(SimulatedScenes, ThreeWallsEverySensor) {
   const sensor::ThreeWallsConfig config;
   Check("three-walls", sensor::MakeThreeWalls(config),
-        sensor::CameraPose(sensor::ThreeWallsPath(config, 1)[0]), 101, false);
+        sensor::CameraPose(sensor::ThreeWallsPath(config, 1)[0]), 101, true);
 }
 
 TEST(SimulatedScenes, RoomEverySensor) {
   const sensor::RoomConfig config;
-  Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 2000, false,
+  Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 2000, true,
         false);
 }
 

@@ -8,6 +8,11 @@
 /// Planes are unbounded, as in the paper: a plane collects every remaining point near it,
 /// wherever it lies. A local pre-check (most of the seed's neighbours within ε of the hypothesis)
 /// skips the global collection for seeds that are evidently not on a plane.
+///
+/// Noise-aware mode (beyond the paper): ε(p) = k·σ(r(p)), and a plane is kept only if its
+/// inliers' mean (distance / σ)² is consistent with one surface (`max_normalized_mse`): with σ
+/// growing with range, a k·σ slab from a poor three-point hypothesis otherwise settles across a far
+/// corner, takes points of both walls and passes the size limit.
 #include <cstdint>
 
 #include "facet/core/point_cloud.hpp"
@@ -26,6 +31,10 @@ struct RansacIcpConfig {
   bool noise_aware = false;         ///< ε(p) = epsilon_sigmas·σ(r(p)) instead of epsilon_m
   RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
   double epsilon_sigmas = 3.0;                              ///< k [-], > 0
+  /// [-], > 0: noise-aware mode, a plane is kept only if the mean of (distance / σ(r))² over its
+  /// inliers is at most this (about 0.97 for one plane under the model, ε = 3σ truncating it;
+  /// a plane bridging two surfaces scores higher). Beyond the paper.
+  double max_normalized_mse = 1.5;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
