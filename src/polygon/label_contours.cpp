@@ -1,6 +1,10 @@
 // Marching squares over a label grid (detail/label_contours.hpp).
 #include <algorithm>
 #include <array>
+#include <cstddef>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "detail/label_contours.hpp"
 
@@ -13,6 +17,9 @@ constexpr std::array<int, 4> kCornerDu{0, 1, 1, 0};
 constexpr std::array<int, 4> kCornerDv{0, 0, 1, 1};
 constexpr std::array<int, 4> kDirDu{1, 0, -1, 0};
 constexpr std::array<int, 4> kDirDv{0, 1, 0, -1};
+// Leaving a cell through edge e moves to the cell (i, j) + (kExitDi[e], kExitDj[e]).
+constexpr std::array<int, 4> kExitDi{0, 1, 0, -1};
+constexpr std::array<int, 4> kExitDj{-1, 0, 1, 0};
 
 class Grid {
  public:
@@ -32,33 +39,63 @@ class Grid {
 };
 
 // One step of a walk: in cell (i, j), entered through edge k (corner k = F is the label's pixel),
-// left through edge `exit`; `saddle`: the diagonal corner k+2 is the label too.
+// left through edge `exit`; `saddle`: the diagonal corner k+2 is the label too. `pixel`: F's index.
 struct Step {
   int i, j, k, exit;
   bool saddle;
+  std::uint32_t pixel;
 };
 
 // Walks the ring through (i0, j0, k0), marking visited[F] bit k and calling on_step for every step.
+// The cell's corner c0 = (i, j) is tracked as a linear index (c0 + offset[c] is corner c), so a
+// cell inside the grid reads its two corners without bounds checks; only cells on the grid's
+// border (i or j at −1 or at the last column/row) take the checked path.
 template <class OnStep>
 void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::vector<std::uint8_t>& visited,
           OnStep&& on_step) {
+  const std::uint32_t* labels = grid.Row(0);
+  std::uint8_t* seen = visited.data();
+  const std::ptrdiff_t w = grid.width();
+  const std::array<std::ptrdiff_t, 4> offset{0, 1, w + 1, w};       // corner c of the cell
+  const std::array<std::ptrdiff_t, 4> move{-w, 1, w, -1};           // leaving through edge e
+  const auto last_i = static_cast<unsigned>(grid.width() - 1), last_j = static_cast<unsigned>(grid.height() - 1);
   int i = i0, j = j0, k = k0;
+  std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(j) * w + i;
   do {
-    const int fu = i + kCornerDu[k], fv = j + kCornerDv[k];
-    visited[static_cast<std::size_t>(fv) * static_cast<std::size_t>(grid.width()) + static_cast<std::size_t>(fu)] |=
-        static_cast<std::uint8_t>(1u << k);
-    auto bg = [&](int c) { return grid.At(i + kCornerDu[c & 3], j + kCornerDv[c & 3]) != label; };
-    const bool b3 = bg(k + 3), b2 = bg(k + 2);
-    const int exit = b3 ? (k + 3) & 3 : b2 ? (k + 2) & 3 : (k + 1) & 3;
-    on_step(Step{i, j, k, exit, b3 && !b2});
-    switch (exit) {
-      case 0: --j; break;
-      case 1: ++i; break;
-      case 2: ++j; break;
-      default: --i; break;
+    const std::ptrdiff_t f = c0 + offset[static_cast<std::size_t>(k)];
+    seen[f] = static_cast<std::uint8_t>(seen[f] | (1u << k));
+    const std::size_t k2 = static_cast<std::size_t>((k + 2) & 3), k3 = static_cast<std::size_t>((k + 3) & 3);
+    bool b3, b2;
+    if (static_cast<unsigned>(i) < last_i && static_cast<unsigned>(j) < last_j) {  // all four corners inside
+      b3 = labels[c0 + offset[k3]] != label;
+      b2 = labels[c0 + offset[k2]] != label;
+    } else {
+      b3 = grid.At(i + kCornerDu[k3], j + kCornerDv[k3]) != label;
+      b2 = grid.At(i + kCornerDu[k2], j + kCornerDv[k2]) != label;
     }
+    const int exit = b3 ? static_cast<int>(k3) : b2 ? static_cast<int>(k2) : (k + 1) & 3;
+    on_step(Step{i, j, k, exit, b3 && !b2, static_cast<std::uint32_t>(f)});
+    i += kExitDi[static_cast<std::size_t>(exit)];
+    j += kExitDj[static_cast<std::size_t>(exit)];
+    c0 += move[static_cast<std::size_t>(exit)];
     k = (exit + 2) & 3;
   } while (!(i == i0 && j == j0 && k == k0));
+}
+
+// Whether any of the pairs (row[u + b], row[u + b + 1]), b < 8, differ: two SSE2 compares.
+bool BlockDiffers(const std::uint32_t* row) {
+#if defined(__SSE2__)
+  const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row));
+  const __m128i a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 4));
+  const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 1));
+  const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 5));
+  const __m128i eq = _mm_and_si128(_mm_cmpeq_epi32(a0, b0), _mm_cmpeq_epi32(a1, b1));
+  return _mm_movemask_epi8(eq) != 0xFFFF;
+#else
+  std::uint32_t diff = 0;
+  for (int b = 0; b < 8; ++b) diff |= row[b] ^ row[b + 1];
+  return diff != 0;
+#endif
 }
 
 // Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) once
@@ -79,9 +116,7 @@ void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& sta
     while (u + 1 < w) {
       // Skip blocks of equal neighbours without branching on each pair.
       if (u + kBlock < w) {
-        std::uint32_t diff = 0;
-        for (int b = 0; b < kBlock; ++b) diff |= row[u + b] ^ row[u + b + 1];
-        if (diff == 0) {
+        if (!BlockDiffers(row + u)) {
           u += kBlock;
           continue;
         }
@@ -108,7 +143,7 @@ std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& la
     long long first_x = 0, first_y = 0, prev_x = 0, prev_y = 0;
     Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
       const int fu = s.i + kCornerDu[s.k], fv = s.j + kCornerDv[s.k];
-      ring.vertices.push_back({static_cast<std::uint32_t>(fv * grid.width() + fu), static_cast<std::uint8_t>(s.k)});
+      ring.vertices.push_back({s.pixel, static_cast<std::uint8_t>(s.k)});
       const long long x = 2LL * fu + kDirDu[s.k], y = 2LL * fv + kDirDv[s.k];
       if (ring.vertices.size() == 1) {
         first_x = x;
@@ -137,10 +172,8 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
       if (s.exit == ((s.k + 2) & 3)) return;  // straight on: no corner
       // The cell's centre is the pixel corner; at a saddle, 1/64 px towards F's centre.
-      const int fu = s.i + kCornerDu[s.k], fv = s.j + kCornerDv[s.k];
       constexpr int kHalf = kCornerScale / 2;
-      CornerVertex c{kCornerScale * s.i + kHalf, kCornerScale * s.j + kHalf,
-                     static_cast<std::uint32_t>(fv * grid.width() + fu)};
+      CornerVertex c{kCornerScale * s.i + kHalf, kCornerScale * s.j + kHalf, s.pixel};
       if (s.saddle) {
         c.x += kCornerDu[s.k] == 1 ? 1 : -1;
         c.y += kCornerDv[s.k] == 1 ? 1 : -1;
@@ -148,12 +181,12 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
       out.vertices.push_back(c);
     });
     ring.count = static_cast<std::uint32_t>(out.vertices.size()) - ring.first;
-    long long twice_area = 0;  // [px² / kCornerScale²]
-    for (std::uint32_t a = 0; a < ring.count; ++a) {
-      const CornerVertex& p = out.vertices[ring.first + a];
-      const CornerVertex& q = out.vertices[ring.first + (a + 1) % ring.count];
-      twice_area += static_cast<long long>(p.x) * q.y - static_cast<long long>(p.y) * q.x;
-    }
+    long long twice_area = 0;  // [px² / kCornerScale²]: shoelace, the closing edge (last, first) apart
+    const CornerVertex* v = out.vertices.data() + ring.first;
+    for (std::uint32_t a = 0; a + 1 < ring.count; ++a)
+      twice_area += static_cast<long long>(v[a].x) * v[a + 1].y - static_cast<long long>(v[a].y) * v[a + 1].x;
+    if (ring.count > 0)
+      twice_area += static_cast<long long>(v[ring.count - 1].x) * v[0].y - static_cast<long long>(v[ring.count - 1].y) * v[0].x;
     ring.signed_area_px = static_cast<double>(twice_area) / (2.0 * kCornerScale * kCornerScale);
     out.rings.push_back(ring);
   });

@@ -233,11 +233,10 @@ bool CertainlyBelow(const CornerRings& traced, const CornerRing& ring, const Pla
     y0 = std::min(y0, c.y);
     y1 = std::max(y1, c.y);
   }
-  // Corners of the box, each with its nearest pixel (for the interpolated rays).
-  const std::array<CornerVertex, 4> box{{{x0, y0, lift.rays().PixelNear(x0, y0)},
-                                         {x1, y0, lift.rays().PixelNear(x1, y0)},
-                                         {x1, y1, lift.rays().PixelNear(x1, y1)},
-                                         {x0, y1, lift.rays().PixelNear(x0, y1)}}};
+  // Corners of the box, each with its nearest pixel (only the interpolated rays need it).
+  std::array<CornerVertex, 4> box{{{x0, y0, 0}, {x1, y0, 0}, {x1, y1, 0}, {x0, y1, 0}}};
+  if (!lift.exact())
+    for (CornerVertex& c : box) c.pixel = lift.rays().PixelNear(c.x, c.y);
   std::array<Eigen::Vector2d, 4> q;
   for (std::size_t k = 0; k < 4; ++k) {
     const auto p = lift.Lift(box[k]);
@@ -259,11 +258,14 @@ bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring
   for (const std::uint32_t r : ring_ids) {
     const CornerRing& ring = traced.rings[r];
     const bool outer = ring.signed_area_px > 0.0;
-    for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) image[a] = traced.vertices[a].Image();
     const Span2 im(image.data() + ring.first, ring.count), pl(lifted.data() + ring.first, ring.count);
-    out.image.push_back(im);
     out.outer.push_back(outer ? 1 : 0);
-    if (CertainlyBelow(traced, ring, lift, outer ? config.min_polygon_area_m2 : config.min_hole_area_m2)) {
+    const bool below = CertainlyBelow(traced, ring, lift, outer ? config.min_polygon_area_m2 : config.min_hole_area_m2);
+    // A skipped hole's image is never read; a skipped outer ring's still decides which holes it holds.
+    if (!below || outer)
+      for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) image[a] = traced.vertices[a].Image();
+    out.image.push_back(below && !outer ? Span2() : im);
+    if (below) {
       out.plane.push_back({});
       out.skipped.push_back(1);
       out.plane_area.push_back(0.0);
