@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -196,6 +197,24 @@ class PlaneLifter {
   }
   /// True when the lift is a homography (a perspective map: straight lines stay straight).
   bool exact() const { return homography_; }
+  /// An upper bound of the plane area [m²] per image area [px²] over the image box [x0, x1]×[y0, y1]
+  /// [px]. The lift is the homography with rows au·n + s·u, av·n + s·v, n (n = hn, u = hu, v = hv),
+  /// whose Jacobian determinant is det / w(x)³ with det = s²·u·(v × n) and w(x) = n·x affine: on a
+  /// box where w keeps the in-front sign its largest value is at a corner. +inf without a
+  /// homography or when the box reaches pixels whose rays miss the plane.
+  double MaxAreaPerPixel(double x0, double y0, double x1, double y1) const {
+    constexpr double kNone = std::numeric_limits<double>::infinity();
+    if (!homography_) return kNone;
+    double w_min = kNone;
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(x0, y0, 1.0), Eigen::Vector3d(x1, y0, 1.0),
+                                     Eigen::Vector3d(x1, y1, 1.0), Eigen::Vector3d(x0, y1, 1.0)}) {
+      const double w = hn_.dot(x);
+      if (!(w * s_ > 0.0)) return kNone;
+      w_min = std::min(w_min, std::abs(w));
+    }
+    const double bound = s_ * s_ * std::abs(hu_.dot(hv_.cross(hn_))) / (w_min * w_min * w_min);
+    return std::isfinite(bound) ? bound * (1.0 + 1e-9) : kNone;  // margin for rounding
+  }
   const RayField& rays() const { return rays_; }
 
  private:
@@ -254,13 +273,32 @@ bool CertainlyBelow(const CornerRings& traced, const CornerRing& ring, const Pla
 bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const PlaneLifter& lift,
                const OutlineConfig& config, std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted,
                RegionRings& out) {
+  // Every ring lies in the bounding box of the region's outer rings: one bound of the area per
+  // pixel over it lets most tiny rings (noise specks, dropouts) be skipped from their pixel area
+  // alone, without lifting their box (CertainlyBelow).
+  std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = std::numeric_limits<std::int32_t>::min(),
+               y1 = x1;
+  for (const std::uint32_t r : ring_ids) {
+    const CornerRing& ring = traced.rings[r];
+    if (!(ring.signed_area_px > 0.0)) continue;
+    for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) {
+      x0 = std::min(x0, traced.vertices[a].x);
+      x1 = std::max(x1, traced.vertices[a].x);
+      y0 = std::min(y0, traced.vertices[a].y);
+      y1 = std::max(y1, traced.vertices[a].y);
+    }
+  }
+  const double per_pixel = x0 <= x1 ? lift.MaxAreaPerPixel(x0 / double(kCornerScale), y0 / double(kCornerScale),
+                                                           x1 / double(kCornerScale), y1 / double(kCornerScale))
+                                    : std::numeric_limits<double>::infinity();
   double largest = 0.0;
   for (const std::uint32_t r : ring_ids) {
     const CornerRing& ring = traced.rings[r];
     const bool outer = ring.signed_area_px > 0.0;
     const Span2 im(image.data() + ring.first, ring.count), pl(lifted.data() + ring.first, ring.count);
     out.outer.push_back(outer ? 1 : 0);
-    const bool below = CertainlyBelow(traced, ring, lift, outer ? config.min_polygon_area_m2 : config.min_hole_area_m2);
+    const double min_area = outer ? config.min_polygon_area_m2 : config.min_hole_area_m2;
+    const bool below = std::abs(ring.signed_area_px) * per_pixel < min_area || CertainlyBelow(traced, ring, lift, min_area);
     // A skipped hole's image is never read; a skipped outer ring's still decides which holes it holds.
     if (!below || outer)
       for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) image[a] = traced.vertices[a].Image();
