@@ -1,6 +1,7 @@
 // Marching squares over a label grid (detail/label_contours.hpp).
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -82,24 +83,26 @@ void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::ve
   } while (!(i == i0 && j == j0 && k == k0));
 }
 
-// Whether any of the pairs (row[u + b], row[u + b + 1]), b < 8, differ: two SSE2 compares.
-bool BlockDiffers(const std::uint32_t* row) {
+// Bit b set: the pair (row[b], row[b + 1]) differs, b < 8 (two SSE2 compares).
+unsigned DifferingPairs(const std::uint32_t* row) {
 #if defined(__SSE2__)
   const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row));
   const __m128i a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 4));
   const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 1));
   const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 5));
-  const __m128i eq = _mm_and_si128(_mm_cmpeq_epi32(a0, b0), _mm_cmpeq_epi32(a1, b1));
-  return _mm_movemask_epi8(eq) != 0xFFFF;
+  const int eq0 = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(a0, b0)));
+  const int eq1 = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(a1, b1)));
+  return ~static_cast<unsigned>(eq0 | (eq1 << 4)) & 0xFFu;
 #else
-  std::uint32_t diff = 0;
-  for (int b = 0; b < 8; ++b) diff |= row[b] ^ row[b + 1];
-  return diff != 0;
+  unsigned mask = 0;
+  for (unsigned b = 0; b < 8; ++b) mask |= (row[b] != row[b + 1] ? 1u : 0u) << b;
+  return mask;
 #endif
 }
 
 // Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) once
-// and starts a walk at each unvisited one. start(label, i, j, k) walks one ring.
+// and starts a walk at each unvisited one. start(label, i, j, k) walks one ring. Blocks of 8
+// pairs are compared at once and only their differing pairs visited (no branch per equal pair).
 template <class Start>
 void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& start) {
   const int w = grid.width();
@@ -113,18 +116,13 @@ void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& sta
     };
     if (row[0] != 0) pair(-1, 0, row[0]);
     int u = 0;
-    while (u + 1 < w) {
-      // Skip blocks of equal neighbours without branching on each pair.
-      if (u + kBlock < w) {
-        if (!BlockDiffers(row + u)) {
-          u += kBlock;
-          continue;
-        }
+    for (; u + kBlock < w; u += kBlock)
+      for (unsigned mask = DifferingPairs(row + u); mask != 0; mask &= mask - 1) {
+        const int p = u + std::countr_zero(mask);
+        pair(p, row[p], row[p + 1]);
       }
-      const int end = std::min(u + kBlock, w - 1);
-      for (; u < end; ++u)
-        if (row[u] != row[u + 1]) pair(u, row[u], row[u + 1]);
-    }
+    for (; u + 1 < w; ++u)
+      if (row[u] != row[u + 1]) pair(u, row[u], row[u + 1]);
     if (row[w - 1] != 0) pair(w - 1, row[w - 1], 0);
   }
 }

@@ -152,6 +152,61 @@ TEST(Outline, PinholeFittedToACloudWithoutIntrinsics) {
   }
 }
 
+// Specks below the area filters (one-pixel dropouts inside a region, stray pixels of its label
+// outside it) are skipped before lifting, most of them by a bound of the plane area per pixel over
+// the region's box: on a tilted plane (pixel areas vary across the image) the outline is the one
+// of the clean labels, vertex for vertex, and a hole just above the hole filter stays.
+TEST(Outline, SpecksBelowTheAreaFiltersLeaveTheOutline) {
+  const Plane plane = Plane::FromPointNormal({0, 0, 2.5}, Eigen::Vector3d(0.4, -0.3, -1.0));
+  const PointCloud cloud = testing::PlaneCloud(160, 120, plane);
+  std::vector<std::uint32_t> clean(cloud.size(), 0);
+  for (std::uint32_t v = 20; v < 100; ++v)
+    for (std::uint32_t u = 15; u < 140; ++u) clean[cloud.Index(u, v)] = 1;
+  for (std::uint32_t v = 30; v < 36; ++v)  // a 6×6 hole near the far corner (smallest pixels)
+    for (std::uint32_t u = 120; u < 126; ++u) clean[cloud.Index(u, v)] = 0;
+  OutlineConfig unfiltered;
+  unfiltered.min_polygon_area_m2 = 0.0;
+  unfiltered.min_hole_area_m2 = 0.0;
+  const auto reference = ExtractOutlines(cloud, clean, {plane}, unfiltered).AllPolygons();
+  ASSERT_EQ(reference.size(), 1u);
+  ASSERT_EQ(reference[0].polygon.holes.size(), 1u);
+  const double hole_area = std::abs(SignedArea(reference[0].polygon.holes[0]));
+  OutlineConfig config;
+  config.min_hole_area_m2 = 0.8 * hole_area;  // the 6×6 hole stays, a 1-pixel speck cannot
+  config.min_polygon_area_m2 = 0.8 * hole_area;
+  std::vector<std::uint32_t> specked = clean;
+  std::mt19937_64 rng(3);
+  std::uniform_int_distribution<std::uint32_t> uu(0, 159), vv(0, 119);
+  std::size_t dropouts = 0, strays = 0;
+  while (dropouts < 60 || strays < 40) {
+    const std::uint32_t u = uu(rng), v = vv(rng);
+    const bool inside = u > 16 && u < 138 && v > 21 && v < 98 && !(u >= 118 && u < 128 && v >= 28 && v < 38);
+    const bool outside = u < 13 || u > 141 || v < 18 || v > 101;
+    if (inside && dropouts < 60) {
+      specked[cloud.Index(u, v)] = 0;
+      ++dropouts;
+    } else if (outside && strays < 40) {
+      specked[cloud.Index(u, v)] = 1;
+      ++strays;
+    }
+  }
+  const auto expected = ExtractOutlines(cloud, clean, {plane}, config).AllPolygons();
+  const auto got = ExtractOutlines(cloud, specked, {plane}, config).AllPolygons();
+  ASSERT_EQ(expected.size(), 1u);
+  ASSERT_EQ(got.size(), 1u);
+  ASSERT_EQ(got[0].polygon.holes.size(), 1u);
+  ASSERT_EQ(got[0].polygon.outer.size(), expected[0].polygon.outer.size());
+  for (std::size_t k = 0; k < got[0].polygon.outer.size(); ++k)
+    EXPECT_EQ(got[0].polygon.outer[k], expected[0].polygon.outer[k]) << k;
+  ASSERT_EQ(got[0].polygon.holes[0].size(), expected[0].polygon.holes[0].size());
+  EXPECT_NEAR(Area(got[0].polygon), Area(expected[0].polygon), 1e-12);
+  // With the hole filter above the hole's area, it is filled.
+  config.min_hole_area_m2 = 1.25 * hole_area;
+  const auto filled = ExtractOutlines(cloud, specked, {plane}, config).AllPolygons();
+  ASSERT_EQ(filled.size(), 1u);
+  EXPECT_TRUE(filled[0].polygon.holes.empty());
+}
+
 // The sensor model's τ (NoiseTolerancePixels) against the error budget written out in metres: a
 // camera of α rad/px at range r looking at a plane under incidence θ.
 TEST(NoiseTolerance, FollowsThePixelFootprintAndTheRangeNoise) {
