@@ -241,6 +241,8 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   // real pair dithering at 0.95 cm instead of converging at 0.76 cm). The dropped pairs still count
   // for the overlap and the conditioning.
   bool thin_only = false;
+  constexpr std::size_t kCycle = 4;
+  std::vector<Pose3> recent;  // the poses before the last kCycle steps
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
     pairs.clear();
@@ -349,6 +351,17 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       if (h.valid) next = h.T_target_source;
     }
     const Pose3 step = next * T.Inverse();
+    // kVoxelPlanes: the cell assignment is discontinuous, so near the solution the pose can cycle
+    // between a few poses as points change cells. A pose back within the tolerances of one of the
+    // last kCycle poses is such a cycle: no assignment moves it on, so the phase has settled.
+    bool cycled = false;
+    if (m.use_planes && !far)
+      for (const Pose3& before : recent)
+        if ((next.translation - before.translation).norm() < config.translation_tolerance_m &&
+            RotationAngleBetween(next, before) < config.rotation_tolerance_rad)
+          cycled = true;
+    if (recent.size() == kCycle) recent.erase(recent.begin());
+    recent.push_back(T);
     T = next;
     o.spread = 1.4826 * Median(distances);
     if (config.adaptive_limit)
@@ -364,7 +377,8 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       o.settled = true;
       break;
     }
-    if (moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) {
+    if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled) {
+      recent.clear();
       if (m.use_planes && !thin_only) {
         thin_only = true;
         continue;

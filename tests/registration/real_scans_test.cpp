@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 
 #include "facet/io/pcd.hpp"
 #include "facet/io/threedtk.hpp"
@@ -43,11 +44,12 @@ double OverlapAt(const PointCloud& source, const PointCloud& target, const Pose3
   c.max_iterations = 1;
   c.max_correspondence_m = 0.2;
   c.min_overlap = 1e-3;
+  c.target_search = IcpTargetSearch::kKdTree;  // the nearest scan000 point, whatever the default search
   return AlignIcp(source, target, pose, c).overlap;
 }
 
-TEST(RealScans, ThreeDtkFramesReadColumnMajorAndIcpAlignsAtLeastAsWell) {
-  FACET_REQUIRE_SHARED(dir, "3dtk-kurt3d-scans/dat");
+// ICP with `config` from each scan's .pose against slam6d's frames (and the frames' reading).
+void CheckThreeDtkScans(const std::filesystem::path& dir, const IcpConfig& config) {
   const PointCloud target = io::Read3dtkScan(dir / "scan000.3d");
   for (const char* name : {"scan001", "scan002"}) {
     SCOPED_TRACE(name);
@@ -57,7 +59,7 @@ TEST(RealScans, ThreeDtkFramesReadColumnMajorAndIcpAlignsAtLeastAsWell) {
     const Pose3 odometry = io::Read3dtkPose(stem + ".pose");
     Pose3 row_major = frames;  // the rotation read as if the file were row-major
     row_major.rotation = frames.rotation.conjugate();
-    const IcpResult icp = AlignIcp(source, target, odometry);
+    const IcpResult icp = AlignIcp(source, target, odometry, config);
     const double at_frames = OverlapAt(source, target, frames), at_row_major = OverlapAt(source, target, row_major);
     const double at_icp = OverlapAt(source, target, icp.T_target_source);
     std::printf("[ 3dtk ] %s: within 20 cm at the frames %.3f, row-major %.3f, odometry %.3f, ICP %.3f (%s, "
@@ -69,6 +71,20 @@ TEST(RealScans, ThreeDtkFramesReadColumnMajorAndIcpAlignsAtLeastAsWell) {
     EXPECT_TRUE(icp.converged) << icp.reason;
     EXPECT_GE(at_icp, at_frames) << "ICP's pose puts less of the scan on scan000 than slam6d's";
   }
+}
+
+TEST(RealScans, ThreeDtkFramesReadColumnMajorAndIcpAlignsAtLeastAsWell) {
+  FACET_REQUIRE_SHARED(dir, "3dtk-kurt3d-scans/dat");
+  CheckThreeDtkScans(dir, IcpConfig{});
+}
+
+// The voxel-plane search on the same scans: the pose used to cycle among a few poses as points
+// changed cells (max_iterations on both scans); a return to one of the last four poses now ends the phase.
+TEST(RealScans, VoxelPlanesSettleOnThe3dtkScans) {
+  FACET_REQUIRE_SHARED(dir, "3dtk-kurt3d-scans/dat");
+  IcpConfig config;
+  config.target_search = IcpTargetSearch::kVoxelPlanes;
+  CheckThreeDtkScans(dir, config);
 }
 
 }  // namespace
