@@ -94,10 +94,11 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   };
   std::vector<Acc> acc;
   detail::CellIndex slot(cloud.points.size() / 2);
+  const double inv_voxel = 1.0 / voxel;
   for (const auto& p : cloud.points) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d q = p.cast<double>();
-    const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, 1.0 / voxel)));
+    const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, inv_voxel)));
     if (s == acc.size()) acc.emplace_back();
     acc[s].sum += q;
     ++acc[s].n;

@@ -67,8 +67,11 @@ VoxelPlanes::VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell
   Level finest;
   finest.cell_m = cell_m;
   finest.index = CellIndex(points.size() / 4);
+  moments.reserve(points.size() / 4);
+  cells.reserve(points.size() / 4);
+  const double inv_cell = 1.0 / cell_m;
   for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3i c = CellOf(p, 1.0 / cell_m);
+    const Eigen::Vector3i c = CellOf(p, inv_cell);
     const std::uint32_t slot = finest.index.Insert(PackCell(c));
     if (slot == moments.size()) {
       moments.emplace_back(origin);
@@ -111,6 +114,7 @@ VoxelPlanes::VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell
     parent.index = MergeIntoParents(moments, cells, origin);
     levels_.push_back(std::move(parent));
   }
+  for (Level& level : levels_) level.inv_cell_m = 1.0 / level.cell_m;
   std::vector<float> thickness;
   thickness.reserve(levels_.front().planes.size());
   for (const CellPlane& plane : levels_.front().planes) thickness.push_back(plane.sigma2);
@@ -128,7 +132,7 @@ const std::vector<CellPlane>& VoxelPlanes::finest() const {
 
 PlaneMatch VoxelPlanes::Find(const Eigen::Vector3d& p) const {
   for (const Level& level : levels_) {
-    const std::uint32_t slot = level.index.Find(PackCell(CellOf(p, 1.0 / level.cell_m)));
+    const std::uint32_t slot = level.index.Find(PackCell(CellOf(p, level.inv_cell_m)));
     if (slot == CellIndex::kNone) continue;
     const std::uint32_t plane = level.plane_of_slot[slot];
     if (plane != CellIndex::kNone) return {&level.planes[plane], level.cell_m};

@@ -106,6 +106,7 @@ class VoxelPlanes {
  private:
   struct Level {
     double cell_m = 0.0;
+    double inv_cell_m = 0.0;  ///< 1 / cell_m: Find divides by none (a division per level per query)
     CellIndex index;
     std::vector<std::uint32_t> plane_of_slot;  ///< index into planes, CellIndex::kNone: none
     std::vector<CellPlane> planes;
