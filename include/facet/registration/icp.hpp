@@ -29,6 +29,8 @@ enum class IcpTargetSearch : std::uint8_t {
   /// Until the pose settles to 1 mm / 0.06° per iteration, the partner is instead the nearest
   /// centroid of the target's points per cell of plane_cell_voxels (kd-tree), with the plane of its
   /// cell, for coarse_match_points of the source: a kd-tree's reach far from the solution.
+  /// A phase on the planes also ends (settled) when the pose comes back within the tolerances of
+  /// one of its last four poses: a cycle as points change cells, which no further iteration ends.
   kVoxelPlanes,
   /// The nearest target point (kd-tree) and its normal from the normal_neighbors nearest.
   kKdTree,
