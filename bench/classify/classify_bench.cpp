@@ -4,7 +4,8 @@
 // structure's build included: grids, kd-trees). Also the multi-joint neighbourhoods (radii
 // 0.1…2 m), grid against exact, the exact one on every 50th point only (it is slow). Rounds
 // interleaved, medians. Pin it for stable numbers:
-//   taskset -c 0 facet_bench_classify [--out DIR] [--rounds N] [--k 15]
+//   taskset -c 0 facet_bench_classify [--out DIR] [--rounds N] [--k 15] [--only PART] [--file NAME]
+// --only grid|grid2|exact|joint|pcl runs one column (for callgrind: the others read 0).
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -31,7 +32,9 @@ double Seconds(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// 0 when the column was not run (--only).
 double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
@@ -43,6 +46,9 @@ double Checksum(const classify::ScaleSelectionResult& r) {
       sum += classify::SaliencyFeatures(p.eigenvalues, classify::FeatureNormalization::kSum)(1);
   return sum;
 }
+
+/// Points per second, 0 for a column not run.
+long Rate(double points, double seconds) { return seconds > 0 ? static_cast<long>(points / seconds) : 0; }
 
 std::vector<std::size_t> EveryNth(std::size_t n, std::size_t step) {
   std::vector<std::size_t> q;
@@ -100,6 +106,10 @@ int main(int argc, char** argv) {
   int k = 15;
   AddCommonOptions(app, common);
   app.add_option("--k", k, "PCL's fixed neighbourhood (the paper's k0)");
+  std::string only = "all", only_file;
+  app.add_option("--only", only, "one column: grid, grid2, exact, joint or pcl (default all)")
+      ->check(CLI::IsMember({"all", "grid", "grid2", "exact", "joint", "pcl"}));
+  app.add_option("--file", only_file, "one Oakland file (default: part2_ac and part2_ai)");
   CLI11_PARSE(app, argc, argv);
   const std::filesystem::path dir =
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "oakland-3d-cvpr09/Data/cmu_oakland_data";
@@ -110,14 +120,17 @@ int main(int argc, char** argv) {
         "| exact / PCL time | multi-joint grid 4³ [pts/s] | multi-joint exact [pts/s] |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : {"oakland_part2_ac.xyz_label_conf", "oakland_part2_ai.xyz_label_conf"}) {
-    if (!std::filesystem::exists(dir / name)) continue;
+    if (!std::filesystem::exists(dir / name) || (!only_file.empty() && only_file != name)) continue;
+    const auto run = [&](const char* part) { return only == "all" || only == part; };
     const PointCloud cloud = io::ReadOakland(dir / name);
     classify::ScaleSelectionConfig config;
     config.assumed_range_m = 10.0;
-    const search::KdTree tree(cloud);
     double mean_k = 0.0;
-    for (const auto& p : classify::SelectScales(cloud, tree, config).points) mean_k += p.k;
-    mean_k /= static_cast<double>(cloud.size());
+    if (run("exact")) {
+      const search::KdTree tree(cloud);
+      for (const auto& p : classify::SelectScales(cloud, tree, config).points) mean_k += p.k;
+      mean_k /= static_cast<double>(cloud.size());
+    }
 #ifdef FACET_BENCH_WITH_PCL
     pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud(new pcl::PointCloud<pcl::PointXYZ>);
     for (const auto& p : cloud.points) pcl_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
@@ -127,36 +140,46 @@ int main(int argc, char** argv) {
     const std::vector<std::size_t> all = EveryNth(cloud.size(), 1), sparse = EveryNth(cloud.size(), 50);
     for (int round = 0; round <= common.rounds; ++round) {  // round 0 warms up
       auto t = Clock::now();
-      sink += FacetAdaptive(cloud, config);
-      if (round > 0) facet_s.push_back(Seconds(t));
+      if (run("exact")) {
+        sink += FacetAdaptive(cloud, config);
+        if (round > 0) facet_s.push_back(Seconds(t));
+      }
       t = Clock::now();
-      sink += FacetGridAdaptive(cloud, config, classify::GridScaleConfig{}.cells_per_side);
-      if (round > 0) grid_s.push_back(Seconds(t));
+      if (run("grid")) {
+        sink += FacetGridAdaptive(cloud, config, classify::GridScaleConfig{}.cells_per_side);
+        if (round > 0) grid_s.push_back(Seconds(t));
+      }
       t = Clock::now();
-      sink += FacetGridAdaptive(cloud, config, 2);
-      if (round > 0) grid2_s.push_back(Seconds(t));
+      if (run("grid2")) {
+        sink += FacetGridAdaptive(cloud, config, 2);
+        if (round > 0) grid2_s.push_back(Seconds(t));
+      }
       t = Clock::now();
-      sink += FacetMultiRadius(cloud, all, true);
-      if (round > 0) joint_grid_s.push_back(Seconds(t));
-      t = Clock::now();
-      sink += FacetMultiRadius(cloud, sparse, false);
-      if (round > 0) joint_exact_s.push_back(Seconds(t));
+      if (run("joint")) {
+        sink += FacetMultiRadius(cloud, all, true);
+        if (round > 0) joint_grid_s.push_back(Seconds(t));
+        t = Clock::now();
+        sink += FacetMultiRadius(cloud, sparse, false);
+        if (round > 0) joint_exact_s.push_back(Seconds(t));
+      }
 #ifdef FACET_BENCH_WITH_PCL
       t = Clock::now();
-      sink += PclNormals(pcl_cloud, k);
-      if (round > 0) pcl_s.push_back(Seconds(t));
+      if (run("pcl")) {
+        sink += PclNormals(pcl_cloud, k);
+        if (round > 0) pcl_s.push_back(Seconds(t));
+      }
 #endif
     }
     const double n = static_cast<double>(cloud.size());
     const double f = Median(facet_s), g = Median(grid_s), g2 = Median(grid2_s);
     const double jg = Median(joint_grid_s), je = Median(joint_exact_s);
     const double p = pcl_s.empty() ? 0.0 : Median(pcl_s);
-    md << "| " << name << " | " << cloud.size() << " | " << static_cast<long>(n / g) << " | "
-       << static_cast<long>(n / g2) << " | " << static_cast<long>(n / f) << " | " << mean_k << " | "
-       << (p > 0 ? std::to_string(static_cast<long>(n / p)) : "PCL absent") << " | "
+    md << "| " << name << " | " << cloud.size() << " | " << Rate(n, g) << " | "
+       << Rate(n, g2) << " | " << Rate(n, f) << " | " << mean_k << " | "
+       << (p > 0 ? std::to_string(Rate(n, p)) : "PCL absent") << " | "
        << (p > 0 ? std::to_string(g / p) : "-") << " | " << (p > 0 ? std::to_string(g2 / p) : "-") << " | "
        << (p > 0 ? std::to_string(f / p) : "-") << " | "
-       << static_cast<long>(n / jg) << " | " << static_cast<long>(static_cast<double>(sparse.size()) / je)
+       << Rate(n, jg) << " | " << Rate(static_cast<double>(sparse.size()), je)
        << " |\n";
     json.push_back({{"file", name},
                     {"points", cloud.size()},

@@ -2,16 +2,15 @@
 // from multi-resolution voxel grids (see grid_scales.hpp for the approximations).
 #include "facet/classify/grid_scales.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 
 #include "detail/moment_grid.hpp"
-#include "facet/core/plane_accumulator.hpp"
 #include "facet/core/validate.hpp"
 
 namespace facet::classify {
@@ -25,7 +24,6 @@ constexpr double kHalfWidthPerRadius = 0.88622692545275801;  // √π / 2: squar
 double CellOfRadius(double r, int block) { return 2.0 * kHalfWidthPerRadius * r / block; }
 double RadiusOfCell(double cell, int block) { return cell * block / (2.0 * kHalfWidthPerRadius); }
 constexpr double kGridCurvatureFloor = 1e-9;                  // [1/m], as the exact path's floor
-constexpr double kMaxCellsPerAxis = 1073741824.0;             // 2^30: cell indices stay in int32
 /// Most adaptive levels: max_radius_m <= 1000 min_radius_m gives at most 2 log2(1000) + 1 = 20.
 constexpr std::size_t kMaxLevels = 21;
 
@@ -51,6 +49,7 @@ RelativeCloud Relative(const PointCloud& cloud) {
     r.extent = (hi - lo).maxCoeff();
   }
   r.index_of.assign(cloud.size(), -1);
+  r.points.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (cloud.IsValid(i)) {
       r.index_of[i] = static_cast<std::int64_t>(r.points.size());
@@ -60,38 +59,40 @@ RelativeCloud Relative(const PointCloud& cloud) {
 }
 
 void CheckCell(const RelativeCloud& rc, double cell_m) {
-  if (rc.extent / cell_m >= kMaxCellsPerAxis - 2)
+  if (rc.extent / cell_m >= detail::kMaxCellIndex)
     throw std::invalid_argument("grid scales: the cloud's extent " + std::to_string(rc.extent) +
                                 " m is too large for a grid cell of " + std::to_string(cell_m) + " m");
 }
 
-/// Plane fit of weighted moments: the same rules as PlaneAccumulator::Fit (collinear threshold),
-/// through three pseudo-points about the mean with the same covariance.
-PlaneFit FitMoments(const Moments& m) {
-  return PlaneAccumulator::FromSums(m.Mean(), 3, Eigen::Vector3d::Zero(), 3.0 * m.Covariance()).Fit();
-}
-
-/// The status, eigenvalues and normal (not yet oriented) of one neighbourhood's moments.
-PointScale FromMoments(const Moments& m, double radius_m, std::uint32_t k_min, PlaneFit* fit_out = nullptr) {
+/// The status, eigenvalues and normal (not yet oriented) of a neighbourhood of `n` points with
+/// covariance `cov`: PlaneAccumulator::Fit's rules (collinear below λ2 = 1e-7 Σλ), one closed-form
+/// 3×3 solve (computeDirect).
+PointScale FitCovariance(double n, const Eigen::Matrix3d& cov, double radius_m, std::uint32_t k_min) {
   PointScale s;
-  s.k = static_cast<std::uint32_t>(std::lround(std::max(m.n, 0.0)));
+  s.k = static_cast<std::uint32_t>(std::lround(std::max(n, 0.0)));
   s.radius_m = static_cast<float>(radius_m);
   s.iterations = 1;
-  if (m.n < static_cast<double>(k_min) || m.n < 3.0) {
+  if (n < static_cast<double>(k_min) || n < 3.0) {
     s.status = ScaleStatus::kTooFewNeighbors;
     return s;
   }
-  const PlaneFit fit = FitMoments(m);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
   const double h = kHalfWidthPerRadius * radius_m;
-  if (!(fit.eigenvalues.sum() > 1e-12 * h * h)) {
+  if (!(ev.sum() > 1e-12 * h * h)) {
     s.status = ScaleStatus::kDuplicates;
     return s;
   }
-  s.eigenvalues = fit.eigenvalues;
-  s.status = fit.valid ? ScaleStatus::kConverged : ScaleStatus::kCollinear;
-  if (fit.valid) s.normal = fit.plane.normal.cast<float>();
-  if (fit_out != nullptr) *fit_out = fit;
+  s.eigenvalues = ev;
+  const bool planar = ev(1) > 1e-7 * std::max(ev.sum(), 1e-300);
+  s.status = planar ? ScaleStatus::kConverged : ScaleStatus::kCollinear;
+  if (planar) s.normal = es.eigenvectors().col(0).normalized().cast<float>();
   return s;
+}
+
+PointScale FromMoments(const Moments& m, double radius_m, std::uint32_t k_min) {
+  return FitCovariance(m.n, m.Covariance(), radius_m, k_min);
 }
 
 /// The adaptive levels: half-widths h0·√2^j, j = 0..L−1, two chains of doublings.
@@ -108,21 +109,91 @@ std::vector<MomentGrid> BuildLevels(const RelativeCloud& rc, const GridScaleConf
   return levels;
 }
 
-/// One query position's cube moments per level, computed on first use.
+/// What the iteration needs of one cube: its count, mean, covariance and (on first use) its fit.
+struct Cube {
+  double n = 0.0;
+  double log_n = 0.0;  ///< log(max(n, 1e-3)), for the nearest-count search
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  bool fitted = false;
+  PointScale fit;  ///< FitCovariance at the level's radius, k_min 3
+};
+
+/// Every level's cubes, computed once per distinct cube (a cube depends only on the level's
+/// BlockKey of the query position) and shared by all query positions on it: the results are
+/// the same as computing each cube afresh. Flat open-addressing tables, grown by doubling.
+class CubeCache {
+ public:
+  CubeCache(const std::vector<MomentGrid>& levels, int block) : levels_(levels), block_(block), tables_(levels.size()) {}
+  std::size_t size() const { return levels_.size(); }
+  double Radius(std::size_t j) const { return RadiusOfCell(levels_[j].cell(), block_); }
+  /// Index of the cube of level j around q (into Get(j, ·)).
+  std::uint32_t Find(std::size_t j, const Eigen::Vector3d& q) {
+    Table& t = tables_[j];
+    const std::uint64_t key = levels_[j].BlockKey(q, block_);
+    if (2 * (t.cubes.size() + 1) > t.keys.size()) Grow(t);
+    const std::size_t mask = t.keys.size() - 1;
+    std::size_t s = Slot(key) & mask;
+    for (; t.index[s] != kEmpty; s = (s + 1) & mask)
+      if (t.keys[s] == key) return t.index[s];
+    const Moments m = levels_[j].BoxAround(q, block_);
+    Cube c;
+    c.n = m.n;
+    c.log_n = std::log(std::max(m.n, 1e-3));
+    if (m.n > 0) {
+      c.mean = m.Mean();
+      c.cov = m.Covariance();
+    }
+    t.keys[s] = key;
+    t.index[s] = static_cast<std::uint32_t>(t.cubes.size());
+    t.cubes.push_back(c);
+    return t.index[s];
+  }
+  const Cube& Get(std::size_t j, std::uint32_t i) const { return tables_[j].cubes[i]; }
+  const PointScale& Fit(std::size_t j, std::uint32_t i) {
+    Cube& c = tables_[j].cubes[i];
+    if (!c.fitted) {
+      c.fit = FitCovariance(c.n, c.cov, Radius(j), 3);
+      c.fitted = true;
+    }
+    return c.fit;
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  struct Table {
+    std::vector<std::uint64_t> keys;
+    std::vector<std::uint32_t> index;
+    std::vector<Cube> cubes;
+  };
+  static std::size_t Slot(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 24); }
+  static void Grow(Table& t) {
+    const std::size_t size = std::max<std::size_t>(256, 2 * t.keys.size());
+    std::vector<std::uint64_t> keys(size);
+    std::vector<std::uint32_t> index(size, kEmpty);
+    for (std::size_t s = 0; s < t.keys.size(); ++s)
+      if (t.index[s] != kEmpty) {
+        std::size_t d = Slot(t.keys[s]) & (size - 1);
+        while (index[d] != kEmpty) d = (d + 1) & (size - 1);
+        keys[d] = t.keys[s];
+        index[d] = t.index[s];
+      }
+    t.keys.swap(keys);
+    t.index.swap(index);
+  }
+  const std::vector<MomentGrid>& levels_;
+  int block_;
+  std::vector<Table> tables_;
+};
+
+/// One query position's cubes per level, looked up on first use.
 class LevelMoments {
  public:
-  LevelMoments(const std::vector<MomentGrid>& levels, const Eigen::Vector3d& q, int block)
-      : levels_(levels), q_(q), block_(block) {}
-  std::size_t size() const { return levels_.size(); }
-  const Moments& At(std::size_t j) {
-    if (!have_[j]) {
-      moments_[j] = levels_[j].BoxAround(q_, block_);
-      log_count_[j] = std::log(std::max(moments_[j].n, 1e-3));
-      have_[j] = true;
-    }
-    return moments_[j];
-  }
-  double Radius(std::size_t j) const { return RadiusOfCell(levels_[j].cell(), block_); }
+  LevelMoments(CubeCache& cache, const Eigen::Vector3d& q) : cache_(cache), q_(q) { index_.fill(kNone); }
+  std::size_t size() const { return cache_.size(); }
+  const Cube& At(std::size_t j) { return cache_.Get(j, IndexAt(j)); }
+  const PointScale& FitAt(std::size_t j) { return cache_.Fit(j, IndexAt(j)); }
+  double Radius(std::size_t j) const { return cache_.Radius(j); }
   /// Count within radius r [m]: linear between levels, ∝ r² (surface) beyond the ends.
   double CountAt(double r) {
     const double x = 2.0 * std::log2(r / Radius(0));
@@ -140,24 +211,25 @@ class LevelMoments {
     while (j + 1 < size() && At(j).n < target) ++j;
     while (j > 0 && At(j - 1).n >= target) --j;
     const double log_target = std::log(target);
-    if (j > 0 && At(j - 1).n > 0 && std::abs(log_count_[j - 1] - log_target) < std::abs(log_count_[j] - log_target))
+    if (j > 0 && At(j - 1).n > 0 && std::abs(At(j - 1).log_n - log_target) < std::abs(At(j).log_n - log_target))
       --j;
     return j;
   }
 
  private:
-  const std::vector<MomentGrid>& levels_;
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::uint32_t IndexAt(std::size_t j) {
+    if (index_[j] == kNone) index_[j] = cache_.Find(j, q_);
+    return index_[j];
+  }
+  CubeCache& cache_;
   Eigen::Vector3d q_;
-  int block_;
-  std::array<Moments, kMaxLevels> moments_;
-  std::array<double, kMaxLevels> log_count_{};
-  std::array<bool, kMaxLevels> have_{};
+  std::array<std::uint32_t, kMaxLevels> index_{};
 };
 
 /// Eq. 18/20 on the levels at relative position q (sensor noise σ at q's range).
-PointScale AdaptiveAt(const std::vector<MomentGrid>& levels, const Eigen::Vector3d& q, double sigma,
-                      const ScaleSelectionConfig& c, int block) {
-  LevelMoments lm(levels, q, block);
+PointScale AdaptiveAt(CubeCache& cache, const Eigen::Vector3d& q, double sigma, const ScaleSelectionConfig& c) {
+  LevelMoments lm(cache, q);
   const std::size_t top = lm.size() - 1;
   if (lm.At(top).n < static_cast<double>(c.k_min)) {
     PointScale s;
@@ -173,14 +245,13 @@ PointScale AdaptiveAt(const std::vector<MomentGrid>& levels, const Eigen::Vector
   PointScale s;
   for (std::uint32_t it = 0; it < c.max_count; ++it) {
     iterations = it + 1;
-    PlaneFit fit;
-    s = FromMoments(lm.At(j), lm.Radius(j), 3, &fit);
+    s = lm.FitAt(j);
     if (s.status != ScaleStatus::kConverged) break;
-    const Moments& m = lm.At(j);
+    const Cube& m = lm.At(j);
     const double r = lm.Radius(j);
     const double rho = m.n / (std::numbers::pi * r * r);
-    const double d = std::abs(fit.plane.normal.dot(q - m.Mean()));
-    const double mu2 = (8.0 / 9.0) * (m.Covariance().trace() + (m.Mean() - q).squaredNorm());
+    const double d = std::abs(s.normal.cast<double>().dot(q - m.mean));
+    const double mu2 = (8.0 / 9.0) * (m.cov.trace() + (m.mean - q).squaredNorm());
     const double kappa = std::max(2.0 * d / mu2, kGridCurvatureFloor);  // κ = 2d/μ² (§3.1.4 c)
     const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
     const double k_next = std::clamp(c.gamma * lm.CountAt(r_star) + (1.0 - c.gamma) * k, k_lo, k_hi);  // eq. 20
@@ -193,49 +264,90 @@ PointScale AdaptiveAt(const std::vector<MomentGrid>& levels, const Eigen::Vector
     j = next;
   }
   if (s.status == ScaleStatus::kConverged && status == ScaleStatus::kMaxIterations)
-    s = FromMoments(lm.At(j), lm.Radius(j), 3);  // the last update, not yet evaluated
+    s = lm.FitAt(j);  // the last update, not yet evaluated
   if (s.status == ScaleStatus::kConverged) s.status = status;
   s.iterations = iterations;
   return s;
 }
 
+/// The share cells of the valid points: per point its cell (cells numbered in key order, so
+/// neighbouring cells are near in memory) and per cell the centroid of its points.
+struct ShareCells {
+  std::vector<std::uint32_t> cell_of;        ///< per relative point
+  std::vector<Eigen::Vector3d> centroid;     ///< per cell
+};
+
+ShareCells MakeShareCells(const RelativeCloud& rc, double cell_m) {
+  CheckCell(rc, cell_m);
+  std::vector<std::uint64_t> keys(rc.points.size());
+  std::vector<std::uint32_t> order(rc.points.size());
+  for (std::size_t i = 0; i < rc.points.size(); ++i) {
+    keys[i] = detail::PackedCell(rc.points[i], 1.0 / cell_m);
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  detail::SortByKey(keys, order);
+  ShareCells sc;
+  sc.cell_of.resize(rc.points.size());
+  std::vector<double> counts;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (i == 0 || keys[i] != keys[i - 1]) {
+      sc.centroid.emplace_back(Eigen::Vector3d::Zero());
+      counts.push_back(0.0);
+    }
+    sc.centroid.back() += rc.points[order[i]];
+    counts.back() += 1.0;
+    sc.cell_of[order[i]] = static_cast<std::uint32_t>(sc.centroid.size() - 1);
+  }
+  for (std::size_t c = 0; c < counts.size(); ++c) sc.centroid[c] /= counts[c];
+  return sc;
+}
+
 /// Runs `compute(position, PointScale* one_per_result)` once per share cell (or per query) and
-/// fills `out` (one result per scale), orienting normals towards the sensor per point.
+/// fills `out` (one result per scale), orienting normals towards the sensor per point. Share
+/// cells are computed in their key order (spatially coherent), each once.
 template <typename Compute>
 void ForEachShared(const PointCloud& cloud, const RelativeCloud& rc, const std::vector<std::size_t>& queries,
                    const GridScaleConfig& g, std::vector<ScaleSelectionResult>& out, Compute compute) {
   const std::size_t scales = out.size();
   for (auto& r : out) r.points.assign(queries.size(), PointScale{});
-  std::optional<MomentGrid> share;
-  if (g.share_cell_m > 0) {
-    CheckCell(rc, g.share_cell_m);
-    share.emplace(rc.points, g.share_cell_m);
-  }
-  std::vector<std::int64_t> slot_of(share ? share->cells() : 0, -1);  // share cell → cached scales
-  std::vector<PointScale> cache, fresh(scales);
-  const Eigen::Vector3d sensor = cloud.sensor_pose.translation - rc.origin;
-  for (std::size_t qi = 0; qi < queries.size(); ++qi) {
-    const std::size_t i = queries[qi];
+  for (std::size_t i : queries)
     if (i >= cloud.size()) throw std::invalid_argument("grid scales: query index out of range");
-    if (rc.index_of[i] < 0) continue;  // kInvalidPoint
-    const Eigen::Vector3d& p = rc.points[static_cast<std::size_t>(rc.index_of[i])];
-    const PointScale* computed = fresh.data();
-    if (share) {
-      const std::size_t cell = share->IndexOf(share->KeyOf(p));
-      if (slot_of[cell] < 0) {
-        slot_of[cell] = static_cast<std::int64_t>(cache.size());
-        cache.resize(cache.size() + scales);
-        compute(share->At(cell).Mean(), &cache[cache.size() - scales]);
-      }
-      computed = &cache[static_cast<std::size_t>(slot_of[cell])];
-    } else {
-      compute(p, fresh.data());
-    }
+  const Eigen::Vector3d sensor = cloud.sensor_pose.translation - rc.origin;
+  const auto emit = [&](std::size_t qi, const Eigen::Vector3d& p, const PointScale* computed) {
     for (std::size_t s = 0; s < scales; ++s) {
       PointScale& ps = out[s].points[qi];
       ps = computed[s];
       if (ps.status == ScaleStatus::kConverged || ps.status == ScaleStatus::kMaxIterations)
         if (ps.normal.cast<double>().dot(sensor - p) < 0.0) ps.normal = -ps.normal;
+    }
+  };
+  if (g.share_cell_m > 0) {
+    const ShareCells share = MakeShareCells(rc, g.share_cell_m);
+    constexpr std::uint32_t kUnused = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> slot_of(share.centroid.size(), kUnused);  // share cell → cached scales
+    for (std::size_t i : queries)
+      if (rc.index_of[i] >= 0) slot_of[share.cell_of[static_cast<std::size_t>(rc.index_of[i])]] = 0;
+    std::vector<PointScale> cache;
+    for (std::size_t cell = 0; cell < slot_of.size(); ++cell)
+      if (slot_of[cell] != kUnused) {
+        slot_of[cell] = static_cast<std::uint32_t>(cache.size());
+        cache.resize(cache.size() + scales);
+        compute(share.centroid[cell], &cache[cache.size() - scales]);
+      }
+    for (std::size_t qi = 0; qi < queries.size(); ++qi) {
+      const std::int64_t i = rc.index_of[queries[qi]];
+      if (i < 0) continue;  // kInvalidPoint
+      const Eigen::Vector3d& p = rc.points[static_cast<std::size_t>(i)];
+      emit(qi, p, &cache[slot_of[share.cell_of[static_cast<std::size_t>(i)]]]);
+    }
+  } else {
+    std::vector<PointScale> fresh(scales);
+    for (std::size_t qi = 0; qi < queries.size(); ++qi) {
+      const std::int64_t i = rc.index_of[queries[qi]];
+      if (i < 0) continue;  // kInvalidPoint
+      const Eigen::Vector3d& p = rc.points[static_cast<std::size_t>(i)];
+      compute(p, fresh.data());
+      emit(qi, p, fresh.data());
     }
   }
   for (auto& r : out)
@@ -265,10 +377,11 @@ ScaleSelectionResult GridSelectScales(const PointCloud& cloud, const std::vector
   const RelativeCloud rc = Relative(cloud);
   std::vector<ScaleSelectionResult> out(1);
   const std::vector<MomentGrid> levels = BuildLevels(rc, grid);
+  CubeCache cache(levels, grid.cells_per_side);
   const Eigen::Vector3d sensor = cloud.sensor_pose.translation - rc.origin;
   ForEachShared(cloud, rc, queries, grid, out, [&](const Eigen::Vector3d& q, PointScale* scale) {
     const double range = selection.assumed_range_m > 0 ? selection.assumed_range_m : (q - sensor).norm();
-    *scale = AdaptiveAt(levels, q, NoiseSigma(selection.noise, range), selection, grid.cells_per_side);
+    *scale = AdaptiveAt(cache, q, NoiseSigma(selection.noise, range), selection);
   });
   return std::move(out[0]);
 }

@@ -1,22 +1,10 @@
 #include "detail/moment_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace facet::classify::detail {
-namespace {
-
-std::size_t HashKey(const CellKey& k) {
-  std::uint64_t h = static_cast<std::uint32_t>(k.x);
-  h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(k.y);
-  h = h * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint32_t>(k.z);
-  h *= 0x9E3779B97F4A7C15ull;
-  return static_cast<std::size_t>(h >> 20);
-}
-
-std::int32_t FloorDiv2(std::int32_t v) { return v >= 0 ? v / 2 : -((-v + 1) / 2); }
-
-}  // namespace
 
 void Moments::Add(const Eigen::Vector3d& q, double w) {
   n += w;
@@ -41,156 +29,156 @@ Eigen::Matrix3d Moments::Covariance() const {
 
 namespace {
 
-/// Slots for up to `cells` cells at load ≤ 1/2.
-std::size_t SlotCount(std::size_t cells) {
-  std::size_t n = 1024;
-  while (n < 2 * cells) n *= 2;
-  return n;
+constexpr std::uint64_t kAxisMask = (std::uint64_t{1} << kCellBits) - 1;
+
+std::uint64_t Pack(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
+  return x << (2 * kCellBits) | y << kCellBits | z;
 }
 
-
-/// Open-addressing slots (load <= 1/2) for `keys`.
-std::vector<std::int32_t> MakeSlots(const std::vector<CellKey>& keys) {
-  std::vector<std::int32_t> slots(SlotCount(keys.size()), -1);
-  const std::size_t mask = slots.size() - 1;
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    std::size_t s = HashKey(keys[i]) & mask;
-    while (slots[s] >= 0) s = (s + 1) & mask;
-    slots[s] = static_cast<std::int32_t>(i);
-  }
-  return slots;
-}
-
-/// Index of `key` in `keys` through `slots`; keys.size() when absent.
-std::size_t Probe(const std::vector<std::int32_t>& slots, const std::vector<CellKey>& keys, const CellKey& key) {
-  const std::size_t mask = slots.size() - 1;
-  for (std::size_t s = HashKey(key) & mask;; s = (s + 1) & mask) {
-    const std::int32_t i = slots[s];
-    if (i < 0) return keys.size();
-    if (keys[static_cast<std::size_t>(i)] == key) return static_cast<std::size_t>(i);
-  }
+/// The cell of the grid twice as coarse that holds cell `key`.
+std::uint64_t CoarserKey(std::uint64_t key) {
+  return Pack(key >> (2 * kCellBits) >> 1, ((key >> kCellBits) & kAxisMask) >> 1, (key & kAxisMask) >> 1);
 }
 
 }  // namespace
 
+std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell) {
+  return Pack(static_cast<std::uint64_t>(q.x() * inverse_cell), static_cast<std::uint64_t>(q.y() * inverse_cell),
+              static_cast<std::uint64_t>(q.z() * inverse_cell));
+}
+
+void SortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& payload) {
+  // All eight byte histograms in one pass; a byte that every key shares costs no pass.
+  std::array<std::array<std::uint32_t, 256>, 8> count{};
+  for (std::uint64_t k : keys)
+    for (int b = 0; b < 8; ++b) ++count[b][(k >> (8 * b)) & 0xFF];
+  std::vector<std::uint64_t> keys_tmp(keys.size());
+  std::vector<std::uint32_t> payload_tmp(payload.size());
+  for (int b = 0; b < 8; ++b) {
+    if (keys.empty() || count[b][(keys[0] >> (8 * b)) & 0xFF] == keys.size()) continue;
+    std::array<std::uint32_t, 256> next{};
+    std::uint32_t total = 0;
+    for (int v = 0; v < 256; ++v) {
+      next[v] = total;
+      total += count[b][v];
+    }
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::uint32_t at = next[(keys[i] >> (8 * b)) & 0xFF]++;
+      keys_tmp[at] = keys[i];
+      payload_tmp[at] = payload[i];
+    }
+    keys.swap(keys_tmp);
+    payload.swap(payload_tmp);
+  }
+}
+
 MomentGrid::MomentGrid(const std::vector<Eigen::Vector3d>& points, double cell_m)
     : cell_(cell_m), inverse_cell_(1.0 / cell_m) {
-  // At most one cell per point; fine grids hold about that many, coarse ones far fewer.
-  slots_.assign(SlotCount(std::min<std::size_t>(points.size(), 1u << 16)), -1);
-  for (const Eigen::Vector3d& q : points) Insert(KeyOf(q)).Add(q);
-  Finish();
+  std::vector<std::uint64_t> keys(points.size());
+  std::vector<std::uint32_t> order(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    keys[i] = PackedCell(points[i], inverse_cell_);
+    order[i] = static_cast<std::uint32_t>(i);
+  }
+  SortByKey(keys, order);
+  Collect(keys, order, &points, nullptr);
 }
 
 MomentGrid MomentGrid::Coarsened() const {
   MomentGrid g(2.0 * cell_);
-  g.slots_.assign(SlotCount(keys_.size() / 4), -1);
+  std::vector<std::uint64_t> keys(keys_.size());
+  std::vector<std::uint32_t> order(keys_.size());
   for (std::size_t i = 0; i < keys_.size(); ++i) {
-    const CellKey& k = keys_[i];
-    g.Insert({FloorDiv2(k.x), FloorDiv2(k.y), FloorDiv2(k.z)}).AddScaled(moments_[i], 1.0);
+    keys[i] = CoarserKey(keys_[i]);
+    order[i] = static_cast<std::uint32_t>(i);
   }
-  g.Finish();
+  SortByKey(keys, order);
+  g.Collect(keys, order, nullptr, &moments_);
   return g;
 }
 
-CellKey MomentGrid::KeyOf(const Eigen::Vector3d& q) const {
-  return {static_cast<std::int32_t>(std::floor(q.x() * inverse_cell_)),
-          static_cast<std::int32_t>(std::floor(q.y() * inverse_cell_)),
-          static_cast<std::int32_t>(std::floor(q.z() * inverse_cell_))};
-}
-
-std::size_t MomentGrid::IndexOf(const CellKey& key) const { return Probe(slots_, keys_, key); }
-
-const Moments* MomentGrid::Find(const CellKey& key) const {
-  const std::size_t i = IndexOf(key);
-  return i < keys_.size() ? &moments_[i] : nullptr;
-}
-
-Moments& MomentGrid::Insert(const CellKey& key) {
-  if (2 * (keys_.size() + 1) > slots_.size()) Grow();
-  const std::size_t mask = slots_.size() - 1;
-  std::size_t s = HashKey(key) & mask;
-  for (;; s = (s + 1) & mask) {
-    const std::int32_t i = slots_[s];
-    if (i < 0) break;
-    if (keys_[static_cast<std::size_t>(i)] == key) return moments_[static_cast<std::size_t>(i)];
-  }
-  slots_[s] = static_cast<std::int32_t>(keys_.size());
-  keys_.push_back(key);
-  moments_.emplace_back();
-  return moments_.back();
-}
-
-
-void MomentGrid::Finish() {
-  // Bucket the cells by column (x, y) through a column hash, then sort each column by z.
-  std::vector<std::uint32_t> column_of(keys_.size());
-  {
-    std::vector<std::int32_t> slots(SlotCount(keys_.size()), -1);
-    const std::size_t mask = slots.size() - 1;
-    for (std::size_t i = 0; i < keys_.size(); ++i) {
-      const CellKey col{keys_[i].x, keys_[i].y, 0};
-      std::size_t s = HashKey(col) & mask;
-      while (slots[s] >= 0 && !(column_keys_[static_cast<std::size_t>(slots[s])] == col)) s = (s + 1) & mask;
-      if (slots[s] < 0) {
-        slots[s] = static_cast<std::int32_t>(column_keys_.size());
-        column_keys_.push_back(col);
-        column_end_.push_back(0);
+void MomentGrid::Collect(const std::vector<std::uint64_t>& sorted_keys, const std::vector<std::uint32_t>& order,
+                         const std::vector<Eigen::Vector3d>* points, const std::vector<Moments>* cells) {
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < sorted_keys.size(); ++i) distinct += (i == 0 || sorted_keys[i] != sorted_keys[i - 1]);
+  keys_.reserve(distinct);
+  moments_.reserve(distinct);
+  for (std::size_t i = 0; i < sorted_keys.size(); ++i) {
+    if (i == 0 || sorted_keys[i] != sorted_keys[i - 1]) {
+      keys_.push_back(sorted_keys[i]);
+      moments_.emplace_back();
+      const std::uint64_t column = sorted_keys[i] >> kCellBits;
+      if (column_keys_.empty() || column_keys_.back() != column) {
+        column_keys_.push_back(column);
+        column_begin_.push_back(static_cast<std::uint32_t>(keys_.size() - 1));
       }
-      column_of[i] = static_cast<std::uint32_t>(slots[s]);
-      ++column_end_[column_of[i]];  // the count for now
     }
-    column_slots_ = std::move(slots);
+    Moments& m = moments_.back();
+    if (points != nullptr) {
+      m.Add((*points)[order[i]]);
+    } else {
+      const Moments& c = (*cells)[order[i]];
+      m.n += c.n;
+      m.sum += c.sum;
+      m.sq += c.sq;
+    }
   }
-  column_begin_.resize(column_keys_.size());
-  std::uint32_t next = 0;
-  for (std::size_t c = 0; c < column_keys_.size(); ++c) {
-    column_begin_[c] = next;
-    next += column_end_[c];
-    column_end_[c] = column_begin_[c];  // the fill position for now
+  column_begin_.push_back(static_cast<std::uint32_t>(keys_.size()));
+  // Rows (one x): a dense index when the rows are not much sparser than the cells, so that a
+  // block searches only its rows' columns.
+  if (!column_keys_.empty()) {
+    const std::uint64_t rows = (column_keys_.back() >> kCellBits) + 1;
+    if (rows <= 4 * column_keys_.size() + 1024) {
+      row_begin_.assign(rows + 1, 0);
+      for (std::uint64_t c : column_keys_) ++row_begin_[(c >> kCellBits) + 1];
+      for (std::size_t r = 1; r < row_begin_.size(); ++r) row_begin_[r] += row_begin_[r - 1];
+    }
   }
-  std::vector<std::uint32_t> order(keys_.size());
-  for (std::size_t i = 0; i < keys_.size(); ++i) order[column_end_[column_of[i]]++] = static_cast<std::uint32_t>(i);
-  for (std::size_t c = 0; c < column_keys_.size(); ++c)
-    std::sort(order.begin() + column_begin_[c], order.begin() + column_end_[c],
-              [&](std::uint32_t a, std::uint32_t b) { return keys_[a].z < keys_[b].z; });
-  std::vector<CellKey> keys(keys_.size());
-  std::vector<Moments> moments(moments_.size());
-  z_.resize(keys_.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    keys[i] = keys_[order[i]];
-    moments[i] = moments_[order[i]];
-    z_[i] = keys[i].z;
-  }
-  keys_ = std::move(keys);
-  moments_ = std::move(moments);
-  slots_ = MakeSlots(keys_);
 }
 
-void MomentGrid::Grow() {
-  slots_.assign(2 * slots_.size(), -1);
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    std::size_t s = HashKey(keys_[i]) & mask;
-    while (slots_[s] >= 0) s = (s + 1) & mask;
-    slots_[s] = static_cast<std::int32_t>(i);
-  }
+namespace {
+
+/// The block's lower corner per axis: round(q / cell − block / 2), >= −block for q >= 0.
+std::array<std::int64_t, 3> BlockCorner(const Eigen::Vector3d& q, double inverse_cell, int block) {
+  const double shift = 0.5 - 0.5 * block;
+  return {static_cast<std::int64_t>(std::floor(q.x() * inverse_cell + shift)),
+          static_cast<std::int64_t>(std::floor(q.y() * inverse_cell + shift)),
+          static_cast<std::int64_t>(std::floor(q.z() * inverse_cell + shift))};
+}
+
+}  // namespace
+
+std::uint64_t MomentGrid::BlockKey(const Eigen::Vector3d& q, int block) const {
+  const auto lo = BlockCorner(q, inverse_cell_, block);
+  return Pack(static_cast<std::uint64_t>(lo[0] + block), static_cast<std::uint64_t>(lo[1] + block),
+              static_cast<std::uint64_t>(lo[2] + block));
 }
 
 Moments MomentGrid::BoxAround(const Eigen::Vector3d& q, int block) const {
-  // The block of block³ cells whose centre is nearest to q: lo = round(q / cell − block / 2).
-  const double shift = 0.5 - 0.5 * block;
-  const std::int32_t lo[3] = {static_cast<std::int32_t>(std::floor(q.x() * inverse_cell_ + shift)),
-                              static_cast<std::int32_t>(std::floor(q.y() * inverse_cell_ + shift)),
-                              static_cast<std::int32_t>(std::floor(q.z() * inverse_cell_ + shift))};
+  const auto lo = BlockCorner(q, inverse_cell_, block);
+  const auto y0 = static_cast<std::uint64_t>(std::max<std::int64_t>(lo[1], 0));
+  const auto z0 = static_cast<std::uint64_t>(std::max<std::int64_t>(lo[2], 0));
+  const auto y1 = static_cast<std::uint64_t>(lo[1] + block), z1 = static_cast<std::uint64_t>(lo[2] + block);
   Moments m;
-  for (int dx = 0; dx < block; ++dx)
-    for (int dy = 0; dy < block; ++dy) {
-      const std::size_t c = Probe(column_slots_, column_keys_, {lo[0] + dx, lo[1] + dy, 0});
-      if (c == column_keys_.size()) continue;
-      const auto end = z_.begin() + column_end_[c];
-      for (auto z = std::lower_bound(z_.begin() + column_begin_[c], end, lo[2]); z != end && *z < lo[2] + block; ++z)
-        m.AddScaled(moments_[static_cast<std::size_t>(z - z_.begin())], 1.0);
+  auto column = column_keys_.begin();
+  for (std::int64_t x = std::max<std::int64_t>(lo[0], 0); x < lo[0] + block; ++x) {
+    const std::uint64_t row = static_cast<std::uint64_t>(x) << kCellBits;
+    auto row_end = column_keys_.end();
+    if (!row_begin_.empty()) {  // the row's columns only
+      if (static_cast<std::size_t>(x) + 1 >= row_begin_.size()) break;
+      column = column_keys_.begin() + row_begin_[static_cast<std::size_t>(x)];
+      row_end = column_keys_.begin() + row_begin_[static_cast<std::size_t>(x) + 1];
     }
+    column = std::lower_bound(column, row_end, row | y0);  // rows ascend: search on from here
+    for (; column != row_end && *column < (row | y1); ++column) {
+      const auto c = static_cast<std::size_t>(column - column_keys_.begin());
+      const auto first = keys_.begin() + column_begin_[c], last = keys_.begin() + column_begin_[c + 1];
+      const std::uint64_t base = *column << kCellBits;
+      auto cell = last - first > 8 ? std::lower_bound(first, last, base | z0) : first;
+      for (; cell != last && *cell < (base | z1); ++cell)
+        if (*cell >= (base | z0)) m.AddScaled(moments_[static_cast<std::size_t>(cell - keys_.begin())], 1.0);
+    }
+  }
   return m;
 }
 

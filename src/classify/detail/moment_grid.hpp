@@ -1,10 +1,10 @@
 #pragma once
-// Moments (count, sum, sum of outer products) of the points in each cell of a uniform grid, in a
-// hash map (open addressing), and the moments of the box of 2×2×2 cells nearest to a position
-// (a cube of half-width one cell whose centre is within half a cell of the position per axis).
+// Moments (count, sum, sum of outer products) of the points in each occupied cell of a uniform
+// grid, in flat arrays sorted by cell (x, then y, then z), and the moments of the block of B³
+// cells nearest to a position (a cube of side B cells whose centre is within half a cell of the
+// position per axis). No node-based containers: one sort per level, run-length sums.
 #include <Eigen/Core>
 #include <cstddef>
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -22,46 +22,48 @@ struct Moments {
   Eigen::Vector3d Mean() const { return sum / n; }
 };
 
-struct CellKey {
-  std::int32_t x = 0, y = 0, z = 0;
-  bool operator==(const CellKey&) const = default;
-};
+/// Cell indices per axis are packed into 21 bits each: x << 42 | y << 21 | z (all >= 0, the
+/// points are relative to their lower corner).
+inline constexpr int kCellBits = 21;
+/// Largest cell index per axis the grids accept (room for a block of up to 8 cells above it).
+inline constexpr double kMaxCellIndex = static_cast<double>((1 << kCellBits) - 16);
+
+/// Packed cell key of relative position q at cells of size 1 / inverse_cell (q >= 0, q · inverse_cell
+/// < kMaxCellIndex: callers check the extent).
+std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell);
+
+/// Sorts `keys` (with `payload` moved alongside) ascending: an LSD radix sort on the bits in use.
+void SortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& payload);
 
 class MomentGrid {
  public:
-  /// Cells of size `cell_m` over `points` (relative coordinates, all finite, |q| / cell_m < 2^30).
+  /// Cells of size `cell_m` over `points` (relative coordinates, all >= 0 and finite,
+  /// q / cell_m < kMaxCellIndex).
   MomentGrid(const std::vector<Eigen::Vector3d>& points, double cell_m);
   /// The grid of twice the cell size, from this one's cells (same sums, fewer additions).
   MomentGrid Coarsened() const;
 
   double cell() const { return cell_; }
   std::size_t cells() const { return keys_.size(); }
-  CellKey KeyOf(const Eigen::Vector3d& q) const;
-  /// The cell's moments, nullptr when empty.
-  const Moments* Find(const CellKey& key) const;
-  /// Dense index of an occupied cell (in [0, cells())); cells() when empty.
-  std::size_t IndexOf(const CellKey& key) const;
-  const Moments& At(std::size_t index) const { return moments_[index]; }
+  /// The packed lower corner of the block of `block`³ cells whose centre is nearest to q, offset
+  /// by `block` per axis so that it stays >= 0: the block's identity (equal keys, equal blocks).
+  std::uint64_t BlockKey(const Eigen::Vector3d& q, int block) const;
   /// Moments of the block of `block`³ cells whose centre is nearest to q (a cube of side
   /// block · cell centred within half a cell of q per axis).
   Moments BoxAround(const Eigen::Vector3d& q, int block) const;
 
  private:
   explicit MomentGrid(double cell_m) : cell_(cell_m), inverse_cell_(1.0 / cell_m) {}
-  Moments& Insert(const CellKey& key);
-  void Grow();
-  /// Sorts the cells by (x, y, z) and indexes the columns (x, y), so that a block costs one
-  /// lookup per column instead of one per cell.
-  void Finish();
+  /// Run-length sums of `moments` in key order into this grid's cells, and the column index.
+  void Collect(const std::vector<std::uint64_t>& sorted_keys, const std::vector<std::uint32_t>& order,
+               const std::vector<Eigen::Vector3d>* points, const std::vector<Moments>* cells);
   double cell_;
   double inverse_cell_;
-  std::vector<CellKey> keys_;     ///< dense, one per occupied cell
-  std::vector<Moments> moments_;  ///< parallel to keys_
-  std::vector<std::int32_t> slots_;  ///< index into keys_, −1 empty; size a power of two
-  std::vector<std::int32_t> z_;       ///< per cell (sorted): its z, for the search within a column
-  std::vector<std::uint32_t> column_begin_, column_end_;  ///< per column: its cells [begin, end)
-  std::vector<CellKey> column_keys_;                       ///< per column: (x, y, 0)
-  std::vector<std::int32_t> column_slots_;                 ///< index into column_keys_, −1 empty
+  std::vector<std::uint64_t> keys_;          ///< sorted, one per occupied cell
+  std::vector<Moments> moments_;             ///< parallel to keys_
+  std::vector<std::uint64_t> column_keys_;   ///< sorted (x, y) = key >> kCellBits, one per column
+  std::vector<std::uint32_t> column_begin_;  ///< per column its first cell; one more at the end
+  std::vector<std::uint32_t> row_begin_;     ///< per x its first column, one more at the end; empty: none
 };
 
 }  // namespace facet::classify::detail
