@@ -109,14 +109,19 @@ std::vector<MomentGrid> BuildLevels(const RelativeCloud& rc, const GridScaleConf
   return levels;
 }
 
-/// What the iteration needs of one cube: its count, mean, covariance and (on first use) its fit.
+/// What the iteration needs of one cube: its count, mean and covariance (xx xy xz yy yz zz).
 struct Cube {
   double n = 0.0;
   double log_n = 0.0;  ///< log(max(n, 1e-3)), for the nearest-count search
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  bool fitted = false;
-  PointScale fit;  ///< FitCovariance at the level's radius, k_min 3
+  Eigen::Matrix<double, 6, 1> cov = decltype(cov)::Zero();
+  std::uint32_t fit = 0xFFFFFFFFu;  ///< index of its fit (CubeCache::Fit), none yet
+  Eigen::Matrix3d Covariance() const {
+    Eigen::Matrix3d c;
+    c << cov(0), cov(1), cov(2), cov(1), cov(3), cov(4), cov(2), cov(4), cov(5);
+    return c;
+  }
+  double Trace() const { return cov(0) + cov(3) + cov(5); }
 };
 
 /// Every level's cubes, computed once per distinct cube (a cube depends only on the level's
@@ -142,7 +147,8 @@ class CubeCache {
     c.log_n = std::log(std::max(m.n, 1e-3));
     if (m.n > 0) {
       c.mean = m.Mean();
-      c.cov = m.Covariance();
+      const Eigen::Matrix3d cov = m.Covariance();
+      c.cov << cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1), cov(1, 2), cov(2, 2);
     }
     t.keys[s] = key;
     t.index[s] = static_cast<std::uint32_t>(t.cubes.size());
@@ -150,13 +156,14 @@ class CubeCache {
     return t.index[s];
   }
   const Cube& Get(std::size_t j, std::uint32_t i) const { return tables_[j].cubes[i]; }
+  /// The cube's FitCovariance at the level's radius (k_min 3), computed on first use.
   const PointScale& Fit(std::size_t j, std::uint32_t i) {
     Cube& c = tables_[j].cubes[i];
-    if (!c.fitted) {
-      c.fit = FitCovariance(c.n, c.cov, Radius(j), 3);
-      c.fitted = true;
+    if (c.fit == kEmpty) {
+      c.fit = static_cast<std::uint32_t>(fits_.size());
+      fits_.push_back(FitCovariance(c.n, c.Covariance(), Radius(j), 3));
     }
-    return c.fit;
+    return fits_[c.fit];
   }
 
  private:
@@ -184,6 +191,7 @@ class CubeCache {
   const std::vector<MomentGrid>& levels_;
   int block_;
   std::vector<Table> tables_;
+  std::vector<PointScale> fits_;
 };
 
 /// One query position's cubes per level, looked up on first use.
@@ -251,7 +259,7 @@ PointScale AdaptiveAt(CubeCache& cache, const Eigen::Vector3d& q, double sigma, 
     const double r = lm.Radius(j);
     const double rho = m.n / (std::numbers::pi * r * r);
     const double d = std::abs(s.normal.cast<double>().dot(q - m.mean));
-    const double mu2 = (8.0 / 9.0) * (m.cov.trace() + (m.mean - q).squaredNorm());
+    const double mu2 = (8.0 / 9.0) * (m.Trace() + (m.mean - q).squaredNorm());
     const double kappa = std::max(2.0 * d / mu2, kGridCurvatureFloor);  // κ = 2d/μ² (§3.1.4 c)
     const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
     const double k_next = std::clamp(c.gamma * lm.CountAt(r_star) + (1.0 - c.gamma) * k, k_lo, k_hi);  // eq. 20

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -170,6 +172,49 @@ TEST(GridScales, PointsOfOneShareCellShareTheirScaleAndNormalsFaceTheSensorPerPo
   // Deterministic, and a point's scale does not depend on the other queries.
   const auto again = GridSelectScales(c, Every(c.size(), 1), config, {});
   EXPECT_EQ(again.points[a].eigenvalues, GridSelectScales(c, {a}, config, {}).points[0].eigenvalues);
+}
+
+TEST(GridScales, CubesSharedBetweenQueriesGiveEachPointsOwnResult) {
+  // Within one call every level's cube is computed once per distinct block and reused by the
+  // queries that fall on it: the batch must equal one call per point, bit for bit, on a scene
+  // with a plane, a line, a scatter and a sphere (several levels, several statuses), with and
+  // without share cells, for 4³ and 2³ cubes.
+  PointCloud c;
+  testing::AddPlane(c, 40, 0.03, 0.002, 3);
+  testing::AddLine(c, 60, 0.02, 0.001, 4, Eigen::Vector3f(0.0f, 1.5f, 0.3f));
+  testing::AddScatter(c, 150, 0.6, 5, Eigen::Vector3f(1.5f, 0.0f, 0.0f));
+  testing::AddSphere(c, 300, 0.2, Eigen::Vector3f(0.6f, 0.6f, 0.5f));
+  for (int i = 0; i < 3; ++i) c.points.emplace_back(3.0f, 3.0f, 3.0f);  // isolated: too few neighbours
+  testing::Finish(c);
+  c.sensor_pose.translation = Eigen::Vector3d(0.5, 0.5, 4.0);
+  ScaleSelectionConfig config;
+  config.assumed_range_m = 5.0;
+  std::size_t statuses = 0;
+  for (const double share : {0.0, 0.05})
+    for (const int cells : {4, 2}) {
+      GridScaleConfig grid;
+      grid.share_cell_m = share;
+      grid.cells_per_side = cells;
+      std::vector<std::size_t> queries = Every(c.size(), 29, 3);
+      queries.push_back(c.size() - 1);
+      const auto batch = GridSelectScales(c, queries, config, grid);
+      std::array<bool, 6> seen{};
+      for (std::size_t qi = 0; qi < queries.size(); ++qi) {
+        const PointScale one = GridSelectScales(c, {queries[qi]}, config, grid).points[0];
+        const PointScale& b = batch.points[qi];
+        ASSERT_EQ(b.status, one.status) << "query " << queries[qi];
+        EXPECT_EQ(b.k, one.k);
+        EXPECT_EQ(b.radius_m, one.radius_m);
+        EXPECT_EQ(b.iterations, one.iterations);
+        EXPECT_EQ(b.eigenvalues, one.eigenvalues);
+        if (b.status == ScaleStatus::kConverged) {
+          EXPECT_EQ(b.normal, one.normal);
+        }
+        seen[static_cast<std::size_t>(b.status)] = true;
+      }
+      statuses = std::max<std::size_t>(statuses, static_cast<std::size_t>(std::count(seen.begin(), seen.end(), true)));
+    }
+  EXPECT_GE(statuses, 2u);  // not only one kind of neighbourhood
 }
 
 TEST(GridScalesBadInput, DegenerateNeighbourhoodsAreStatusesBadQueriesAndConfigsThrow) {
