@@ -35,11 +35,6 @@ std::uint64_t Pack(std::uint64_t x, std::uint64_t y, std::uint64_t z) {
   return x << (2 * kCellBits) | y << kCellBits | z;
 }
 
-/// The cell of the grid twice as coarse that holds cell `key`.
-std::uint64_t CoarserKey(std::uint64_t key) {
-  return Pack(key >> (2 * kCellBits) >> 1, ((key >> kCellBits) & kAxisMask) >> 1, (key & kAxisMask) >> 1);
-}
-
 }  // namespace
 
 std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell) {
@@ -81,24 +76,63 @@ MomentGrid::MomentGrid(const std::vector<Eigen::Vector3d>& points, double cell_m
     order[i] = static_cast<std::uint32_t>(i);
   }
   SortByKey(keys, order);
-  Collect(keys, order, &points, nullptr);
+  Collect(keys, order, points);
 }
 
 MomentGrid MomentGrid::Coarsened() const {
+  // No sort: a coarse column (X, Y) is the merge of the (up to four) fine columns x >> 1 = X,
+  // y >> 1 = Y, each sorted by z; the fine columns of rows 2X and 2X + 1 are adjacent and each
+  // row's columns ascend in y, so the coarse cells come out in key order.
   MomentGrid g(2.0 * cell_);
-  std::vector<std::uint64_t> keys(keys_.size());
-  std::vector<std::uint32_t> order(keys_.size());
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
-    keys[i] = CoarserKey(keys_[i]);
-    order[i] = static_cast<std::uint32_t>(i);
+  g.keys_.reserve(keys_.size() / 2);
+  g.moments_.reserve(keys_.size() / 2);
+  const auto x_of = [&](std::size_t c) { return column_keys_[c] >> kCellBits; };
+  const auto y_of = [&](std::size_t c) { return column_keys_[c] & kAxisMask; };
+  std::array<std::size_t, 4> at{}, end{};
+  for (std::size_t c = 0; c < column_keys_.size();) {
+    const std::uint64_t x_pair = x_of(c) >> 1;
+    std::size_t mid = c;
+    while (mid < column_keys_.size() && x_of(mid) == x_of(c)) ++mid;
+    std::size_t stop = mid;
+    while (stop < column_keys_.size() && (x_of(stop) >> 1) == x_pair) ++stop;
+    for (std::size_t a = c, b = mid; a < mid || b < stop;) {
+      const std::uint64_t y_pair = std::min(a < mid ? y_of(a) >> 1 : kAxisMask, b < stop ? y_of(b) >> 1 : kAxisMask);
+      int runs = 0;
+      for (; a < mid && (y_of(a) >> 1) == y_pair; ++a, ++runs) {
+        at[runs] = column_begin_[a];
+        end[runs] = column_begin_[a + 1];
+      }
+      for (; b < stop && (y_of(b) >> 1) == y_pair; ++b, ++runs) {
+        at[runs] = column_begin_[b];
+        end[runs] = column_begin_[b + 1];
+      }
+      g.column_keys_.push_back(x_pair << kCellBits | y_pair);
+      g.column_begin_.push_back(static_cast<std::uint32_t>(g.keys_.size()));
+      for (;;) {  // merge the runs by z >> 1
+        std::uint64_t z_pair = kAxisMask;
+        for (int r = 0; r < runs; ++r)
+          if (at[r] < end[r]) z_pair = std::min(z_pair, (keys_[at[r]] & kAxisMask) >> 1);
+        if (z_pair == kAxisMask) break;
+        Moments m;
+        for (int r = 0; r < runs; ++r)
+          for (; at[r] < end[r] && ((keys_[at[r]] & kAxisMask) >> 1) == z_pair; ++at[r]) {
+            m.n += moments_[at[r]].n;
+            m.sum += moments_[at[r]].sum;
+            m.sq += moments_[at[r]].sq;
+          }
+        g.keys_.push_back(Pack(x_pair, y_pair, z_pair));
+        g.moments_.push_back(m);
+      }
+    }
+    c = stop;
   }
-  SortByKey(keys, order);
-  g.Collect(keys, order, nullptr, &moments_);
+  g.column_begin_.push_back(static_cast<std::uint32_t>(g.keys_.size()));
+  g.IndexRows();
   return g;
 }
 
 void MomentGrid::Collect(const std::vector<std::uint64_t>& sorted_keys, const std::vector<std::uint32_t>& order,
-                         const std::vector<Eigen::Vector3d>* points, const std::vector<Moments>* cells) {
+                         const std::vector<Eigen::Vector3d>& points) {
   std::size_t distinct = 0;
   for (std::size_t i = 0; i < sorted_keys.size(); ++i) distinct += (i == 0 || sorted_keys[i] != sorted_keys[i - 1]);
   keys_.reserve(distinct);
@@ -113,27 +147,21 @@ void MomentGrid::Collect(const std::vector<std::uint64_t>& sorted_keys, const st
         column_begin_.push_back(static_cast<std::uint32_t>(keys_.size() - 1));
       }
     }
-    Moments& m = moments_.back();
-    if (points != nullptr) {
-      m.Add((*points)[order[i]]);
-    } else {
-      const Moments& c = (*cells)[order[i]];
-      m.n += c.n;
-      m.sum += c.sum;
-      m.sq += c.sq;
-    }
+    moments_.back().Add(points[order[i]]);
   }
   column_begin_.push_back(static_cast<std::uint32_t>(keys_.size()));
-  // Rows (one x): a dense index when the rows are not much sparser than the cells, so that a
+  IndexRows();
+}
+
+void MomentGrid::IndexRows() {
+  // Rows (one x): a dense index when the rows are not much sparser than the columns, so that a
   // block searches only its rows' columns.
-  if (!column_keys_.empty()) {
-    const std::uint64_t rows = (column_keys_.back() >> kCellBits) + 1;
-    if (rows <= 4 * column_keys_.size() + 1024) {
-      row_begin_.assign(rows + 1, 0);
-      for (std::uint64_t c : column_keys_) ++row_begin_[(c >> kCellBits) + 1];
-      for (std::size_t r = 1; r < row_begin_.size(); ++r) row_begin_[r] += row_begin_[r - 1];
-    }
-  }
+  if (column_keys_.empty()) return;
+  const std::uint64_t rows = (column_keys_.back() >> kCellBits) + 1;
+  if (rows > 4 * column_keys_.size() + 1024) return;
+  row_begin_.assign(rows + 1, 0);
+  for (std::uint64_t c : column_keys_) ++row_begin_[(c >> kCellBits) + 1];
+  for (std::size_t r = 1; r < row_begin_.size(); ++r) row_begin_[r] += row_begin_[r - 1];
 }
 
 namespace {

@@ -54,9 +54,11 @@ class MomentGrid {
 
  private:
   explicit MomentGrid(double cell_m) : cell_(cell_m), inverse_cell_(1.0 / cell_m) {}
-  /// Run-length sums of `moments` in key order into this grid's cells, and the column index.
+  /// Run-length sums of the points in key order into this grid's cells, and the indices.
   void Collect(const std::vector<std::uint64_t>& sorted_keys, const std::vector<std::uint32_t>& order,
-               const std::vector<Eigen::Vector3d>* points, const std::vector<Moments>* cells);
+               const std::vector<Eigen::Vector3d>& points);
+  /// Builds row_begin_ from column_keys_ (or leaves it empty when the rows are too sparse).
+  void IndexRows();
   double cell_;
   double inverse_cell_;
   std::vector<std::uint64_t> keys_;          ///< sorted, one per occupied cell
