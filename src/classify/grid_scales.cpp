@@ -136,7 +136,10 @@ class CubeCache {
   std::uint32_t Find(std::size_t j, const Eigen::Vector3d& q) {
     Table& t = tables_[j];
     const std::uint64_t key = levels_[j].BlockKey(q, block_);
-    if (2 * (t.cubes.size() + 1) > t.keys.size()) Grow(t);
+    if (2 * (t.cubes.size() + 1) > t.keys.size()) {
+      if (t.cubes.empty()) t.cubes.reserve(levels_[j].cells());  // usually enough: no regrowth
+      Grow(t);
+    }
     const std::size_t mask = t.keys.size() - 1;
     std::size_t s = Slot(key) & mask;
     for (; t.index[s] != kEmpty; s = (s + 1) & mask)

@@ -84,8 +84,8 @@ MomentGrid MomentGrid::Coarsened() const {
   // y >> 1 = Y, each sorted by z; the fine columns of rows 2X and 2X + 1 are adjacent and each
   // row's columns ascend in y, so the coarse cells come out in key order.
   MomentGrid g(2.0 * cell_);
-  g.keys_.reserve(keys_.size() / 2);
-  g.moments_.reserve(keys_.size() / 2);
+  g.keys_.reserve(keys_.size());  // an upper bound: no regrowth (pages never written cost nothing)
+  g.moments_.reserve(keys_.size());
   const auto x_of = [&](std::size_t c) { return column_keys_[c] >> kCellBits; };
   const auto y_of = [&](std::size_t c) { return column_keys_[c] & kAxisMask; };
   std::array<std::size_t, 4> at{}, end{};
