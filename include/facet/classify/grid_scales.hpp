@@ -3,12 +3,15 @@
 /// multi-resolution voxel grids instead of kNN / radius searches (bench/classify,
 /// docs/classification.md "Speed").
 ///
-/// Every level is a hash map from cell to (count, Σ q, Σ q qᵀ), built once in O(n). A point's
+/// Every level holds (count, Σ q, Σ q qᵀ) per occupied cell in flat arrays sorted by cell, built
+/// once per call in O(n) (one radix sort per chain of doublings, coarser levels merged from finer
+/// ones); within a call each level's cube is computed once per distinct block and shared by the
+/// query positions on it (the same numbers as recomputing it). A point's
 /// neighbourhood "of radius r" is the cube of B³ cells (B = cells_per_side) of size 2h / B,
 /// h = (√π / 2) r, whose centre is nearest to the point (within h / B per axis; a square of side
 /// 2h has the area of the disc of radius r, so a surface has about the same count in both). The
-/// cells are indexed by column (x, y), so a cube costs B² lookups, a search in z and one 3×3
-/// eigen solve per scale, not a kNN search. (Trilinear weights over 3×3×3 cells, which would
+/// cells are indexed by row (x) and column (x, y), so a cube costs B row lookups, a search per row
+/// and short column scans, and one closed-form 3×3 eigen solve per scale, not a kNN search. (Trilinear weights over 3×3×3 cells, which would
 /// centre the cube on the point, were tried first: weighting whole cells inflates the spread
 /// along the axes where the point is mid-cell, so planes got a spurious curve-ness.)
 ///
@@ -46,7 +49,7 @@ void Validate(const GridScaleConfig& config);
 
 /// SelectScales on grid moments (the tree is not needed). Same statuses; `k` is the cube's
 /// count, `radius_m` the level's radius. Throws std::invalid_argument for a query out of
-/// range, a bad config, or a cloud too large for its finest cell (extent / cell >= 2^30).
+/// range, a bad config, or a cloud too large for its finest cell (extent / cell >= 2^21 − 16).
 ScaleSelectionResult GridSelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                       const ScaleSelectionConfig& selection, const GridScaleConfig& grid);
 
