@@ -41,6 +41,8 @@ void Validate(const LoopClosureConfig& c) {
   RequireConfig(n, c.max_residual > 0.0, "max_residual", c.max_residual, "> 0");
   RequireConfig(n, c.loop_weight > 0.0, "loop_weight", c.loop_weight, "> 0");
   RequireConfig(n, c.huber_scale >= 0.0, "huber_scale", c.huber_scale, ">= 0");
+  RequireConfig(n, c.confirm_within_m >= 0.0, "confirm_within_m", c.confirm_within_m, ">= 0");
+  RequireConfig(n, c.consistency_chi2 > 0.0, "consistency_chi2", c.consistency_chi2, "> 0");
 }
 
 namespace {
@@ -147,6 +149,40 @@ bool LandsBack(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& 
   return true;
 }
 
+/// Check 5 of the header for a closure that passed checks 1–4: the closures to add now — `edge`
+/// and the waiting ones that agree with it — if it agrees with a kept or a waiting closure near
+/// it along the path; else none, and `edge` waits. Waiting closures too far back to be confirmed
+/// by `edge` or any later one are dropped (counted in `expired`).
+std::vector<LoopEdge> Confirm(const LoopEdge& edge, std::vector<LoopEdge>& waiting, const std::vector<LoopEdge>& kept,
+                              const std::vector<Pose2>& poses, const std::vector<double>& travel,
+                              const EdgeNoise& noise, const LoopClosureConfig& c, std::size_t& expired) {
+  const double w = c.confirm_within_m;
+  if (w <= 0.0) return {edge};
+  const std::size_t before = waiting.size();
+  std::erase_if(waiting, [&](const LoopEdge& e) { return travel[edge.to] - travel[e.to] > w; });
+  expired += before - waiting.size();
+  auto agrees = [&](const LoopEdge& e) {
+    return std::abs(travel[e.from] - travel[edge.from]) <= w && std::abs(travel[e.to] - travel[edge.to]) <= w &&
+           PairDisagreementChi2({e.from, e.to, e.T_from_to}, {edge.from, edge.to, edge.T_from_to}, poses, travel,
+                                noise) <= c.consistency_chi2;
+  };
+  std::vector<LoopEdge> add;
+  for (auto it = waiting.begin(); it != waiting.end();) {
+    if (agrees(*it)) {
+      add.push_back(*it);
+      it = waiting.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (add.empty() && std::none_of(kept.begin(), kept.end(), agrees)) {
+    waiting.push_back(edge);
+    return {};
+  }
+  add.push_back(edge);
+  return add;
+}
+
 }  // namespace
 
 LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::vector<Pose2>& poses,
@@ -170,6 +206,11 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
   std::vector<std::size_t> keys;  // key scans, in order
   double last_try = -1e300;
   bool pending = false;  // accepted edges not yet optimized
+  std::vector<LoopEdge> waiting;  // passed checks 1–4, not yet confirmed (check 5)
+  std::size_t expired = 0;
+  const double loop_sigma = 1.0 / std::sqrt(config.loop_weight);
+  const EdgeNoise noise{config.odometry_sigma_m, config.odometry_sigma_rad, config.min_step_m,
+                        config.odometry_sigma_m * loop_sigma, config.odometry_sigma_rad * loop_sigma};
   for (std::size_t i = 0; i < scans.size(); ++i) {
     if (scans[i].points_robot.empty()) continue;
     if (!keys.empty() && travel[i] - travel[keys.back()] < config.key_scan_distance_m) continue;
@@ -248,13 +289,18 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
       continue;
     }
     const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot};
-    graph.Add(edge);
-    pending = true;
-    if (moved > config.reoptimize_m) {
+    bool reoptimize = false;
+    for (const LoopEdge& e : Confirm(edge, waiting, graph.loops(), result.poses, travel, noise, config, expired)) {
+      graph.Add(e);
+      pending = true;
+      reoptimize = reoptimize || Separation(result.poses[e.from] * e.T_from_to, result.poses[e.to]) > config.reoptimize_m;
+    }
+    if (reoptimize) {
       graph.Optimize(result.poses, result);
       pending = false;
     }
   }
+  result.rejected_unconfirmed = expired + waiting.size();
   if (pending) graph.Optimize(result.poses, result);
   result.closures = graph.loops();
   return result;

@@ -19,7 +19,12 @@
 ///    robot frame and start_offset_rad turned each land within max_disagreement_m /
 ///    max_disagreement_rad of the first (a straight corridor, free along its axis, fails it);
 /// 4. consistency with the odometry chain: the correction of i's current estimate is at most
-///    max_correction_m + correction_per_m × travelled path (angle likewise).
+///    max_correction_m + correction_per_m × travelled path (angle likewise);
+/// 5. confirmation (loop_consistency.hpp): a closure is kept only once another closure whose both
+///    ends lie within confirm_within_m of path of its own agrees with it (χ² of their disagreement
+///    ≤ consistency_chi2, the edge noise below). Until then it waits; one never confirmed is
+///    counted in rejected_unconfirmed. A closure that slid by a door spacing along a corridor
+///    passed checks 1–4 on csail (four kept closures 2.5–4.2 m off); its neighbours disagree with it.
 /// Accepted pairs become edges T_j_i next to the consecutive edges of the incremental poses;
 /// the graph is re-optimized as soon as an accepted correction exceeds reoptimize_m (so later
 /// candidates are searched on corrected poses) and once at the end.
@@ -36,6 +41,7 @@
 
 #include "facet/core/pose.hpp"
 #include "facet/scanmatch/likelihood_field.hpp"
+#include "facet/scanmatch/loop_consistency.hpp"
 #include "facet/scanmatch/scan_match.hpp"
 #include "facet/scanmatch/scan_points.hpp"
 
@@ -79,6 +85,15 @@ struct LoopClosureConfig {
   double max_residual = 3.0;           ///< [-], > 0, largest whitened residual of a kept loop edge
   double loop_weight = 1.0;            ///< [-], > 0, a loop edge's weight (σ / √weight)
   double huber_scale = 3.0;            ///< [-], >= 0, Huber loss on whitened edge residuals
+  /// [m], >= 0, check 5: closures confirm each other when both their earlier ends and both their
+  /// later ends are at most this far apart along the path (0: no confirmation needed). 8 m: the
+  /// chains of such a pair are σ ≈ 0.07 m and 0.03 rad long under the edge model above (two
+  /// chains ≈ 0.2 m across), small against the metre-scale slides the check is for, and a
+  /// revisit of a few metres gives several attempts (one per try_every_m).
+  double confirm_within_m = 8.0;
+  /// [-], > 0, check 5's gate on the squared Mahalanobis distance (3 dof) of two closures'
+  /// disagreement: 16.27, the 99.9 % quantile of χ² with 3 degrees of freedom.
+  double consistency_chi2 = 16.27;
 };
 
 /// Throws std::invalid_argument naming the field and value.
@@ -96,6 +111,7 @@ struct LoopClosureResult {
   std::size_t rejected_coverage = 0;  ///< submap not around j, or too few query points near it
   std::size_t rejected_match = 0, rejected_score = 0, rejected_overlap = 0, rejected_unique = 0,
               rejected_correction = 0;
+  std::size_t rejected_unconfirmed = 0;  ///< passed checks 1–4, never confirmed (check 5)
   std::size_t rejected_residual = 0;  ///< accepted, then dropped by the optimized graph (max_residual)
   std::size_t optimizations = 0;
   bool converged = true;      ///< every optimization converged
