@@ -118,6 +118,7 @@ CommandOutput RunScanmatch(const ScanmatchOptions& o) {
                                  {"overlap", loops.rejected_overlap},
                                  {"unique", loops.rejected_unique},
                                  {"correction", loops.rejected_correction},
+                                 {"ambiguous", loops.rejected_ambiguous},
                                  {"unconfirmed", loops.rejected_unconfirmed},
                                  {"residual", loops.rejected_residual}}},
               {"pose_graph_optimizations", loops.optimizations},

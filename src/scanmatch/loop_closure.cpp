@@ -41,6 +41,9 @@ void Validate(const LoopClosureConfig& c) {
   RequireConfig(n, c.max_residual > 0.0, "max_residual", c.max_residual, "> 0");
   RequireConfig(n, c.loop_weight > 0.0, "loop_weight", c.loop_weight, "> 0");
   RequireConfig(n, c.huber_scale >= 0.0, "huber_scale", c.huber_scale, ">= 0");
+  RequireConfig(n, c.ambiguity_offset_m > 0.0, "ambiguity_offset_m", c.ambiguity_offset_m, "> 0");
+  RequireConfig(n, c.ambiguity_steps >= 0 && c.ambiguity_steps <= 10, "ambiguity_steps", c.ambiguity_steps, "in 0..10");
+  RequireConfig(n, c.ambiguity_z >= 0.0, "ambiguity_z", c.ambiguity_z, ">= 0");
   RequireConfig(n, c.confirm_within_m >= 0.0, "confirm_within_m", c.confirm_within_m, ">= 0");
   RequireConfig(n, c.consistency_chi2 > 0.0, "consistency_chi2", c.consistency_chi2, "> 0");
 }
@@ -150,8 +153,8 @@ bool LandsBack(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& 
 }
 
 /// Check 5 of the header for a closure that passed checks 1–4: the closures to add now — `edge`
-/// and the waiting ones that agree with it — if it agrees with a kept or a waiting closure near
-/// it along the path; else none, and `edge` waits. Waiting closures too far back to be confirmed
+/// and the waiting ones that agree with it — if more of the kept and waiting closures near it
+/// along the path agree with it than disagree (at least one); else none, and `edge` waits. Waiting closures too far back to be confirmed
 /// by `edge` or any later one are dropped (counted in `expired`).
 std::vector<LoopEdge> Confirm(const LoopEdge& edge, std::vector<LoopEdge>& waiting, const std::vector<LoopEdge>& kept,
                               const std::vector<Pose2>& poses, const std::vector<double>& travel,
@@ -161,26 +164,57 @@ std::vector<LoopEdge> Confirm(const LoopEdge& edge, std::vector<LoopEdge>& waiti
   const std::size_t before = waiting.size();
   std::erase_if(waiting, [&](const LoopEdge& e) { return travel[edge.to] - travel[e.to] > w; });
   expired += before - waiting.size();
-  auto agrees = [&](const LoopEdge& e) {
-    return std::abs(travel[e.from] - travel[edge.from]) <= w && std::abs(travel[e.to] - travel[edge.to]) <= w &&
-           PairDisagreementChi2({e.from, e.to, e.T_from_to}, {edge.from, edge.to, edge.T_from_to}, poses, travel,
-                                noise) <= c.consistency_chi2;
+  // +1: a neighbour that agrees, -1: one that disagrees, 0: not a neighbour.
+  auto vote = [&](const LoopEdge& e) {
+    if (std::abs(travel[e.from] - travel[edge.from]) > w || std::abs(travel[e.to] - travel[edge.to]) > w) return 0;
+    return PairDisagreementChi2({e.from, e.to, e.T_from_to}, {edge.from, edge.to, edge.T_from_to}, poses, travel,
+                                noise) <= c.consistency_chi2
+               ? 1
+               : -1;
   };
-  std::vector<LoopEdge> add;
-  for (auto it = waiting.begin(); it != waiting.end();) {
-    if (agrees(*it)) {
-      add.push_back(*it);
-      it = waiting.erase(it);
-    } else {
-      ++it;
-    }
-  }
-  if (add.empty() && std::none_of(kept.begin(), kept.end(), agrees)) {
+  int agree = 0, disagree = 0;
+  std::vector<int> waiting_votes;
+  for (const LoopEdge& e : waiting) waiting_votes.push_back(vote(e));
+  for (const LoopEdge& e : kept) waiting_votes.push_back(vote(e));
+  for (const int v : waiting_votes) (v > 0 ? agree : disagree) += v != 0 ? 1 : 0;
+  if (agree <= disagree) {  // no neighbour agrees, or as many disagree: wait
     waiting.push_back(edge);
     return {};
   }
+  std::vector<LoopEdge> add;
+  std::vector<LoopEdge> still;
+  for (std::size_t k = 0; k < waiting.size(); ++k) (waiting_votes[k] > 0 ? add : still).push_back(waiting[k]);
+  waiting = std::move(still);
   add.push_back(edge);
   return add;
+}
+
+/// Check 3b of the header: no distinct optimum reached from starts `ambiguity_offset_m` × 1..steps
+/// away along the robot's x and y axes fits the query as well as `match` does. "As well": the
+/// paired per-point field values (finest level) of `match` minus the other's have a mean below
+/// ambiguity_z standard errors (points taken as independent, so the test is lenient).
+bool NoRivalOptimum(const FieldPyramid& pyramid, const std::vector<Eigen::Vector2d>& pts, const Pose2& match,
+                    const LoopClosureConfig& c) {
+  const LikelihoodField& fine = pyramid.levels.front();
+  for (int k = 1; k <= c.ambiguity_steps; ++k) {
+    const double d = c.ambiguity_offset_m * k;
+    for (const Pose2& offset : {Pose2(d, 0, 0), Pose2(-d, 0, 0), Pose2(0, d, 0), Pose2(0, -d, 0)}) {
+      const MatchResult m = MatchScan(pyramid, pts, match * offset, c.match);
+      if (!m.ok()) continue;
+      const Pose2 diff = match.Inverse() * m.T_world_robot;
+      if (std::hypot(diff.x, diff.y) <= c.start_offset_m) continue;  // back on the match: no rival
+      double sum = 0.0, sum2 = 0.0;
+      for (const auto& p : pts) {
+        const double e = fine.Value(match * p) - fine.Value(m.T_world_robot * p);
+        sum += e;
+        sum2 += e * e;
+      }
+      const double n = double(pts.size()), mean = sum / n;
+      const double se = std::sqrt(std::max(sum2 / n - mean * mean, 0.0) / n);
+      if (mean < c.ambiguity_z * se) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -278,6 +312,10 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
     }
     if (!LandsBack(pyramid, pts, m.T_world_robot, checks)) {
       ++result.rejected_unique;
+      continue;
+    }
+    if (!NoRivalOptimum(pyramid, pts, m.T_world_robot, checks)) {
+      ++result.rejected_ambiguous;
       continue;
     }
     const Pose2 correction = Ti.Inverse() * m.T_world_robot;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <string>
@@ -103,7 +104,7 @@ double TenMetreError(const std::vector<Pose2>& poses, const LogScans& scans) {
 }
 
 // seattle: loop closure used to raise the 10 m error (0.079 -> 0.217 m) through closures slid
-// metres along a corridor; with residual pruning it must not be worse than without, and the
+// metres along a corridor; it must not be worse than without, keep no slid closure, and the
 // matching (either way) must beat the noisy odometry it starts from.
 TEST(MotionPrior, SeattleLoopClosureDoesNotMakeItWorse) {
   FACET_REQUIRE_SHARED(path, "radish-carmen-corrected-2d-laser/data/carmen/seattle-corrected.log.gz");
@@ -123,7 +124,19 @@ TEST(MotionPrior, SeattleLoopClosureDoesNotMakeItWorse) {
   EXPECT_LT(without, odo);
   EXPECT_LE(closed, without);
   EXPECT_GE(with.loops.closures.size(), 10u);
-  EXPECT_GE(with.loops.rejected_residual, 1u);
+  // Every kept closure is a true one: within 0.5 m of the reference's relative pose (seattle's
+  // slid closures were 0.7–4.7 m off). They used to be caught by residual pruning after they
+  // had bent the graph; the ambiguity (3b) and confirmation (5) checks now refuse them first.
+  double worst = 0.0;
+  for (const LoopEdge& e : with.loops.closures) {
+    const Pose2 err = (scans.robot_poses[e.from].Inverse() * scans.robot_poses[e.to]).Inverse() * e.T_from_to;
+    worst = std::max(worst, std::hypot(err.x, err.y));
+  }
+  std::cout << "[ seattle ] worst kept closure " << worst << " m off the reference; refused: ambiguous "
+            << with.loops.rejected_ambiguous << ", unconfirmed " << with.loops.rejected_unconfirmed << "\n";
+  EXPECT_LT(worst, 0.5);
+  EXPECT_GE(with.loops.rejected_residual + with.loops.rejected_ambiguous + with.loops.rejected_unconfirmed, 1u);
+  EXPECT_TRUE(with.loops.converged) << with.loops.reason;
 }
 
 }  // namespace

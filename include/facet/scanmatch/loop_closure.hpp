@@ -18,12 +18,17 @@
 /// 3. uniqueness (the second check): matches started start_offset_m away along x and y of the
 ///    robot frame and start_offset_rad turned each land within max_disagreement_m /
 ///    max_disagreement_rad of the first (a straight corridor, free along its axis, fails it);
+///    3b. no rival optimum: matches started ambiguity_offset_m × 1..ambiguity_steps away along x
+///    and y that land elsewhere (> start_offset_m away) must fit clearly worse: the mean of the
+///    paired per-point field differences ≥ ambiguity_z standard errors (repeating doors or
+///    pillars give a second optimum a door spacing away that fits as well);
 /// 4. consistency with the odometry chain: the correction of i's current estimate is at most
 ///    max_correction_m + correction_per_m × travelled path (angle likewise);
-/// 5. confirmation (loop_consistency.hpp): a closure is kept only once another closure whose both
-///    ends lie within confirm_within_m of path of its own agrees with it (χ² of their disagreement
-///    ≤ consistency_chi2, the edge noise below). Until then it waits; one never confirmed is
-///    counted in rejected_unconfirmed. A closure that slid by a door spacing along a corridor
+/// 5. confirmation (loop_consistency.hpp): a closure is kept only once more of its neighbours —
+///    kept or waiting closures whose both ends lie within confirm_within_m of path of its own —
+///    agree with it than disagree (χ² of their disagreement ≤ consistency_chi2, the edge noise
+///    below), at least one. Until then it waits; one never confirmed is counted in
+///    rejected_unconfirmed. A closure that slid by a door spacing along a corridor
 ///    passed checks 1–4 on csail (four kept closures 2.5–4.2 m off); its neighbours disagree with it.
 /// Accepted pairs become edges T_j_i next to the consecutive edges of the incremental poses;
 /// the graph is re-optimized as soon as an accepted correction exceeds reoptimize_m (so later
@@ -85,6 +90,10 @@ struct LoopClosureConfig {
   double max_residual = 3.0;           ///< [-], > 0, largest whitened residual of a kept loop edge
   double loop_weight = 1.0;            ///< [-], > 0, a loop edge's weight (σ / √weight)
   double huber_scale = 3.0;            ///< [-], >= 0, Huber loss on whitened edge residuals
+  double ambiguity_offset_m = 1.0;  ///< [m], > 0, check 3b's start spacing (the coarsest level's cell: 0.8 m)
+  int ambiguity_steps = 2;           ///< [-], 0..10, starts per direction (0: no check 3b)
+  /// [-], >= 0, check 3b's margin in standard errors: 3.09, one-sided 99.9 % of a normal.
+  double ambiguity_z = 3.09;
   /// [m], >= 0, check 5: closures confirm each other when both their earlier ends and both their
   /// later ends are at most this far apart along the path (0: no confirmation needed). 8 m: the
   /// chains of such a pair are σ ≈ 0.07 m and 0.03 rad long under the edge model above (two
@@ -111,6 +120,7 @@ struct LoopClosureResult {
   std::size_t rejected_coverage = 0;  ///< submap not around j, or too few query points near it
   std::size_t rejected_match = 0, rejected_score = 0, rejected_overlap = 0, rejected_unique = 0,
               rejected_correction = 0;
+  std::size_t rejected_ambiguous = 0;  ///< check 3b: a rival optimum fits as well
   std::size_t rejected_unconfirmed = 0;  ///< passed checks 1–4, never confirmed (check 5)
   std::size_t rejected_residual = 0;  ///< accepted, then dropped by the optimized graph (max_residual)
   std::size_t optimizations = 0;
