@@ -74,7 +74,7 @@ class LoopGraph {
     consecutive_ = edges_.size();
   }
   void Add(const LoopEdge& e) {
-    edges_.push_back({e.from, e.to, Pose3::FromPose2(e.T_from_to), config_.loop_weight});
+    edges_.push_back({e.from, e.to, Pose3::FromPose2(e.T_from_to), config_.loop_weight / (e.sigma_scale * e.sigma_scale)});
     loops_.push_back(e);
   }
   const std::vector<LoopEdge>& loops() const { return loops_; }
@@ -104,7 +104,7 @@ class LoopGraph {
   /// Whitened residual norm of loop edge e at `poses` (translation and rotation parts together).
   double Residual(const LoopEdge& e, const std::vector<Pose2>& poses) const {
     const Pose2 err = e.T_from_to.Inverse() * (poses[e.from].Inverse() * poses[e.to]);
-    const double s = 1.0 / std::sqrt(config_.loop_weight);
+    const double s = e.sigma_scale / std::sqrt(config_.loop_weight);
     return std::hypot(std::hypot(err.x, err.y) / (config_.odometry_sigma_m * s),
                       err.theta / (config_.odometry_sigma_rad * s));
   }
@@ -167,7 +167,7 @@ std::vector<LoopEdge> Confirm(const LoopEdge& edge, std::vector<LoopEdge>& waiti
   // +1: a neighbour that agrees, -1: one that disagrees, 0: not a neighbour.
   auto vote = [&](const LoopEdge& e) {
     if (std::abs(travel[e.from] - travel[edge.from]) > w || std::abs(travel[e.to] - travel[edge.to]) > w) return 0;
-    return PairDisagreementChi2({e.from, e.to, e.T_from_to}, {edge.from, edge.to, edge.T_from_to}, poses, travel,
+    return PairDisagreementChi2({e.from, e.to, e.T_from_to, e.sigma_scale}, {edge.from, edge.to, edge.T_from_to, edge.sigma_scale}, poses, travel,
                                 noise) <= c.consistency_chi2
                ? 1
                : -1;
@@ -326,7 +326,8 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
       ++result.rejected_correction;
       continue;
     }
-    const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot};
+    const double scale = config.submap_chain_sigma ? std::sqrt(1.0 + 0.5 * (last - first) / 1.0) : 1.0;
+    const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot, scale};
     bool reoptimize = false;
     for (const LoopEdge& e : Confirm(edge, waiting, graph.loops(), result.poses, travel, noise, config, expired)) {
       graph.Add(e);

@@ -46,7 +46,8 @@ double PairDisagreementChi2(const ClosureMeasurement& c1, const ClosureMeasureme
   Eigen::Matrix3d loop = Eigen::Matrix3d::Zero();
   loop.diagonal() << noise.loop_sigma_m * noise.loop_sigma_m, noise.loop_sigma_m * noise.loop_sigma_m,
       noise.loop_sigma_rad * noise.loop_sigma_rad;
-  const UncertainPose2 m1{c1.T_from_to, loop}, m2{c2.T_from_to, loop};
+  const UncertainPose2 m1{c1.T_from_to, loop * (c1.sigma_scale * c1.sigma_scale)},
+      m2{c2.T_from_to, loop * (c2.sigma_scale * c2.sigma_scale)};
   const UncertainPose2 via1 = Compose(m1, ChainBetween(poses, travel, c1.to, c2.to, noise));
   const UncertainPose2 via2 = Compose(ChainBetween(poses, travel, c1.from, c2.from, noise), m2);
   const Eigen::Vector3d e(via1.T.x - via2.T.x, via1.T.y - via2.T.y, WrapAngle(via1.T.theta - via2.T.theta));

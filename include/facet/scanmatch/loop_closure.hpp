@@ -90,6 +90,10 @@ struct LoopClosureConfig {
   double max_residual = 3.0;           ///< [-], > 0, largest whitened residual of a kept loop edge
   double loop_weight = 1.0;            ///< [-], > 0, a loop edge's weight (σ / √weight)
   double huber_scale = 3.0;            ///< [-], >= 0, Huber loss on whitened edge residuals
+  /// A loop edge's σ also holds its submap's own chain error: σ² = σ_loop² + σ_chain² · span / 2,
+  /// σ_chain the consecutive edges' σ per √m, span the path covered by the submap's key scans
+  /// (LoopEdge::sigma_scale). Off: every loop edge σ_loop.
+  bool submap_chain_sigma = true;
   double ambiguity_offset_m = 1.0;  ///< [m], > 0, check 3b's start spacing (the coarsest level's cell: 0.8 m)
   int ambiguity_steps = 2;           ///< [-], 0..10, starts per direction (0: no check 3b)
   /// [-], >= 0, check 3b's margin in standard errors: 3.09, one-sided 99.9 % of a normal.
@@ -111,6 +115,10 @@ void Validate(const LoopClosureConfig& config);
 struct LoopEdge {
   std::size_t from = 0, to = 0;  ///< scan indices, from < to
   Pose2 T_from_to;
+  /// [-], >= 1: the edge's σ over the loop edge's (odometry_sigma / √loop_weight):
+  /// √(1 + span / (2 · 1 m)) when submap_chain_sigma, span the path its submap's key scans cover
+  /// (the submap is itself a piece of chain; its scans' relative errors enter the closure).
+  double sigma_scale = 1.0;
 };
 
 struct LoopClosureResult {

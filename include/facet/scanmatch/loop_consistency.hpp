@@ -45,6 +45,7 @@ UncertainPose2 ChainBetween(const std::vector<Pose2>& poses, const std::vector<d
 struct ClosureMeasurement {
   std::size_t from = 0, to = 0;  ///< scan indices j, i
   Pose2 T_from_to;               ///< the closing match's T_j_i
+  double sigma_scale = 1.0;      ///< [-], its σ over EdgeNoise's loop σ
 };
 
 /// Squared Mahalanobis distance (3 dof) between the two predictions of T_j1_i2 described in the
