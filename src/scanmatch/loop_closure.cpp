@@ -326,6 +326,7 @@ LoopClosureResult CloseLoops(const std::vector<ScanPoints>& scans, const std::ve
       ++result.rejected_correction;
       continue;
     }
+    // σ² = σ_loop² + σ_chain² · span / 2 with σ_loop = σ_chain · √(1 m): the submap spans travel [first, last].
     const double scale = config.submap_chain_sigma ? std::sqrt(1.0 + 0.5 * (last - first) / 1.0) : 1.0;
     const LoopEdge edge{j, i, result.poses[j].Inverse() * m.T_world_robot, scale};
     bool reoptimize = false;

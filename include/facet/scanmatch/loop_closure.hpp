@@ -36,7 +36,7 @@
 ///
 /// Weights: a consecutive edge over a step of length d has σ = odometry_sigma_m · √d (a random
 /// walk: σ per √m, so a densely sampled log is not looser per metre than a sparse one; d at least
-/// min_step_m), a loop edge σ = odometry_sigma_m / √loop_weight. After every optimization the
+/// min_step_m), a loop edge σ = odometry_sigma_m · sigma_scale / √loop_weight (LoopEdge). After every optimization the
 /// loop edge with the largest whitened residual is dropped while that residual exceeds
 /// max_residual (then re-optimized): a closure that slid along a corridor with repeating doors
 /// passes the checks above, but the chain of consecutive edges cannot follow it.
