@@ -1,10 +1,13 @@
 // Seed 000 table II / fig. 4: segmentation time against cloud size. The SR-3000 looks at the
 // three-walls scene with K×K rays per pixel (K = 1..9: 25 344 to 2 052 864 points); each cloud is
-// segmented as a range image (8-neighbourhood) and as an unorganized cloud (kd-tree neighbours,
-// the kd-tree build included). Medians of --rounds runs; a least-squares line gives the time per
-// point and R² shows whether growth is linear. Writes planes_scaling.md and planes_scaling.json.
+// segmented as a range image (8-neighbourhood) and as an unorganized cloud (neighbours from the
+// sorted voxel grid, its build included). The unorganized path's neighbour stage is also timed
+// alone against the kd-tree table it replaced (nanoflann, k + 1 nearest per point, tree build
+// included), in the same process. Medians of --rounds runs; a least-squares line gives the time
+// per point, R² and the residuals show whether growth is linear. Writes planes_scaling.md and
+// planes_scaling.json.
 //
-//   facet_bench_planes_scaling [--out DIR] [--rounds N] [--max-density K]
+//   facet_bench_planes_scaling [--out DIR] [--rounds N] [--min-density K] [--max-density K]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +19,8 @@
 #include <vector>
 
 #include "../report.hpp"
+#include "facet/search/kd_tree.hpp"
+#include "facet/search/neighbor_table.hpp"
 #include "facet/segmentation/region_growing.hpp"
 #include "facet/sensor/ray_caster.hpp"
 #include "facet/sensor/scenes.hpp"
@@ -29,6 +34,9 @@ struct Row {
   std::uint32_t density = 0;
   std::size_t points = 0;
   double organized_ms = 0.0, unorganized_ms = 0.0;
+  double voxel_table_ms = 0.0, kd_table_ms = 0.0;  ///< the neighbour stage alone
+  double cell_mm = 0.0;                            ///< the voxel grid's cell side
+  std::size_t widened = 0;                         ///< points searched beyond 3×3×3 cells
   std::size_t organized_planes = 0, unorganized_planes = 0;
 };
 
@@ -44,8 +52,31 @@ double MedianMs(int rounds, F&& f) {
   return t[t.size() / 2];
 }
 
-// Least-squares line t = a + b·n: slope b [ms/point] and R² (1 for exactly linear growth).
-std::pair<double, double> LinearFit(const std::vector<Row>& rows, double Row::*time) {
+// The kd-tree table the unorganized path used before the voxel grid (same k, radius, self skipped).
+std::size_t KdTreeTable(const PointCloud& cloud, std::size_t k, float radius) {
+  std::vector<std::uint32_t> table(cloud.size() * k, search::kNoNeighbor);
+  const search::KdTree tree(cloud);
+  std::vector<search::Neighbor> found;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) continue;
+    tree.Nearest(cloud.points[i], k + 1, found);
+    std::size_t t = 0;
+    for (const auto& nb : found) {
+      if (nb.index == i) continue;
+      if (t == k || !(nb.squared_distance < radius * radius)) break;
+      table[i * k + t++] = nb.index;
+    }
+  }
+  return table.size();
+}
+
+struct Fit {
+  double a = 0.0, b = 0.0, r2 = 1.0;  ///< t = a + b·n [ms, ms/point], R²
+  double Residual(const Row& r, double Row::*time) const { return r.*time - (a + b * static_cast<double>(r.points)); }
+};
+
+// Least-squares line t = a + b·n (R² = 1 for exactly linear growth).
+Fit LinearFit(const std::vector<Row>& rows, double Row::*time) {
   const auto m = static_cast<double>(rows.size());
   double sn = 0, st = 0, snn = 0, snt = 0, stt = 0;
   for (const Row& r : rows) {
@@ -60,14 +91,15 @@ std::pair<double, double> LinearFit(const std::vector<Row>& rows, double Row::*t
     const double e = r.*time - (a + b * static_cast<double>(r.points)), d = r.*time - st / m;
     ss_res += e * e, ss_tot += d * d;
   }
-  return {b, ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0};
+  return {a, b, ss_tot > 0 ? 1.0 - ss_res / ss_tot : 1.0};
 }
 
 int Main(int argc, char** argv) {
   CLI::App app("segmentation time against cloud size (seed 000 table II / fig. 4)");
   CommonOptions options;
   AddCommonOptions(app, options);
-  std::uint32_t max_density = 9;
+  std::uint32_t min_density = 1, max_density = 9;
+  app.add_option("--min-density", min_density, "smallest K, 1..16 (default 1)")->check(CLI::Range(1, 16));
   app.add_option("--max-density", max_density, "largest K (K×K rays per pixel), 1..16 (default 9)")
       ->check(CLI::Range(1, 16));
   CLI11_PARSE(app, argc, argv);
@@ -76,7 +108,7 @@ int Main(int argc, char** argv) {
   const sensor::RayCaster caster(sensor::MakeThreeWalls(scene));
   const Pose3 pose = sensor::CameraPose(sensor::ThreeWallsPath(scene, 1)[0]);
   std::vector<Row> rows;
-  for (std::uint32_t k = 1; k <= max_density; ++k) {
+  for (std::uint32_t k = min_density; k <= max_density; ++k) {
     sensor::RangeCameraConfig camera = sensor::Sr3000Camera();
     camera.density = k;
     const PointCloud organized = sensor::SimulateRangeCamera(caster, camera, pose, 1);
@@ -92,37 +124,55 @@ int Main(int argc, char** argv) {
     row.organized_planes = r.planes.size();
     row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); });
     row.unorganized_planes = r.planes.size();
-    std::fprintf(stderr, "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (%zu planes)\n", k,
-                 row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_planes);
+    const GrowConfig grow;
+    search::NeighborTableConfig table;
+    table.k = grow.max_neighbors;
+    table.radius_m = static_cast<float>(grow.thresholds.delta_m);
+    search::NeighborTable built;
+    row.voxel_table_ms = MedianMs(rounds, [&] { built = KNearestWithinRadius(unorganized, table); });
+    row.cell_mm = 1e3 * built.cell_size_m;
+    row.widened = built.widened;
+    std::size_t sink = 0;
+    row.kd_table_ms = MedianMs(rounds, [&] { sink += KdTreeTable(unorganized, table.k, table.radius_m); });
+    std::fprintf(stderr,
+                 "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (%zu planes); neighbours: "
+                 "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu)\n",
+                 k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_planes,
+                 row.voxel_table_ms, row.cell_mm, row.widened, row.kd_table_ms, sink);
     rows.push_back(row);
   }
-  const auto [org_slope, org_r2] = LinearFit(rows, &Row::organized_ms);
-  const auto [unorg_slope, unorg_r2] = LinearFit(rows, &Row::unorganized_ms);
+  const Fit org = LinearFit(rows, &Row::organized_ms);
+  const Fit unorg = LinearFit(rows, &Row::unorganized_ms);
   std::ostringstream md;
-  md << "| K | points | organized ms | planes | unorganized ms (kd-tree included) | planes |\n|---:|---:|---:|---:|---:|---:|\n";
+  md << "| K | points | organized ms | planes | unorganized ms (voxel grid included) | residual ms | planes | "
+        "neighbours: voxel grid ms | kd-tree ms | ratio |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   nlohmann::json json;
   for (const Row& r : rows) {
-    char line[256];
-    std::snprintf(line, sizeof line, "| %u | %zu | %.1f | %zu | %.1f | %zu |\n", r.density, r.points, r.organized_ms,
-                  r.organized_planes, r.unorganized_ms, r.unorganized_planes);
+    char line[320];
+    std::snprintf(line, sizeof line, "| %u | %zu | %.1f | %zu | %.1f | %+.1f | %zu | %.1f | %.1f | %.2f |\n", r.density,
+                  r.points, r.organized_ms, r.organized_planes, r.unorganized_ms, unorg.Residual(r, &Row::unorganized_ms),
+                  r.unorganized_planes, r.voxel_table_ms, r.kd_table_ms, r.kd_table_ms / r.voxel_table_ms);
     md << line;
     json["rows"].push_back({{"density", r.density},
                             {"points", r.points},
                             {"organized_ms", r.organized_ms},
                             {"organized_planes", r.organized_planes},
                             {"unorganized_ms", r.unorganized_ms},
-                            {"unorganized_planes", r.unorganized_planes}});
+                            {"unorganized_planes", r.unorganized_planes},
+                            {"voxel_table_ms", r.voxel_table_ms},
+                            {"kd_table_ms", r.kd_table_ms}});
   }
   char fit[512];
   std::snprintf(fit, sizeof fit,
-                "\nLeast-squares line t = a + b·n: organized b = %.1f ns/point (R² = %.4f), "
-                "unorganized b = %.1f ns/point (R² = %.4f).\n",
-                1e6 * org_slope, org_r2, 1e6 * unorg_slope, unorg_r2);
+                "\nLeast-squares line t = a + b·n: organized b = %.1f ns/point, a = %.1f ms (R² = %.4f), "
+                "unorganized b = %.1f ns/point, a = %.1f ms (R² = %.4f); residual: unorganized time minus its line.\n",
+                1e6 * org.b, org.a, org.r2, 1e6 * unorg.b, unorg.a, unorg.r2);
   md << fit;
-  json["organized_ns_per_point"] = 1e6 * org_slope;
-  json["organized_r2"] = org_r2;
-  json["unorganized_ns_per_point"] = 1e6 * unorg_slope;
-  json["unorganized_r2"] = unorg_r2;
+  json["organized_ns_per_point"] = 1e6 * org.b;
+  json["organized_r2"] = org.r2;
+  json["unorganized_ns_per_point"] = 1e6 * unorg.b;
+  json["unorganized_intercept_ms"] = unorg.a;
+  json["unorganized_r2"] = unorg.r2;
   WriteReport(options, "planes_scaling", md.str(), json);
   return 0;
 }

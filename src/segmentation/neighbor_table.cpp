@@ -1,7 +1,9 @@
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "detail/neighborhoods.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "facet/search/neighbor_table.hpp"
 
 namespace facet::detail {
 
@@ -12,6 +14,13 @@ double LowestEigenvalue(const PlaneAccumulator& moments) {
 }
 
 std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius) {
+  static_assert(kNoNeighbor == search::kNoNeighbor);
+  if (std::isfinite(radius)) {  // the sorted voxel grid; the same sets as the kd-tree below
+    search::NeighborTableConfig config;
+    config.k = k;
+    config.radius_m = radius;
+    return search::KNearestWithinRadius(cloud, config).neighbors;
+  }
   std::vector<std::uint32_t> table(cloud.size() * k, kNoNeighbor);
   const search::KdTree tree(cloud);
   std::vector<search::Neighbor> found;

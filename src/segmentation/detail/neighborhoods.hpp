@@ -37,7 +37,8 @@ inline constexpr std::uint32_t kNoNeighbor = 0xFFFFFFFFu;
 double LowestEigenvalue(const PlaneAccumulator& moments);
 
 /// For each valid point the k nearest other points within `radius` (row of k entries, padded
-/// with kNoNeighbor). Invalid points get empty rows.
+/// with kNoNeighbor, ties by index). Invalid points get empty rows. A finite radius uses the sorted
+/// voxel grid (facet/search/neighbor_table.hpp), an infinite one the kd-tree.
 std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius);
 
 /// The 8-neighbourhood of a W×H range image (seed 000 §IV), in constant time.

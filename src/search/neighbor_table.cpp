@@ -1,0 +1,377 @@
+// All-points k nearest within a radius over a sorted voxel grid (see neighbor_table.hpp).
+#include "facet/search/neighbor_table.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "facet/core/validate.hpp"
+
+namespace facet::search {
+
+void Validate(const NeighborTableConfig& c) {
+  constexpr const char* kName = "NeighborTableConfig";
+  RequireConfig(kName, c.k >= 1 && c.k <= 64, "k", static_cast<double>(c.k), "in 1..64");
+  RequireConfig(kName, std::isfinite(c.radius_m) && c.radius_m > 0.0f, "radius_m", c.radius_m, "finite and > 0");
+  RequireConfig(kName, std::isfinite(c.cell_occupancy) && c.cell_occupancy > 0.0, "cell_occupancy",
+                c.cell_occupancy, "finite and > 0");
+  RequireConfig(kName, c.max_subdivision >= 1 && c.max_subdivision <= 1024, "max_subdivision",
+                c.max_subdivision, "in 1..1024");
+}
+
+namespace {
+
+constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
+
+/// The grid: cell side, origin, dimensions (one empty margin cell on each side) and the key
+/// (z·ny + y)·nx + x of a position.
+struct GridFrame {
+  double h = 0.0, inv_h = 0.0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< lower corner of the cells at index 1
+  std::int64_t nx = 0, ny = 0, nz = 0;
+
+  GridFrame(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell) {
+    const double extent = (hi - lo).maxCoeff();
+    h = std::max(cell, extent / static_cast<double>(kMaxCellsPerAxis - 3));
+    if (!(h > 0.0)) h = 1.0;  // one point, or all at one place
+    inv_h = 1.0 / h;
+    origin = lo;
+    nx = Cells(hi.x() - lo.x()), ny = Cells(hi.y() - lo.y()), nz = Cells(hi.z() - lo.z());
+  }
+  std::int64_t Cells(double extent) const { return static_cast<std::int64_t>(extent * inv_h) + 3; }
+  /// Position in cell units (cell i covers [i, i + 1)).
+  double Coord(float v, int axis) const { return (static_cast<double>(v) - origin[axis]) * inv_h + 1.0; }
+  static std::int64_t Index(double coord, std::int64_t n) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(coord), 1, n - 2);
+  }
+  std::uint64_t Key(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
+    return static_cast<std::uint64_t>((iz * ny + iy) * nx + ix);
+  }
+  std::uint64_t KeyOf(const Eigen::Vector3f& p) const {
+    return Key(Index(Coord(p.x(), 0), nx), Index(Coord(p.y(), 1), ny), Index(Coord(p.z(), 2), nz));
+  }
+};
+
+/// Stable LSD radix sort of (key, value) pairs by key, 11 bits per pass.
+void RadixSortPairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values) {
+  std::uint64_t max_key = 0;
+  for (std::uint64_t k : keys) max_key = std::max(max_key, k);
+  constexpr int kBits = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  std::vector<std::uint64_t> keys2(keys.size());
+  std::vector<std::uint32_t> values2(values.size());
+  std::vector<std::size_t> count(kBuckets);
+  for (int shift = 0; shift < static_cast<int>(std::bit_width(max_key)); shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (std::uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
+    std::size_t sum = 0;
+    for (auto& c : count) sum += std::exchange(c, sum);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      const std::size_t at = count[(keys[i] >> shift) & (kBuckets - 1)]++;
+      keys2[at] = keys[i];
+      values2[at] = values[i];
+    }
+    keys.swap(keys2);
+    values.swap(values2);
+  }
+}
+
+/// Points per cell of side h as seen from a random point (Σc²/Σc), estimated on an evenly
+/// strided sample of at most ~32 k points: with a sample fraction 1/s a cell of c points shows
+/// about c/s of them, and s·Σc_s(c_s − 1)/Σc_s + 1 is unbiased under that thinning.
+double PointsPerCell(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& valid,
+                     const GridFrame& frame) {
+  const std::size_t stride = std::max<std::size_t>(1, valid.size() / 32768);
+  std::vector<std::uint64_t> keys;
+  keys.reserve(valid.size() / stride + 1);
+  for (std::size_t i = 0; i < valid.size(); i += stride) keys.push_back(frame.KeyOf(points[valid[i]]));
+  std::sort(keys.begin(), keys.end());
+  double pairs = 0.0;
+  for (std::size_t a = 0; a < keys.size();) {
+    std::size_t b = a;
+    while (b < keys.size() && keys[b] == keys[a]) ++b;
+    const auto c = static_cast<double>(b - a);
+    pairs += c * (c - 1.0);
+    a = b;
+  }
+  return static_cast<double>(stride) * pairs / static_cast<double>(keys.size()) + 1.0;
+}
+
+/// The cell side at which a cell holds about `target` points (see PointsPerCell), in
+/// [radius / max_subdivision, radius]. Occupancy scales as h^D, D = 2 on a thin surface, up to 3
+/// in a noisy slab seen at a scale below its thickness: D starts at 2 and is re-estimated from
+/// each pair of trials (a secant in log-log), a few sample sorts in all.
+double ChooseCellSize(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& valid,
+                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double radius, double target,
+                      std::uint32_t max_subdivision) {
+  const double h_min = radius / static_cast<double>(max_subdivision);
+  double h = radius;
+  double occupancy = PointsPerCell(points, valid, GridFrame(lo, hi, h));
+  double dim = 2.0;
+  for (int trial = 0; trial < 5 && occupancy > 1.25 * target && h > h_min; ++trial) {
+    const double h_next = std::clamp(h * std::pow(target / occupancy, 1.0 / dim), h_min, radius);
+    const double next = PointsPerCell(points, valid, GridFrame(lo, hi, h_next));
+    if (next < occupancy && h_next < h) dim = std::clamp(std::log(occupancy / next) / std::log(h / h_next), 1.0, 3.0);
+    h = h_next;
+    occupancy = next;
+    if (occupancy < target / 1.25) {  // overshot: step back up along the measured slope
+      h = std::min(radius, h * std::pow(target / occupancy, 1.0 / dim));
+      break;
+    }
+  }
+  return h;
+}
+
+/// The k best (squared distance, index) pairs seen so far, ascending.
+class TopK {
+ public:
+  explicit TopK(std::size_t k) : k_(k) {}
+  std::size_t capacity() const { return k_; }
+  void Clear() { size_ = 0; }
+  void Offer(float d2, std::uint32_t index) {
+    if (size_ == k_ && !Before(d2, index, d2_[size_ - 1], index_[size_ - 1])) return;
+    std::size_t at = size_ < k_ ? size_++ : size_ - 1;
+    while (at > 0 && Before(d2, index, d2_[at - 1], index_[at - 1])) {
+      d2_[at] = d2_[at - 1];
+      index_[at] = index_[at - 1];
+      --at;
+    }
+    d2_[at] = d2;
+    index_[at] = index;
+  }
+  bool Full() const { return size_ == k_; }
+  float Worst() const { return d2_[size_ - 1]; }
+  /// Candidates farther than this cannot enter.
+  float Limit() const { return size_ == k_ ? d2_[size_ - 1] : std::numeric_limits<float>::infinity(); }
+  std::size_t size() const { return size_; }
+  std::uint32_t operator[](std::size_t t) const { return index_[t]; }
+
+ private:
+  static bool Before(float d2a, std::uint32_t ia, float d2b, std::uint32_t ib) {
+    return d2a < d2b || (d2a == d2b && ia < ib);
+  }
+  std::size_t k_;
+  std::size_t size_ = 0;
+  std::array<float, 64> d2_{};
+  std::array<std::uint32_t, 64> index_{};
+};
+
+/// The valid points in cell order (structure of arrays) and the cells as index ranges.
+struct SortedGrid {
+  GridFrame frame;
+  std::vector<float> x, y, z;
+  std::vector<std::uint32_t> original;     ///< sorted position -> cloud index
+  std::vector<std::uint64_t> cell_keys;    ///< ascending
+  std::vector<std::uint32_t> cell_begin;   ///< cells + 1 offsets into the sorted points
+
+  SortedGrid(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t> valid, const GridFrame& f)
+      : frame(f) {
+    std::vector<std::uint64_t> keys(valid.size());
+    for (std::size_t i = 0; i < valid.size(); ++i) keys[i] = frame.KeyOf(points[valid[i]]);
+    RadixSortPairs(keys, valid);
+    original = std::move(valid);
+    x.resize(original.size()), y.resize(original.size()), z.resize(original.size());
+    for (std::size_t i = 0; i < original.size(); ++i) {
+      const Eigen::Vector3f& p = points[original[i]];
+      x[i] = p.x(), y[i] = p.y(), z[i] = p.z();
+    }
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      if (i == 0 || keys[i] != keys[i - 1]) {
+        cell_keys.push_back(keys[i]);
+        cell_begin.push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+    cell_begin.push_back(static_cast<std::uint32_t>(keys.size()));
+  }
+
+  /// Offers the sorted points [begin, end) other than `self` within radius² of (px, py, pz).
+  void Scan(std::uint32_t begin, std::uint32_t end, std::uint32_t self, float px, float py, float pz, float r2,
+            TopK& best) const {
+    // Distances in chunks first (a loop the compiler vectorises), then the rare entries.
+    constexpr std::uint32_t kChunk = 64;
+    std::array<float, kChunk> d2;
+    for (std::uint32_t j0 = begin; j0 < end; j0 += kChunk) {
+      const std::uint32_t m = std::min(kChunk, end - j0);
+      const float *xs = x.data() + j0, *ys = y.data() + j0, *zs = z.data() + j0;
+      for (std::uint32_t t = 0; t < m; ++t) {
+        const float dx = xs[t] - px, dy = ys[t] - py, dz = zs[t] - pz;
+        d2[t] = dx * dx + dy * dy + dz * dz;
+      }
+      for (std::uint32_t t = 0; t < m; ++t)
+        if (d2[t] <= best.Limit() && d2[t] < r2 && j0 + t != self) best.Offer(d2[t], original[j0 + t]);
+    }
+  }
+
+  /// Distance [m] from a point at cell coordinates (cx, cy, cz) in cell (ix, iy, iz) to the faces
+  /// of the block of cells within `ring` of it; a face past the occupied cells does not count.
+  double Bound(const std::array<double, 3>& c, const std::array<std::int64_t, 3>& i, std::int64_t ring) const {
+    const std::array<std::int64_t, 3> n{frame.nx, frame.ny, frame.nz};
+    double b = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (i[a] - ring > 1) b = std::min(b, c[a] - static_cast<double>(i[a] - ring));
+      if (i[a] + ring < n[a] - 2) b = std::min(b, static_cast<double>(i[a] + ring + 1) - c[a]);
+    }
+    return b * frame.h * (1.0 - 1e-6);  // a hair inside: rounding of the cell coordinates
+  }
+
+  /// The search of one point over the block of cells within `ring` (rows by binary search).
+  /// Returns the number of points scanned.
+  std::size_t ScanRing(std::uint32_t self, const std::array<std::int64_t, 3>& i, std::int64_t ring, float r2,
+                TopK& best) const {
+    const std::int64_t x0 = std::max<std::int64_t>(i[0] - ring, 0), x1 = std::min(i[0] + ring, frame.nx - 1);
+    std::size_t scanned = 0;
+    for (std::int64_t zz = std::max<std::int64_t>(i[2] - ring, 0); zz <= std::min(i[2] + ring, frame.nz - 1); ++zz)
+      for (std::int64_t yy = std::max<std::int64_t>(i[1] - ring, 0); yy <= std::min(i[1] + ring, frame.ny - 1);
+           ++yy) {
+        const std::uint64_t lo = frame.Key(x0, yy, zz), hi = frame.Key(x1, yy, zz);
+        auto c = std::lower_bound(cell_keys.begin(), cell_keys.end(), lo);
+        auto e = c;
+        while (e != cell_keys.end() && *e <= hi) ++e;
+        if (c == e) continue;
+        const auto a = static_cast<std::size_t>(c - cell_keys.begin()), b = static_cast<std::size_t>(e - cell_keys.begin());
+        Scan(cell_begin[a], cell_begin[b], self, x[self], y[self], z[self], r2, best);
+        scanned += cell_begin[b] - cell_begin[a];
+      }
+    return scanned;
+  }
+};
+
+/// The points of one cell's 3×3×3 block, copied together once per cell, and the scratch of the
+/// per-point search over them (reused: no allocation per point).
+class Block {
+ public:
+  void Gather(const SortedGrid& grid, const std::array<std::uint32_t, 9>& begin, const std::array<std::uint32_t, 9>& end) {
+    x_.clear(), y_.clear(), z_.clear(), pos_.clear();
+    for (std::size_t r = 0; r < 9; ++r) {
+      if (r == 4) own_slot_ = x_.size(), own_begin_ = begin[r];  // row 4: the cell's own row
+      x_.insert(x_.end(), grid.x.begin() + begin[r], grid.x.begin() + end[r]);
+      y_.insert(y_.end(), grid.y.begin() + begin[r], grid.y.begin() + end[r]);
+      z_.insert(z_.end(), grid.z.begin() + begin[r], grid.z.begin() + end[r]);
+      for (std::uint32_t j = begin[r]; j < end[r]; ++j) pos_.push_back(j);
+    }
+    d2_.resize(x_.size());
+    sel_.resize(x_.size());
+  }
+  std::size_t size() const { return x_.size(); }
+
+  /// The k nearest of the block to sorted point `self` within radius² (strict). `hint`: a guess
+  /// of the k-th squared distance; candidates beyond it are skipped unless fewer than k are
+  /// within it (then all are taken), so the answer does not depend on the guess.
+  void Search(const SortedGrid& grid, std::uint32_t self, float r2, float hint, TopK& best) {
+    const float px = grid.x[self], py = grid.y[self], pz = grid.z[self];
+    const std::size_t m = x_.size();
+    const float *xs = x_.data(), *ys = y_.data(), *zs = z_.data();
+    float* d2 = d2_.data();
+    for (std::size_t t = 0; t < m; ++t) {  // vectorised
+      const float dx = xs[t] - px, dy = ys[t] - py, dz = zs[t] - pz;
+      d2[t] = dx * dx + dy * dy + dz * dz;
+    }
+    d2[own_slot_ + (self - own_begin_)] = std::numeric_limits<float>::infinity();  // not its own neighbour
+    const std::size_t want = best.capacity();
+    // Strictly inside the radius: the largest float below r2 as an inclusive limit.
+    const float below_r2 = std::nextafter(r2, 0.0f);
+    for (float limit = std::min(hint, below_r2);; limit = std::min(2.0f * limit, below_r2)) {
+      std::size_t n = 0;
+      for (std::size_t t = 0; t < m; ++t) {  // branch-free compaction of the survivors
+        sel_[n] = static_cast<std::uint32_t>(t);
+        n += static_cast<std::size_t>(d2[t] <= limit);
+      }
+      if (n >= want || limit == below_r2) {
+        best.Clear();
+        for (std::size_t u = 0; u < n; ++u) best.Offer(d2[sel_[u]], grid.original[pos_[sel_[u]]]);
+        return;
+      }
+    }
+  }
+
+ private:
+  std::vector<float> x_, y_, z_, d2_;
+  std::vector<std::uint32_t> pos_, sel_;
+  std::size_t own_slot_ = 0;      ///< block position of the own row's first point
+  std::uint32_t own_begin_ = 0;   ///< its sorted position
+};
+
+}  // namespace
+
+NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableConfig& config) {
+  Validate(config);
+  if (cloud.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("KNearestWithinRadius: cloud has 2^32-1 points or more");
+  NeighborTable table;
+  table.k = config.k;
+  table.neighbors.assign(cloud.size() * config.k, kNoNeighbor);
+  std::vector<std::uint32_t> valid;
+  valid.reserve(cloud.size());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) continue;
+    valid.push_back(static_cast<std::uint32_t>(i));
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  if (valid.empty()) return table;
+
+  const double radius = config.radius_m;
+  const double target = std::max(1.0, config.cell_occupancy * static_cast<double>(config.k));
+  const double h = ChooseCellSize(cloud.points, valid, lo, hi, radius, target, config.max_subdivision);
+  const SortedGrid grid(cloud.points, std::move(valid), GridFrame(lo, hi, h));
+  table.cell_size_m = static_cast<float>(grid.frame.h);
+
+  const float r2 = config.radius_m * config.radius_m;
+  const auto ring_max = static_cast<std::int64_t>(std::ceil(radius / grid.frame.h)) + 1;
+  const std::int64_t nx = grid.frame.nx, nxy = grid.frame.nx * grid.frame.ny;
+  std::array<std::size_t, 9> cursor{};  // per row of the 3×3×3 block: first cell not before it
+  TopK best(config.k);
+  Block block;
+  float hint = r2;  // the previous point's k-th squared distance, widened: its neighbours' is similar
+  const std::size_t cells = grid.cell_keys.size();
+  for (std::size_t c = 0; c < cells; ++c) {
+    const auto key = static_cast<std::int64_t>(grid.cell_keys[c]);
+    const std::array<std::int64_t, 3> idx{key % nx, (key / nx) % grid.frame.ny, key / nxy};
+    std::array<std::uint32_t, 9> begin{}, end{};
+    for (int r = 0; r < 9; ++r) {
+      const auto lo_key = static_cast<std::uint64_t>(key + (r / 3 - 1) * nxy + (r % 3 - 1) * nx - 1);
+      std::size_t& a = cursor[static_cast<std::size_t>(r)];
+      while (a < cells && grid.cell_keys[a] < lo_key) ++a;
+      std::size_t b = a;
+      while (b < cells && grid.cell_keys[b] <= lo_key + 2) ++b;
+      begin[static_cast<std::size_t>(r)] = grid.cell_begin[a];
+      end[static_cast<std::size_t>(r)] = grid.cell_begin[b];
+    }
+    block.Gather(grid, begin, end);
+    for (std::uint32_t s = grid.cell_begin[c]; s < grid.cell_begin[c + 1]; ++s) {
+      block.Search(grid, s, r2, hint, best);
+      table.candidates += block.size();
+      hint = best.Full() ? 1.21f * best.Worst() : r2;
+      const std::array<double, 3> coord{grid.frame.Coord(grid.x[s], 0), grid.frame.Coord(grid.y[s], 1),
+                                        grid.frame.Coord(grid.z[s], 2)};
+      auto settled = [&](std::int64_t ring) {
+        const double b = grid.Bound(coord, idx, ring);
+        return b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b);
+      };
+      if (!settled(1)) {
+        ++table.widened;
+        // With k found, the k-th distance so far bounds the answer's: a block reaching that far
+        // settles it. Without, the block doubles (a sparse place: its neighbours are near or none).
+        for (std::int64_t ring = 1; !settled(ring) && ring < ring_max;) {
+          const std::int64_t reach =
+              best.Full() ? static_cast<std::int64_t>(std::sqrt(static_cast<double>(best.Worst())) * grid.frame.inv_h) + 1
+                          : 2 * ring;
+          ring = std::min(std::max(reach, ring + 1), ring_max);
+          best.Clear();
+          table.candidates += grid.ScanRing(s, idx, ring, r2, best);
+        }
+      }
+      std::uint32_t* row = table.neighbors.data() + static_cast<std::size_t>(grid.original[s]) * config.k;
+      for (std::size_t t = 0; t < best.size(); ++t) row[t] = best[t];
+    }
+  }
+  return table;
+}
+
+}  // namespace facet::search

@@ -1,0 +1,137 @@
+#include "facet/search/neighbor_table.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace facet::search {
+namespace {
+
+// Brute-force oracle: row i of the table, computed the same way (float, strict radius, ties by index).
+std::vector<std::uint32_t> BruteRow(const PointCloud& cloud, std::size_t i, std::size_t k, float radius) {
+  std::vector<std::pair<float, std::uint32_t>> found;
+  if (!cloud.IsValid(i)) return std::vector<std::uint32_t>(k, kNoNeighbor);
+  const Eigen::Vector3f& p = cloud.points[i];
+  for (std::size_t j = 0; j < cloud.size(); ++j) {
+    if (j == i || !cloud.IsValid(j)) continue;
+    const float dx = cloud.points[j].x() - p.x(), dy = cloud.points[j].y() - p.y(), dz = cloud.points[j].z() - p.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (d2 < radius * radius) found.emplace_back(d2, static_cast<std::uint32_t>(j));
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::uint32_t> row(k, kNoNeighbor);
+  for (std::size_t t = 0; t < k && t < found.size(); ++t) row[t] = found[t].second;
+  return row;
+}
+
+void ExpectMatchesBruteForce(const PointCloud& cloud, const NeighborTableConfig& config, const NeighborTable& table) {
+  ASSERT_EQ(table.neighbors.size(), cloud.size() * config.k);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::vector<std::uint32_t> expected = BruteRow(cloud, i, config.k, config.radius_m);
+    const std::vector<std::uint32_t> got(table.neighbors.begin() + static_cast<std::ptrdiff_t>(i * config.k),
+                                         table.neighbors.begin() + static_cast<std::ptrdiff_t>((i + 1) * config.k));
+    ASSERT_EQ(got, expected) << "row " << i;
+  }
+}
+
+TEST(NeighborTable, RandomCloudWithNanMatchesBruteForce) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  PointCloud cloud = PointCloud::Unorganized(2000);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    cloud.points[i] = Eigen::Vector3f(u(rng), u(rng), u(rng));
+    if (i % 17 == 0) cloud.points[i].y() = std::numeric_limits<float>::quiet_NaN();
+  }
+  for (const std::size_t k : {std::size_t{1}, std::size_t{8}, std::size_t{64}}) {
+    NeighborTableConfig config;
+    config.k = k;
+    config.radius_m = 0.3f;
+    ExpectMatchesBruteForce(cloud, config, KNearestWithinRadius(cloud, config));
+  }
+}
+
+// A dense plane (1 mm spacing, so the grid is much finer than the radius) with sparse outliers
+// above it and duplicated points: outliers need the widened search, duplicates tie on distance 0.
+TEST(NeighborTable, DensePlaneWithOutliersAndDuplicatesMatchesBruteForce) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> noise(0.0f, 0.0002f);
+  std::uniform_real_distribution<float> u(0.0f, 0.1f);
+  PointCloud cloud = PointCloud::Unorganized(0);
+  for (int v = 0; v < 64; ++v)
+    for (int w = 0; w < 64; ++w)
+      cloud.points.emplace_back(0.001f * static_cast<float>(w), 0.001f * static_cast<float>(v), noise(rng));
+  for (int o = 0; o < 120; ++o) cloud.points.emplace_back(0.7f * u(rng), 0.7f * u(rng), 0.004f + 0.1f * u(rng));
+  for (int d = 0; d < 50; ++d) cloud.points.push_back(cloud.points[static_cast<std::size_t>(d * 61)]);
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  cloud.height = 1;
+  NeighborTableConfig config;
+  config.radius_m = 0.02f;
+  const NeighborTable table = KNearestWithinRadius(cloud, config);
+  EXPECT_LT(table.cell_size_m, 0.25f * config.radius_m) << "the grid did not adapt to the density";
+  EXPECT_GT(table.widened, 0u) << "the outliers should need a wider search than 3x3x3 cells";
+  ExpectMatchesBruteForce(cloud, config, table);
+}
+
+TEST(NeighborTable, EmptyAllNanAndSinglePointGiveEmptyRows) {
+  const NeighborTableConfig config;
+  EXPECT_TRUE(KNearestWithinRadius(PointCloud::Unorganized(0), config).neighbors.empty());
+  PointCloud nan = PointCloud::Unorganized(5);
+  for (auto& p : nan.points) p = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  const NeighborTable t = KNearestWithinRadius(nan, config);
+  ASSERT_EQ(t.neighbors.size(), 5 * config.k);
+  EXPECT_TRUE(std::all_of(t.neighbors.begin(), t.neighbors.end(), [](std::uint32_t j) { return j == kNoNeighbor; }));
+  PointCloud one = PointCloud::Unorganized(1);
+  one.points[0] = Eigen::Vector3f(1e6f, -1e6f, 3.0f);
+  const NeighborTable s = KNearestWithinRadius(one, config);
+  EXPECT_TRUE(std::all_of(s.neighbors.begin(), s.neighbors.end(), [](std::uint32_t j) { return j == kNoNeighbor; }));
+}
+
+// Points kilometres apart with a tiny radius: the grid caps its cells per axis instead of
+// allocating by extent, and the answer stays exact.
+TEST(NeighborTable, HugeExtentTinyRadiusStaysExact) {
+  PointCloud cloud = PointCloud::Unorganized(0);
+  for (int i = 0; i < 40; ++i) {
+    const float base = 1000.0f * static_cast<float>(i % 4);
+    cloud.points.emplace_back(base + 1e-4f * static_cast<float>(i), -base, 0.5f * base);
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  NeighborTableConfig config;
+  config.k = 4;
+  config.radius_m = 1e-3f;
+  ExpectMatchesBruteForce(cloud, config, KNearestWithinRadius(cloud, config));
+}
+
+TEST(NeighborTable, BadConfigNamesTheField) {
+  const PointCloud cloud = PointCloud::Unorganized(3);
+  auto message = [&](NeighborTableConfig c) -> std::string {
+    try {
+      KNearestWithinRadius(cloud, c);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  NeighborTableConfig c;
+  c.k = 0;
+  EXPECT_NE(message(c).find("k = 0"), std::string::npos) << message(c);
+  c = {};
+  c.radius_m = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(message(c).find("radius_m"), std::string::npos);
+  c.radius_m = -1.0f;
+  EXPECT_NE(message(c).find("radius_m"), std::string::npos);
+  c = {};
+  c.cell_occupancy = 0.0;
+  EXPECT_NE(message(c).find("cell_occupancy"), std::string::npos);
+  c = {};
+  c.max_subdivision = 0;
+  EXPECT_NE(message(c).find("max_subdivision"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace facet::search
