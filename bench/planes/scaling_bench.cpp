@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -34,21 +35,34 @@ struct Row {
   std::uint32_t density = 0;
   std::size_t points = 0;
   double organized_ms = 0.0, unorganized_ms = 0.0;
+  double unorganized_cpu_ms = 0.0;                 ///< thread CPU time of the unorganized run
   double voxel_table_ms = 0.0, kd_table_ms = 0.0;  ///< the neighbour stage alone
   double cell_mm = 0.0;                            ///< the voxel grid's cell side
   std::size_t widened = 0;                         ///< points searched beyond 3×3×3 cells
   std::size_t organized_planes = 0, unorganized_planes = 0;
 };
 
+double ThreadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// Median wall time [ms] of `rounds` runs; `cpu_ms` (if given) gets the median thread CPU time,
+// which a loaded machine inflates less (the run's own work, without waiting for the core).
 template <class F>
-double MedianMs(int rounds, F&& f) {
-  std::vector<double> t;
+double MedianMs(int rounds, F&& f, double* cpu_ms = nullptr) {
+  std::vector<double> t, c;
   for (int r = 0; r < rounds; ++r) {
+    const double c0 = ThreadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
     f();
     t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    c.push_back(ThreadCpuMs() - c0);
   }
   std::sort(t.begin(), t.end());
+  std::sort(c.begin(), c.end());
+  if (cpu_ms) *cpu_ms = c[c.size() / 2];
   return t[t.size() / 2];
 }
 
@@ -122,7 +136,7 @@ int Main(int argc, char** argv) {
     SegmentationResult r;
     row.organized_ms = MedianMs(rounds, [&] { r = GrowRegionsOrganized(organized); });
     row.organized_planes = r.planes.size();
-    row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); });
+    row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); }, &row.unorganized_cpu_ms);
     row.unorganized_planes = r.planes.size();
     const GrowConfig grow;
     search::NeighborTableConfig table;
@@ -135,22 +149,26 @@ int Main(int argc, char** argv) {
     std::size_t sink = 0;
     row.kd_table_ms = MedianMs(rounds, [&] { sink += KdTreeTable(unorganized, table.k, table.radius_m); });
     std::fprintf(stderr,
-                 "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (%zu planes); neighbours: "
+                 "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (CPU %.1f ms, %zu planes); neighbours: "
                  "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu)\n",
-                 k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_planes,
+                 k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_cpu_ms,
+                 row.unorganized_planes,
                  row.voxel_table_ms, row.cell_mm, row.widened, row.kd_table_ms, sink);
     rows.push_back(row);
   }
   const Fit org = LinearFit(rows, &Row::organized_ms);
   const Fit unorg = LinearFit(rows, &Row::unorganized_ms);
+  const Fit cpu = LinearFit(rows, &Row::unorganized_cpu_ms);
   std::ostringstream md;
-  md << "| K | points | organized ms | planes | unorganized ms (voxel grid included) | residual ms | planes | "
-        "neighbours: voxel grid ms | kd-tree ms | ratio |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| K | points | organized ms | planes | unorganized ms (voxel grid included) | residual ms | CPU ms | "
+        "residual ms | planes | neighbours: voxel grid ms | kd-tree ms | ratio |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   nlohmann::json json;
   for (const Row& r : rows) {
     char line[320];
-    std::snprintf(line, sizeof line, "| %u | %zu | %.1f | %zu | %.1f | %+.1f | %zu | %.1f | %.1f | %.2f |\n", r.density,
-                  r.points, r.organized_ms, r.organized_planes, r.unorganized_ms, unorg.Residual(r, &Row::unorganized_ms),
+    std::snprintf(line, sizeof line, "| %u | %zu | %.1f | %zu | %.1f | %+.1f | %.1f | %+.1f | %zu | %.1f | %.1f | %.2f |\n",
+                  r.density, r.points, r.organized_ms, r.organized_planes, r.unorganized_ms,
+                  unorg.Residual(r, &Row::unorganized_ms), r.unorganized_cpu_ms, cpu.Residual(r, &Row::unorganized_cpu_ms),
                   r.unorganized_planes, r.voxel_table_ms, r.kd_table_ms, r.kd_table_ms / r.voxel_table_ms);
     md << line;
     json["rows"].push_back({{"density", r.density},
@@ -159,20 +177,24 @@ int Main(int argc, char** argv) {
                             {"organized_planes", r.organized_planes},
                             {"unorganized_ms", r.unorganized_ms},
                             {"unorganized_planes", r.unorganized_planes},
+                            {"unorganized_cpu_ms", r.unorganized_cpu_ms},
                             {"voxel_table_ms", r.voxel_table_ms},
                             {"kd_table_ms", r.kd_table_ms}});
   }
-  char fit[512];
+  char fit[768];
   std::snprintf(fit, sizeof fit,
                 "\nLeast-squares line t = a + b·n: organized b = %.1f ns/point, a = %.1f ms (R² = %.4f), "
-                "unorganized b = %.1f ns/point, a = %.1f ms (R² = %.4f); residual: unorganized time minus its line.\n",
-                1e6 * org.b, org.a, org.r2, 1e6 * unorg.b, unorg.a, unorg.r2);
+                "unorganized b = %.1f ns/point, a = %.1f ms (R² = %.4f), its CPU time b = %.1f ns/point, "
+                "a = %.1f ms (R² = %.4f); residual: time minus its line.\n",
+                1e6 * org.b, org.a, org.r2, 1e6 * unorg.b, unorg.a, unorg.r2, 1e6 * cpu.b, cpu.a, cpu.r2);
   md << fit;
   json["organized_ns_per_point"] = 1e6 * org.b;
   json["organized_r2"] = org.r2;
   json["unorganized_ns_per_point"] = 1e6 * unorg.b;
   json["unorganized_intercept_ms"] = unorg.a;
   json["unorganized_r2"] = unorg.r2;
+  json["unorganized_cpu_ns_per_point"] = 1e6 * cpu.b;
+  json["unorganized_cpu_r2"] = cpu.r2;
   WriteReport(options, "planes_scaling", md.str(), json);
   return 0;
 }

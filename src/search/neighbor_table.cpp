@@ -3,14 +3,15 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "facet/core/validate.hpp"
+#include "facet/search/radix_sort.hpp"
 
 namespace facet::search {
 
@@ -56,30 +57,6 @@ struct GridFrame {
     return Key(Index(Coord(p.x(), 0), nx), Index(Coord(p.y(), 1), ny), Index(Coord(p.z(), 2), nz));
   }
 };
-
-/// Stable LSD radix sort of (key, value) pairs by key, 11 bits per pass.
-void RadixSortPairs(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values) {
-  std::uint64_t max_key = 0;
-  for (std::uint64_t k : keys) max_key = std::max(max_key, k);
-  constexpr int kBits = 11;
-  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  std::vector<std::uint64_t> keys2(keys.size());
-  std::vector<std::uint32_t> values2(values.size());
-  std::vector<std::size_t> count(kBuckets);
-  for (int shift = 0; shift < static_cast<int>(std::bit_width(max_key)); shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (std::uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
-    std::size_t sum = 0;
-    for (auto& c : count) sum += std::exchange(c, sum);
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::size_t at = count[(keys[i] >> shift) & (kBuckets - 1)]++;
-      keys2[at] = keys[i];
-      values2[at] = values[i];
-    }
-    keys.swap(keys2);
-    values.swap(values2);
-  }
-}
 
 /// Points per cell of side h as seen from a random point (Σc²/Σc), estimated on an evenly
 /// strided sample of at most ~32 k points: with a sample fraction 1/s a cell of c points shows
@@ -170,10 +147,10 @@ struct SortedGrid {
   std::vector<std::uint32_t> cell_begin;   ///< cells + 1 offsets into the sorted points
 
   SortedGrid(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t> valid, const GridFrame& f)
-      : frame(f) {
+      : frame(f) {  // `valid` by value: sorted in place
     std::vector<std::uint64_t> keys(valid.size());
     for (std::size_t i = 0; i < valid.size(); ++i) keys[i] = frame.KeyOf(points[valid[i]]);
-    RadixSortPairs(keys, valid);
+    StableSortByKey(keys, valid);
     original = std::move(valid);
     x.resize(original.size()), y.resize(original.size()), z.resize(original.size());
     for (std::size_t i = 0; i < original.size(); ++i) {
@@ -296,6 +273,49 @@ class Block {
   std::uint32_t own_begin_ = 0;   ///< its sorted position
 };
 
+/// Cell coordinates (x, y, z) of a cell key.
+std::array<std::int64_t, 3> CellIndex(const GridFrame& f, std::uint64_t key) {
+  const auto k = static_cast<std::int64_t>(key);
+  return {k % f.nx, (k / f.nx) % f.ny, k / (f.nx * f.ny)};
+}
+
+/// Whether the search over the block within `ring` of sorted point s's cell is exact (see the header).
+bool Settled(const SortedGrid& grid, std::uint32_t s, const std::array<std::int64_t, 3>& idx, std::int64_t ring,
+             double radius, const TopK& best) {
+  const std::array<double, 3> coord{grid.frame.Coord(grid.x[s], 0), grid.frame.Coord(grid.y[s], 1),
+                                    grid.frame.Coord(grid.z[s], 2)};
+  const double b = grid.Bound(coord, idx, ring);
+  return b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b);
+}
+
+/// The share of an evenly strided sample of ~1000 points whose 3×3×3 block does not settle
+/// (rows found by binary search): the check that the occupancy estimate chose a usable h.
+double SampleWidenedShare(const SortedGrid& grid, double radius, float r2, TopK& best, Block& block) {
+  const std::size_t n = grid.original.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / 1000);
+  std::size_t tried = 0, widened = 0;
+  for (std::size_t s = stride / 2; s < n; s += stride, ++tried) {
+    const auto c = static_cast<std::size_t>(
+        std::upper_bound(grid.cell_begin.begin(), grid.cell_begin.end(), static_cast<std::uint32_t>(s)) -
+        grid.cell_begin.begin() - 1);
+    const std::uint64_t key = grid.cell_keys[c];
+    std::array<std::uint32_t, 9> begin{}, end{};
+    for (std::size_t r = 0; r < 9; ++r) {
+      const auto lo_key = static_cast<std::uint64_t>(static_cast<std::int64_t>(key) +
+                                                     (static_cast<std::int64_t>(r) / 3 - 1) * grid.frame.nx * grid.frame.ny +
+                                                     (static_cast<std::int64_t>(r) % 3 - 1) * grid.frame.nx - 1);
+      const auto a = std::lower_bound(grid.cell_keys.begin(), grid.cell_keys.end(), lo_key);
+      const auto b = std::upper_bound(a, grid.cell_keys.end(), lo_key + 2);
+      begin[r] = grid.cell_begin[static_cast<std::size_t>(a - grid.cell_keys.begin())];
+      end[r] = grid.cell_begin[static_cast<std::size_t>(b - grid.cell_keys.begin())];
+    }
+    block.Gather(grid, begin, end);
+    block.Search(grid, static_cast<std::uint32_t>(s), r2, r2, best);
+    if (!Settled(grid, static_cast<std::uint32_t>(s), CellIndex(grid.frame, key), 1, radius, best)) ++widened;
+  }
+  return tried == 0 ? 0.0 : static_cast<double>(widened) / static_cast<double>(tried);
+}
+
 }  // namespace
 
 NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableConfig& config) {
@@ -318,21 +338,29 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
 
   const double radius = config.radius_m;
   const double target = std::max(1.0, config.cell_occupancy * static_cast<double>(config.k));
-  const double h = ChooseCellSize(cloud.points, valid, lo, hi, radius, target, config.max_subdivision);
-  const SortedGrid grid(cloud.points, std::move(valid), GridFrame(lo, hi, h));
+  double h = ChooseCellSize(cloud.points, valid, lo, hi, radius, target, config.max_subdivision);
+  const float r2 = config.radius_m * config.radius_m;
+  TopK best(config.k);
+  Block block;
+  // Occupancy does not see anisotropy (scan lines, a noisy slab): when more than 5 % of a sample
+  // would need the widened search, the cells grow by 1.4× (at most four times, never past δ).
+  std::optional<SortedGrid> built;
+  for (int attempt = 0;; ++attempt) {
+    built.emplace(cloud.points, valid, GridFrame(lo, hi, h));
+    if (attempt == 4 || h >= radius || SampleWidenedShare(*built, radius, r2, best, block) <= 0.05) break;
+    h = std::min(radius, 1.4 * h);
+  }
+  const SortedGrid& grid = *built;
   table.cell_size_m = static_cast<float>(grid.frame.h);
 
-  const float r2 = config.radius_m * config.radius_m;
   const auto ring_max = static_cast<std::int64_t>(std::ceil(radius / grid.frame.h)) + 1;
   const std::int64_t nx = grid.frame.nx, nxy = grid.frame.nx * grid.frame.ny;
   std::array<std::size_t, 9> cursor{};  // per row of the 3×3×3 block: first cell not before it
-  TopK best(config.k);
-  Block block;
   float hint = r2;  // the previous point's k-th squared distance, widened: its neighbours' is similar
   const std::size_t cells = grid.cell_keys.size();
   for (std::size_t c = 0; c < cells; ++c) {
     const auto key = static_cast<std::int64_t>(grid.cell_keys[c]);
-    const std::array<std::int64_t, 3> idx{key % nx, (key / nx) % grid.frame.ny, key / nxy};
+    const std::array<std::int64_t, 3> idx = CellIndex(grid.frame, grid.cell_keys[c]);
     std::array<std::uint32_t, 9> begin{}, end{};
     for (int r = 0; r < 9; ++r) {
       const auto lo_key = static_cast<std::uint64_t>(key + (r / 3 - 1) * nxy + (r % 3 - 1) * nx - 1);
@@ -348,12 +376,7 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
       block.Search(grid, s, r2, hint, best);
       table.candidates += block.size();
       hint = best.Full() ? 1.21f * best.Worst() : r2;
-      const std::array<double, 3> coord{grid.frame.Coord(grid.x[s], 0), grid.frame.Coord(grid.y[s], 1),
-                                        grid.frame.Coord(grid.z[s], 2)};
-      auto settled = [&](std::int64_t ring) {
-        const double b = grid.Bound(coord, idx, ring);
-        return b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b);
-      };
+      auto settled = [&](std::int64_t ring) { return Settled(grid, s, idx, ring, radius, best); };
       if (!settled(1)) {
         ++table.widened;
         // With k found, the k-th distance so far bounds the answer's: a block reaching that far

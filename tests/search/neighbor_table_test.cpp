@@ -1,4 +1,5 @@
 #include "facet/search/neighbor_table.hpp"
+#include "facet/search/radix_sort.hpp"
 
 #include <gtest/gtest.h>
 
@@ -131,6 +132,30 @@ TEST(NeighborTable, BadConfigNamesTheField) {
   c = {};
   c.max_subdivision = 0;
   EXPECT_NE(message(c).find("max_subdivision"), std::string::npos);
+}
+
+// Wide and narrow keys with many repeats: the same order as std::stable_sort.
+TEST(StableSortByKey, MatchesStableSort) {
+  std::mt19937_64 rng(2);
+  for (const std::uint64_t range : {std::uint64_t{1}, std::uint64_t{37}, std::uint64_t{1} << 40, ~std::uint64_t{0}}) {
+    std::vector<std::uint64_t> keys(5000);
+    std::vector<std::uint32_t> values(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      keys[i] = range == ~std::uint64_t{0} ? rng() : rng() % range;
+      values[i] = static_cast<std::uint32_t>(i);
+    }
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> expected;
+    for (std::size_t i = 0; i < keys.size(); ++i) expected.emplace_back(keys[i], values[i]);
+    std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    StableSortByKey(keys, values);
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      ASSERT_EQ(keys[i], expected[i].first) << i;
+      ASSERT_EQ(values[i], expected[i].second) << i;
+    }
+  }
+  std::vector<std::uint64_t> keys(3);
+  std::vector<std::uint32_t> values(2);
+  EXPECT_THROW(StableSortByKey(keys, values), std::invalid_argument);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // Candidate neighbourhoods (the range image's 8-neighbourhood, a kd-tree table for unorganized
 // clouds) and the random visiting order of seed points.
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <numeric>
 #include <random>
@@ -9,6 +10,7 @@
 
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
+#include "facet/search/radix_sort.hpp"
 
 namespace facet::detail {
 
@@ -143,19 +145,20 @@ struct TableNeighbors {
 /// (points with fewer than 2 neighbours are left out).
 template <class ForEachNeighbor>
 std::vector<std::uint32_t> FlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor) {
-  std::vector<std::pair<float, std::uint32_t>> scored;
-  scored.reserve(cloud.size());
+  std::vector<std::uint64_t> scores;  // the float bits of λ1 >= 0: ordered as the floats are
+  std::vector<std::uint32_t> order;
+  scores.reserve(cloud.size());
+  order.reserve(cloud.size());
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!cloud.IsValid(i)) continue;
     PlaneAccumulator local(cloud.points[i].cast<double>());
     local.Add(cloud.points[i].cast<double>());
     for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j].cast<double>()); });
     if (local.count() < 3) continue;
-    scored.emplace_back(static_cast<float>(LowestEigenvalue(local)), i);
+    scores.push_back(std::bit_cast<std::uint32_t>(static_cast<float>(LowestEigenvalue(local))));
+    order.push_back(i);
   }
-  std::sort(scored.begin(), scored.end());
-  std::vector<std::uint32_t> order(scored.size());
-  for (std::size_t k = 0; k < scored.size(); ++k) order[k] = scored[k].second;
+  search::StableSortByKey(scores, order);  // equal scores keep index order, as sorting the pairs did
   return order;
 }
 
