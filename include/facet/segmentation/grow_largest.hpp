@@ -23,7 +23,7 @@ struct GrowLargestConfig {
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const GrowLargestConfig& config);
 
-/// Organized clouds use the 8-neighbourhood, others a kd-tree.
+/// Organized clouds use the 8-neighbourhood, others the k nearest within δ (a voxel grid).
 SegmentationResult GrowLargestPlanes(const PointCloud& cloud, const GrowLargestConfig& config = {});
 
 }  // namespace facet

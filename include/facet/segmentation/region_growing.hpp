@@ -65,8 +65,9 @@ struct GrowConfig {
   /// first); the inliers of a flat cell join a region in one step when a bound proves that each
   /// of them passes the γ and ε tests. 0 disables this (with kRandom: the paper's algorithm).
   std::uint32_t cell_size_px = 8;
-  /// Unorganized clouds only: candidates of a point are its k nearest neighbours (kd-tree) that
-  /// lie within δ; a large k gives the radius-δ neighbourhood.
+  /// Unorganized clouds only: candidates of a point are its k nearest neighbours that lie within δ
+  /// (exact, ties by index: search::KNearestWithinRadius, a sorted voxel grid sized from the
+  /// data); a large k gives the radius-δ neighbourhood.
   std::size_t max_neighbors = 8;  ///< k [points], 1..64
   /// Organized clouds: grow over cells instead of pixels, the fast path (GrowRegionsCells,
   /// facet/segmentation/cell_growing.hpp). seed_order, cell_size_px, refine_boundaries and
@@ -81,7 +82,7 @@ void Validate(const GrowConfig& config);
 /// Organized cloud (height > 1): candidates are the 8-neighbourhood in the range image. An
 /// unorganized cloud is handed to GrowRegionsUnorganized.
 SegmentationResult GrowRegionsOrganized(const PointCloud& cloud, const GrowConfig& config = {});
-/// Any cloud (organization ignored): candidates from a kd-tree, see max_neighbors.
+/// Any cloud (organization ignored): candidates from a voxel grid, see max_neighbors.
 SegmentationResult GrowRegionsUnorganized(const PointCloud& cloud, const GrowConfig& config = {});
 
 }  // namespace facet
