@@ -31,7 +31,9 @@ struct NeighborTableConfig {
   /// [points per neighbour], > 0: target points per grid cell, times k (speed only: a ball of
   /// radius h then usually holds the k nearest, so the 3×3×3 block settles most points)
   double cell_occupancy = 0.4;
-  std::uint32_t max_subdivision = 64;  ///< [-], 1..1024: the cell side is at least radius / this
+  /// [-], 1..1024: the cell side is at least radius / this (bounds the widened search of an
+  /// isolated point to (2·this + 3)² rows)
+  std::uint32_t max_subdivision = 16;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const NeighborTableConfig& config);
