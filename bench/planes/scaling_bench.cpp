@@ -68,20 +68,7 @@ double MedianMs(int rounds, F&& f, double* cpu_ms = nullptr) {
 
 // The kd-tree table the unorganized path used before the voxel grid (same k, radius, self skipped).
 std::size_t KdTreeTable(const PointCloud& cloud, std::size_t k, float radius) {
-  std::vector<std::uint32_t> table(cloud.size() * k, search::kNoNeighbor);
-  const search::KdTree tree(cloud);
-  std::vector<search::Neighbor> found;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.IsValid(i)) continue;
-    tree.Nearest(cloud.points[i], k + 1, found);
-    std::size_t t = 0;
-    for (const auto& nb : found) {
-      if (nb.index == i) continue;
-      if (t == k || !(nb.squared_distance < radius * radius)) break;
-      table[i * k + t++] = nb.index;
-    }
-  }
-  return table.size();
+  return search::KNearestWithinRadiusKdTree(cloud, k, radius).neighbors.size();
 }
 
 struct Fit {

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "facet/core/validate.hpp"
+#include "facet/search/kd_tree.hpp"
 #include "facet/search/radix_sort.hpp"
 
 namespace facet::search {
@@ -252,7 +253,10 @@ class Block {
     const std::size_t want = best.capacity();
     // Strictly inside the radius: the largest float below r2 as an inclusive limit.
     const float below_r2 = std::nextafter(r2, 0.0f);
-    for (float limit = std::min(hint, below_r2);; limit = std::min(2.0f * limit, below_r2)) {
+    // The limit at least doubles from a floor of 1e-4·r², so the loop ends within 14 rounds even
+    // when the hint is 0 (the previous point had k exact duplicates).
+    const float floor = 1e-4f * below_r2;
+    for (float limit = std::min(std::max(hint, floor), below_r2);; limit = std::min(2.0f * limit, below_r2)) {
       std::size_t n = 0;
       for (std::size_t t = 0; t < m; ++t) {  // branch-free compaction of the survivors
         sel_[n] = static_cast<std::uint32_t>(t);
@@ -395,6 +399,26 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
     }
   }
   return table;
+}
+
+NeighborTable KNearestWithinRadiusKdTree(const PointCloud& cloud, std::size_t k, float radius) {
+  NeighborTable out;
+  out.k = k;
+  out.neighbors.assign(cloud.size() * k, kNoNeighbor);
+  const KdTree tree(cloud);
+  std::vector<Neighbor> found;
+  const float r2 = radius * radius;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.IsValid(i)) continue;
+    tree.Nearest(cloud.points[i], k + 1, found);
+    std::size_t t = 0;
+    for (const auto& nb : found) {
+      if (nb.index == i) continue;
+      if (t == k || !(nb.squared_distance < r2)) break;
+      out.neighbors[i * k + t++] = nb.index;
+    }
+  }
+  return out;
 }
 
 }  // namespace facet::search

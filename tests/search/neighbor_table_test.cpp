@@ -79,6 +79,26 @@ TEST(NeighborTable, DensePlaneWithOutliersAndDuplicatesMatchesBruteForce) {
   ExpectMatchesBruteForce(cloud, config, table);
 }
 
+// Half the places hold more exact duplicates than k (a scanner's repeated returns), half a single
+// point: after a duplicate, the k-th distance and so the next point's distance hint is 0, and a
+// single point has nothing at distance 0 (this hung once). Rows must match, ties by index.
+TEST(NeighborTable, DuplicatesBeyondKNextToSinglePointsMatchBruteForce) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  constexpr std::size_t kPlaces = 60, kCopies = 12;
+  std::vector<Eigen::Vector3f> points;
+  for (std::size_t d = 0; d < kPlaces; ++d) {
+    const Eigen::Vector3f p(u(rng), u(rng), u(rng));
+    for (std::size_t c = 0; c < (d % 2 == 0 ? kCopies : 1); ++c) points.push_back(p);
+  }
+  PointCloud cloud = PointCloud::Unorganized(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) cloud.points[i] = points[i];
+  NeighborTableConfig config;
+  config.k = 8;
+  config.radius_m = 0.4f;
+  ExpectMatchesBruteForce(cloud, config, KNearestWithinRadius(cloud, config));
+}
+
 TEST(NeighborTable, EmptyAllNanAndSinglePointGiveEmptyRows) {
   const NeighborTableConfig config;
   EXPECT_TRUE(KNearestWithinRadius(PointCloud::Unorganized(0), config).neighbors.empty());

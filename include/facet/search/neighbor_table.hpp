@@ -51,4 +51,9 @@ struct NeighborTable {
 /// Throws std::invalid_argument for an invalid config or a cloud of 2^32-1 points or more.
 NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableConfig& config = {});
 
+/// The same rows from one kd-tree query per point (k + 1 nearest, self skipped, cut at the
+/// radius): for an infinite radius, where a grid has no cell size, and as the reference the grid
+/// is benchmarked against. Only `neighbors` and `k` are filled.
+NeighborTable KNearestWithinRadiusKdTree(const PointCloud& cloud, std::size_t k, float radius);
+
 }  // namespace facet::search
