@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "detail/moment_grid.hpp"
+#include "facet/search/radix_sort.hpp"
 #include "facet/core/validate.hpp"
 
 namespace facet::classify {
@@ -296,7 +297,7 @@ ShareCells MakeShareCells(const RelativeCloud& rc, double cell_m) {
     keys[i] = detail::PackedCell(rc.points[i], 1.0 / cell_m);
     order[i] = static_cast<std::uint32_t>(i);
   }
-  detail::SortByKey(keys, order);
+  search::StableSortByKey(keys, order);
   ShareCells sc;
   sc.cell_of.resize(rc.points.size());
   std::vector<double> counts;

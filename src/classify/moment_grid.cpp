@@ -1,4 +1,5 @@
 #include "detail/moment_grid.hpp"
+#include "facet/search/radix_sort.hpp"
 
 #include <algorithm>
 #include <array>
@@ -42,31 +43,6 @@ std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell) {
               static_cast<std::uint64_t>(q.z() * inverse_cell));
 }
 
-void SortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& payload) {
-  // All eight byte histograms in one pass; a byte that every key shares costs no pass.
-  std::array<std::array<std::uint32_t, 256>, 8> count{};
-  for (std::uint64_t k : keys)
-    for (int b = 0; b < 8; ++b) ++count[b][(k >> (8 * b)) & 0xFF];
-  std::vector<std::uint64_t> keys_tmp(keys.size());
-  std::vector<std::uint32_t> payload_tmp(payload.size());
-  for (int b = 0; b < 8; ++b) {
-    if (keys.empty() || count[b][(keys[0] >> (8 * b)) & 0xFF] == keys.size()) continue;
-    std::array<std::uint32_t, 256> next{};
-    std::uint32_t total = 0;
-    for (int v = 0; v < 256; ++v) {
-      next[v] = total;
-      total += count[b][v];
-    }
-    for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::uint32_t at = next[(keys[i] >> (8 * b)) & 0xFF]++;
-      keys_tmp[at] = keys[i];
-      payload_tmp[at] = payload[i];
-    }
-    keys.swap(keys_tmp);
-    payload.swap(payload_tmp);
-  }
-}
-
 MomentGrid::MomentGrid(const std::vector<Eigen::Vector3d>& points, double cell_m)
     : cell_(cell_m), inverse_cell_(1.0 / cell_m) {
   std::vector<std::uint64_t> keys(points.size());
@@ -75,7 +51,7 @@ MomentGrid::MomentGrid(const std::vector<Eigen::Vector3d>& points, double cell_m
     keys[i] = PackedCell(points[i], inverse_cell_);
     order[i] = static_cast<std::uint32_t>(i);
   }
-  SortByKey(keys, order);
+  search::StableSortByKey(keys, order);
   Collect(keys, order, points);
 }
 

@@ -1,7 +1,5 @@
 #include "facet/search/radix_sort.hpp"
 
-#include <algorithm>
-#include <bit>
 #include <stdexcept>
 #include <utility>
 
@@ -9,20 +7,24 @@ namespace facet::search {
 
 void StableSortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values) {
   if (keys.size() != values.size()) throw std::invalid_argument("StableSortByKey: keys and values differ in size");
-  std::uint64_t max_key = 0;
-  for (std::uint64_t k : keys) max_key = std::max(max_key, k);
+  if (keys.empty()) return;
   constexpr int kBits = 11;
+  constexpr int kDigits = (64 + kBits - 1) / kBits;
   constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  auto digit = [](std::uint64_t k, int d) { return static_cast<std::size_t>((k >> (d * kBits)) & (kBuckets - 1)); };
+  // Every digit's histogram in one pass; a digit that all keys share costs no pass.
+  std::vector<std::size_t> count(kDigits * kBuckets, 0);
+  for (std::uint64_t k : keys)
+    for (int d = 0; d < kDigits; ++d) ++count[d * kBuckets + digit(k, d)];
   std::vector<std::uint64_t> keys2(keys.size());
   std::vector<std::uint32_t> values2(values.size());
-  std::vector<std::size_t> count(kBuckets);
-  for (int shift = 0; shift < static_cast<int>(std::bit_width(max_key)); shift += kBits) {
-    std::fill(count.begin(), count.end(), 0);
-    for (std::uint64_t k : keys) ++count[(k >> shift) & (kBuckets - 1)];
+  for (int d = 0; d < kDigits; ++d) {
+    std::size_t* next = count.data() + d * kBuckets;
+    if (next[digit(keys[0], d)] == keys.size()) continue;
     std::size_t sum = 0;
-    for (auto& c : count) sum += std::exchange(c, sum);
+    for (std::size_t b = 0; b < kBuckets; ++b) sum += std::exchange(next[b], sum);
     for (std::size_t i = 0; i < keys.size(); ++i) {
-      const std::size_t at = count[(keys[i] >> shift) & (kBuckets - 1)]++;
+      const std::size_t at = next[digit(keys[i], d)]++;
       keys2[at] = keys[i];
       values2[at] = values[i];
     }

@@ -72,12 +72,12 @@ class Extractor {
       if (inliers_.size() == before || inliers_.size() <= config_.min_points) break;
     }
     if (inliers_.size() <= config_.min_points) return;
-    if (config_.noise_aware) {  // one plane under the noise model, or a slab across surfaces?
-      const std::optional<Plane> fit = FitInliers();
-      if (!fit || NormalizedMse(*fit) > config_.max_normalized_mse) return;
-    }
     PlaneAccumulator moments(Point(inliers_.front()));
     for (std::uint32_t j : inliers_) moments.Add(Point(j));
+    const PlaneFit fit = moments.Fit();
+    if (!fit.valid) return;
+    // Noise-aware: one plane under the noise model, or a slab across surfaces?
+    if (config_.noise_aware && NormalizedMse(fit.plane) > config_.max_normalized_mse) return;
     regions_.push_back(moments);
     const auto id = static_cast<std::uint32_t>(regions_.size());
     for (std::uint32_t j : inliers_) labels_[j] = id;

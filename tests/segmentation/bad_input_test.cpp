@@ -105,6 +105,9 @@ TEST(SegmentationValidate, NanAndNegativeParametersNameTheField) {
     RansacIcpConfig r;
     r.epsilon_m = bad;
     ExpectThrowsNaming([&] { ExtractPlanesRansacIcp(cloud, r); }, "epsilon_m");
+    r = RansacIcpConfig{};
+    r.max_normalized_mse = bad;
+    ExpectThrowsNaming([&] { ExtractPlanesRansacIcp(cloud, r); }, "max_normalized_mse");
     GrowLargestConfig l;
     l.thresholds.gamma_sigmas = bad;
     ExpectThrowsNaming([&] { GrowLargestPlanes(cloud, l); }, "gamma_sigmas");

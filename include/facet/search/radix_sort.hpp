@@ -7,7 +7,7 @@
 namespace facet::search {
 
 /// Sorts `values` along with `keys` (same size), ascending by key; equal keys keep their order.
-/// Only the passes the largest key needs are made.
+/// A pass is made only for the 11-bit digits in which the keys differ.
 void StableSortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& values);
 
 }  // namespace facet::search

@@ -32,9 +32,6 @@ inline constexpr double kMaxCellIndex = static_cast<double>((1 << kCellBits) - 1
 /// < kMaxCellIndex: callers check the extent).
 std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell);
 
-/// Sorts `keys` (with `payload` moved alongside) ascending: an LSD radix sort on the bits in use.
-void SortByKey(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& payload);
-
 class MomentGrid {
  public:
   /// Cells of size `cell_m` over `points` (relative coordinates, all >= 0 and finite,
