@@ -1,10 +1,15 @@
 // Simulator scenes (three walls, room) with σ(range) noise, outliers and mixed pixels: every
 // ground-truth plane of more than `min_points` points must be found with >= 80 % overlap both
-// ways by noise-aware region growing (pixels and cells) and noise-aware RANSAC + ICP. Known gaps
-// (not asserted): on the Kinect room the left wall's strip near the far corner goes to the back
-// wall (~71 % overlap) with growing, and RANSAC + ICP's unbounded ceiling takes the top of the back
-// wall (~77 %); the table's 3 cm side faces (< 2000 points) are absorbed into its top.
+// ways by noise-aware region growing (pixels and cells) and noise-aware RANSAC + ICP. On the
+// SR-3000 and CamCube room that is every plane of more than θ = 100 points. Known gaps on the
+// Kinect room (not asserted): the table's 3 cm side faces (1 394 and 392 points) are absorbed into
+// its top by growing (they lie within γ of it), and RANSAC + ICP's unbounded ceiling takes the top
+// of the back wall (~77 %), so there growing alone is checked, on planes of more than 2 000 points.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
 
 #include "facet/segmentation/ransac_icp.hpp"
 #include "facet/segmentation/region_growing.hpp"
@@ -35,11 +40,12 @@ std::vector<std::uint32_t> Truth(const PointCloud& cloud) {
   return t;
 }
 
+/// `sensors`: the names of Sensors() to check, empty for all.
 void Check(const char* scene_name, const sensor::Scene& scene, const Pose3& T_world_camera,
-           std::size_t min_points, bool with_ransac, bool with_kinect = true) {
+           std::size_t min_points, bool with_ransac, const std::vector<std::string>& sensors = {}) {
   const sensor::RayCaster caster(scene);
   for (const Case& c : Sensors()) {
-    if (!with_kinect && std::string(c.sensor) == "kinect") continue;
+    if (!sensors.empty() && std::find(sensors.begin(), sensors.end(), c.sensor) == sensors.end()) continue;
     SCOPED_TRACE(std::string(scene_name) + " / " + c.sensor);
     const PointCloud cloud = sensor::SimulateRangeCamera(caster, c.camera, T_world_camera, 7);
     const auto truth = Truth(cloud);
@@ -69,10 +75,18 @@ TEST(SimulatedScenes, ThreeWallsEverySensor) {
         sensor::CameraPose(sensor::ThreeWallsPath(config, 1)[0]), 101, true);
 }
 
-TEST(SimulatedScenes, RoomEverySensor) {
+TEST(SimulatedScenes, RoomTimeOfFlightEveryPlaneAboveTheta) {
   const sensor::RoomConfig config;
-  Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 2000, true,
-        false);
+  Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 101, true,
+        {"sr3000", "camcube"});
+}
+
+// Growing on the Kinect room: the far left wall (6 410 points at 5 m, σ ≈ 4 cm) needs the merge
+// test that keeps the table legs out of it and the refitted boundary refinement (0.64 before).
+TEST(SimulatedScenes, RoomKinectGrowing) {
+  const sensor::RoomConfig config;
+  Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 2000, false,
+        {"kinect"});
 }
 
 }  // namespace

@@ -55,6 +55,23 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     es.computeDirect(c, Eigen::EigenvaluesOnly);
     return es.eigenvalues()(0);
   };
+  // Noise-aware mode: the union's plane may cost each part of n points only a little more than
+  // the part's own plane: excess = MSD(part, union plane) − λ1(part) ≤ max(χ²₃(0.999) / n, 1/4)·σ²
+  // (σ at the part's centroid). Under one plane n·excess/σ² is χ² with 3 degrees of freedom, so
+  // the first term passes one plane split in two; the second (half a σ in RMS) leaves room for
+  // real surfaces that are not quite planar or a noise model that is not quite right, where n·excess
+  // of a large part exceeds any χ² quantile. Without it a far, noisy region (where ε = k_ε²σ² is
+  // several cm wide) passes the ε tests together with objects half a metre off its plane whenever
+  // one tilted plane threads them all (table legs and a wall seen edge-on 4.5 m away, simulated
+  // Kinect room: excess 0.55σ² and 1.9σ²; one floor cut apart by the table: 0.09σ²).
+  auto fits_like_own_plane = [&](const PlaneAccumulator& part, const Plane& plane) {
+    constexpr double kChiSquare3Dof999 = 16.27, kExcessFloor = 0.25;
+    const double s = rule.noise.Sigma((part.Centroid() - rule.sensor).norm());
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(part.Covariance(), Eigen::EigenvaluesOnly);
+    const double excess = MeanSquaredDistance(part, plane) - es.eigenvalues()(0);
+    return excess <= std::max(kChiSquare3Dof999 / static_cast<double>(part.count()), kExcessFloor) * s * s;
+  };
   auto& ranked = scratch.ranked;
   ranked.clear();
   for (std::uint64_t p : pairs) {
@@ -84,6 +101,9 @@ inline void MergeRegionPairs(std::vector<std::uint32_t>& labels, std::vector<Pla
     if (!fit.valid) continue;
     if (!(MeanSquaredDistance(regions[a - 1], fit.plane) < epsilon) ||
         !(MeanSquaredDistance(regions[b - 1], fit.plane) < epsilon))
+      continue;
+    if (rule.noise_aware && !(fits_like_own_plane(regions[a - 1], fit.plane) &&
+                              fits_like_own_plane(regions[b - 1], fit.plane)))
       continue;
     regions[a - 1] = m;
     root[b] = a;

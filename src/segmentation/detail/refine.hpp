@@ -1,8 +1,12 @@
 #pragma once
 // Boundary refinement after growing: a point where two regions meet joins the region whose plane
-// is nearer (γ and δ still hold), with the planes fixed during the pass. Region growing hands
+// is nearer (γ and δ still hold), with the planes fixed during a pass. Region growing hands
 // a plane-intersection strip (width ≈ γ) to whichever region arrived first; this returns it.
-// Each move lowers Σ |distance to own plane|, so the worklist empties.
+// Each move lowers Σ |distance to own plane| (noise-aware: divided by the ray's cosine to the
+// plane, below), so a pass's worklist empties. The planes are then
+// refitted and the pass repeated (at most kRefineRounds): a region that lost a strip to its
+// neighbour had its plane tilted by it, and only the refitted plane claims the strip back.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
@@ -14,16 +18,22 @@
 
 namespace facet::detail {
 
+/// Passes of boundary refinement, each with the planes refitted (the first uses the grown planes).
+inline constexpr int kRefineRounds = 3;
+/// Noise-aware scores divide by |n·u|, at least this (a ray within 6° of grazing the plane).
+inline constexpr double kMinRayCosine = 0.1;
+
+/// One pass with the planes fixed; returns the number of points moved. `queued` is all zero on
+/// entry and on return.
 template <class ForEachNeighbor>
-void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
-                      std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
-                      ForEachNeighbor&& neighbors) {
-  if (regions.size() < 2) return;
-  std::vector<Plane> planes(regions.size() + 1);
+std::size_t RefineBoundariesOnce(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                                 std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
+                                 ForEachNeighbor& neighbors, std::vector<Plane>& planes,
+                                 std::vector<std::uint8_t>& queued, std::vector<std::uint32_t>& work) {
   for (std::size_t k = 0; k < regions.size(); ++k) planes[k + 1] = regions[k].Fit().plane;
   auto is_plane = [&](std::uint32_t l) { return l != 0 && l != kInvalidLabel; };
-  std::vector<std::uint32_t> work;
-  std::vector<std::uint8_t> queued(points.size(), 0);
+  work.clear();
+  std::size_t moved = 0;
   auto seed_pair = [&](std::uint32_t i, std::uint32_t j) {
     const std::uint32_t li = labels[i], lj = labels[j];
     if (li == lj || !is_plane(li) || !is_plane(lj)) return;
@@ -46,25 +56,34 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
     queued[i] = 0;
     const std::uint32_t a = labels[i];
     const Eigen::Vector3d p = points[i].cast<double>();
-    double best = std::abs(planes[a].SignedDistance(p));
+    const Eigen::Vector3d ray = p - rule.sensor;
+    const double range = ray.norm();
+    // Noise-aware: range noise moves a point along its ray, so its distance to a plane of normal n
+    // has σ·|n·u| (u the unit ray); the planes are compared by distance / |n·u| (σ is common).
+    auto score = [&](const Plane& plane) {
+      const double d = std::abs(plane.SignedDistance(p));
+      if (!rule.noise_aware || !(range > 0.0)) return d;
+      return d / std::max(std::abs(plane.normal.dot(ray)) / range, kMinRayCosine);
+    };
+    double best = score(planes[a]);
     std::uint32_t best_label = a;
     neighbors(i, [&](std::uint32_t j) {
       const std::uint32_t b = labels[j];
       if (!is_plane(b) || b == best_label || b == a) return;
       if (!((points[j] - points[i]).squaredNorm() < rule.delta_sq)) return;
-      const double d = std::abs(planes[b].SignedDistance(p));
+      const double d = score(planes[b]);
       if (d < best) {
         best = d;
         best_label = b;
       }
     });
     if (best_label == a) continue;
-    const double gamma =
-        rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p - rule.sensor).norm()) : rule.gamma;
-    if (!(best < gamma)) continue;
+    const double gamma = rule.noise_aware ? rule.k_gamma * rule.noise.Sigma(range) : rule.gamma;
+    if (!(std::abs(planes[best_label].SignedDistance(p)) < gamma)) continue;
     labels[i] = best_label;
     regions[a - 1].Remove(p);
     regions[best_label - 1].Add(p);
+    ++moved;
     neighbors(i, [&](std::uint32_t j) {  // a's points next to i may now be nearer to best_label
       if (labels[j] == a && !queued[j]) {
         queued[j] = 1;
@@ -72,6 +91,19 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
       }
     });
   }
+  return moved;
+}
+
+template <class ForEachNeighbor>
+void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t>& labels,
+                      std::vector<PlaneAccumulator>& regions, const GrowRule& rule,
+                      ForEachNeighbor&& neighbors) {
+  if (regions.size() < 2) return;
+  std::vector<Plane> planes(regions.size() + 1);
+  std::vector<std::uint8_t> queued(points.size(), 0);
+  std::vector<std::uint32_t> work;
+  for (int round = 0; round < kRefineRounds; ++round)
+    if (RefineBoundariesOnce(points, labels, regions, rule, neighbors, planes, queued, work) == 0) break;
 }
 
 }  // namespace facet::detail
