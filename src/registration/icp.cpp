@@ -124,7 +124,8 @@ double AutomaticVoxel(const PointCloud& cloud) {
   return box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
 }
 
-double Median(std::vector<double> v) {
+// The element at position size / 2 in sorted order; reorders `v` (the callers' scratch, no copy).
+double MedianInPlace(std::vector<double>& v) {
   if (v.empty()) return 0.0;
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
@@ -152,6 +153,7 @@ struct Pair {
   Eigen::Vector3f n;        ///< target normal there (NaN: none)
   double distance = 0.0;
   double prior = 1.0;  ///< weight factor before the kernel
+  double residual = 0.0;  ///< n · (p_world − q) (point to plane) or the distance (point to point) [m]
 };
 
 // Smallest over largest eigenvalue of the point-to-plane normal matrix of the pairs, in coordinates
@@ -231,8 +233,8 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   Pose3 T = initial;
   double limit = config.max_correspondence_m;
   std::vector<Pair>& pairs = o.pairs;
-  std::vector<search::Neighbor> nn;
-  std::vector<double> residuals, distances, weights;
+  search::Neighbor nb;
+  std::vector<double> distances, abs_r, weights;
   // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
   bool far = m.use_planes;
   // kVoxelPlanes once settled on the pyramid: a last phase that solves without the pairs whose plane
@@ -254,33 +256,40 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     for (const Eigen::Vector3d& p : active) {
       const Eigen::Vector3d pw = R * p + T.translation;
       if (far) {
-        m.tree->Nearest(pw.cast<float>(), 1, nn);
-        if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
-        const Eigen::Vector3d& q = m.planes->anchors()[nn[0].index];
+        // The nearest anchor within the limit (the bound prunes the kd-tree search), its cell's plane.
+        if (!m.tree->NearestWithin(pw.cast<float>(), static_cast<float>(limit_sq), nb) ||
+            !(static_cast<double>(nb.squared_distance) <= limit_sq))
+          continue;
+        const Eigen::Vector3d& q = m.planes->anchors()[nb.index];
         const detail::PlaneMatch pm = m.planes->Find(q);
         if (pm.plane == nullptr) continue;
-        pairs.push_back({p, pw, q, pm.plane->normal, std::sqrt(nn[0].squared_distance)});
+        pairs.push_back({p, pw, q, pm.plane->normal, std::sqrt(nb.squared_distance), 1.0,
+                         pm.plane->normal.cast<double>().dot(pw - q)});
         continue;
       }
       if (m.use_planes) {
         // The plane distance is the pair's distance; the centroid may lie up to a cell away.
         const detail::PlaneMatch pm = m.planes->Find(pw);
         if (pm.plane == nullptr) continue;
-        const double d = std::abs(pm.plane->normal.cast<double>().dot(pw - pm.plane->centroid));
+        const double signed_d = pm.plane->normal.cast<double>().dot(pw - pm.plane->centroid);
+        const double d = std::abs(signed_d);
         const double reach = limit + 1.7320508075688772 * pm.cell_m;
         if (!(d <= limit) || (pw - pm.plane->centroid).squaredNorm() > reach * reach) continue;
         // The last phase drops a coarser cell's plane thicker than the typical finest one (it spans an
         // edge or a corner); a coarser plane as thin is the same surface, seen over more scan lines.
         const bool thick = pm.cell_m > m.planes->cell_m() && pm.plane->sigma2 > m.planes->typical_sigma2();
         const double prior = thin_only && thick ? 0.0 : 1.0;
-        pairs.push_back({p, pw, pm.plane->centroid, pm.plane->normal, d, prior});
+        pairs.push_back({p, pw, pm.plane->centroid, pm.plane->normal, d, prior, signed_d});
         continue;
       }
-      m.tree->Nearest(pw.cast<float>(), 1, nn);
-      if (nn.empty() || !(static_cast<double>(nn[0].squared_distance) <= limit_sq)) continue;
-      const Eigen::Vector3f& n = m.normals.normals[nn[0].index];
+      if (!m.tree->NearestWithin(pw.cast<float>(), static_cast<float>(limit_sq), nb) ||
+          !(static_cast<double>(nb.squared_distance) <= limit_sq))
+        continue;
+      const Eigen::Vector3f& n = m.normals.normals[nb.index];
       if (m.to_plane && !n.allFinite()) continue;
-      pairs.push_back({p, pw, m.tgt.points[nn[0].index].cast<double>(), n, std::sqrt(nn[0].squared_distance)});
+      const Eigen::Vector3d q = m.tgt.points[nb.index].cast<double>();
+      const double distance = std::sqrt(nb.squared_distance);
+      pairs.push_back({p, pw, q, n, distance, 1.0, m.to_plane ? n.cast<double>().dot(pw - q) : distance});
     }
     o.inliers = pairs.size();
     o.overlap = static_cast<double>(pairs.size()) / static_cast<double>(active.size());
@@ -295,24 +304,23 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       if (thin < std::max<std::size_t>(6, pairs.size() / 10))
         for (Pair& pr : pairs) pr.prior = 1.0;
     }
-    residuals.clear();
-    distances.clear();
-    for (const Pair& pr : pairs) {
-      distances.push_back(pr.distance);
-      residuals.push_back(m.to_plane ? pr.n.cast<double>().dot(pr.p_world - pr.q) : pr.distance);
-    }
+    // On the planes |residual| is the pair distance, so one median serves the kernel and the spread.
+    const bool residual_is_distance = m.use_planes && !far;
+    double median_distance = -1.0;  // < 0: not computed yet
     double k = config.kernel_scale_m;
     if (k == 0.0) {
-      std::vector<double> abs_r(residuals.size());
-      for (std::size_t i = 0; i < residuals.size(); ++i) abs_r[i] = std::abs(residuals[i]);
+      abs_r.resize(pairs.size());
+      for (std::size_t i = 0; i < pairs.size(); ++i) abs_r[i] = std::abs(pairs[i].residual);
+      const double median_abs_r = MedianInPlace(abs_r);
+      if (residual_is_distance) median_distance = median_abs_r;
       const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
-      k = std::max(c * 1.4826 * Median(abs_r), 1e-6);
+      k = std::max(c * 1.4826 * median_abs_r, 1e-6);
     }
     weights.resize(pairs.size());
     double sq = 0.0;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-      weights[i] = pairs[i].prior * KernelWeight(config.kernel, residuals[i], k);
-      sq += residuals[i] * residuals[i];
+      weights[i] = pairs[i].prior * KernelWeight(config.kernel, pairs[i].residual, k);
+      sq += pairs[i].residual * pairs[i].residual;
     }
     o.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
     Pose3 next = T;
@@ -323,12 +331,12 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         const Eigen::Vector3d n = pairs[i].n.cast<double>();
         Eigen::Matrix<double, 6, 1> J;
         J << pairs[i].p_world.cross(n), n;
-        // H += w J Jᵀ, upper triangle only (Eigen's rankUpdate is not inlined: ~190 instructions a pair).
-        for (int row = 0; row < 6; ++row) {
-          const double wj = weights[i] * J(row);
-          for (int col = row; col < 6; ++col) H(row, col) += wj * J(col);
-        }
-        g.noalias() += weights[i] * residuals[i] * J;
+        // H += (w J) Jᵀ as a fixed-size outer product: column by column in packets, the same products
+        // as element by element (the upper triangle the solve reads is bit for bit the same), in ~80
+        // instructions a pair instead of ~185 for the scalar upper-triangle loop (callgrind, round 9).
+        const Eigen::Matrix<double, 6, 1> wJ = weights[i] * J;
+        H.noalias() += wJ * J.transpose();
+        g.noalias() += weights[i] * pairs[i].residual * J;
       }
       Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
       if (!x.allFinite()) break;  // singular: the conditioning test reports it
@@ -364,7 +372,12 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     if (recent.size() == kCycle) recent.erase(recent.begin());
     recent.push_back(T);
     T = next;
-    o.spread = 1.4826 * Median(distances);
+    if (median_distance < 0.0) {
+      distances.resize(pairs.size());
+      for (std::size_t i = 0; i < pairs.size(); ++i) distances[i] = pairs[i].distance;
+      median_distance = MedianInPlace(distances);
+    }
+    o.spread = 1.4826 * median_distance;
     if (config.adaptive_limit)
       limit = std::clamp(config.adaptive_sigmas * o.spread, std::max(config.min_correspondence_m, config.limit_shrink * limit),
                          limit);

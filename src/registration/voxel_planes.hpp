@@ -31,7 +31,17 @@ inline Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m) {
   };
   return {axis(p.x()), axis(p.y()), axis(p.z())};
 }
-inline std::size_t CellHash(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
+/// MurmurHash3's 64-bit finalizer (fmix64): every bit of the key reaches the low bits the table
+/// masks. The former (key · 2^64/φ) >> 20 left the x coordinate (bits 42..62) out of every bit below
+/// 2^22 of the table index, so the cells of one (y, z) column collided and probes ran long.
+inline std::size_t CellHash(std::uint64_t key) {
+  key ^= key >> 33;
+  key *= 0xFF51AFD7ED558CCDull;
+  key ^= key >> 33;
+  key *= 0xC4CEB9FE1A85EC53ull;
+  key ^= key >> 33;
+  return static_cast<std::size_t>(key);
+}
 inline constexpr std::uint64_t kEmptyCell = ~std::uint64_t{0};  ///< PackCell never yields it (bit 63 is 0)
 
 /// Open addressing (linear probing, power-of-two capacity) from a packed cell to a dense slot

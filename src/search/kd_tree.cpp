@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 #include <stdexcept>
 #include <string>
@@ -93,6 +94,39 @@ void KdTree::Nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<Ne
   const std::size_t found = impl_->tree->knnSearch(query.data(), k, idx, dist);
   out.resize(found);
   for (std::size_t i = 0; i < found; ++i) out[i] = Neighbor{impl_->original[idx[i]], dist[i]};
+}
+
+namespace kd_tree_detail {
+
+/// nanoflann's result-set contract for one neighbour below a bound: a point replaces the best only
+/// when strictly nearer (as KNNResultSet with k = 1), and the bound prunes from the first node on.
+struct NearestBelow {
+  float best;
+  std::uint32_t index = 0;
+  bool found = false;
+  std::size_t size() const { return found ? 1 : 0; }
+  bool full() const { return true; }
+  float worstDist() const { return best; }
+  bool addPoint(float dist, std::uint32_t i) {
+    if (dist < best) {
+      best = dist;
+      index = i;
+      found = true;
+    }
+    return true;
+  }
+};
+
+}  // namespace kd_tree_detail
+
+bool KdTree::NearestWithin(const Eigen::Vector3f& query, float max_squared_distance, Neighbor& out) const {
+  if (size() == 0 || !(max_squared_distance >= 0.0f) || !query.allFinite()) return false;
+  // Strictly below the next float: squared distances equal to the bound are kept.
+  kd_tree_detail::NearestBelow result{std::nextafter(max_squared_distance, std::numeric_limits<float>::infinity())};
+  impl_->tree->findNeighbors(result, query.data(), nanoflann::SearchParams());
+  if (!result.found) return false;
+  out = Neighbor{impl_->original[result.index], result.best};
+  return true;
 }
 
 std::vector<Neighbor> KdTree::Radius(const Eigen::Vector3f& query, float radius) const {

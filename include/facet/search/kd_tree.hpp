@@ -45,6 +45,10 @@ class KdTree {
   std::vector<Neighbor> Nearest(const Eigen::Vector3f& query, std::size_t k) const;
   /// Same, into `out` (cleared first) so callers can reuse its storage.
   void Nearest(const Eigen::Vector3f& query, std::size_t k, std::vector<Neighbor>& out) const;
+  /// The nearest point when its squared distance is <= max_squared_distance [m²]: true and `out`
+  /// set (the same point Nearest(query, 1) returns), else false. Exact; branches beyond the bound
+  /// are not visited, so a bounded query (ICP's distance limit) visits fewer leaves.
+  bool NearestWithin(const Eigen::Vector3f& query, float max_squared_distance, Neighbor& out) const;
 
   /// Every point with distance <= radius [m], nearest first. Negative or NaN radius: nothing.
   std::vector<Neighbor> Radius(const Eigen::Vector3f& query, float radius) const;
