@@ -32,8 +32,9 @@ inline Eigen::Vector3i CellOf(const Eigen::Vector3d& p, double inv_cell_m) {
   return {axis(p.x()), axis(p.y()), axis(p.z())};
 }
 /// MurmurHash3's 64-bit finalizer (fmix64): every bit of the key reaches the low bits the table
-/// masks. The former (key · 2^64/φ) >> 20 left the x coordinate (bits 42..62) out of every bit below
-/// 2^22 of the table index, so the cells of one (y, z) column collided and probes ran long.
+/// masks. The former (key · 2^64/φ) >> 20 took product bits 20.., which depend only on key bits
+/// 0..: x (bits 42..62) reached the index only in tables of 2^22 buckets or more, so below that
+/// the cells of one (y, z) column shared a bucket and their probes ran long.
 inline std::size_t CellHash(std::uint64_t key) {
   key ^= key >> 33;
   key *= 0xFF51AFD7ED558CCDull;

@@ -52,6 +52,35 @@ TEST(KdTree, NearestMatchesBruteForce) {
   }
 }
 
+TEST(KdTree, NearestWithinIsTheNearestBelowTheBound) {
+  const PointCloud cloud = RandomCloud(2000, 13, 0.1);
+  const KdTree tree(cloud);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<float> u(-1.5f, 1.5f);
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector3f q(u(rng), u(rng), u(rng));
+    const float nearest = BruteDistances(cloud, q).front();
+    const auto nn = tree.Nearest(q, 1);
+    ASSERT_EQ(nn.size(), 1u);
+    Neighbor within;
+    // Above the nearest distance: the same point as Nearest(q, 1).
+    ASSERT_TRUE(tree.NearestWithin(q, 1.01f * nearest + 1e-6f, within)) << "trial " << trial;
+    EXPECT_EQ(within.index, nn[0].index);
+    EXPECT_EQ(within.squared_distance, nn[0].squared_distance);
+    // A bound equal to the nearest squared distance keeps it (<=); below it, nothing.
+    ASSERT_TRUE(tree.NearestWithin(q, nn[0].squared_distance, within));
+    EXPECT_EQ(within.index, nn[0].index);
+    EXPECT_FALSE(tree.NearestWithin(q, 0.99f * nearest - 1e-6f, within)) << "trial " << trial;
+  }
+  Neighbor out;
+  EXPECT_FALSE(tree.NearestWithin(Eigen::Vector3f(0.0f, 0.0f, std::numeric_limits<float>::quiet_NaN()), 1.0f, out));
+  EXPECT_FALSE(tree.NearestWithin(Eigen::Vector3f::Zero(), -1.0f, out));
+  EXPECT_FALSE(tree.NearestWithin(Eigen::Vector3f::Zero(), std::numeric_limits<float>::quiet_NaN(), out));
+  EXPECT_TRUE(tree.NearestWithin(Eigen::Vector3f::Zero(), std::numeric_limits<float>::infinity(), out));
+  const KdTree empty(PointCloud{});
+  EXPECT_FALSE(empty.NearestWithin(Eigen::Vector3f::Zero(), 1.0f, out));
+}
+
 TEST(KdTree, RadiusMatchesBruteForce) {
   const PointCloud cloud = RandomCloud(3000, 11, 0.05);
   const KdTree tree(cloud);
