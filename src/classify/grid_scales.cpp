@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -136,16 +137,23 @@ class CubeCache {
   /// Index of the cube of level j around q (into Get(j, ·)).
   std::uint32_t Find(std::size_t j, const Eigen::Vector3d& q) {
     Table& t = tables_[j];
-    const std::uint64_t key = levels_[j].BlockKey(q, block_);
-    if (2 * (t.cubes.size() + 1) > t.keys.size()) {
-      if (t.cubes.empty()) t.cubes.reserve(levels_[j].cells());  // usually enough: no regrowth
-      Grow(t);
+    const MomentGrid& level = levels_[j];
+    const auto corner = level.BlockCorner(q, block_);
+    const std::uint64_t key = MomentGrid::BlockKeyOfCorner(corner, block_);
+    if (2 * (t.cubes.size() + 1) > t.slots.size()) {
+      // First use: room for as many cubes as the level has cells (usually enough: no regrowth).
+      if (t.cubes.empty()) t.cubes.reserve(level.cells());
+      Grow(t, t.slots.empty() ? std::bit_ceil(2 * level.cells() + 2) : 2 * t.slots.size());
     }
-    const std::size_t mask = t.keys.size() - 1;
+    const std::size_t mask = t.slots.size() - 1;
     std::size_t s = Slot(key) & mask;
-    for (; t.index[s] != kEmpty; s = (s + 1) & mask)
-      if (t.keys[s] == key) return t.index[s];
-    const Moments m = levels_[j].BoxAround(q, block_);
+    for (; t.slots[s].index != kEmpty; s = (s + 1) & mask)
+      if (t.slots[s].key == key) return t.slots[s].index;
+    // Query positions come in share-cell key order, so the block's columns (x, y) are often
+    // those of the level's last new cube (another z): found once, reused (the same sums).
+    if (t.columns.rows < 0 || t.columns.x0 != corner[0] || t.columns.y0 != corner[1])
+      level.FindColumns(corner[0], corner[1], block_, t.columns);
+    const Moments m = level.SumColumns(t.columns, corner[2], block_);
     Cube c;
     c.n = m.n;
     c.log_n = std::log(std::max(m.n, 1e-3));
@@ -154,10 +162,9 @@ class CubeCache {
       const Eigen::Matrix3d cov = m.Covariance();
       c.cov << cov(0, 0), cov(0, 1), cov(0, 2), cov(1, 1), cov(1, 2), cov(2, 2);
     }
-    t.keys[s] = key;
-    t.index[s] = static_cast<std::uint32_t>(t.cubes.size());
+    t.slots[s] = {key, static_cast<std::uint32_t>(t.cubes.size())};
     t.cubes.push_back(c);
-    return t.index[s];
+    return t.slots[s].index;
   }
   const Cube& Get(std::size_t j, std::uint32_t i) const { return tables_[j].cubes[i]; }
   /// The cube's FitCovariance at the level's radius (k_min 3), computed on first use.
@@ -172,25 +179,26 @@ class CubeCache {
 
  private:
   static constexpr std::uint32_t kEmpty = 0xFFFFFFFFu;
+  struct Entry {  ///< one slot of the open-addressing table: key and index side by side
+    std::uint64_t key = 0;
+    std::uint32_t index = kEmpty;
+  };
   struct Table {
-    std::vector<std::uint64_t> keys;
-    std::vector<std::uint32_t> index;
+    std::vector<Entry> slots;
     std::vector<Cube> cubes;
+    detail::BlockColumns columns;  ///< of the last new cube
   };
   static std::size_t Slot(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 24); }
-  static void Grow(Table& t) {
-    const std::size_t size = std::max<std::size_t>(256, 2 * t.keys.size());
-    std::vector<std::uint64_t> keys(size);
-    std::vector<std::uint32_t> index(size, kEmpty);
-    for (std::size_t s = 0; s < t.keys.size(); ++s)
-      if (t.index[s] != kEmpty) {
-        std::size_t d = Slot(t.keys[s]) & (size - 1);
-        while (index[d] != kEmpty) d = (d + 1) & (size - 1);
-        keys[d] = t.keys[s];
-        index[d] = t.index[s];
+  static void Grow(Table& t, std::size_t size) {  // size: a power of two
+    std::vector<Entry> slots(std::max<std::size_t>(256, size));
+    const std::size_t mask = slots.size() - 1;
+    for (const Entry& e : t.slots)
+      if (e.index != kEmpty) {
+        std::size_t d = Slot(e.key) & mask;
+        while (slots[d].index != kEmpty) d = (d + 1) & mask;
+        slots[d] = e;
       }
-    t.keys.swap(keys);
-    t.index.swap(index);
+    t.slots.swap(slots);
   }
   const std::vector<MomentGrid>& levels_;
   int block_;

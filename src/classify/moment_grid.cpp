@@ -60,8 +60,10 @@ MomentGrid MomentGrid::Coarsened() const {
   // y >> 1 = Y, each sorted by z; the fine columns of rows 2X and 2X + 1 are adjacent and each
   // row's columns ascend in y, so the coarse cells come out in key order.
   MomentGrid g(2.0 * cell_);
-  g.keys_.reserve(keys_.size());  // an upper bound: no regrowth (pages never written cost nothing)
+  g.keys_.reserve(keys_.size());  // upper bounds: no regrowth (pages never written cost nothing)
   g.moments_.reserve(keys_.size());
+  g.column_keys_.reserve(column_keys_.size());
+  g.column_begin_.reserve(column_keys_.size() + 1);
   const auto x_of = [&](std::size_t c) { return column_keys_[c] >> kCellBits; };
   const auto y_of = [&](std::size_t c) { return column_keys_[c] & kAxisMask; };
   std::array<std::size_t, 4> at{}, end{};
@@ -84,6 +86,20 @@ MomentGrid MomentGrid::Coarsened() const {
       }
       g.column_keys_.push_back(x_pair << kCellBits | y_pair);
       g.column_begin_.push_back(static_cast<std::uint32_t>(g.keys_.size()));
+      if (runs == 1) {  // one fine column (most on sparse scans): pairs of adjacent z, same sums
+        for (std::size_t i = at[0]; i < end[0];) {
+          const std::uint64_t z_pair = (keys_[i] & kAxisMask) >> 1;
+          Moments m = moments_[i];
+          for (++i; i < end[0] && ((keys_[i] & kAxisMask) >> 1) == z_pair; ++i) {
+            m.n += moments_[i].n;
+            m.sum += moments_[i].sum;
+            m.sq += moments_[i].sq;
+          }
+          g.keys_.push_back(Pack(x_pair, y_pair, z_pair));
+          g.moments_.push_back(m);
+        }
+        continue;
+      }
       for (;;) {  // merge the runs by z >> 1
         std::uint64_t z_pair = kAxisMask;
         for (int r = 0; r < runs; ++r)
@@ -140,32 +156,31 @@ void MomentGrid::IndexRows() {
   for (std::size_t r = 1; r < row_begin_.size(); ++r) row_begin_[r] += row_begin_[r - 1];
 }
 
-namespace {
-
-/// The block's lower corner per axis: round(q / cell − block / 2), >= −block for q >= 0.
-std::array<std::int64_t, 3> BlockCorner(const Eigen::Vector3d& q, double inverse_cell, int block) {
+std::array<std::int64_t, 3> MomentGrid::BlockCorner(const Eigen::Vector3d& q, int block) const {
+  // round(q / cell − block / 2) per axis, >= −block for q >= 0
   const double shift = 0.5 - 0.5 * block;
-  return {static_cast<std::int64_t>(std::floor(q.x() * inverse_cell + shift)),
-          static_cast<std::int64_t>(std::floor(q.y() * inverse_cell + shift)),
-          static_cast<std::int64_t>(std::floor(q.z() * inverse_cell + shift))};
+  return {static_cast<std::int64_t>(std::floor(q.x() * inverse_cell_ + shift)),
+          static_cast<std::int64_t>(std::floor(q.y() * inverse_cell_ + shift)),
+          static_cast<std::int64_t>(std::floor(q.z() * inverse_cell_ + shift))};
 }
 
-}  // namespace
-
 std::uint64_t MomentGrid::BlockKey(const Eigen::Vector3d& q, int block) const {
-  const auto lo = BlockCorner(q, inverse_cell_, block);
+  return BlockKeyOfCorner(BlockCorner(q, block), block);
+}
+
+std::uint64_t MomentGrid::BlockKeyOfCorner(const std::array<std::int64_t, 3>& lo, int block) {
   return Pack(static_cast<std::uint64_t>(lo[0] + block), static_cast<std::uint64_t>(lo[1] + block),
               static_cast<std::uint64_t>(lo[2] + block));
 }
 
-Moments MomentGrid::BoxAround(const Eigen::Vector3d& q, int block) const {
-  const auto lo = BlockCorner(q, inverse_cell_, block);
-  const auto y0 = static_cast<std::uint64_t>(std::max<std::int64_t>(lo[1], 0));
-  const auto z0 = static_cast<std::uint64_t>(std::max<std::int64_t>(lo[2], 0));
-  const auto y1 = static_cast<std::uint64_t>(lo[1] + block), z1 = static_cast<std::uint64_t>(lo[2] + block);
-  Moments m;
+void MomentGrid::FindColumns(std::int64_t x0, std::int64_t y0, int block, BlockColumns& out) const {
+  out.x0 = x0;
+  out.y0 = y0;
+  out.rows = 0;
+  const auto ya = static_cast<std::uint64_t>(std::max<std::int64_t>(y0, 0));
+  const auto yb = static_cast<std::uint64_t>(y0 + block);
   auto column = column_keys_.begin();
-  for (std::int64_t x = std::max<std::int64_t>(lo[0], 0); x < lo[0] + block; ++x) {
+  for (std::int64_t x = std::max<std::int64_t>(x0, 0); x < x0 + block; ++x) {
     const std::uint64_t row = static_cast<std::uint64_t>(x) << kCellBits;
     auto row_end = column_keys_.end();
     if (!row_begin_.empty()) {  // the row's columns only
@@ -173,17 +188,36 @@ Moments MomentGrid::BoxAround(const Eigen::Vector3d& q, int block) const {
       column = column_keys_.begin() + row_begin_[static_cast<std::size_t>(x)];
       row_end = column_keys_.begin() + row_begin_[static_cast<std::size_t>(x) + 1];
     }
-    column = std::lower_bound(column, row_end, row | y0);  // rows ascend: search on from here
-    for (; column != row_end && *column < (row | y1); ++column) {
-      const auto c = static_cast<std::size_t>(column - column_keys_.begin());
-      const auto first = keys_.begin() + column_begin_[c], last = keys_.begin() + column_begin_[c + 1];
-      const std::uint64_t base = *column << kCellBits;
-      auto cell = last - first > 8 ? std::lower_bound(first, last, base | z0) : first;
-      for (; cell != last && *cell < (base | z1); ++cell)
-        if (*cell >= (base | z0)) m.AddScaled(moments_[static_cast<std::size_t>(cell - keys_.begin())], 1.0);
-    }
+    column = std::lower_bound(column, row_end, row | ya);  // rows ascend: search on from here
+    auto stop = column;
+    while (stop != row_end && *stop < (row | yb)) ++stop;
+    out.first[out.rows] = static_cast<std::uint32_t>(column - column_keys_.begin());
+    out.last[out.rows] = static_cast<std::uint32_t>(stop - column_keys_.begin());
+    ++out.rows;
+    column = stop;
   }
+}
+
+Moments MomentGrid::SumColumns(const BlockColumns& columns, std::int64_t z0, int block) const {
+  const auto za = static_cast<std::uint64_t>(std::max<std::int64_t>(z0, 0));
+  const auto zb = static_cast<std::uint64_t>(z0 + block);
+  Moments m;
+  for (int r = 0; r < columns.rows; ++r)
+    for (std::uint32_t c = columns.first[r]; c < columns.last[r]; ++c) {
+      const auto first = keys_.begin() + column_begin_[c], last = keys_.begin() + column_begin_[c + 1];
+      const std::uint64_t base = column_keys_[c] << kCellBits;
+      auto cell = last - first > 8 ? std::lower_bound(first, last, base | za) : first;
+      for (; cell != last && *cell < (base | zb); ++cell)
+        if (*cell >= (base | za)) m.AddScaled(moments_[static_cast<std::size_t>(cell - keys_.begin())], 1.0);
+    }
   return m;
+}
+
+Moments MomentGrid::BoxAround(const Eigen::Vector3d& q, int block) const {
+  const auto lo = BlockCorner(q, block);
+  BlockColumns columns;
+  FindColumns(lo[0], lo[1], block, columns);
+  return SumColumns(columns, lo[2], block);
 }
 
 }  // namespace facet::classify::detail

@@ -4,6 +4,7 @@
 // cells nearest to a position (a cube of side B cells whose centre is within half a cell of the
 // position per axis). No node-based containers: one sort per level, run-length sums.
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -32,6 +33,15 @@ inline constexpr double kMaxCellIndex = static_cast<double>((1 << kCellBits) - 1
 /// < kMaxCellIndex: callers check the extent).
 std::uint64_t PackedCell(const Eigen::Vector3d& q, double inverse_cell);
 
+/// The occupied columns of one block: per row x of the block (ascending from `x0`), the range
+/// [first, last) of column indices whose y lies in the block's y range. Blocks with the same
+/// (x0, y0) have the same columns, so a caller may keep one and reuse it for other z.
+struct BlockColumns {
+  std::int64_t x0 = 0, y0 = 0;
+  int rows = -1;  ///< rows found (< 0: none yet)
+  std::uint32_t first[8] = {}, last[8] = {};
+};
+
 class MomentGrid {
  public:
   /// Cells of size `cell_m` over `points` (relative coordinates, all >= 0 and finite,
@@ -48,6 +58,14 @@ class MomentGrid {
   /// Moments of the block of `block`³ cells whose centre is nearest to q (a cube of side
   /// block · cell centred within half a cell of q per axis).
   Moments BoxAround(const Eigen::Vector3d& q, int block) const;
+  /// BoxAround in two steps: the block's lower corner (cells, >= −block per axis) ...
+  std::array<std::int64_t, 3> BlockCorner(const Eigen::Vector3d& q, int block) const;
+  /// BlockKey of a corner from BlockCorner.
+  static std::uint64_t BlockKeyOfCorner(const std::array<std::int64_t, 3>& lo, int block);
+  /// ... its columns (unless `columns` already holds those of the same (x0, y0)) ...
+  void FindColumns(std::int64_t x0, std::int64_t y0, int block, BlockColumns& columns) const;
+  /// ... and the sum of their cells with z in [z0, z0 + block), in key order (BoxAround's sums).
+  Moments SumColumns(const BlockColumns& columns, std::int64_t z0, int block) const;
 
  private:
   explicit MomentGrid(double cell_m) : cell_(cell_m), inverse_cell_(1.0 / cell_m) {}
