@@ -5,7 +5,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -141,9 +140,10 @@ class CubeCache {
     const auto corner = level.BlockCorner(q, block_);
     const std::uint64_t key = MomentGrid::BlockKeyOfCorner(corner, block_);
     if (2 * (t.cubes.size() + 1) > t.slots.size()) {
-      // First use: room for as many cubes as the level has cells (usually enough: no regrowth).
-      if (t.cubes.empty()) t.cubes.reserve(level.cells());
-      Grow(t, t.slots.empty() ? std::bit_ceil(2 * level.cells() + 2) : 2 * t.slots.size());
+      // Slots grow by doubling from 256: sizing them once for the level's cells cost fewer
+      // instructions (0.965 G against 1.018 G on Oakland ac) but more CPU time (the fill, page faults).
+      if (t.cubes.empty()) t.cubes.reserve(level.cells());  // usually enough: no regrowth
+      Grow(t, 2 * t.slots.size());
     }
     const std::size_t mask = t.slots.size() - 1;
     std::size_t s = Slot(key) & mask;
@@ -189,7 +189,7 @@ class CubeCache {
     detail::BlockColumns columns;  ///< of the last new cube
   };
   static std::size_t Slot(std::uint64_t key) { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 24); }
-  static void Grow(Table& t, std::size_t size) {  // size: a power of two
+  static void Grow(Table& t, std::size_t size) {  // size: a power of two (at least 256)
     std::vector<Entry> slots(std::max<std::size_t>(256, size));
     const std::size_t mask = slots.size() - 1;
     for (const Entry& e : t.slots)
