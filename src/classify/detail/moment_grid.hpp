@@ -60,12 +60,12 @@ class MomentGrid {
   Moments BoxAround(const Eigen::Vector3d& q, int block) const;
   /// BoxAround in two steps: the block's lower corner (cells, >= −block per axis) ...
   std::array<std::int64_t, 3> BlockCorner(const Eigen::Vector3d& q, int block) const;
-  /// BlockKey of a corner from BlockCorner.
-  static std::uint64_t BlockKeyOfCorner(const std::array<std::int64_t, 3>& lo, int block);
-  /// ... its columns (unless `columns` already holds those of the same (x0, y0)) ...
+  /// ... its columns (a caller may keep them for other z of the same (x0, y0)) ...
   void FindColumns(std::int64_t x0, std::int64_t y0, int block, BlockColumns& columns) const;
   /// ... and the sum of their cells with z in [z0, z0 + block), in key order (BoxAround's sums).
   Moments SumColumns(const BlockColumns& columns, std::int64_t z0, int block) const;
+  /// BlockKey of a corner from BlockCorner.
+  static std::uint64_t BlockKeyOfCorner(const std::array<std::int64_t, 3>& lo, int block);
 
  private:
   explicit MomentGrid(double cell_m) : cell_(cell_m), inverse_cell_(1.0 / cell_m) {}
