@@ -7,8 +7,13 @@
 // per point, R² and the residuals show whether growth is linear. Writes planes_scaling.md and
 // planes_scaling.json.
 //
+// The FNV-1a hash of the unorganized labels and planes is printed per K, so that runs before and after a
+// speed change can be compared for identical results.
+//
 //   facet_bench_planes_scaling [--out DIR] [--rounds N] [--min-density K] [--max-density K]
+//                              [--unorganized-only]
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,7 +45,23 @@ struct Row {
   double cell_mm = 0.0;                            ///< the voxel grid's cell side
   std::size_t widened = 0;                         ///< points searched beyond 3×3×3 cells
   std::size_t organized_planes = 0, unorganized_planes = 0;
+  std::uint64_t labels_hash = 0;                   ///< FNV-1a of the unorganized labels and planes
 };
+
+// FNV-1a over the labels and the bits of each plane's normal and d: equal hashes, (almost
+// surely) equal segmentations.
+std::uint64_t ResultHash(const SegmentationResult& r) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  auto mix = [&h](std::uint64_t v, int bytes) {
+    for (int b = 0; b < bytes; ++b) h = (h ^ ((v >> (8 * b)) & 0xFFu)) * 0x100000001b3ull;
+  };
+  for (std::uint32_t l : r.labels) mix(l, 4);
+  for (const SegmentedPlane& p : r.planes) {
+    for (int a = 0; a < 3; ++a) mix(std::bit_cast<std::uint64_t>(p.plane.normal[a]), 8);
+    mix(std::bit_cast<std::uint64_t>(p.plane.d), 8);
+  }
+  return h;
+}
 
 double ThreadCpuMs() {
   timespec ts{};
@@ -103,6 +124,9 @@ int Main(int argc, char** argv) {
   app.add_option("--min-density", min_density, "smallest K, 1..16 (default 1)")->check(CLI::Range(1, 16));
   app.add_option("--max-density", max_density, "largest K (K×K rays per pixel), 1..16 (default 9)")
       ->check(CLI::Range(1, 16));
+  bool unorganized_only = false;
+  app.add_flag("--unorganized-only", unorganized_only,
+               "time the unorganized segmentation alone (no organized run, no separate neighbour tables)");
   CLI11_PARSE(app, argc, argv);
   const int rounds = options.rounds;
   const sensor::ThreeWallsConfig scene;
@@ -121,10 +145,20 @@ int Main(int argc, char** argv) {
     row.density = k;
     row.points = organized.size();
     SegmentationResult r;
-    row.organized_ms = MedianMs(rounds, [&] { r = GrowRegionsOrganized(organized); });
-    row.organized_planes = r.planes.size();
+    if (!unorganized_only) {
+      row.organized_ms = MedianMs(rounds, [&] { r = GrowRegionsOrganized(organized); });
+      row.organized_planes = r.planes.size();
+    }
     row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); }, &row.unorganized_cpu_ms);
     row.unorganized_planes = r.planes.size();
+    row.labels_hash = ResultHash(r);
+    if (unorganized_only) {
+      std::fprintf(stderr, "K=%u %zu points: unorganized %.1f ms (CPU %.1f ms, %zu planes, labels %016llx)\n", k,
+                   row.points, row.unorganized_ms, row.unorganized_cpu_ms, row.unorganized_planes,
+                   static_cast<unsigned long long>(row.labels_hash));
+      rows.push_back(row);
+      continue;
+    }
     const GrowConfig grow;
     search::NeighborTableConfig table;
     table.k = grow.max_neighbors;
@@ -137,10 +171,11 @@ int Main(int argc, char** argv) {
     row.kd_table_ms = MedianMs(rounds, [&] { sink += KdTreeTable(unorganized, table.k, table.radius_m); });
     std::fprintf(stderr,
                  "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (CPU %.1f ms, %zu planes); neighbours: "
-                 "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu)\n",
+                 "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu), labels %016llx\n",
                  k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_cpu_ms,
                  row.unorganized_planes,
-                 row.voxel_table_ms, row.cell_mm, row.widened, row.kd_table_ms, sink);
+                 row.voxel_table_ms, row.cell_mm, row.widened, row.kd_table_ms, sink,
+                 static_cast<unsigned long long>(row.labels_hash));
     rows.push_back(row);
   }
   const Fit org = LinearFit(rows, &Row::organized_ms);
@@ -166,7 +201,8 @@ int Main(int argc, char** argv) {
                             {"unorganized_planes", r.unorganized_planes},
                             {"unorganized_cpu_ms", r.unorganized_cpu_ms},
                             {"voxel_table_ms", r.voxel_table_ms},
-                            {"kd_table_ms", r.kd_table_ms}});
+                            {"kd_table_ms", r.kd_table_ms},
+                            {"labels_fnv1a", r.labels_hash}});
   }
   char fit[768];
   std::snprintf(fit, sizeof fit,
