@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -13,6 +14,10 @@
 #include "facet/core/validate.hpp"
 #include "facet/search/kd_tree.hpp"
 #include "facet/search/radix_sort.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace facet::search {
 
@@ -29,6 +34,7 @@ void Validate(const NeighborTableConfig& c) {
 namespace {
 
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
+constexpr std::int64_t kCursorReach = 8;  // widened rings up to this keep cursors per row ((2·8 + 1)² of them)
 
 /// The grid: cell side, origin, dimensions (one empty margin cell on each side) and the key
 /// (z·ny + y)·nx + x of a position.
@@ -105,42 +111,51 @@ double ChooseCellSize(const std::vector<Eigen::Vector3f>& points, const std::vec
   return h;
 }
 
-/// The k best (squared distance, index) pairs seen so far, ascending.
+/// The k best (squared distance, index) pairs seen so far, ascending, each packed in one key:
+/// the squared distance's float bits above the index. Squared distances are >= +0 and never NaN,
+/// so their bits order as the floats do, and ties fall to the lower index.
 class TopK {
  public:
   explicit TopK(std::size_t k) : k_(k) {}
+  static std::uint64_t Pack(float d2, std::uint32_t index) {
+    return (static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(d2)) << 32) | index;
+  }
   std::size_t capacity() const { return k_; }
   void Clear() { size_ = 0; }
-  void Offer(float d2, std::uint32_t index) {
-    if (size_ == k_ && !Before(d2, index, d2_[size_ - 1], index_[size_ - 1])) return;
+  void Offer(std::uint64_t key) {
+    if (size_ == k_ && key >= key_[size_ - 1]) return;
     std::size_t at = size_ < k_ ? size_++ : size_ - 1;
-    while (at > 0 && Before(d2, index, d2_[at - 1], index_[at - 1])) {
-      d2_[at] = d2_[at - 1];
-      index_[at] = index_[at - 1];
+    while (at > 0 && key < key_[at - 1]) {
+      key_[at] = key_[at - 1];
       --at;
     }
-    d2_[at] = d2;
-    index_[at] = index;
+    key_[at] = key;
   }
+  void Offer(float d2, std::uint32_t index) { Offer(Pack(d2, index)); }
   bool Full() const { return size_ == k_; }
-  float Worst() const { return d2_[size_ - 1]; }
+  float Worst() const { return std::bit_cast<float>(static_cast<std::uint32_t>(key_[size_ - 1] >> 32)); }
   /// Candidates farther than this cannot enter.
-  float Limit() const { return size_ == k_ ? d2_[size_ - 1] : std::numeric_limits<float>::infinity(); }
+  float Limit() const { return size_ == k_ ? Worst() : std::numeric_limits<float>::infinity(); }
   std::size_t size() const { return size_; }
-  std::uint32_t operator[](std::size_t t) const { return index_[t]; }
+  std::uint32_t operator[](std::size_t t) const { return static_cast<std::uint32_t>(key_[t]); }
 
  private:
-  static bool Before(float d2a, std::uint32_t ia, float d2b, std::uint32_t ib) {
-    return d2a < d2b || (d2a == d2b && ia < ib);
-  }
   std::size_t k_;
   std::size_t size_ = 0;
-  std::array<float, 64> d2_{};
-  std::array<std::uint32_t, 64> index_{};
+  std::array<std::uint64_t, 64> key_{};
+};
+
+/// Cursors into the cell list for the rows (y, z offsets within `reach`) of the widened search,
+/// one per row offset, moved forward only while the cells are visited in key order.
+struct RowCursors {
+  std::int64_t reach = 0;
+  std::vector<std::size_t> pos;
+  explicit RowCursors(std::int64_t r) : reach(r), pos(static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)), 0) {}
 };
 
 /// The valid points in cell order (structure of arrays) and the cells as index ranges.
 struct SortedGrid {
+  static constexpr std::size_t kPad = 3;
   GridFrame frame;
   std::vector<float> x, y, z;
   std::vector<std::uint32_t> original;     ///< sorted position -> cloud index
@@ -153,7 +168,8 @@ struct SortedGrid {
     for (std::size_t i = 0; i < valid.size(); ++i) keys[i] = frame.KeyOf(points[valid[i]]);
     StableSortByKey(keys, valid);
     original = std::move(valid);
-    x.resize(original.size()), y.resize(original.size()), z.resize(original.size());
+    // kPad zeros past the end: four-wide loads of a row's last points stay inside the arrays.
+    x.assign(original.size() + kPad, 0.0f), y.assign(original.size() + kPad, 0.0f), z.assign(original.size() + kPad, 0.0f);
     for (std::size_t i = 0; i < original.size(); ++i) {
       const Eigen::Vector3f& p = points[original[i]];
       x[i] = p.x(), y[i] = p.y(), z[i] = p.z();
@@ -197,84 +213,123 @@ struct SortedGrid {
     return b * frame.h * (1.0 - 1e-6);  // a hair inside: rounding of the cell coordinates
   }
 
-  /// The search of one point over the block of cells within `ring` (rows by binary search).
-  /// Returns the number of points scanned.
+  /// The search of one point over the block of cells within `ring`. Rows within `cursors`' reach
+  /// start from their cursor (see RowCursors), wider ones by binary search. Returns the number of
+  /// points scanned.
   std::size_t ScanRing(std::uint32_t self, const std::array<std::int64_t, 3>& i, std::int64_t ring, float r2,
-                TopK& best) const {
+                       TopK& best, RowCursors& cursors) const {
     const std::int64_t x0 = std::max<std::int64_t>(i[0] - ring, 0), x1 = std::min(i[0] + ring, frame.nx - 1);
+    const std::int64_t cap = cursors.reach;
     std::size_t scanned = 0;
     for (std::int64_t zz = std::max<std::int64_t>(i[2] - ring, 0); zz <= std::min(i[2] + ring, frame.nz - 1); ++zz)
       for (std::int64_t yy = std::max<std::int64_t>(i[1] - ring, 0); yy <= std::min(i[1] + ring, frame.ny - 1);
            ++yy) {
         const std::uint64_t lo = frame.Key(x0, yy, zz), hi = frame.Key(x1, yy, zz);
-        auto c = std::lower_bound(cell_keys.begin(), cell_keys.end(), lo);
-        auto e = c;
-        while (e != cell_keys.end() && *e <= hi) ++e;
-        if (c == e) continue;
-        const auto a = static_cast<std::size_t>(c - cell_keys.begin()), b = static_cast<std::size_t>(e - cell_keys.begin());
-        Scan(cell_begin[a], cell_begin[b], self, x[self], y[self], z[self], r2, best);
-        scanned += cell_begin[b] - cell_begin[a];
+        std::size_t a = 0;
+        if (ring <= cap) {
+          // This row's cursor: the first cell at or after x = ix − reach in the row; those keys grow
+          // with the visited cell's key, so the cursor only moves forward (galloping).
+          std::size_t& at = cursors.pos[static_cast<std::size_t>((zz - i[2] + cap) * (2 * cap + 1) + (yy - i[1] + cap))];
+          at = Gallop(at, frame.Key(std::max<std::int64_t>(i[0] - cap, 0), yy, zz));
+          a = at;
+          while (a < cell_keys.size() && cell_keys[a] < lo) ++a;
+        } else {
+          a = static_cast<std::size_t>(std::lower_bound(cell_keys.begin(), cell_keys.end(), lo) - cell_keys.begin());
+        }
+        std::size_t e = a;
+        while (e < cell_keys.size() && cell_keys[e] <= hi) ++e;
+        if (a == e) continue;
+        Scan(cell_begin[a], cell_begin[e], self, x[self], y[self], z[self], r2, best);
+        scanned += cell_begin[e] - cell_begin[a];
       }
     return scanned;
   }
+
+  /// The first cell at or after `from` whose key is >= target (all before `from` are below it).
+  std::size_t Gallop(std::size_t from, std::uint64_t target) const {
+    const std::size_t n = cell_keys.size();
+    if (from >= n || cell_keys[from] >= target) return from;
+    std::size_t lo = from, step = 1;  // cell_keys[lo] < target
+    while (lo + step < n && cell_keys[lo + step] < target) lo += step, step *= 2;
+    const std::size_t hi = std::min(lo + step, n);
+    return static_cast<std::size_t>(std::lower_bound(cell_keys.begin() + static_cast<std::ptrdiff_t>(lo) + 1,
+                                                     cell_keys.begin() + static_cast<std::ptrdiff_t>(hi), target) -
+                                    cell_keys.begin());
+  }
 };
 
-/// The points of one cell's 3×3×3 block, copied together once per cell, and the scratch of the
-/// per-point search over them (reused: no allocation per point).
+/// One cell's 3×3×3 block: nine ranges of the sorted points (one per row of three cells), and
+/// the per-point search over them (no allocation).
 class Block {
  public:
-  void Gather(const SortedGrid& grid, const std::array<std::uint32_t, 9>& begin, const std::array<std::uint32_t, 9>& end) {
-    x_.clear(), y_.clear(), z_.clear(), pos_.clear();
-    for (std::size_t r = 0; r < 9; ++r) {
-      if (r == 4) own_slot_ = x_.size(), own_begin_ = begin[r];  // row 4: the cell's own row
-      x_.insert(x_.end(), grid.x.begin() + begin[r], grid.x.begin() + end[r]);
-      y_.insert(y_.end(), grid.y.begin() + begin[r], grid.y.begin() + end[r]);
-      z_.insert(z_.end(), grid.z.begin() + begin[r], grid.z.begin() + end[r]);
-      for (std::uint32_t j = begin[r]; j < end[r]; ++j) pos_.push_back(j);
-    }
-    d2_.resize(x_.size());
-    sel_.resize(x_.size());
+  void Gather(const SortedGrid&, const std::array<std::uint32_t, 9>& begin, const std::array<std::uint32_t, 9>& end) {
+    begin_ = begin, end_ = end;
+    size_ = 0;
+    for (std::size_t r = 0; r < 9; ++r) size_ += end[r] - begin[r];
   }
-  std::size_t size() const { return x_.size(); }
+  std::size_t size() const { return size_; }
 
-  /// The k nearest of the block to sorted point `self` within radius² (strict). `hint`: a guess
-  /// of the k-th squared distance; candidates beyond it are skipped unless fewer than k are
-  /// within it (then all are taken), so the answer does not depend on the guess.
-  void Search(const SortedGrid& grid, std::uint32_t self, float r2, float hint, TopK& best) {
-    const float px = grid.x[self], py = grid.y[self], pz = grid.z[self];
-    const std::size_t m = x_.size();
-    const float *xs = x_.data(), *ys = y_.data(), *zs = z_.data();
-    float* d2 = d2_.data();
-    for (std::size_t t = 0; t < m; ++t) {  // vectorised
-      const float dx = xs[t] - px, dy = ys[t] - py, dz = zs[t] - pz;
-      d2[t] = dx * dx + dy * dy + dz * dz;
-    }
-    d2[own_slot_ + (self - own_begin_)] = std::numeric_limits<float>::infinity();  // not its own neighbour
+  /// The k nearest of the block to sorted point `self` strictly within the radius (`below_r2`:
+  /// the largest float below r², an inclusive limit). `hint`: a guess of the k-th squared
+  /// distance; candidates beyond it are skipped unless fewer than k are within it (then the limit
+  /// doubles and the block is scanned again), so the answer does not depend on the guess.
+  void Search(const SortedGrid& grid, std::uint32_t self, float below_r2, float hint, TopK& best) const {
     const std::size_t want = best.capacity();
-    // Strictly inside the radius: the largest float below r2 as an inclusive limit.
-    const float below_r2 = std::nextafter(r2, 0.0f);
     // The limit at least doubles from a floor of 1e-4·r², so the loop ends within 14 rounds even
     // when the hint is 0 (the previous point had k exact duplicates).
     const float floor = 1e-4f * below_r2;
-    for (float limit = std::min(std::max(hint, floor), below_r2);; limit = std::min(2.0f * limit, below_r2)) {
-      std::size_t n = 0;
-      for (std::size_t t = 0; t < m; ++t) {  // branch-free compaction of the survivors
-        sel_[n] = static_cast<std::uint32_t>(t);
-        n += static_cast<std::size_t>(d2[t] <= limit);
-      }
-      if (n >= want || limit == below_r2) {
-        best.Clear();
-        for (std::size_t u = 0; u < n; ++u) best.Offer(d2[sel_[u]], grid.original[pos_[sel_[u]]]);
-        return;
-      }
-    }
+    float limit = std::min(std::max(hint, floor), below_r2);
+    // best.Full() after a pass: at least k survivors.
+    for (Survivors(grid, self, limit, best); best.size() < want && limit != below_r2;
+         Survivors(grid, self, limit, best))
+      limit = std::min(2.0f * limit, below_r2);
   }
 
  private:
-  std::vector<float> x_, y_, z_, d2_;
-  std::vector<std::uint32_t> pos_, sel_;
-  std::size_t own_slot_ = 0;      ///< block position of the own row's first point
-  std::uint32_t own_begin_ = 0;   ///< its sorted position
+  /// Offers `best` (cleared first) the block points other than `self` with squared distance <= limit.
+  void Survivors(const SortedGrid& grid, std::uint32_t self, float limit, TopK& best) const {
+    const float px = grid.x[self], py = grid.y[self], pz = grid.z[self];
+    const float *xs = grid.x.data(), *ys = grid.y.data(), *zs = grid.z.data();
+    const std::uint32_t* original = grid.original.data();
+    best.Clear();
+    auto keep = [&](std::uint32_t j, float d2) {
+      if (j != self) best.Offer(d2, original[j]);
+    };
+#if defined(__SSE2__)
+    // Four at a time (the sorted arrays are padded by SortedGrid::kPad, the lanes past a row's end
+    // masked off): the same operations as the scalar loop ((dx² + dy²) + dz², no fused
+    // multiply-add), so the same bits as the brute-force oracle.
+    const __m128 vx = _mm_set1_ps(px), vy = _mm_set1_ps(py), vz = _mm_set1_ps(pz), vl = _mm_set1_ps(limit);
+    alignas(16) float d2[4];
+    for (std::size_t r = 0; r < 9; ++r) {
+      const std::uint32_t e = end_[r];
+      for (std::uint32_t j = begin_[r]; j < e; j += 4) {
+        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(xs + j), vx);
+        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(ys + j), vy);
+        const __m128 dz = _mm_sub_ps(_mm_loadu_ps(zs + j), vz);
+        const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+        auto mask = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(d, vl)));
+        if (e - j < 4) mask &= (1u << (e - j)) - 1u;
+        if (mask == 0) continue;
+        _mm_store_ps(d2, d);
+        for (; mask != 0; mask &= mask - 1) {
+          const auto lane = static_cast<std::uint32_t>(std::countr_zero(mask));
+          keep(j + lane, d2[lane]);
+        }
+      }
+    }
+#else
+    for (std::size_t r = 0; r < 9; ++r)
+      for (std::uint32_t j = begin_[r]; j < end_[r]; ++j) {
+        const float dx = xs[j] - px, dy = ys[j] - py, dz = zs[j] - pz;
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 <= limit) keep(j, d2);
+      }
+#endif
+  }
+
+  std::array<std::uint32_t, 9> begin_{}, end_{};
+  std::size_t size_ = 0;
 };
 
 /// Cell coordinates (x, y, z) of a cell key.
@@ -314,7 +369,7 @@ double SampleWidenedShare(const SortedGrid& grid, double radius, float r2, TopK&
       end[r] = grid.cell_begin[static_cast<std::size_t>(b - grid.cell_keys.begin())];
     }
     block.Gather(grid, begin, end);
-    block.Search(grid, static_cast<std::uint32_t>(s), r2, r2, best);
+    block.Search(grid, static_cast<std::uint32_t>(s), std::nextafter(r2, 0.0f), r2, best);
     if (!Settled(grid, static_cast<std::uint32_t>(s), CellIndex(grid.frame, key), 1, radius, best)) ++widened;
   }
   return tried == 0 ? 0.0 : static_cast<double>(widened) / static_cast<double>(tried);
@@ -333,9 +388,10 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   valid.reserve(cloud.size());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.IsValid(i)) continue;
+    const Eigen::Vector3f& q = cloud.points[i];
+    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) continue;  // cloud.IsValid(i)
     valid.push_back(static_cast<std::uint32_t>(i));
-    const Eigen::Vector3d p = cloud.points[i].cast<double>();
+    const Eigen::Vector3d p = q.cast<double>();
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   }
   if (valid.empty()) return table;
@@ -360,8 +416,11 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   const auto ring_max = static_cast<std::int64_t>(std::ceil(radius / grid.frame.h)) + 1;
   const std::int64_t nx = grid.frame.nx, nxy = grid.frame.nx * grid.frame.ny;
   std::array<std::size_t, 9> cursor{};  // per row of the 3×3×3 block: first cell not before it
+  RowCursors row_cursors(std::min<std::int64_t>(ring_max, kCursorReach));
   float hint = r2;  // the previous point's k-th squared distance, widened: its neighbours' is similar
   const std::size_t cells = grid.cell_keys.size();
+  const float below_r2 = std::nextafter(r2, 0.0f);  // strictly inside the radius, as an inclusive limit
+  const std::array<std::int64_t, 3> n_axis{grid.frame.nx, grid.frame.ny, grid.frame.nz};
   for (std::size_t c = 0; c < cells; ++c) {
     const auto key = static_cast<std::int64_t>(grid.cell_keys[c]);
     const std::array<std::int64_t, 3> idx = CellIndex(grid.frame, grid.cell_keys[c]);
@@ -376,22 +435,37 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
       end[static_cast<std::size_t>(r)] = grid.cell_begin[b];
     }
     block.Gather(grid, begin, end);
+    // Grid.Bound for ring 1, its per-cell part hoisted: the faces of the 3×3×3 block in cell
+    // coordinates (infinitely far where the block reaches past the occupied cells).
+    std::array<double, 3> face_lo{}, face_hi{};
+    for (int a = 0; a < 3; ++a) {
+      face_lo[a] = idx[a] - 1 > 1 ? static_cast<double>(idx[a] - 1) : -std::numeric_limits<double>::infinity();
+      face_hi[a] = idx[a] + 1 < n_axis[a] - 2 ? static_cast<double>(idx[a] + 2) : std::numeric_limits<double>::infinity();
+    }
     for (std::uint32_t s = grid.cell_begin[c]; s < grid.cell_begin[c + 1]; ++s) {
-      block.Search(grid, s, r2, hint, best);
+      block.Search(grid, s, below_r2, hint, best);
       table.candidates += block.size();
       hint = best.Full() ? 1.21f * best.Worst() : r2;
-      auto settled = [&](std::int64_t ring) { return Settled(grid, s, idx, ring, radius, best); };
-      if (!settled(1)) {
+      double b = std::numeric_limits<double>::infinity();
+      const std::array<float, 3> v{grid.x[s], grid.y[s], grid.z[s]};
+      for (int a = 0; a < 3; ++a) {
+        const double coord = grid.frame.Coord(v[a], a);
+        b = std::min(b, std::min(coord - face_lo[a], face_hi[a] - coord));
+      }
+      b = b * grid.frame.h * (1.0 - 1e-6);  // as Grid.Bound: a hair inside
+      if (!(b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b))) {
+        auto settled = [&](std::int64_t ring) { return Settled(grid, s, idx, ring, radius, best); };
         ++table.widened;
         // With k found, the k-th distance so far bounds the answer's: a block reaching that far
         // settles it. Without, the block doubles (a sparse place: its neighbours are near or none).
-        for (std::int64_t ring = 1; !settled(ring) && ring < ring_max;) {
+        for (std::int64_t ring = 1; ring < ring_max;) {
           const std::int64_t reach =
               best.Full() ? static_cast<std::int64_t>(std::sqrt(static_cast<double>(best.Worst())) * grid.frame.inv_h) + 1
                           : 2 * ring;
           ring = std::min(std::max(reach, ring + 1), ring_max);
           best.Clear();
-          table.candidates += grid.ScanRing(s, idx, ring, r2, best);
+          table.candidates += grid.ScanRing(s, idx, ring, r2, best, row_cursors);
+          if (settled(ring)) break;
         }
       }
       std::uint32_t* row = table.neighbors.data() + static_cast<std::size_t>(grid.original[s]) * config.k;

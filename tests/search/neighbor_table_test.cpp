@@ -99,6 +99,31 @@ TEST(NeighborTable, DuplicatesBeyondKNextToSinglePointsMatchBruteForce) {
   ExpectMatchesBruteForce(cloud, config, KNearestWithinRadius(cloud, config));
 }
 
+// Dense blobs (which make the grid fine) among sparse points spread through the volume: most
+// sparse points need the widened search, at many ring sizes and in many rows, which walks the
+// widened search's row cursors through the whole cell list (k = 3 and 8).
+TEST(NeighborTable, SparsePointsAmongDenseBlobsMatchBruteForce) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::normal_distribution<float> blob(0.0f, 0.004f);
+  PointCloud cloud = PointCloud::Unorganized(0);
+  for (int b = 0; b < 6; ++b) {
+    const Eigen::Vector3f centre(u(rng), u(rng), u(rng));
+    for (int i = 0; i < 400; ++i) cloud.points.push_back(centre + Eigen::Vector3f(blob(rng), blob(rng), blob(rng)));
+  }
+  for (int i = 0; i < 600; ++i) cloud.points.emplace_back(u(rng), u(rng), u(rng));
+  cloud.width = static_cast<std::uint32_t>(cloud.points.size());
+  cloud.height = 1;
+  for (const std::size_t k : {std::size_t{3}, std::size_t{8}}) {
+    NeighborTableConfig config;
+    config.k = k;
+    config.radius_m = 0.15f;
+    const NeighborTable table = KNearestWithinRadius(cloud, config);
+    EXPECT_GT(table.widened, 300u) << "the sparse points should need the widened search";
+    ExpectMatchesBruteForce(cloud, config, table);
+  }
+}
+
 TEST(NeighborTable, EmptyAllNanAndSinglePointGiveEmptyRows) {
   const NeighborTableConfig config;
   EXPECT_TRUE(KNearestWithinRadius(PointCloud::Unorganized(0), config).neighbors.empty());

@@ -8,6 +8,10 @@
 #include <random>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
 #include "facet/search/radix_sort.hpp"
@@ -37,6 +41,73 @@ inline constexpr std::uint32_t kNoNeighbor = 0xFFFFFFFFu;
 
 /// λ1 of the moments' covariance (the plane MSE), eigenvalues only.
 double LowestEigenvalue(const PlaneAccumulator& moments);
+
+/// A point's local moments for the flattest-first score: the count, Σq and the six distinct
+/// entries of Σqqᵀ, q = p − origin (double). Add() performs PlaneAccumulator::Add's operations on
+/// those entries in the same order (the mirrored three are the same products, q_a·q_b = q_b·q_a;
+/// SSE2 has no fused multiply-add, so each product and sum rounds as the scalar code's), so
+/// LowestEigenvalue below returns the same bits as on the PlaneAccumulator. With SSE2 the sums
+/// are kept in pairs: GCC 12's own vectorisation of the scalar form spilled them (~60
+/// instructions per neighbour, ~20 here).
+class LocalMoments {
+ public:
+  explicit LocalMoments(const Eigen::Vector3f& origin) {
+#if defined(__SSE2__)
+    o_xy_ = _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(origin.data()))));
+    o_z_ = static_cast<double>(origin.z());
+#else
+    o_ = origin.cast<double>();
+#endif
+  }
+  /// Adds p − origin.
+  void Add(const Eigen::Vector3f& p) {
+    ++count_;
+#if defined(__SSE2__)
+    const __m128d q_xy = _mm_sub_pd(
+        _mm_cvtps_pd(_mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p.data())))), o_xy_);
+    const __m128d q_z = _mm_set_sd(static_cast<double>(p.z()) - o_z_);
+    const __m128d q_yz = _mm_unpacklo_pd(_mm_unpackhi_pd(q_xy, q_xy), q_z);  // (qy, qz)
+    const __m128d q_xz = _mm_unpacklo_pd(q_xy, q_z);                         // (qx, qz)
+    s_xy_ = _mm_add_pd(s_xy_, q_xy);
+    s_z_ = _mm_add_sd(s_z_, q_z);
+    s_xx_yy_ = _mm_add_pd(s_xx_yy_, _mm_mul_pd(q_xy, q_xy));
+    s_xy_yz_ = _mm_add_pd(s_xy_yz_, _mm_mul_pd(q_xy, q_yz));
+    s_xz_zz_ = _mm_add_pd(s_xz_zz_, _mm_mul_pd(q_xz, _mm_unpacklo_pd(q_z, q_z)));
+#else
+    const Eigen::Vector3d q = p.cast<double>() - o_;
+    s_ += q;
+    s_xx_yy_zz_ += q.cwiseProduct(q);
+    s_xy_yz_xz_ += Eigen::Vector3d(q.x() * q.y(), q.y() * q.z(), q.x() * q.z());
+#endif
+  }
+  std::uint64_t count() const { return count_; }
+  /// Σq (x, y, z), then Σqqᵀ as xx, yy, zz, xy, yz, xz.
+  void Sums(double s[3], double ss[6]) const {
+#if defined(__SSE2__)
+    double pair[2];
+    _mm_storeu_pd(pair, s_xy_), s[0] = pair[0], s[1] = pair[1];
+    s[2] = _mm_cvtsd_f64(s_z_);
+    _mm_storeu_pd(pair, s_xx_yy_), ss[0] = pair[0], ss[1] = pair[1];
+    _mm_storeu_pd(pair, s_xy_yz_), ss[3] = pair[0], ss[4] = pair[1];
+    _mm_storeu_pd(pair, s_xz_zz_), ss[5] = pair[0], ss[2] = pair[1];
+#else
+    for (int a = 0; a < 3; ++a) s[a] = s_[a], ss[a] = s_xx_yy_zz_[a], ss[3 + a] = s_xy_yz_xz_[a];
+#endif
+  }
+
+ private:
+  std::uint64_t count_ = 0;
+#if defined(__SSE2__)
+  __m128d o_xy_, s_xy_ = _mm_setzero_pd(), s_z_ = _mm_setzero_pd(), s_xx_yy_ = _mm_setzero_pd(),
+                 s_xy_yz_ = _mm_setzero_pd(), s_xz_zz_ = _mm_setzero_pd();
+  double o_z_;
+#else
+  Eigen::Vector3d o_, s_ = Eigen::Vector3d::Zero(), s_xx_yy_zz_ = Eigen::Vector3d::Zero(),
+                      s_xy_yz_xz_ = Eigen::Vector3d::Zero();
+#endif
+};
+/// λ1 of the covariance of `m`, formed as PlaneAccumulator::Covariance forms it.
+double LowestEigenvalue(const LocalMoments& m);
 
 /// For each valid point the k nearest other points within `radius` (row of k entries, padded
 /// with kNoNeighbor, ties by index). Invalid points get empty rows. A finite radius uses the sorted
@@ -150,10 +221,12 @@ std::vector<std::uint32_t> FlattestFirst(const PointCloud& cloud, const ForEachN
   scores.reserve(cloud.size());
   order.reserve(cloud.size());
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.IsValid(i)) continue;
-    PlaneAccumulator local(cloud.points[i].cast<double>());
-    local.Add(cloud.points[i].cast<double>());
-    for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j].cast<double>()); });
+    const Eigen::Vector3f& pi = cloud.points[i];
+    if (!(pi.x() * 0.0f + pi.y() * 0.0f + pi.z() * 0.0f == 0.0f)) continue;  // cloud.IsValid(i), inline
+    // Origin at p_i, p_i itself counted (q = 0), as PlaneAccumulator(p_i).Add(p_i) did.
+    LocalMoments local(pi);
+    local.Add(pi);
+    for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j]); });
     if (local.count() < 3) continue;
     scores.push_back(std::bit_cast<std::uint32_t>(static_cast<float>(LowestEigenvalue(local))));
     order.push_back(i);
