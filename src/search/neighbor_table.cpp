@@ -138,6 +138,11 @@ class TopK {
   float Limit() const { return size_ == k_ ? Worst() : std::numeric_limits<float>::infinity(); }
   std::size_t size() const { return size_; }
   std::uint32_t operator[](std::size_t t) const { return static_cast<std::uint32_t>(key_[t]); }
+  /// Replaces the contents by the first n <= capacity() of `keys`, which are ascending.
+  void Assign(const std::uint64_t* keys, std::size_t n) {
+    std::copy_n(keys, n, key_.begin());
+    size_ = n;
+  }
 
  private:
   std::size_t k_;
@@ -259,41 +264,54 @@ struct SortedGrid {
 };
 
 /// One cell's 3×3×3 block: nine ranges of the sorted points (one per row of three cells), and
-/// the per-point search over them (no allocation).
+/// the scratch of the per-point search over them (reused: no allocation per point). Survivors
+/// are collected first and sorted once: inserting each into the top-k as it comes cost ~2× more
+/// (block order is no distance order, so most insertions shift).
 class Block {
  public:
   void Gather(const SortedGrid&, const std::array<std::uint32_t, 9>& begin, const std::array<std::uint32_t, 9>& end) {
     begin_ = begin, end_ = end;
     size_ = 0;
     for (std::size_t r = 0; r < 9; ++r) size_ += end[r] - begin[r];
+    if (keys_.size() < size_) keys_.resize(2 * size_);
   }
   std::size_t size() const { return size_; }
 
   /// The k nearest of the block to sorted point `self` strictly within the radius (`below_r2`:
   /// the largest float below r², an inclusive limit). `hint`: a guess of the k-th squared
   /// distance; candidates beyond it are skipped unless fewer than k are within it (then the limit
-  /// doubles and the block is scanned again), so the answer does not depend on the guess.
-  void Search(const SortedGrid& grid, std::uint32_t self, float below_r2, float hint, TopK& best) const {
+  /// doubles and the block is scanned again), so the answer does not depend on the guess. Ties by
+  /// index: the survivors are ordered by (squared distance bits, index) packed in one 64-bit key.
+  void Search(const SortedGrid& grid, std::uint32_t self, float below_r2, float hint, TopK& best) {
     const std::size_t want = best.capacity();
     // The limit at least doubles from a floor of 1e-4·r², so the loop ends within 14 rounds even
     // when the hint is 0 (the previous point had k exact duplicates).
     const float floor = 1e-4f * below_r2;
     float limit = std::min(std::max(hint, floor), below_r2);
-    // best.Full() after a pass: at least k survivors.
-    for (Survivors(grid, self, limit, best); best.size() < want && limit != below_r2;
-         Survivors(grid, self, limit, best))
+    std::size_t n = Survivors(grid, self, limit);
+    while (n < want && limit != below_r2) {
       limit = std::min(2.0f * limit, below_r2);
+      n = Survivors(grid, self, limit);
+    }
+    std::uint64_t* keys = keys_.data();
+    const std::size_t take = std::min(want, n);
+    if (n > 16 && take < n) std::nth_element(keys, keys + take, keys + n);
+    std::sort(keys, keys + (n > 16 ? take : n));
+    best.Assign(keys, take);
   }
 
  private:
-  /// Offers `best` (cleared first) the block points other than `self` with squared distance <= limit.
-  void Survivors(const SortedGrid& grid, std::uint32_t self, float limit, TopK& best) const {
+  /// keys_ of the block points other than `self` with squared distance <= limit (in block
+  /// order); returns their number.
+  std::size_t Survivors(const SortedGrid& grid, std::uint32_t self, float limit) {
     const float px = grid.x[self], py = grid.y[self], pz = grid.z[self];
     const float *xs = grid.x.data(), *ys = grid.y.data(), *zs = grid.z.data();
     const std::uint32_t* original = grid.original.data();
-    best.Clear();
+    std::uint64_t* keys = keys_.data();
+    std::size_t n = 0;
     auto keep = [&](std::uint32_t j, float d2) {
-      if (j != self) best.Offer(d2, original[j]);
+      keys[n] = TopK::Pack(d2, original[j]);
+      n += static_cast<std::size_t>(j != self);
     };
 #if defined(__SSE2__)
     // Four at a time (the sorted arrays are padded by SortedGrid::kPad, the lanes past a row's end
@@ -326,10 +344,12 @@ class Block {
         if (d2 <= limit) keep(j, d2);
       }
 #endif
+    return n;
   }
 
   std::array<std::uint32_t, 9> begin_{}, end_{};
   std::size_t size_ = 0;
+  std::vector<std::uint64_t> keys_;  ///< survivors: squared distance bits << 32 | cloud index
 };
 
 /// Cell coordinates (x, y, z) of a cell key.

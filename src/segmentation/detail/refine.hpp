@@ -37,6 +37,17 @@ void RefineBoundaries(const std::vector<Eigen::Vector3f>& points, std::vector<st
     MarkInterior(labels, neighbors.width, neighbors.height, interior);
     for (std::uint32_t i = 0; i < points.size(); ++i)
       if (!interior[i]) neighbors.ForEachForward(i, [&](std::uint32_t j) { seed_pair(i, j); });
+  } else if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, TableNeighbors>) {
+    // ForEachPair's pairs in its order, less the calls seed_pair would return from at once: rows
+    // of points on no plane, and neighbours with the row's own label.
+    const std::size_t n = neighbors.k == 0 ? 0 : neighbors.table->size() / neighbors.k;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t li = labels[i];
+      if (!is_plane(li)) continue;
+      neighbors.ForEachForward(i, [&](std::uint32_t j) {
+        if (labels[j] != li) seed_pair(i, j);
+      });
+    }
   } else {
     neighbors.ForEachPair(seed_pair);
   }
