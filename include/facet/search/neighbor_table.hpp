@@ -8,7 +8,7 @@
 /// visited in key order. For a point p the block covers every point within b(p) (the distance of
 /// p to the block's faces, >= h); when the k-th nearest candidate is nearer than b(p), or b(p) >=
 /// radius, the answer is exact. Otherwise (sparse places) the block grows ring by ring (rows
-/// found by binary search) until that holds. Results are exact: the same sets as a brute-force
+/// from forward-only cursors per row offset up to 8 rings, by binary search beyond) until that holds. Results are exact: the same sets as a brute-force
 /// search, ties ordered by index.
 ///
 /// h comes from the data: a sample of the points estimates how many share a cell of side h, and
