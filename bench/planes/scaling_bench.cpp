@@ -45,7 +45,7 @@ struct Row {
   double cell_mm = 0.0;                            ///< the voxel grid's cell side
   std::size_t widened = 0;                         ///< points searched beyond 3×3×3 cells
   std::size_t organized_planes = 0, unorganized_planes = 0;
-  std::uint64_t labels_hash = 0;                   ///< FNV-1a of the unorganized labels and planes
+  std::uint64_t labels_hash = 0;  ///< FNV-1a of the unorganized labels and planes
 };
 
 // FNV-1a over the labels and the bits of each plane's normal and d: equal hashes, (almost
@@ -153,8 +153,8 @@ int Main(int argc, char** argv) {
     row.unorganized_planes = r.planes.size();
     row.labels_hash = ResultHash(r);
     if (unorganized_only) {
-      std::fprintf(stderr, "K=%u %zu points: unorganized %.1f ms (CPU %.1f ms, %zu planes, labels %016llx)\n", k,
-                   row.points, row.unorganized_ms, row.unorganized_cpu_ms, row.unorganized_planes,
+      std::fprintf(stderr, "K=%u %zu points: unorganized %.1f ms (CPU %.1f ms, %zu planes, labels %016llx)\n",
+                   k, row.points, row.unorganized_ms, row.unorganized_cpu_ms, row.unorganized_planes,
                    static_cast<unsigned long long>(row.labels_hash));
       rows.push_back(row);
       continue;
@@ -170,12 +170,12 @@ int Main(int argc, char** argv) {
     std::size_t sink = 0;
     row.kd_table_ms = MedianMs(rounds, [&] { sink += KdTreeTable(unorganized, table.k, table.radius_m); });
     std::fprintf(stderr,
-                 "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (CPU %.1f ms, %zu planes); neighbours: "
+                 "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (CPU %.1f ms, %zu "
+                 "planes); neighbours: "
                  "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu), labels %016llx\n",
-                 k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms, row.unorganized_cpu_ms,
-                 row.unorganized_planes,
-                 row.voxel_table_ms, row.cell_mm, row.widened, row.kd_table_ms, sink,
-                 static_cast<unsigned long long>(row.labels_hash));
+                 k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms,
+                 row.unorganized_cpu_ms, row.unorganized_planes, row.voxel_table_ms, row.cell_mm, row.widened,
+                 row.kd_table_ms, sink, static_cast<unsigned long long>(row.labels_hash));
     rows.push_back(row);
   }
   const Fit org = LinearFit(rows, &Row::organized_ms);

@@ -34,7 +34,8 @@ void Validate(const NeighborTableConfig& c) {
 namespace {
 
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
-constexpr std::int64_t kCursorReach = 8;  // widened rings up to this keep cursors per row ((2·8 + 1)² of them)
+// Widened rings up to this take their rows from cursors ((2·8 + 1)² of them).
+constexpr std::int64_t kCursorReach = 8;
 
 /// The grid: cell side, origin, dimensions (one empty margin cell on each side) and the key
 /// (z·ny + y)·nx + x of a position.
@@ -155,7 +156,8 @@ class TopK {
 struct RowCursors {
   std::int64_t reach = 0;
   std::vector<std::size_t> pos;
-  explicit RowCursors(std::int64_t r) : reach(r), pos(static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)), 0) {}
+  explicit RowCursors(std::int64_t r)
+      : reach(r), pos(static_cast<std::size_t>((2 * r + 1) * (2 * r + 1)), 0) {}
 };
 
 /// The valid points in cell order (structure of arrays) and the cells as index ranges.
@@ -174,7 +176,8 @@ struct SortedGrid {
     StableSortByKey(keys, valid);
     original = std::move(valid);
     // kPad zeros past the end: four-wide loads of a row's last points stay inside the arrays.
-    x.assign(original.size() + kPad, 0.0f), y.assign(original.size() + kPad, 0.0f), z.assign(original.size() + kPad, 0.0f);
+    x.assign(original.size() + kPad, 0.0f), y.assign(original.size() + kPad, 0.0f),
+        z.assign(original.size() + kPad, 0.0f);
     for (std::size_t i = 0; i < original.size(); ++i) {
       const Eigen::Vector3f& p = points[original[i]];
       x[i] = p.x(), y[i] = p.y(), z[i] = p.z();
@@ -234,12 +237,14 @@ struct SortedGrid {
         if (ring <= cap) {
           // This row's cursor: the first cell at or after x = ix − reach in the row; those keys grow
           // with the visited cell's key, so the cursor only moves forward (galloping).
-          std::size_t& at = cursors.pos[static_cast<std::size_t>((zz - i[2] + cap) * (2 * cap + 1) + (yy - i[1] + cap))];
+          std::size_t& at =
+              cursors.pos[static_cast<std::size_t>((zz - i[2] + cap) * (2 * cap + 1) + (yy - i[1] + cap))];
           at = Gallop(at, frame.Key(std::max<std::int64_t>(i[0] - cap, 0), yy, zz));
           a = at;
           while (a < cell_keys.size() && cell_keys[a] < lo) ++a;
         } else {
-          a = static_cast<std::size_t>(std::lower_bound(cell_keys.begin(), cell_keys.end(), lo) - cell_keys.begin());
+          a = static_cast<std::size_t>(std::lower_bound(cell_keys.begin(), cell_keys.end(), lo) -
+                                       cell_keys.begin());
         }
         std::size_t e = a;
         while (e < cell_keys.size() && cell_keys[e] <= hi) ++e;
@@ -258,7 +263,8 @@ struct SortedGrid {
     while (lo + step < n && cell_keys[lo + step] < target) lo += step, step *= 2;
     const std::size_t hi = std::min(lo + step, n);
     return static_cast<std::size_t>(std::lower_bound(cell_keys.begin() + static_cast<std::ptrdiff_t>(lo) + 1,
-                                                     cell_keys.begin() + static_cast<std::ptrdiff_t>(hi), target) -
+                                                     cell_keys.begin() + static_cast<std::ptrdiff_t>(hi),
+                                                     target) -
                                     cell_keys.begin());
   }
 };
@@ -269,7 +275,8 @@ struct SortedGrid {
 /// (block order is no distance order, so most insertions shift).
 class Block {
  public:
-  void Gather(const SortedGrid&, const std::array<std::uint32_t, 9>& begin, const std::array<std::uint32_t, 9>& end) {
+  void Gather(const SortedGrid&, const std::array<std::uint32_t, 9>& begin,
+              const std::array<std::uint32_t, 9>& end) {
     begin_ = begin, end_ = end;
     size_ = 0;
     for (std::size_t r = 0; r < 9; ++r) size_ += end[r] - begin[r];
@@ -409,7 +416,8 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& q = cloud.points[i];
-    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()))) continue;  // cloud.IsValid(i)
+    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z())))
+      continue;  // cloud.IsValid(i)
     valid.push_back(static_cast<std::uint32_t>(i));
     const Eigen::Vector3d p = q.cast<double>();
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
@@ -459,8 +467,10 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
     // coordinates (infinitely far where the block reaches past the occupied cells).
     std::array<double, 3> face_lo{}, face_hi{};
     for (int a = 0; a < 3; ++a) {
-      face_lo[a] = idx[a] - 1 > 1 ? static_cast<double>(idx[a] - 1) : -std::numeric_limits<double>::infinity();
-      face_hi[a] = idx[a] + 1 < n_axis[a] - 2 ? static_cast<double>(idx[a] + 2) : std::numeric_limits<double>::infinity();
+      face_lo[a] =
+          idx[a] - 1 > 1 ? static_cast<double>(idx[a] - 1) : -std::numeric_limits<double>::infinity();
+      face_hi[a] = idx[a] + 1 < n_axis[a] - 2 ? static_cast<double>(idx[a] + 2)
+                                              : std::numeric_limits<double>::infinity();
     }
     for (std::uint32_t s = grid.cell_begin[c]; s < grid.cell_begin[c + 1]; ++s) {
       block.Search(grid, s, below_r2, hint, best);

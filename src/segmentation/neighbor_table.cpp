@@ -1,9 +1,10 @@
+#include "facet/search/neighbor_table.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "detail/neighborhoods.hpp"
-#include "facet/search/neighbor_table.hpp"
 
 namespace facet::detail {
 

@@ -109,7 +109,8 @@ TEST(NeighborTable, SparsePointsAmongDenseBlobsMatchBruteForce) {
   PointCloud cloud = PointCloud::Unorganized(0);
   for (int b = 0; b < 6; ++b) {
     const Eigen::Vector3f centre(u(rng), u(rng), u(rng));
-    for (int i = 0; i < 400; ++i) cloud.points.push_back(centre + Eigen::Vector3f(blob(rng), blob(rng), blob(rng)));
+    for (int i = 0; i < 400; ++i)
+      cloud.points.push_back(centre + Eigen::Vector3f(blob(rng), blob(rng), blob(rng)));
   }
   for (int i = 0; i < 600; ++i) cloud.points.emplace_back(u(rng), u(rng), u(rng));
   cloud.width = static_cast<std::uint32_t>(cloud.points.size());
