@@ -13,6 +13,7 @@
 // method's tolerance uses; the segmentation has them too).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,26 @@ std::vector<Region> Regions(const PointCloud& cloud, const SegmentationResult& s
   for (std::size_t i = 0; i < cloud.size(); ++i)
     if (seg.labels[i] != 0) regions[seg.labels[i] - 1].points.push_back(cloud.points[i]);
   return regions;
+}
+
+// FNV-1a over the bits of every output vertex and triangle: equal hashes show that two builds
+// give the same polygons and mesh, not merely the same counts.
+std::uint64_t OutputHash(const std::vector<polygon::PlanarPolygon>& polygons, const TriangleMesh& mesh) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t size) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  };
+  auto ring = [&](const polygon::Ring2& r) {
+    for (const Eigen::Vector2d& p : r) mix(p.data(), 2 * sizeof(double));
+  };
+  for (const auto& p : polygons) {
+    mix(&p.plane_id, sizeof p.plane_id);
+    ring(p.polygon.outer);
+    for (const auto& hole : p.polygon.holes) ring(hole);
+  }
+  for (const auto& t : mesh.triangles) mix(t.data(), sizeof t);
+  return h;
 }
 
 struct PclResult {
@@ -149,6 +170,7 @@ int Main(int argc, char** argv) {
     std::vector<double> facet_ms, stats_ms, pcl_ms;
     std::size_t polygons = 0, vertices = 0, triangles = 0;
     double tau_min = 0.0, tau_max = 0.0;  // [px] the regions' outline tolerances
+    std::uint64_t hash = 0;
     PclResult pcl;
     for (int round = 0; round <= rounds; ++round) {
       const auto ts = Clock::now();
@@ -165,6 +187,7 @@ int Main(int argc, char** argv) {
         for (const auto& h : p.polygon.holes) vertices += h.size();
       }
       triangles = mesh.triangles.size();
+      hash = OutputHash(all, mesh);
       tau_min = 1e300;
       tau_max = 0.0;
       for (const auto& r : outlines.regions)
@@ -190,7 +213,8 @@ int Main(int argc, char** argv) {
                   pcl.invalid_rings, f + st > 0 ? p / (f + st) : 0.0);
     md << line;
     std::fputs(line, stderr);
-    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px\n", tau_min, tau_max);
+    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px, output hash %016llx\n", tau_min, tau_max,
+                 static_cast<unsigned long long>(hash));
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
                     {"facet_ms", f}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles}, {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
