@@ -163,6 +163,9 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
   const Grid grid(labels, width, height);
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
   CornerRings out;
+  // Room for a vertex per four pixels up front (memory only; pages are touched as they fill):
+  // noisy frames reach a vertex per eight pixels, and growing by doubling copied every vertex.
+  out.vertices.reserve(std::size_t{width} * height / 4);
   ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
     CornerRing ring;
     ring.label = label;

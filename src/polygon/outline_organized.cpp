@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <Eigen/Geometry>
 
@@ -195,6 +196,34 @@ class PlaneLifter {
     if (!(t > 0.0) || !std::isfinite(t)) return std::nullopt;
     return Eigen::Vector2d(au_ + t * hu_.dot(x), av_ + t * hv_.dot(x));
   }
+  /// Whether Lift succeeds at every image point of the box [x0, x1]×[y0, y1] [px], so that
+  /// LiftInFront may be used there. n·x is affine, so with one sign at the four corners its
+  /// smallest magnitude over the box is at a corner, and |K⁻¹·x|² is convex, so its largest value
+  /// is at a corner: the parallel test then holds everywhere (with a margin of 4 for rounding, and
+  /// |n·x| far above the rounding of its terms), t = s / (n·x) keeps the corners' sign and is
+  /// bounded by |s| / min |n·x|.
+  bool InFrontOnBox(double x0, double y0, double x1, double y1) const {
+    if (!homography_) return false;
+    double d_min = std::numeric_limits<double>::infinity(), r_max = 0.0, scale = 0.0;
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(x0, y0, 1.0), Eigen::Vector3d(x1, y0, 1.0),
+                                     Eigen::Vector3d(x1, y1, 1.0), Eigen::Vector3d(x0, y1, 1.0)}) {
+      const double d = hn_.dot(x);
+      if (!(d * s_ > 0.0)) return false;
+      d_min = std::min(d_min, std::abs(d));
+      const double rx = (x.x() - cx_) * inv_fx_, ry = (x.y() - cy_) * inv_fy_;
+      r_max = std::max(r_max, rx * rx + ry * ry + 1.0);
+      scale = std::max(scale, std::abs(hn_.x() * x.x()) + std::abs(hn_.y() * x.y()) + std::abs(hn_.z()));
+    }
+    return d_min * d_min > 4e-12 * r_max && d_min > 1e-9 * scale && std::isfinite(s_ / d_min) &&
+           std::isfinite(au_) && std::isfinite(av_);
+  }
+  /// Lift of image point x [px] without the checks, for points of a box where InFrontOnBox holds:
+  /// the same arithmetic as Lift.
+  Eigen::Vector2d LiftInFront(const Eigen::Vector2d& image) const {
+    const Eigen::Vector3d x(image.x(), image.y(), 1.0);
+    const double t = s_ / hn_.dot(x);
+    return Eigen::Vector2d(au_ + t * hu_.dot(x), av_ + t * hv_.dot(x));
+  }
   /// True when the lift is a homography (a perspective map: straight lines stay straight).
   bool exact() const { return homography_; }
   /// An upper bound of the plane area [m²] per image area [px²] over the image box [x0, x1]×[y0, y1]
@@ -291,6 +320,8 @@ bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring
   const double per_pixel = x0 <= x1 ? lift.MaxAreaPerPixel(x0 / double(kCornerScale), y0 / double(kCornerScale),
                                                            x1 / double(kCornerScale), y1 / double(kCornerScale))
                                     : std::numeric_limits<double>::infinity();
+  const bool in_front = x0 <= x1 && lift.InFrontOnBox(x0 / double(kCornerScale), y0 / double(kCornerScale),
+                                                     x1 / double(kCornerScale), y1 / double(kCornerScale));
   double largest = 0.0;
   for (const std::uint32_t r : ring_ids) {
     const CornerRing& ring = traced.rings[r];
@@ -309,10 +340,14 @@ bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring
       out.plane_area.push_back(0.0);
       continue;
     }
-    for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) {
-      const auto p = lift.Lift(traced.vertices[a]);
-      if (!p) return false;
-      lifted[a] = *p;
+    if (in_front) {  // every ring lies in the outer rings' box
+      for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) lifted[a] = lift.LiftInFront(image[a]);
+    } else {
+      for (std::uint32_t a = ring.first; a < ring.first + ring.count; ++a) {
+        const auto p = lift.Lift(traced.vertices[a]);
+        if (!p) return false;
+        lifted[a] = *p;
+      }
     }
     const double area = SignedArea(pl);
     if (outer && ring.signed_area_px > largest) {
@@ -502,14 +537,14 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
   RegionRings rr;
   const PlaneLifter lift(rays, plane, frame);
   if (!LiftRings(traced, ring_ids, lift, config, image, lifted, rr)) return false;
-  std::vector<std::size_t> outers;
+  // Smallest first: a hole belongs to the smallest outer ring around it. The keys are sorted as
+  // (pixel area, ring) pairs (the same order as comparing through the rings, without the lookups).
+  std::vector<std::pair<double, std::size_t>> keys;
   for (std::size_t r = 0; r < rr.image.size(); ++r)
-    if (rr.outer[r]) outers.push_back(r);
-  // Smallest first: a hole belongs to the smallest outer ring around it.
-  std::sort(outers.begin(), outers.end(), [&](std::size_t a, std::size_t b) {
-    const double sa = traced.rings[ring_ids[a]].signed_area_px, sb = traced.rings[ring_ids[b]].signed_area_px;
-    return sa != sb ? sa < sb : a < b;
-  });
+    if (rr.outer[r]) keys.emplace_back(traced.rings[ring_ids[r]].signed_area_px, r);
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::size_t> outers(keys.size());
+  for (std::size_t o = 0; o < keys.size(); ++o) outers[o] = keys[o].second;
   std::vector<Part> parts(outers.size());
   std::vector<Eigen::AlignedBox2d> boxes(outers.size());  // image bounding boxes: most tests end there
   for (std::size_t o = 0; o < outers.size(); ++o) {

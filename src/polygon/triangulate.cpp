@@ -184,16 +184,21 @@ class Clipper {
     if (count < kGridMin) return;
     Vec lo = P(start), hi = lo;
     std::vector<std::uint32_t> ring_nodes;
+    double perimeter = 0.0;  // L1 length of the ring
     std::uint32_t k = start;
     do {
       lo = lo.cwiseMin(P(k));
       hi = hi.cwiseMax(P(k));
+      perimeter += (P(nodes_[k].next) - P(k)).cwiseAbs().sum();
       if (TurnOrient(P(nodes_[k].prev), P(k), P(nodes_[k].next)) <= 0.0) ring_nodes.push_back(k);
       k = nodes_[k].next;
     } while (k != start);
     const Vec size = (hi - lo).cwiseMax(Vec::Constant(1e-300));
-    const double cells = std::max<double>(1.0, static_cast<double>(ring_nodes.size()));
-    const double side = std::sqrt(size.x() * size.y() / cells);
+    // The reflex vertices lie on the boundary, not over the box: cells of about the spacing of
+    // reflex vertices along the ring hold about one each, at most kGridCellsPerVertex·count cells.
+    const double reflex = std::max<double>(1.0, static_cast<double>(ring_nodes.size()));
+    const double side = std::max(perimeter / (kGridSpacing * reflex),
+                                 std::sqrt(size.x() * size.y() / (kGridCellsPerVertex * static_cast<double>(count))));
     grid_w_ = static_cast<std::uint32_t>(std::clamp(std::ceil(size.x() / side), 1.0, 1024.0));
     grid_h_ = static_cast<std::uint32_t>(std::clamp(std::ceil(size.y() / side), 1.0, 1024.0));
     grid_lo_ = lo;
@@ -236,6 +241,8 @@ class Clipper {
   }
 
   static constexpr std::size_t kGridMin = 48;  // smaller rings: a linear scan is cheaper
+  static constexpr double kGridSpacing = 1.0;        // reflex vertices per cell side along the ring
+  static constexpr double kGridCellsPerVertex = 2.0;  // cap of the cell count per ring vertex
 
   const std::vector<Vec>& v_;
   std::vector<Node> nodes_;

@@ -1,6 +1,9 @@
 // FindDefect: the validity test every output polygon passes (polygon2d.hpp).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "facet/polygon/polygon2d.hpp"
 
@@ -22,7 +25,13 @@ struct Edge {
   std::uint32_t index = 0;
   std::uint32_t ring_size = 0;
   Eigen::Vector2d a, b;
+};
+
+// An edge's bounding box (x: the sweep's axis, y: the other), what the sweep reads for every pair it looks at (the edge itself only for
+// the pairs whose boxes overlap).
+struct EdgeBox {
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+  std::uint32_t edge = 0;
 };
 
 bool Adjacent(const Edge& e, const Edge& f) {
@@ -73,27 +82,45 @@ PolygonDefect FindDefect(const Polygon2& polygon) {
   for (const Ring2& hole : polygon.holes)
     if (SignedArea(hole) >= 0.0) return PolygonDefect::kWrongOrientation;
 
-  // Sort the edges by x_min and sweep: only pairs whose x-intervals overlap are tested.
+  // Sort the edges along one axis and sweep: only pairs whose intervals on it overlap are
+  // tested, then their boxes. Every pair whose boxes overlap is tested whatever the axis and the
+  // order among equal keys, so the result depends on neither. The axis: the one along which the
+  // edges are shorter relative to the polygon's extent (fewer overlapping intervals per edge; a
+  // wall's long horizontal borders overlap in x, not in y). The sort moves (key, edge) pairs.
+  const std::size_t count = VertexCount(polygon);
   std::vector<Edge> edges;
-  edges.reserve(VertexCount(polygon));
+  edges.reserve(count);
+  Eigen::Vector2d lo = polygon.outer[0], hi = lo, length = Eigen::Vector2d::Zero();
   for (std::uint32_t r = 0; r < rings.size(); ++r) {
     const Ring2& ring = *rings[r];
     const auto n = static_cast<std::uint32_t>(ring.size());
     for (std::uint32_t i = 0; i < n; ++i) {
-      Edge e{r, i, n, ring[i], ring[(i + 1) % n]};
-      e.x_min = std::min(e.a.x(), e.b.x());
-      e.x_max = std::max(e.a.x(), e.b.x());
-      e.y_min = std::min(e.a.y(), e.b.y());
-      e.y_max = std::max(e.a.y(), e.b.y());
-      edges.push_back(e);
+      const Eigen::Vector2d& a = ring[i];
+      const Eigen::Vector2d& b = ring[i + 1 < n ? i + 1 : 0];
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(a);
+      length += (b - a).cwiseAbs();
+      edges.push_back({r, i, n, a, b});
     }
   }
-  std::sort(edges.begin(), edges.end(), [](const Edge& l, const Edge& r) { return l.x_min < r.x_min; });
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    const Edge& e = edges[i];
-    for (std::size_t j = i + 1; j < edges.size() && edges[j].x_min <= e.x_max; ++j) {
-      const Edge& f = edges[j];
-      if (f.y_min > e.y_max || f.y_max < e.y_min) continue;
+  const Eigen::Vector2d extent = hi - lo;
+  const int axis = length.x() * extent.y() <= length.y() * extent.x() ? 0 : 1, other = 1 - axis;
+  std::vector<std::pair<double, std::uint32_t>> keys(edges.size());
+  for (std::uint32_t i = 0; i < edges.size(); ++i) keys[i] = {std::min(edges[i].a[axis], edges[i].b[axis]), i};
+  std::sort(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
+  std::vector<EdgeBox> boxes(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const Edge& e = edges[keys[i].second];
+    boxes[i] = {keys[i].first, std::max(e.a[axis], e.b[axis]), std::min(e.a[other], e.b[other]),
+                std::max(e.a[other], e.b[other]), keys[i].second};
+  }
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const EdgeBox& be = boxes[i];
+    for (std::size_t j = i + 1; j < boxes.size() && boxes[j].x_min <= be.x_max; ++j) {
+      const EdgeBox& bf = boxes[j];
+      if (bf.y_min > be.y_max || bf.y_max < be.y_min) continue;
+      const Edge& e = edges[be.edge];
+      const Edge& f = edges[bf.edge];
       if (Adjacent(e, f)) {
         if (e.ring_size == 3) continue;  // a triangle of non-zero area folds nowhere
         if (AdjacentOverlap(e, f)) return PolygonDefect::kIntersection;
