@@ -473,11 +473,15 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
   const auto qualifies = [&](const Polygon2& p) {
     return std::abs(Area(p) - area) <= config.max_area_change * area && IsValid(p);
   };
+  // One simplifier per ring: each halving of τ continues the previous Douglas–Peucker recursion.
+  std::vector<RingSimplifier> simplifiers;
+  simplifiers.reserve(rings.size());
+  for (const std::size_t r : rings) simplifiers.emplace_back(rr.image[r]);
   for (double tol = tolerance; tol > 1e-3; tol *= 0.5) {
     Polygon2 lifted, refit;
     bool ok = true;
     for (std::size_t j = 0; j < rings.size() && ok; ++j) {
-      const std::vector<std::size_t> idx = SimplifyRingIndices(rr.image[rings[j]], tol);
+      const std::vector<std::size_t> idx = simplifiers[j].Indices(tol);
       const Ring2 im = Pick(rr.image[rings[j]], idx, false);
       const double a = SignedArea(im);
       if (j == 0) {

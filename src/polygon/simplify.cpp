@@ -17,94 +17,118 @@ double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   return std::abs(ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x())) / std::sqrt(len2);
 }
 
-// Marks the vertices kept between ring indices first and last (last may exceed n: wraps).
-// Compares squared distances to the chord segment (the same order as the distances, no root).
-void SimplifyPiece(std::span<const Eigen::Vector2d> ring, std::size_t first, std::size_t last, double tolerance,
-                   std::vector<char>& keep) {
+// The farthest vertex of piece (first, last) from its chord segment (last may be n: wraps),
+// by squared distance (the same order as the distances, no root); the first one on ties.
+void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, std::size_t& worst_k,
+                     double& worst) {
   const std::size_t n = ring.size();
-  const double tol2 = tolerance > 0.0 ? tolerance * tolerance : -1.0;  // τ <= 0: keep every vertex
-  std::vector<std::pair<std::size_t, std::size_t>> stack{{first, last}};
-  while (!stack.empty()) {
-    const auto [i, j] = stack.back();
-    stack.pop_back();
-    if (j <= i + 1) continue;
-    const Eigen::Vector2d a = ring[i % n];
-    const Eigen::Vector2d ab = ring[j % n] - a;
-    const double len2 = ab.squaredNorm();
-    const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
-    double worst = -1.0;
-    std::size_t worst_k = i;
-    // Without wrap-around the piece is contiguous: index the span directly.
-    const bool wraps = j >= n;
-    for (std::size_t k = i + 1; k < j; ++k) {
-      const Eigen::Vector2d ap = ring[wraps ? k % n : k] - a;
-      const double t = ap.dot(ab);
-      double d2;
-      if (t <= 0.0 || len2 == 0.0) {
-        d2 = ap.squaredNorm();
-      } else if (t >= len2) {
-        d2 = (ap - ab).squaredNorm();
-      } else {
-        const double cross = ab.x() * ap.y() - ab.y() * ap.x();
-        d2 = cross * cross * inv_len2;
-      }
-      if (d2 > worst) {
-        worst = d2;
-        worst_k = k;
-      }
+  const Eigen::Vector2d a = ring[i % n];
+  const Eigen::Vector2d ab = ring[j % n] - a;
+  const double len2 = ab.squaredNorm();
+  const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
+  worst = -1.0;
+  worst_k = i;
+  // Without wrap-around the piece is contiguous: index the span directly.
+  const bool wraps = j >= n;
+  for (std::size_t k = i + 1; k < j; ++k) {
+    const Eigen::Vector2d ap = ring[wraps ? k % n : k] - a;
+    const double t = ap.dot(ab);
+    double d2;
+    if (t <= 0.0 || len2 == 0.0) {
+      d2 = ap.squaredNorm();
+    } else if (t >= len2) {
+      d2 = (ap - ab).squaredNorm();
+    } else {
+      const double cross = ab.x() * ap.y() - ab.y() * ap.x();
+      d2 = cross * cross * inv_len2;
     }
-    if (worst > tol2) {
-      keep[worst_k % n] = 1;
-      stack.emplace_back(i, worst_k);
-      stack.emplace_back(worst_k, j);
+    if (d2 > worst) {
+      worst = d2;
+      worst_k = k;
     }
   }
 }
 
 }  // namespace
 
-std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m) {
-  return SimplifyRingIndices(std::span<const Eigen::Vector2d>(ring), tolerance_m);
+RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring) : ring_(ring) {}
+
+void RingSimplifier::Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const {
+  if (last <= first + 1) return;  // no vertex between: nothing to split
+  Piece p{first, last};
+  FarthestInPiece(ring_, first, last, p.worst_k, p.worst_d2);
+  to.push_back(p);
 }
 
-std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m) {
-  const std::size_t n = ring.size();
+// Anchors: vertex 0 and the vertex farthest from it.
+void RingSimplifier::Start() {
+  const std::size_t n = ring_.size();
+  far_ = 0;
+  double far_d = -1.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double d = (ring_[k] - ring_[0]).squaredNorm();
+    if (d > far_d) {
+      far_d = d;
+      far_ = k;
+    }
+  }
+  keep_.assign(n, 0);
+  keep_[0] = keep_[far_] = 1;
+  open_.clear();
+  Push(0, far_, open_);
+  Push(far_, n, open_);
+  started_ = true;
+}
+
+std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
+  const std::size_t n = ring_.size();
   std::vector<std::size_t> out;
   if (n <= 3) {
     for (std::size_t k = 0; k < n; ++k) out.push_back(k);
     return out;
   }
-  // Anchors: vertex 0 and the vertex farthest from it.
-  std::size_t far = 0;
-  double far_d = -1.0;
-  for (std::size_t k = 1; k < n; ++k) {
-    const double d = (ring[k] - ring[0]).squaredNorm();
-    if (d > far_d) {
-      far_d = d;
-      far = k;
+  const double tol2 = tolerance_m > 0.0 ? tolerance_m * tolerance_m : -1.0;  // τ <= 0: keep every vertex
+  if (!started_ || tol2 > tol2_) Start();
+  tol2_ = tol2;
+  // Split every open piece whose farthest vertex is beyond τ, then its halves, and so on; the
+  // pieces within τ stay open for a smaller τ.
+  std::vector<Piece> stack;
+  stack.swap(open_);
+  while (!stack.empty()) {
+    const Piece p = stack.back();
+    stack.pop_back();
+    if (p.worst_d2 > tol2) {
+      keep_[p.worst_k % n] = 1;
+      Push(p.first, p.worst_k, stack);
+      Push(p.worst_k, p.last, stack);
+    } else {
+      open_.push_back(p);
     }
   }
-  std::vector<char> keep(n, 0);
-  keep[0] = keep[far] = 1;
-  SimplifyPiece(ring, 0, far, tolerance_m, keep);
-  SimplifyPiece(ring, far, n, tolerance_m, keep);
   std::size_t kept = 0;
-  for (const char k : keep) kept += k ? 1 : 0;
-  if (kept < 3) {  // keep a third vertex: the one farthest from the anchor chord
-    std::size_t best = 0;
+  for (const char k : keep_) kept += k ? 1 : 0;
+  std::size_t third = n;  // kept < 3: also the vertex farthest from the anchor chord (not kept for later calls)
+  if (kept < 3) {
     double best_d = -1.0;
     for (std::size_t k = 0; k < n; ++k) {
-      const double d = DistanceToChord(ring[k], ring[0], ring[far]);
+      const double d = DistanceToChord(ring_[k], ring_[0], ring_[far_]);
       if (d > best_d) {
         best_d = d;
-        best = k;
+        third = k;
       }
     }
-    keep[best] = 1;
   }
   for (std::size_t k = 0; k < n; ++k)
-    if (keep[k]) out.push_back(k);
+    if (keep_[k] || k == third) out.push_back(k);
   return out;
+}
+
+std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m) {
+  return SimplifyRingIndices(std::span<const Eigen::Vector2d>(ring), tolerance_m);
+}
+
+std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m) {
+  return RingSimplifier(ring).Indices(tolerance_m);
 }
 
 Ring2 SimplifyRing(const Ring2& ring, double tolerance_m) {

@@ -14,6 +14,33 @@ Ring2 SimplifyRing(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m);
 
+/// Douglas–Peucker on one closed ring at non-increasing tolerances: Indices(τ) returns exactly
+/// SimplifyRingIndices(ring, τ). Each piece's farthest vertex does not depend on τ, so the
+/// recursion at a smaller τ refines the one at a larger τ: a call continues from the pieces the
+/// previous call left unsplit instead of starting over (a larger τ than the previous one starts
+/// over). Views `ring`, which must outlive the simplifier.
+class RingSimplifier {
+ public:
+  explicit RingSimplifier(std::span<const Eigen::Vector2d> ring);
+  std::vector<std::size_t> Indices(double tolerance_m);
+
+ private:
+  struct Piece {
+    std::size_t first = 0, last = 0;  ///< ring indices; last may be n (vertex 0)
+    std::size_t worst_k = 0;          ///< the farthest interior vertex from the chord
+    double worst_d2 = -1.0;           ///< its squared distance to the chord segment
+  };
+  void Start();
+  void Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const;
+
+  std::span<const Eigen::Vector2d> ring_;
+  std::size_t far_ = 0;
+  double tol2_ = 0.0;       ///< the previous call's squared tolerance (−1: keep every vertex)
+  bool started_ = false;
+  std::vector<char> keep_;
+  std::vector<Piece> open_;  ///< pieces with interior vertices not split so far
+};
+
 /// Removes vertices whose two edges are collinear within |cross| <= eps·|e1|·|e2| (also spikes).
 Ring2 RemoveCollinear(const Ring2& ring, double eps = 1e-12);
 
