@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <span>
+#include <vector>
 
 #include "facet/polygon/convex_hull.hpp"
 #include "facet/polygon/simplify.hpp"
@@ -74,6 +77,86 @@ TEST(Simplify, DouglasPeuckerKeepsFarVerticesAndValidity) {
     EXPECT_TRUE(IsValid(r.polygon)) << tol;
   }
   EXPECT_EQ(RemoveCollinear(Ring2{{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}, {0, 1}}).size(), 4u);
+}
+
+// Douglas–Peucker written out from its definition (recursive, one tolerance): the oracle for
+// RingSimplifier's resumed recursion.
+void ReferencePiece(const Ring2& r, std::size_t i, std::size_t j, double tol2, std::vector<char>& keep) {
+  const std::size_t n = r.size();
+  if (j <= i + 1) return;
+  const Eigen::Vector2d a = r[i % n], ab = r[j % n] - a;
+  const double len2 = ab.squaredNorm();
+  double worst = -1.0;
+  std::size_t worst_k = i;
+  for (std::size_t k = i + 1; k < j; ++k) {
+    const Eigen::Vector2d ap = r[k % n] - a;
+    const double t = ap.dot(ab);
+    const double cross = ab.x() * ap.y() - ab.y() * ap.x();
+    const double d2 = (t <= 0.0 || len2 == 0.0) ? ap.squaredNorm()
+                      : t >= len2                ? (ap - ab).squaredNorm()
+                                                 : cross * cross * (1.0 / len2);
+    if (d2 > worst) {
+      worst = d2;
+      worst_k = k;
+    }
+  }
+  if (worst <= tol2) return;
+  keep[worst_k % n] = 1;
+  ReferencePiece(r, i, worst_k, tol2, keep);
+  ReferencePiece(r, worst_k, j, tol2, keep);
+}
+
+std::vector<std::size_t> ReferenceIndices(const Ring2& r, double tol) {
+  const std::size_t n = r.size();
+  std::size_t far = 1;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((r[k] - r[0]).squaredNorm() > (r[far] - r[0]).squaredNorm()) far = k;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[far] = 1;
+  const double tol2 = tol > 0.0 ? tol * tol : -1.0;
+  ReferencePiece(r, 0, far, tol2, keep);
+  ReferencePiece(r, far, n, tol2, keep);
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) out.push_back(k);
+  return out;
+}
+
+TEST(Simplify, ResumedDouglasPeuckerEqualsAFreshOneAtEveryTolerance) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  std::size_t compared = 0, changed = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // A random star-shaped ring (radius noise on a circle): ragged, many vertices kept at small τ.
+    const int n = 8 + trial * 3;
+    Ring2 ring;
+    for (int k = 0; k < n; ++k) {
+      const double angle = 2.0 * 3.14159265358979 * k / n, radius = 10.0 + 2.0 * step(rng);
+      ring.push_back({radius * std::cos(angle), radius * std::sin(angle)});
+    }
+    RingSimplifier simplifier{std::span<const Eigen::Vector2d>(ring)};
+    std::size_t previous = 0;
+    for (double tol = 4.0; tol > 1e-3; tol *= 0.5) {  // halving, as the outline's area guard does
+      const std::vector<std::size_t> resumed = simplifier.Indices(tol);
+      const std::vector<std::size_t> reference = ReferenceIndices(ring, tol);
+      if (reference.size() >= 3) {
+        ASSERT_EQ(resumed, reference) << "trial " << trial << " tol " << tol;
+      } else {  // a third vertex is added to keep a ring
+        ASSERT_EQ(resumed.size(), 3u);
+      }
+      ASSERT_EQ(resumed, SimplifyRingIndices(ring, tol));
+      ASSERT_GE(resumed.size(), previous);  // a smaller τ keeps at least as many vertices
+      changed += resumed.size() > previous ? 1 : 0;
+      previous = resumed.size();
+      ++compared;
+    }
+    // A larger τ again starts over: the same answer as a fresh simplifier.
+    EXPECT_EQ(simplifier.Indices(2.0), ReferenceIndices(ring, 2.0).size() >= 3 ? ReferenceIndices(ring, 2.0)
+                                                                               : SimplifyRingIndices(ring, 2.0));
+    EXPECT_EQ(simplifier.Indices(0.0).size(), ring.size());  // τ = 0 keeps every vertex
+  }
+  EXPECT_GT(compared, 2000u);
+  EXPECT_GT(changed, 1000u);  // the halvings did refine the result
 }
 
 }  // namespace
