@@ -107,7 +107,8 @@ std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
   }
   std::size_t kept = 0;
   for (const char k : keep_) kept += k ? 1 : 0;
-  std::size_t third = n;  // kept < 3: also the vertex farthest from the anchor chord (not kept for later calls)
+  // Fewer than 3 kept: also the vertex farthest from the anchor chord (for this call only).
+  std::size_t third = n;
   if (kept < 3) {
     double best_d = -1.0;
     for (std::size_t k = 0; k < n; ++k) {

@@ -27,8 +27,8 @@ struct Edge {
   Eigen::Vector2d a, b;
 };
 
-// An edge's bounding box (x: the sweep's axis, y: the other), what the sweep reads for every pair it looks at (the edge itself only for
-// the pairs whose boxes overlap).
+// An edge's bounding box (x: the sweep's axis, y: the other), what the sweep reads for every
+// pair it looks at (the edge itself only for the pairs whose boxes overlap).
 struct EdgeBox {
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
   std::uint32_t edge = 0;

@@ -93,8 +93,8 @@ void ReferencePiece(const Ring2& r, std::size_t i, std::size_t j, double tol2, s
     const double t = ap.dot(ab);
     const double cross = ab.x() * ap.y() - ab.y() * ap.x();
     const double d2 = (t <= 0.0 || len2 == 0.0) ? ap.squaredNorm()
-                      : t >= len2                ? (ap - ab).squaredNorm()
-                                                 : cross * cross * (1.0 / len2);
+                      : t >= len2               ? (ap - ab).squaredNorm()
+                                                : cross * cross * (1.0 / len2);
     if (d2 > worst) {
       worst = d2;
       worst_k = k;
@@ -151,8 +151,9 @@ TEST(Simplify, ResumedDouglasPeuckerEqualsAFreshOneAtEveryTolerance) {
       ++compared;
     }
     // A larger τ again starts over: the same answer as a fresh simplifier.
-    EXPECT_EQ(simplifier.Indices(2.0), ReferenceIndices(ring, 2.0).size() >= 3 ? ReferenceIndices(ring, 2.0)
-                                                                               : SimplifyRingIndices(ring, 2.0));
+    EXPECT_EQ(simplifier.Indices(2.0), ReferenceIndices(ring, 2.0).size() >= 3
+                                           ? ReferenceIndices(ring, 2.0)
+                                           : SimplifyRingIndices(ring, 2.0));
     EXPECT_EQ(simplifier.Indices(0.0).size(), ring.size());  // τ = 0 keeps every vertex
   }
   EXPECT_GT(compared, 2000u);

@@ -35,7 +35,7 @@ class RingSimplifier {
 
   std::span<const Eigen::Vector2d> ring_;
   std::size_t far_ = 0;
-  double tol2_ = 0.0;       ///< the previous call's squared tolerance (−1: keep every vertex)
+  double tol2_ = 0.0;  ///< the previous call's squared tolerance (−1: keep every vertex)
   bool started_ = false;
   std::vector<char> keep_;
   std::vector<Piece> open_;  ///< pieces with interior vertices not split so far
