@@ -87,7 +87,7 @@ inline pipeline::NoiseSource NoiseSourceOption(const std::string& command, const
 }
 
 /// What `--method` names for `command` (register, odometry): ICP (icp = point to point,
-/// point-to-plane) or features (seed 004's amplitude-image features; the metric is then that of
+/// point-to-plane, gicp = generalized ICP, plane to plane) or features (seed 004's amplitude-image features; the metric is then that of
 /// the optional ICP refinement). UsageError otherwise.
 struct RegistrationMethod {
   bool features = false;
@@ -96,8 +96,9 @@ struct RegistrationMethod {
 inline RegistrationMethod RegistrationMethodOption(const std::string& command, const std::string& method) {
   if (method == "icp") return {false, registration::IcpMetric::kPointToPoint};
   if (method == "point-to-plane") return {false, registration::IcpMetric::kPointToPlane};
+  if (method == "gicp") return {false, registration::IcpMetric::kPlaneToPlane};
   if (method == "features") return {true, registration::IcpMetric::kPointToPlane};
-  throw UsageError(command + ": --method must be icp, point-to-plane or features, got '" + method + "'");
+  throw UsageError(command + ": --method must be icp, point-to-plane, gicp or features, got '" + method + "'");
 }
 
 /// `--search` of register and odometry: how point-to-plane ICP finds its partners.

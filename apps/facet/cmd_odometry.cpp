@@ -156,7 +156,8 @@ void RegisterOdometry(CLI::App& app, Action& action) {
   sub->add_option("DIR", o->dir, "folder of frames (.pcd/.ply/.dat, in name order); poses.txt there is used as ground truth")->required();
   sub->add_option("-o,--output", o->output, "TUM trajectory to write (t tx ty tz qx qy qz qw, T_world_camera)")->required();
   sub->add_option("--method", o->method,
-                  "icp (point to point), point-to-plane (default) or features (range-camera frames: amplitude-image "
+                  "icp (point to point), point-to-plane (default), gicp (generalized ICP, plane to plane) or features "
+                  "(range-camera frames: amplitude-image "
                   "keypoints, RANSAC, Horn; seed 004)");
   sub->add_option("--search", o->search, kIcpSearchHelp);
   AddFeatureOptions(*sub, o->features);

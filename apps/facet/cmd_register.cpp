@@ -126,7 +126,8 @@ void RegisterRegister(CLI::App& app, Action& action) {
   sub->add_option("SOURCE", o->source, "the scan to move")->required();
   sub->add_option("TARGET", o->target, "the scan it is aligned to")->required();
   sub->add_option("--method", o->method,
-                  "icp (point to point, Horn's quaternion method), point-to-plane (default) or features "
+                  "icp (point to point, Horn's quaternion method), point-to-plane (default), gicp (generalized ICP: "
+                  "plane to plane, Segal et al. 2009) or features "
                   "(range-camera frames: keypoints on the amplitude image, RANSAC, Horn; seed 004)");
   sub->add_option("--init", o->init, "initial T_target_source \"tx ty tz qx qy qz qw\" (default identity)");
   sub->add_option("--max-distance", o->max_distance,

@@ -1,4 +1,4 @@
-// The registration benchmark: Facet's ICP (point to plane, point to point) against PCL 1.13
+// The registration benchmark: Facet's ICP (point to plane, point to point, generalized) against PCL 1.13
 // IterativeClosestPoint and GeneralizedIterativeClosestPoint and Open3D registration_icp (point to
 // point, point to plane) and registration_generalized_icp, on the same pairs, in one process,
 // rounds interleaved, medians. Every method gets the same input: the source reduced to one point
@@ -120,6 +120,7 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
   const char* name = fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
                                        : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
+                     : metric == registration::IcpMetric::kPlaneToPlane ? "facet generalized ICP (plane to plane), kd-tree"
                                                                          : "facet point-to-point (Horn)";
   return {name, [metric, fast, unchecked](const BenchPair& p) {
             return TimedIcp([&] {
@@ -214,6 +215,7 @@ std::vector<Method> Methods() {
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
+  m.push_back(FacetIcp(registration::IcpMetric::kPlaneToPlane));
 #ifdef FACET_BENCH_WITH_PCL
   m.push_back(PclIcp<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>("pcl IterativeClosestPoint"));
   m.push_back(PclIcp<pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>(

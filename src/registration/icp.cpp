@@ -13,6 +13,7 @@
 #include "facet/registration/horn.hpp"
 #include "facet/registration/normals.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "gicp_steps.hpp"
 #include "voxel_planes.hpp"
 
 namespace facet::registration {
@@ -65,6 +66,7 @@ void Validate(const IcpConfig& c) {
   RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
   RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
                 static_cast<double>(c.max_match_points), "0 or >= 6");
+  RequireConfig(kName, c.gicp_epsilon > 0.0 && c.gicp_epsilon < 1.0, "gicp_epsilon", c.gicp_epsilon, "in (0, 1)");
 }
 
 namespace {
@@ -392,6 +394,24 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   return o;
 }
 
+// IcpMetric::kPlaneToPlane: gicp.cpp's iterations as an Outcome (the same tests of the result).
+Outcome FromGicp(const detail::GicpOutcome& g) {
+  Outcome o;
+  o.T = g.T;
+  o.pairs.reserve(g.pairs.size());
+  for (const detail::GicpPair& pr : g.pairs) o.pairs.push_back({pr.p, pr.p_world, pr.q, pr.n, pr.distance});
+  o.iterations = g.iterations;
+  o.inliers = g.inliers;
+  o.active_points = g.active_points;
+  o.overlap = g.overlap;
+  o.rmse_m = g.rmse_m;
+  o.limit_m = g.limit_m;
+  o.spread = g.spread;
+  o.settled = g.settled;
+  o.lost = g.lost;
+  return o;
+}
+
 // Share of `points` (mapped by T) within `tolerance` of their voxel plane (IcpTargetSearch::kVoxelPlanes'
 // match, finest level first): how much of the source lies on the target's surfaces at T.
 double FitShare(const detail::VoxelPlanes& planes, const std::vector<Eigen::Vector3d>& points, const Pose3& T,
@@ -455,7 +475,24 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   Matcher matcher;
   matcher.to_plane = config.metric == IcpMetric::kPointToPlane;
   const double plane_scale = voxel > 0.0 ? voxel : AutomaticVoxel(source);  // kVoxelPlanes' cell unit [m]
-  if (matcher.to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes) {
+  const bool plane_to_plane = config.metric == IcpMetric::kPlaneToPlane;
+  std::optional<detail::GicpCloud> gicp_target, gicp_source;
+  if (plane_to_plane) {
+    gicp_target.emplace(detail::MakeGicpCloud(target_points, config));
+    gicp_source.emplace(detail::MakeGicpCloud(src, config));
+    auto defined = [](const detail::GicpCloud& c) {
+      return std::count_if(c.planes.normals.begin(), c.planes.normals.end(),
+                           [](const Eigen::Vector3f& n) { return n.allFinite(); });
+    };
+    const auto in_target = defined(*gicp_target), in_source = defined(*gicp_source);
+    if (in_target < 6 || in_source < 6) {
+      r.status = IcpStatus::kDegenerate;
+      r.reason = std::to_string(in_source) + " source and " + std::to_string(in_target) +
+                 " target points have a plane covariance (their nearest neighbours not collinear); generalized ICP "
+                 "needs 6 or more in each: points on a line?";
+      return r;
+    }
+  } else if (matcher.to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes) {
     if (!(plane_scale > 0.0)) {
       r.status = IcpStatus::kTooFewPoints;
       r.reason = "the source points all coincide; ICP needs an extent";
@@ -478,7 +515,11 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   }
   const std::vector<Eigen::Vector3d> src_far =
       matcher.use_planes ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
-  Outcome o = Iterate(matcher, src, src_far, initial, config);
+  auto run = [&](const Pose3& start) {
+    return plane_to_plane ? FromGicp(detail::IterateGicp(*gicp_target, *gicp_source, start, config))
+                          : Iterate(matcher, src, src_far, start, config);
+  };
+  Outcome o = run(initial);
   const double misaligned_m = std::max(config.min_correspondence_m, 2.0 * voxel);
   // The status of an outcome; `r` takes the outcome's numbers.
   auto classify = [&](const Outcome& out) {
@@ -557,7 +598,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
         // The result was the worse of two minima (measured: a 20° start that settled 90° off in the
         // box-shaped room, share 0.68–0.77 against 0.90–1.00 from the alternative): start again there.
         const double was = r.fit_share, rotated = RotationAngleBetween(best, o.T);
-        o = Iterate(matcher, src, src_far, best, config);
+        o = run(best);
         classify(o);
         r.fit_share = FitShare(*check.planes, probe, o.T, misaligned_m);
         r.alternative_fit_share = was;

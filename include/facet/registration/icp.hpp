@@ -19,6 +19,10 @@ namespace facet::registration {
 enum class IcpMetric : std::uint8_t {
   kPointToPoint,  ///< Horn's quaternion solution each iteration (seed 003 eq. 1)
   kPointToPlane,  ///< Σ (n_q · (T·p − q))², Gauss–Newton step on the target normals
+  /// Generalized ICP (Segal, Haehnel & Thrun 2009, eq. 2; gicp.hpp): Σ dᵀ (C_q + R C_p Rᵀ)⁻¹ d,
+  /// d = T·p − q, both clouds' plane covariances from normal_neighbors nearest with shape
+  /// gicp_epsilon; Gauss–Newton step on SE(3). Partners from the kd-tree (target_search ignored).
+  kPlaneToPlane,
 };
 
 /// How point-to-plane ICP finds each source point's partner (point to point always uses the kd-tree).
@@ -62,7 +66,9 @@ struct IcpConfig {
   std::size_t max_iterations = 100;        ///< [-], >= 1
   double translation_tolerance_m = 1e-5;   ///< [m], > 0: stop when an update moves less ...
   double rotation_tolerance_rad = 1e-5;    ///< [rad], > 0: ... and turns less than this
-  std::size_t normal_neighbors = 20;       ///< [points], 3..64: target normals from the k nearest (10 is too few on LiDAR rings)
+  /// [points], 3..64: target normals from the k nearest (10 is too few on LiDAR rings); for
+  /// kPlaneToPlane the k of both clouds' covariances (Segal et al. 2009 use k = 20).
+  std::size_t normal_neighbors = 20;
   /// [m]: source and target are reduced to one point (the centroid) per voxel of this size before
   /// matching; 0 keeps every point; negative (the default) = automatic: the source's bounding-box
   /// diagonal / 500 (2 cm for a 10 m room, 20 cm for a 100 m LiDAR scan). A spinning LiDAR's
@@ -96,6 +102,9 @@ struct IcpConfig {
   /// build the planes).
   bool symmetry_check = true;
   double symmetry_margin = 0.05;  ///< [-], [0, 1): fit-share difference that decides (see above)
+  /// [-], (0, 1): kPlaneToPlane's covariance shape diag(ε, 1, 1) in each point's k-NN eigenbasis,
+  /// ε across the surface (Segal et al. 2009 §III.B: ε = 1e-3, as fast_gicp and small_gicp).
+  double gicp_epsilon = 1e-3;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const IcpConfig& config);
@@ -121,7 +130,9 @@ struct IcpResult {
   std::size_t source_points = 0;     ///< valid (reduced) source points matched each iteration
   std::size_t inliers = 0;           ///< pairs within the final limit
   double overlap = 0.0;              ///< inliers / source_points
-  double rmse_m = 0.0;               ///< RMS of the inliers' distances (point to point) or residuals (point to plane) [m]
+  /// RMS of the inliers' distances (point to point) or residuals along the target normal (point
+  /// to plane, plane to plane) [m]
+  double rmse_m = 0.0;
   double final_limit_m = 0.0;        ///< the distance limit of the last iteration [m]
   double conditioning = 0.0;         ///< smallest / largest eigenvalue of the scaled normal matrix [-]
   /// symmetry_check: share of (up to 1000) source points within
