@@ -183,7 +183,7 @@ Method Open3dIcp(const char* name, int kind) {
   return {name, [kind](const BenchPair& p) {
             // Debian's Open3D 0.16 aborts (an Eigen assertion in its covariance code) in
             // registration_generalized_icp on the real LiDAR pair: left out there.
-            if (kind == 2 && p.truth_name != "simulator") return Run{Pose3(), 0.0, false, {}};
+            if (kind == 2 && p.name == "gicp LiDAR pair (70k points)") return Run{Pose3(), 0.0, false, {}};
             const reg::ICPConvergenceCriteria criteria(1e-6, 1e-6, kIterations);
             return Timed([&] {
               auto src = Open3dCloud(p.source), tgt = Open3dCloud(p.target);
@@ -256,6 +256,13 @@ int Main(int argc, char** argv) {
   if (wanted("gicp LiDAR pair (70k points)") && std::filesystem::exists(gicp / "data/251371071.pcd"))
     pairs.push_back({"gicp LiDAR pair (70k points)", Voxelise(io::ReadPcd(gicp / "data/251371071.pcd")),
                      io::ReadPcd(gicp / "data/251370668.pcd"), ReadMatrix(gicp / "small_gicp/T_target_source.txt"),
+                     "small_gicp's estimate", ReadMatrix(gicp / "data/relative.txt")});
+  // The same pair with the target reduced too (each cloud to its own diagonal / 500, about 19 cm),
+  // as fast_gicp's test reduces both to 0.2 m: covariances and normals of the raw target's 20 nearest
+  // lie along one scan ring (nearly collinear), of the reduced target across several rings.
+  if (wanted("gicp LiDAR pair, both reduced") && std::filesystem::exists(gicp / "data/251371071.pcd"))
+    pairs.push_back({"gicp LiDAR pair, both reduced", Voxelise(io::ReadPcd(gicp / "data/251371071.pcd")),
+                     Voxelise(io::ReadPcd(gicp / "data/251370668.pcd")), ReadMatrix(gicp / "small_gicp/T_target_source.txt"),
                      "small_gicp's estimate", ReadMatrix(gicp / "data/relative.txt")});
   std::vector<Method> methods = Methods();
   std::erase_if(methods, [&](const Method& m) { return m.name.find(only) == std::string::npos; });
