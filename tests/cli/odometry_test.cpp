@@ -51,6 +51,15 @@ TEST(OdometryCli, ChainsTheSimulatedWalkWithinACentimetre) {
   const nlohmann::json v = nlohmann::json::parse(voxel.out);
   EXPECT_EQ(v["failed_pairs"], 0) << v.dump();
   EXPECT_LT(v["ate_rmse_m"].get<double>(), 0.02) << v.dump();
+
+  // --method gicp (generalized ICP): every pair converges, the chain within the default's bounds.
+  const CliRun gicp = RunFacet("odometry " + frames.string() + " -o " + poses.string() + " --method gicp --json");
+  ASSERT_EQ(gicp.exit_code, 0) << gicp.err;
+  const nlohmann::json gj = nlohmann::json::parse(gicp.out);
+  EXPECT_EQ(gj["failed_pairs"], 0) << gj.dump();
+  EXPECT_LT(gj["ate_rmse_m"].get<double>(), 0.01) << gj.dump();
+  EXPECT_LT(gj["rotation_max_deg"].get<double>(), 0.2) << gj.dump();
+  EXPECT_EQ(CountTumLines(poses), 6u);
 }
 
 TEST(OdometryCli, BadInputIsAUsageError) {

@@ -28,7 +28,7 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
   ASSERT_EQ(poses.size(), 4u);
   const Pose3 truth = poses[2].Inverse() * poses[3];  // T_target_source, target = frame 2
   const std::string source = (dir / "frame_000003.pcd").string(), target = (dir / "frame_000002.pcd").string();
-  for (const char* method : {"icp", "point-to-plane"}) {
+  for (const char* method : {"icp", "point-to-plane", "gicp"}) {
     SCOPED_TRACE(method);
     const CliRun run = RunFacet("register " + source + " " + target + " --method " + method + " --json");
     ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -44,7 +44,7 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     const Pose3 got(Eigen::Quaterniond(q[3], q[0], q[1], q[2]), Eigen::Vector3d(t[0], t[1], t[2]));
     // Point to point is biased by the two scans sampling the walls at different places under
     // 1–2 cm of noise (its fixed point sits a few centimetres off); point to plane is not.
-    const bool to_plane = std::string(method) == "point-to-plane";
+    const bool to_plane = std::string(method) != "icp";  // point to plane, and GICP (plane to plane)
     EXPECT_LT(TranslationDistanceBetween(got, truth), to_plane ? 0.02 : 0.05);
     EXPECT_LT(RotationAngleBetween(got, truth), to_plane ? 0.01 : 0.02);
   }
