@@ -13,9 +13,11 @@ namespace facet::registration {
 
 PlaneCovariances EstimatePlaneCovariances(const PointCloud& cloud, const search::KdTree& tree, std::size_t k,
                                           double epsilon) {
-  if (k < 3 || k > 64) throw std::invalid_argument("EstimatePlaneCovariances: k must be in 3..64, got " + std::to_string(k));
+  if (k < 3 || k > 64)
+    throw std::invalid_argument("EstimatePlaneCovariances: k must be in 3..64, got " + std::to_string(k));
   if (!(epsilon > 0.0 && epsilon < 1.0))
-    throw std::invalid_argument("EstimatePlaneCovariances: epsilon must be in (0, 1), got " + std::to_string(epsilon));
+    throw std::invalid_argument("EstimatePlaneCovariances: epsilon must be in (0, 1), got " +
+                                std::to_string(epsilon));
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   PlaneCovariances out;
   out.covariances.assign(cloud.size(), Eigen::Matrix3d::Constant(kNaN));
@@ -50,8 +52,8 @@ GicpCloud MakeGicpCloud(const std::vector<Eigen::Vector3d>& points, const IcpCon
   return c;
 }
 
-double AccumulateGicp(const Eigen::Vector3d& p_world, const Eigen::Vector3d& q, const Eigen::Matrix3d& M, double w,
-                      Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& g) {
+double AccumulateGicp(const Eigen::Vector3d& p_world, const Eigen::Vector3d& q, const Eigen::Matrix3d& M,
+                      double w, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& g) {
   const Eigen::Vector3d r = p_world - q;
   Eigen::Matrix<double, 3, 6> J;
   J.leftCols<3>() << 0.0, p_world.z(), -p_world.y(),  // −[p]×: ∂(ω × p)/∂ω
@@ -83,8 +85,10 @@ double GicpMedian(std::vector<double> v) {
 double GicpKernelWeight(RobustKernel kernel, double r, double k) {
   const double a = std::abs(r);
   switch (kernel) {
-    case RobustKernel::kNone: return 1.0;
-    case RobustKernel::kHuber: return a <= k ? 1.0 : k / a;
+    case RobustKernel::kNone:
+      return 1.0;
+    case RobustKernel::kHuber:
+      return a <= k ? 1.0 : k / a;
     case RobustKernel::kTukey: {
       if (a >= k) return 0.0;
       const double t = 1.0 - (a / k) * (a / k);
@@ -178,8 +182,8 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
                    limit / std::max(x.tail<3>().norm(), 1e-300)});
     const Eigen::Vector3d w = x.head<3>();
     const double angle = w.norm();
-    const Eigen::Quaterniond dq =
-        angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle)) : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond dq = angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle))
+                                              : Eigen::Quaterniond::Identity();
     const Pose3 next = Pose3(dq, x.tail<3>()) * T;
     // A pose back within the tolerances of one of the last poses: the partners cycle, and no
     // further iteration moves it on (as icp.cpp's voxel planes).

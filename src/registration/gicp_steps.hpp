@@ -38,7 +38,7 @@ struct GicpOutcome {
   std::vector<GicpPair> pairs;
   std::size_t iterations = 0, inliers = 0, active_points = 0;
   double overlap = 0.0;
-  double rmse_m = 0.0;  ///< RMS of the pairs' distances along the target normal [m]
+  double rmse_m = 0.0;                 ///< RMS of the pairs' distances along the target normal [m]
   double limit_m = 0.0, spread = 0.0;  ///< last limit; 1.4826 · median pair distance [m]
   bool settled = false, lost = false;
 };
@@ -51,7 +51,7 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
 /// Adds one pair's Gauss–Newton terms for a left perturbation T ← exp(ξ)·T, ξ = (ω, v):
 /// r = T·p − q, J = ∂r/∂ξ = [−[T·p]×, I], H += w Jᵀ M J, g += w Jᵀ M r (M the pair's
 /// information matrix (C_q + R C_p Rᵀ)⁻¹, held fixed within the iteration). Returns rᵀ M r.
-double AccumulateGicp(const Eigen::Vector3d& p_world, const Eigen::Vector3d& q, const Eigen::Matrix3d& M, double w,
-                      Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& g);
+double AccumulateGicp(const Eigen::Vector3d& p_world, const Eigen::Vector3d& q, const Eigen::Matrix3d& M,
+                      double w, Eigen::Matrix<double, 6, 6>& H, Eigen::Matrix<double, 6, 1>& g);
 
 }  // namespace facet::registration::detail

@@ -1,6 +1,8 @@
 // Generalized ICP (IcpMetric::kPlaneToPlane): the covariances' shape, the Gauss–Newton terms against
 // a numerical perturbation, the simulated room pair from perturbed starts (forward and inverse), and
 // the statuses on degenerate, tiny, NaN and disjoint input.
+#include "facet/registration/gicp.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -8,7 +10,6 @@
 #include <limits>
 #include <random>
 
-#include "facet/registration/gicp.hpp"
 #include "facet/registration/icp.hpp"
 #include "gicp_steps.hpp"
 #include "room_pair.hpp"
@@ -54,7 +55,8 @@ TEST(Gicp, PlaneCovariancesHaveThePaperShape) {
   line.points.emplace_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   line.width = static_cast<std::uint32_t>(line.size());
   const PlaneCovariances lc = EstimatePlaneCovariances(line, search::KdTree(line), 20, eps);
-  for (const Eigen::Matrix3d& c : lc.covariances) EXPECT_FALSE(c.allFinite()) << "collinear or NaN: undefined";
+  for (const Eigen::Matrix3d& c : lc.covariances)
+    EXPECT_FALSE(c.allFinite()) << "collinear or NaN: undefined";
 
   EXPECT_THROW(EstimatePlaneCovariances(bump, tree, 2, eps), std::invalid_argument);
   EXPECT_THROW(EstimatePlaneCovariances(bump, tree, 20, 0.0), std::invalid_argument);
@@ -66,7 +68,8 @@ TEST(Gicp, GaussNewtonTermsMatchANumericalPerturbation) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::Vector3d p(n(rng) * 3, n(rng) * 3, n(rng) * 3), q = p + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
+    const Eigen::Vector3d p(n(rng) * 3, n(rng) * 3, n(rng) * 3),
+        q = p + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
     Eigen::Matrix3d A;
     for (int i = 0; i < 9; ++i) A(i / 3, i % 3) = n(rng);
     const Eigen::Matrix3d M = A * A.transpose() + 0.1 * Eigen::Matrix3d::Identity();
@@ -78,8 +81,8 @@ TEST(Gicp, GaussNewtonTermsMatchANumericalPerturbation) {
     auto residual = [&](const Eigen::Matrix<double, 6, 1>& xi) {
       const Eigen::Vector3d om = xi.head<3>();
       const double angle = om.norm();
-      const Eigen::Quaterniond dq =
-          angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, om / angle)) : Eigen::Quaterniond::Identity();
+      const Eigen::Quaterniond dq = angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, om / angle))
+                                              : Eigen::Quaterniond::Identity();
       return Eigen::Vector3d(Pose3(dq, xi.tail<3>()) * p - q);
     };
     Eigen::Matrix<double, 3, 6> J;
@@ -103,7 +106,8 @@ TEST(Gicp, RoomPairFromPerturbedStartsForwardAndInverse) {
     const PointCloud& target = inverse ? f.source : f.target;
     const Pose3 truth = inverse ? f.truth.Inverse() : f.truth;
     int k = 0;
-    for (const auto& [angle_deg, shift] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
+    for (const auto& [angle_deg, shift] :
+         std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
       SCOPED_TRACE(std::string(inverse ? "inverse " : "forward ") + std::to_string(angle_deg) + " deg " +
                    std::to_string(shift) + " m");
       const Pose3 start = Perturbation(angle_deg * M_PI / 180.0, shift, 100 + k++) * truth;
@@ -118,7 +122,8 @@ TEST(Gicp, RoomPairFromPerturbedStartsForwardAndInverse) {
 TEST(Gicp, DegenerateTinyNanAndDisjointInputGiveAStatus) {
   const IcpConfig config = GicpConfig();
   const PointCloud plane = SheetCloud(40, 0.05, true);
-  const IcpResult p = AlignIcp(plane, plane, Pose3(Eigen::Quaterniond::Identity(), {0.02, 0.01, 0.0}), config);
+  const IcpResult p =
+      AlignIcp(plane, plane, Pose3(Eigen::Quaterniond::Identity(), {0.02, 0.01, 0.0}), config);
   EXPECT_EQ(p.status, IcpStatus::kDegenerate) << p.reason;
   EXPECT_FALSE(p.converged);
 
@@ -131,7 +136,8 @@ TEST(Gicp, DegenerateTinyNanAndDisjointInputGiveAStatus) {
 
   EXPECT_EQ(AlignIcp(PointCloud{}, line, Pose3(), config).status, IcpStatus::kTooFewPoints);
   PointCloud tiny;
-  for (int i = 0; i < 4; ++i) tiny.points.emplace_back(static_cast<float>(i), static_cast<float>(i % 2), 1.0f);
+  for (int i = 0; i < 4; ++i)
+    tiny.points.emplace_back(static_cast<float>(i), static_cast<float>(i % 2), 1.0f);
   tiny.width = 4;
   EXPECT_EQ(AlignIcp(tiny, plane, Pose3(), config).status, IcpStatus::kTooFewPoints);
   PointCloud all_nan = plane;
@@ -146,7 +152,8 @@ TEST(Gicp, DegenerateTinyNanAndDisjointInputGiveAStatus) {
 
   PointCloud with_nan = surface;
   with_nan.points[7] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-  const IcpResult n = AlignIcp(with_nan, surface, Pose3(Eigen::Quaterniond::Identity(), {0.01, 0.0, 0.0}), config);
+  const IcpResult n =
+      AlignIcp(with_nan, surface, Pose3(Eigen::Quaterniond::Identity(), {0.01, 0.0, 0.0}), config);
   EXPECT_TRUE(n.converged) << ToString(n.status) << ": " << n.reason;
   EXPECT_LT(n.T_target_source.translation.norm(), 1e-3);
 }
