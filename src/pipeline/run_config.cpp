@@ -17,8 +17,9 @@ constexpr EnumNames<polygon::OutlineMethod, 2> kOutlines{
     {{polygon::OutlineMethod::kConcave, "concave"}, {polygon::OutlineMethod::kConvex, "convex"}}};
 constexpr EnumNames<polygon::SurfaceKind, 2> kSurfaces{
     {{polygon::SurfaceKind::kPolygons, "polygons"}, {polygon::SurfaceKind::kQuadtree, "quadtree"}}};
-constexpr EnumNames<registration::IcpMetric, 2> kMetrics{{{registration::IcpMetric::kPointToPlane, "point-to-plane"},
-                                                          {registration::IcpMetric::kPointToPoint, "point-to-point"}}};
+constexpr EnumNames<registration::IcpMetric, 3> kMetrics{{{registration::IcpMetric::kPointToPlane, "point-to-plane"},
+                                                          {registration::IcpMetric::kPointToPoint, "point-to-point"},
+                                                          {registration::IcpMetric::kPlaneToPlane, "gicp"}}};
 constexpr EnumNames<registration::RobustKernel, 3> kKernels{{{registration::RobustKernel::kHuber, "huber"},
                                                              {registration::RobustKernel::kTukey, "tukey"},
                                                              {registration::RobustKernel::kNone, "none"}}};

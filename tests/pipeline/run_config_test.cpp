@@ -58,6 +58,13 @@ TEST(RunConfig, APartialFileKeepsTheOtherDefaults) {
   EXPECT_EQ(RunConfigToJson(RunConfigFromJson(nlohmann::json::object(), "x")), DefaultRunConfigJson());
 }
 
+TEST(RunConfig, SequencesCanUseGeneralizedIcp) {
+  const RunConfig c =
+      RunConfigFromJson(nlohmann::json::parse(R"({"sequence":{"icp":{"metric":"gicp"}}})"), "x");
+  EXPECT_EQ(c.sequence.icp.metric, registration::IcpMetric::kPlaneToPlane);
+  EXPECT_EQ(RunConfigToJson(c)["sequence"]["icp"]["metric"], "gicp");
+}
+
 TEST(RunConfig, ErrorsNameTheFileAndTheKeyPath) {
   EXPECT_NE(ErrorOf(nlohmann::json::parse(R"({"planes":{"thresholds":{"gama_m":0.1}}})"))
                 .find("cfg.json:planes.thresholds.gama_m: unknown key"),
