@@ -7,6 +7,7 @@
 #include <string>
 
 #include "facet/core/plane_accumulator.hpp"
+#include "facet/registration/normals.hpp"
 #include "gicp_steps.hpp"
 
 namespace facet::registration {
@@ -25,18 +26,10 @@ PlaneCovariances EstimatePlaneCovariances(const PointCloud& cloud, const search:
   // Segal et al. §III.B: the k-NN covariance's eigenbasis V with its eigenvalues replaced by
   // (ε, 1, 1), smallest first: each point is taken as a sample of a locally flat surface.
   const Eigen::Vector3d shape(epsilon, 1.0, 1.0);
-  std::vector<search::Neighbor> nn;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.IsValid(i)) continue;
-    tree.Nearest(cloud.points[i], k, nn);
-    if (nn.size() < 3) continue;
-    PlaneAccumulator m(cloud.points[i].cast<double>());
-    for (const auto& q : nn) m.Add(cloud.points[q.index].cast<double>());
-    const PlaneFit fit = m.Fit();
-    if (!fit.valid) continue;
+  ForEachLocalPlaneFit(cloud, tree, k, [&](std::size_t i, const PlaneFit& fit) {
     out.covariances[i] = fit.eigenvectors * shape.asDiagonal() * fit.eigenvectors.transpose();
     out.normals[i] = fit.eigenvectors.col(0).cast<float>();
-  }
+  });
   return out;
 }
 

@@ -15,20 +15,12 @@ NormalEstimate EstimateNormals(const PointCloud& cloud, const search::KdTree& tr
   e.normals.assign(cloud.size(), Eigen::Vector3f::Constant(kNaN));
   e.curvature.assign(cloud.size(), kNaN);
   const Eigen::Vector3d viewpoint = cloud.sensor_pose.translation;
-  std::vector<search::Neighbor> nn;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.IsValid(i)) continue;
-    tree.Nearest(cloud.points[i], k, nn);
-    if (nn.size() < 3) continue;
-    PlaneAccumulator m(cloud.points[i].cast<double>());
-    for (const auto& q : nn) m.Add(cloud.points[q.index].cast<double>());
-    const PlaneFit fit = m.Fit();
-    if (!fit.valid) continue;
+  ForEachLocalPlaneFit(cloud, tree, k, [&](std::size_t i, const PlaneFit& fit) {
     Eigen::Vector3d n = fit.plane.normal;
     if (n.dot(viewpoint - cloud.points[i].cast<double>()) < 0.0) n = -n;
     e.normals[i] = n.cast<float>();
     e.curvature[i] = static_cast<float>(fit.curvature);
-  }
+  });
   return e;
 }
 
