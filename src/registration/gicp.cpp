@@ -9,6 +9,7 @@
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/registration/normals.hpp"
 #include "gicp_steps.hpp"
+#include "robust.hpp"
 
 namespace facet::registration {
 
@@ -66,30 +67,6 @@ namespace {
 constexpr double kGicpPi = 3.14159265358979323846;
 constexpr double kGicpMaxRotationStep = 10.0 * kGicpPi / 180.0;  ///< [rad] per step, as point to plane
 constexpr std::size_t kGicpCycle = 4;                            ///< poses remembered by the cycle test
-
-double GicpMedian(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-// IcpConfig::kernel's weight of residual r at scale k (as icp.cpp's point-to-plane weights).
-double GicpKernelWeight(RobustKernel kernel, double r, double k) {
-  const double a = std::abs(r);
-  switch (kernel) {
-    case RobustKernel::kNone:
-      return 1.0;
-    case RobustKernel::kHuber:
-      return a <= k ? 1.0 : k / a;
-    case RobustKernel::kTukey: {
-      if (a >= k) return 0.0;
-      const double t = 1.0 - (a / k) * (a / k);
-      return t * t;
-    }
-  }
-  return 1.0;
-}
 
 struct GicpMatch {
   std::uint32_t target = 0;
@@ -155,13 +132,13 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
       std::vector<double> abs_r(plane_residuals.size());
       for (std::size_t i = 0; i < plane_residuals.size(); ++i) abs_r[i] = std::abs(plane_residuals[i]);
       const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
-      k = std::max(c * 1.4826 * GicpMedian(abs_r), 1e-6);
+      k = std::max(c * 1.4826 * detail::MedianInPlace(abs_r), 1e-6);
     }
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
     double sq = 0.0;
     for (std::size_t i = 0; i < matches.size(); ++i) {
-      const double w = GicpKernelWeight(config.kernel, plane_residuals[i], k);
+      const double w = detail::KernelWeight(config.kernel, plane_residuals[i], k);
       sq += plane_residuals[i] * plane_residuals[i];
       if (w > 0.0)
         AccumulateGicp(matches[i].p_world, target.points.points[matches[i].target].cast<double>(),
@@ -189,7 +166,7 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
     recent.push_back(T);
     const Pose3 step = next * T.Inverse();
     T = next;
-    o.spread = 1.4826 * GicpMedian(distances);
+    o.spread = 1.4826 * detail::MedianInPlace(distances);
     if (config.adaptive_limit)
       limit = std::clamp(config.adaptive_sigmas * o.spread,
                          std::max(config.min_correspondence_m, config.limit_shrink * limit), limit);

@@ -14,6 +14,7 @@
 #include "facet/registration/normals.hpp"
 #include "facet/search/kd_tree.hpp"
 #include "gicp_steps.hpp"
+#include "robust.hpp"
 #include "voxel_planes.hpp"
 
 namespace facet::registration {
@@ -126,27 +127,6 @@ double AutomaticVoxel(const PointCloud& cloud) {
   return box.empty() ? 0.0 : (box.max - box.min).norm() / 500.0;
 }
 
-// The element at position size / 2 in sorted order; reorders `v` (the callers' scratch, no copy).
-double MedianInPlace(std::vector<double>& v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-double KernelWeight(RobustKernel kernel, double r, double k) {
-  const double a = std::abs(r);
-  switch (kernel) {
-    case RobustKernel::kNone: return 1.0;
-    case RobustKernel::kHuber: return a <= k ? 1.0 : k / a;
-    case RobustKernel::kTukey: {
-      if (a >= k) return 0.0;
-      const double t = 1.0 - (a / k) * (a / k);
-      return t * t;
-    }
-  }
-  return 1.0;
-}
 
 struct Pair {
   Eigen::Vector3d p;        ///< source point (source frame)
@@ -313,7 +293,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     if (k == 0.0) {
       abs_r.resize(pairs.size());
       for (std::size_t i = 0; i < pairs.size(); ++i) abs_r[i] = std::abs(pairs[i].residual);
-      const double median_abs_r = MedianInPlace(abs_r);
+      const double median_abs_r = detail::MedianInPlace(abs_r);
       if (residual_is_distance) median_distance = median_abs_r;
       const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
       k = std::max(c * 1.4826 * median_abs_r, 1e-6);
@@ -321,7 +301,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     weights.resize(pairs.size());
     double sq = 0.0;
     for (std::size_t i = 0; i < pairs.size(); ++i) {
-      weights[i] = pairs[i].prior * KernelWeight(config.kernel, pairs[i].residual, k);
+      weights[i] = pairs[i].prior * detail::KernelWeight(config.kernel, pairs[i].residual, k);
       sq += pairs[i].residual * pairs[i].residual;
     }
     o.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
@@ -377,7 +357,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     if (median_distance < 0.0) {
       distances.resize(pairs.size());
       for (std::size_t i = 0; i < pairs.size(); ++i) distances[i] = pairs[i].distance;
-      median_distance = MedianInPlace(distances);
+      median_distance = detail::MedianInPlace(distances);
     }
     o.spread = 1.4826 * median_distance;
     if (config.adaptive_limit)
