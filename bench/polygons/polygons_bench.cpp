@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -38,6 +39,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// This thread's CPU time [ms]: unlike the wall time, not inflated when another process shares the
+// core (a time slice of a few ms lands inside a call of a few ms in most rounds on a loaded machine).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -167,7 +176,7 @@ int Main(int argc, char** argv) {
     const std::vector<Region> regions = Regions(frame.cloud, seg);
     std::size_t points = 0;
     for (const Region& r : regions) points += r.points.size();
-    std::vector<double> facet_ms, stats_ms, pcl_ms;
+    std::vector<double> facet_ms, facet_cpu_ms, stats_ms, pcl_ms;
     std::size_t polygons = 0, vertices = 0, triangles = 0;
     double tau_min = 0.0, tau_max = 0.0;  // [px] the regions' outline tolerances
     std::uint64_t hash = 0;
@@ -176,10 +185,12 @@ int Main(int argc, char** argv) {
       const auto ts = Clock::now();
       const polygon::RegionStatistics stats = polygon::ComputeRegionStatistics(frame.cloud, seg.labels, planes);
       const auto t0 = Clock::now();
+      const double c0 = ThreadCpuMs();
       const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
       const auto all = outlines.AllPolygons();
       const TriangleMesh mesh = polygon::BuildModelMesh(all);
       const double t = Ms(t0, Clock::now());
+      const double cpu = ThreadCpuMs() - c0;
       polygons = all.size();
       vertices = 0;
       for (const auto& p : all) {
@@ -203,20 +214,21 @@ int Main(int argc, char** argv) {
 #endif
       if (round > 0) {
         facet_ms.push_back(t);
+        facet_cpu_ms.push_back(cpu);
         stats_ms.push_back(Ms(ts, t0));
       }
     }
-    const double f = Median(facet_ms), st = Median(stats_ms), p = Median(pcl_ms);
+    const double f = Median(facet_ms), f_cpu = Median(facet_cpu_ms), st = Median(stats_ms), p = Median(pcl_ms);
     char line[512];
     std::snprintf(line, sizeof line, "| %s | %zu | %zu | %.2f | %.2f | %zu | %zu | %zu | %.1f | %zu | %zu | %.0f |\n",
                   frame.name.c_str(), seg.planes.size(), points, f, st, polygons, vertices, triangles, p, pcl.rings,
                   pcl.invalid_rings, f + st > 0 ? p / (f + st) : 0.0);
     md << line;
     std::fputs(line, stderr);
-    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px, output hash %016llx\n", tau_min, tau_max,
-                 static_cast<unsigned long long>(hash));
+    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px, output hash %016llx, outlines+triangles thread CPU %.2f ms\n",
+                 tau_min, tau_max, static_cast<unsigned long long>(hash), f_cpu);
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
-                    {"facet_ms", f}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles}, {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
+                    {"facet_ms", f}, {"facet_thread_cpu_ms", f_cpu}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles}, {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
                     {"alpha_m", alpha}});
   }
