@@ -160,5 +160,56 @@ TEST(Simplify, ResumedDouglasPeuckerEqualsAFreshOneAtEveryTolerance) {
   EXPECT_GT(changed, 1000u);  // the halvings did refine the result
 }
 
+// Pixel-staircase rings (the traced outlines' kind): lattice corners, many exact ties in the
+// farthest-vertex search, long pieces where the chunk bounds skip most of the ring. The resumed,
+// chunk-bounded search must still pick the same vertex as the plain recursion, at every τ.
+TEST(Simplify, ChunkBoundedSearchEqualsThePlainOneOnStaircaseRings) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> radius_noise(-2, 2);
+  std::size_t compared = 0, long_rings = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // A star of integer radii, each step turned into an x-then-y staircase of unit pixel edges.
+    const int spokes = 6 + trial % 60;
+    std::vector<Eigen::Vector2i> star;
+    for (int k = 0; k < spokes; ++k) {
+      const double angle = 2.0 * 3.14159265358979 * k / spokes;
+      const double radius = 20.0 + trial % 40 + radius_noise(rng);
+      star.push_back({static_cast<int>(std::lround(radius * std::cos(angle))),
+                      static_cast<int>(std::lround(radius * std::sin(angle)))});
+    }
+    Ring2 ring;
+    auto add = [&ring](int x, int y) {
+      const Eigen::Vector2d p(x, y);
+      if (ring.empty() || ring.back() != p) ring.push_back(p);
+    };
+    for (int k = 0; k < spokes; ++k) {
+      Eigen::Vector2i p = star[static_cast<std::size_t>(k)];
+      const Eigen::Vector2i q = star[static_cast<std::size_t>((k + 1) % spokes)];
+      while (p != q) {  // alternate unit steps in x and y: corners at every turn
+        if (p.x() != q.x()) {
+          p.x() += p.x() < q.x() ? 1 : -1;
+          add(p.x(), p.y());
+        }
+        if (p.y() != q.y()) {
+          p.y() += p.y() < q.y() ? 1 : -1;
+          add(p.x(), p.y());
+        }
+      }
+    }
+    if (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+    ASSERT_GE(ring.size(), 8u);
+    long_rings += ring.size() >= 200 ? 1 : 0;
+    RingSimplifier simplifier{std::span<const Eigen::Vector2d>(ring)};
+    for (double tol = 8.0; tol > 0.1; tol *= 0.5) {
+      const std::vector<std::size_t> reference = ReferenceIndices(ring, tol);
+      if (reference.size() < 3) continue;
+      ASSERT_EQ(simplifier.Indices(tol), reference) << "trial " << trial << " tol " << tol;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1500u);
+  EXPECT_GT(long_rings, 100u);
+}
+
 }  // namespace
 }  // namespace facet::polygon
