@@ -218,17 +218,21 @@ int Main(int argc, char** argv) {
         stats_ms.push_back(Ms(ts, t0));
       }
     }
-    const double f = Median(facet_ms), f_cpu = Median(facet_cpu_ms), st = Median(stats_ms), p = Median(pcl_ms);
+    const double f = Median(facet_ms), f_cpu = Median(facet_cpu_ms), st = Median(stats_ms);
+    const double p = Median(pcl_ms);
     char line[512];
     std::snprintf(line, sizeof line, "| %s | %zu | %zu | %.2f | %.2f | %zu | %zu | %zu | %.1f | %zu | %zu | %.0f |\n",
                   frame.name.c_str(), seg.planes.size(), points, f, st, polygons, vertices, triangles, p, pcl.rings,
                   pcl.invalid_rings, f + st > 0 ? p / (f + st) : 0.0);
     md << line;
     std::fputs(line, stderr);
-    std::fprintf(stderr, "  outline tolerance %.2f-%.2f px, output hash %016llx, outlines+triangles thread CPU %.2f ms\n",
+    std::fprintf(stderr,
+                 "  outline tolerance %.2f-%.2f px, output hash %016llx, outlines+triangles thread CPU %.2f ms\n",
                  tau_min, tau_max, static_cast<unsigned long long>(hash), f_cpu);
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
-                    {"facet_ms", f}, {"facet_thread_cpu_ms", f_cpu}, {"facet_region_statistics_ms", st}, {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles}, {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
+                    {"facet_ms", f}, {"facet_thread_cpu_ms", f_cpu}, {"facet_region_statistics_ms", st},
+                    {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
+                    {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
                     {"alpha_m", alpha}});
   }
