@@ -66,7 +66,6 @@ void RegionGrower::ResetRegion() {
   sq_dist_sum_ = 0.0;
   sigma_sq_sum_ = 0.0;
   next_refit_ = 3;
-  cos_margin_ = 1.0;
 }
 
 void RegionGrower::Begin(std::uint32_t seed) {
@@ -90,7 +89,7 @@ bool RegionGrower::TryAdd(std::uint32_t j) {
     const double dist = plane_.SignedDistance(p);
     dist_sq = dist * dist;
     // γ test against the current plane (seed 000: distance of p' to the optimal plane).
-    const double gamma = rule_.noise_aware ? rule_.k_gamma * std::sqrt(s2) * RayCosine(p) : rule_.gamma;
+    const double gamma = rule_.noise_aware ? rule_.k_gamma * std::sqrt(s2) : rule_.gamma;
     if (!(dist_sq < gamma * gamma)) return false;
     // ε test: the mean squared distance to any plane bounds the optimal plane's MSE from above,
     // so the O(1) bound decides whenever it is below ε; otherwise solve exactly.
@@ -119,9 +118,7 @@ std::uint64_t RegionGrower::TryAddCell(std::uint32_t c, std::uint32_t entry) {
   const double cos_t = std::min(1.0, std::abs(n.dot(cell.normal)));
   const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
   const double worst = std::abs(offset) + cell.max_residual + sin_t * cell.radius;
-  const double gamma = rule_.noise_aware
-                           ? rule_.k_gamma * rule_.noise.Sigma(cell.min_range) * RayCosineLowerBound(cell)
-                           : rule_.gamma;
+  const double gamma = rule_.noise_aware ? rule_.k_gamma * rule_.noise.Sigma(cell.min_range) : rule_.gamma;
   if (!(worst < gamma)) return TryAddCellPointwise(c, entry);
   // Σ over the cell of the squared distances to the current plane, from its moments.
   const double nc = static_cast<double>(cell.moments.count());
@@ -154,8 +151,7 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
     if (!cells_.IsInlier(c, bit)) return;
     const Eigen::Vector3f& p = points_[i];
     const double d = plane_.SignedDistance(p.cast<double>());
-    const double cos_ray = rule_.noise_aware ? RayCosine(p.cast<double>()) : 1.0;
-    if (!(d * d < gamma_sq * cos_ray * cos_ray)) return;
+    if (!(d * d < gamma_sq)) return;
     if (mask != 0) {
       const std::uint32_t bu = bit % s, bv = bit / s;
       bool linked = false;
@@ -208,22 +204,6 @@ std::uint64_t RegionGrower::TryAddCellPointwise(std::uint32_t c, std::uint32_t e
   return mask;
 }
 
-double RegionGrower::RayCosine(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d ray = p - rule_.sensor;
-  const double r = ray.norm();
-  if (!(r > 0.0)) return 1.0;
-  return std::clamp(std::abs(plane_.normal.dot(ray)) / r + cos_margin_, kMinRayCosine, 1.0);
-}
-
-double RegionGrower::RayCosineLowerBound(const Cell& cell) const {
-  const Eigen::Vector3d ray = cell.centroid - rule_.sensor;
-  const double r = ray.norm();
-  if (!(r > 0.0) || !(cell.min_range > 0.0)) return kMinRayCosine;
-  // |û_p − û_c| ≤ 2‖p − c‖ / ‖p − s‖ ≤ 2·radius / min_range for every point p of the cell.
-  const double slack = 2.0 * cell.radius / cell.min_range;
-  return std::clamp(std::abs(plane_.normal.dot(ray)) / r + cos_margin_ - slack, kMinRayCosine, 1.0);
-}
-
 void RegionGrower::Merge(const PlaneAccumulator& moments, double sq_dist, double sigma_sq) {
   moments_ += moments;
   sq_dist_sum_ += sq_dist;
@@ -239,14 +219,6 @@ void RegionGrower::Refit() {
   if (!fit.valid) return;  // collinear start: keep accepting on δ until a plane is defined
   plane_ = fit.plane;
   have_plane_ = true;
-  // The normal's tilt has standard deviation ≈ sqrt(λ1 / ((n − 3)·λ2)) [rad] (λ1 ≤ λ2: covariance
-  // eigenvalues); the ray cosine is widened by k_γ of it, so a young region's uncertain normal
-  // does not narrow its own γ. Spread up to the noise (mean σ² of the members) is no evidence
-  // of a plane: a row of points (λ2 at the noise) leaves the tilt about it undetermined.
-  const double spread = fit.eigenvalues(1) - sigma_sq_sum_ / static_cast<double>(n);
-  cos_margin_ = (n > 3 && spread > 0.0)
-                    ? rule_.k_gamma * std::sqrt(fit.eigenvalues(0) / (static_cast<double>(n - 3) * spread))
-                    : 1.0;
   sq_dist_sum_ = fit.mse * static_cast<double>(n);  // the new plane is optimal for the members
 }
 

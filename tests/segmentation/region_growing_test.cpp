@@ -72,28 +72,6 @@ TEST(GrowRegionsOrganized, NoiseAwareFindsEveryPlaneOnKinectLikeFrame) {
   ExpectConsistent(frame.cloud, r, config.thresholds.theta);
 }
 
-TEST(GrowRegionsOrganized, NoiseAwareKeepsAThinFrontFaceOffAGrazingTop) {
-  // A table top 0.5 m below the camera, seen at a grazing angle (|n·u| ≈ 0.2), and its 4 cm front
-  // face at 2 m: the face's upper 2.2 cm lie within 3σ(r) of the top's plane in metres, but range
-  // noise moves the top's points along their rays, so along its normal they scatter by only σ·|n·u|.
-  // With γ = 3σ(r) in metres the top took the whole face (overlaps 0.85 and 0.15).
-  std::vector<testing::Rect> rects;
-  rects.push_back({1, 0.5, {-1.0, 2.0}, {1.0, 3.0}});    // top y = 0.5 (x, z)
-  rects.push_back({2, 2.0, {-1.0, 0.5}, {1.0, 0.54}});   // front face z = 2 (x, y)
-  for (std::uint64_t seed : {4u, 5u, 6u}) {
-    SCOPED_TRACE(seed);
-    const auto frame = Render(rects, 640, 480, kHfov, RangeNoiseModel::Kinect(), 0.0, 0.0, seed);
-    GrowConfig config;
-    config.thresholds.noise_aware = true;
-    config.thresholds.noise = RangeNoiseModel::Kinect();
-    const SegmentationResult r = GrowRegionsOrganized(frame.cloud, config);
-    const auto overlaps = BestOverlaps(frame.truth, r, config.thresholds.theta + 1);
-    ASSERT_EQ(overlaps.size(), 2u);
-    EXPECT_GE(overlaps[0], 0.95) << "top";
-    EXPECT_GE(overlaps[1], 0.85) << "front face";
-  }
-}
-
 TEST(GrowRegionsOrganized, DeterministicForAGivenSeed) {
   const auto frame = Render(RoomWithBox(), 176, 144, kHfov, RangeNoiseModel::TimeOfFlight(), 0.05, 0.01, 3);
   GrowConfig config;

@@ -26,12 +26,8 @@ struct GrowThresholds {
   double epsilon_m2 = 0.001;  ///< ε [m²], > 0: max plane MSE of R ∪ {p'} (fixed mode)
   double gamma_m = 0.05;      ///< γ [m], > 0: max distance of p' to the region's plane (fixed mode)
   std::size_t theta = 100;    ///< θ [points], >= 2: only regions of more than θ points are kept
-  /// Noise-aware mode: γ(p') = gamma_sigmas·σ(r(p'))·c(p') and ε(R) = epsilon_sigmas²·mean σ²(r)
-  /// over R ∪ {p'}, with r the distance to the sensor origin; gamma_m and epsilon_m2 are then
-  /// unused. c(p') = |n·u| (u the unit ray to p', n the region's normal) widened by gamma_sigmas
-  /// standard deviations of the normal's tilt, within [0.1, 1]: range noise moves a point along
-  /// its ray, so a plane seen at a grazing angle scatters by σ·|n·u| along its normal (a table
-  /// top then no longer takes its thin front face).
+  /// Noise-aware mode: γ(p') = gamma_sigmas·σ(r(p')) and ε(R) = epsilon_sigmas²·mean σ²(r) over
+  /// R ∪ {p'}, with r the distance to the sensor origin; gamma_m and epsilon_m2 are then unused.
   bool noise_aware = false;
   RangeNoiseModel noise = RangeNoiseModel::TimeOfFlight();  ///< σ(r) used when noise_aware
   double gamma_sigmas = 3.0;                                ///< k_γ [-], > 0

@@ -3,7 +3,7 @@
 // is nearer (γ and δ still hold), with the planes fixed during a pass. Region growing hands
 // a plane-intersection strip (width ≈ γ) to whichever region arrived first; this returns it.
 // Each move lowers Σ |distance to own plane| (noise-aware: divided by the ray's cosine to the
-// plane, at least kMinRayCosine), so a pass's worklist empties. The planes are then
+// plane, below), so a pass's worklist empties. The planes are then
 // refitted and the pass repeated (at most kRefineRounds): a region that lost a strip to its
 // neighbour had its plane tilted by it, and only the refitted plane claims the strip back.
 #include <algorithm>
@@ -20,6 +20,8 @@ namespace facet::detail {
 
 /// Passes of boundary refinement, each with the planes refitted (the first uses the grown planes).
 inline constexpr int kRefineRounds = 3;
+/// Noise-aware scores divide by |n·u|, at least this (a ray within 6° of grazing the plane).
+inline constexpr double kMinRayCosine = 0.1;
 
 /// One pass with the planes fixed; returns the number of points moved. `queued` is all zero on
 /// entry and on return.

@@ -20,10 +20,6 @@ inline constexpr std::uint32_t kCellFlag = 0x80000000u;
 /// labels[] value of a NaN point during growing (written back as 0).
 inline constexpr std::uint32_t kInvalidLabel = 0xFFFFFFFFu;
 
-/// Noise-aware distances along a plane's normal use the ray cosine |n·u|, at least this (a ray
-/// within 6° of grazing the plane).
-inline constexpr double kMinRayCosine = 0.1;
-
 /// Thresholds resolved for one run.
 struct GrowRule {
   float delta_sq = 0.0f;  ///< δ² [m²]
@@ -255,12 +251,6 @@ class RegionGrower {
   std::uint64_t TryAddCell(std::uint32_t c, std::uint32_t entry);
   std::uint64_t TryAddCellPointwise(std::uint32_t c, std::uint32_t entry);
   void Merge(const PlaneAccumulator& moments, double sq_dist, double sigma_sq);
-  /// Noise-aware γ: range noise moves a point along its ray u, so its distance to a plane of
-  /// normal n has σ(r)·|n·u|; this is that cosine widened by the normal's uncertainty
-  /// (cos_margin_), within [kMinRayCosine, 1].
-  double RayCosine(const Eigen::Vector3d& p) const;
-  /// A lower bound of RayCosine over the points of a cell.
-  double RayCosineLowerBound(const Cell& cell) const;
   void Refit();
   double SigmaSq(const Eigen::Vector3d& p) const {
     const double s = rule_.noise.Sigma((p - rule_.sensor).norm());
@@ -284,7 +274,6 @@ class RegionGrower {
   double sq_dist_sum_ = 0.0;   ///< Σ dist² of the members to plane_ (upper bound of N·MSE)
   double sigma_sq_sum_ = 0.0;  ///< Σ σ²(r) of the members (noise-aware ε)
   std::size_t next_refit_ = 3;
-  double cos_margin_ = 1.0;    ///< k_γ · standard deviation of the normal's tilt [rad], see Refit
 };
 
 }  // namespace facet::detail
