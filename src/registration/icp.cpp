@@ -140,7 +140,25 @@ struct Pair {
 
 // Smallest over largest eigenvalue of the point-to-plane normal matrix of the pairs, in coordinates
 // centred on their centroid and with rotations scaled by the RMS radius (so both blocks are in m).
-double Conditioning(const std::vector<Pair>& pairs) {
+// With `planes` (kVoxelPlanes), each pair's normal is that of the finest plane around it with at
+// least `support` points, the support of the kd-tree search's k-NN normals; pairs without one are
+// left out. The normals of finest cells (about 9 points) are noisier, and noise in the normals adds
+// constraint that the surfaces do not give: measured on the simulated CamCube room pair 1 → 0,
+// 0.0185 at a pose slid 30 cm along the far wall, reported converged, where the kd-tree's 20-NN
+// normals give 0.0032; these planes give 0.0025 at the pose the voxel planes stop at.
+double Conditioning(const std::vector<Pair>& matched, const detail::VoxelPlanes* planes,
+                    std::size_t support) {
+  std::vector<Pair> supported;
+  if (planes != nullptr) {
+    supported.reserve(matched.size());
+    for (const Pair& pr : matched) {
+      const detail::PlaneMatch pm = planes->FindWithSupport(pr.p_world, support);
+      if (pm.plane == nullptr) continue;
+      supported.push_back(pr);
+      supported.back().n = pm.plane->normal;
+    }
+  }
+  const std::vector<Pair>& pairs = planes != nullptr ? supported : matched;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   std::size_t n = 0;
   for (const Pair& pr : pairs)
@@ -522,7 +540,10 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     r.overlap = out.overlap;
     r.rmse_m = out.rmse_m;
     r.final_limit_m = out.limit_m;
-    r.conditioning = out.lost ? 0.0 : Conditioning(out.pairs);  // of the last iteration's pairs
+    // Of the last iteration's pairs; on the voxel planes with normals of normal_neighbors' support.
+    r.conditioning = out.lost ? 0.0
+                              : Conditioning(out.pairs, matcher.use_planes ? &*matcher.planes : nullptr,
+                                             config.normal_neighbors);
     r.reason.clear();
     if (out.lost) {
       r.status = IcpStatus::kNoOverlap;

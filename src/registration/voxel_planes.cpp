@@ -95,8 +95,9 @@ VoxelPlanes::VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell
       if (n.dot(viewpoint - fit.centroid) < 0.0) n = -n;
       level.plane_of_slot[s] = static_cast<std::uint32_t>(level.planes.size());
       const double count = static_cast<double>(moments[s].count());  // >= min_points >= 3
-      level.planes.push_back(
-          {fit.centroid, n.cast<float>(), static_cast<float>(count * fit.mse / std::max(count - 3.0, 1.0))});
+      level.planes.push_back({fit.centroid, n.cast<float>(),
+                              static_cast<float>(count * fit.mse / std::max(count - 3.0, 1.0)),
+                              static_cast<std::uint32_t>(moments[s].count())});
       planar_points += moments[s].count();
     }
     const bool more = level.cell_m < reach_m && levels_.size() < kMaxLevels && moments.size() > 1;
@@ -136,6 +137,17 @@ PlaneMatch VoxelPlanes::Find(const Eigen::Vector3d& p) const {
     if (slot == CellIndex::kNone) continue;
     const std::uint32_t plane = level.plane_of_slot[slot];
     if (plane != CellIndex::kNone) return {&level.planes[plane], level.cell_m};
+  }
+  return {};
+}
+
+PlaneMatch VoxelPlanes::FindWithSupport(const Eigen::Vector3d& p, std::size_t min_points) const {
+  for (const Level& level : levels_) {
+    const std::uint32_t slot = level.index.Find(PackCell(CellOf(p, level.inv_cell_m)));
+    if (slot == CellIndex::kNone) continue;
+    const std::uint32_t plane = level.plane_of_slot[slot];
+    if (plane != CellIndex::kNone && level.planes[plane].count >= min_points)
+      return {&level.planes[plane], level.cell_m};
   }
   return {};
 }

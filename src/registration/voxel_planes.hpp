@@ -88,6 +88,7 @@ struct CellPlane {
   /// n·λ1 / (n − 3) of the cell's n points: their scatter about the plane (noise, and the curvature
   /// or edge a cell straddles) [m²].
   float sigma2 = 0.0f;
+  std::uint32_t count = 0;  ///< the cell's points
 };
 struct PlaneMatch {
   const CellPlane* plane = nullptr;  ///< nullptr: no plane in any level's cell of the query
@@ -102,6 +103,8 @@ class VoxelPlanes {
   VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell_m, double reach_m, std::size_t min_points,
               const Eigen::Vector3d& viewpoint);
   PlaneMatch Find(const Eigen::Vector3d& p) const;
+  /// As Find, from the finest level whose cell's plane holds at least `min_points` points.
+  PlaneMatch FindWithSupport(const Eigen::Vector3d& p, std::size_t min_points) const;
   std::size_t levels() const { return levels_.size(); }
   /// The planes of the finest level; empty without points.
   const std::vector<CellPlane>& finest() const;

@@ -46,7 +46,7 @@ Pose3 PerturbationDeg(double angle_deg, double shift_m, std::uint64_t seed) {
 // a result may fail (max_iterations, no_overlap) but must never be "converged" and wrong. With
 // `degenerate_ok`, "degenerate" is accepted instead of convergence.
 void RunStarts(const SensorPair& p, const std::vector<std::pair<double, double>>& starts, double sure_deg,
-               double max_m, double max_deg, bool degenerate_ok = false) {
+               double max_m, double max_deg, bool degenerate_ok = false, const IcpConfig& config = {}) {
   for (const bool inverse : {false, true}) {
     const PointCloud& source = inverse ? p.frame0 : p.frame1;
     const PointCloud& target = inverse ? p.frame1 : p.frame0;
@@ -55,7 +55,7 @@ void RunStarts(const SensorPair& p, const std::vector<std::pair<double, double>>
       const double angle = k == 0 ? 0.0 : starts[k - 1].first, shift = k == 0 ? 0.0 : starts[k - 1].second;
       SCOPED_TRACE(std::string(inverse ? "inverse" : "forward") + (k == 0 ? " from the identity" : " from the truth +" + std::to_string(angle) + " deg " + std::to_string(shift) + " m"));
       const Pose3 init = k == 0 ? Pose3() : PerturbationDeg(angle, shift, 200 + k) * truth;
-      const IcpResult r = AlignIcp(source, target, init);
+      const IcpResult r = AlignIcp(source, target, init, config);
       const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
       const double err_deg = RotationAngleBetween(r.T_target_source, truth) * 180.0 / M_PI;
       if (r.converged) {
@@ -78,6 +78,18 @@ TEST(IcpSensorPairs, CamCubeRoomIsRightOrSaysDegenerate) {
   // The CamCube's narrower view sees the room's far wall, floor and ceiling but hardly the box
   // and table faces that fix the sideways motion (conditioning ≈ 0.004 where it slid 29 cm).
   RunStarts(RoomFrames(sensor::CamCube2Camera()), {}, 0.0, 0.01, 0.2, true);
+}
+
+TEST(IcpSensorPairs, CamCubeRoomOnTheVoxelPlanesIsNeverConvergedAndWrong) {
+  // `--search voxel-planes` (5000 source points). Forward, it slid 30.1 cm along the far wall and
+  // said converged: the conditioning on its finest cells' normals was 0.0185 (the kd-tree's 20-NN
+  // normals: 0.0032 at that pose). Now the conditioning takes planes of normal_neighbors' support:
+  // degenerate. The inverse slides 21 cm and ends max_iterations, which is no false claim: only a
+  // converged pose must be right here (sure_deg < 0 accepts every other status).
+  IcpConfig config;
+  config.target_search = IcpTargetSearch::kVoxelPlanes;
+  config.max_match_points = 5000;
+  RunStarts(RoomFrames(sensor::CamCube2Camera()), {}, -1.0, 0.01, 0.2, true, config);
 }
 
 TEST(IcpSensorPairs, KinectRoomAtHalfResolution) {

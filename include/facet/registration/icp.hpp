@@ -35,6 +35,9 @@ enum class IcpTargetSearch : std::uint8_t {
   /// cell, for coarse_match_points of the source: a kd-tree's reach far from the solution.
   /// A phase on the planes also ends (settled) when the pose comes back within the tolerances of
   /// one of its last four poses: a cycle as points change cells, which no further iteration ends.
+  /// The degeneracy test (degeneracy_ratio) takes each pair's normal from the finest plane around it
+  /// with at least normal_neighbors points (the kd-tree search's normal support): the normals of
+  /// ~9-point cells are noisier and made a slid pose look constrained.
   kVoxelPlanes,
   /// The nearest target point (kd-tree) and its normal from the normal_neighbors nearest.
   kKdTree,
