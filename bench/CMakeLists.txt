@@ -79,6 +79,12 @@ target_link_libraries(facet_bench_planes_scaling PRIVATE facet::segmentation fac
                                                          facet_bench_report)
 facet_warnings(facet_bench_planes_scaling)
 
+# The cell grower alone, warm workspace: medians, result hashes, per-plane overlaps (planes/cells_bench.cpp).
+add_executable(facet_bench_cells planes/cells_bench.cpp planes/frames.cpp)
+target_link_libraries(facet_bench_cells PRIVATE facet::segmentation facet::io facet::sensor)
+target_compile_definitions(facet_bench_cells PRIVATE FACET_SHARED_DATA_DIR="${FACET_SHARED_DATA_DIR}")
+facet_warnings(facet_bench_cells)
+
 # Polygons: Facet's outlines + triangulation against PCL's ConcaveHull on the same regions.
 add_executable(facet_bench_polygons polygons/polygons_bench.cpp planes/frames.cpp)
 target_link_libraries(facet_bench_polygons PRIVATE facet::polygon facet::segmentation facet::io facet::sensor

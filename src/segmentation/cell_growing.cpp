@@ -2,6 +2,7 @@
 // raster pass, planar cells, growth over the cell graph, coplanar merge, then per-pixel labels.
 #include "facet/segmentation/cell_growing.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -31,6 +32,25 @@ std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_
 namespace detail {
 namespace {
 
+// The planarity of moments as PlaneAccumulator::Fit decides it (valid, mse), from the eigenvalues
+// alone: computeDirect yields the same eigenvalues with or without eigenvectors, so `valid` and
+// `mse` are Fit's bits. The plane (the eigenvector) is needed only for a seed (CellPlane).
+struct Planarity {
+  bool valid = false;
+  double mse = 0.0;
+};
+Planarity PlanarityOf(const PlaneAccumulator& m, const Eigen::Matrix3d& covariance) {
+  Planarity p;
+  if (m.count() < 3) return p;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(covariance, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(0.0);
+  const double total = lambda.sum();
+  p.valid = lambda(1) > 1e-7 * std::max(total, 1e-300);  // Fit's collinearity test
+  p.mse = lambda(0);
+  return p;
+}
+
 // Step 2: which cells are planar, and their statistics in double.
 void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buffers& b) {
   const std::uint32_t n_cells = L.count();
@@ -48,16 +68,17 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     sq << s.sxx, s.sxy, s.sxz, s.sxy, s.syy, s.syz, s.sxz, s.syz, s.szz;
     const PlaneAccumulator m = PlaneAccumulator::FromSums(s.ref.cast<double>(), static_cast<std::uint64_t>(s.n),
                                                           Eigen::Vector3d(s.sx, s.sy, s.sz), sq);
-    const PlaneFit fit = m.Fit();
+    const Eigen::Matrix3d covariance = m.Covariance();
+    const Planarity fit = PlanarityOf(m, covariance);
     if (!fit.valid) continue;
-    const double sigma = rule.noise.Sigma((fit.centroid - rule.sensor).norm());
+    const Eigen::Vector3d centroid = m.Centroid();
+    const double sigma = rule.noise.Sigma((centroid - rule.sensor).norm());
     const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma * sigma : rule.epsilon;
     if (!(fit.mse < epsilon)) continue;
     PlanarCell& p = b.planar[c];
     p.moments = m;
-    p.centroid = fit.centroid;
-    p.covariance = m.Covariance();
-    p.plane = fit.plane;
+    p.centroid = centroid;
+    p.covariance = covariance;
     p.mse = fit.mse;
     p.gamma = rule.noise_aware ? rule.k_gamma * sigma : rule.gamma;
     p.sigma_sq = sigma * sigma;
@@ -66,6 +87,13 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     b.flat_order.emplace_back(static_cast<float>(fit.mse), c);
   }
   std::sort(b.flat_order.begin(), b.flat_order.end());
+}
+
+// MeanSquaredDistance (merge.hpp) of a planar cell, from its stored centroid and covariance: the
+// same operations on the same values as Centroid() and Covariance() would give.
+double CellMeanSquaredDistance(const PlanarCell& cell, const Plane& plane) {
+  const double offset = plane.SignedDistance(cell.centroid);
+  return plane.normal.dot(cell.covariance * plane.normal) + offset * offset;
 }
 
 // δ between cells a and b (4-neighbours): at least half of the valid pixel pairs across their
@@ -102,7 +130,8 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
     if (b.cell_region[seed] != 0 || b.seed_tried[seed]) continue;
     const auto id = static_cast<std::uint32_t>(b.regions.size() + 1);
     const PlanarCell& s = b.planar[seed];
-    CellRegion r{s.moments, s.plane, s.moments.count(), static_cast<double>(s.moments.count()) * s.sigma_sq};
+    CellRegion r{s.moments, s.moments.Fit().plane, s.moments.count(),
+                 static_cast<double>(s.moments.count()) * s.sigma_sq};
     b.region_cells.assign(1, seed);
     b.cell_region[seed] = id;
     b.heap.clear();
@@ -114,7 +143,7 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
       if (b.cell_region[d] != 0) continue;
       const PlanarCell& cell = b.planar[d];
       // γ: RMS distance of the cell's pixels to the region's plane.
-      if (!(MeanSquaredDistance(cell.moments, r.plane) < cell.gamma * cell.gamma)) continue;
+      if (!(CellMeanSquaredDistance(cell, r.plane) < cell.gamma * cell.gamma)) continue;
       // ε: MSE of the union (the current plane's MSE bounds it from above).
       PlaneAccumulator merged = r.moments;
       merged += cell.moments;
@@ -170,13 +199,13 @@ void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, Ce
     b.stack.pop_back();
     const std::uint32_t a = region[c];
     const PlanarCell& cell = b.planar[c];
-    const double own = MeanSquaredDistance(cell.moments, planes[a]);
+    const double own = CellMeanSquaredDistance(cell, planes[a]);
     double best = own / 4.0;  // clearly nearer (half the RMS distance): noise does not move cells to and fro
     std::uint32_t to = a;
     neighbours(c, [&](std::uint32_t d) {
       const std::uint32_t r = region[d];
       if (r == 0 || r == a || r == to || !Connected(L, b.sums, c, d)) return;
-      const double msd = MeanSquaredDistance(cell.moments, planes[r]);
+      const double msd = CellMeanSquaredDistance(cell, planes[r]);
       if (msd < best && msd < cell.gamma * cell.gamma) {
         best = msd;
         to = r;

@@ -32,9 +32,8 @@ struct RasterSums {
 struct PlanarCell {
   PlaneAccumulator moments;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  Plane plane;
-  double mse = 0.0;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< moments.Covariance()
+  double mse = 0.0;  ///< λ1 of the covariance (Fit's mse); the plane is fitted when the cell seeds a region
   double gamma = 0.0;     ///< γ at the cell's centroid [m]
   double sigma_sq = 0.0;  ///< σ²(r) at the centroid (noise-aware ε) [m²]
   bool clean = false;     ///< no pixel pair inside the cell farther apart than δ
