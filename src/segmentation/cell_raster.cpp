@@ -5,6 +5,11 @@
 
 #include <algorithm>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#include <emmintrin.h>
+#endif
+
 #include "detail/region_grower.hpp"
 
 namespace facet::detail {
@@ -32,31 +37,55 @@ struct Strip {
   } sum;
 };
 
+// One pixel into r at index k (IsFinitePoint without a branch: x·0 is NaN exactly for NaN and ±inf).
+inline void SplitPixel(const float* p, StripRow& r, std::uint32_t k) {
+  const float px = p[0], py = p[1], pz = p[2];
+  const bool ok = px * 0.0f + py * 0.0f + pz * 0.0f == 0.0f;
+  r.x[k] = ok ? px : 0.0f;
+  r.y[k] = ok ? py : 0.0f;
+  r.z[k] = ok ? pz : 0.0f;
+  r.w[k] = ok ? 1.0f : 0.0f;
+}
+
 // Copies pixels [u0 − 1, u0 + count) of image row v into r (invalid pixels: zeros, weight 0; the
-// pixel left of the image: weight 0) and, when `labels` is given, writes their labels.
+// pixel left of the image: weight 0) and, when `labels` is given, writes their labels. With SSE2,
+// four pixels at a time: three loads of the packed x y z floats, four shuffles to x, y and z
+// vectors, the same finiteness test and selections as SplitPixel (the same bits).
 void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint32_t u0, std::uint32_t count,
               StripRow& r, std::uint32_t* labels) {
   const std::size_t first = static_cast<std::size_t>(v) * width + u0;
   const float* p = xyz + 3 * first;
-  for (std::uint32_t u = 0; u < count; ++u) {
-    const float px = p[3 * u], py = p[3 * u + 1], pz = p[3 * u + 2];
-    const bool ok = px * 0.0f + py * 0.0f + pz * 0.0f == 0.0f;  // IsFinitePoint
-    r.x[u + 1] = ok ? px : 0.0f;
-    r.y[u + 1] = ok ? py : 0.0f;
-    r.z[u + 1] = ok ? pz : 0.0f;
-    r.w[u + 1] = ok ? 1.0f : 0.0f;
+  std::uint32_t u = 0;
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128i invalid = _mm_set1_epi32(static_cast<int>(kInvalidLabel));
+  for (; u + 4 <= count; u += 4) {
+    const __m128 a = _mm_loadu_ps(p + 3 * u);      // x0 y0 z0 x1
+    const __m128 b = _mm_loadu_ps(p + 3 * u + 4);  // y1 z1 x2 y2
+    const __m128 c = _mm_loadu_ps(p + 3 * u + 8);  // z2 x3 y3 z3
+    const __m128 bc = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));  // x2 y2 x3 y3
+    const __m128 ab = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));  // y0 z0 y1 z1
+    const __m128 x = _mm_shuffle_ps(a, bc, _MM_SHUFFLE(2, 0, 3, 0));   // x0 x1 x2 x3
+    const __m128 y = _mm_shuffle_ps(ab, bc, _MM_SHUFFLE(3, 1, 2, 0));  // y0 y1 y2 y3
+    const __m128 z = _mm_shuffle_ps(ab, c, _MM_SHUFFLE(3, 0, 3, 1));   // z0 z1 z2 z3
+    const __m128 ok = _mm_cmpeq_ps(
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, zero), _mm_mul_ps(y, zero)), _mm_mul_ps(z, zero)), zero);
+    _mm_storeu_ps(r.x + u + 1, _mm_and_ps(ok, x));
+    _mm_storeu_ps(r.y + u + 1, _mm_and_ps(ok, y));
+    _mm_storeu_ps(r.z + u + 1, _mm_and_ps(ok, z));
+    _mm_storeu_ps(r.w + u + 1, _mm_and_ps(ok, one));
+    if (labels != nullptr)
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(labels + first + u),
+                       _mm_andnot_si128(_mm_castps_si128(ok), invalid));
   }
+#endif
+  for (std::uint32_t k = u; k < count; ++k) SplitPixel(p + 3 * k, r, k + 1);
   if (labels != nullptr)
-    for (std::uint32_t u = 0; u < count; ++u) labels[first + u] = r.w[u + 1] != 0.0f ? 0u : kInvalidLabel;
+    for (std::uint32_t k = u; k < count; ++k) labels[first + k] = r.w[k + 1] != 0.0f ? 0u : kInvalidLabel;
   if (u0 == 0) {
     r.x[0] = r.y[0] = r.z[0] = r.w[0] = 0.0f;
   } else {
-    const float px = p[-3], py = p[-2], pz = p[-1];
-    const bool ok = px * 0.0f + py * 0.0f + pz * 0.0f == 0.0f;
-    r.x[0] = ok ? px : 0.0f;
-    r.y[0] = ok ? py : 0.0f;
-    r.z[0] = ok ? pz : 0.0f;
-    r.w[0] = ok ? 1.0f : 0.0f;
+    SplitPixel(p - 3, r, 0);
   }
 }
 
@@ -116,32 +145,91 @@ float SumRange(const float* a, std::uint32_t u0, std::uint32_t u1) {
   return sum;
 }
 
+// Cell k of the strip (columns [c0, c1)) from its column sums, each added up left to right.
+void ReduceCell(const Strip& s, std::uint32_t c0, std::uint32_t c1, RasterSums& c) {
+  c.ref = Eigen::Vector3f(s.rx[c0], s.ry[c0], s.rz[c0]);
+  c.n = SumRange(s.sum.n, c0, c1);
+  c.sx = SumRange(s.sum.sx, c0, c1);
+  c.sy = SumRange(s.sum.sy, c0, c1);
+  c.sz = SumRange(s.sum.sz, c0, c1);
+  c.sxx = SumRange(s.sum.sxx, c0, c1);
+  c.sxy = SumRange(s.sum.sxy, c0, c1);
+  c.sxz = SumRange(s.sum.sxz, c0, c1);
+  c.syy = SumRange(s.sum.syy, c0, c1);
+  c.syz = SumRange(s.sum.syz, c0, c1);
+  c.szz = SumRange(s.sum.szz, c0, c1);
+  // Column c0's left pairs cross the cell's left border; the others are inside the cell.
+  const float inner = SumRange(s.sum.left_pairs, c0 + 1, c1) + SumRange(s.sum.up_pairs, c0, c1);
+  const float near = SumRange(s.sum.left_near, c0 + 1, c1) + SumRange(s.sum.up_near, c0, c1);
+  c.inner_pairs = static_cast<std::uint32_t>(inner);
+  c.jumps = static_cast<std::uint32_t>(inner - near);
+  c.left_pairs = static_cast<std::uint16_t>(s.sum.left_pairs[c0]);
+  c.left_near = static_cast<std::uint16_t>(s.sum.left_near[c0]);
+  c.top_pairs = static_cast<std::uint16_t>(SumRange(s.sum.top_pairs, c0, c1));
+  c.top_near = static_cast<std::uint16_t>(SumRange(s.sum.top_near, c0, c1));
+}
+
+#if defined(__SSE2__)
+// Four whole cells of S (4 or 8) columns starting at column c0, SumRange's additions in its
+// order (left to right; SumRange's leading 0 + a₀ is a₀, as a column sum is never −0: it starts
+// at +0 and +0 + −0 is +0), one cell per lane: the columns are transposed 4×4.
+template <std::uint32_t S>
+struct FourCells {
+  __m128 col[S];  // col[j]: column j of each of the four cells
+  FourCells(const float* a, std::uint32_t c0) {
+    for (std::uint32_t h = 0; h < S; h += 4) {
+      __m128 r0 = _mm_loadu_ps(a + c0 + h), r1 = _mm_loadu_ps(a + c0 + S + h);
+      __m128 r2 = _mm_loadu_ps(a + c0 + 2 * S + h), r3 = _mm_loadu_ps(a + c0 + 3 * S + h);
+      _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+      col[h] = r0, col[h + 1] = r1, col[h + 2] = r2, col[h + 3] = r3;
+    }
+  }
+  __m128 Sum(std::uint32_t from = 0) const {
+    __m128 sum = col[from];
+    for (std::uint32_t j = from + 1; j < S; ++j) sum = _mm_add_ps(sum, col[j]);
+    return sum;
+  }
+};
+
+template <std::uint32_t S>
+void ReduceFourCells(const Strip& s, std::uint32_t c0, RasterSums* cells) {
+  alignas(16) float v[16][4];
+  auto sum = [&](const float* a, int field) { _mm_store_ps(v[field], FourCells<S>(a, c0).Sum()); };
+  sum(s.sum.n, 0), sum(s.sum.sx, 1), sum(s.sum.sy, 2), sum(s.sum.sz, 3), sum(s.sum.sxx, 4);
+  sum(s.sum.sxy, 5), sum(s.sum.sxz, 6), sum(s.sum.syy, 7), sum(s.sum.syz, 8), sum(s.sum.szz, 9);
+  const FourCells<S> left_pairs(s.sum.left_pairs, c0), left_near(s.sum.left_near, c0);
+  _mm_store_ps(v[10], _mm_add_ps(left_pairs.Sum(1), FourCells<S>(s.sum.up_pairs, c0).Sum()));
+  _mm_store_ps(v[11], _mm_add_ps(left_near.Sum(1), FourCells<S>(s.sum.up_near, c0).Sum()));
+  _mm_store_ps(v[12], left_pairs.col[0]);
+  _mm_store_ps(v[13], left_near.col[0]);
+  sum(s.sum.top_pairs, 14), sum(s.sum.top_near, 15);
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    RasterSums& c = cells[k];
+    const std::uint32_t first = c0 + k * S;
+    c.ref = Eigen::Vector3f(s.rx[first], s.ry[first], s.rz[first]);
+    c.n = v[0][k], c.sx = v[1][k], c.sy = v[2][k], c.sz = v[3][k];
+    c.sxx = v[4][k], c.sxy = v[5][k], c.sxz = v[6][k], c.syy = v[7][k], c.syz = v[8][k], c.szz = v[9][k];
+    c.inner_pairs = static_cast<std::uint32_t>(v[10][k]);
+    c.jumps = static_cast<std::uint32_t>(v[10][k] - v[11][k]);
+    c.left_pairs = static_cast<std::uint16_t>(v[12][k]);
+    c.left_near = static_cast<std::uint16_t>(v[13][k]);
+    c.top_pairs = static_cast<std::uint16_t>(v[14][k]);
+    c.top_near = static_cast<std::uint16_t>(v[15][k]);
+  }
+}
+#endif
+
 // The strip's column sums into its cells' RasterSums.
 void ReduceStrip(const Strip& s, std::uint32_t size, std::uint32_t count, RasterSums* cells) {
-  for (std::uint32_t c0 = 0, k = 0; c0 < count; c0 += size, ++k) {
-    const std::uint32_t c1 = std::min(c0 + size, count);
-    RasterSums& c = cells[k];
-    c.ref = Eigen::Vector3f(s.rx[c0], s.ry[c0], s.rz[c0]);
-    c.n = SumRange(s.sum.n, c0, c1);
-    c.sx = SumRange(s.sum.sx, c0, c1);
-    c.sy = SumRange(s.sum.sy, c0, c1);
-    c.sz = SumRange(s.sum.sz, c0, c1);
-    c.sxx = SumRange(s.sum.sxx, c0, c1);
-    c.sxy = SumRange(s.sum.sxy, c0, c1);
-    c.sxz = SumRange(s.sum.sxz, c0, c1);
-    c.syy = SumRange(s.sum.syy, c0, c1);
-    c.syz = SumRange(s.sum.syz, c0, c1);
-    c.szz = SumRange(s.sum.szz, c0, c1);
-    // Column c0's left pairs cross the cell's left border; the others are inside the cell.
-    const float inner = SumRange(s.sum.left_pairs, c0 + 1, c1) + SumRange(s.sum.up_pairs, c0, c1);
-    const float near = SumRange(s.sum.left_near, c0 + 1, c1) + SumRange(s.sum.up_near, c0, c1);
-    c.inner_pairs = static_cast<std::uint32_t>(inner);
-    c.jumps = static_cast<std::uint32_t>(inner - near);
-    c.left_pairs = static_cast<std::uint16_t>(s.sum.left_pairs[c0]);
-    c.left_near = static_cast<std::uint16_t>(s.sum.left_near[c0]);
-    c.top_pairs = static_cast<std::uint16_t>(SumRange(s.sum.top_pairs, c0, c1));
-    c.top_near = static_cast<std::uint16_t>(SumRange(s.sum.top_near, c0, c1));
+  std::uint32_t c0 = 0, k = 0;
+#if defined(__SSE2__)
+  if (size == 4) {
+    for (; c0 + 16 <= count; c0 += 16, k += 4) ReduceFourCells<4>(s, c0, cells + k);
+  } else if (size == 8) {
+    for (; c0 + 32 <= count; c0 += 32, k += 4) ReduceFourCells<8>(s, c0, cells + k);
   }
+#endif
+  for (; c0 < count; c0 += size, ++k) ReduceCell(s, c0, std::min(c0 + size, count), cells[k]);
 }
 
 }  // namespace
