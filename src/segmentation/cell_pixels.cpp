@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "detail/cell_layout.hpp"
 #include "detail/neighborhoods.hpp"
 
@@ -18,27 +22,57 @@ constexpr std::uint32_t kUntested = 0xFFFFFFFFu;
 
 enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2, kWhole = 3 };
 
-// The distinct region ids of cell c and its 8 neighbouring cells; returns how many (<= 9).
+// The distinct region ids of cell c and its 8 neighbouring cells (own first, then the neighbours
+// in raster order); returns how many (<= 9). all_own: every neighbouring cell has c's region.
 int RegionsAround(const CellLayout& L, const std::vector<std::uint32_t>& cell_region, std::uint32_t c,
                   std::uint32_t (&out)[9], bool& all_own) {
   const std::uint32_t own = cell_region[c];
-  const auto cu = static_cast<int>(c % L.cols), cv = static_cast<int>(c / L.cols);
+  const std::uint32_t cu = c % L.cols, cv = c / L.cols;
   int n = 0;
-  all_own = true;
   if (own != 0) out[n++] = own;
+  auto add = [&](std::uint32_t r) {
+    if (r == 0) return;
+    bool seen = false;
+    for (int k = 0; k < n; ++k) seen = seen || out[k] == r;
+    if (!seen) out[n++] = r;
+  };
+  if (cu > 0 && cv > 0 && cu + 1 < L.cols && cv + 1 < L.rows) {  // interior: all eight neighbours
+    const std::uint32_t* up = cell_region.data() + c - L.cols - 1;
+    const std::uint32_t* mid = cell_region.data() + c - 1;
+    const std::uint32_t* down = cell_region.data() + c + L.cols - 1;
+    const std::uint32_t r[8] = {up[0], up[1], up[2], mid[0], mid[2], down[0], down[1], down[2]};
+    std::uint32_t differ = 0;
+    for (std::uint32_t x : r) differ |= x ^ own;
+    all_own = differ == 0;
+    if (all_own) return n;
+    for (std::uint32_t x : r) add(x);
+    return n;
+  }
+  all_own = true;
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
-      const int u = cu + du, v = cv + dv;
+      const int u = static_cast<int>(cu) + du, v = static_cast<int>(cv) + dv;
       if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= static_cast<int>(L.cols) || v >= static_cast<int>(L.rows))
         continue;
       const std::uint32_t r = cell_region[static_cast<std::uint32_t>(v) * L.cols + static_cast<std::uint32_t>(u)];
       if (r != own) all_own = false;
-      if (r == 0) continue;
-      bool seen = false;
-      for (int k = 0; k < n; ++k) seen = seen || out[k] == r;
-      if (!seen) out[n++] = r;
+      add(r);
     }
   return n;
+}
+
+// Row [u0, u1) of labels: every 0 becomes `id` (invalid pixels keep kInvalidLabel).
+inline void LabelFreePixels(std::uint32_t* row, std::uint32_t u0, std::uint32_t u1, std::uint32_t id) {
+  std::uint32_t u = u0;
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128(), value = _mm_set1_epi32(static_cast<int>(id));
+  for (; u + 4 <= u1; u += 4) {
+    const __m128i l = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + u));
+    const __m128i free = _mm_cmpeq_epi32(l, zero);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row + u), _mm_or_si128(l, _mm_and_si128(free, value)));
+  }
+#endif
+  for (; u < u1; ++u) row[u] = row[u] == 0 ? id : row[u];
 }
 
 }  // namespace
@@ -64,10 +98,8 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     if (own != 0 && all_own && b.planar[c].clean) {
       b.cell_mode[c] = kDirect;
       moments[own - 1] += b.planar[c].moments;
-      for (std::uint32_t v = layout.V0(c); v < layout.V1(c); ++v) {  // branch-free rows (invalid pixels stay)
-        std::uint32_t* row = labels.data() + static_cast<std::size_t>(v) * layout.width;
-        for (std::uint32_t u = layout.U0(c), u1 = layout.U1(c); u < u1; ++u) row[u] = row[u] == 0 ? own : row[u];
-      }
+      for (std::uint32_t v = layout.V0(c); v < layout.V1(c); ++v)
+        LabelFreePixels(labels.data() + static_cast<std::size_t>(v) * layout.width, layout.U0(c), layout.U1(c), own);
       continue;
     }
     b.cell_mode[c] = kPerPixel;
