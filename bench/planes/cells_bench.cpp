@@ -5,6 +5,7 @@
 // Run it pinned to one core (`taskset -c 1`).
 //
 //   facet_bench_cells [--rounds N] [--calls N] [--only SUBSTRING] [--noise-aware] [--no-real]
+//                     [--cell-size PX]   (GrowConfig::grow_cell_size_px; 0: AutoCellSize)
 //
 // For instruction counts, one warm-up call is made outside `MeasuredCall`; collect only that:
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*MeasuredCall*'
@@ -89,6 +90,7 @@ std::vector<std::pair<std::uint32_t, double>> BestOverlaps(const BenchFrame& f, 
 int main(int argc, char** argv) {
   using namespace facet;
   int rounds = 7, calls = 15;
+  std::uint32_t cell_size = 0;
   bool noise_aware = false, real = true;
   std::string only;
   for (int i = 1; i < argc; ++i) {
@@ -99,6 +101,8 @@ int main(int argc, char** argv) {
       calls = std::max(1, std::atoi(argv[++i]));
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
+    } else if (a == "--cell-size" && i + 1 < argc) {
+      cell_size = static_cast<std::uint32_t>(std::atoi(argv[++i]));
     } else if (a == "--noise-aware") {
       noise_aware = true;
     } else if (a == "--no-real") {
@@ -114,6 +118,7 @@ int main(int argc, char** argv) {
     if (f.cloud.height <= 1) continue;
     GrowConfig config;
     config.grow_cells = true;
+    config.grow_cell_size_px = cell_size;
     if (noise_aware) {
       config.thresholds.noise_aware = true;
       config.thresholds.noise = f.sensor == "kinect"  ? RangeNoiseModel::Kinect()

@@ -4,6 +4,7 @@
 #include "detail/cell_raster.hpp"
 
 #include <algorithm>
+#include <bit>
 
 #if defined(__SSE2__)
 #include <xmmintrin.h>
@@ -89,6 +90,20 @@ void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint3
   }
 }
 
+// The first valid pixel in [c0, c1) of the strip's row, or c1 (four weights at a time with SSE2).
+std::uint32_t FirstValid(const StripRow& r, std::uint32_t c0, std::uint32_t c1) {
+  std::uint32_t u = c0;
+  if (u < c1 && r.w[u + 1] != 0.0f) return u;  // the common case
+#if defined(__SSE2__)
+  for (; u + 4 <= c1; u += 4) {
+    const int valid = _mm_movemask_ps(_mm_cmpneq_ps(_mm_loadu_ps(r.w + u + 1), _mm_setzero_ps()));
+    if (valid != 0) return u + static_cast<std::uint32_t>(std::countr_zero(static_cast<unsigned>(valid)));
+  }
+#endif
+  while (u < c1 && r.w[u + 1] == 0.0f) ++u;
+  return u;
+}
+
 // Gives each cell of the strip that has no reference yet the first valid pixel of the current
 // row in it: its earlier rows had no valid pixel and added only zeros, whatever the reference,
 // so this is the cell's first valid pixel in raster order. Returns how many cells still have none.
@@ -97,8 +112,7 @@ std::uint32_t TakeReferences(const StripRow& r, std::uint32_t size, std::uint32_
   for (std::uint32_t c0 = 0, k = 0; c0 < count && missing > 0; c0 += size, ++k) {
     if (has_ref[k]) continue;
     const std::uint32_t c1 = std::min(c0 + size, count);
-    std::uint32_t u = c0;
-    while (u < c1 && r.w[u + 1] == 0.0f) ++u;
+    const std::uint32_t u = FirstValid(r, c0, c1);
     if (u == c1) continue;
     const float x = r.x[u + 1], y = r.y[u + 1], z = r.z[u + 1];
     for (std::uint32_t c = c0; c < c1; ++c) s.rx[c] = x, s.ry[c] = y, s.rz[c] = z;
