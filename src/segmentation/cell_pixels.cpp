@@ -20,7 +20,8 @@ namespace {
 // against the plane of the region that reaches them.
 constexpr std::uint32_t kUntested = 0xFFFFFFFFu;
 
-enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2, kWhole = 3 };
+// kFlooded: a kNoRegion cell that the flood entered (some of its pixels may have a label).
+enum CellMode : std::uint8_t { kNoRegion = 0, kDirect = 1, kPerPixel = 2, kWhole = 3, kFlooded = 4 };
 
 // The distinct region ids of cell c and its 8 neighbouring cells (own first, then the neighbours
 // in raster order); returns how many (<= 9). all_own: every neighbouring cell has c's region.
@@ -85,6 +86,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   b.cell_mode.assign(cells, kNoRegion);
   b.tentative.assign(points.size(), kUntested);
   b.stack.clear();
+  b.flooded.clear();
   auto gamma_at = [&](const Eigen::Vector3f& p) {
     return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm()) : rule.gamma;
   };
@@ -163,14 +165,17 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
       if (t == kUntested) {
         b.tentative[j] = 0;  // tested once, by the first region that reaches it
         if (!(std::abs(planes[l].SignedDistance(points[j].cast<double>())) < gamma_at(points[j]))) return;
+        b.flooded.push_back(j);  // a pixel of a kNoRegion cell (kDirect cells label all their free pixels)
       }
       labels[j] = l;
       b.stack.push_back(j);
     });
   }
-  // The moments of the pixels labelled one by one.
+  for (std::uint32_t j : b.flooded)
+    b.cell_mode[((j / layout.width) / layout.size) * layout.cols + (j % layout.width) / layout.size] = kFlooded;
+  // The moments of the pixels labelled one by one (kNoRegion cells the flood did not enter have none).
   for (std::uint32_t c = 0; c < cells; ++c) {
-    if (b.cell_mode[c] != kPerPixel && b.cell_mode[c] != kNoRegion) continue;
+    if (b.cell_mode[c] != kPerPixel && b.cell_mode[c] != kFlooded) continue;
     layout.ForEachPixel(c, [&](std::uint32_t i) {
       const std::uint32_t l = labels[i];
       if (l != 0 && l != kInvalidLabel) moments[l - 1].Add(points[i].cast<double>());

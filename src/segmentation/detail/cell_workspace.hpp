@@ -72,6 +72,7 @@ struct CellGrowWorkspace::Buffers {
   std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
   std::vector<std::uint32_t> stack;
   std::vector<std::uint8_t> cell_mode;           ///< per cell: see CellMode in cell_pixels.cpp
+  std::vector<std::uint32_t> flooded;            ///< pixels of cells next to no region labelled by the flood
   std::vector<std::uint32_t> zone;               ///< per cell: nearest region (merge candidates)
   std::vector<Plane> planes;                     ///< region k's plane at index k (0 unused)
   detail::MergeScratch merge;
