@@ -91,6 +91,54 @@ TEST(CellRaster, SumsMatchAScalarReference) {
   ExpectRasterMatchesScalar(frame.cloud, 8, 0.01f);
 }
 
+// The pass's float sums are exactly (bit for bit) the sums in its documented order: per pixel
+// column of a cell, its rows top to bottom, then the columns left to right, each term
+// (p − ref)·w with an invalid pixel as zeros of weight 0. Its SSE2 split and per-cell reduction
+// must not change a bit of them (the labels of the cell grower depend on these bits).
+void ExpectRasterIsTheColumnOrderFloatSum(const PointCloud& cloud, std::uint32_t size) {
+  detail::CellLayout L;
+  L.width = cloud.width;
+  L.height = cloud.height;
+  L.size = size;
+  L.cols = (L.width + size - 1) / size;
+  L.rows = (L.height + size - 1) / size;
+  CellGrowWorkspace workspace;
+  std::vector<std::uint32_t> labels;
+  detail::SumCells(cloud, L, 0.01f, workspace.buffers(), labels);
+  for (std::uint32_t c = 0; c < L.count(); ++c) {
+    Eigen::Vector3f ref = Eigen::Vector3f::Zero();
+    bool have_ref = false;
+    for (std::uint32_t v = L.V0(c); v < L.V1(c) && !have_ref; ++v)
+      for (std::uint32_t u = L.U0(c); u < L.U1(c) && !have_ref; ++u)
+        if (cloud.points[v * L.width + u].allFinite()) ref = cloud.points[v * L.width + u], have_ref = true;
+    float cell[10] = {};  // n, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz
+    for (std::uint32_t u = L.U0(c); u < L.U1(c); ++u) {
+      float col[10] = {};
+      for (std::uint32_t v = L.V0(c); v < L.V1(c); ++v) {
+        const Eigen::Vector3f& p = cloud.points[v * L.width + u];
+        const bool ok = p.allFinite();
+        const float w = ok ? 1.0f : 0.0f;
+        const float dx = ((ok ? p.x() : 0.0f) - ref.x()) * w, dy = ((ok ? p.y() : 0.0f) - ref.y()) * w,
+                    dz = ((ok ? p.z() : 0.0f) - ref.z()) * w;
+        const float terms[10] = {w, dx, dy, dz, dx * dx, dx * dy, dx * dz, dy * dy, dy * dz, dz * dz};
+        for (int k = 0; k < 10; ++k) col[k] += terms[k];
+      }
+      for (int k = 0; k < 10; ++k) cell[k] = u == L.U0(c) ? col[k] : cell[k] + col[k];
+    }
+    const detail::RasterSums& s = workspace.buffers().sums[c];
+    const float got[10] = {s.n, s.sx, s.sy, s.sz, s.sxx, s.sxy, s.sxz, s.syy, s.syz, s.szz};
+    for (int k = 0; k < 10; ++k)
+      ASSERT_EQ(got[k], cell[k]) << "sum " << k << " of cell " << c << " of " << L.cols << "x" << L.rows << ", size "
+                                 << size;
+  }
+}
+
+TEST(CellRaster, SumsAreTheColumnOrderFloatSums) {
+  // 323 px: strips of 128, 128 and 67 columns (four-pixel groups and a scalar tail in each).
+  const auto frame = testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
+  for (std::uint32_t size : {8u, 4u, 5u, 16u, 2u}) ExpectRasterIsTheColumnOrderFloatSum(frame.cloud, size);
+}
+
 TEST(CellRaster, AllInvalidCellsAreEmpty) {
   PointCloud cloud = PointCloud::Organized(20, 10);
   for (auto& p : cloud.points) p = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
