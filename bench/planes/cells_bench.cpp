@@ -54,7 +54,8 @@ double Median(std::vector<double> v) {
 }
 
 // Best overlap min(|A∩B|/|A|, |A∩B|/|B|) of each truth plane of at least min_points points.
-std::vector<std::pair<std::uint32_t, double>> BestOverlaps(const BenchFrame& f, const std::vector<std::uint32_t>& labels) {
+std::vector<std::pair<std::uint32_t, double>> BestOverlaps(const BenchFrame& f,
+                                                           const std::vector<std::uint32_t>& labels) {
   std::map<std::uint32_t, std::size_t> truth_n, pred_n;
   std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> both;
   for (std::size_t i = 0; i < labels.size() && i < f.truth.size(); ++i) {
@@ -80,8 +81,8 @@ std::vector<std::pair<std::uint32_t, double>> BestOverlaps(const BenchFrame& f, 
 }  // namespace
 
 // Not inlined: callgrind collects this call alone (see the file comment).
-[[gnu::noinline]] void MeasuredCall(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace,
-                                    SegmentationResult& result) {
+[[gnu::noinline]] void MeasuredCall(const PointCloud& cloud, const GrowConfig& config,
+                                    CellGrowWorkspace& workspace, SegmentationResult& result) {
   GrowRegionsCells(cloud, config, workspace, result);
 }
 

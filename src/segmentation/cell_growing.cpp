@@ -4,13 +4,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <stdexcept>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "detail/cell_layout.hpp"
 #include "detail/cell_raster.hpp"
@@ -71,8 +66,8 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     if (8 * s.jumps > s.inner_pairs || s.n < 3.0f || 2.0f * s.n < static_cast<float>(area)) continue;
     Eigen::Matrix3d sq;
     sq << s.sxx, s.sxy, s.sxz, s.sxy, s.syy, s.syz, s.sxz, s.syz, s.szz;
-    const PlaneAccumulator m = PlaneAccumulator::FromSums(s.ref.cast<double>(), static_cast<std::uint64_t>(s.n),
-                                                          Eigen::Vector3d(s.sx, s.sy, s.sz), sq);
+    const PlaneAccumulator m = PlaneAccumulator::FromSums(
+        s.ref.cast<double>(), static_cast<std::uint64_t>(s.n), Eigen::Vector3d(s.sx, s.sy, s.sz), sq);
     const Eigen::Matrix3d covariance = m.Covariance();
     const Planarity fit = PlanarityOf(m, covariance);
     if (!fit.valid) continue;
@@ -155,12 +150,14 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
       const double n = static_cast<double>(merged.count());
       const double sigma_sq_sum = r.sigma_sq_sum + static_cast<double>(cell.moments.count()) * cell.sigma_sq;
       const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma_sq_sum / n : rule.epsilon;
-      if (!(MeanSquaredDistance(merged, r.plane) < epsilon) && !(LowestEigenvalue(merged) < epsilon)) continue;
+      if (!(MeanSquaredDistance(merged, r.plane) < epsilon) && !(LowestEigenvalue(merged) < epsilon))
+        continue;
       r.moments = merged;
       r.sigma_sq_sum = sigma_sq_sum;
       b.cell_region[d] = id;
       b.region_cells.push_back(d);
-      if (static_cast<double>(merged.count()) > static_cast<double>(r.fitted_count) * (1.0 + rule.refit_fraction)) {
+      if (static_cast<double>(merged.count()) >
+          static_cast<double>(r.fitted_count) * (1.0 + rule.refit_fraction)) {
         const PlaneFit fit = merged.Fit();
         if (fit.valid) r.plane = fit.plane;
         r.fitted_count = merged.count();
@@ -289,74 +286,14 @@ void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
 
-// Step 5b's scans over the labels (most pixels are labelled by then): how many are 0, and the
-// first 0 at or after i (labels.size() when none), four at a time with SSE2.
-std::size_t CountFree(const std::vector<std::uint32_t>& labels) {
-  std::size_t free = 0, i = 0;
-#if defined(__SSE2__)
-  const __m128i zero = _mm_setzero_si128();
-  __m128i count = zero;  // per lane < 2^30: clouds have fewer than 2^31 points
-  for (; i + 4 <= labels.size(); i += 4)
-    count = _mm_sub_epi32(count, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(labels.data() + i)), zero));
-  alignas(16) std::uint32_t lanes[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), count);
-  free = std::size_t{lanes[0]} + lanes[1] + lanes[2] + lanes[3];
-#endif
-  for (; i < labels.size(); ++i) free += labels[i] == 0;
-  return free;
-}
-
-std::uint32_t NextFree(const std::vector<std::uint32_t>& labels, std::uint32_t i) {
-  const auto n = static_cast<std::uint32_t>(labels.size());
-#if defined(__SSE2__)
-  const __m128i zero = _mm_setzero_si128();
-  while (i + 4 <= n) {
-    const int free = _mm_movemask_ps(
-        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(labels.data() + i)), zero)));
-    if (free != 0) return i + static_cast<std::uint32_t>(std::countr_zero(static_cast<unsigned>(free)));
-    i += 4;
-  }
-#endif
-  while (i < n && labels[i] != 0) ++i;
-  return i;
-}
-
-// Step 5b: surfaces too thin or too small to hold a planar cell (a box top seen at a grazing
-// angle: a strip a few pixels high) get no seed from the cells. If more than θ valid pixels are
-// left unlabelled, the pixel grower (seed 000's algorithm 1, the same RegionGrower) grows over
-// them, seeds in raster order; regions of more than θ pixels are added.
-void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::vector<std::uint32_t>& labels,
-                   CellGrowWorkspace::Buffers& b) {
-  if (CountFree(labels) <= theta) return;
-  auto& moments = b.region_moments;
-  const CellGrid no_cells;
-  RegionGrower grower(cloud.points, labels, rule, no_cells, std::move(b.leftover_grower));
-  const ImageNeighbors neighbors{cloud.width, cloud.height};
-  auto& tried = b.leftover_tried;
-  tried.assign(labels.size(), 0);
-  const auto n = static_cast<std::uint32_t>(labels.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    i = NextFree(labels, i);
-    if (i == n) break;
-    if (tried[i]) continue;
-    if (grower.Grow(i, neighbors) > theta && grower.moments().Fit().valid) {
-      moments.push_back(grower.moments());
-      const auto id = static_cast<std::uint32_t>(moments.size());
-      for (std::uint32_t m : grower.members()) labels[m] = id;
-    } else {
-      for (std::uint32_t m : grower.members()) tried[m] = 1;
-    }
-  }
-  b.leftover_grower = grower.Release();
-}
-
 }  // namespace
 }  // namespace detail
 
 void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace,
                       SegmentationResult& result) {
   Validate(config);
-  if (!cloud.organized()) throw std::invalid_argument("GrowRegionsCells: the cloud is not organized (height 1)");
+  if (!cloud.organized())
+    throw std::invalid_argument("GrowRegionsCells: the cloud is not organized (height 1)");
   cloud.CheckConsistent();
   if (cloud.empty()) {
     result = detail::EmptyResult(cloud, SegmentationStatus::kEmptyCloud);
@@ -369,15 +306,16 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   detail::CellLayout layout;
   layout.width = cloud.width;
   layout.height = cloud.height;
-  layout.size = config.grow_cell_size_px != 0 ? config.grow_cell_size_px
-                                              : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta);
+  layout.size = config.grow_cell_size_px != 0
+                    ? config.grow_cell_size_px
+                    : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta);
   layout.cols = (cloud.width + layout.size - 1) / layout.size;
   layout.rows = (cloud.height + layout.size - 1) / layout.size;
   std::vector<std::uint32_t> labels = std::move(result.labels);
   const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   if (valid == 0 || valid <= config.thresholds.theta) {
-    result = detail::EmptyResult(cloud, valid == 0 ? SegmentationStatus::kNoValidPoints
-                                                   : SegmentationStatus::kTooFewPoints);
+    result = detail::EmptyResult(
+        cloud, valid == 0 ? SegmentationStatus::kNoValidPoints : SegmentationStatus::kTooFewPoints);
     return;
   }
   detail::FitCells(layout, rule, b);
@@ -399,11 +337,12 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
   detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b);
   result.shared.clear();
-  detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared), config.thresholds.theta,
-                   b.finalize, result);
+  detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
+                   config.thresholds.theta, b.finalize, result);
 }
 
-SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace) {
+SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config,
+                                    CellGrowWorkspace& workspace) {
   SegmentationResult r;
   GrowRegionsCells(cloud, config, workspace, r);
   return r;

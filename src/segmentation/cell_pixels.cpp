@@ -53,9 +53,11 @@ int RegionsAround(const CellLayout& L, const std::vector<std::uint32_t>& cell_re
   for (int dv = -1; dv <= 1; ++dv)
     for (int du = -1; du <= 1; ++du) {
       const int u = static_cast<int>(cu) + du, v = static_cast<int>(cv) + dv;
-      if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= static_cast<int>(L.cols) || v >= static_cast<int>(L.rows))
+      if ((du == 0 && dv == 0) || u < 0 || v < 0 || u >= static_cast<int>(L.cols) ||
+          v >= static_cast<int>(L.rows))
         continue;
-      const std::uint32_t r = cell_region[static_cast<std::uint32_t>(v) * L.cols + static_cast<std::uint32_t>(u)];
+      const std::uint32_t r =
+          cell_region[static_cast<std::uint32_t>(v) * L.cols + static_cast<std::uint32_t>(u)];
       if (r != own) all_own = false;
       add(r);
     }
@@ -88,7 +90,8 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   b.stack.clear();
   b.flooded.clear();
   auto gamma_at = [&](const Eigen::Vector3f& p) {
-    return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm()) : rule.gamma;
+    return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm())
+                            : rule.gamma;
   };
   // Direct cells and the nearest plane of every other pixel next to a region.
   for (std::uint32_t c = 0; c < cells; ++c) {
@@ -101,7 +104,8 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
       b.cell_mode[c] = kDirect;
       moments[own - 1] += b.planar[c].moments;
       for (std::uint32_t v = layout.V0(c); v < layout.V1(c); ++v)
-        LabelFreePixels(labels.data() + static_cast<std::size_t>(v) * layout.width, layout.U0(c), layout.U1(c), own);
+        LabelFreePixels(labels.data() + static_cast<std::size_t>(v) * layout.width, layout.U0(c),
+                        layout.U1(c), own);
       continue;
     }
     b.cell_mode[c] = kPerPixel;
@@ -172,7 +176,8 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     });
   }
   for (std::uint32_t j : b.flooded)
-    b.cell_mode[((j / layout.width) / layout.size) * layout.cols + (j % layout.width) / layout.size] = kFlooded;
+    b.cell_mode[((j / layout.width) / layout.size) * layout.cols + (j % layout.width) / layout.size] =
+        kFlooded;
   // The moments of the pixels labelled one by one (kNoRegion cells the flood did not enter have none).
   for (std::uint32_t c = 0; c < cells; ++c) {
     if (b.cell_mode[c] != kPerPixel && b.cell_mode[c] != kFlooded) continue;

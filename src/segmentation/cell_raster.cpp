@@ -7,8 +7,8 @@
 #include <bit>
 
 #if defined(__SSE2__)
-#include <xmmintrin.h>
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 #include "detail/region_grower.hpp"
@@ -27,9 +27,9 @@ struct StripRow {  // one image row of the strip; index 0 is the pixel left of t
 };
 
 struct Strip {
-  StripRow row[2];  // the current and the previous image row
+  StripRow row[2];                           // the current and the previous image row
   float rx[kStrip], ry[kStrip], rz[kStrip];  // the reference (first valid pixel) of each column's cell
-  struct ColumnSums {  // over the cell row's image rows
+  struct ColumnSums {                        // over the cell row's image rows
     float n[kStrip], sx[kStrip], sy[kStrip], sz[kStrip], sxx[kStrip], sxy[kStrip], sxz[kStrip], syy[kStrip],
         syz[kStrip], szz[kStrip];
     float left_pairs[kStrip], left_near[kStrip];  // valid pairs with the left neighbour, ... closer than δ
@@ -61,11 +61,11 @@ void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint3
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128i invalid = _mm_set1_epi32(static_cast<int>(kInvalidLabel));
   for (; u + 4 <= count; u += 4) {
-    const __m128 a = _mm_loadu_ps(p + 3 * u);      // x0 y0 z0 x1
-    const __m128 b = _mm_loadu_ps(p + 3 * u + 4);  // y1 z1 x2 y2
-    const __m128 c = _mm_loadu_ps(p + 3 * u + 8);  // z2 x3 y3 z3
-    const __m128 bc = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));  // x2 y2 x3 y3
-    const __m128 ab = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));  // y0 z0 y1 z1
+    const __m128 a = _mm_loadu_ps(p + 3 * u);                          // x0 y0 z0 x1
+    const __m128 b = _mm_loadu_ps(p + 3 * u + 4);                      // y1 z1 x2 y2
+    const __m128 c = _mm_loadu_ps(p + 3 * u + 8);                      // z2 x3 y3 z3
+    const __m128 bc = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));   // x2 y2 x3 y3
+    const __m128 ab = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));   // y0 z0 y1 z1
     const __m128 x = _mm_shuffle_ps(a, bc, _MM_SHUFFLE(2, 0, 3, 0));   // x0 x1 x2 x3
     const __m128 y = _mm_shuffle_ps(ab, bc, _MM_SHUFFLE(3, 1, 2, 0));  // y0 y1 y2 y3
     const __m128 z = _mm_shuffle_ps(ab, c, _MM_SHUFFLE(3, 0, 3, 1));   // z0 z1 z2 z3
@@ -131,7 +131,8 @@ void AccumulateRow(Strip& s, int cur, std::uint32_t count, float delta_sq, bool 
   float* up_near = first_row ? s.sum.top_near : s.sum.up_near;
   for (std::uint32_t u = 0; u < count; ++u) {
     const float wt = r.w[u + 1];
-    const float dx = (r.x[u + 1] - s.rx[u]) * wt, dy = (r.y[u + 1] - s.ry[u]) * wt, dz = (r.z[u + 1] - s.rz[u]) * wt;
+    const float dx = (r.x[u + 1] - s.rx[u]) * wt, dy = (r.y[u + 1] - s.ry[u]) * wt,
+                dz = (r.z[u + 1] - s.rz[u]) * wt;
     s.sum.n[u] += wt;
     s.sum.sx[u] += dx;
     s.sum.sy[u] += dy;
@@ -248,8 +249,8 @@ void ReduceStrip(const Strip& s, std::uint32_t size, std::uint32_t count, Raster
 
 }  // namespace
 
-std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq, CellGrowWorkspace::Buffers& b,
-                     std::vector<std::uint32_t>& labels) {
+std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq,
+                     CellGrowWorkspace::Buffers& b, std::vector<std::uint32_t>& labels) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are read as packed x y z floats");
   b.sums.resize(L.count());
   labels.resize(cloud.size());

@@ -64,7 +64,8 @@ void ExpectRasterMatchesScalar(const PointCloud& cloud, std::uint32_t size, floa
         }
       }
     const detail::RasterSums& s = workspace.buffers().sums[c];
-    SCOPED_TRACE(::testing::Message() << "cell " << c << " of " << L.cols << "x" << L.rows << ", size " << size);
+    SCOPED_TRACE(::testing::Message()
+                 << "cell " << c << " of " << L.cols << "x" << L.rows << ", size " << size);
     ASSERT_EQ(s.n, r.n);
     if (have_ref) {
       EXPECT_EQ(s.ref, ref);
@@ -85,7 +86,8 @@ void ExpectRasterMatchesScalar(const PointCloud& cloud, std::uint32_t size, floa
 TEST(CellRaster, SumsMatchAScalarReference) {
   // Outliers and dropouts give invalid pixels and depth jumps; 323×241 gives partial cells at the
   // right and bottom and three strips per cell row for every size (strips are ≤ 128 px).
-  const auto frame = testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
+  const auto frame =
+      testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
   for (std::uint32_t size : {8u, 4u, 5u, 16u}) ExpectRasterMatchesScalar(frame.cloud, size, 0.1f);
   // A δ near the noise: many pairs on either side of it.
   ExpectRasterMatchesScalar(frame.cloud, 8, 0.01f);
@@ -128,14 +130,15 @@ void ExpectRasterIsTheColumnOrderFloatSum(const PointCloud& cloud, std::uint32_t
     const detail::RasterSums& s = workspace.buffers().sums[c];
     const float got[10] = {s.n, s.sx, s.sy, s.sz, s.sxx, s.sxy, s.sxz, s.syy, s.syz, s.szz};
     for (int k = 0; k < 10; ++k)
-      ASSERT_EQ(got[k], cell[k]) << "sum " << k << " of cell " << c << " of " << L.cols << "x" << L.rows << ", size "
-                                 << size;
+      ASSERT_EQ(got[k], cell[k]) << "sum " << k << " of cell " << c << " of " << L.cols << "x" << L.rows
+                                 << ", size " << size;
   }
 }
 
 TEST(CellRaster, SumsAreTheColumnOrderFloatSums) {
   // 323 px: strips of 128, 128 and 67 columns (four-pixel groups and a scalar tail in each).
-  const auto frame = testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
+  const auto frame =
+      testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
   for (std::uint32_t size : {8u, 4u, 5u, 16u, 2u}) ExpectRasterIsTheColumnOrderFloatSum(frame.cloud, size);
 }
 

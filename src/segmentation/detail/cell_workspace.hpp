@@ -22,9 +22,9 @@ struct RasterSums {
   float sxx = 0.0f, sxy = 0.0f, sxz = 0.0f, syy = 0.0f, syz = 0.0f, szz = 0.0f;
   std::uint32_t inner_pairs = 0;  ///< valid neighbouring pixel pairs inside the cell (left, up)
   std::uint32_t jumps = 0;        ///< ... of them farther apart than δ
-  std::uint16_t left_pairs = 0;  ///< valid pixel pairs across the cell's left border
-  std::uint16_t left_near = 0;   ///< ... of them closer than δ
-  std::uint16_t top_pairs = 0;   ///< same across the upper border
+  std::uint16_t left_pairs = 0;   ///< valid pixel pairs across the cell's left border
+  std::uint16_t left_near = 0;    ///< ... of them closer than δ
+  std::uint16_t top_pairs = 0;    ///< same across the upper border
   std::uint16_t top_near = 0;
 };
 
@@ -59,10 +59,10 @@ namespace facet {
 
 struct CellGrowWorkspace::Buffers {
   std::vector<detail::RasterSums> sums;
-  std::vector<detail::PlanarCell> planar;       ///< index: cell (only planar cells are filled)
-  std::vector<std::uint8_t> is_planar;          ///< per cell
-  std::vector<std::uint32_t> cell_region;       ///< per cell: region id (1-based) or 0
-  std::vector<std::uint8_t> seed_tried;         ///< per cell
+  std::vector<detail::PlanarCell> planar;                   ///< index: cell (only planar cells are filled)
+  std::vector<std::uint8_t> is_planar;                      ///< per cell
+  std::vector<std::uint32_t> cell_region;                   ///< per cell: region id (1-based) or 0
+  std::vector<std::uint8_t> seed_tried;                     ///< per cell
   std::vector<std::pair<float, std::uint32_t>> flat_order;  ///< (mse, cell), ascending
   std::vector<detail::CellEntry> heap;
   std::vector<std::uint32_t> region_cells;
@@ -71,13 +71,13 @@ struct CellGrowWorkspace::Buffers {
   std::vector<PlaneAccumulator> region_moments;  ///< the regions' moments for Merge / Finalize
   std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
   std::vector<std::uint32_t> stack;
-  std::vector<std::uint8_t> cell_mode;           ///< per cell: see CellMode in cell_pixels.cpp
-  std::vector<std::uint32_t> flooded;            ///< pixels of cells next to no region labelled by the flood
-  std::vector<std::uint32_t> zone;               ///< per cell: nearest region (merge candidates)
-  std::vector<Plane> planes;                     ///< region k's plane at index k (0 unused)
+  std::vector<std::uint8_t> cell_mode;  ///< per cell: see CellMode in cell_pixels.cpp
+  std::vector<std::uint32_t> flooded;   ///< pixels of cells next to no region labelled by the flood
+  std::vector<std::uint32_t> zone;      ///< per cell: nearest region (merge candidates)
+  std::vector<Plane> planes;            ///< region k's plane at index k (0 unused)
   detail::MergeScratch merge;
-  detail::GrowerBuffers leftover_grower;         ///< the pixel grower of step 6
-  std::vector<std::uint8_t> leftover_tried;      ///< per pixel (step 6)
+  detail::GrowerBuffers leftover_grower;     ///< the pixel grower of step 6
+  std::vector<std::uint8_t> leftover_tried;  ///< per pixel (step 6)
   detail::FinalizeScratch finalize;
 };
 
