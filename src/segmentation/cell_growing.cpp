@@ -2,6 +2,7 @@
 // raster pass, planar cells, growth over the cell graph, coplanar merge, then per-pixel labels.
 #include "facet/segmentation/cell_growing.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -31,6 +32,25 @@ std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_
 namespace detail {
 namespace {
 
+// The planarity of moments as PlaneAccumulator::Fit decides it (valid, mse), from the eigenvalues
+// alone: computeDirect yields the same eigenvalues with or without eigenvectors, so `valid` and
+// `mse` are Fit's bits. The plane (the eigenvector) is needed only for a seed (CellPlane).
+struct Planarity {
+  bool valid = false;
+  double mse = 0.0;
+};
+Planarity PlanarityOf(const PlaneAccumulator& m, const Eigen::Matrix3d& covariance) {
+  Planarity p;
+  if (m.count() < 3) return p;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(covariance, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(0.0);
+  const double total = lambda.sum();
+  p.valid = lambda(1) > 1e-7 * std::max(total, 1e-300);  // Fit's collinearity test
+  p.mse = lambda(0);
+  return p;
+}
+
 // Step 2: which cells are planar, and their statistics in double.
 void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buffers& b) {
   const std::uint32_t n_cells = L.count();
@@ -46,18 +66,19 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     if (8 * s.jumps > s.inner_pairs || s.n < 3.0f || 2.0f * s.n < static_cast<float>(area)) continue;
     Eigen::Matrix3d sq;
     sq << s.sxx, s.sxy, s.sxz, s.sxy, s.syy, s.syz, s.sxz, s.syz, s.szz;
-    const PlaneAccumulator m = PlaneAccumulator::FromSums(s.ref.cast<double>(), static_cast<std::uint64_t>(s.n),
-                                                          Eigen::Vector3d(s.sx, s.sy, s.sz), sq);
-    const PlaneFit fit = m.Fit();
+    const PlaneAccumulator m = PlaneAccumulator::FromSums(
+        s.ref.cast<double>(), static_cast<std::uint64_t>(s.n), Eigen::Vector3d(s.sx, s.sy, s.sz), sq);
+    const Eigen::Matrix3d covariance = m.Covariance();
+    const Planarity fit = PlanarityOf(m, covariance);
     if (!fit.valid) continue;
-    const double sigma = rule.noise.Sigma((fit.centroid - rule.sensor).norm());
+    const Eigen::Vector3d centroid = m.Centroid();
+    const double sigma = rule.noise.Sigma((centroid - rule.sensor).norm());
     const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma * sigma : rule.epsilon;
     if (!(fit.mse < epsilon)) continue;
     PlanarCell& p = b.planar[c];
     p.moments = m;
-    p.centroid = fit.centroid;
-    p.covariance = m.Covariance();
-    p.plane = fit.plane;
+    p.centroid = centroid;
+    p.covariance = covariance;
     p.mse = fit.mse;
     p.gamma = rule.noise_aware ? rule.k_gamma * sigma : rule.gamma;
     p.sigma_sq = sigma * sigma;
@@ -66,6 +87,13 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     b.flat_order.emplace_back(static_cast<float>(fit.mse), c);
   }
   std::sort(b.flat_order.begin(), b.flat_order.end());
+}
+
+// MeanSquaredDistance (merge.hpp) of a planar cell, from its stored centroid and covariance: the
+// same operations on the same values as Centroid() and Covariance() would give.
+double CellMeanSquaredDistance(const PlanarCell& cell, const Plane& plane) {
+  const double offset = plane.SignedDistance(cell.centroid);
+  return plane.normal.dot(cell.covariance * plane.normal) + offset * offset;
 }
 
 // δ between cells a and b (4-neighbours): at least half of the valid pixel pairs across their
@@ -102,7 +130,8 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
     if (b.cell_region[seed] != 0 || b.seed_tried[seed]) continue;
     const auto id = static_cast<std::uint32_t>(b.regions.size() + 1);
     const PlanarCell& s = b.planar[seed];
-    CellRegion r{s.moments, s.plane, s.moments.count(), static_cast<double>(s.moments.count()) * s.sigma_sq};
+    CellRegion r{s.moments, s.moments.Fit().plane, s.moments.count(),
+                 static_cast<double>(s.moments.count()) * s.sigma_sq};
     b.region_cells.assign(1, seed);
     b.cell_region[seed] = id;
     b.heap.clear();
@@ -114,19 +143,21 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
       if (b.cell_region[d] != 0) continue;
       const PlanarCell& cell = b.planar[d];
       // γ: RMS distance of the cell's pixels to the region's plane.
-      if (!(MeanSquaredDistance(cell.moments, r.plane) < cell.gamma * cell.gamma)) continue;
+      if (!(CellMeanSquaredDistance(cell, r.plane) < cell.gamma * cell.gamma)) continue;
       // ε: MSE of the union (the current plane's MSE bounds it from above).
       PlaneAccumulator merged = r.moments;
       merged += cell.moments;
       const double n = static_cast<double>(merged.count());
       const double sigma_sq_sum = r.sigma_sq_sum + static_cast<double>(cell.moments.count()) * cell.sigma_sq;
       const double epsilon = rule.noise_aware ? rule.k_epsilon_sq * sigma_sq_sum / n : rule.epsilon;
-      if (!(MeanSquaredDistance(merged, r.plane) < epsilon) && !(LowestEigenvalue(merged) < epsilon)) continue;
+      if (!(MeanSquaredDistance(merged, r.plane) < epsilon) && !(LowestEigenvalue(merged) < epsilon))
+        continue;
       r.moments = merged;
       r.sigma_sq_sum = sigma_sq_sum;
       b.cell_region[d] = id;
       b.region_cells.push_back(d);
-      if (static_cast<double>(merged.count()) > static_cast<double>(r.fitted_count) * (1.0 + rule.refit_fraction)) {
+      if (static_cast<double>(merged.count()) >
+          static_cast<double>(r.fitted_count) * (1.0 + rule.refit_fraction)) {
         const PlaneFit fit = merged.Fit();
         if (fit.valid) r.plane = fit.plane;
         r.fitted_count = merged.count();
@@ -170,13 +201,13 @@ void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, Ce
     b.stack.pop_back();
     const std::uint32_t a = region[c];
     const PlanarCell& cell = b.planar[c];
-    const double own = MeanSquaredDistance(cell.moments, planes[a]);
+    const double own = CellMeanSquaredDistance(cell, planes[a]);
     double best = own / 4.0;  // clearly nearer (half the RMS distance): noise does not move cells to and fro
     std::uint32_t to = a;
     neighbours(c, [&](std::uint32_t d) {
       const std::uint32_t r = region[d];
       if (r == 0 || r == a || r == to || !Connected(L, b.sums, c, d)) return;
-      const double msd = MeanSquaredDistance(cell.moments, planes[r]);
+      const double msd = CellMeanSquaredDistance(cell, planes[r]);
       if (msd < best && msd < cell.gamma * cell.gamma) {
         best = msd;
         to = r;
@@ -255,41 +286,14 @@ void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
 }
 
-// Step 5b: surfaces too thin or too small to hold a planar cell (a box top seen at a grazing
-// angle: a strip a few pixels high) get no seed from the cells. If more than θ valid pixels are
-// left unlabelled, the pixel grower (seed 000's algorithm 1, the same RegionGrower) grows over
-// them, seeds in raster order; regions of more than θ pixels are added.
-void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::vector<std::uint32_t>& labels,
-                   CellGrowWorkspace::Buffers& b) {
-  std::size_t free = 0;
-  for (std::uint32_t l : labels) free += l == 0;
-  if (free <= theta) return;
-  auto& moments = b.region_moments;
-  const CellGrid no_cells;
-  RegionGrower grower(cloud.points, labels, rule, no_cells, std::move(b.leftover_grower));
-  const ImageNeighbors neighbors{cloud.width, cloud.height};
-  auto& tried = b.leftover_tried;
-  tried.assign(labels.size(), 0);
-  for (std::uint32_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] != 0 || tried[i]) continue;
-    if (grower.Grow(i, neighbors) > theta && grower.moments().Fit().valid) {
-      moments.push_back(grower.moments());
-      const auto id = static_cast<std::uint32_t>(moments.size());
-      for (std::uint32_t m : grower.members()) labels[m] = id;
-    } else {
-      for (std::uint32_t m : grower.members()) tried[m] = 1;
-    }
-  }
-  b.leftover_grower = grower.Release();
-}
-
 }  // namespace
 }  // namespace detail
 
 void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace,
                       SegmentationResult& result) {
   Validate(config);
-  if (!cloud.organized()) throw std::invalid_argument("GrowRegionsCells: the cloud is not organized (height 1)");
+  if (!cloud.organized())
+    throw std::invalid_argument("GrowRegionsCells: the cloud is not organized (height 1)");
   cloud.CheckConsistent();
   if (cloud.empty()) {
     result = detail::EmptyResult(cloud, SegmentationStatus::kEmptyCloud);
@@ -302,15 +306,16 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   detail::CellLayout layout;
   layout.width = cloud.width;
   layout.height = cloud.height;
-  layout.size = config.grow_cell_size_px != 0 ? config.grow_cell_size_px
-                                              : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta);
+  layout.size = config.grow_cell_size_px != 0
+                    ? config.grow_cell_size_px
+                    : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta);
   layout.cols = (cloud.width + layout.size - 1) / layout.size;
   layout.rows = (cloud.height + layout.size - 1) / layout.size;
   std::vector<std::uint32_t> labels = std::move(result.labels);
   const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   if (valid == 0 || valid <= config.thresholds.theta) {
-    result = detail::EmptyResult(cloud, valid == 0 ? SegmentationStatus::kNoValidPoints
-                                                   : SegmentationStatus::kTooFewPoints);
+    result = detail::EmptyResult(
+        cloud, valid == 0 ? SegmentationStatus::kNoValidPoints : SegmentationStatus::kTooFewPoints);
     return;
   }
   detail::FitCells(layout, rule, b);
@@ -332,11 +337,12 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
   detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b);
   result.shared.clear();
-  detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared), config.thresholds.theta,
-                   b.finalize, result);
+  detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
+                   config.thresholds.theta, b.finalize, result);
 }
 
-SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGrowWorkspace& workspace) {
+SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config,
+                                    CellGrowWorkspace& workspace) {
   SegmentationResult r;
   GrowRegionsCells(cloud, config, workspace, r);
   return r;
