@@ -11,6 +11,7 @@
 #include "facet/io/label_image.hpp"
 #include "facet/io/pcd.hpp"
 #include "facet/pipeline/plane_stage.hpp"
+#include "facet/segmentation/noise_check.hpp"
 
 namespace facet::cli {
 
@@ -84,6 +85,23 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
   std::ostringstream s;
   s << o.input << ": " << result.planes.size() << " planes, " << result.unexplained_count
     << " unexplained points, " << time_ms << " ms (" << ToString(result.status) << ")";
+  // A named model (tof, kinect, laser) is checked against the cloud's own noise, after the timed
+  // segmentation: a model far below the sensor's noise makes the thresholds reject real surfaces.
+  const pipeline::NoiseSource source = NoiseSourceOption("planes", o.noise);
+  if (stage.noise && source != pipeline::NoiseSource::kAuto) {
+    const NoiseModelCheck check = CheckNoiseModel(cloud, *stage.noise);
+    if (check.valid) {
+      out.json["noise_check"] = {{"ratio", check.ratio},
+                                 {"range_m", check.range_m},
+                                 {"cloud_sigma_m", check.cloud_sigma_m},
+                                 {"model_sigma_m", check.model_sigma_m},
+                                 {"underestimates", check.underestimates}};
+      if (check.underestimates)
+        s << "\n  warning: the " << o.noise << " noise model underestimates this cloud's noise: σ " << check.cloud_sigma_m << " m estimated at " << check.range_m
+          << " m against the model's " << check.model_sigma_m << " m (" << check.ratio
+          << "×); try --noise auto";
+    }
+  }
   for (std::size_t k = 0; k < result.planes.size(); ++k) {
     const SegmentedPlane& p = result.planes[k];
     s << "\n  " << k + 1 << ": n = (" << p.plane.normal.x() << ", " << p.plane.normal.y() << ", "

@@ -72,6 +72,33 @@ TEST_F(PlanesCli, EstimatedNoiseIsReported) {
   EXPECT_GE(j.at("planes").size(), 4u);
 }
 
+TEST_F(PlanesCli, ANamedNoiseModelIsCheckedAgainstTheCloud) {
+  // The simulated SR-3000 is less noisy than the tof model: no warning, the ratio reported.
+  const CliRun sim = RunFacet("planes " + Frame() + " --noise tof --json");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const nlohmann::json j = nlohmann::json::parse(sim.out);
+  ASSERT_TRUE(j.contains("noise_check")) << j.dump();
+  EXPECT_FALSE(j["noise_check"]["underestimates"].get<bool>()) << j.dump();
+  EXPECT_LT(j["noise_check"]["ratio"].get<double>(), 1.5);
+  EXPECT_FALSE(Json(RunFacet("planes " + Frame() + " --noise auto --json")).contains("noise_check"))
+      << "an estimated model is not checked against its own estimate";
+  EXPECT_FALSE(Json(RunFacet("planes " + Frame() + " --json")).contains("noise_check"));
+}
+
+TEST(PlanesCliReal, TheTofModelIsReportedBelowRealSr4000Noise) {
+  // The VRO SR4000 frames are several times noisier than the SR-3000 model of seed 000's paper.
+  FACET_REQUIRE_SHARED(frame, "sr4000-tof-frames/VRO/Translation/Y3/frm_0001.dat");
+  const CliRun json = RunFacet("planes " + frame.string() + " --noise tof --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(j.at("noise_check").at("underestimates").get<bool>()) << j.dump();
+  EXPECT_GT(j["noise_check"]["ratio"].get<double>(), 2.0);
+  const CliRun text = RunFacet("planes " + frame.string() + " --noise tof");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("warning: the tof noise model underestimates"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("--noise auto"), std::string::npos);
+}
+
 TEST_F(PlanesCli, BadOptionsAreUsageErrors) {
   EXPECT_EQ(RunFacet("planes " + Frame() + " --method nope").exit_code, 2);
   EXPECT_EQ(RunFacet("planes " + Frame() + " --noise loud").exit_code, 2);
