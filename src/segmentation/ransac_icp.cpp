@@ -1,7 +1,9 @@
 // Seed 003 §2: random point + two neighbours -> plane; collect within ε; ICP refinement; remove.
 #include "facet/segmentation/ransac_icp.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -9,7 +11,9 @@
 
 #include "detail/finalize.hpp"
 #include "detail/neighborhoods.hpp"
+#include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
+#include "detail/thin_strips.hpp"
 
 namespace facet {
 
@@ -29,10 +33,14 @@ void Validate(const RansacIcpConfig& c) {
     fail("epsilon_sigmas", "finite and > 0", c.epsilon_sigmas);
   if (!(c.max_normalized_mse > 0.0) || !std::isfinite(c.max_normalized_mse))
     fail("max_normalized_mse", "finite and > 0", c.max_normalized_mse);
+  if (c.local_fit_radius > 16) fail("local_fit_radius", "in 0..16", c.local_fit_radius);
   if (c.noise_aware) Validate(c.noise);
 }
 
 namespace {
+
+/// Rounds of the local refit of a hypothesis to the seed's window (noise-aware mode).
+constexpr int kLocalFitRounds = 3;
 
 class Extractor {
  public:
@@ -42,11 +50,15 @@ class Extractor {
       table_ = detail::NeighborTable(cloud, config.neighbors, std::numeric_limits<float>::infinity());
     for (std::uint32_t i = 0; i < labels.size(); ++i)
       if (labels[i] == 0) remaining_.push_back(i);
-    if (config.noise_aware) {  // ε per point, once
+    if (config.noise_aware) {  // k·σ(r) and the unit ray per point, once
       tolerance_.assign(cloud.size(), 0.0f);
-      for (std::uint32_t i : remaining_)
-        tolerance_[i] =
-            static_cast<float>(config.epsilon_sigmas * config.noise.Sigma((Point(i) - sensor_).norm()));
+      ray_.assign(cloud.size(), Eigen::Vector3f::Zero());
+      for (std::uint32_t i : remaining_) {
+        const Eigen::Vector3d ray = Point(i) - sensor_;
+        const double range = ray.norm();
+        tolerance_[i] = static_cast<float>(config.epsilon_sigmas * config.noise.Sigma(range));
+        if (range > 0.0) ray_[i] = (ray / range).cast<float>();
+      }
     }
   }
 
@@ -56,22 +68,14 @@ class Extractor {
     const std::optional<Plane> hypothesis = PlaneThrough(seed);
     if (!hypothesis) return;
     std::size_t support = 0;
-    for (std::uint32_t j : ring_) support += Within(*hypothesis, j) ? 1 : 0;
+    for (std::uint32_t j : ring_) support += Within(*hypothesis, j, false) ? 1 : 0;
     if (static_cast<double>(support) < config_.min_local_support * static_cast<double>(ring_.size())) return;
     Plane plane = *hypothesis;
-    Collect(plane);
-    if (inliers_.size() <= config_.min_points) return;
-    // Point-to-plane ICP: the closest point on the plane is the projection, so each iteration is
-    // a least-squares plane fit to the collected points followed by a new collection.
-    for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
-      const std::optional<Plane> fit = FitInliers();
-      if (!fit) return;
-      const std::size_t before = inliers_.size();
-      plane = *fit;
-      Collect(plane);
-      if (inliers_.size() == before || inliers_.size() <= config_.min_points) break;
-    }
-    if (inliers_.size() <= config_.min_points) return;
+    if (config_.noise_aware && !FitLocally(seed, plane)) return;
+    // Noise-aware: first capture the surface with the k·σ(r) slab, then settle on its points with
+    // the slab along the ray (below); a plane whose ICP does not settle within the limit is dropped.
+    if (!Refine(plane, false)) return;
+    if (config_.noise_aware && !Refine(plane, true)) return;
     PlaneAccumulator moments(Point(inliers_.front()));
     for (std::uint32_t j : inliers_) moments.Add(Point(j));
     const PlaneFit fit = moments.Fit();
@@ -84,13 +88,111 @@ class Extractor {
     std::erase_if(remaining_, [&](std::uint32_t j) { return labels_[j] != 0; });
   }
 
+  // Noise-aware: unbounded planes hand the points near an intersection to whichever plane came
+  // first; the grower's boundary passes give each such point to the adjacent plane it fits best
+  // (distance / |n·u|), with the planes refitted. RANSAC has no δ: every neighbour counts, and
+  // a point still moves only onto a plane within k·σ(r) of it.
+  void RefineLabels() {
+    if (!config_.noise_aware) return;
+    detail::GrowRule rule;
+    rule.delta_sq = std::numeric_limits<float>::infinity();
+    rule.gamma = config_.epsilon_m;
+    rule.noise_aware = true;
+    rule.noise = config_.noise;
+    rule.k_gamma = config_.epsilon_sigmas;
+    rule.sensor = sensor_;
+    if (cloud_.organized())
+      detail::RefineRegions(cloud_, labels_, regions_, rule, detail::ImageNeighbors{cloud_.width, cloud_.height});
+    else
+      detail::RefineRegions(cloud_, labels_, regions_, rule, detail::TableNeighbors{&table_, config_.neighbors});
+  }
+
   const std::vector<PlaneAccumulator>& regions() const { return regions_; }
 
  private:
   Eigen::Vector3d Point(std::uint32_t i) const { return cloud_.points[i].cast<double>(); }
-  bool Within(const Plane& plane, std::uint32_t j) const {
-    const double tol = config_.noise_aware ? tolerance_[j] : config_.epsilon_m;
-    return std::abs(plane.SignedDistance(Point(j))) < tol;
+
+  // ε of point j for `plane`. Noise-aware: k·σ(r), or along the ray k·σ(r)·|n·u| (range noise
+  // moves a point along its unit ray u, so its distance to a plane of normal n has σ(r)·|n·u|;
+  // |n·u| at least detail::kMinRayCosine, as in the grower's refinement).
+  double Tolerance(const Plane& plane, std::uint32_t j, bool along_ray) const {
+    if (!config_.noise_aware) return config_.epsilon_m;
+    if (!along_ray) return tolerance_[j];
+    const double cosine = std::abs(plane.normal.dot(ray_[j].cast<double>()));
+    return tolerance_[j] * std::max(cosine, detail::kMinRayCosine);
+  }
+  bool Within(const Plane& plane, std::uint32_t j, bool along_ray) const {
+    return std::abs(plane.SignedDistance(Point(j))) < Tolerance(plane, j, along_ray);
+  }
+
+  // Point-to-plane ICP: the closest point on the plane is the projection, so each iteration is
+  // a least-squares plane fit to the collected points followed by a new collection. False when
+  // too few points remain, or (noise-aware) when the collection still changes after the limit.
+  bool Refine(Plane& plane, bool along_ray) {
+    Collect(plane, along_ray);
+    if (inliers_.size() <= config_.min_points) return false;
+    for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
+      const std::optional<Plane> fit = FitInliers();
+      if (!fit) return false;
+      const std::size_t before = inliers_.size();
+      plane = *fit;
+      Collect(plane, along_ray);
+      if (inliers_.size() <= config_.min_points) return false;
+      if (inliers_.size() == before) return true;
+    }
+    return !config_.noise_aware;  // the paper's mode keeps the last collection
+  }
+
+  // Noise-aware: three points a few pixels apart fix no plane when σ(r) is as large as their
+  // spacing (Kinect at 4–5 m), and ICP from such a plane crawls. The hypothesis is refit to the
+  // seed's free window points within ε (kLocalFitRounds), and the seed is dropped unless
+  // min_local_support of them lie within ε of the result.
+  bool FitLocally(std::uint32_t seed, Plane& plane) {
+    if (config_.local_fit_radius == 0) return true;
+    Window(seed);
+    std::size_t count = 0;
+    for (int round = 0; round < kLocalFitRounds; ++round) {
+      PlaneAccumulator moments(Point(seed));
+      count = 0;
+      for (std::uint32_t j : window_)
+        if (Within(plane, j, false)) {
+          moments.Add(Point(j));
+          ++count;
+        }
+      if (count < 3) return false;
+      const PlaneFit fit = moments.Fit();
+      if (!fit.valid) return false;
+      plane = fit.plane;
+    }
+    return static_cast<double>(count) >= config_.min_local_support * static_cast<double>(window_.size());
+  }
+
+  // The seed's free window: (2R+1)² pixels `pixel_step` apart (organized), or its kd-tree
+  // neighbours and theirs (unorganized).
+  void Window(std::uint32_t seed) {
+    window_.clear();
+    if (cloud_.organized()) {
+      const auto s = static_cast<std::int64_t>(config_.pixel_step);
+      const auto r = static_cast<std::int64_t>(config_.local_fit_radius);
+      const std::int64_t u = seed % cloud_.width, v = seed / cloud_.width;
+      for (std::int64_t dv = -r; dv <= r; ++dv)
+        for (std::int64_t du = -r; du <= r; ++du) {
+          const std::int64_t uu = u + du * s, vv = v + dv * s;
+          if (uu < 0 || vv < 0 || uu >= cloud_.width || vv >= cloud_.height) continue;
+          const auto j = static_cast<std::uint32_t>(vv * cloud_.width + uu);
+          if (labels_[j] == 0) window_.push_back(j);
+        }
+      return;
+    }
+    const detail::TableNeighbors neighbours{&table_, config_.neighbors};
+    window_.push_back(seed);
+    neighbours(seed, [&](std::uint32_t j) {
+      window_.push_back(j);
+      neighbours(j, [&](std::uint32_t k) { window_.push_back(k); });
+    });
+    std::sort(window_.begin(), window_.end());
+    window_.erase(std::unique(window_.begin(), window_.end()), window_.end());
+    std::erase_if(window_, [&](std::uint32_t j) { return labels_[j] != 0; });
   }
 
   // The least-squares plane of the inliers (point-to-plane ICP against a plane: the closest point
@@ -102,17 +204,17 @@ class Extractor {
     return fit.valid ? std::optional<Plane>(fit.plane) : std::nullopt;
   }
 
-  // Mean of (distance / σ)² over the inliers: about 1 for one plane under the noise model, larger
-  // for a plane bridging two surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
+  // Mean of (distance / σ_d)² over the inliers, σ_d = σ(r)·|n·u| the noise of a point's distance
+  // to the plane: about 1 for one plane under the noise model, larger for a plane bridging two
+  // surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
   double NormalizedMse(const Plane& plane) const {
     double sum = 0.0;
     for (std::uint32_t j : inliers_) {
-      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / tolerance_[j];
+      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, true);
       sum += z * z;
     }
     return sum / static_cast<double>(inliers_.size());
   }
-
   // The seed's free neighbours: pixels `pixel_step` away (organized) or its kd-tree neighbours.
   void Neighbours(std::uint32_t seed) {
     ring_.clear();
@@ -150,10 +252,10 @@ class Extractor {
     return plane;
   }
 
-  void Collect(const Plane& plane) {
+  void Collect(const Plane& plane, bool along_ray) {
     inliers_.clear();
     for (std::uint32_t j : remaining_)
-      if (Within(plane, j)) inliers_.push_back(j);
+      if (Within(plane, j, along_ray)) inliers_.push_back(j);
   }
 
   const PointCloud& cloud_;
@@ -162,8 +264,10 @@ class Extractor {
   Eigen::Vector3d sensor_;
   std::vector<std::uint32_t> table_;
   std::vector<std::uint32_t> remaining_;
-  std::vector<float> tolerance_;
+  std::vector<float> tolerance_;       ///< k·σ(r) per point (noise-aware)
+  std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (noise-aware)
   std::vector<std::uint32_t> ring_;
+  std::vector<std::uint32_t> window_;
   std::vector<std::uint32_t> inliers_;
   std::vector<PlaneAccumulator> regions_;
 };
@@ -180,6 +284,7 @@ SegmentationResult ExtractPlanesRansacIcp(const PointCloud& cloud, const RansacI
   Extractor extractor(cloud, config, labels);
   std::mt19937_64 rng(config.seed);
   detail::ForEachInRandomOrder(cloud.size(), rng, [&](std::uint32_t seed) { extractor.TestSeed(seed); });
+  extractor.RefineLabels();
   return detail::Finalize(cloud, std::move(labels), extractor.regions(), {}, config.min_points);
 }
 
