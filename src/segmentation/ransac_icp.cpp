@@ -129,14 +129,17 @@ class Extractor {
   // a least-squares plane fit to the collected points followed by a new collection. False when
   // too few points remain, or (noise-aware) when the collection still changes after the limit.
   bool Refine(Plane& plane, bool along_ray) {
-    Collect(plane, along_ray);
+    // The slab along the ray is within the k·σ(r) slab: settle among the points it captured.
+    if (along_ray) captured_.swap(inliers_);
+    const std::vector<std::uint32_t>& from = along_ray ? captured_ : remaining_;
+    Collect(plane, along_ray, from);
     if (inliers_.size() <= config_.min_points) return false;
     for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
       const std::optional<Plane> fit = FitInliers();
       if (!fit) return false;
       const std::size_t before = inliers_.size();
       plane = *fit;
-      Collect(plane, along_ray);
+      Collect(plane, along_ray, from);
       if (inliers_.size() <= config_.min_points) return false;
       if (inliers_.size() == before) return true;
     }
@@ -252,10 +255,24 @@ class Extractor {
     return plane;
   }
 
-  void Collect(const Plane& plane, bool along_ray) {
-    inliers_.clear();
-    for (std::uint32_t j : remaining_)
-      if (Within(plane, j, along_ray)) inliers_.push_back(j);
+  // Within() for every point of `from`, the modes split out of the loop. Along the ray the
+  // tolerance is at most k·σ(r), so most points fail the plain test before the ray is read.
+  void Collect(const Plane& plane, bool along_ray, const std::vector<std::uint32_t>& from) {
+    inliers_.resize(from.size());  // written in place: push_back is a call per inlier here
+    std::size_t n = 0;
+    if (!config_.noise_aware) {
+      for (std::uint32_t j : from)
+        if (std::abs(plane.SignedDistance(Point(j))) < config_.epsilon_m) inliers_[n++] = j;
+    } else if (!along_ray) {
+      for (std::uint32_t j : from)
+        if (std::abs(plane.SignedDistance(Point(j))) < tolerance_[j]) inliers_[n++] = j;
+    } else {
+      for (std::uint32_t j : from) {
+        const double d = std::abs(plane.SignedDistance(Point(j)));
+        if (d < tolerance_[j] && d < Tolerance(plane, j, true)) inliers_[n++] = j;
+      }
+    }
+    inliers_.resize(n);
   }
 
   const PointCloud& cloud_;
@@ -268,6 +285,7 @@ class Extractor {
   std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (noise-aware)
   std::vector<std::uint32_t> ring_;
   std::vector<std::uint32_t> window_;
+  std::vector<std::uint32_t> captured_;
   std::vector<std::uint32_t> inliers_;
   std::vector<PlaneAccumulator> regions_;
 };

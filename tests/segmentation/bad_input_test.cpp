@@ -131,6 +131,9 @@ TEST(SegmentationValidate, NanAndNegativeParametersNameTheField) {
   RansacIcpConfig r;
   r.min_points = 2;
   ExpectThrowsNaming([&] { Validate(r); }, "min_points");
+  r = RansacIcpConfig{};
+  r.local_fit_radius = 17;
+  ExpectThrowsNaming([&] { Validate(r); }, "local_fit_radius");
 }
 
 }  // namespace

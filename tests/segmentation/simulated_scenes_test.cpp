@@ -1,10 +1,10 @@
 // Simulator scenes (three walls, room) with σ(range) noise, outliers and mixed pixels: every
 // ground-truth plane of more than `min_points` points must be found with >= 80 % overlap both
 // ways by noise-aware region growing (pixels and cells) and noise-aware RANSAC + ICP. On the
-// SR-3000 and CamCube room that is every plane of more than θ = 100 points. Known gaps on the
-// Kinect room (not asserted): the table's 3 cm side faces (1 394 and 392 points) are absorbed into
-// its top by growing (they lie within γ of it), and RANSAC + ICP's unbounded ceiling takes the top
-// of the back wall (~77 %), so there growing alone is checked, on planes of more than 2 000 points.
+// SR-3000 and CamCube room that is every plane of more than θ = 100 points. Known gap on the
+// Kinect room: the table's 3 cm side faces (1 394 and 392 points) are absorbed into its top by
+// growing (they lie within γ of it), so there growing is checked on planes of more than 2 000
+// points; RANSAC + ICP finds them on the test's draw (below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -87,6 +87,40 @@ TEST(SimulatedScenes, RoomKinectGrowing) {
   const sensor::RoomConfig config;
   Check("room", sensor::MakeRoom(config), sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 2000, false,
         {"kinect"});
+}
+
+// RANSAC + ICP (noise-aware) on the room over several noise draws (the test's seed 7 and
+// facet simulate --seed 1..5, frame 1). ToF: every plane of more than θ on every draw (CamCube
+// --seed 3 lost half the back wall before the changes of 2026-12-14). Kinect: before the
+// along-ray slab, the local refit and the boundary passes, the ceiling took the top of the back
+// wall (precision 0.76) and the far left wall lost its corner to the back wall (0.55–0.63). Every
+// plane of more than θ on the test's draw, the table's faces included; on the other draws every
+// plane of more than 2 000 points: the front face (1 394 points, 3 cm at 2 m, ~9 pixels tall)
+// came out at 0.78 on one of them (--seed 4), the side face at 0.86–0.95.
+TEST(SimulatedScenes, RoomRansacIcpSeveralDraws) {
+  const sensor::RoomConfig config;
+  const sensor::RayCaster caster(sensor::MakeRoom(config));
+  const Pose3 pose = sensor::CameraPose(sensor::RoomPath(config, 3)[1]);
+  for (const Case& c : Sensors()) {
+    const bool kinect = std::string(c.sensor) == "kinect";
+    RansacIcpConfig ransac;
+    ransac.noise_aware = true;
+    ransac.noise = c.noise;
+    std::vector<std::uint64_t> seeds = {7};
+    for (std::uint64_t s = 1; s <= 5; ++s) seeds.push_back(sensor::FrameSeed(s, 1));
+    for (const std::uint64_t seed : seeds) {
+      SCOPED_TRACE(std::string(c.sensor) + ", noise seed " + std::to_string(seed));
+      const PointCloud cloud = sensor::SimulateRangeCamera(caster, c.camera, pose, seed);
+      const auto r = ExtractPlanesRansacIcp(cloud, ransac);
+      ASSERT_EQ(r.status, SegmentationStatus::kOk);
+      const std::size_t min_points = kinect && seed != 7 ? 2000 : 101;
+      const auto overlaps = testing::BestOverlaps(Truth(cloud), r, min_points);
+      // Kinect: floor, ceiling, back, right and far left wall, table top (and its two faces);
+      // ToF: the same less the far left wall (out of view) and the faces (< θ points).
+      EXPECT_EQ(overlaps.size(), kinect ? (min_points == 101 ? 8u : 6u) : 5u);
+      for (double o : overlaps) EXPECT_GE(o, 0.8);
+    }
+  }
 }
 
 }  // namespace

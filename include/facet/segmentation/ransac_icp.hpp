@@ -12,8 +12,9 @@
 /// Noise-aware mode (beyond the paper), ε(p) = k·σ(r(p)):
 /// - the hypothesis is first refit to the seed's window (`local_fit_radius`): three points a few
 ///   pixels apart fix no plane when σ(r) is as large as their spacing (Kinect at 4–5 m);
-/// - ICP runs twice, first with the k·σ(r) slab (captures the surface from a rough plane), then
-///   with the slab along the ray, |distance| < k·σ(r)·|n·u| (u the unit ray, |n·u| ≥ 0.1): range
+/// - ICP runs twice, first with the k·σ(r) slab (captures the surface from a rough plane), then,
+///   among the captured points, with the slab along the ray, |distance| < k·σ(r)·|n·u| (u the
+///   unit ray, |n·u| ≥ 0.1; a slab along the ray alone crawls from a rough plane): range
 ///   noise moves a point along its ray, so a grazing floor's points lie within a few mm of its
 ///   plane while a frontal wall's scatter by the full σ, and the plain slab of a grazing plane
 ///   takes a band of every wall it meets. A plane whose collection still changes after
