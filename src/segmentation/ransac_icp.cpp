@@ -71,11 +71,11 @@ class Extractor {
     for (std::uint32_t j : ring_) support += Within(*hypothesis, j, false) ? 1 : 0;
     if (static_cast<double>(support) < config_.min_local_support * static_cast<double>(ring_.size())) return;
     Plane plane = *hypothesis;
-    if (config_.noise_aware && !FitLocally(seed, plane)) return;
+    if (AlongRay() && !FitLocally(seed, plane)) return;
     // Noise-aware: first capture the surface with the k·σ(r) slab, then settle on its points with
     // the slab along the ray (below); a plane whose ICP does not settle within the limit is dropped.
     if (!Refine(plane, false)) return;
-    if (config_.noise_aware && !Refine(plane, true)) return;
+    if (AlongRay() && !Refine(plane, true)) return;
     PlaneAccumulator moments(Point(inliers_.front()));
     for (std::uint32_t j : inliers_) moments.Add(Point(j));
     const PlaneFit fit = moments.Fit();
@@ -93,7 +93,7 @@ class Extractor {
   // (distance / |n·u|), with the planes refitted. RANSAC has no δ: every neighbour counts, and
   // a point still moves only onto a plane within k·σ(r) of it.
   void RefineLabels() {
-    if (!config_.noise_aware) return;
+    if (!AlongRay()) return;
     detail::GrowRule rule;
     rule.delta_sq = std::numeric_limits<float>::infinity();
     rule.gamma = config_.epsilon_m;
@@ -111,6 +111,7 @@ class Extractor {
 
  private:
   Eigen::Vector3d Point(std::uint32_t i) const { return cloud_.points[i].cast<double>(); }
+  bool AlongRay() const { return config_.noise_aware && config_.along_ray; }
 
   // ε of point j for `plane`. Noise-aware: k·σ(r), or along the ray k·σ(r)·|n·u| (range noise
   // moves a point along its unit ray u, so its distance to a plane of normal n has σ(r)·|n·u|;
@@ -143,7 +144,7 @@ class Extractor {
       if (inliers_.size() <= config_.min_points) return false;
       if (inliers_.size() == before) return true;
     }
-    return !config_.noise_aware;  // the paper's mode keeps the last collection
+    return !AlongRay();  // the paper's mode keeps the last collection
   }
 
   // Noise-aware: three points a few pixels apart fix no plane when σ(r) is as large as their
@@ -207,13 +208,13 @@ class Extractor {
     return fit.valid ? std::optional<Plane>(fit.plane) : std::nullopt;
   }
 
-  // Mean of (distance / σ_d)² over the inliers, σ_d = σ(r)·|n·u| the noise of a point's distance
-  // to the plane: about 1 for one plane under the noise model, larger for a plane bridging two
+  // Mean of (distance / σ_d)² over the inliers, σ_d = σ(r) (along_ray: σ(r)·|n·u|, the noise of
+  // a point's distance to the plane): about 1 for one plane under the noise model, larger for a plane bridging two
   // surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
   double NormalizedMse(const Plane& plane) const {
     double sum = 0.0;
     for (std::uint32_t j : inliers_) {
-      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, true);
+      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, AlongRay());
       sum += z * z;
     }
     return sum / static_cast<double>(inliers_.size());

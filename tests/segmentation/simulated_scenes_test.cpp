@@ -4,7 +4,7 @@
 // SR-3000 and CamCube room that is every plane of more than θ = 100 points. Known gap on the
 // Kinect room: the table's 3 cm side faces (1 394 and 392 points) are absorbed into its top by
 // growing (they lie within γ of it), so there growing is checked on planes of more than 2 000
-// points; RANSAC + ICP finds them on the test's draw (below).
+// points; RANSAC + ICP with `along_ray` finds them on the test's draw (below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -89,7 +89,7 @@ TEST(SimulatedScenes, RoomKinectGrowing) {
         {"kinect"});
 }
 
-// RANSAC + ICP (noise-aware) on the room over several noise draws (the test's seed 7 and
+// RANSAC + ICP (noise-aware, `along_ray`) on the room over several noise draws (the test's seed 7 and
 // facet simulate --seed 1..5, frame 1). ToF: every plane of more than θ on every draw (CamCube
 // --seed 3 lost half the back wall before the changes of 2026-12-14). Kinect: before the
 // along-ray slab, the local refit and the boundary passes, the ceiling took the top of the back
@@ -106,6 +106,7 @@ TEST(SimulatedScenes, RoomRansacIcpSeveralDraws) {
     RansacIcpConfig ransac;
     ransac.noise_aware = true;
     ransac.noise = c.noise;
+    ransac.along_ray = true;
     std::vector<std::uint64_t> seeds = {7};
     for (std::uint64_t s = 1; s <= 5; ++s) seeds.push_back(sensor::FrameSeed(s, 1));
     for (const std::uint64_t seed : seeds) {

@@ -9,7 +9,13 @@
 /// wherever it lies. A local pre-check (most of the seed's neighbours within ε of the hypothesis)
 /// skips the global collection for seeds that are evidently not on a plane.
 ///
-/// Noise-aware mode (beyond the paper), ε(p) = k·σ(r(p)):
+/// Noise-aware mode (beyond the paper), ε(p) = k·σ(r(p)); a plane is kept only if its inliers'
+/// mean (distance / σ(r))² is consistent with one surface (`max_normalized_mse`): a k·σ slab
+/// from a poor three-point hypothesis otherwise settles across a far corner, takes points of both
+/// walls and passes the size limit.
+///
+/// `along_ray` (noise-aware only, off by default: on the real mOSD Kinect frames it lowers the
+/// table's recall, docs/planes.md), beyond that:
 /// - the hypothesis is first refit to the seed's window (`local_fit_radius`): three points a few
 ///   pixels apart fix no plane when σ(r) is as large as their spacing (Kinect at 4–5 m);
 /// - ICP runs twice, first with the k·σ(r) slab (captures the surface from a rough plane), then,
@@ -19,9 +25,7 @@
 ///   plane while a frontal wall's scatter by the full σ, and the plain slab of a grazing plane
 ///   takes a band of every wall it meets. A plane whose collection still changes after
 ///   `icp_iterations` is dropped (its seed's hypothesis was poor; other seeds try again);
-/// - a plane is kept only if its inliers' mean (distance / (σ(r)·|n·u|))² is consistent with one
-///   surface (`max_normalized_mse`): a k·σ slab from a poor hypothesis otherwise settles across a
-///   far corner, takes points of both walls and passes the size limit;
+/// - the one-surface check divides by σ(r)·|n·u|;
 /// - after extraction, the boundary passes of the region grower (detail/refine.hpp,
 ///   thin_strips.hpp) give each point where two planes meet to the adjacent plane it fits best
 ///   in noise units (distance / |n·u|), with the planes refitted.
@@ -48,12 +52,15 @@ struct RansacIcpConfig {
   /// inliers is at most this (about 0.97 for one plane under the model, ε = 3σ truncating it;
   /// a plane bridging two surfaces scores higher). Beyond the paper.
   double max_normalized_mse = 1.5;
-  /// R [pixel steps], 0..16: noise-aware mode, the hypothesis is refit (3 rounds of least squares
+  /// R [pixel steps], 0..16: `along_ray` mode, the hypothesis is refit (3 rounds of least squares
   /// on the points within ε) to the seed's free points in a (2R+1)² window `pixel_step` apart
   /// (unorganized clouds: its kd-tree neighbours and theirs), and the seed is skipped unless
   /// `min_local_support` of them lie within ε of the result; 0 = off. 2 (a 9×9 pixel window at
   /// the default step) was the best of 2, 3, 4 on the simulated Kinect rooms (docs/planes.md).
   std::uint32_t local_fit_radius = 2;
+  /// Noise-aware mode: local refit, converged two-stage ICP with the slab along the ray, and the
+  /// grower's boundary passes (above). Off: the noise-aware mode as before 2026-12-14 session 10.
+  bool along_ray = false;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
