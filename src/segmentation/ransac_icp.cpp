@@ -102,9 +102,11 @@ class Extractor {
     rule.k_gamma = config_.epsilon_sigmas;
     rule.sensor = sensor_;
     if (cloud_.organized())
-      detail::RefineRegions(cloud_, labels_, regions_, rule, detail::ImageNeighbors{cloud_.width, cloud_.height});
+      detail::RefineRegions(cloud_, labels_, regions_, rule,
+                            detail::ImageNeighbors{cloud_.width, cloud_.height});
     else
-      detail::RefineRegions(cloud_, labels_, regions_, rule, detail::TableNeighbors{&table_, config_.neighbors});
+      detail::RefineRegions(cloud_, labels_, regions_, rule,
+                            detail::TableNeighbors{&table_, config_.neighbors});
   }
 
   const std::vector<PlaneAccumulator>& regions() const { return regions_; }
@@ -209,12 +211,13 @@ class Extractor {
   }
 
   // Mean of (distance / σ_d)² over the inliers, σ_d = σ(r) (along_ray: σ(r)·|n·u|, the noise of
-  // a point's distance to the plane): about 1 for one plane under the noise model, larger for a plane bridging two
-  // surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
+  // a point's distance to the plane): about 1 for one plane under the noise model, larger for a plane
+  // bridging two surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
   double NormalizedMse(const Plane& plane) const {
     double sum = 0.0;
     for (std::uint32_t j : inliers_) {
-      const double z = plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, AlongRay());
+      const double z =
+          plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, AlongRay());
       sum += z * z;
     }
     return sum / static_cast<double>(inliers_.size());
@@ -282,7 +285,7 @@ class Extractor {
   Eigen::Vector3d sensor_;
   std::vector<std::uint32_t> table_;
   std::vector<std::uint32_t> remaining_;
-  std::vector<float> tolerance_;       ///< k·σ(r) per point (noise-aware)
+  std::vector<float> tolerance_;      ///< k·σ(r) per point (noise-aware)
   std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (noise-aware)
   std::vector<std::uint32_t> ring_;
   std::vector<std::uint32_t> window_;
