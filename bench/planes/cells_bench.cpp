@@ -23,23 +23,10 @@
 
 #include "facet/segmentation/cell_growing.hpp"
 #include "frames.hpp"
+#include "result_hash.hpp"
 
 namespace facet::bench {
 namespace {
-
-std::uint64_t ResultHash(const SegmentationResult& r) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  auto mix = [&h](std::uint64_t v, int bytes) {
-    for (int b = 0; b < bytes; ++b) h = (h ^ ((v >> (8 * b)) & 0xFFu)) * 0x100000001b3ull;
-  };
-  for (std::uint32_t l : r.labels) mix(l, 4);
-  for (const SegmentedPlane& p : r.planes) {
-    for (int a = 0; a < 3; ++a) mix(std::bit_cast<std::uint64_t>(p.plane.normal[a]), 8);
-    mix(std::bit_cast<std::uint64_t>(p.plane.d), 8);
-    mix(p.point_count, 8);
-  }
-  return h;
-}
 
 double ThreadCpuMs() {
   timespec ts{};
@@ -142,7 +129,7 @@ int main(int argc, char** argv) {
     }
     std::printf("%-30s wall %.3f ms cpu %.3f ms planes %zu unexplained %zu hash %016llx\n", f.name.c_str(),
                 bench::Median(wall), bench::Median(cpu), result.planes.size(), result.unexplained_count,
-                static_cast<unsigned long long>(bench::ResultHash(result)));
+                static_cast<unsigned long long>(bench::SegmentationHash(result, true)));
     if (!f.truth.empty()) {
       std::printf("  overlaps:");
       for (const auto& [t, o] : bench::BestOverlaps(f, result.labels)) std::printf(" %u:%.3f", t, o);

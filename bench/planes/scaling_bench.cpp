@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "../report.hpp"
+#include "result_hash.hpp"
 #include "facet/search/kd_tree.hpp"
 #include "facet/search/neighbor_table.hpp"
 #include "facet/segmentation/region_growing.hpp"
@@ -47,21 +48,6 @@ struct Row {
   std::size_t organized_planes = 0, unorganized_planes = 0;
   std::uint64_t labels_hash = 0;  ///< FNV-1a of the unorganized labels and planes
 };
-
-// FNV-1a over the labels and the bits of each plane's normal and d: equal hashes, (almost
-// surely) equal segmentations.
-std::uint64_t ResultHash(const SegmentationResult& r) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  auto mix = [&h](std::uint64_t v, int bytes) {
-    for (int b = 0; b < bytes; ++b) h = (h ^ ((v >> (8 * b)) & 0xFFu)) * 0x100000001b3ull;
-  };
-  for (std::uint32_t l : r.labels) mix(l, 4);
-  for (const SegmentedPlane& p : r.planes) {
-    for (int a = 0; a < 3; ++a) mix(std::bit_cast<std::uint64_t>(p.plane.normal[a]), 8);
-    mix(std::bit_cast<std::uint64_t>(p.plane.d), 8);
-  }
-  return h;
-}
 
 double ThreadCpuMs() {
   timespec ts{};
@@ -151,7 +137,7 @@ int Main(int argc, char** argv) {
     }
     row.unorganized_ms = MedianMs(rounds, [&] { r = GrowRegionsUnorganized(unorganized); }, &row.unorganized_cpu_ms);
     row.unorganized_planes = r.planes.size();
-    row.labels_hash = ResultHash(r);
+    row.labels_hash = SegmentationHash(r, false);
     if (unorganized_only) {
       std::fprintf(stderr, "K=%u %zu points: unorganized %.1f ms (CPU %.1f ms, %zu planes, labels %016llx)\n",
                    k, row.points, row.unorganized_ms, row.unorganized_cpu_ms, row.unorganized_planes,

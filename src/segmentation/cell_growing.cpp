@@ -303,14 +303,10 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
   auto& b = workspace.buffers();
   const detail::GrowRule rule = detail::GrowRule::From(config.thresholds, false, detail::SensorOrigin(cloud));
-  detail::CellLayout layout;
-  layout.width = cloud.width;
-  layout.height = cloud.height;
-  layout.size = config.grow_cell_size_px != 0
-                    ? config.grow_cell_size_px
-                    : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta);
-  layout.cols = (cloud.width + layout.size - 1) / layout.size;
-  layout.rows = (cloud.height + layout.size - 1) / layout.size;
+  const detail::CellLayout layout = detail::CellLayout::Of(
+      cloud.width, cloud.height,
+      config.grow_cell_size_px != 0 ? config.grow_cell_size_px
+                                    : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta));
   std::vector<std::uint32_t> labels = std::move(result.labels);
   const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   if (valid == 0 || valid <= config.thresholds.theta) {

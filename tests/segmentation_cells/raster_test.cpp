@@ -17,12 +17,7 @@ struct ReferenceSums {
 };
 
 void ExpectRasterMatchesScalar(const PointCloud& cloud, std::uint32_t size, float delta) {
-  detail::CellLayout L;
-  L.width = cloud.width;
-  L.height = cloud.height;
-  L.size = size;
-  L.cols = (L.width + size - 1) / size;
-  L.rows = (L.height + size - 1) / size;
+  const detail::CellLayout L = detail::CellLayout::Of(cloud.width, cloud.height, size);
   CellGrowWorkspace workspace;
   std::vector<std::uint32_t> labels;
   const float delta_sq = delta * delta;
@@ -98,12 +93,7 @@ TEST(CellRaster, SumsMatchAScalarReference) {
 // (p − ref)·w with an invalid pixel as zeros of weight 0. Its SSE2 split and per-cell reduction
 // must not change a bit of them (the labels of the cell grower depend on these bits).
 void ExpectRasterIsTheColumnOrderFloatSum(const PointCloud& cloud, std::uint32_t size) {
-  detail::CellLayout L;
-  L.width = cloud.width;
-  L.height = cloud.height;
-  L.size = size;
-  L.cols = (L.width + size - 1) / size;
-  L.rows = (L.height + size - 1) / size;
+  const detail::CellLayout L = detail::CellLayout::Of(cloud.width, cloud.height, size);
   CellGrowWorkspace workspace;
   std::vector<std::uint32_t> labels;
   detail::SumCells(cloud, L, 0.01f, workspace.buffers(), labels);

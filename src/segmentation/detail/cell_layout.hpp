@@ -16,6 +16,11 @@ struct CellLayout {
   std::uint32_t width = 0, height = 0;  ///< image [px]
   std::uint32_t size = 0;               ///< cell side [px]
   std::uint32_t cols = 0, rows = 0;     ///< cells
+  /// The grid of `size`-pixel cells over a width × height image (partial cells at the right and
+  /// bottom edges).
+  static CellLayout Of(std::uint32_t width, std::uint32_t height, std::uint32_t size) {
+    return {width, height, size, (width + size - 1) / size, (height + size - 1) / size};
+  }
   std::uint32_t count() const { return cols * rows; }
   std::uint32_t U0(std::uint32_t c) const { return (c % cols) * size; }
   std::uint32_t V0(std::uint32_t c) const { return (c / cols) * size; }
