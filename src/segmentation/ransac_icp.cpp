@@ -60,6 +60,7 @@ class Extractor {
         if (range > 0.0) ray_[i] = (ray / range).cast<float>();
       }
     }
+    BuildChunks();
   }
 
   void TestSeed(std::uint32_t seed) {
@@ -86,6 +87,7 @@ class Extractor {
     const auto id = static_cast<std::uint32_t>(regions_.size());
     for (std::uint32_t j : inliers_) labels_[j] = id;
     std::erase_if(remaining_, [&](std::uint32_t j) { return labels_[j] != 0; });
+    BuildChunks();
   }
 
   // Noise-aware: unbounded planes hand the points near an intersection to whichever plane came
@@ -261,7 +263,54 @@ class Extractor {
 
   // Within() for every point of `from`, the modes split out of the loop. Along the ray the
   // tolerance is at most k·σ(r), so most points fail the plain test before the ray is read.
+  // Chunks of kChunk consecutive entries of remaining_ with their points' bounding box and largest
+  // ε: a chunk whose box lies farther than that ε from a plane has no inlier of it (exact).
+  static constexpr std::size_t kChunk = 64;
+  struct Chunk {
+    Eigen::Vector3d center, half;  ///< bounding box of the chunk's points [m]
+    double max_tolerance = 0.0;    ///< largest ε of its points [m]
+  };
+  void BuildChunks() {
+    chunks_.clear();
+    for (std::size_t b = 0; b < remaining_.size(); b += kChunk) {
+      const std::size_t e = std::min(b + kChunk, remaining_.size());
+      Eigen::Vector3f lo = cloud_.points[remaining_[b]], hi = lo;
+      double tolerance = 0.0;
+      for (std::size_t k = b; k < e; ++k) {
+        const std::uint32_t j = remaining_[k];
+        lo = lo.cwiseMin(cloud_.points[j]);
+        hi = hi.cwiseMax(cloud_.points[j]);
+        tolerance = std::max(tolerance, config_.noise_aware ? static_cast<double>(tolerance_[j]) : config_.epsilon_m);
+      }
+      chunks_.push_back({0.5 * (lo.cast<double>() + hi.cast<double>()), 0.5 * (hi.cast<double>() - lo.cast<double>()),
+                         tolerance});
+    }
+  }
+  // Collect from remaining_ (the k·σ(r) slab or the fixed ε), chunk by chunk in remaining_'s order:
+  // the same inliers in the same order as testing every point. Over a point p of the box,
+  // |n·p + d| >= |n·c + d| − Σ|n_i|·h_i; the 1e-9 m margin covers the rounding of that bound.
+  void CollectRemaining(const Plane& plane) {
+    inliers_.resize(remaining_.size());
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < chunks_.size(); ++c) {
+      const Chunk& chunk = chunks_[c];
+      const double reach = plane.normal.cwiseAbs().dot(chunk.half);
+      if (std::abs(plane.SignedDistance(chunk.center)) - reach > chunk.max_tolerance + 1e-9) continue;
+      const std::size_t e = std::min((c + 1) * kChunk, remaining_.size());
+      for (std::size_t k = c * kChunk; k < e; ++k) {
+        const std::uint32_t j = remaining_[k];
+        const double tolerance = config_.noise_aware ? static_cast<double>(tolerance_[j]) : config_.epsilon_m;
+        if (std::abs(plane.SignedDistance(Point(j))) < tolerance) inliers_[n++] = j;
+      }
+    }
+    inliers_.resize(n);
+  }
+
   void Collect(const Plane& plane, bool along_ray, const std::vector<std::uint32_t>& from) {
+    if (!along_ray && &from == &remaining_) {
+      CollectRemaining(plane);
+      return;
+    }
     inliers_.resize(from.size());  // written in place: push_back is a call per inlier here
     std::size_t n = 0;
     if (!config_.noise_aware) {
@@ -285,6 +334,7 @@ class Extractor {
   Eigen::Vector3d sensor_;
   std::vector<std::uint32_t> table_;
   std::vector<std::uint32_t> remaining_;
+  std::vector<Chunk> chunks_;         ///< over remaining_, see BuildChunks
   std::vector<float> tolerance_;      ///< k·σ(r) per point (noise-aware)
   std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (noise-aware)
   std::vector<std::uint32_t> ring_;
