@@ -64,7 +64,8 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
   CheckOptions(o);
   RequireInputFile(o.input);
   const PointCloud cloud = io::ReadCloud(o.input);
-  const pipeline::PlaneStageResult stage = pipeline::SegmentPlanes(cloud, StageConfig(o));
+  const pipeline::PlaneStageConfig config = StageConfig(o);
+  const pipeline::PlaneStageResult stage = pipeline::SegmentPlanes(cloud, config);
   const SegmentationResult& result = stage.segmentation;
   const double time_ms = stage.time_ms;
   if (!o.labels_out.empty()) {
@@ -87,8 +88,7 @@ CommandOutput RunPlanes(const PlanesOptions& o) {
     << " unexplained points, " << time_ms << " ms (" << ToString(result.status) << ")";
   // A named model (tof, kinect, laser) is checked against the cloud's own noise, after the timed
   // segmentation: a model far below the sensor's noise makes the thresholds reject real surfaces.
-  const pipeline::NoiseSource source = NoiseSourceOption("planes", o.noise);
-  if (stage.noise && source != pipeline::NoiseSource::kAuto) {
+  if (stage.noise && config.noise != pipeline::NoiseSource::kAuto) {
     const NoiseModelCheck check = CheckNoiseModel(cloud, *stage.noise);
     if (check.valid) {
       out.json["noise_check"] = {{"ratio", check.ratio},

@@ -9,6 +9,7 @@
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/registration/normals.hpp"
 #include "gicp_steps.hpp"
+#include "pose_cycle.hpp"
 #include "robust.hpp"
 
 namespace facet::registration {
@@ -86,7 +87,7 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
   std::vector<search::Neighbor> nn;
   std::vector<GicpMatch> matches;
   std::vector<double> plane_residuals, distances;
-  std::vector<Pose3> recent;
+  detail::PoseCycle recent(kGicpCycle);
   const std::size_t n_source = source.points.size();
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
@@ -131,8 +132,7 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
     if (k == 0.0) {
       std::vector<double> abs_r(plane_residuals.size());
       for (std::size_t i = 0; i < plane_residuals.size(); ++i) abs_r[i] = std::abs(plane_residuals[i]);
-      const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
-      k = std::max(c * 1.4826 * detail::MedianInPlace(abs_r), 1e-6);
+      k = detail::AutoKernelScale(config.kernel, detail::MedianInPlace(abs_r));
     }
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -155,18 +155,12 @@ GicpOutcome IterateGicp(const GicpCloud& target, const GicpCloud& source, const 
     const Eigen::Quaterniond dq = angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle))
                                               : Eigen::Quaterniond::Identity();
     const Pose3 next = Pose3(dq, x.tail<3>()) * T;
-    // A pose back within the tolerances of one of the last poses: the partners cycle, and no
-    // further iteration moves it on (as icp.cpp's voxel planes).
-    bool cycled = false;
-    for (const Pose3& before : recent)
-      if ((next.translation - before.translation).norm() < config.translation_tolerance_m &&
-          RotationAngleBetween(next, before) < config.rotation_tolerance_rad)
-        cycled = true;
-    if (recent.size() == kGicpCycle) recent.erase(recent.begin());
-    recent.push_back(T);
+    // The partners cycle (detail::PoseCycle, as icp.cpp's voxel planes).
+    const bool cycled = recent.Returns(next, config);
+    recent.Push(T);
     const Pose3 step = next * T.Inverse();
     T = next;
-    o.spread = 1.4826 * detail::MedianInPlace(distances);
+    o.spread = detail::kMadToSigma * detail::MedianInPlace(distances);
     if (config.adaptive_limit)
       limit = std::clamp(config.adaptive_sigmas * o.spread,
                          std::max(config.min_correspondence_m, config.limit_shrink * limit), limit);

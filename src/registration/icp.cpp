@@ -14,6 +14,7 @@
 #include "facet/registration/normals.hpp"
 #include "facet/search/kd_tree.hpp"
 #include "gicp_steps.hpp"
+#include "pose_cycle.hpp"
 #include "robust.hpp"
 #include "voxel_planes.hpp"
 
@@ -220,7 +221,7 @@ struct Outcome {
   std::vector<Pair> pairs;  ///< of the last iteration
   std::size_t iterations = 0, inliers = 0, active_points = 0;
   double overlap = 0.0, rmse_m = 0.0, limit_m = 0.0;
-  double spread = 0.0;  ///< 1.4826 · median pair distance of the last iteration [m]
+  double spread = 0.0;  ///< kMadToSigma (1.4826) · median pair distance of the last iteration [m]
   bool settled = false, lost = false;
 };
 
@@ -244,8 +245,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   // real pair dithering at 0.95 cm instead of converging at 0.76 cm). The dropped pairs still count
   // for the overlap and the conditioning.
   bool thin_only = false;
-  constexpr std::size_t kCycle = 4;
-  std::vector<Pose3> recent;  // the poses before the last kCycle steps
+  detail::PoseCycle recent(4);  // the poses before the last 4 steps
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
     pairs.clear();
@@ -313,8 +313,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       for (std::size_t i = 0; i < pairs.size(); ++i) abs_r[i] = std::abs(pairs[i].residual);
       const double median_abs_r = detail::MedianInPlace(abs_r);
       if (residual_is_distance) median_distance = median_abs_r;
-      const double c = config.kernel == RobustKernel::kTukey ? 4.685 : 1.345;
-      k = std::max(c * 1.4826 * median_abs_r, 1e-6);
+      k = detail::AutoKernelScale(config.kernel, median_abs_r);
     }
     weights.resize(pairs.size());
     double sq = 0.0;
@@ -361,23 +360,16 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     }
     const Pose3 step = next * T.Inverse();
     // kVoxelPlanes: the cell assignment is discontinuous, so near the solution the pose can cycle
-    // between a few poses as points change cells. A pose back within the tolerances of one of the
-    // last kCycle poses is such a cycle: no assignment moves it on, so the phase has settled.
-    bool cycled = false;
-    if (m.use_planes && !far)
-      for (const Pose3& before : recent)
-        if ((next.translation - before.translation).norm() < config.translation_tolerance_m &&
-            RotationAngleBetween(next, before) < config.rotation_tolerance_rad)
-          cycled = true;
-    if (recent.size() == kCycle) recent.erase(recent.begin());
-    recent.push_back(T);
+    // between a few poses as points change cells (detail::PoseCycle).
+    const bool cycled = m.use_planes && !far && recent.Returns(next, config);
+    recent.Push(T);
     T = next;
     if (median_distance < 0.0) {
       distances.resize(pairs.size());
       for (std::size_t i = 0; i < pairs.size(); ++i) distances[i] = pairs[i].distance;
       median_distance = detail::MedianInPlace(distances);
     }
-    o.spread = 1.4826 * median_distance;
+    o.spread = detail::kMadToSigma * median_distance;
     if (config.adaptive_limit)
       limit = std::clamp(config.adaptive_sigmas * o.spread, std::max(config.min_correspondence_m, config.limit_shrink * limit),
                          limit);
@@ -392,7 +384,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       break;
     }
     if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled) {
-      recent.clear();
+      recent.Clear();
       if (m.use_planes && !thin_only) {
         thin_only = true;
         continue;

@@ -19,6 +19,16 @@ inline double MedianInPlace(std::vector<double>& v) {
   return *mid;
 }
 
+/// σ of a normal distribution from its median absolute value (MAD scale) [-].
+inline constexpr double kMadToSigma = 1.4826;
+
+/// IcpConfig::kernel_scale_m = 0: the kernel's scale from the residuals' median |r|, the usual
+/// 95 %-efficiency constant (Huber 1.345, Tukey 4.685) times the MAD σ, at least 1 µm.
+inline double AutoKernelScale(RobustKernel kernel, double median_abs_r) {
+  const double c = kernel == RobustKernel::kTukey ? 4.685 : 1.345;
+  return std::max(c * kMadToSigma * median_abs_r, 1e-6);
+}
+
 /// IcpConfig::kernel's weight of residual r at scale k > 0 [same unit as r].
 inline double KernelWeight(RobustKernel kernel, double r, double k) {
   const double a = std::abs(r);

@@ -121,10 +121,13 @@ class Extractor {
   // moves a point along its unit ray u, so its distance to a plane of normal n has σ(r)·|n·u|;
   // |n·u| at least detail::kMinRayCosine, as in the grower's refinement).
   double Tolerance(const Plane& plane, std::uint32_t j, bool along_ray) const {
-    if (!config_.noise_aware) return config_.epsilon_m;
-    if (!along_ray) return tolerance_[j];
+    if (!along_ray || !config_.noise_aware) return SlabTolerance(j);
     const double cosine = std::abs(plane.normal.dot(ray_[j].cast<double>()));
     return tolerance_[j] * std::max(cosine, detail::kMinRayCosine);
+  }
+  // The slab's ε of point j: k·σ(r) (noise-aware) or the fixed ε.
+  double SlabTolerance(std::uint32_t j) const {
+    return config_.noise_aware ? static_cast<double>(tolerance_[j]) : config_.epsilon_m;
   }
   bool Within(const Plane& plane, std::uint32_t j, bool along_ray) const {
     return std::abs(plane.SignedDistance(Point(j))) < Tolerance(plane, j, along_ray);
@@ -136,15 +139,15 @@ class Extractor {
   bool Refine(Plane& plane, bool along_ray) {
     // The slab along the ray is within the k·σ(r) slab: settle among the points it captured.
     if (along_ray) captured_.swap(inliers_);
-    const std::vector<std::uint32_t>& from = along_ray ? captured_ : remaining_;
-    Collect(plane, along_ray, from);
+    auto collect = [&] { along_ray ? CollectAlongRay(plane) : CollectRemaining(plane); };
+    collect();
     if (inliers_.size() <= config_.min_points) return false;
     for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
       const std::optional<Plane> fit = FitInliers();
       if (!fit) return false;
       const std::size_t before = inliers_.size();
       plane = *fit;
-      Collect(plane, along_ray, from);
+      collect();
       if (inliers_.size() <= config_.min_points) return false;
       if (inliers_.size() == before) return true;
     }
@@ -261,8 +264,6 @@ class Extractor {
     return plane;
   }
 
-  // Within() for every point of `from`, the modes split out of the loop. Along the ray the
-  // tolerance is at most k·σ(r), so most points fail the plain test before the ray is read.
   // Chunks of kChunk consecutive entries of remaining_ with their points' bounding box and largest
   // ε: a chunk whose box lies farther than that ε from a plane has no inlier of it (exact).
   static constexpr std::size_t kChunk = 64;
@@ -280,7 +281,7 @@ class Extractor {
         const std::uint32_t j = remaining_[k];
         lo = lo.cwiseMin(cloud_.points[j]);
         hi = hi.cwiseMax(cloud_.points[j]);
-        tolerance = std::max(tolerance, config_.noise_aware ? static_cast<double>(tolerance_[j]) : config_.epsilon_m);
+        tolerance = std::max(tolerance, SlabTolerance(j));
       }
       chunks_.push_back({0.5 * (lo.cast<double>() + hi.cast<double>()), 0.5 * (hi.cast<double>() - lo.cast<double>()),
                          tolerance});
@@ -299,31 +300,20 @@ class Extractor {
       const std::size_t e = std::min((c + 1) * kChunk, remaining_.size());
       for (std::size_t k = c * kChunk; k < e; ++k) {
         const std::uint32_t j = remaining_[k];
-        const double tolerance = config_.noise_aware ? static_cast<double>(tolerance_[j]) : config_.epsilon_m;
-        if (std::abs(plane.SignedDistance(Point(j))) < tolerance) inliers_[n++] = j;
+        if (std::abs(plane.SignedDistance(Point(j))) < SlabTolerance(j)) inliers_[n++] = j;
       }
     }
     inliers_.resize(n);
   }
 
-  void Collect(const Plane& plane, bool along_ray, const std::vector<std::uint32_t>& from) {
-    if (!along_ray && &from == &remaining_) {
-      CollectRemaining(plane);
-      return;
-    }
-    inliers_.resize(from.size());  // written in place: push_back is a call per inlier here
+  // Along the ray, among the points the slab captured (captured_). The tolerance is at most
+  // k·σ(r), so most points fail the plain test before the ray is read.
+  void CollectAlongRay(const Plane& plane) {
+    inliers_.resize(captured_.size());  // written in place: push_back is a call per inlier here
     std::size_t n = 0;
-    if (!config_.noise_aware) {
-      for (std::uint32_t j : from)
-        if (std::abs(plane.SignedDistance(Point(j))) < config_.epsilon_m) inliers_[n++] = j;
-    } else if (!along_ray) {
-      for (std::uint32_t j : from)
-        if (std::abs(plane.SignedDistance(Point(j))) < tolerance_[j]) inliers_[n++] = j;
-    } else {
-      for (std::uint32_t j : from) {
-        const double d = std::abs(plane.SignedDistance(Point(j)));
-        if (d < tolerance_[j] && d < Tolerance(plane, j, true)) inliers_[n++] = j;
-      }
+    for (std::uint32_t j : captured_) {
+      const double d = std::abs(plane.SignedDistance(Point(j)));
+      if (d < tolerance_[j] && d < Tolerance(plane, j, true)) inliers_[n++] = j;
     }
     inliers_.resize(n);
   }
