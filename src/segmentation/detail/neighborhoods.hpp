@@ -39,6 +39,17 @@ void ForEachInRandomOrder(std::size_t n, std::mt19937_64& rng, F&& f) {
 
 inline constexpr std::uint32_t kNoNeighbor = 0xFFFFFFFFu;
 
+/// Asks the cache for the line holding `p` (no effect on results). Inline asm on x86: GCC 12
+/// deletes a __builtin_prefetch inside a small helper (it infers the helper has no side effects
+/// and drops the call before inlining).
+inline void PrefetchLine(const void* p) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
+  __builtin_prefetch(p);
+#endif
+}
+
 /// λ1 of the moments' covariance (the plane MSE), eigenvalues only.
 double LowestEigenvalue(const PlaneAccumulator& moments);
 
@@ -192,6 +203,8 @@ inline void MarkInterior(const std::vector<std::uint32_t>& labels, std::uint32_t
 struct TableNeighbors {
   const std::vector<std::uint32_t>* table = nullptr;
   std::size_t k = 0;
+  /// Asks the cache for row i ahead of its use (no effect on results).
+  void Prefetch(std::uint32_t i) const { PrefetchLine(table->data() + static_cast<std::size_t>(i) * k); }
   template <class F>
   void operator()(std::uint32_t i, F&& f) const {
     const std::uint32_t* row = table->data() + static_cast<std::size_t>(i) * k;

@@ -7,11 +7,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "cell_grid.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/segmentation/region_growing.hpp"
+#include "neighborhoods.hpp"
 
 namespace facet::detail {
 
@@ -43,6 +45,10 @@ struct Candidate {
 struct FartherFirst {
   bool operator()(const Candidate& a, const Candidate& b) const { return a.dist_sq > b.dist_sq; }
 };
+
+/// Neighbourhoods whose rows can be requested from memory ahead of use (TableNeighbors).
+template <class T>
+concept Prefetching = requires(const T& t, std::uint32_t i) { t.Prefetch(i); };
 
 struct GrowerPointState {
   std::uint32_t queued = 0;  ///< == stamp: queued for (or member of) the current region
@@ -90,6 +96,7 @@ class RegionGrower {
       std::pop_heap(heap_.begin(), heap_.end(), FartherFirst{});
       const std::uint32_t j = heap_.back().index;
       heap_.pop_back();
+      if constexpr (Prefetching<std::remove_cvref_t<ForEachNeighbor>>) PrefetchNext(for_each_neighbor);
       if (j & kCellFlag) {
         PopCell(j & ~kCellFlag, for_each_neighbor);
         continue;
@@ -129,6 +136,23 @@ class RegionGrower {
   void Push(float dist_sq, std::uint32_t index) {
     heap_.push_back({dist_sq, index});
     std::push_heap(heap_.begin(), heap_.end(), FartherFirst{});
+  }
+
+  // Unorganized clouds: the heap pops points all along the region's front, so each pop's row and
+  // its neighbours' state miss the cache. The next pops are most likely the heap's top and its
+  // two children: their rows and the top's neighbours (state, label, position) are requested now,
+  // while this pop is processed. Prefetches only: the results do not change.
+  template <class ForEachNeighbor>
+  void PrefetchNext(const ForEachNeighbor& for_each_neighbor) const {
+    const std::size_t n = std::min<std::size_t>(heap_.size(), 3);
+    for (std::size_t t = 1; t < n; ++t)
+      if (!(heap_[t].index & kCellFlag)) for_each_neighbor.Prefetch(heap_[t].index);
+    if (n == 0 || (heap_[0].index & kCellFlag)) return;
+    for_each_neighbor(heap_[0].index, [&](std::uint32_t q) {
+      PrefetchLine(&state_[q]);
+      PrefetchLine(&labels_[q]);
+      PrefetchLine(&points_[q]);
+    });
   }
 
   template <class ForEachNeighbor>
