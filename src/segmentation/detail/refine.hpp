@@ -49,14 +49,20 @@ std::size_t RefineBoundariesOnce(const std::vector<Eigen::Vector3f>& points, std
       if (!interior[i]) neighbors.ForEachForward(i, [&](std::uint32_t j) { seed_pair(i, j); });
   } else if constexpr (std::is_same_v<std::decay_t<ForEachNeighbor>, TableNeighbors>) {
     // ForEachPair's pairs in its order, less the calls seed_pair would return from at once: rows
-    // of points on no plane, and neighbours with the row's own label.
-    const std::size_t n = neighbors.k == 0 ? 0 : neighbors.table->size() / neighbors.k;
+    // of points on no plane, and neighbours with the row's own label. The two tests on j are
+    // combined without a branch: j > i is a coin toss per entry, the label test rarely true.
+    const std::size_t k = neighbors.k;
+    const std::size_t n = k == 0 ? 0 : neighbors.table->size() / k;
+    const std::uint32_t* table = neighbors.table->data();
     for (std::uint32_t i = 0; i < n; ++i) {
       const std::uint32_t li = labels[i];
       if (!is_plane(li)) continue;
-      neighbors.ForEachForward(i, [&](std::uint32_t j) {
-        if (labels[j] != li) seed_pair(i, j);
-      });
+      const std::uint32_t* row = table + static_cast<std::size_t>(i) * k;
+      for (std::size_t t = 0; t < k && row[t] != kNoNeighbor; ++t) {
+        const std::uint32_t j = row[t];
+        const std::uint32_t forward = 0u - static_cast<std::uint32_t>(j > i);  // all ones when j > i
+        if (((labels[j] ^ li) & forward) != 0) seed_pair(i, j);
+      }
     }
   } else {
     neighbors.ForEachPair(seed_pair);
