@@ -18,6 +18,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace facet::search {
 
@@ -32,6 +35,21 @@ void Validate(const NeighborTableConfig& c) {
 }
 
 namespace {
+
+/// Sizes the table's storage and advises the kernel to back it with transparent huge pages
+/// before the first write (Linux, THP in "madvise" mode; advice only, ignored where unsupported).
+/// The n·k row table of a 2·10⁶-point cloud is 64 MiB: 16 k page faults of 4 KiB each on first
+/// touch, 32 of 2 MiB with the advice.
+void ReserveRows(std::vector<std::uint32_t>& rows, std::size_t size) {
+  rows.reserve(size);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const auto begin = reinterpret_cast<std::uintptr_t>(rows.data());
+  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t hi = (begin + size * sizeof(std::uint32_t)) & ~(kHuge - 1);
+  if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
+}
 
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
 // Widened rings up to this take their rows from cursors ((2·8 + 1)² of them).
@@ -410,6 +428,7 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
     throw std::invalid_argument("KNearestWithinRadius: cloud has 2^32-1 points or more");
   NeighborTable table;
   table.k = config.k;
+  ReserveRows(table.neighbors, cloud.size() * config.k);
   table.neighbors.assign(cloud.size() * config.k, kNoNeighbor);
   std::vector<std::uint32_t> valid;
   valid.reserve(cloud.size());
