@@ -163,6 +163,7 @@ class RegionGrower {
       const float d2 = (points_[j] - p).squaredNorm();
       if (!(d2 < rule_.delta_sq)) return;  // another region point may still propose j
       state_[j].queued = stamp_;
+      if constexpr (Prefetching<std::remove_cvref_t<ForEachNeighbor>>) for_each_neighbor.Prefetch(j);
       Push(d2, j);
     });
   }
