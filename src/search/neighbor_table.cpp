@@ -293,9 +293,6 @@ struct SortedGrid {
 /// (block order is no distance order, so most insertions shift).
 class Block {
  public:
-  /// Up to this many survivors are ordered by counting ranks, more by selection and sort.
-  static constexpr std::size_t kRankMax = 24;
-
   void Gather(const SortedGrid&, const std::array<std::uint32_t, 9>& begin,
               const std::array<std::uint32_t, 9>& end) {
     begin_ = begin, end_ = end;
@@ -323,22 +320,8 @@ class Block {
     }
     std::uint64_t* keys = keys_.data();
     const std::size_t take = std::min(want, n);
-    if (n <= kRankMax) {
-      // Each survivor's rank is the number of smaller keys (keys are distinct: the index is in
-      // them); the first `take` ranks are the answer in order. n² compares without a branch beat
-      // the sort's mispredicted ones at the ~15 survivors of k = 8.
-      std::array<std::uint64_t, 65> out;  // rank >= take lands in the spare slot 64
-      for (std::size_t a = 0; a < n; ++a) {
-        const std::uint64_t key = keys[a];
-        std::size_t rank = 0;
-        for (std::size_t b = 0; b < n; ++b) rank += static_cast<std::size_t>(keys[b] < key);
-        out[rank < take ? rank : 64] = key;
-      }
-      best.Assign(out.data(), take);
-      return;
-    }
-    if (take < n) std::nth_element(keys, keys + take, keys + n);
-    std::sort(keys, keys + take);
+    if (n > 16 && take < n) std::nth_element(keys, keys + take, keys + n);
+    std::sort(keys, keys + (n > 16 ? take : n));
     best.Assign(keys, take);
   }
 
