@@ -5,6 +5,11 @@
 // Writes polygons.md and polygons.json.
 //
 //   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M] [--only NAME] [--no-peer] [--simplify-px PX]
+//                        [--model-stats]
+//
+// --model-stats also prints, per frame (after the timed rounds, untimed), the model's total polygon
+// area, compression rate and point-to-model distances (ComputeModelStatistics): what a change of
+// the outlines costs in model quality.
 //
 // Facet's time is split in two, both reported: "outlines+triangles" (ExtractOutlines given the
 // regions' statistics, with the segmentation's σ(r) for the outlines' tolerance, then
@@ -151,6 +156,8 @@ int Main(int argc, char** argv) {
   app.add_option("--simplify-px", fixed_px, "a fixed outline tolerance [px] instead of the sensor model's");
   bool no_peer = false;
   app.add_flag("--no-peer", no_peer, "skip PCL (profiling Facet alone)");
+  bool model_stats = false;
+  app.add_flag("--model-stats", model_stats, "also print each frame's model area, compression and point-to-model error");
   CLI11_PARSE(app, argc, argv);
   const int rounds = options.rounds;
   std::ostringstream md;
@@ -217,6 +224,19 @@ int Main(int argc, char** argv) {
         facet_cpu_ms.push_back(cpu);
         stats_ms.push_back(Ms(ts, t0));
       }
+    }
+    if (model_stats) {
+      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, outline);
+      const auto all = outlines.AllPolygons();
+      const TriangleMesh mesh = polygon::BuildModelMesh(all);
+      const polygon::ModelStatistics m = polygon::ComputeModelStatistics(frame.cloud, seg.labels, all, mesh);
+      double area = 0.0;
+      for (const auto& p : all) area += polygon::Area(p.polygon);
+      std::fprintf(stderr,
+                   "  model: area %.4f m2, polygons %zu, vertices %zu, triangles %zu, compression %.4f, "
+                   "modelled points %zu, point-to-model mean %.2f mm, rms %.2f mm, max %.1f mm\n",
+                   area, m.polygons, m.vertices, m.triangles, m.compression_rate, m.modelled_points,
+                   1e3 * m.mean_distance_m, 1e3 * m.rms_distance_m, 1e3 * m.max_distance_m);
     }
     const double f = Median(facet_ms), f_cpu = Median(facet_cpu_ms), st = Median(stats_ms);
     const double p = Median(pcl_ms);
