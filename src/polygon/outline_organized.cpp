@@ -462,12 +462,23 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
   return p;
 }
 
-// Douglas–Peucker in the image (τ [px]), halving τ until the lifted polygon is valid (a
-// perspective map keeps simplicity, so the image polygon is valid with it) and its area within
-// max_area_change of the unsimplified `area`: the refitted one where it qualifies, else the
-// refitted one with its area calibrated (CalibrateArea), else the one on the kept vertices.
+// The ring vertex where each edge of a candidate polygon's ring starts: edge e of a ring picked
+// by `idx` (reversed when `reverse`: its edge e is the picked ring's edge m − 2 − e mod m).
+std::size_t EdgeStart(const std::vector<std::size_t>& idx, std::size_t e, bool reverse) {
+  const std::size_t m = idx.size();
+  return idx[reverse ? (2 * m - 2 - e) % m : e];
+}
+
+// Douglas–Peucker in the image (τ [px]) until the lifted polygon is valid (a perspective map
+// keeps simplicity, so the image polygon is valid with it) and its area within max_area_change of
+// the unsimplified `area`: the refitted one where it qualifies, else the refitted one with its
+// area calibrated (CalibrateArea), else the one on the kept vertices. When none qualifies and a
+// candidate has edges that cross (a shortcut across a narrow neck or a hole), only the pieces of
+// those edges are split further (RingSimplifier::Split), up to kRepairRounds times, at the same τ:
+// every other edge keeps the sensor model's τ. Otherwise τ is halved for the whole polygon.
 bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double tolerance, const OutlineConfig& config,
                   Polygon2& result, double& used) {
+  constexpr int kRepairRounds = 16;
   std::vector<std::size_t> rings{part.outer};
   rings.insert(rings.end(), part.holes.begin(), part.holes.end());
   const auto qualifies = [&](const Polygon2& p) {
@@ -477,34 +488,61 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
   std::vector<RingSimplifier> simplifiers;
   simplifiers.reserve(rings.size());
   for (const std::size_t r : rings) simplifiers.emplace_back(rr.image[r]);
+  std::vector<std::vector<std::size_t>> idx(rings.size());
+  std::vector<std::size_t> kept_rings;  // candidate ring k (0 outer, then surviving holes) → j
   for (double tol = tolerance; tol > 1e-3; tol *= 0.5) {
-    Polygon2 lifted, refit;
-    bool ok = true;
-    for (std::size_t j = 0; j < rings.size() && ok; ++j) {
-      const std::vector<std::size_t> idx = simplifiers[j].Indices(tol);
-      const Ring2 im = Pick(rr.image[rings[j]], idx, false);
-      const double a = SignedArea(im);
-      if (j == 0) {
-        ok = im.size() >= 3 && a > 0.0;
-        lifted.outer = Pick(rr.plane[rings[j]], idx, rr.mirrored);
-        refit.outer = Refit(rr.plane[rings[j]], idx, rr.mirrored);
-      } else if (im.size() >= 3 && a < 0.0) {  // a hole that collapses is dropped
-        lifted.holes.push_back(Pick(rr.plane[rings[j]], idx, rr.mirrored));
-        refit.holes.push_back(Refit(rr.plane[rings[j]], idx, rr.mirrored));
+    for (int round = 0; round <= kRepairRounds; ++round) {
+      Polygon2 image, lifted, refit;
+      kept_rings.clear();
+      bool ok = true;
+      for (std::size_t j = 0; j < rings.size() && ok; ++j) {
+        idx[j] = simplifiers[j].Indices(tol);
+        Ring2 im = Pick(rr.image[rings[j]], idx[j], false);
+        const double a = SignedArea(im);
+        if (j == 0) {
+          ok = im.size() >= 3 && a > 0.0;
+          image.outer = std::move(im);
+          lifted.outer = Pick(rr.plane[rings[j]], idx[j], rr.mirrored);
+          refit.outer = Refit(rr.plane[rings[j]], idx[j], rr.mirrored);
+        } else if (im.size() >= 3 && a < 0.0) {  // a hole that collapses is dropped
+          image.holes.push_back(std::move(im));
+          lifted.holes.push_back(Pick(rr.plane[rings[j]], idx[j], rr.mirrored));
+          refit.holes.push_back(Refit(rr.plane[rings[j]], idx[j], rr.mirrored));
+        } else {
+          continue;
+        }
+        kept_rings.push_back(j);
       }
+      if (!ok) break;
+      Polygon2 calibrated;
+      if (qualifies(refit)) {
+        result = std::move(refit);
+      } else if (calibrated = CalibrateArea(refit, area); qualifies(calibrated)) {
+        result = std::move(calibrated);
+      } else if (qualifies(lifted)) {
+        result = std::move(lifted);
+      } else {
+        if (round == kRepairRounds) break;
+        // Crossing edges of the kept vertices' polygon (in the image), else of the refitted or
+        // calibrated one (in the plane, possibly mirrored).
+        bool reverse = false;
+        std::vector<EdgeRef> crossing = CrossingEdges(image);
+        if (crossing.empty()) {
+          reverse = rr.mirrored;
+          crossing = CrossingEdges(refit);
+          if (crossing.empty()) crossing = CrossingEdges(calibrated);
+        }
+        bool split = false;
+        for (const EdgeRef& e : crossing) {
+          const std::size_t j = kept_rings[e.ring];
+          split = simplifiers[j].Split(EdgeStart(idx[j], e.edge, reverse)) || split;
+        }
+        if (!split) break;
+        continue;
+      }
+      used = tol;
+      return true;
     }
-    if (!ok) continue;
-    if (qualifies(refit)) {
-      result = std::move(refit);
-    } else if (Polygon2 calibrated = CalibrateArea(refit, area); qualifies(calibrated)) {
-      result = std::move(calibrated);
-    } else if (qualifies(lifted)) {
-      result = std::move(lifted);
-    } else {
-      continue;
-    }
-    used = tol;
-    return true;
   }
   Polygon2 full;
   for (std::size_t j = 0; j < rings.size(); ++j) {

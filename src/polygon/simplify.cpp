@@ -124,6 +124,21 @@ std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
   return out;
 }
 
+bool RingSimplifier::Split(std::size_t first) {
+  if (!started_) return false;
+  for (std::size_t i = 0; i < open_.size(); ++i) {
+    if (open_[i].first != first) continue;
+    const Piece p = open_[i];
+    open_[i] = open_.back();
+    open_.pop_back();
+    keep_[p.worst_k % ring_.size()] = 1;
+    Push(p.first, p.worst_k, open_);
+    Push(p.worst_k, p.last, open_);
+    return true;
+  }
+  return false;
+}
+
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m) {
   return SimplifyRingIndices(std::span<const Eigen::Vector2d>(ring), tolerance_m);
 }

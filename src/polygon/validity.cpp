@@ -73,24 +73,24 @@ bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const
   return false;
 }
 
-PolygonDefect FindDefect(const Polygon2& polygon) {
-  std::vector<const Ring2*> rings{&polygon.outer};
-  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
-  for (const Ring2* ring : rings)
-    if (const PolygonDefect d = RingDefect(*ring); d != PolygonDefect::kNone) return d;
-  if (SignedArea(polygon.outer) <= 0.0) return PolygonDefect::kWrongOrientation;
-  for (const Ring2& hole : polygon.holes)
-    if (SignedArea(hole) >= 0.0) return PolygonDefect::kWrongOrientation;
+namespace {
 
-  // Sort the edges along one axis and sweep: only pairs whose intervals on it overlap are
-  // tested, then their boxes. Every pair whose boxes overlap is tested whatever the axis and the
-  // order among equal keys, so the result depends on neither. The axis: the one along which the
-  // edges are shorter relative to the polygon's extent (fewer overlapping intervals per edge; a
-  // wall's long horizontal borders overlap in x, not in y). The sort moves (key, edge) pairs.
-  const std::size_t count = VertexCount(polygon);
+// Sort the edges along one axis and sweep: only pairs whose intervals on it overlap are tested,
+// then their boxes. Every pair whose boxes overlap is tested whatever the axis and the order among
+// equal keys, so the pairs found depend on neither. The axis: the one along which the edges are
+// shorter relative to the polygon's extent (fewer overlapping intervals per edge; a wall's long
+// horizontal borders overlap in x, not in y). The sort moves (key, edge) pairs. `on_crossing(e, f)`
+// is called for each pair of edges that touch or cross where they should not (non-adjacent edges
+// with a common point, adjacent ones folding back); it returns false to stop the sweep.
+template <typename OnCrossing>
+void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing) {
+  std::size_t count = 0;
+  for (const Ring2* ring : rings) count += ring->size();
+  if (count == 0) return;
   std::vector<Edge> edges;
   edges.reserve(count);
-  Eigen::Vector2d lo = polygon.outer[0], hi = lo, length = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lo = rings[0]->empty() ? Eigen::Vector2d::Zero() : (*rings[0])[0], hi = lo;
+  Eigen::Vector2d length = Eigen::Vector2d::Zero();
   for (std::uint32_t r = 0; r < rings.size(); ++r) {
     const Ring2& ring = *rings[r];
     const auto n = static_cast<std::uint32_t>(ring.size());
@@ -121,14 +121,52 @@ PolygonDefect FindDefect(const Polygon2& polygon) {
       if (bf.y_min > be.y_max || bf.y_max < be.y_min) continue;
       const Edge& e = edges[be.edge];
       const Edge& f = edges[bf.edge];
+      bool crossing = false;
       if (Adjacent(e, f)) {
         if (e.ring_size == 3) continue;  // a triangle of non-zero area folds nowhere
-        if (AdjacentOverlap(e, f)) return PolygonDefect::kIntersection;
-        continue;
+        crossing = AdjacentOverlap(e, f);
+      } else {
+        crossing = SegmentsIntersect(e.a, e.b, f.a, f.b);
       }
-      if (SegmentsIntersect(e.a, e.b, f.a, f.b)) return PolygonDefect::kIntersection;
+      if (crossing && !on_crossing(EdgeRef{e.ring, e.index}, EdgeRef{f.ring, f.index})) return;
     }
   }
+}
+
+}  // namespace
+
+std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
+  std::vector<const Ring2*> rings{&polygon.outer};
+  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
+  for (const Ring2* ring : rings)
+    if (ring->size() < 2) return {};
+  std::vector<EdgeRef> out;
+  SweepEdges(rings, [&out](EdgeRef e, EdgeRef f) {
+    out.push_back(e);
+    out.push_back(f);
+    return true;
+  });
+  std::sort(out.begin(), out.end(),
+            [](EdgeRef a, EdgeRef b) { return a.ring != b.ring ? a.ring < b.ring : a.edge < b.edge; });
+  out.erase(std::unique(out.begin(), out.end(), [](EdgeRef a, EdgeRef b) { return a.ring == b.ring && a.edge == b.edge; }),
+            out.end());
+  return out;
+}
+
+PolygonDefect FindDefect(const Polygon2& polygon) {
+  std::vector<const Ring2*> rings{&polygon.outer};
+  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
+  for (const Ring2* ring : rings)
+    if (const PolygonDefect d = RingDefect(*ring); d != PolygonDefect::kNone) return d;
+  if (SignedArea(polygon.outer) <= 0.0) return PolygonDefect::kWrongOrientation;
+  for (const Ring2& hole : polygon.holes)
+    if (SignedArea(hole) >= 0.0) return PolygonDefect::kWrongOrientation;
+  bool crossing = false;
+  SweepEdges(rings, [&crossing](EdgeRef, EdgeRef) {
+    crossing = true;
+    return false;
+  });
+  if (crossing) return PolygonDefect::kIntersection;
   // No ring touches another: one vertex decides containment.
   for (std::size_t h = 0; h < polygon.holes.size(); ++h) {
     if (!PointInRing(polygon.outer, polygon.holes[h][0])) return PolygonDefect::kHoleOutside;

@@ -1,8 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <span>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "facet/polygon/convex_hull.hpp"
@@ -209,6 +212,70 @@ TEST(Simplify, ChunkBoundedSearchEqualsThePlainOneOnStaircaseRings) {
   }
   EXPECT_GT(compared, 1500u);
   EXPECT_GT(long_rings, 100u);
+}
+
+// Split(first) refines one piece only: the next Indices(τ) keeps what it kept, the piece's
+// farthest vertex, and what Douglas–Peucker at τ keeps inside the two halves; nothing elsewhere.
+TEST(Simplify, SplitRefinesOnlyThatPiece) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> step(-1.0, 1.0);
+  std::size_t splits = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const int n = 40 + trial * 5;
+    Ring2 ring;
+    for (int k = 0; k < n; ++k) {
+      const double angle = 2.0 * 3.14159265358979 * k / n, radius = 20.0 + 2.0 * step(rng);
+      ring.push_back({radius * std::cos(angle), radius * std::sin(angle)});
+    }
+    const double tol = 1.5;
+    RingSimplifier simplifier{std::span<const Eigen::Vector2d>(ring)};
+    std::vector<std::size_t> kept = simplifier.Indices(tol);
+    ASSERT_EQ(kept, ReferenceIndices(ring, tol));
+    for (int round = 0; round < 3; ++round) {
+      // The longest piece (ties: the first), wrapping from the last kept vertex to vertex 0 + n.
+      std::size_t e = 0, longest = 0;
+      for (std::size_t j = 0; j < kept.size(); ++j) {
+        const std::size_t last = j + 1 < kept.size() ? kept[j + 1] : kept[0] + ring.size();
+        if (last - kept[j] > longest) std::tie(e, longest) = std::pair{j, last - kept[j]};
+      }
+      if (longest < 2) break;
+      const std::size_t first = kept[e], last = first + longest;
+      std::vector<char> expected(ring.size(), 0);
+      for (const std::size_t k : kept) expected[k] = 1;
+      // The piece's farthest vertex (the first on ties), then the recursion at τ in both halves.
+      std::size_t worst = first;
+      double worst_d2 = -1.0;
+      const Eigen::Vector2d a = ring[first % ring.size()], ab = ring[last % ring.size()] - a;
+      for (std::size_t k = first + 1; k < last; ++k) {
+        const Eigen::Vector2d ap = ring[k % ring.size()] - a;
+        const double t = ap.dot(ab), len2 = ab.squaredNorm();
+        const double cross = ab.x() * ap.y() - ab.y() * ap.x();
+        const double d2 = (t <= 0.0 || len2 == 0.0) ? ap.squaredNorm()
+                          : t >= len2               ? (ap - ab).squaredNorm()
+                                                    : cross * cross * (1.0 / len2);
+        if (d2 > worst_d2) std::tie(worst, worst_d2) = std::pair{k, d2};
+      }
+      expected[worst % ring.size()] = 1;
+      ReferencePiece(ring, first, worst, tol * tol, expected);
+      ReferencePiece(ring, worst, last, tol * tol, expected);
+      ASSERT_TRUE(simplifier.Split(first));
+      kept = simplifier.Indices(tol);
+      std::vector<std::size_t> want;
+      for (std::size_t k = 0; k < ring.size(); ++k)
+        if (expected[k]) want.push_back(k);
+      ASSERT_EQ(kept, want) << "trial " << trial << " round " << round;
+      ++splits;
+    }
+    // An edge between consecutive ring vertices is no piece: nothing to split.
+    for (std::size_t j = 0; j + 1 < kept.size(); ++j)
+      if (kept[j + 1] == kept[j] + 1) {
+        EXPECT_FALSE(simplifier.Split(kept[j]));
+      }
+    // A smaller τ continues from the split state: a superset of the fresh answer at that τ.
+    const std::vector<std::size_t> finer = simplifier.Indices(0.5 * tol), fresh = ReferenceIndices(ring, 0.5 * tol);
+    EXPECT_TRUE(std::includes(finer.begin(), finer.end(), fresh.begin(), fresh.end()));
+  }
+  EXPECT_GT(splits, 250u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 /// module satisfies: simple rings of >= 3 distinct vertices, no two rings touching or crossing,
 /// outer ring counter-clockwise, holes clockwise, strictly inside the outer ring and disjoint.
 #include <Eigen/Core>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -53,6 +54,18 @@ std::string ToString(PolygonDefect defect);
 /// overlap in x (sort and sweep), exact for the orientation tests up to rounding of doubles.
 PolygonDefect FindDefect(const Polygon2& polygon);
 inline bool IsValid(const Polygon2& polygon) { return FindDefect(polygon) == PolygonDefect::kNone; }
+
+/// One edge of a polygon: ring 0 is the outer ring, ring k the hole k − 1; edge i joins vertex i
+/// to vertex (i + 1) mod size.
+struct EdgeRef {
+  std::uint32_t ring = 0;
+  std::uint32_t edge = 0;
+};
+/// Every edge that touches or crosses another edge where it must not (the pairs for which
+/// FindDefect reports kIntersection: non-adjacent edges with a common point, adjacent ones folding
+/// back), each once, ordered by ring and edge; empty when there is none or a ring has fewer than 2
+/// vertices. The other defects are not looked for.
+std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon);
 
 /// True when the closed segments ab and cd have a point in common (touching counts).
 bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,

@@ -23,6 +23,12 @@ class RingSimplifier {
  public:
   explicit RingSimplifier(std::span<const Eigen::Vector2d> ring);
   std::vector<std::size_t> Indices(double tolerance_m);
+  /// Splits the piece that starts at ring vertex `first` (a kept vertex of the last Indices call)
+  /// at its farthest vertex, as Douglas–Peucker would at a smaller τ; the next Indices call (at a
+  /// τ no larger) keeps that vertex and splits the two halves further while they exceed τ. False
+  /// when no unsplit piece starts there (the edge joins two consecutive ring vertices). Used to
+  /// undo a shortcut that crosses another edge without lowering τ for the whole ring.
+  bool Split(std::size_t first);
 
  private:
   struct Piece {
