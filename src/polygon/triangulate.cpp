@@ -22,7 +22,7 @@ struct Node {
 
 class Clipper {
  public:
-  explicit Clipper(const std::vector<Vec>& v) : v_(v) {}
+  explicit Clipper(const std::vector<Vec>& v) : v_(v), copied_(v.size(), 0) {}
 
   // Appends a ring (vertex indices first..first+count−1) as a circular list; returns one node.
   std::uint32_t AddRing(std::uint32_t first, std::uint32_t count) {
@@ -85,15 +85,19 @@ class Clipper {
       }
       k = nodes_[k].next;
     } while (k != outer);
-    // Of several nodes on the same point (earlier bridges), use one whose wedge contains M.
-    k = outer;
-    do {
-      if (P(k) == P(chosen) && LocallyInside(k, mp)) {
-        chosen = k;
-        break;
-      }
-      k = nodes_[k].next;
-    } while (k != outer);
+    // Of several nodes on the same point (earlier bridges), use one whose wedge contains M. Only
+    // a vertex that a bridge has copied has several (the vertices of a valid polygon are distinct
+    // points), so the walk is skipped for the others: its answer would be `chosen` itself.
+    if (copied_[nodes_[chosen].vertex]) {
+      k = outer;
+      do {
+        if (P(k) == P(chosen) && LocallyInside(k, mp)) {
+          chosen = k;
+          break;
+        }
+        k = nodes_[k].next;
+      } while (k != outer);
+    }
     Split(chosen, m);
     return true;
   }
@@ -229,6 +233,7 @@ class Clipper {
     const std::uint32_t b2 = a2 + 1;
     nodes_.push_back({nodes_[a].vertex, kNone, kNone});
     nodes_.push_back({nodes_[b].vertex, kNone, kNone});
+    copied_[nodes_[a].vertex] = copied_[nodes_[b].vertex] = 1;
     const std::uint32_t an = nodes_[a].next, bp = nodes_[b].prev;
     nodes_[a].next = b;
     nodes_[b].prev = a;
@@ -245,6 +250,7 @@ class Clipper {
   static constexpr double kGridCellsPerVertex = 2.0;  // cap of the cell count per ring vertex
 
   const std::vector<Vec>& v_;
+  std::vector<char> copied_;  // [vertex]: a bridge made a second node of it (Split)
   std::vector<Node> nodes_;
   // Reflex-vertex grid of the bridged ring (empty: linear scan).
   std::vector<std::uint32_t> cell_start_, cell_nodes_;

@@ -29,8 +29,12 @@
 ///   than max_area_change;
 /// - grid: in the plane, τ = max(min_tolerance_m, simplify_pixels · cell, simplify_sigmas · rms)
 ///   with rms the region's RMS point-to-plane distance.
-/// A simplification that would make the polygon invalid is retried with τ/2 (simplify.hpp), down
-/// to the unsimplified polygon.
+/// Organized: where a simplified edge would cross another edge (a shortcut across a narrow neck or
+/// through a hole), only the Douglas–Peucker pieces of the crossing edges are split further, at
+/// the same τ (RingSimplifier::Split); τ is halved for the whole polygon only when that does not
+/// make it valid, or when its area is off. Grid method: a simplification that would make the
+/// polygon invalid is retried with τ/2 (simplify.hpp). Both end, at worst, at the unsimplified
+/// polygon.
 ///
 /// Convex (seed 000 §III): the region's points in the plane frame, Graham's scan.
 #include <cstdint>
