@@ -490,22 +490,21 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
   for (const std::size_t r : rings) simplifiers.emplace_back(rr.image[r]);
   std::vector<std::vector<std::size_t>> idx(rings.size());
   std::vector<std::size_t> kept_rings;  // candidate ring k (0 outer, then surviving holes) → j
+  kept_rings.reserve(rings.size());
   for (double tol = tolerance; tol > 1e-3; tol *= 0.5) {
     for (int round = 0; round <= kRepairRounds; ++round) {
-      Polygon2 image, lifted, refit;
+      Polygon2 lifted, refit;
       kept_rings.clear();
       bool ok = true;
       for (std::size_t j = 0; j < rings.size() && ok; ++j) {
         idx[j] = simplifiers[j].Indices(tol);
-        Ring2 im = Pick(rr.image[rings[j]], idx[j], false);
+        const Ring2 im = Pick(rr.image[rings[j]], idx[j], false);
         const double a = SignedArea(im);
         if (j == 0) {
           ok = im.size() >= 3 && a > 0.0;
-          image.outer = std::move(im);
           lifted.outer = Pick(rr.plane[rings[j]], idx[j], rr.mirrored);
           refit.outer = Refit(rr.plane[rings[j]], idx[j], rr.mirrored);
         } else if (im.size() >= 3 && a < 0.0) {  // a hole that collapses is dropped
-          image.holes.push_back(std::move(im));
           lifted.holes.push_back(Pick(rr.plane[rings[j]], idx[j], rr.mirrored));
           refit.holes.push_back(Refit(rr.plane[rings[j]], idx[j], rr.mirrored));
         } else {
@@ -526,6 +525,9 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
         // Crossing edges of the kept vertices' polygon (in the image), else of the refitted or
         // calibrated one (in the plane, possibly mirrored).
         bool reverse = false;
+        Polygon2 image;
+        for (std::size_t k = 0; k < kept_rings.size(); ++k)
+          (k == 0 ? image.outer : image.holes.emplace_back()) = Pick(rr.image[rings[kept_rings[k]]], idx[kept_rings[k]], false);
         std::vector<EdgeRef> crossing = CrossingEdges(image);
         if (crossing.empty()) {
           reverse = rr.mirrored;
