@@ -176,6 +176,9 @@ class Clipper {
         const std::size_t cell = static_cast<std::size_t>(v) * grid_w_ + u;
         for (std::uint32_t e = cell_start_[cell]; e < cell_start_[cell + 1]; ++e) {
           const std::uint32_t k = cell_nodes_[e];
+          // A cell reaches beyond the triangle's box: outside it no point is in the triangle.
+          const Vec& q = P(k);
+          if (q.x() < lo.x() || q.x() > hi.x() || q.y() < lo.y() || q.y() > hi.y()) continue;
           if (alive_[k] && k != a && k != b && k != c && blocks(k)) return false;
         }
       }
