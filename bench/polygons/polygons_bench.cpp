@@ -157,7 +157,8 @@ int Main(int argc, char** argv) {
   bool no_peer = false;
   app.add_flag("--no-peer", no_peer, "skip PCL (profiling Facet alone)");
   bool model_stats = false;
-  app.add_flag("--model-stats", model_stats, "also print each frame's model area, compression and point-to-model error");
+  app.add_flag("--model-stats", model_stats,
+               "also print each frame's model area, compression and point-to-model error");
   CLI11_PARSE(app, argc, argv);
   const int rounds = options.rounds;
   std::ostringstream md;
@@ -226,7 +227,8 @@ int Main(int argc, char** argv) {
       }
     }
     if (model_stats) {
-      const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, outline);
+      const polygon::OutlineResult outlines =
+          polygon::ExtractOutlines(frame.cloud, seg.labels, planes, outline);
       const auto all = outlines.AllPolygons();
       const TriangleMesh mesh = polygon::BuildModelMesh(all);
       const polygon::ModelStatistics m = polygon::ComputeModelStatistics(frame.cloud, seg.labels, all, mesh);

@@ -527,7 +527,8 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
         bool reverse = false;
         Polygon2 image;
         for (std::size_t k = 0; k < kept_rings.size(); ++k)
-          (k == 0 ? image.outer : image.holes.emplace_back()) = Pick(rr.image[rings[kept_rings[k]]], idx[kept_rings[k]], false);
+          (k == 0 ? image.outer : image.holes.emplace_back()) =
+              Pick(rr.image[rings[kept_rings[k]]], idx[kept_rings[k]], false);
         std::vector<EdgeRef> crossing = CrossingEdges(image);
         if (crossing.empty()) {
           reverse = rr.mirrored;

@@ -148,7 +148,8 @@ std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
   });
   std::sort(out.begin(), out.end(),
             [](EdgeRef a, EdgeRef b) { return a.ring != b.ring ? a.ring < b.ring : a.edge < b.edge; });
-  out.erase(std::unique(out.begin(), out.end(), [](EdgeRef a, EdgeRef b) { return a.ring == b.ring && a.edge == b.edge; }),
+  out.erase(std::unique(out.begin(), out.end(),
+                        [](EdgeRef a, EdgeRef b) { return a.ring == b.ring && a.edge == b.edge; }),
             out.end());
   return out;
 }

@@ -272,7 +272,8 @@ TEST(Simplify, SplitRefinesOnlyThatPiece) {
         EXPECT_FALSE(simplifier.Split(kept[j]));
       }
     // A smaller τ continues from the split state: a superset of the fresh answer at that τ.
-    const std::vector<std::size_t> finer = simplifier.Indices(0.5 * tol), fresh = ReferenceIndices(ring, 0.5 * tol);
+    const std::vector<std::size_t> finer = simplifier.Indices(0.5 * tol),
+                                   fresh = ReferenceIndices(ring, 0.5 * tol);
     EXPECT_TRUE(std::includes(finer.begin(), finer.end(), fresh.begin(), fresh.end()));
   }
   EXPECT_GT(splits, 250u);

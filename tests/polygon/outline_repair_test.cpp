@@ -14,7 +14,8 @@ namespace {
 OutlineResult BumpWithHole(const Plane& plane, double tolerance_px) {
   const PointCloud cloud = testing::PlaneCloud(320, 240, plane);
   std::vector<std::uint32_t> labels(cloud.size(), 0);
-  auto fill = [&](std::uint32_t u0, std::uint32_t u1, std::uint32_t v0, std::uint32_t v1, std::uint32_t label) {
+  auto fill = [&](std::uint32_t u0, std::uint32_t u1, std::uint32_t v0, std::uint32_t v1,
+                  std::uint32_t label) {
     for (std::uint32_t v = v0; v < v1; ++v)
       for (std::uint32_t u = u0; u < u1; ++u) labels[cloud.Index(u, v)] = label;
   };
@@ -31,7 +32,8 @@ TEST(OutlineRepair, AShortcutThroughAHoleIsSplitAtTheFullTolerance) {
   // Facing the camera with the normal towards it and away from it (the lift mirrors the rings).
   for (const Plane& plane : {Plane{Eigen::Vector3d(0, 0, -1), 2.0}, Plane{Eigen::Vector3d(0, 0, 1), -2.0}}) {
     SCOPED_TRACE(plane.normal.z());
-    const OutlineResult traced = BumpWithHole(plane, 0.0), at6 = BumpWithHole(plane, 6.0), at3 = BumpWithHole(plane, 3.0);
+    const OutlineResult traced = BumpWithHole(plane, 0.0), at6 = BumpWithHole(plane, 6.0),
+                        at3 = BumpWithHole(plane, 3.0);
     for (const OutlineResult* r : {&traced, &at6, &at3}) {
       ASSERT_EQ(r->regions[0].status, OutlineStatus::kOk);
       ASSERT_EQ(r->regions[0].polygons.size(), 1u);
@@ -45,7 +47,8 @@ TEST(OutlineRepair, AShortcutThroughAHoleIsSplitAtTheFullTolerance) {
     // τ was kept (not halved to 3 px), and the result is simpler than at 3 px, where the bump stays.
     EXPECT_EQ(at6.regions[0].tolerance, 6.0);
     EXPECT_EQ(at3.regions[0].tolerance, 3.0);
-    EXPECT_LT(VertexCount(at6.regions[0].polygons[0].polygon), VertexCount(at3.regions[0].polygons[0].polygon));
+    EXPECT_LT(VertexCount(at6.regions[0].polygons[0].polygon),
+              VertexCount(at3.regions[0].polygons[0].polygon));
   }
 }
 

@@ -1,10 +1,10 @@
+#include "facet/polygon/polygon2d.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <set>
 #include <utility>
-
-#include "facet/polygon/polygon2d.hpp"
 
 namespace facet::polygon {
 namespace {
@@ -66,7 +66,8 @@ TEST(Polygon2d, CrossingEdgesAgainstEveryPair) {
         const Ring2 &a = *rings[r], &b = *rings[s];
         for (std::uint32_t i = 0; i < a.size(); ++i)
           for (std::uint32_t j = r == s ? i + 1 : 0; j < b.size(); ++j) {
-            const Eigen::Vector2d &p0 = a[i], &p1 = a[(i + 1) % a.size()], &q0 = b[j], &q1 = b[(j + 1) % b.size()];
+            const Eigen::Vector2d &p0 = a[i], &p1 = a[(i + 1) % a.size()], &q0 = b[j],
+                                  &q1 = b[(j + 1) % b.size()];
             bool crossing;
             if (r == s && (j == i + 1 || (i == 0 && j + 1 == a.size()))) {  // adjacent: a fold back only
               if (a.size() == 3) continue;
