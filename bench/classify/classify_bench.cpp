@@ -1,7 +1,7 @@
 // Scale selection + saliency features (seed 002 eq. 18/20/21) on Oakland 3-D files, points per
 // second on one thread: the grid fast path (GridSelectScales) and the exact kd-tree path
 // (SelectScales) against PCL 1.13's NormalEstimation at a fixed k on the same cloud (every
-// structure's build included: grids, kd-trees). Also the multi-joint neighbourhoods (radii
+// structure's build included: grids, kd-trees, the exact path's neighbour index). Also the multi-joint neighbourhoods (radii
 // 0.1…2 m), grid against exact, the exact one on every 50th point only (it is slow). Rounds
 // interleaved, medians. Pin it for stable numbers:
 //   taskset -c 0 facet_bench_classify [--out DIR] [--rounds N] [--k 15] [--only PART] [--file NAME]
@@ -56,10 +56,9 @@ std::vector<std::size_t> EveryNth(std::size_t n, std::size_t step) {
   return q;
 }
 
-/// Scale selection and features of every point, tree build included; returns a checksum.
+/// Scale selection and features of every point, its neighbour index's build included; returns a checksum.
 double FacetAdaptive(const PointCloud& cloud, const classify::ScaleSelectionConfig& config) {
-  const search::KdTree tree(cloud);
-  return Checksum(classify::SelectScales(cloud, tree, config));
+  return Checksum(classify::SelectScales(cloud, config));
 }
 
 /// The same on grid moments (grid builds included), cubes of `cells`³ cells.
@@ -127,8 +126,7 @@ int main(int argc, char** argv) {
     config.assumed_range_m = 10.0;
     double mean_k = 0.0;
     if (run("exact")) {
-      const search::KdTree tree(cloud);
-      for (const auto& p : classify::SelectScales(cloud, tree, config).points) mean_k += p.k;
+      for (const auto& p : classify::SelectScales(cloud, config).points) mean_k += p.k;
       mean_k /= static_cast<double>(cloud.size());
     }
 #ifdef FACET_BENCH_WITH_PCL

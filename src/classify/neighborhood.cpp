@@ -2,63 +2,84 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace facet::classify::detail {
 
 void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
+  initial = std::min(initial, cap_);
+  constexpr float kNoBound = std::numeric_limits<float>::infinity();
+  float bound = kNoBound;
+  if (hint_k_ == initial && initial > 0) {
+    // The previous query's `initial` nearest lie within r + |query − previous| of this one, so
+    // its `initial`-th nearest does too (a margin of 1e-5 covers the float rounding of the
+    // distances). Only a hint: a bound too tight is noticed (fewer found) and searched again.
+    const double r = hint_distance_ + (query - hint_query_).cast<double>().norm();
+    bound = static_cast<float>(r * r * (1.0 + 1e-5));
+  }
   query_ = query;
-  Fetch(std::min(initial, cap_));
+  Fetch(initial, bound);
+  if (nn_.size() < initial && bound < kNoBound) Fetch(initial, kNoBound);
+  hint_k_ = nn_.size() == initial ? initial : 0;
+  if (hint_k_ > 0) {
+    hint_query_ = query;
+    hint_distance_ = Distance(initial);
+  }
 }
 
-void Neighborhood::Fetch(std::size_t k) {
-  tree_.Nearest(query_, k, nn_);
-  // A larger query may order ties differently: the prefix moments start over.
-  moments_ = PlaneAccumulator(query_.cast<double>());
-  count_ = 0;
-  sum_distance_ = 0.0;
+void Neighborhood::Fetch(std::size_t k, float max_squared) {
+  k = std::min(k, cap_);
+  index_.Nearest(query_, k, max_squared, nn_);
+  // Fewer than asked: every point within the bound is here.
+  complete_squared_ = nn_.size() < k ? max_squared : -1.0f;
+  // The earlier prefix sums stay valid (the same first neighbours, in the same order) but are
+  // recomputed: cheap, and the sums then never depend on the fetch history.
+  prefix_.resize(1);
 }
 
 std::size_t Neighborhood::Ensure(std::size_t k) {
   k = std::min(k, cap_);
-  if (nn_.size() < k) Fetch(std::max(k, std::min(cap_, 2 * nn_.size())));
+  if (nn_.size() < k && complete_squared_ < std::numeric_limits<float>::infinity())
+    Fetch(std::max(k, std::min(cap_, 2 * nn_.size())), std::numeric_limits<float>::infinity());
   return nn_.size();
 }
 
 std::size_t Neighborhood::CountWithin(double radius) {
-  const auto squared = static_cast<float>(radius * radius);
-  auto count = [&] {
-    return static_cast<std::size_t>(
-        std::upper_bound(nn_.begin(), nn_.end(), squared,
-                         [](float s, const search::Neighbor& n) { return s < n.squared_distance; }) -
-        nn_.begin());
-  };
-  std::size_t n = count();
-  while (n == nn_.size() && nn_.size() < cap_) {
-    // Guess how many lie within `radius` from the density seen so far (surface-like growth).
-    const double r_last = std::sqrt(static_cast<double>(nn_.back().squared_distance));
-    const double ratio = r_last > 0 ? radius / r_last : 2.0;
-    const double guess = 1.5 * static_cast<double>(nn_.size()) * std::min(ratio * ratio, 1e6);
-    Fetch(std::min(cap_, std::max(2 * nn_.size(), static_cast<std::size_t>(guess))));
-    n = count();
-  }
-  return n;
+  auto squared = static_cast<float>(radius * radius);
+  if (!(squared >= 0.0f)) squared = std::numeric_limits<float>::infinity();  // NaN: no bound
+  const auto n = static_cast<std::size_t>(std::upper_bound(nn_.begin(), nn_.end(), KeyBound(squared)) - nn_.begin());
+  // All within `radius` are here unless the last cached one is within it too (more may follow).
+  if (n < nn_.size() || nn_.size() >= cap_ || squared <= complete_squared_) return n;
+  Fetch(cap_, squared);
+  return nn_.size();
 }
 
 double Neighborhood::Distance(std::size_t k) const {
-  return std::sqrt(static_cast<double>(nn_[k - 1].squared_distance));
+  return std::sqrt(static_cast<double>(KeySquared(nn_[k - 1])));
 }
 
 const PlaneAccumulator& Neighborhood::Moments(std::size_t k) {
-  while (count_ < k) {
-    const auto& n = nn_[count_++];
-    moments_.Add(cloud_.points[n.index].cast<double>());
-    sum_distance_ += std::sqrt(static_cast<double>(n.squared_distance));
+  // PlaneAccumulator::Add's sums about the query, in neighbour order.
+  const Eigen::Vector3d origin = query_.cast<double>();
+  while (prefix_.size() <= k) {
+    const NeighborKey n = nn_[prefix_.size() - 1];
+    const Eigen::Vector3d q = cloud_.points[KeyIndex(n)].cast<double>() - origin;
+    Prefix p = prefix_.back();
+    p.sum += q;
+    p.xx += q.x() * q.x();
+    p.xy += q.x() * q.y();
+    p.xz += q.x() * q.z();
+    p.yy += q.y() * q.y();
+    p.yz += q.y() * q.z();
+    p.zz += q.z() * q.z();
+    p.distance += std::sqrt(static_cast<double>(KeySquared(n)));
+    prefix_.push_back(p);
   }
-  while (count_ > k) {
-    const auto& n = nn_[--count_];
-    moments_.Remove(cloud_.points[n.index].cast<double>());
-    sum_distance_ -= std::sqrt(static_cast<double>(n.squared_distance));
-  }
+  const Prefix& p = prefix_[k];
+  Eigen::Matrix3d sq;
+  sq << p.xx, p.xy, p.xz, p.xy, p.yy, p.yz, p.xz, p.yz, p.zz;
+  moments_ = PlaneAccumulator::FromSums(origin, k, p.sum, sq);
+  mean_distance_ = k > 0 ? p.distance / static_cast<double>(k) : 0.0;
   return moments_;
 }
 

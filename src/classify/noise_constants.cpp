@@ -66,7 +66,7 @@ void Validate(const NoiseConstantsConfig& c) {
         "NoiseConstantsConfig.inlier_tolerance = " + std::to_string(c.inlier_tolerance) + ": must be > 0");
 }
 
-NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& tree,
+NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& /*tree*/,
                                                const std::vector<std::size_t>& queries,
                                                const NoiseConstantsConfig& config) {
   Validate(config);
@@ -74,7 +74,8 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
     throw std::invalid_argument("BuildNoiseConstantsSystem: the cloud needs its known normals");
   const ScaleSelectionConfig& c = config.selection;
   NoiseConstantsSystem s;
-  detail::Neighborhood hood(cloud, tree, c.k_threshold);
+  const detail::PointIndex index(cloud);
+  detail::Neighborhood hood(cloud, index, c.k_threshold);
   for (std::size_t i : queries) {
     const Eigen::Vector3d truth = cloud.normals.at(i).cast<double>();
     if (!cloud.IsValid(i) || !truth.allFinite()) continue;

@@ -2,6 +2,7 @@
 #include "facet/classify/scale_selection.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -54,6 +55,24 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const auto clamp_k = [&](double k) {
     return std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(k)), c.k_min, hood.cap());
   };
+  // One iteration's outcome depends only on its ki (the prefix moments and the count within r*
+  // are functions of the neighbour set), so a ki met again, as in oscillations between two
+  // sizes, is looked up instead of recomputed: the same numbers, fewer solves and counts.
+  struct Visit {
+    std::size_t k = 0;
+    Step step;
+    double k_star = 0.0;
+  };
+  std::array<Visit, 12> visits;
+  std::size_t visited = 0;
+  const auto evaluate = [&](std::size_t kk) -> Visit& {
+    for (std::size_t v = 0; v < visited; ++v)
+      if (visits[v].k == kk) return visits[v];
+    Visit fresh{kk, Evaluate(hood, kk), -1.0};
+    if (visited == visits.size()) visited = 0;  // more sizes than slots: start over (rare)
+    visits[visited] = fresh;
+    return visits[visited++];
+  };
   double k = static_cast<double>(c.k0);
   std::size_t ki = clamp_k(k);
   out.status = ScaleStatus::kMaxIterations;
@@ -62,15 +81,19 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
     ki = std::min(clamp_k(k), hood.Ensure(clamp_k(k)));
     if (history != nullptr) history->push_back(static_cast<double>(ki));
     out.iterations = it + 1;
-    step = Evaluate(hood, ki);
+    Visit& visit = evaluate(ki);
+    step = visit.step;
     if (step.status != ScaleStatus::kConverged) break;
-    const double rho = static_cast<double>(ki) / (std::numbers::pi * step.radius * step.radius);
-    const double d = std::abs(step.fit.plane.SignedDistance(pd));
-    const double mu = hood.MeanDistance();
-    const double kappa = std::max(2.0 * d / (mu * mu), kMinCurvature);  // κ = 2d/μ² (§3.1.4 c)
-    const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
-    const double k_star = static_cast<double>(hood.CountWithin(r_star));
-    const double k_next = c.gamma * k_star + (1.0 - c.gamma) * k;  // eq. 20
+    if (visit.k_star < 0.0) {
+      hood.Moments(ki);  // MeanDistance() is of the current prefix
+      const double rho = static_cast<double>(ki) / (std::numbers::pi * step.radius * step.radius);
+      const double d = std::abs(step.fit.plane.SignedDistance(pd));
+      const double mu = hood.MeanDistance();
+      const double kappa = std::max(2.0 * d / (mu * mu), kMinCurvature);  // κ = 2d/μ² (§3.1.4 c)
+      const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
+      visit.k_star = static_cast<double>(hood.CountWithin(r_star));
+    }
+    const double k_next = c.gamma * visit.k_star + (1.0 - c.gamma) * k;  // eq. 20
     if (clamp_k(k_next) == ki) {
       out.status = ScaleStatus::kConverged;
       break;
@@ -79,7 +102,7 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   }
   if (step.status == ScaleStatus::kConverged && out.status == ScaleStatus::kMaxIterations) {
     ki = std::min(clamp_k(k), hood.Ensure(clamp_k(k)));  // the last update, not yet evaluated
-    step = Evaluate(hood, ki);
+    step = evaluate(ki).step;
   }
   if (step.status != ScaleStatus::kConverged) out.status = step.status;
   out.k = static_cast<std::uint32_t>(ki);
@@ -91,6 +114,21 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   if (n.dot(cloud.sensor_pose.translation - pd) < 0.0) n = -n;
   out.normal = n.cast<float>();
   return out;
+}
+
+/// Positions into `queries`, sorted (stably) by the leaf rank of their point; points outside the
+/// index (invalid) last. A counting sort: O(cloud size + queries).
+std::vector<std::size_t> LeafOrder(const detail::PointIndex& index, std::size_t cloud_size,
+                                   const std::vector<std::size_t>& queries) {
+  const std::vector<std::uint32_t> leaf = index.LeafOrder();
+  std::vector<std::size_t> rank(cloud_size, leaf.size());
+  for (std::size_t i = 0; i < leaf.size(); ++i) rank[leaf[i]] = i;
+  std::vector<std::size_t> start(leaf.size() + 2, 0);
+  for (std::size_t q : queries) ++start[rank[q] + 1];
+  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+  std::vector<std::size_t> order(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) order[start[rank[queries[q]]]++] = q;
+  return order;
 }
 
 }  // namespace
@@ -135,29 +173,45 @@ double OptimalRadius(double d1, double d2, double epsilon, double sigma_n, doubl
   return std::cbrt(bound);
 }
 
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
-                                  const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
-                                  std::vector<double>* k_history) {
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
+                                  const ScaleSelectionConfig& config, std::vector<double>* k_history) {
   Validate(config);
+  for (std::size_t q : queries)
+    if (q >= cloud.size()) throw std::invalid_argument("SelectScales: query index out of range");
   ScaleSelectionResult r;
-  r.points.reserve(queries.size());
-  detail::Neighborhood hood(cloud, tree, config.k_threshold);
-  for (std::size_t q = 0; q < queries.size(); ++q) {
-    if (queries[q] >= cloud.size()) throw std::invalid_argument("SelectScales: query index out of range");
+  r.points.resize(queries.size());
+  const detail::PointIndex index(cloud);
+  detail::Neighborhood hood(cloud, index, config.k_threshold);
+  // Queries in the index's leaf order (each result still goes to its query's slot): consecutive
+  // queries are neighbours, so their searches read the same memory and the previous query bounds
+  // the next one's first search (Neighborhood::Reset). Results do not depend on the order.
+  for (std::size_t q : LeafOrder(index, cloud.size(), queries)) {
     const bool last = q + 1 == queries.size();
     if (last && k_history != nullptr) k_history->clear();
-    r.points.push_back(SelectOne(cloud, hood, queries[q], config, last ? k_history : nullptr));
-    if (r.points.back().status == ScaleStatus::kConverged) ++r.converged;
-    if (!HasEigenvalues(r.points.back().status)) ++r.degenerate;
+    r.points[q] = SelectOne(cloud, hood, queries[q], config, last ? k_history : nullptr);
+  }
+  for (const PointScale& p : r.points) {
+    if (p.status == ScaleStatus::kConverged) ++r.converged;
+    if (!HasEigenvalues(p.status)) ++r.degenerate;
   }
   return r;
 }
 
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
-                                  const ScaleSelectionConfig& config) {
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const ScaleSelectionConfig& config) {
   std::vector<std::size_t> all(cloud.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  return SelectScales(cloud, tree, all, config);
+  return SelectScales(cloud, all, config);
+}
+
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& /*tree*/,
+                                  const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
+                                  std::vector<double>* k_history) {
+  return SelectScales(cloud, queries, config, k_history);
+}
+
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& /*tree*/,
+                                  const ScaleSelectionConfig& config) {
+  return SelectScales(cloud, config);
 }
 
 }  // namespace facet::classify

@@ -69,13 +69,20 @@ struct ScaleSelectionResult {
   std::size_t degenerate = 0;      ///< points without eigenvalues
 };
 
-/// Scale selection at `queries` (indices into `cloud`); `tree` must index `cloud`. Normals are
-/// turned towards the sensor origin. `k_history`, when given, receives the k of every iteration
-/// of the LAST query (for inspecting convergence).
+/// Scale selection at `queries` (indices into `cloud`). Normals are turned towards the sensor
+/// origin. `k_history`, when given, receives the k of every iteration of the LAST query (for
+/// inspecting convergence). Neighbours are the exact k nearest, ties broken by the lower cloud
+/// index; the search structure is built inside, once per call. Throws std::invalid_argument for a
+/// bad config or a query out of range.
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
+                                  const ScaleSelectionConfig& config, std::vector<double>* k_history = nullptr);
+/// Every point of the cloud.
+ScaleSelectionResult SelectScales(const PointCloud& cloud, const ScaleSelectionConfig& config);
+/// The same as above, for existing callers: `tree` is not searched (the exact neighbours of the
+/// iteration come from an index of its own, see docs/classification.md "Exact path, round 5").
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
                                   const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
                                   std::vector<double>* k_history = nullptr);
-/// Every point of the cloud.
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
                                   const ScaleSelectionConfig& config);
 

@@ -1,45 +1,62 @@
 #pragma once
-// The sorted nearest neighbours of one query point, fetched from the kd-tree on demand (never
-// more than `cap`), with the moments of any prefix of them kept incrementally.
+// The sorted nearest neighbours of one query point, fetched from a PointIndex on demand (never
+// more than `cap`), with the moments of every prefix of them (so any k costs O(1) once reached).
+// Neighbours are ordered by (squared distance, cloud index; PointIndex's keys), so a larger fetch keeps the earlier
+// ones as its prefix and the moments of a prefix depend only on its points, not on the fetches
+// before.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
+#include "point_index.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
-#include "facet/search/kd_tree.hpp"
 
 namespace facet::classify::detail {
 
 class Neighborhood {
  public:
-  Neighborhood(const PointCloud& cloud, const search::KdTree& tree, std::size_t cap)
-      : cloud_(cloud), tree_(tree), cap_(std::min(cap, tree.size())) {}
+  Neighborhood(const PointCloud& cloud, const PointIndex& index, std::size_t cap)
+      : cloud_(cloud), index_(index), cap_(std::min(cap, index.size())) {}
 
-  /// Starts over at a new query point with `initial` neighbours fetched.
+  /// Starts over at a new query point with `initial` neighbours fetched. The previous query's
+  /// result bounds the search (a hint for speed only: the result is the same in any order).
   void Reset(const Eigen::Vector3f& query, std::size_t initial);
-  /// Fetches at least min(k, cap) neighbours; returns how many are cached.
+  /// Fetches at least min(k, cap) neighbours when there are that many; returns how many are cached.
   std::size_t Ensure(std::size_t k);
   std::size_t cached() const { return nn_.size(); }
   std::size_t cap() const { return cap_; }
-  /// Number of neighbours within `radius` [m] (at most cap), fetching more as needed.
+  /// Number of neighbours within `radius` [m] (at most cap), fetching more as needed: only those
+  /// within `radius`, so a large radius costs at most cap neighbours.
   std::size_t CountWithin(double radius);
   /// Distance [m] to the k-th nearest (1-based, k <= cached()).
   double Distance(std::size_t k) const;
-  /// Plane fit and mean neighbour distance [m] of the k nearest (k <= cached()).
+  /// Moments of the k nearest about the query (1 <= k <= cached()); MeanDistance() is theirs.
   const PlaneAccumulator& Moments(std::size_t k);
-  double MeanDistance() const { return count_ > 0 ? sum_distance_ / static_cast<double>(count_) : 0.0; }
+  double MeanDistance() const { return mean_distance_; }
 
  private:
-  void Fetch(std::size_t k);
+  /// The sums of one prefix: Σ q, Σ q qᵀ (upper triangle: xx xy xz yy yz zz), Σ distance.
+  struct Prefix {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+    double distance = 0;
+  };
+  /// The min(k, cap) nearest within `max_squared` [m²].
+  void Fetch(std::size_t k, float max_squared);
   const PointCloud& cloud_;
-  const search::KdTree& tree_;
+  const PointIndex& index_;
   std::size_t cap_;
   Eigen::Vector3f query_ = Eigen::Vector3f::Zero();
-  std::vector<search::Neighbor> nn_;
+  std::vector<NeighborKey> nn_;  ///< ascending
+  /// Every point within this squared distance [m²] is in nn_ (−1: only those nearer than the last).
+  float complete_squared_ = -1.0f;
+  std::vector<Prefix> prefix_;  ///< prefix_[i]: sums of the first i neighbours (prefix_[0] = 0)
   PlaneAccumulator moments_;
-  std::size_t count_ = 0;  ///< prefix length held in moments_
-  double sum_distance_ = 0.0;
+  double mean_distance_ = 0.0;
+  std::size_t hint_k_ = 0;  ///< the last Reset found this many (0: no hint)
+  Eigen::Vector3f hint_query_ = Eigen::Vector3f::Zero();
+  double hint_distance_ = 0.0;  ///< [m] its hint_k_-th nearest
 };
 
 }  // namespace facet::classify::detail

@@ -1,0 +1,131 @@
+// The exact neighbour index of the scale selection (src/classify/detail/point_index.hpp) against
+// a brute-force oracle, and the scale selection's independence of the query order.
+#include "../../src/classify/detail/point_index.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "facet/classify/scale_selection.hpp"
+#include "synthetic_clouds.hpp"
+
+namespace facet::classify {
+namespace {
+
+using detail::KeyIndex;
+using detail::KeySquared;
+using detail::NeighborKey;
+
+/// Every valid point's key, sorted: the oracle's k nearest within the bound are its first ones.
+std::vector<NeighborKey> BruteForce(const PointCloud& c, const Eigen::Vector3f& q, std::size_t k, float bound) {
+  std::vector<NeighborKey> all;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!c.IsValid(i)) continue;
+    const Eigen::Vector3f p = c.points[i];
+    const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+    float d = dx * dx;
+    d += dy * dy;
+    d += dz * dz;
+    if (d <= bound) all.push_back((static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d)) << 32) | i);
+  }
+  std::sort(all.begin(), all.end());
+  all.resize(std::min(all.size(), k));
+  return all;
+}
+
+/// Points on a 1 cm lattice (as Oakland's coordinates), so equal distances are common, some NaN.
+PointCloud LatticeCloud(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> cm(-60, 60);
+  const auto at = [&](float step) { return step * static_cast<float>(cm(rng)); };
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = at(0.01f), y = at(0.01f), z = at(0.002f);
+    c.points.emplace_back(x, y, z);
+  }
+  for (std::size_t i = 0; i < n; i += 97) c.points[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  c.points.push_back(c.points[5]);  // a duplicate
+  testing::Finish(c);
+  return c;
+}
+
+TEST(PointIndex, NearestEqualsBruteForceWithTiesBoundsAndLargeK) {
+  const PointCloud c = LatticeCloud(3000, 7);
+  const detail::PointIndex index(c);
+  EXPECT_EQ(index.size(), c.CountValid());
+  std::vector<NeighborKey> got;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (std::size_t qi = 1; qi < c.size(); qi += 37) {
+    const Eigen::Vector3f q = c.IsValid(qi) ? c.points[qi] : Eigen::Vector3f(0.003f, -0.1f, 0.02f);
+    for (std::size_t k : {1u, 5u, 16u, 300u, 5000u})
+      for (float bound : {inf, 0.0009f, 0.01f, 0.0f}) {
+        index.Nearest(q, k, bound, got);
+        ASSERT_EQ(got, BruteForce(c, q, k, bound)) << "query " << qi << " k " << k << " bound " << bound;
+      }
+  }
+  // The k nearest are a prefix of the k + 1 nearest, ties included.
+  std::vector<NeighborKey> more;
+  index.Nearest(c.points[1], 40, inf, more);
+  index.Nearest(c.points[1], 39, inf, got);
+  EXPECT_TRUE(std::equal(got.begin(), got.end(), more.begin()));
+  EXPECT_EQ(KeyIndex(more.front()), 1u);
+  EXPECT_EQ(KeySquared(more.front()), 0.0f);
+}
+
+TEST(PointIndex, EmptyAndBadQueriesGiveNothing) {
+  std::vector<NeighborKey> got{1, 2, 3};
+  const PointCloud empty;
+  detail::PointIndex none(empty);
+  none.Nearest(Eigen::Vector3f::Zero(), 5, std::numeric_limits<float>::infinity(), got);
+  EXPECT_TRUE(got.empty());
+  const PointCloud c = LatticeCloud(200, 3);
+  const detail::PointIndex index(c);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  index.Nearest(Eigen::Vector3f(nan, 0, 0), 5, 1.0f, got);
+  EXPECT_TRUE(got.empty());
+  index.Nearest(Eigen::Vector3f::Zero(), 5, nan, got);
+  EXPECT_TRUE(got.empty());
+  index.Nearest(Eigen::Vector3f::Zero(), 5, -1.0f, got);
+  EXPECT_TRUE(got.empty());
+  index.Nearest(Eigen::Vector3f::Zero(), 0, 1.0f, got);
+  EXPECT_TRUE(got.empty());
+}
+
+TEST(SelectScales, ResultsDoNotDependOnTheQueryOrderOrOnTheOtherQueries) {
+  // Queries run in the index's leaf order and each first search is bounded by the previous
+  // query's: a point's result must still be its own, bit for bit.
+  PointCloud c = LatticeCloud(2500, 11);
+  testing::AddPlane(c, 30, 0.02, 0.003, 5, Eigen::Vector3f(1.0f, 0.0f, 0.5f));
+  testing::AddSphere(c, 400, 0.2, Eigen::Vector3f(-1.5f, 0.0f, 0.0f));
+  testing::AddLine(c, 60, 0.01, 0.001, 6, Eigen::Vector3f(0.0f, 1.2f, 0.0f));
+  testing::Finish(c);
+  ScaleSelectionConfig config;
+  config.assumed_range_m = 10.0;
+  const ScaleSelectionResult all = SelectScales(c, config);
+  std::vector<std::size_t> reversed(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) reversed[i] = c.size() - 1 - i;
+  const ScaleSelectionResult back = SelectScales(c, reversed, config);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const PointScale& a = all.points[i];
+    const PointScale& b = back.points[c.size() - 1 - i];
+    ASSERT_EQ(a.status, b.status) << i;
+    ASSERT_EQ(a.k, b.k) << i;
+    ASSERT_EQ(a.iterations, b.iterations) << i;
+    ASSERT_EQ(a.eigenvalues, b.eigenvalues) << i;
+    if (i % 41 == 0) {
+      const PointScale one = SelectScales(c, {i}, config).points[0];
+      ASSERT_EQ(one.k, a.k) << i;
+      ASSERT_EQ(one.eigenvalues, a.eigenvalues) << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 70u);
+  EXPECT_GT(all.converged, c.size() / 2);
+}
+
+}  // namespace
+}  // namespace facet::classify
