@@ -47,7 +47,8 @@ std::size_t Neighborhood::Ensure(std::size_t k) {
 std::size_t Neighborhood::CountWithin(double radius) {
   auto squared = static_cast<float>(radius * radius);
   if (!(squared >= 0.0f)) squared = std::numeric_limits<float>::infinity();  // NaN: no bound
-  const auto n = static_cast<std::size_t>(std::upper_bound(nn_.begin(), nn_.end(), KeyBound(squared)) - nn_.begin());
+  const auto n =
+      static_cast<std::size_t>(std::upper_bound(nn_.begin(), nn_.end(), KeyBound(squared)) - nn_.begin());
   // All within `radius` are here unless the last cached one is within it too (more may follow).
   if (n < nn_.size() || nn_.size() >= cap_ || squared <= complete_squared_) return n;
   Fetch(cap_, squared);

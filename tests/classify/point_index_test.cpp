@@ -20,7 +20,8 @@ using detail::KeySquared;
 using detail::NeighborKey;
 
 /// Every valid point's key, sorted: the oracle's k nearest within the bound are its first ones.
-std::vector<NeighborKey> BruteForce(const PointCloud& c, const Eigen::Vector3f& q, std::size_t k, float bound) {
+std::vector<NeighborKey> BruteForce(const PointCloud& c, const Eigen::Vector3f& q, std::size_t k,
+                                    float bound) {
   std::vector<NeighborKey> all;
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (!c.IsValid(i)) continue;
@@ -46,7 +47,8 @@ PointCloud LatticeCloud(std::size_t n, unsigned seed) {
     const float x = at(0.01f), y = at(0.01f), z = at(0.002f);
     c.points.emplace_back(x, y, z);
   }
-  for (std::size_t i = 0; i < n; i += 97) c.points[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < n; i += 97)
+    c.points[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   c.points.push_back(c.points[5]);  // a duplicate
   testing::Finish(c);
   return c;

@@ -75,7 +75,8 @@ struct ScaleSelectionResult {
 /// index; the search structure is built inside, once per call. Throws std::invalid_argument for a
 /// bad config or a query out of range.
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
-                                  const ScaleSelectionConfig& config, std::vector<double>* k_history = nullptr);
+                                  const ScaleSelectionConfig& config,
+                                  std::vector<double>* k_history = nullptr);
 /// Every point of the cloud.
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const ScaleSelectionConfig& config);
 /// The same as above, for existing callers: `tree` is not searched (the exact neighbours of the

@@ -1,16 +1,16 @@
 #pragma once
 // The sorted nearest neighbours of one query point, fetched from a PointIndex on demand (never
 // more than `cap`), with the moments of every prefix of them (so any k costs O(1) once reached).
-// Neighbours are ordered by (squared distance, cloud index; PointIndex's keys), so a larger fetch keeps the earlier
-// ones as its prefix and the moments of a prefix depend only on its points, not on the fetches
+// Neighbours are ordered by (squared distance, cloud index; PointIndex's keys), so a larger fetch keeps the
+// earlier ones as its prefix and the moments of a prefix depend only on its points, not on the fetches
 // before.
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
-#include "point_index.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
+#include "point_index.hpp"
 
 namespace facet::classify::detail {
 

@@ -24,7 +24,9 @@ namespace facet::classify::detail {
 
 using NeighborKey = std::uint64_t;
 inline std::uint32_t KeyIndex(NeighborKey key) { return static_cast<std::uint32_t>(key); }
-inline float KeySquared(NeighborKey key) { return std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32)); }
+inline float KeySquared(NeighborKey key) {
+  return std::bit_cast<float>(static_cast<std::uint32_t>(key >> 32));
+}
 /// The largest key with squared distance `squared` (>= 0): keys <= it are within that distance.
 inline NeighborKey KeyBound(float squared) {
   return (static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(squared)) << 32) | 0xffffffffu;
@@ -43,7 +45,8 @@ class PointIndex {
   /// The min(k, size()) nearest points with squared distance <= max_squared [m²], ascending
   /// keys, into `out` (cleared first; its storage is reused). A NaN query, a NaN or negative
   /// bound or k = 0 give nothing.
-  void Nearest(const Eigen::Vector3f& query, std::size_t k, float max_squared, std::vector<NeighborKey>& out) const;
+  void Nearest(const Eigen::Vector3f& query, std::size_t k, float max_squared,
+               std::vector<NeighborKey>& out) const;
 
  private:
   struct Point {
@@ -53,7 +56,7 @@ class PointIndex {
   struct Node {
     float lo[3], hi[3];                ///< bounds of the node's points
     std::uint32_t begin = 0, end = 0;  ///< its points: points_[begin, end)
-    std::uint32_t child = 0;           ///< first of two children (nodes_[child], nodes_[child + 1]); 0: a leaf
+    std::uint32_t child = 0;  ///< first of two children (nodes_[child], nodes_[child + 1]); 0: a leaf
   };
   void Build(std::size_t node, std::uint32_t begin, std::uint32_t end);
   std::vector<Point> points_;
