@@ -72,7 +72,8 @@ struct ScaleSelectionResult {
 /// Scale selection at `queries` (indices into `cloud`). Normals are turned towards the sensor
 /// origin. `k_history`, when given, receives the k of every iteration of the LAST query (for
 /// inspecting convergence). Neighbours are the exact k nearest, ties broken by the lower cloud
-/// index; the search structure is built inside, once per call. Throws std::invalid_argument for a
+/// index; the search structure is built inside, once per call (O(n log n) over the
+/// whole cloud: pass many queries per call, not one). Throws std::invalid_argument for a
 /// bad config or a query out of range.
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                   const ScaleSelectionConfig& config,
