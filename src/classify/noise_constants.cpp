@@ -74,7 +74,7 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const se
     throw std::invalid_argument("BuildNoiseConstantsSystem: the cloud needs its known normals");
   const ScaleSelectionConfig& c = config.selection;
   NoiseConstantsSystem s;
-  const detail::PointIndex index(cloud);
+  const detail::NeighborSearch index(cloud);
   detail::Neighborhood hood(cloud, index, c.k_threshold);
   for (std::size_t i : queries) {
     const Eigen::Vector3d truth = cloud.normals.at(i).cast<double>();

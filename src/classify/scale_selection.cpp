@@ -118,7 +118,7 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
 
 /// Positions into `queries`, sorted (stably) by the leaf rank of their point; points outside the
 /// index (invalid) last. A counting sort: O(cloud size + queries).
-std::vector<std::size_t> LeafOrder(const detail::PointIndex& index, std::size_t cloud_size,
+std::vector<std::size_t> LeafOrder(const detail::NeighborSearch& index, std::size_t cloud_size,
                                    const std::vector<std::size_t>& queries) {
   const std::vector<std::uint32_t> leaf = index.LeafOrder();
   std::vector<std::size_t> rank(cloud_size, leaf.size());
@@ -180,7 +180,7 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
     if (q >= cloud.size()) throw std::invalid_argument("SelectScales: query index out of range");
   ScaleSelectionResult r;
   r.points.resize(queries.size());
-  const detail::PointIndex index(cloud);
+  const detail::NeighborSearch index(cloud);
   detail::Neighborhood hood(cloud, index, config.k_threshold);
   // Queries in the index's leaf order (each result still goes to its query's slot): consecutive
   // queries are neighbours, so their searches read the same memory and the previous query bounds

@@ -1,8 +1,8 @@
 #pragma once
-// The sorted nearest neighbours of one query point, fetched from a PointIndex on demand (never
+// The sorted nearest neighbours of one query point, fetched from a NeighborSearch on demand (never
 // more than `cap`), with the moments of every prefix of them (so any k costs O(1) once reached).
-// Neighbours are ordered by (squared distance, cloud index; PointIndex's keys), so a larger fetch keeps the
-// earlier ones as its prefix and the moments of a prefix depend only on its points, not on the fetches
+// Neighbours are ordered by (squared distance, cloud index; NeighborSearch's keys), so a larger fetch keeps
+// the earlier ones as its prefix and the moments of a prefix depend only on its points, not on the fetches
 // before.
 #include <Eigen/Core>
 #include <cstddef>
@@ -10,13 +10,13 @@
 
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
-#include "point_index.hpp"
+#include "neighbor_search.hpp"
 
 namespace facet::classify::detail {
 
 class Neighborhood {
  public:
-  Neighborhood(const PointCloud& cloud, const PointIndex& index, std::size_t cap)
+  Neighborhood(const PointCloud& cloud, const NeighborSearch& index, std::size_t cap)
       : cloud_(cloud), index_(index), cap_(std::min(cap, index.size())) {}
 
   /// Starts over at a new query point with `initial` neighbours fetched. The previous query's
@@ -45,7 +45,7 @@ class Neighborhood {
   /// The min(k, cap) nearest within `max_squared` [m²].
   void Fetch(std::size_t k, float max_squared);
   const PointCloud& cloud_;
-  const PointIndex& index_;
+  const NeighborSearch& index_;
   std::size_t cap_;
   Eigen::Vector3f query_ = Eigen::Vector3f::Zero();
   std::vector<NeighborKey> nn_;  ///< ascending

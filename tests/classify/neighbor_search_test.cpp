@@ -1,6 +1,7 @@
-// The exact neighbour index of the scale selection (src/classify/detail/point_index.hpp) against
-// a brute-force oracle, and the scale selection's independence of the query order.
-#include "../../src/classify/detail/point_index.hpp"
+// The exact neighbour index of the scale selection (src/classify/detail/neighbor_search.hpp, nanoflann's tree
+// with our result set) against a brute-force oracle, and the scale selection's independence of the query
+// order.
+#include "../../src/classify/detail/neighbor_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -54,10 +55,17 @@ PointCloud LatticeCloud(std::size_t n, unsigned seed) {
   return c;
 }
 
-TEST(PointIndex, NearestEqualsBruteForceWithTiesBoundsAndLargeK) {
+TEST(NeighborSearch, NearestEqualsBruteForceWithTiesBoundsAndLargeK) {
   const PointCloud c = LatticeCloud(3000, 7);
-  const detail::PointIndex index(c);
+  const detail::NeighborSearch index(c);
   EXPECT_EQ(index.size(), c.CountValid());
+  // The leaf order names every valid point once.
+  std::vector<std::uint32_t> leaf = index.LeafOrder();
+  std::sort(leaf.begin(), leaf.end());
+  std::vector<std::uint32_t> valid;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (c.IsValid(i)) valid.push_back(static_cast<std::uint32_t>(i));
+  EXPECT_EQ(leaf, valid);
   std::vector<NeighborKey> got;
   const float inf = std::numeric_limits<float>::infinity();
   for (std::size_t qi = 1; qi < c.size(); qi += 37) {
@@ -77,14 +85,15 @@ TEST(PointIndex, NearestEqualsBruteForceWithTiesBoundsAndLargeK) {
   EXPECT_EQ(KeySquared(more.front()), 0.0f);
 }
 
-TEST(PointIndex, EmptyAndBadQueriesGiveNothing) {
+TEST(NeighborSearch, EmptyAndBadQueriesGiveNothing) {
   std::vector<NeighborKey> got{1, 2, 3};
   const PointCloud empty;
-  detail::PointIndex none(empty);
+  detail::NeighborSearch none(empty);
   none.Nearest(Eigen::Vector3f::Zero(), 5, std::numeric_limits<float>::infinity(), got);
   EXPECT_TRUE(got.empty());
+  EXPECT_TRUE(none.LeafOrder().empty());
   const PointCloud c = LatticeCloud(200, 3);
-  const detail::PointIndex index(c);
+  const detail::NeighborSearch index(c);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   index.Nearest(Eigen::Vector3f(nan, 0, 0), 5, 1.0f, got);
   EXPECT_TRUE(got.empty());
