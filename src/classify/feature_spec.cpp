@@ -66,7 +66,7 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
   const bool grid = spec.neighborhoods == NeighborhoodMode::kGrid;
   const auto adaptive = [&] {
     return grid ? GridSelectScales(cloud, queries, spec.selection, spec.grid)
-                : SelectScales(cloud, tree, queries, spec.selection);
+                : SelectScales(cloud, queries, spec.selection);
   };
   const auto radii = [&](const std::vector<double>& r) {
     return grid ? GridMultiRadiusScales(cloud, queries, r, spec.fixed, spec.grid)
@@ -95,7 +95,10 @@ std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const s
 
 std::vector<ScaleSelectionResult> ComputeScales(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                                 const FeatureSpec& spec) {
-  if (spec.neighborhoods == NeighborhoodMode::kGrid) return ComputeScales(cloud, search::KdTree(PointCloud{}), queries, spec);
+  // The tree serves the fixed radii only: the grid has its own cells, the adaptive scale selection
+  // its own search (SelectScales).
+  if (spec.neighborhoods == NeighborhoodMode::kGrid || spec.method == ScaleMethod::kAdaptive)
+    return ComputeScales(cloud, search::KdTree(PointCloud{}), queries, spec);
   const search::KdTree tree(cloud);
   return ComputeScales(cloud, tree, queries, spec);
 }

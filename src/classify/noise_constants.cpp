@@ -66,8 +66,7 @@ void Validate(const NoiseConstantsConfig& c) {
         "NoiseConstantsConfig.inlier_tolerance = " + std::to_string(c.inlier_tolerance) + ": must be > 0");
 }
 
-NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& /*tree*/,
-                                               const std::vector<std::size_t>& queries,
+NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                                const NoiseConstantsConfig& config) {
   Validate(config);
   if (cloud.normals.size() != cloud.size())
@@ -129,8 +128,7 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, std::siz
     for (std::size_t q = 0; q < max_queries; ++q) queries.push_back(known[q * known.size() / max_queries]);
   }
   if (queries.empty()) return {};
-  const search::KdTree tree(cloud);
-  return BuildNoiseConstantsSystem(cloud, tree, queries, config);
+  return BuildNoiseConstantsSystem(cloud, queries, config);
 }
 
 void Append(NoiseConstantsSystem& system, const NoiseConstantsSystem& more) {

@@ -203,15 +203,4 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const ScaleSelectionC
   return SelectScales(cloud, all, config);
 }
 
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& /*tree*/,
-                                  const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
-                                  std::vector<double>* k_history) {
-  return SelectScales(cloud, queries, config, k_history);
-}
-
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& /*tree*/,
-                                  const ScaleSelectionConfig& config) {
-  return SelectScales(cloud, config);
-}
-
 }  // namespace facet::classify

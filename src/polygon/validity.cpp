@@ -133,11 +133,17 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
   }
 }
 
+// The outer ring, then the holes.
+std::vector<const Ring2*> Rings(const Polygon2& polygon) {
+  std::vector<const Ring2*> rings{&polygon.outer};
+  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
+  return rings;
+}
+
 }  // namespace
 
 std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
-  std::vector<const Ring2*> rings{&polygon.outer};
-  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
+  const std::vector<const Ring2*> rings = Rings(polygon);
   for (const Ring2* ring : rings)
     if (ring->size() < 2) return {};
   std::vector<EdgeRef> out;
@@ -146,17 +152,13 @@ std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
     out.push_back(f);
     return true;
   });
-  std::sort(out.begin(), out.end(),
-            [](EdgeRef a, EdgeRef b) { return a.ring != b.ring ? a.ring < b.ring : a.edge < b.edge; });
-  out.erase(std::unique(out.begin(), out.end(),
-                        [](EdgeRef a, EdgeRef b) { return a.ring == b.ring && a.edge == b.edge; }),
-            out.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
 PolygonDefect FindDefect(const Polygon2& polygon) {
-  std::vector<const Ring2*> rings{&polygon.outer};
-  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
+  const std::vector<const Ring2*> rings = Rings(polygon);
   for (const Ring2* ring : rings)
     if (const PolygonDefect d = RingDefect(*ring); d != PolygonDefect::kNone) return d;
   if (SignedArea(polygon.outer) <= 0.0) return PolygonDefect::kWrongOrientation;

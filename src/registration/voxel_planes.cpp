@@ -131,15 +131,7 @@ const std::vector<CellPlane>& VoxelPlanes::finest() const {
   return levels_.empty() ? kNoPlanes : levels_.front().planes;
 }
 
-PlaneMatch VoxelPlanes::Find(const Eigen::Vector3d& p) const {
-  for (const Level& level : levels_) {
-    const std::uint32_t slot = level.index.Find(PackCell(CellOf(p, level.inv_cell_m)));
-    if (slot == CellIndex::kNone) continue;
-    const std::uint32_t plane = level.plane_of_slot[slot];
-    if (plane != CellIndex::kNone) return {&level.planes[plane], level.cell_m};
-  }
-  return {};
-}
+PlaneMatch VoxelPlanes::Find(const Eigen::Vector3d& p) const { return FindWithSupport(p, 0); }
 
 PlaneMatch VoxelPlanes::FindWithSupport(const Eigen::Vector3d& p, std::size_t min_points) const {
   for (const Level& level : levels_) {

@@ -103,7 +103,7 @@ class VoxelPlanes {
   VoxelPlanes(const std::vector<Eigen::Vector3d>& points, double cell_m, double reach_m, std::size_t min_points,
               const Eigen::Vector3d& viewpoint);
   PlaneMatch Find(const Eigen::Vector3d& p) const;
-  /// As Find, from the finest level whose cell's plane holds at least `min_points` points.
+  /// As Find, from the finest level whose cell's plane holds at least `min_points` points (0: Find).
   PlaneMatch FindWithSupport(const Eigen::Vector3d& p, std::size_t min_points) const;
   std::size_t levels() const { return levels_.size(); }
   /// The planes of the finest level; empty without points.

@@ -50,14 +50,14 @@ class Extractor {
       table_ = detail::NeighborTable(cloud, config.neighbors, std::numeric_limits<float>::infinity());
     for (std::uint32_t i = 0; i < labels.size(); ++i)
       if (labels[i] == 0) remaining_.push_back(i);
-    if (config.noise_aware) {  // k·σ(r) and the unit ray per point, once
+    if (config.noise_aware) {  // k·σ(r) per point, and along the ray its unit ray, once
       tolerance_.assign(cloud.size(), 0.0f);
-      ray_.assign(cloud.size(), Eigen::Vector3f::Zero());
+      if (AlongRay()) ray_.assign(cloud.size(), Eigen::Vector3f::Zero());
       for (std::uint32_t i : remaining_) {
         const Eigen::Vector3d ray = Point(i) - sensor_;
         const double range = ray.norm();
         tolerance_[i] = static_cast<float>(config.epsilon_sigmas * config.noise.Sigma(range));
-        if (range > 0.0) ray_[i] = (ray / range).cast<float>();
+        if (AlongRay() && range > 0.0) ray_[i] = (ray / range).cast<float>();
       }
     }
     BuildChunks();
@@ -77,8 +77,7 @@ class Extractor {
     // the slab along the ray (below); a plane whose ICP does not settle within the limit is dropped.
     if (!Refine(plane, false)) return;
     if (AlongRay() && !Refine(plane, true)) return;
-    PlaneAccumulator moments(Point(inliers_.front()));
-    for (std::uint32_t j : inliers_) moments.Add(Point(j));
+    const PlaneAccumulator moments = InlierMoments();
     const PlaneFit fit = moments.Fit();
     if (!fit.valid) return;
     // Noise-aware: one plane under the noise model, or a slab across surfaces?
@@ -209,10 +208,15 @@ class Extractor {
   // The least-squares plane of the inliers (point-to-plane ICP against a plane: the closest point
   // is the projection).
   std::optional<Plane> FitInliers() const {
+    const PlaneFit fit = InlierMoments().Fit();
+    return fit.valid ? std::optional<Plane>(fit.plane) : std::nullopt;
+  }
+
+  // The moments of the current collection (inliers_, not empty).
+  PlaneAccumulator InlierMoments() const {
     PlaneAccumulator moments(Point(inliers_.front()));
     for (std::uint32_t j : inliers_) moments.Add(Point(j));
-    const PlaneFit fit = moments.Fit();
-    return fit.valid ? std::optional<Plane>(fit.plane) : std::nullopt;
+    return moments;
   }
 
   // Mean of (distance / σ_d)² over the inliers, σ_d = σ(r) (along_ray: σ(r)·|n·u|, the noise of
@@ -326,7 +330,7 @@ class Extractor {
   std::vector<std::uint32_t> remaining_;
   std::vector<Chunk> chunks_;         ///< over remaining_, see BuildChunks
   std::vector<float> tolerance_;      ///< k·σ(r) per point (noise-aware)
-  std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (noise-aware)
+  std::vector<Eigen::Vector3f> ray_;  ///< unit ray per point (along_ray)
   std::vector<std::uint32_t> ring_;
   std::vector<std::uint32_t> window_;
   std::vector<std::uint32_t> captured_;

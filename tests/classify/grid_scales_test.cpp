@@ -41,8 +41,7 @@ TEST(GridScales, PlaneGivesTheTrueNormalAndAScaleNearTheExactOne) {
   for (int i = 20; i < 60; i += 5)
     for (int j = 20; j < 60; j += 5) queries.push_back(static_cast<std::size_t>(i * 80 + j));
   const auto fast = GridSelectScales(c, queries, config, grid);
-  const search::KdTree tree(c);
-  const auto exact = SelectScales(c, tree, queries, config);
+  const auto exact = SelectScales(c, queries, config);
   ASSERT_EQ(fast.points.size(), queries.size());
   double k_fast = 0, k_exact = 0, cos_sum = 0;
   for (std::size_t q = 0; q < queries.size(); ++q) {

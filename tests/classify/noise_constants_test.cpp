@@ -45,12 +45,11 @@ TEST(BuildNoiseConstantsSystem, NoisySphereWithKnownNormalsGivesUsableRows) {
     p += static_cast<float>(n(rng)) * dir;
   }
   testing::Finish(c);
-  const search::KdTree tree(c);
   std::vector<std::size_t> queries;
   for (std::size_t i = 0; i < c.size(); i += 60) queries.push_back(i);
   NoiseConstantsConfig config;
   config.selection.assumed_range_m = 2.0;
-  const NoiseConstantsSystem s = BuildNoiseConstantsSystem(c, tree, queries, config);
+  const NoiseConstantsSystem s = BuildNoiseConstantsSystem(c, queries, config);
   ASSERT_GT(s.rows.size(), queries.size() / 2);
   for (std::size_t i = 0; i < s.rows.size(); ++i) {
     EXPECT_TRUE(s.rows[i].allFinite());
@@ -61,7 +60,7 @@ TEST(BuildNoiseConstantsSystem, NoisySphereWithKnownNormalsGivesUsableRows) {
   EXPECT_GE(r.ransac.inliers, r.least_squares.inliers);
   PointCloud no_normals = c;
   no_normals.normals.clear();
-  EXPECT_THROW(BuildNoiseConstantsSystem(no_normals, tree, queries, config), std::invalid_argument);
+  EXPECT_THROW(BuildNoiseConstantsSystem(no_normals, queries, config), std::invalid_argument);
 }
 
 // A laser frame of the simulated field with a fence, its true normals attached (seed 002 §3.1.4's

@@ -18,8 +18,7 @@ using testing::Finish;
 ScaleSelectionResult SelectAt(const PointCloud& cloud, std::vector<std::size_t> queries,
                               const ScaleSelectionConfig& config = {},
                               std::vector<double>* history = nullptr) {
-  const search::KdTree tree(cloud);
-  return SelectScales(cloud, tree, queries, config, history);
+  return SelectScales(cloud, queries, config, history);
 }
 
 TEST(NoiseModel, SeedCalibrationAtItsEndsLinearBetweenClampedOutside) {

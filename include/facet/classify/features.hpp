@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "facet/classify/scale_selection.hpp"
+#include "facet/search/kd_tree.hpp"
 
 namespace facet::classify {
 

@@ -39,12 +39,11 @@ struct NoiseConstantsSystem {
 
 /// Builds the system from the points `queries` of `cloud`, whose `normals` are the known ones
 /// (points with a NaN normal, a degenerate or a flat neighbourhood give no row).
-NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const search::KdTree& tree,
-                                               const std::vector<std::size_t>& queries,
+NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const std::vector<std::size_t>& queries,
                                                const NoiseConstantsConfig& config);
 
 /// The same over up to `max_queries` points of `cloud` (evenly spaced in index order among the
-/// valid points with a finite known normal; 0 = all), with a kd-tree built here. Throws
+/// valid points with a finite known normal; 0 = all). Throws
 /// std::invalid_argument when the cloud has no normals.
 NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, std::size_t max_queries,
                                                const NoiseConstantsConfig& config);

@@ -20,7 +20,6 @@
 
 #include "facet/classify/noise_model.hpp"
 #include "facet/core/point_cloud.hpp"
-#include "facet/search/kd_tree.hpp"
 
 namespace facet::classify {
 
@@ -80,13 +79,6 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
                                   std::vector<double>* k_history = nullptr);
 /// Every point of the cloud.
 ScaleSelectionResult SelectScales(const PointCloud& cloud, const ScaleSelectionConfig& config);
-/// The same as above, for existing callers: `tree` is not searched (the exact neighbours of the
-/// iteration come from an index of its own, see docs/classification.md "Exact path, round 5").
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
-                                  const std::vector<std::size_t>& queries, const ScaleSelectionConfig& config,
-                                  std::vector<double>* k_history = nullptr);
-ScaleSelectionResult SelectScales(const PointCloud& cloud, const search::KdTree& tree,
-                                  const ScaleSelectionConfig& config);
 
 /// Optimal support radius of eq. 18 [m]: r = ((1/κ)(d1 σn / √(ε ρ) + d2 σn²))^(1/3).
 /// κ [1/m] > 0, ρ [points/m²] > 0, σn [m].

@@ -3,6 +3,7 @@
 /// module satisfies: simple rings of >= 3 distinct vertices, no two rings touching or crossing,
 /// outer ring counter-clockwise, holes clockwise, strictly inside the outer ring and disjoint.
 #include <Eigen/Core>
+#include <compare>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -60,6 +61,7 @@ inline bool IsValid(const Polygon2& polygon) { return FindDefect(polygon) == Pol
 struct EdgeRef {
   std::uint32_t ring = 0;
   std::uint32_t edge = 0;
+  friend auto operator<=>(const EdgeRef&, const EdgeRef&) = default;  ///< by ring, then edge
 };
 /// Every edge that touches or crosses another edge where it must not (the pairs for which
 /// FindDefect reports kIntersection: non-adjacent edges with a common point, adjacent ones folding
