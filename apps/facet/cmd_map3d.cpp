@@ -8,6 +8,7 @@
 #include "facet/io/carmen.hpp"
 #include "facet/io/ply.hpp"
 #include "facet/pipeline/polygon_stage.hpp"
+#include "facet/polygon/reduction.hpp"
 #include "facet/scanmatch/estimate.hpp"
 #include "facet/scanmatch/log_scans.hpp"
 #include "facet/scanmatch/sweep3d.hpp"
@@ -55,10 +56,8 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
   if (sweep.cloud.CountValid() == 0)
     throw UsageError(up_path + ": no upward scan could be placed (time stamps outside the log's, or no returns)");
   std::vector<std::string> files;
-  std::size_t raw_triangles = 0;
+  const TriangleMesh raw = scanmatch::MeshSweep(sweep, o.sweep);  // also seed 001's reduction below
   if (!o.raw_mesh.empty()) {
-    const TriangleMesh raw = scanmatch::MeshSweep(sweep, o.sweep);
-    raw_triangles = raw.triangles.size();
     io::WritePly(o.raw_mesh, raw);
     files.push_back(o.raw_mesh);
   }
@@ -70,6 +69,8 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
   const PointCloud points = sweep.cloud.Select(valid);
   const SegmentationResult seg = GrowRegionsUnorganized(points);
   const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(points, seg, {});
+  // The raw mesh's vertices are the sweep's valid points in index order, i.e. `points`.
+  const polygon::MeshReduction reduction = polygon::ComputeMeshReduction(raw, model.labels, model.polygons);
   io::WritePly(o.output, model.mesh);
   files.insert(files.begin(), o.output);
   CommandOutput out;
@@ -87,14 +88,17 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
                    {"loop_closures", estimate.loops.closures.size()},
                    {"planes", model.planes.size()},
                    {"segmentation_status", ToString(seg.status)},
-                   {"raw_triangles", raw_triangles},
                    {"poses_ms", poses_ms},
                    {"files", files},
                    {"time_ms", MillisecondsSince(start)}});
+  out.json.update(pipeline::ReductionJson(reduction));
   std::ostringstream s;
   s << "map3d " << o.input << ": " << scans.scans.size() << " poses, " << sweep.cloud.height << " upward scans ("
     << sweep.cloud.CountValid() << " points) -> " << model.planes.size() << " planes, "
     << model.statistics.polygons << " polygons, " << model.statistics.triangles << " triangles -> " << o.output;
+  if (reduction.reduction)
+    s << "\n  raw mesh " << reduction.raw_triangles << " triangles, " << reduction.unapproximated_triangles
+      << " not in a modelled plane: reduction " << *reduction.reduction << " (seed 001: 1 - (polygons + those) / raw)";
   if (sweep.dropped_time + sweep.dropped_shape > 0)
     s << "\n  warning: " << sweep.dropped_time + sweep.dropped_shape
       << " upward scan(s) dropped (outside the poses' time span or another beam count)";

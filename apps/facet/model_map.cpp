@@ -10,6 +10,7 @@
 #include "facet/io/trajectory.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/model_io.hpp"
+#include "facet/polygon/reduction.hpp"
 #include "facet/segmentation/region_growing.hpp"
 
 namespace facet::cli {
@@ -52,6 +53,7 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
   std::vector<polygon::FramePolygons> frames;
   std::vector<Eigen::Vector3d> modelled;  // every frame's labelled points, in the world frame
   std::size_t input_points = 0;
+  std::vector<polygon::MeshReduction> frame_reductions;  // each frame's raw mesh against its own planes
   double frame_polygon_ms = 0.0;
   for (std::size_t i = 0; i < files.size(); ++i) {
     const PointCloud cloud = io::ReadCloud(files[i]);
@@ -60,6 +62,7 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
     const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(cloud, seg, stage);
     frame_polygon_ms += model.time_ms;
     input_points += model.statistics.input_points;
+    frame_reductions.push_back(model.reduction);
     for (std::size_t k = 0; k < cloud.size(); ++k)
       if (model.labels[k] != 0 && cloud.IsValid(k)) modelled.push_back(poses[i].pose * cloud.points[k].cast<double>());
     frames.push_back({poses[i].pose, model.polygons});
@@ -79,6 +82,8 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
   const double rms = d.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(d.size()));
   std::size_t vertices = 0;
   for (const polygon::PlanarPolygon& p : merged.polygons) vertices += polygon::VertexCount(p.polygon);
+  // Seed 001 counts the raw triangles of every frame against the merged model's polygons.
+  const polygon::MeshReduction reduction = polygon::CombineMeshReductions(frame_reductions, merged.polygons.size());
   const double compression =
       input_points == 0 ? 0.0 : 1.0 - 3.0 * static_cast<double>(mesh.triangles.size()) / static_cast<double>(input_points);
   const std::string ext = std::filesystem::path(o.output).extension().string();
@@ -107,12 +112,17 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
               {"frame_polygon_ms", frame_polygon_ms},
               {"merge_ms", merge_ms},
               {"time_ms", time_ms}};
+  out.json.update(pipeline::ReductionJson(reduction));
   if (!o.polygons_path.empty()) out.json["polygons_file"] = o.polygons_path;
   std::ostringstream m;
   m << o.dir << ": " << files.size() << " frames, " << merged.input_polygons << " polygons -> " << merged.polygons.size()
     << " merged polygons (" << merged.merged_groups << " groups of several), " << vertices << " vertices, "
     << mesh.triangles.size() << " triangles\n  compression rate " << compression << ", rms " << rms * 1000.0
-    << " mm over " << d.size() << " points\n  " << time_ms << " ms (merge " << merge_ms << " ms), wrote " << o.output;
+    << " mm over " << d.size() << " points\n  ";
+  if (reduction.reduction)
+    m << "raw meshes " << reduction.raw_triangles << " triangles, " << reduction.unapproximated_triangles
+      << " not in a modelled plane: reduction " << *reduction.reduction << "\n  ";
+  m << time_ms << " ms (merge " << merge_ms << " ms), wrote " << o.output;
   if (!o.polygons_path.empty()) m << " and " << o.polygons_path;
   out.summary = m.str();
   return out;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <map>
 
+#include "facet/polygon/raw_mesh.hpp"
+
 namespace facet::pipeline {
 
 PolygonStageResult BuildPolygonModel(const PointCloud& cloud, const SegmentationResult& segmentation,
@@ -22,6 +24,16 @@ PolygonStageResult BuildPolygonModel(const PointCloud& cloud, const Segmentation
   r.mesh = polygon::BuildModelMesh(r.polygons, config.mesh);
   r.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   r.statistics = polygon::ComputeModelStatistics(cloud, r.labels, r.polygons, r.mesh);
+  if (cloud.organized()) {
+    const TriangleMesh raw = polygon::MeshOrganized(cloud);
+    std::vector<std::uint32_t> vertex_labels;  // the raw mesh's vertices are the valid points, in order
+    vertex_labels.reserve(raw.vertices.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      if (cloud.IsValid(i)) vertex_labels.push_back(r.labels[i]);
+    r.reduction = polygon::ComputeMeshReduction(raw, vertex_labels, r.polygons);
+  } else {
+    r.reduction.polygons = r.polygons.size();
+  }
   return r;
 }
 
@@ -33,7 +45,7 @@ nlohmann::json ModelJson(const PolygonStageResult& result) {
     fallbacks += region.used_grid_fallback ? 1 : 0;
   }
   const polygon::ModelStatistics& s = result.statistics;
-  return {{"polygons", s.polygons},
+  nlohmann::json j = {{"polygons", s.polygons},
           {"vertices", s.vertices},
           {"triangles", s.triangles},
           {"regions", s.regions},
@@ -46,6 +58,14 @@ nlohmann::json ModelJson(const PolygonStageResult& result) {
           {"max_error_m", s.max_distance_m},
           {"region_status", statuses},
           {"grid_fallbacks", fallbacks}};
+  j.update(ReductionJson(result.reduction));
+  return j;
+}
+
+nlohmann::json ReductionJson(const polygon::MeshReduction& reduction) {
+  return {{"raw_triangles", reduction.raw_triangles},
+          {"unapproximated_triangles", reduction.unapproximated_triangles},
+          {"reduction", reduction.reduction ? nlohmann::json(*reduction.reduction) : nlohmann::json(nullptr)}};
 }
 
 }  // namespace facet::pipeline

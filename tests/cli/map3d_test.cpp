@@ -41,6 +41,9 @@ TEST_F(Map3dCli, CorridorModelWithOpenDoorway) {
   // in the wall plane, while the wall beside it does.
   const TriangleMesh mesh = io::ReadPlyMesh(raw);
   ASSERT_GT(mesh.triangles.size(), 1000u);
+  // Seed 001's reduction is counted on this raw mesh (its value is low: docs/scanmatch.md).
+  EXPECT_EQ(r["raw_triangles"].get<std::size_t>(), mesh.triangles.size());
+  EXPECT_TRUE(r["reduction"].is_number());
   std::size_t in_door = 0, beside = 0;
   for (const auto& t : mesh.triangles) {
     Eigen::Vector3f c = Eigen::Vector3f::Zero();

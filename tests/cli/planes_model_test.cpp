@@ -7,6 +7,7 @@
 
 #include "cli_runner.hpp"
 #include "facet/io/pcd.hpp"
+#include "facet/io/ply.hpp"
 #include "support/test_data.hpp"
 
 namespace facet::testing {
@@ -118,6 +119,15 @@ TEST_F(PlanesCli, ModelAndMesh) {
   EXPECT_TRUE(std::filesystem::exists(model));
   EXPECT_TRUE(std::filesystem::exists(polygons));
   EXPECT_EQ(RunFacet("mesh " + Frame() + " -o " + mesh.string()).exit_code, 0);
+  // Seed 001's reduction: the raw mesh (the one facet mesh writes) against the polygons plus the
+  // raw triangles outside every modelled plane; the simulated room's planes cover almost all of it.
+  const std::size_t raw_triangles = io::ReadPlyMesh(mesh.string()).triangles.size();
+  EXPECT_EQ(j.at("raw_triangles").get<std::size_t>(), raw_triangles);
+  const double unapproximated = j.at("unapproximated_triangles").get<double>();
+  EXPECT_GT(unapproximated, 0.0);  // the table's legs and the room's corners are no plane
+  EXPECT_DOUBLE_EQ(j.at("reduction").get<double>(),
+                   1.0 - (j.at("polygons").get<double>() + unapproximated) / static_cast<double>(raw_triangles));
+  EXPECT_GT(j.at("reduction").get<double>(), 0.9);
   // A picture of the model needs the input's camera: an unorganized cloud is a usage error.
   const auto xyz = *dir_ / "cloud.xyz";
   ASSERT_EQ(RunFacet("convert " + Frame() + " " + xyz.string()).exit_code, 0);
@@ -125,6 +135,10 @@ TEST_F(PlanesCli, ModelAndMesh) {
                                     " --image-out " + (*dir_ / "m2.png").string());
   EXPECT_EQ(no_camera.exit_code, 2);
   EXPECT_NE(no_camera.err.find("camera"), std::string::npos) << no_camera.err;
+  // An unorganized cloud has no raw mesh: no reduction (null), never a made-up number.
+  const nlohmann::json u = Json(RunFacet("model " + xyz.string() + " -o " + (*dir_ / "m3.ply").string() + " --json"));
+  EXPECT_EQ(u.at("raw_triangles").get<int>(), 0);
+  EXPECT_TRUE(u.at("reduction").is_null());
   EXPECT_GT(std::filesystem::file_size(mesh), 1000u);
 }
 
@@ -159,6 +173,9 @@ TEST(ModelMapCli, MergesTheFramesPolygonsAndRejectsBadFolders) {
   EXPECT_GT(j.at("merged_groups").get<int>(), 3);
   EXPECT_LT(j.at("polygons").get<double>(), 0.5 * j.at("input_polygons").get<double>());
   EXPECT_LT(j.at("rms_error_m").get<double>(), 0.03);
+  // Seed 001's reduction over the map: four frames' raw triangles against the merged polygons.
+  EXPECT_GT(j.at("raw_triangles").get<double>(), 4 * 30000.0);
+  EXPECT_GT(j.at("reduction").get<double>(), 0.9);
   EXPECT_TRUE(std::filesystem::exists(model));
   EXPECT_TRUE(std::filesystem::exists(polygons));
   // A folder without --merge, a folder without poses.txt, and one pose too few: usage errors.

@@ -9,6 +9,7 @@
 #include "facet/polygon/merge.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/outline.hpp"
+#include "facet/polygon/reduction.hpp"
 #include "facet/segmentation/segmentation_result.hpp"
 
 namespace facet::pipeline {
@@ -29,7 +30,10 @@ struct PolygonStageResult {
   std::vector<polygon::PlanarPolygon> polygons;
   TriangleMesh mesh;
   polygon::ModelStatistics statistics;
-  double time_ms = 0.0;  ///< merging, outlines, triangulation (statistics excluded)
+  /// Seed 001's reduction of the raw mesh (MeshOrganized at its defaults) by the model; no raw
+  /// triangles (and no reduction) for an unorganized cloud.
+  polygon::MeshReduction reduction;
+  double time_ms = 0.0;  ///< merging, outlines, triangulation (statistics and reduction excluded)
 };
 
 /// Polygons and the model mesh of `segmentation` on `cloud`.
@@ -37,7 +41,14 @@ PolygonStageResult BuildPolygonModel(const PointCloud& cloud, const Segmentation
                                      const PolygonStageConfig& config);
 
 /// {"polygons","vertices","triangles","regions","merges","input_points","modelled_points",
-///  "compression_rate","rms_error_m","mean_error_m","max_error_m","region_status","grid_fallbacks"}.
+///  "compression_rate","rms_error_m","mean_error_m","max_error_m","region_status","grid_fallbacks",
+///  "raw_triangles","unapproximated_triangles","reduction"} (ReductionJson; reduction null without
+///  raw triangles).
+nlohmann::json ModelJson(const PolygonStageResult& result);
+
+/// {"raw_triangles","unapproximated_triangles","reduction"} of seed 001's reduction (null when
+/// there are no raw triangles).
+nlohmann::json ReductionJson(const polygon::MeshReduction& reduction);
 nlohmann::json ModelJson(const PolygonStageResult& result);
 
 }  // namespace facet::pipeline
