@@ -12,7 +12,7 @@
 #include "facet/scanmatch/estimate.hpp"
 #include "facet/scanmatch/log_scans.hpp"
 #include "facet/scanmatch/sweep3d.hpp"
-#include "facet/segmentation/region_growing.hpp"
+#include "facet/segmentation/grow_largest.hpp"
 
 namespace facet::cli {
 namespace {
@@ -33,6 +33,21 @@ std::pair<std::string, std::string> InputLogs(const Map3dOptions& o) {
     throw UsageError("map3d: " + o.input + " is a log without a second laser stream; give --up UP.log (or a folder "
                      "with scans.log and up.log, as facet simulate --sensor laser2d --up-laser writes)");
   return {o.input, o.up};
+}
+
+// Seed 001's own plane search for its own data (§3.1): random seed points, the largest region
+// of each round kept, δ = 0.3 m and γ = 0.1 m (the paper's values; its ε = 2.8 has no stated unit,
+// seed 000's 0.001 m² is kept). The candidates are the 16 nearest within δ, which reach the
+// neighbouring scans. With seed 000's δ = 0.1 m, γ = 0.05 m and 8 neighbours (the unorganized
+// default) every region stayed inside one scan: a scan's points lie exactly in the laser's scan
+// plane, its own beams are the nearest candidates, and the next scan (5–10 cm on) was then off
+// that "plane" (docs/scanmatch.md: 133 strip regions for a corridor, against 5 now).
+GrowLargestConfig SweepSegmentation() {
+  GrowLargestConfig c;
+  c.thresholds.delta_m = 0.3;
+  c.thresholds.gamma_m = 0.1;
+  c.max_neighbors = 16;
+  return c;
 }
 
 CommandOutput RunMap3d(const Map3dOptions& o) {
@@ -67,7 +82,7 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
   for (std::size_t i = 0; i < sweep.cloud.size(); ++i)
     if (sweep.cloud.IsValid(i)) valid.push_back(i);
   const PointCloud points = sweep.cloud.Select(valid);
-  const SegmentationResult seg = GrowRegionsUnorganized(points);
+  const SegmentationResult seg = GrowLargestPlanes(points, SweepSegmentation());
   const pipeline::PolygonStageResult model = pipeline::BuildPolygonModel(points, seg, {});
   // The raw mesh's vertices are the sweep's valid points in index order, i.e. `points`.
   const polygon::MeshReduction reduction = polygon::ComputeMeshReduction(raw, model.labels, model.polygons);

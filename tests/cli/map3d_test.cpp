@@ -1,6 +1,7 @@
 // `facet map3d` through the binary on the simulated corridor with both lasers (seed 001 §2.3).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -41,9 +42,35 @@ TEST_F(Map3dCli, CorridorModelWithOpenDoorway) {
   // in the wall plane, while the wall beside it does.
   const TriangleMesh mesh = io::ReadPlyMesh(raw);
   ASSERT_GT(mesh.triangles.size(), 1000u);
-  // Seed 001's reduction is counted on this raw mesh (its value is low: docs/scanmatch.md).
+  // Seed 001's reduction, counted on this raw mesh: at least the paper's 84 %. Seed 000's
+  // thresholds grew one strip per scan here (133 planes, reduction 0.10; docs/scanmatch.md).
   EXPECT_EQ(r["raw_triangles"].get<std::size_t>(), mesh.triangles.size());
-  EXPECT_TRUE(r["reduction"].is_number());
+  EXPECT_GT(r["reduction"].get<double>(), 0.84);
+  EXPECT_LE(r["planes"].get<int>(), 10);
+  // The model keeps the doorway open too: no model triangle in the left wall's plane covers it,
+  // while the wall beside it is covered.
+  const auto covered = [&m](float x, float z) {
+    for (const auto& t : m.triangles) {
+      const Eigen::Vector3f a = m.vertices.points[t[0]], b = m.vertices.points[t[1]], c = m.vertices.points[t[2]];
+      if (std::abs((b - a).cross(c - a).normalized().y()) < 0.9f || std::abs((a.y() + b.y() + c.y()) / 3 - 1.0f) > 0.08f)
+        continue;
+      const auto side = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
+        return (q.x() - p.x()) * (z - p.z()) - (q.z() - p.z()) * (x - p.x());
+      };
+      const float s1 = side(a, b), s2 = side(b, c), s3 = side(c, a);
+      if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) return true;
+    }
+    return false;
+  };
+  std::size_t door_covered = 0, wall_covered = 0;
+  for (int i = 0; i < 8; ++i)
+    for (int k = 0; k < 8; ++k) {
+      const float z = 0.4f + 1.5f * static_cast<float>(k) / 7.0f;
+      door_covered += covered(2.15f + 0.7f * static_cast<float>(i) / 7.0f, z) ? 1 : 0;
+      wall_covered += covered(1.0f + 0.8f * static_cast<float>(i) / 7.0f, z) ? 1 : 0;
+    }
+  EXPECT_EQ(door_covered, 0u);
+  EXPECT_GT(wall_covered, 40u);
   std::size_t in_door = 0, beside = 0;
   for (const auto& t : mesh.triangles) {
     Eigen::Vector3f c = Eigen::Vector3f::Zero();
