@@ -103,17 +103,23 @@ inline RegistrationMethod RegistrationMethodOption(const std::string& command, c
 
 /// `--search` of register and odometry: how point-to-plane ICP finds its partners.
 inline constexpr const char* kIcpSearchHelp =
-    "point-to-plane partners: kd-tree (default; nearest point, k-NN normals) or voxel-planes (the target's cell "
-    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin; docs/registration.md)";
-/// Sets `config`'s target search from `--search` (kd-tree, voxel-planes; voxel-planes also caps the
-/// matched source points at 5000, the setting of bench/registration). UsageError otherwise.
+    "point-to-plane partners: kd-tree (default; nearest point, k-NN normals), voxel-planes (the target's cell "
+    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin) or auto (voxel-planes, "
+    "and kd-tree from the start again when that does not converge; docs/registration.md)";
+/// Sets `config`'s target search from `--search` (kd-tree, voxel-planes, auto; voxel-planes also caps the
+/// matched source points at 5000, the setting of bench/registration; auto is IcpTargetSearch::kAuto,
+/// whose planes take IcpConfig::auto_plane_points). UsageError otherwise.
 inline void ApplyIcpSearchOption(const std::string& command, const std::string& search,
                                  registration::IcpConfig& config) {
   if (search == "voxel-planes") {
     config.target_search = registration::IcpTargetSearch::kVoxelPlanes;
     config.max_match_points = 5000;
-  } else if (search != "kd-tree") {
-    throw UsageError(command + ": --search wants kd-tree or voxel-planes, got '" + search + "'");
+  } else if (search == "auto") {
+    config.target_search = registration::IcpTargetSearch::kAuto;
+  } else if (search == "kd-tree") {
+    config.target_search = registration::IcpTargetSearch::kKdTree;
+  } else {
+    throw UsageError(command + ": --search wants kd-tree, voxel-planes or auto, got '" + search + "'");
   }
 }
 

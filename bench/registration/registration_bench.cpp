@@ -116,13 +116,15 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
 // unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false) {
-  const char* name = fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
-                                       : "facet point-to-plane, voxel planes")
+// by_default: IcpConfig's default target search (kAuto), the row a user of `facet register` gets.
+Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false, bool by_default = false) {
+  const char* name = by_default ? "facet point-to-plane, default search"
+                     : fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
+                                         : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
                      : metric == registration::IcpMetric::kPlaneToPlane ? "facet generalized ICP (plane to plane), kd-tree"
                                                                          : "facet point-to-point (Horn)";
-  return {name, [metric, fast, unchecked](const BenchPair& p) {
+  return {name, [metric, fast, unchecked, by_default](const BenchPair& p) {
             return TimedIcp([&] {
               registration::IcpConfig c;
               c.metric = metric;
@@ -130,6 +132,8 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
               if (fast) {
                 c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
                 c.max_match_points = 5000;
+              } else if (!by_default) {
+                c.target_search = registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
               }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;
@@ -214,6 +218,7 @@ std::vector<Method> Methods() {
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, false, false, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
   m.push_back(FacetIcp(registration::IcpMetric::kPlaneToPlane));
 #ifdef FACET_BENCH_WITH_PCL

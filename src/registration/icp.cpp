@@ -66,6 +66,7 @@ void Validate(const IcpConfig& c) {
   RequireConfig(kName, c.coarse_match_points >= 6, "coarse_match_points", static_cast<double>(c.coarse_match_points),
                 ">= 6");
   RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
+  RequireConfig(kName, c.auto_plane_points >= 6, "auto_plane_points", static_cast<double>(c.auto_plane_points), ">= 6");
   RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
                 static_cast<double>(c.max_match_points), "0 or >= 6");
   RequireConfig(kName, c.gicp_epsilon > 0.0 && c.gicp_epsilon < 1.0, "gicp_epsilon", c.gicp_epsilon, "in (0, 1)");
@@ -397,6 +398,20 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   return o;
 }
 
+// kMadToSigma · median distance of the pairs to the target's surface: along the target normal where
+// the pair has one (point to plane, plane to plane, the voxel planes), else the point distance. How far
+// apart the surfaces are, independent of how densely the target is sampled: the point distance also
+// holds the gap between the target's samples (the gicp LiDAR pair against its raw 69 k-point target:
+// 10.6 cm at 0.63 cm from small_gicp's estimate, where the distance along the normal is a few cm).
+double SurfaceSpread(const std::vector<Pair>& pairs, bool point_to_point) {
+  std::vector<double> d(pairs.size());
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const Pair& pr = pairs[i];
+    d[i] = !point_to_point && pr.n.allFinite() ? std::abs(pr.n.cast<double>().dot(pr.p_world - pr.q)) : pr.distance;
+  }
+  return detail::kMadToSigma * detail::MedianInPlace(d);
+}
+
 // IcpMetric::kPlaneToPlane: gicp.cpp's iterations as an Outcome (the same tests of the result).
 Outcome FromGicp(const detail::GicpOutcome& g) {
   Outcome o;
@@ -446,10 +461,25 @@ Eigen::Vector3d DominantNormal(const std::vector<Pair>& pairs) {
 
 IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pose3& initial, const IcpConfig& config) {
   Validate(config);
+  if (config.target_search == IcpTargetSearch::kAuto && config.metric == IcpMetric::kPointToPlane) {
+    // IcpTargetSearch::kAuto: the voxel planes, kept when converged; else the kd-tree from the start.
+    IcpConfig planes = config;
+    planes.target_search = IcpTargetSearch::kVoxelPlanes;
+    planes.max_match_points = config.max_match_points == 0 ? config.auto_plane_points
+                                                           : std::min(config.max_match_points, config.auto_plane_points);
+    IcpResult fast = AlignIcp(source, target, initial, planes);
+    if (fast.status == IcpStatus::kConverged) return fast;
+    IcpConfig exact = config;
+    exact.target_search = IcpTargetSearch::kKdTree;
+    return AlignIcp(source, target, initial, exact);
+  }
   source.CheckConsistent();
   target.CheckConsistent();
   IcpResult r;
   r.T_target_source = initial;
+  r.target_search = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
+                        ? IcpTargetSearch::kVoxelPlanes
+                        : IcpTargetSearch::kKdTree;
   double voxel = config.source_voxel_m;
   std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
@@ -547,11 +577,12 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       r.status = IcpStatus::kDegenerate;
       r.reason = "the matched surfaces leave a motion unconstrained (conditioning " + std::to_string(r.conditioning) +
                  " < " + std::to_string(config.degeneracy_ratio) + "): e.g. one plane, or points on a line";
-    } else if (out.spread > misaligned_m) {
+    } else if (const double spread = SurfaceSpread(out.pairs, config.metric == IcpMetric::kPointToPoint);
+               spread > misaligned_m) {
       // Settled, but the surfaces do not coincide: e.g. a 30° start that turned the room's floor
       // onto a wall (measured: 118° off, 87 % "overlap" within a 0.78 m limit, RMSE 23 cm).
       r.status = IcpStatus::kMisaligned;
-      r.reason = "the matched points lie " + std::to_string(out.spread) + " m apart (robust spread), more than " +
+      r.reason = "the matched points lie " + std::to_string(spread) + " m from the target's surface (robust spread), more than " +
                  std::to_string(misaligned_m) + " m: the surfaces do not coincide";
     } else if (!out.settled) {
       r.status = IcpStatus::kMaxIterations;

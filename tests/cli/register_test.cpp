@@ -48,16 +48,20 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     EXPECT_LT(TranslationDistanceBetween(got, truth), to_plane ? 0.02 : 0.05);
     EXPECT_LT(RotationAngleBetween(got, truth), to_plane ? 0.01 : 0.02);
   }
-  // The voxel-plane search recovers the same motion (the point-to-plane bounds above).
-  const CliRun fast = RunFacet("register " + source + " " + target + " --search voxel-planes --json");
-  ASSERT_EQ(fast.exit_code, 0) << fast.err;
-  const nlohmann::json jf = nlohmann::json::parse(fast.out);
-  EXPECT_TRUE(jf["converged"].get<bool>()) << jf.dump();
-  const Pose3 got_fast(Eigen::Quaterniond(jf["quaternion"][3], jf["quaternion"][0], jf["quaternion"][1],
-                                          jf["quaternion"][2]),
-                       Eigen::Vector3d(jf["translation"][0], jf["translation"][1], jf["translation"][2]));
-  EXPECT_LT(TranslationDistanceBetween(got_fast, truth), 0.02);
-  EXPECT_LT(RotationAngleBetween(got_fast, truth), 0.01);
+  // The voxel-plane search, and auto (the planes, else the kd-tree), recover the same motion (the
+  // point-to-plane bounds above).
+  for (const char* search : {"voxel-planes", "auto"}) {
+    SCOPED_TRACE(search);
+    const CliRun fast = RunFacet("register " + source + " " + target + " --search " + search + " --json");
+    ASSERT_EQ(fast.exit_code, 0) << fast.err;
+    const nlohmann::json jf = nlohmann::json::parse(fast.out);
+    EXPECT_TRUE(jf["converged"].get<bool>()) << jf.dump();
+    const Pose3 got_fast(Eigen::Quaterniond(jf["quaternion"][3], jf["quaternion"][0], jf["quaternion"][1],
+                                            jf["quaternion"][2]),
+                         Eigen::Vector3d(jf["translation"][0], jf["translation"][1], jf["translation"][2]));
+    EXPECT_LT(TranslationDistanceBetween(got_fast, truth), 0.02);
+    EXPECT_LT(RotationAngleBetween(got_fast, truth), 0.01);
+  }
   EXPECT_EQ(RunFacet("register " + source + " " + target + " --search nope").exit_code, 2);
   // A start far off is reported, not hidden: 'converged' must not be true at a wrong pose.
   const CliRun far = RunFacet("register " + source + " " + target + " --init \"30 0 0 0 0 0 1\" --json");

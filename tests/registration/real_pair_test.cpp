@@ -5,7 +5,10 @@
 // must give the inverse pose.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <fstream>
 
 #include "facet/io/pcd.hpp"
@@ -51,6 +54,48 @@ TEST(RealLidarPair, AgreesWithThePublishedEstimates) {
     const IcpResult inverse = AlignIcp(target, source, Pose3(), config);
     EXPECT_TRUE(inverse.converged) << inverse.reason;
     EXPECT_LT(TranslationDistanceBetween(inverse.T_target_source, r.T_target_source.Inverse()), 0.02);
+  }
+}
+
+// The bench's setting (bench/registration): the source reduced at diagonal / 500 by the caller
+// (source_voxel_m = 0), the raw 69 k-point target. The point distance to the nearest raw target point
+// is mostly the gap between its scan rings (robust spread 10.6 cm at 0.63 cm from small_gicp's
+// estimate), so a test of the point distances called the pair `misaligned`; the surfaces' distance
+// is along the target normal.
+TEST(RealLidarPair, RawTargetIsNotCalledMisalignedForItsSampling) {
+  FACET_REQUIRE_SHARED(dir, "gicp-lidar-scan-pair");
+  const auto [source, target, small_gicp, fast_gicp] = ReadLidarPair(dir);
+  // One centroid per voxel of diagonal / 500, as the bench's std::map reduction.
+  const BoundingBox box = source.Bounds();
+  const double voxel = (box.max - box.min).norm() / 500.0;
+  std::map<std::array<long, 3>, std::pair<Eigen::Vector3d, int>> cells;
+  for (const auto& p : source.points) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d q = p.cast<double>();
+    auto& cell = cells[{static_cast<long>(std::floor(q.x() / voxel)), static_cast<long>(std::floor(q.y() / voxel)),
+                        static_cast<long>(std::floor(q.z() / voxel))}];
+    if (cell.second == 0) cell.first = Eigen::Vector3d::Zero();
+    cell.first += q;
+    ++cell.second;
+  }
+  PointCloud reduced;
+  for (const auto& [key, cell] : cells) reduced.points.push_back((cell.first / cell.second).cast<float>());
+  reduced.width = static_cast<std::uint32_t>(reduced.points.size());
+  IcpConfig config;
+  config.target_search = IcpTargetSearch::kKdTree;
+  config.source_voxel_m = 0.0;
+  config.max_correspondence_m = 0.5;
+  config.max_iterations = 50;
+  const IcpResult r = AlignIcp(reduced, target, Pose3(), config);
+  EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, small_gicp), 0.02);
+  EXPECT_LT(RotationAngleBetween(r.T_target_source, small_gicp) * 180.0 / M_PI, 0.25);
+  // Point to point keeps the point distance (its own metric): the same input is misaligned there
+  // or converged, but a converged pose must be right.
+  config.metric = IcpMetric::kPointToPoint;
+  const IcpResult horn = AlignIcp(reduced, target, Pose3(), config);
+  if (horn.converged) {
+    EXPECT_LT(TranslationDistanceBetween(horn.T_target_source, small_gicp), 0.02);
   }
 }
 

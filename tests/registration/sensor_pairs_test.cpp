@@ -92,6 +92,43 @@ TEST(IcpSensorPairs, CamCubeRoomOnTheVoxelPlanesIsNeverConvergedAndWrong) {
   RunStarts(RoomFrames(sensor::CamCube2Camera()), {}, -1.0, 0.01, 0.2, true, config);
 }
 
+TEST(IcpSensorPairs, AutoSearchKeepsThePlanesOnlyWhenConvergedElseTheKdTreesVerdict) {
+  // IcpTargetSearch::kAuto: the voxel planes (5000 points) when they converge, else the kd-tree from
+  // the start. The SR-3000 pair is held to the same bounds as the kd-tree above, from the same starts.
+  IcpConfig config;
+  config.target_search = IcpTargetSearch::kAuto;
+  RunStarts(RoomFrames(sensor::Sr3000Camera()), {{10, 0.2}, {20, 0.3}, {30, 0.5}}, 20.0, 0.01, 0.2, false, config);
+  const SensorPair sr = RoomFrames(sensor::Sr3000Camera());
+  const IcpResult fast = AlignIcp(sr.frame1, sr.frame0, Pose3(), config);
+  EXPECT_TRUE(fast.converged) << fast.reason;
+  EXPECT_EQ(fast.target_search, IcpTargetSearch::kVoxelPlanes);
+  EXPECT_LE(fast.source_points, config.auto_plane_points);  // every n-th of the reduced source
+  // The CamCube pair: the planes slide (max_iterations, 21-23 cm) or say degenerate; the result is
+  // the kd-tree's, right or degenerate, never the planes' unfinished pose.
+  const SensorPair cam = RoomFrames(sensor::CamCube2Camera());
+  RunStarts(cam, {}, 0.0, 0.01, 0.2, true, config);
+  for (const bool inverse : {false, true}) {
+    const IcpResult r = AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), config);
+    IcpConfig exact = config;
+    exact.target_search = IcpTargetSearch::kKdTree;
+    const IcpResult k = AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), exact);
+    if (r.target_search == IcpTargetSearch::kKdTree) {
+      EXPECT_EQ(r.status, k.status) << (inverse ? "inverse" : "forward");
+      EXPECT_EQ(r.iterations, k.iterations);
+      EXPECT_LT(TranslationDistanceBetween(r.T_target_source, k.T_target_source), 1e-12);
+    } else {
+      EXPECT_TRUE(r.converged) << "the planes' result is kept only when converged";
+    }
+  }
+  // Point to point has no voxel planes: kAuto is the kd-tree.
+  IcpConfig horn = config;
+  horn.metric = IcpMetric::kPointToPoint;
+  EXPECT_EQ(AlignIcp(sr.frame1, sr.frame0, Pose3(), horn).target_search, IcpTargetSearch::kKdTree);
+  IcpConfig bad = config;
+  bad.auto_plane_points = 5;
+  EXPECT_THROW(AlignIcp(sr.frame1, sr.frame0, Pose3(), bad), std::invalid_argument);
+}
+
 TEST(IcpSensorPairs, KinectRoomAtHalfResolution) {
   sensor::RangeCameraConfig kinect = sensor::KinectCamera();
   kinect.width /= 2;

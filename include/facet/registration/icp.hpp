@@ -41,6 +41,11 @@ enum class IcpTargetSearch : std::uint8_t {
   kVoxelPlanes,
   /// The nearest target point (kd-tree) and its normal from the normal_neighbors nearest.
   kKdTree,
+  /// kVoxelPlanes on at most auto_plane_points of the source; when that result is not kConverged,
+  /// kKdTree from `initial` again (all max_match_points), whose result is returned. So a converged
+  /// result costs the voxel planes' run, any other the kd-tree's too; IcpResult::target_search says
+  /// which search gave it.
+  kAuto,
 };
 
 enum class RobustKernel : std::uint8_t {
@@ -86,6 +91,9 @@ struct IcpConfig {
   /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
   double degeneracy_ratio = 1e-2;
   IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
+  /// [points], >= 6: kAuto's source points on the voxel planes (every n-th; also capped by
+  /// max_match_points when that is set). 5000: the setting of `--search voxel-planes` and the bench.
+  std::size_t auto_plane_points = 5000;
   /// [-], > 0: kVoxelPlanes' finest cell in voxels (the reduction voxel, or diagonal / 500 when
   /// source_voxel_m = 0); 3 voxels hold about 9 points of a surface sampled once per voxel.
   double plane_cell_voxels = 3.0;
@@ -143,6 +151,9 @@ struct IcpResult {
   /// alternative minimum found ±90° away (the replaced result's when it was replaced); 0: not checked.
   double fit_share = 0.0;
   double alternative_fit_share = 0.0;
+  /// The search that produced this result: kVoxelPlanes or kKdTree (never kAuto); kKdTree for
+  /// point to point and plane to plane.
+  IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
 };
 
 /// Aligns `source` to `target` starting from `initial` (T_target_source). Invalid (NaN) points
