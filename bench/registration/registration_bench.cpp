@@ -116,15 +116,16 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
 // unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
-// by_default: IcpConfig's default target search (kAuto), the row a user of `facet register` gets.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false, bool by_default = false) {
-  const char* name = by_default ? "facet point-to-plane, default search"
+// automatic: IcpTargetSearch::kAuto (the voxel planes, and the kd-tree again when they do not converge).
+// The kd-tree row is IcpConfig's default search, the one `facet register` uses without --search.
+Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false, bool automatic = false) {
+  const char* name = automatic ? "facet point-to-plane, auto (voxel planes, else kd-tree)"
                      : fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
                                          : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
                      : metric == registration::IcpMetric::kPlaneToPlane ? "facet generalized ICP (plane to plane), kd-tree"
                                                                          : "facet point-to-point (Horn)";
-  return {name, [metric, fast, unchecked, by_default](const BenchPair& p) {
+  return {name, [metric, fast, unchecked, automatic](const BenchPair& p) {
             return TimedIcp([&] {
               registration::IcpConfig c;
               c.metric = metric;
@@ -132,7 +133,9 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
               if (fast) {
                 c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
                 c.max_match_points = 5000;
-              } else if (!by_default) {
+              } else if (automatic) {
+                c.target_search = registration::IcpTargetSearch::kAuto;
+              } else {
                 c.target_search = registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
               }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
