@@ -118,13 +118,15 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
 // unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
 // automatic: IcpTargetSearch::kAuto (the voxel planes, and the kd-tree again when they do not converge).
 // The kd-tree row is IcpConfig's default search, the one `facet register` uses without --search.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false, bool automatic = false) {
+Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false,
+                bool automatic = false) {
   const char* name = automatic ? "facet point-to-plane, auto (voxel planes, else kd-tree)"
-                     : fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
-                                         : "facet point-to-plane, voxel planes")
+                     : fast    ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
+                                            : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
-                     : metric == registration::IcpMetric::kPlaneToPlane ? "facet generalized ICP (plane to plane), kd-tree"
-                                                                         : "facet point-to-point (Horn)";
+                     : metric == registration::IcpMetric::kPlaneToPlane
+                         ? "facet generalized ICP (plane to plane), kd-tree"
+                         : "facet point-to-point (Horn)";
   return {name, [metric, fast, unchecked, automatic](const BenchPair& p) {
             return TimedIcp([&] {
               registration::IcpConfig c;
@@ -136,7 +138,8 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
               } else if (automatic) {
                 c.target_search = registration::IcpTargetSearch::kAuto;
               } else {
-                c.target_search = registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
+                c.target_search =
+                    registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
               }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;

@@ -66,7 +66,8 @@ void Validate(const IcpConfig& c) {
   RequireConfig(kName, c.coarse_match_points >= 6, "coarse_match_points", static_cast<double>(c.coarse_match_points),
                 ">= 6");
   RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
-  RequireConfig(kName, c.auto_plane_points >= 6, "auto_plane_points", static_cast<double>(c.auto_plane_points), ">= 6");
+  RequireConfig(kName, c.auto_plane_points >= 6, "auto_plane_points",
+                static_cast<double>(c.auto_plane_points), ">= 6");
   RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
                 static_cast<double>(c.max_match_points), "0 or >= 6");
   RequireConfig(kName, c.gicp_epsilon > 0.0 && c.gicp_epsilon < 1.0, "gicp_epsilon", c.gicp_epsilon, "in (0, 1)");
@@ -407,7 +408,8 @@ double SurfaceSpread(const std::vector<Pair>& pairs, bool point_to_point) {
   std::vector<double> d(pairs.size());
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const Pair& pr = pairs[i];
-    d[i] = !point_to_point && pr.n.allFinite() ? std::abs(pr.n.cast<double>().dot(pr.p_world - pr.q)) : pr.distance;
+    d[i] = !point_to_point && pr.n.allFinite() ? std::abs(pr.n.cast<double>().dot(pr.p_world - pr.q))
+                                               : pr.distance;
   }
   return detail::kMadToSigma * detail::MedianInPlace(d);
 }
@@ -465,8 +467,9 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     // IcpTargetSearch::kAuto: the voxel planes, kept when converged; else the kd-tree from the start.
     IcpConfig planes = config;
     planes.target_search = IcpTargetSearch::kVoxelPlanes;
-    planes.max_match_points = config.max_match_points == 0 ? config.auto_plane_points
-                                                           : std::min(config.max_match_points, config.auto_plane_points);
+    planes.max_match_points = config.max_match_points == 0
+                                  ? config.auto_plane_points
+                                  : std::min(config.max_match_points, config.auto_plane_points);
     IcpResult fast = AlignIcp(source, target, initial, planes);
     if (fast.status == IcpStatus::kConverged) return fast;
     IcpConfig exact = config;
@@ -477,9 +480,10 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   target.CheckConsistent();
   IcpResult r;
   r.T_target_source = initial;
-  r.target_search = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
-                        ? IcpTargetSearch::kVoxelPlanes
-                        : IcpTargetSearch::kKdTree;
+  r.target_search =
+      config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
+          ? IcpTargetSearch::kVoxelPlanes
+          : IcpTargetSearch::kKdTree;
   double voxel = config.source_voxel_m;
   std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
@@ -582,8 +586,9 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
       // Settled, but the surfaces do not coincide: e.g. a 30° start that turned the room's floor
       // onto a wall (measured: 118° off, 87 % "overlap" within a 0.78 m limit, RMSE 23 cm).
       r.status = IcpStatus::kMisaligned;
-      r.reason = "the matched points lie " + std::to_string(spread) + " m from the target's surface (robust spread), more than " +
-                 std::to_string(misaligned_m) + " m: the surfaces do not coincide";
+      r.reason = "the matched points lie " + std::to_string(spread) +
+                 " m from the target's surface (robust spread), more than " + std::to_string(misaligned_m) +
+                 " m: the surfaces do not coincide";
     } else if (!out.settled) {
       r.status = IcpStatus::kMaxIterations;
       r.reason = "still moving after " + std::to_string(r.iterations) + " iterations";

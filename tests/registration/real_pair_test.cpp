@@ -8,8 +8,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <fstream>
+#include <map>
 
 #include "facet/io/pcd.hpp"
 #include "facet/registration/icp.hpp"
@@ -72,8 +72,9 @@ TEST(RealLidarPair, RawTargetIsNotCalledMisalignedForItsSampling) {
   for (const auto& p : source.points) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d q = p.cast<double>();
-    auto& cell = cells[{static_cast<long>(std::floor(q.x() / voxel)), static_cast<long>(std::floor(q.y() / voxel)),
-                        static_cast<long>(std::floor(q.z() / voxel))}];
+    auto& cell =
+        cells[{static_cast<long>(std::floor(q.x() / voxel)), static_cast<long>(std::floor(q.y() / voxel)),
+               static_cast<long>(std::floor(q.z() / voxel))}];
     if (cell.second == 0) cell.first = Eigen::Vector3d::Zero();
     cell.first += q;
     ++cell.second;

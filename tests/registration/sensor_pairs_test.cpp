@@ -97,7 +97,8 @@ TEST(IcpSensorPairs, AutoSearchKeepsThePlanesOnlyWhenConvergedElseTheKdTreesVerd
   // the start. The SR-3000 pair is held to the same bounds as the kd-tree above, from the same starts.
   IcpConfig config;
   config.target_search = IcpTargetSearch::kAuto;
-  RunStarts(RoomFrames(sensor::Sr3000Camera()), {{10, 0.2}, {20, 0.3}, {30, 0.5}}, 20.0, 0.01, 0.2, false, config);
+  RunStarts(RoomFrames(sensor::Sr3000Camera()), {{10, 0.2}, {20, 0.3}, {30, 0.5}}, 20.0, 0.01, 0.2, false,
+            config);
   const SensorPair sr = RoomFrames(sensor::Sr3000Camera());
   const IcpResult fast = AlignIcp(sr.frame1, sr.frame0, Pose3(), config);
   EXPECT_TRUE(fast.converged) << fast.reason;
@@ -108,10 +109,12 @@ TEST(IcpSensorPairs, AutoSearchKeepsThePlanesOnlyWhenConvergedElseTheKdTreesVerd
   const SensorPair cam = RoomFrames(sensor::CamCube2Camera());
   RunStarts(cam, {}, 0.0, 0.01, 0.2, true, config);
   for (const bool inverse : {false, true}) {
-    const IcpResult r = AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), config);
+    const IcpResult r =
+        AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), config);
     IcpConfig exact = config;
     exact.target_search = IcpTargetSearch::kKdTree;
-    const IcpResult k = AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), exact);
+    const IcpResult k =
+        AlignIcp(inverse ? cam.frame0 : cam.frame1, inverse ? cam.frame1 : cam.frame0, Pose3(), exact);
     if (r.target_search == IcpTargetSearch::kKdTree) {
       EXPECT_EQ(r.status, k.status) << (inverse ? "inverse" : "forward");
       EXPECT_EQ(r.iterations, k.iterations);
