@@ -116,13 +116,18 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
 
 // fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
 // unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false) {
-  const char* name = fast ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
-                                       : "facet point-to-plane, voxel planes")
+// automatic: IcpTargetSearch::kAuto (the voxel planes, and the kd-tree again when they do not converge).
+// The kd-tree row is IcpConfig's default search, the one `facet register` uses without --search.
+Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false,
+                bool automatic = false) {
+  const char* name = automatic ? "facet point-to-plane, auto (voxel planes, else kd-tree)"
+                     : fast    ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
+                                            : "facet point-to-plane, voxel planes")
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
-                     : metric == registration::IcpMetric::kPlaneToPlane ? "facet generalized ICP (plane to plane), kd-tree"
-                                                                         : "facet point-to-point (Horn)";
-  return {name, [metric, fast, unchecked](const BenchPair& p) {
+                     : metric == registration::IcpMetric::kPlaneToPlane
+                         ? "facet generalized ICP (plane to plane), kd-tree"
+                         : "facet point-to-point (Horn)";
+  return {name, [metric, fast, unchecked, automatic](const BenchPair& p) {
             return TimedIcp([&] {
               registration::IcpConfig c;
               c.metric = metric;
@@ -130,6 +135,11 @@ Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecke
               if (fast) {
                 c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
                 c.max_match_points = 5000;
+              } else if (automatic) {
+                c.target_search = registration::IcpTargetSearch::kAuto;
+              } else {
+                c.target_search =
+                    registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
               }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;
@@ -214,6 +224,7 @@ std::vector<Method> Methods() {
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, false, false, true));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
   m.push_back(FacetIcp(registration::IcpMetric::kPlaneToPlane));
 #ifdef FACET_BENCH_WITH_PCL
