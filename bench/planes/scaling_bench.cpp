@@ -45,6 +45,7 @@ struct Row {
   double voxel_table_ms = 0.0, kd_table_ms = 0.0;  ///< the neighbour stage alone
   double cell_mm = 0.0;                            ///< the voxel grid's cell side
   std::size_t widened = 0;                         ///< points searched beyond 3×3×3 cells
+  std::size_t candidates = 0;                      ///< distances the voxel grid computed in all
   std::size_t organized_planes = 0, unorganized_planes = 0;
   std::uint64_t labels_hash = 0;  ///< FNV-1a of the unorganized labels and planes
 };
@@ -153,15 +154,16 @@ int Main(int argc, char** argv) {
     row.voxel_table_ms = MedianMs(rounds, [&] { built = KNearestWithinRadius(unorganized, table); });
     row.cell_mm = 1e3 * built.cell_size_m;
     row.widened = built.widened;
+    row.candidates = built.candidates;
     std::size_t sink = 0;
     row.kd_table_ms = MedianMs(rounds, [&] { sink += KdTreeTable(unorganized, table.k, table.radius_m); });
     std::fprintf(stderr,
                  "K=%u %zu points: organized %.1f ms (%zu planes), unorganized %.1f ms (CPU %.1f ms, %zu "
                  "planes); neighbours: "
-                 "voxel grid %.1f ms (cells %.2f mm, %zu widened), kd-tree %.1f ms (%zu), labels %016llx\n",
+                 "voxel grid %.1f ms (cells %.2f mm, %zu widened, %.1f candidates per point), kd-tree %.1f ms (%zu), labels %016llx\n",
                  k, row.points, row.organized_ms, row.organized_planes, row.unorganized_ms,
                  row.unorganized_cpu_ms, row.unorganized_planes, row.voxel_table_ms, row.cell_mm, row.widened,
-                 row.kd_table_ms, sink, static_cast<unsigned long long>(row.labels_hash));
+                 static_cast<double>(row.candidates) / static_cast<double>(row.points), row.kd_table_ms, sink, static_cast<unsigned long long>(row.labels_hash));
     rows.push_back(row);
   }
   const Fit org = LinearFit(rows, &Row::organized_ms);

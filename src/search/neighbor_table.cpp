@@ -183,7 +183,8 @@ struct SortedGrid {
   static constexpr std::size_t kPad = 3;
   GridFrame frame;
   std::vector<float> x, y, z;
-  std::vector<std::uint32_t> original;     ///< sorted position -> cloud index
+  std::vector<std::uint32_t> original;     ///< sorted position -> cloud index (then kPad zeros)
+  std::size_t count = 0;                   ///< sorted points
   std::vector<std::uint64_t> cell_keys;    ///< ascending
   std::vector<std::uint32_t> cell_begin;   ///< cells + 1 offsets into the sorted points
 
@@ -196,10 +197,12 @@ struct SortedGrid {
     // kPad zeros past the end: four-wide loads of a row's last points stay inside the arrays.
     x.assign(original.size() + kPad, 0.0f), y.assign(original.size() + kPad, 0.0f),
         z.assign(original.size() + kPad, 0.0f);
-    for (std::size_t i = 0; i < original.size(); ++i) {
+    count = original.size();
+    for (std::size_t i = 0; i < count; ++i) {
       const Eigen::Vector3f& p = points[original[i]];
       x[i] = p.x(), y[i] = p.y(), z[i] = p.z();
     }
+    original.resize(count + kPad, 0);
     for (std::size_t i = 0; i < keys.size(); ++i) {
       if (i == 0 || keys[i] != keys[i - 1]) {
         cell_keys.push_back(keys[i]);
@@ -287,6 +290,45 @@ struct SortedGrid {
   }
 };
 
+/// The comparators of Batcher's odd-even merge sort of N (a power of two) inputs: 19 for 8, 63
+/// for 16 (Knuth, TAOCP vol. 3, §5.3.4).
+template <std::size_t N, std::size_t C>
+constexpr std::array<std::pair<std::uint8_t, std::uint8_t>, C> BatcherPairs() {
+  std::array<std::pair<std::uint8_t, std::uint8_t>, C> out{};
+  std::size_t c = 0;
+  for (std::size_t p = 1; p < N; p *= 2)
+    for (std::size_t k = p; k >= 1; k /= 2)
+      for (std::size_t j = k % p; j + k < N; j += 2 * k)
+        for (std::size_t i = 0; i < k && i + j + k < N; ++i)
+          if ((i + j) / (2 * p) == (i + j + k) / (2 * p)) {
+            if (c < C) out[c] = {static_cast<std::uint8_t>(i + j), static_cast<std::uint8_t>(i + j + k)};
+            ++c;
+          }
+  if (c != C) throw std::logic_error("BatcherPairs: comparator count");  // at compile time: not constant
+  return out;
+}
+template <std::size_t N>
+constexpr auto kBatcher = BatcherPairs<N, N == 8 ? 19 : 63>();
+
+/// Sorts keys[0, n), n <= N (8 or 16), ascending with a sorting network on N slots (the rest
+/// filled with the largest key, in a local copy): compare-exchanges without branches,
+/// where the insertion sort of ~14 survivors mispredicted about once per key. Keys are distinct
+/// (the index is in their low bits), so the order is the same as any sort's.
+template <std::size_t N>
+void SortNetwork(std::uint64_t* keys, std::size_t n) {
+  std::array<std::uint64_t, N> v;
+  v.fill(~std::uint64_t{0});
+  std::copy_n(keys, n, v.begin());
+  constexpr const auto& pairs = kBatcher<N>;
+#pragma GCC unroll 64
+  for (std::size_t c = 0; c < pairs.size(); ++c) {
+    const std::uint64_t a = v[pairs[c].first], b = v[pairs[c].second];
+    v[pairs[c].first] = a < b ? a : b;
+    v[pairs[c].second] = a < b ? b : a;
+  }
+  std::copy_n(v.begin(), n, keys);
+}
+
 /// One cell's 3×3×3 block: nine ranges of the sorted points (one per row of three cells), and
 /// the scratch of the per-point search over them (reused: no allocation per point). Survivors
 /// are collected first and sorted once: inserting each into the top-k as it comes cost ~2× more
@@ -299,6 +341,15 @@ class Block {
     size_ = 0;
     for (std::size_t r = 0; r < 9; ++r) size_ += end[r] - begin[r];
     if (keys_.size() < size_) keys_.resize(2 * size_);
+    // The block as one list of four-point groups (start, lanes within the row), shared by the
+    // cell's points: one loop per point instead of nine, whose varying ends mispredicted.
+    if (group_start_.size() < size_ + 9) group_start_.resize(2 * size_ + 9), group_lanes_.resize(2 * size_ + 9);
+    groups_ = 0;
+    for (std::size_t r = 0; r < 9; ++r)
+      for (std::uint32_t j = begin[r]; j < end[r]; j += 4, ++groups_) {
+        group_start_[groups_] = j;
+        group_lanes_[groups_] = (1u << std::min(end[r] - j, 4u)) - 1u;
+      }
   }
   std::size_t size() const { return size_; }
 
@@ -320,8 +371,19 @@ class Block {
     }
     std::uint64_t* keys = keys_.data();
     const std::size_t take = std::min(want, n);
-    if (n > 16 && take < n) std::nth_element(keys, keys + take, keys + n);
-    std::sort(keys, keys + (n > 16 ? take : n));
+    if (n <= 8) {
+      SortNetwork<8>(keys, n);
+    } else if (n <= 16) {
+      SortNetwork<16>(keys, n);
+    } else {
+      if (take < n) std::nth_element(keys, keys + take, keys + n);
+      if (take <= 8)
+        SortNetwork<8>(keys, take);
+      else if (take <= 16)
+        SortNetwork<16>(keys, take);
+      else
+        std::sort(keys, keys + take);
+    }
     best.Assign(keys, take);
   }
 
@@ -334,34 +396,47 @@ class Block {
     const std::uint32_t* original = grid.original.data();
     std::uint64_t* keys = keys_.data();
     std::size_t n = 0;
-    auto keep = [&](std::uint32_t j, float d2) {
-      keys[n] = TopK::Pack(d2, original[j]);
-      n += static_cast<std::size_t>(j != self);
-    };
 #if defined(__SSE2__)
     // Four at a time (the sorted arrays are padded by SortedGrid::kPad, the lanes past a row's end
     // masked off): the same operations as the scalar loop ((dx² + dy²) + dz², no fused
     // multiply-add), so the same bits as the brute-force oracle.
     const __m128 vx = _mm_set1_ps(px), vy = _mm_set1_ps(py), vz = _mm_set1_ps(pz), vl = _mm_set1_ps(limit);
-    alignas(16) float d2[4];
-    for (std::size_t r = 0; r < 9; ++r) {
-      const std::uint32_t e = end_[r];
-      for (std::uint32_t j = begin_[r]; j < e; j += 4) {
+    const std::uint32_t* starts = group_start_.data();
+    const std::uint32_t* lanes = group_lanes_.data();
+    for (std::size_t g = 0; g < groups_; ++g) {
+      {
+        const std::uint32_t j = starts[g];
         const __m128 dx = _mm_sub_ps(_mm_loadu_ps(xs + j), vx);
         const __m128 dy = _mm_sub_ps(_mm_loadu_ps(ys + j), vy);
         const __m128 dz = _mm_sub_ps(_mm_loadu_ps(zs + j), vz);
         const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-        auto mask = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(d, vl)));
-        if (e - j < 4) mask &= (1u << (e - j)) - 1u;
+        // The lanes past the row's end and self's lane off, without branches (row lengths vary;
+        // a branch on them mispredicted).
+        const std::uint32_t rel = self - j;  // self's lane if < 4
+        const auto mask = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(d, vl))) & lanes[g] &
+                          ~(static_cast<unsigned>(rel < 4u) << (rel & 3u));
         if (mask == 0) continue;
-        _mm_store_ps(d2, d);
-        for (; mask != 0; mask &= mask - 1) {
-          const auto lane = static_cast<std::uint32_t>(std::countr_zero(mask));
-          keep(j + lane, d2[lane]);
-        }
+        // Most candidates are beyond the limit, so groups without survivors are skipped; in the
+        // others all four packed keys (distance bits above the cloud index, as TopK::Pack) are
+        // stored and the count advances by the kept lanes, with no loop over the lanes.
+        const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(original + j));
+        const __m128i k01 = _mm_unpacklo_epi32(o, _mm_castps_si128(d));
+        const __m128i k23 = _mm_unpackhi_epi32(o, _mm_castps_si128(d));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), k01);
+        n += mask & 1u;
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), _mm_unpackhi_epi64(k01, k01));
+        n += (mask >> 1) & 1u;
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), k23);
+        n += (mask >> 2) & 1u;
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), _mm_unpackhi_epi64(k23, k23));
+        n += (mask >> 3) & 1u;
       }
     }
 #else
+    auto keep = [&](std::uint32_t j, float d2) {
+      keys[n] = TopK::Pack(d2, original[j]);
+      n += static_cast<std::size_t>(j != self);
+    };
     for (std::size_t r = 0; r < 9; ++r)
       for (std::uint32_t j = begin_[r]; j < end_[r]; ++j) {
         const float dx = xs[j] - px, dy = ys[j] - py, dz = zs[j] - pz;
@@ -374,6 +449,8 @@ class Block {
 
   std::array<std::uint32_t, 9> begin_{}, end_{};
   std::size_t size_ = 0;
+  std::size_t groups_ = 0;
+  std::vector<std::uint32_t> group_start_, group_lanes_;  ///< per group: first sorted point, lane mask
   std::vector<std::uint64_t> keys_;  ///< survivors: squared distance bits << 32 | cloud index
 };
 
@@ -395,7 +472,7 @@ bool Settled(const SortedGrid& grid, std::uint32_t s, const std::array<std::int6
 /// The share of an evenly strided sample of ~1000 points whose 3×3×3 block does not settle
 /// (rows found by binary search): the check that the occupancy estimate chose a usable h.
 double SampleWidenedShare(const SortedGrid& grid, double radius, float r2, TopK& best, Block& block) {
-  const std::size_t n = grid.original.size();
+  const std::size_t n = grid.count;
   const std::size_t stride = std::max<std::size_t>(1, n / 1000);
   std::size_t tried = 0, widened = 0;
   for (std::size_t s = stride / 2; s < n; s += stride, ++tried) {
