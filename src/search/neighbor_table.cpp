@@ -340,7 +340,7 @@ class Block {
     begin_ = begin, end_ = end;
     size_ = 0;
     for (std::size_t r = 0; r < 9; ++r) size_ += end[r] - begin[r];
-    if (keys_.size() < size_) keys_.resize(2 * size_);
+    if (keys_.size() < 2 * size_) keys_.resize(4 * size_);  // survivors, and room for a second list
     // The block as one list of four-point groups (start, lanes within the row), shared by the
     // cell's points: one loop per point instead of nine, whose varying ends mispredicted.
     if (group_start_.size() < size_ + 9) group_start_.resize(2 * size_ + 9), group_lanes_.resize(2 * size_ + 9);
@@ -371,6 +371,23 @@ class Block {
     }
     std::uint64_t* keys = keys_.data();
     const std::size_t take = std::min(want, n);
+    if (n > 16 && take <= 12) {
+      // Too many for the networks: keep those within a smaller limit, aimed at 12 points (a count
+      // grows as the limit^(3/2) in a volume, ^1 on a surface, where this keeps ~n^(1/3)·5.2 >= 13),
+      // without branches; if it still keeps at least k and at most 16 they hold the k nearest.
+      const float smaller = limit * std::cbrt((12.0f / static_cast<float>(n)) * (12.0f / static_cast<float>(n)));
+      const std::uint64_t bound = static_cast<std::uint64_t>(std::bit_cast<std::uint32_t>(smaller)) << 32 | 0xFFFFFFFFu;
+      std::size_t m = 0;
+      for (std::size_t t = 0; t < n; ++t) {
+        const std::uint64_t key = keys[t];
+        keys_[n + m] = key;
+        m += static_cast<std::size_t>(key <= bound);
+      }
+      if (m >= take && m <= 16) {
+        std::copy_n(keys + n, m, keys);
+        n = m;
+      }
+    }
     if (n <= 8) {
       SortNetwork<8>(keys, n);
     } else if (n <= 16) {
