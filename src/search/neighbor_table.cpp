@@ -291,7 +291,7 @@ struct SortedGrid {
 };
 
 /// The comparators of Batcher's odd-even merge sort of N (a power of two) inputs: 19 for 8, 63
-/// for 16 (Knuth, TAOCP vol. 3, §5.3.4).
+/// for 16 (K. E. Batcher, "Sorting networks and their applications", AFIPS SJCC 1968).
 template <std::size_t N, std::size_t C>
 constexpr std::array<std::pair<std::uint8_t, std::uint8_t>, C> BatcherPairs() {
   std::array<std::pair<std::uint8_t, std::uint8_t>, C> out{};
