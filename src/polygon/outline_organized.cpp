@@ -376,6 +376,20 @@ struct Part {
   std::vector<std::size_t> holes;
 };
 
+// SignedArea(Pick(ring, idx, false)) without building the ring: the same terms in the same order.
+double PickedSignedArea(Span2 ring, const std::vector<std::size_t>& idx) {
+  const std::size_t n = idx.size();
+  if (n < 3) return 0.0;
+  double twice = 0.0;
+  const Eigen::Vector2d o = ring[idx[0]];
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Eigen::Vector2d a = ring[idx[i]] - o;
+    const Eigen::Vector2d b = ring[idx[i + 1]] - o;
+    twice += a.x() * b.y() - a.y() * b.x();
+  }
+  return 0.5 * twice;
+}
+
 Ring2 Pick(Span2 ring, const std::vector<std::size_t>& idx, bool reverse) {
   Ring2 out;
   out.reserve(idx.size());
@@ -498,14 +512,13 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
       bool ok = true;
       for (std::size_t j = 0; j < rings.size() && ok; ++j) {
         idx[j] = simplifiers[j].Indices(tol);
-        const Ring2 im = Pick(rr.image[rings[j]], idx[j], false);
-        const double a = SignedArea(im);
+        const std::size_t m = idx[j].size();
+        const double a = PickedSignedArea(rr.image[rings[j]], idx[j]);
         if (j == 0) {
-          ok = im.size() >= 3 && a > 0.0;
-          lifted.outer = Pick(rr.plane[rings[j]], idx[j], rr.mirrored);
+          ok = m >= 3 && a > 0.0;
+          if (!ok) break;
           refit.outer = Refit(rr.plane[rings[j]], idx[j], rr.mirrored);
-        } else if (im.size() >= 3 && a < 0.0) {  // a hole that collapses is dropped
-          lifted.holes.push_back(Pick(rr.plane[rings[j]], idx[j], rr.mirrored));
+        } else if (m >= 3 && a < 0.0) {  // a hole that collapses is dropped
           refit.holes.push_back(Refit(rr.plane[rings[j]], idx[j], rr.mirrored));
         } else {
           continue;
@@ -513,12 +526,18 @@ bool SimplifyPart(const RegionRings& rr, const Part& part, double area, double t
         kept_rings.push_back(j);
       }
       if (!ok) break;
+      // The polygon on the kept vertices, the last candidate: built only when it is tried.
+      const auto pick_lifted = [&] {
+        for (std::size_t k = 0; k < kept_rings.size(); ++k)
+          (k == 0 ? lifted.outer : lifted.holes.emplace_back()) =
+              Pick(rr.plane[rings[kept_rings[k]]], idx[kept_rings[k]], rr.mirrored);
+      };
       Polygon2 calibrated;
       if (qualifies(refit)) {
         result = std::move(refit);
       } else if (calibrated = CalibrateArea(refit, area); qualifies(calibrated)) {
         result = std::move(calibrated);
-      } else if (qualifies(lifted)) {
+      } else if (pick_lifted(); qualifies(lifted)) {
         result = std::move(lifted);
       } else {
         if (round == kRepairRounds) break;
@@ -606,7 +625,9 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
         break;
       }
   }
-  std::vector<Polygon2> polygons;
+  // Each polygon with its area: the sort below compares areas, computed once each (the same
+  // comparisons as through Area, so the same order).
+  std::vector<std::pair<double, Polygon2>> polygons;
   bool any = false;
   for (const Part& part : parts) {
     any = true;
@@ -622,10 +643,11 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
                                : config.simplify_pixels;
     if (!SimplifyPart(rr, part, area, tolerance, config, p, used)) return false;
     region.tolerance = std::max(region.tolerance, used);
-    polygons.push_back(std::move(p));
+    const double kept_area = Area(p);
+    polygons.emplace_back(kept_area, std::move(p));
   }
-  std::sort(polygons.begin(), polygons.end(), [](const Polygon2& a, const Polygon2& b) { return Area(a) > Area(b); });
-  for (Polygon2& p : polygons) region.polygons.push_back({region.plane_id, plane, frame, std::move(p)});
+  std::sort(polygons.begin(), polygons.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& entry : polygons) region.polygons.push_back({region.plane_id, plane, frame, std::move(entry.second)});
   if (any && region.polygons.empty()) region.status = OutlineStatus::kTooSmall;
   return true;
 }

@@ -50,13 +50,17 @@ bool AdjacentOverlap(const Edge& e, const Edge& f) {
   return (p - q).dot(r - q) > 0.0;  // a spike: r goes back along qp
 }
 
-PolygonDefect RingDefect(const Ring2& ring) {
-  if (ring.size() < 3) return PolygonDefect::kTooFewVertices;
-  for (std::size_t i = 0; i < ring.size(); ++i) {
+// The ring's own defects; its signed area in `area` (computed once: the orientation test uses it).
+PolygonDefect RingDefect(const Ring2& ring, double& area) {
+  area = 0.0;
+  const std::size_t n = ring.size();
+  if (n < 3) return PolygonDefect::kTooFewVertices;
+  for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(ring[i].x()) || !std::isfinite(ring[i].y())) return PolygonDefect::kNonFinite;
-    if (ring[i] == ring[(i + 1) % ring.size()]) return PolygonDefect::kDuplicateVertex;
+    if (ring[i] == ring[i + 1 < n ? i + 1 : 0]) return PolygonDefect::kDuplicateVertex;
   }
-  if (SignedArea(ring) == 0.0) return PolygonDefect::kZeroArea;
+  area = SignedArea(ring);
+  if (area == 0.0) return PolygonDefect::kZeroArea;
   return PolygonDefect::kNone;
 }
 
@@ -159,22 +163,38 @@ std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
 
 PolygonDefect FindDefect(const Polygon2& polygon) {
   const std::vector<const Ring2*> rings = Rings(polygon);
-  for (const Ring2* ring : rings)
-    if (const PolygonDefect d = RingDefect(*ring); d != PolygonDefect::kNone) return d;
-  if (SignedArea(polygon.outer) <= 0.0) return PolygonDefect::kWrongOrientation;
-  for (const Ring2& hole : polygon.holes)
-    if (SignedArea(hole) >= 0.0) return PolygonDefect::kWrongOrientation;
+  std::vector<double> areas(rings.size());
+  for (std::size_t r = 0; r < rings.size(); ++r)
+    if (const PolygonDefect d = RingDefect(*rings[r], areas[r]); d != PolygonDefect::kNone) return d;
+  if (areas[0] <= 0.0) return PolygonDefect::kWrongOrientation;
+  for (std::size_t r = 1; r < rings.size(); ++r)
+    if (areas[r] >= 0.0) return PolygonDefect::kWrongOrientation;
   bool crossing = false;
   SweepEdges(rings, [&crossing](EdgeRef, EdgeRef) {
     crossing = true;
     return false;
   });
   if (crossing) return PolygonDefect::kIntersection;
-  // No ring touches another: one vertex decides containment.
-  for (std::size_t h = 0; h < polygon.holes.size(); ++h) {
-    if (!PointInRing(polygon.outer, polygon.holes[h][0])) return PolygonDefect::kHoleOutside;
-    for (std::size_t k = 0; k < polygon.holes.size(); ++k)
-      if (k != h && PointInRing(polygon.holes[k], polygon.holes[h][0])) return PolygonDefect::kHolesNested;
+  // No ring touches another: one vertex decides containment. A point at or above a ring's highest
+  // vertex, or below its lowest, is outside it (PointInRing counts no edge there: every vertex is
+  // on one side of the point's row), so only the holes whose y-range holds the probe are walked.
+  const std::size_t holes = polygon.holes.size();
+  std::vector<std::pair<double, double>> y_range(holes);
+  for (std::size_t k = 0; k < holes; ++k) {
+    double y0 = polygon.holes[k][0].y(), y1 = y0;
+    for (const Eigen::Vector2d& x : polygon.holes[k]) {
+      y0 = std::min(y0, x.y());
+      y1 = std::max(y1, x.y());
+    }
+    y_range[k] = {y0, y1};
+  }
+  for (std::size_t h = 0; h < holes; ++h) {
+    const Eigen::Vector2d& probe = polygon.holes[h][0];
+    if (!PointInRing(polygon.outer, probe)) return PolygonDefect::kHoleOutside;
+    for (std::size_t k = 0; k < holes; ++k)
+      if (k != h && probe.y() >= y_range[k].first && probe.y() < y_range[k].second &&
+          PointInRing(polygon.holes[k], probe))
+        return PolygonDefect::kHolesNested;
   }
   return PolygonDefect::kNone;
 }
