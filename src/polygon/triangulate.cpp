@@ -158,15 +158,14 @@ class Clipper {
   bool IsEar(std::uint32_t b) const {
     const std::uint32_t a = nodes_[b].prev, c = nodes_[b].next;
     const Vec &pa = P(a), &pb = P(b), &pc = P(c);
-    auto blocks = [&](std::uint32_t k) {
-      const Vec& q = P(k);
+    auto blocks = [&](std::uint32_t k, const Vec& q) {
       if (q == pa || q == pb || q == pc) return false;
       return TurnOrient(pa, pb, q) >= 0.0 && TurnOrient(pb, pc, q) >= 0.0 && TurnOrient(pc, pa, q) >= 0.0 &&
              TurnOrient(P(nodes_[k].prev), q, P(nodes_[k].next)) <= 0.0;
     };
     if (cell_start_.empty()) {
       for (std::uint32_t k = nodes_[c].next; k != a; k = nodes_[k].next)
-        if (blocks(k)) return false;
+        if (blocks(k, P(k))) return false;
       return true;
     }
     const Vec lo = pa.cwiseMin(pb).cwiseMin(pc), hi = pa.cwiseMax(pb).cwiseMax(pc);
@@ -175,11 +174,11 @@ class Clipper {
       for (std::uint32_t u = u0; u <= u1; ++u) {
         const std::size_t cell = static_cast<std::size_t>(v) * grid_w_ + u;
         for (std::uint32_t e = cell_start_[cell]; e < cell_start_[cell + 1]; ++e) {
-          const std::uint32_t k = cell_nodes_[e];
           // A cell reaches beyond the triangle's box: outside it no point is in the triangle.
-          const Vec& q = P(k);
+          const Vec& q = cell_points_[e];
           if (q.x() < lo.x() || q.x() > hi.x() || q.y() < lo.y() || q.y() > hi.y()) continue;
-          if (alive_[k] && k != a && k != b && k != c && blocks(k)) return false;
+          const std::uint32_t k = cell_nodes_[e];
+          if (alive_[k] && k != a && k != b && k != c && blocks(k, q)) return false;
         }
       }
     return true;
@@ -214,8 +213,13 @@ class Clipper {
     for (const std::uint32_t r : ring_nodes) ++cell_start_[Cell(P(r)) + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     cell_nodes_.resize(ring_nodes.size());
+    cell_points_.resize(ring_nodes.size());
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (const std::uint32_t r : ring_nodes) cell_nodes_[fill[Cell(P(r))]++] = r;
+    for (const std::uint32_t r : ring_nodes) {
+      const std::uint32_t e = fill[Cell(P(r))]++;
+      cell_nodes_[e] = r;
+      cell_points_[e] = P(r);  // a node's vertex never changes: its position read without the lookups
+    }
     alive_.assign(nodes_.size(), 1);
   }
   std::uint32_t CellX(double x) const {
@@ -257,6 +261,7 @@ class Clipper {
   std::vector<Node> nodes_;
   // Reflex-vertex grid of the bridged ring (empty: linear scan).
   std::vector<std::uint32_t> cell_start_, cell_nodes_;
+  std::vector<Vec> cell_points_;  // [entry]: the position of cell_nodes_[entry]
   std::vector<char> alive_;
   std::uint32_t grid_w_ = 0, grid_h_ = 0;
   Vec grid_lo_ = Vec::Zero(), inv_cell_ = Vec::Zero();
