@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -79,13 +80,13 @@ bool SegmentsIntersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const
 
 namespace {
 
-// Sort the edges along one axis and sweep: only pairs whose intervals on it overlap are tested,
+// Order the edges along one axis and sweep: only pairs whose intervals on it overlap are tested,
 // then their boxes. Every pair whose boxes overlap is tested whatever the axis and the order among
-// equal keys, so the pairs found depend on neither. The axis: the one along which the edges are
-// shorter relative to the polygon's extent (fewer overlapping intervals per edge; a wall's long
-// horizontal borders overlap in x, not in y). The sort moves (key, edge) pairs. `on_crossing(e, f)`
-// is called for each pair of edges that touch or cross where they should not (non-adjacent edges
-// with a common point, adjacent ones folding back); it returns false to stop the sweep.
+// equal keys, so the pairs found depend on neither. The axis: the one along which the
+// edges are shorter relative to the polygon's extent (fewer overlapping intervals per edge; a
+// wall's long horizontal borders overlap in x, not in y). `on_crossing(e, f)` is called for each
+// pair of edges that touch or cross where they should not (non-adjacent edges with a common point,
+// adjacent ones folding back); it returns false to stop the sweep.
 template <typename OnCrossing>
 void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing) {
   std::size_t count = 0;
@@ -109,14 +110,46 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
   }
   const Eigen::Vector2d extent = hi - lo;
   const int axis = length.x() * extent.y() <= length.y() * extent.x() ? 0 : 1, other = 1 - axis;
-  std::vector<std::pair<double, std::uint32_t>> keys(edges.size());
-  for (std::uint32_t i = 0; i < edges.size(); ++i) keys[i] = {std::min(edges[i].a[axis], edges[i].b[axis]), i};
-  std::sort(keys.begin(), keys.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
-  std::vector<EdgeBox> boxes(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    const Edge& e = edges[keys[i].second];
-    boxes[i] = {keys[i].first, std::max(e.a[axis], e.b[axis]), std::min(e.a[other], e.b[other]),
-                std::max(e.a[other], e.b[other]), keys[i].second};
+  // The edges are ordered by their interval's start: first by a bucket of it (about one edge per
+  // bucket over the extent, a counting sort; the buckets are monotone in the start), then within
+  // the buckets.
+  if (edges.size() >= std::numeric_limits<std::uint32_t>::max()) return;  // indices are 32-bit
+  const auto count_edges = static_cast<std::uint32_t>(edges.size());
+  const double top = static_cast<double>(count_edges - 1);
+  const double scale = extent[axis] > 0.0 && std::isfinite(extent[axis]) ? top / extent[axis] : 0.0;
+  const double origin = lo[axis];
+  const auto bucket = [&](double x) -> std::uint32_t {
+    const double b = (x - origin) * scale;
+    if (!(b > 0.0)) return 0;  // also NaN
+    return static_cast<std::uint32_t>(std::min(b, top));
+  };
+  std::vector<std::uint32_t> start(std::size_t{count_edges} + 1, 0), cell(count_edges);
+  for (std::uint32_t i = 0; i < count_edges; ++i) {
+    cell[i] = bucket(std::min(edges[i].a[axis], edges[i].b[axis]));
+    ++start[cell[i] + 1];
+  }
+  for (std::uint32_t c = 1; c <= count_edges; ++c) start[c] += start[c - 1];
+  std::vector<EdgeBox> boxes(count_edges);
+  for (std::uint32_t i = 0; i < count_edges; ++i) {
+    const Edge& e = edges[i];
+    boxes[start[cell[i]]++] = {std::min(e.a[axis], e.b[axis]), std::max(e.a[axis], e.b[axis]),
+                               std::min(e.a[other], e.b[other]), std::max(e.a[other], e.b[other]), i};
+  }
+  // Out of order only within a bucket: an insertion sort finishes the order by x_min in about
+  // one pass. Crowded buckets (a far outlier vertex stretching the extent) would make it
+  // quadratic: past a budget of moves a comparison sort takes over.
+  const auto by_start = [](const EdgeBox& l, const EdgeBox& r) { return l.x_min < r.x_min; };
+  std::size_t budget = 8 * std::size_t{count_edges};
+  for (std::size_t i = 1; i < boxes.size(); ++i) {
+    if (!(boxes[i].x_min < boxes[i - 1].x_min)) continue;
+    const EdgeBox moved = boxes[i];
+    std::size_t j = i;
+    for (; j > 0 && moved.x_min < boxes[j - 1].x_min && budget > 0; --j, --budget) boxes[j] = boxes[j - 1];
+    boxes[j] = moved;
+    if (budget == 0) {
+      std::sort(boxes.begin(), boxes.end(), by_start);
+      break;
+    }
   }
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const EdgeBox& be = boxes[i];
