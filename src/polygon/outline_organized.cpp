@@ -404,7 +404,8 @@ Ring2 Pick(Span2 ring, const std::vector<std::size_t>& idx, bool reverse) {
 // that is well conditioned and near the kept vertex.
 Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   const std::size_t m = idx.size(), n = full.size();
-  std::vector<Eigen::Vector2d> centre(m), dir(m);
+  std::vector<Eigen::Vector2d> lines(2 * m);  // each edge's line: centre, then direction
+  const std::span<Eigen::Vector2d> centre(lines.data(), m), dir(lines.data() + m, m);
   for (std::size_t j = 0; j < m; ++j) {
     const std::size_t a = idx[j], b = idx[(j + 1) % m] + (j + 1 == m ? n : 0);
     // One pass of sums, relative to the first vertex (no cancellation at large coordinates).

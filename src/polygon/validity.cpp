@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -123,7 +124,9 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
     if (!(b > 0.0)) return 0;  // also NaN
     return static_cast<std::uint32_t>(std::min(b, top));
   };
-  std::vector<std::uint32_t> start(std::size_t{count_edges} + 1, 0), cell(count_edges);
+  std::vector<std::uint32_t> scratch(2 * std::size_t{count_edges} + 1, 0);  // bucket starts, then each edge's bucket
+  const std::span<std::uint32_t> start(scratch.data(), std::size_t{count_edges} + 1),
+      cell(scratch.data() + count_edges + 1, count_edges);
   for (std::uint32_t i = 0; i < count_edges; ++i) {
     cell[i] = bucket(std::min(edges[i].a[axis], edges[i].b[axis]));
     ++start[cell[i] + 1];
@@ -196,12 +199,13 @@ std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
 
 PolygonDefect FindDefect(const Polygon2& polygon) {
   const std::vector<const Ring2*> rings = Rings(polygon);
-  std::vector<double> areas(rings.size());
-  for (std::size_t r = 0; r < rings.size(); ++r)
-    if (const PolygonDefect d = RingDefect(*rings[r], areas[r]); d != PolygonDefect::kNone) return d;
-  if (areas[0] <= 0.0) return PolygonDefect::kWrongOrientation;
-  for (std::size_t r = 1; r < rings.size(); ++r)
-    if (areas[r] >= 0.0) return PolygonDefect::kWrongOrientation;
+  bool wrong_orientation = false;  // reported after every ring's own defects
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    double area = 0.0;
+    if (const PolygonDefect d = RingDefect(*rings[r], area); d != PolygonDefect::kNone) return d;
+    wrong_orientation = wrong_orientation || (r == 0 ? area <= 0.0 : area >= 0.0);
+  }
+  if (wrong_orientation) return PolygonDefect::kWrongOrientation;
   bool crossing = false;
   SweepEdges(rings, [&crossing](EdgeRef, EdgeRef) {
     crossing = true;
