@@ -100,6 +100,24 @@ unsigned DifferingPairs(const std::uint32_t* row) {
 #endif
 }
 
+// Whether the 16 pairs (row[b], row[b + 1]), b < 16, are all equal: one mask for four compares
+// (most blocks of a frame lie inside one region or the background).
+bool PairsAllEqual16(const std::uint32_t* row) {
+#if defined(__SSE2__)
+  __m128i eq = _mm_set1_epi32(-1);
+  for (int q = 0; q < 16; q += 4) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + q));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + q + 1));
+    eq = _mm_and_si128(eq, _mm_cmpeq_epi32(a, b));
+  }
+  return _mm_movemask_ps(_mm_castsi128_ps(eq)) == 0xF;
+#else
+  for (int b = 0; b < 16; ++b)
+    if (row[b] != row[b + 1]) return false;
+  return true;
+#endif
+}
+
 // Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) once
 // and starts a walk at each unvisited one. start(label, i, j, k) walks one ring. Blocks of 8
 // pairs are compared at once and only their differing pairs visited (no branch per equal pair).
@@ -116,6 +134,16 @@ void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& sta
     };
     if (row[0] != 0) pair(-1, 0, row[0]);
     int u = 0;
+    // Blocks of 16 pairs that are all equal are skipped with one test; the others are visited
+    // in their two blocks of 8, in order (the rings start in the same order as pair by pair).
+    for (; u + 2 * kBlock < w; u += 2 * kBlock) {
+      if (PairsAllEqual16(row + u)) continue;
+      const unsigned mask16 = DifferingPairs(row + u) | (DifferingPairs(row + u + kBlock) << kBlock);
+      for (unsigned mask = mask16; mask != 0; mask &= mask - 1) {
+        const int p = u + std::countr_zero(mask);
+        pair(p, row[p], row[p + 1]);
+      }
+    }
     for (; u + kBlock < w; u += kBlock)
       for (unsigned mask = DifferingPairs(row + u); mask != 0; mask &= mask - 1) {
         const int p = u + std::countr_zero(mask);
