@@ -1,8 +1,12 @@
 #include "facet/polygon/polygon2d.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace facet::polygon {
 
@@ -41,13 +45,35 @@ bool PointInRing(const Ring2& ring, const Eigen::Vector2d& p) {
 bool PointInRing(std::span<const Eigen::Vector2d> ring, const Eigen::Vector2d& p) {
   bool inside = false;
   const std::size_t n = ring.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+  if (n == 0) return false;
+  // Edge (i − 1, i) crosses the row of p when vertices i − 1 and i lie on different sides of it.
+  // The sides are found four vertices at a time (one bit each); only the crossing edges are
+  // intersected, with the same arithmetic per edge as one at a time.
+  const auto cross = [&](std::size_t i) {
     const Eigen::Vector2d& a = ring[i];
-    const Eigen::Vector2d& b = ring[j];
-    if ((a.y() > p.y()) != (b.y() > p.y())) {
-      const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (p.x() < x) inside = !inside;
-    }
+    const Eigen::Vector2d& b = ring[i == 0 ? n - 1 : i - 1];
+    const double x = a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+    if (p.x() < x) inside = !inside;
+  };
+  unsigned prev = ring[n - 1].y() > p.y() ? 1u : 0u;  // the side of vertex i − 1
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128d py = _mm_set1_pd(p.y());
+  const double* d = ring.data()->data();  // x0, y0, x1, y1, … (Eigen vectors are contiguous)
+  for (; i + 4 <= n; i += 4) {
+    const __m128d y01 = _mm_unpackhi_pd(_mm_loadu_pd(d + 2 * i), _mm_loadu_pd(d + 2 * i + 2));
+    const __m128d y23 = _mm_unpackhi_pd(_mm_loadu_pd(d + 2 * i + 4), _mm_loadu_pd(d + 2 * i + 6));
+    const auto above = static_cast<unsigned>(_mm_movemask_pd(_mm_cmpgt_pd(y01, py)) |
+                                             (_mm_movemask_pd(_mm_cmpgt_pd(y23, py)) << 2));
+    for (unsigned change = (above ^ ((above << 1) | prev)) & 0xFu; change != 0; change &= change - 1)
+      cross(i + static_cast<std::size_t>(std::countr_zero(change)));
+    prev = above >> 3;
+  }
+#endif
+  for (; i < n; ++i) {
+    const unsigned above = ring[i].y() > p.y() ? 1u : 0u;
+    if (above != prev) cross(i);
+    prev = above;
   }
   return inside;
 }
