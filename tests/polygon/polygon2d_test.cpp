@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <utility>
@@ -96,6 +97,74 @@ TEST(Polygon2d, CrossingEdgesAgainstEveryPair) {
   EXPECT_GT(with, 1000u);
   EXPECT_GT(without, 100u);
   EXPECT_TRUE(CrossingEdges({Ring2{{0, 0}}, {}}).empty());  // too few vertices: nothing looked at
+}
+
+// PointInRing (four vertices' sides at a time) against the even-odd rule one edge at a time,
+// on lattice rings (probes on vertex rows: ties) and continuous ones, of every length 1–40
+// (the blocks of four and the tail).
+TEST(Polygon2d, PointInRingAgainstTheEvenOddRuleEdgeByEdge) {
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> lattice(0, 8), length(1, 40);
+  std::uniform_real_distribution<double> real(-1.0, 1.0);
+  auto reference = [](const Ring2& ring, const Eigen::Vector2d& p) {
+    bool inside = false;
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Eigen::Vector2d& a = ring[i];
+      const Eigen::Vector2d& b = ring[(i + ring.size() - 1) % ring.size()];
+      if ((a.y() > p.y()) != (b.y() > p.y()) &&
+          p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+        inside = !inside;
+    }
+    return inside;
+  };
+  std::size_t in = 0, out = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const bool on_lattice = trial % 2 == 0;
+    Ring2 ring(static_cast<std::size_t>(length(rng)));
+    for (Eigen::Vector2d& x : ring)
+      x = on_lattice ? Eigen::Vector2d(lattice(rng), lattice(rng)) : Eigen::Vector2d(real(rng), real(rng));
+    for (int probe = 0; probe < 8; ++probe) {
+      const Eigen::Vector2d p = on_lattice ? Eigen::Vector2d(lattice(rng) + 0.5, lattice(rng))
+                                           : Eigen::Vector2d(real(rng), real(rng));
+      const bool expected = reference(ring, p);
+      ASSERT_EQ(PointInRing(ring, p), expected) << "trial " << trial << " probe " << probe;
+      (expected ? in : out) += 1;
+    }
+  }
+  EXPECT_GT(in, 3000u);
+  EXPECT_GT(out, 3000u);
+  EXPECT_FALSE(PointInRing(Ring2{}, Eigen::Vector2d(0, 0)));
+}
+
+// The validity sweep's bucket order with one far vertex: every other edge falls in the first
+// bucket (the insertion sort's budget then hands over to a comparison sort); the answers stay.
+TEST(Polygon2d, ValiditySweepWithAFarOutlierVertex) {
+  Ring2 comb;  // a counter-clockwise comb of 400 teeth along x, closed through a far vertex
+  for (int t = 0; t < 400; ++t) {
+    comb.emplace_back(2.0 * t, 0.0);
+    comb.emplace_back(2.0 * t + 1.0, 0.0);
+    comb.emplace_back(2.0 * t + 1.0, 1.0);
+    comb.emplace_back(2.0 * t + 2.0, 1.0);
+  }
+  comb.emplace_back(1e9, 2.0);
+  comb.emplace_back(0.0, 2.0);
+  Ring2 crossed = comb;
+  crossed[402].x() = 199.5;  // a tooth's corner pulled back over the previous tooth's edge x = 200
+  // Mirrored in y and reversed (still counter-clockwise), the teeth come in decreasing x: the
+  // insertion sort would move every edge to the front.
+  auto mirrored = [](Ring2 r) {
+    for (Eigen::Vector2d& x : r) x.y() = -x.y();
+    std::reverse(r.begin(), r.end());
+    return r;
+  };
+  for (const Ring2& ring : {comb, mirrored(comb)}) {
+    EXPECT_EQ(FindDefect({ring, {}}), PolygonDefect::kNone);
+    EXPECT_TRUE(CrossingEdges({ring, {}}).empty());
+  }
+  for (const Ring2& ring : {crossed, mirrored(crossed)}) {
+    EXPECT_EQ(FindDefect({ring, {}}), PolygonDefect::kIntersection);
+    EXPECT_EQ(CrossingEdges({ring, {}}).size(), 4u);  // 401 crosses 399; 402 runs through 398/399's vertex
+  }
 }
 
 }  // namespace
