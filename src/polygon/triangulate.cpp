@@ -22,7 +22,10 @@ struct Node {
 
 class Clipper {
  public:
-  explicit Clipper(const std::vector<Vec>& v) : v_(v), copied_(v.size(), 0) {}
+  /// `bridges`: the holes to be bridged (each adds two nodes).
+  Clipper(const std::vector<Vec>& v, std::size_t bridges) : v_(v), copied_(v.size(), 0) {
+    nodes_.reserve(v.size() + 2 * bridges);
+  }
 
   // Appends a ring (vertex indices first..first+count−1) as a circular list; returns one node.
   std::uint32_t AddRing(std::uint32_t first, std::uint32_t count) {
@@ -279,7 +282,8 @@ Triangulation Triangulate(const Polygon2& polygon) {
   Triangulation out;
   if (polygon.outer.size() < 3) return out;
   const std::vector<Eigen::Vector2d> v = FlattenVertices(polygon);
-  Clipper clipper(v);
+  Clipper clipper(v, polygon.holes.size());
+  out.triangles.reserve(v.size() + 2 * polygon.holes.size());
   const std::uint32_t outer = clipper.AddRing(0, static_cast<std::uint32_t>(polygon.outer.size()));
   std::vector<std::uint32_t> hole_nodes;
   std::vector<double> hole_max_x;
