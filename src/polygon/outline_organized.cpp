@@ -648,7 +648,8 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
     polygons.emplace_back(kept_area, std::move(p));
   }
   std::sort(polygons.begin(), polygons.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (auto& entry : polygons) region.polygons.push_back({region.plane_id, plane, frame, std::move(entry.second)});
+  for (auto& entry : polygons)
+    region.polygons.push_back({region.plane_id, plane, frame, std::move(entry.second)});
   if (any && region.polygons.empty()) region.status = OutlineStatus::kTooSmall;
   return true;
 }

@@ -124,7 +124,8 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
     if (!(b > 0.0)) return 0;  // also NaN
     return static_cast<std::uint32_t>(std::min(b, top));
   };
-  std::vector<std::uint32_t> scratch(2 * std::size_t{count_edges} + 1, 0);  // bucket starts, then each edge's bucket
+  // One allocation: the bucket starts, then each edge's bucket.
+  std::vector<std::uint32_t> scratch(2 * std::size_t{count_edges} + 1, 0);
   const std::span<std::uint32_t> start(scratch.data(), std::size_t{count_edges} + 1),
       cell(scratch.data() + count_edges + 1, count_edges);
   for (std::uint32_t i = 0; i < count_edges; ++i) {
