@@ -28,18 +28,22 @@ void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::
   const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
   worst = -1.0;
   worst_k = i;
-  // Without wrap-around the piece is contiguous: index the span directly.
-  const bool wraps = j >= n;
+  // Interior vertices k < j <= n never wrap. Scalar arithmetic on the coordinates (the same
+  // products and sums as the vector expressions, whose two terms commute exactly): no lane
+  // shuffles per vertex.
+  const double ax = a.x(), ay = a.y(), bx = ab.x(), by = ab.y();
+  const Eigen::Vector2d* p = ring.data();
   for (std::size_t k = i + 1; k < j; ++k) {
-    const Eigen::Vector2d ap = ring[wraps ? k % n : k] - a;
-    const double t = ap.dot(ab);
+    const double px = p[k].x() - ax, py = p[k].y() - ay;
+    const double t = px * bx + py * by;
     double d2;
     if (t <= 0.0 || len2 == 0.0) {
-      d2 = ap.squaredNorm();
+      d2 = px * px + py * py;
     } else if (t >= len2) {
-      d2 = (ap - ab).squaredNorm();
+      const double qx = px - bx, qy = py - by;
+      d2 = qx * qx + qy * qy;
     } else {
-      const double cross = ab.x() * ap.y() - ab.y() * ap.x();
+      const double cross = bx * py - by * px;
       d2 = cross * cross * inv_len2;
     }
     if (d2 > worst) {
