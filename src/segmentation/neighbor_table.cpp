@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "detail/neighborhoods.hpp"
 
@@ -14,8 +15,9 @@ double LowestEigenvalue(const PlaneAccumulator& moments) {
   return std::max(0.0, es.eigenvalues()(0));
 }
 
-double LowestEigenvalue(const LocalMoments& m) {
-  // PlaneAccumulator::Covariance: sum_sq / n − mean·meanᵀ with mean = sum / n, entry by entry.
+namespace {
+// PlaneAccumulator::Covariance: sum_sq / n − mean·meanᵀ with mean = sum / n, entry by entry.
+Eigen::Matrix3d LocalCovariance(const LocalMoments& m) {
   double s[3], ss[6];
   m.Sums(s, ss);
   const auto n = static_cast<double>(m.count());
@@ -27,9 +29,39 @@ double LowestEigenvalue(const LocalMoments& m) {
   c(0, 1) = c(1, 0) = ss[3] / n - mx * my;
   c(1, 2) = c(2, 1) = ss[4] / n - my * mz;
   c(0, 2) = c(2, 0) = ss[5] / n - mx * mz;
+  return c;
+}
+}  // namespace
+
+double LowestEigenvalue(const LocalMoments& m) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(c, Eigen::EigenvaluesOnly);
+  es.computeDirect(LocalCovariance(m), Eigen::EigenvaluesOnly);
   return std::max(0.0, es.eigenvalues()(0));
+}
+
+double LowestEigenvalueLowerBound(const LocalMoments& m) {
+  // For eigenvalues 0 <= λ1 <= λ2 <= λ3: det = λ1·λ2·λ3 and m2 = λ1λ2 + λ1λ3 + λ2λ3 >= λ2·λ3, so
+  // λ1 >= det / m2 (tight when λ1 << λ2: a flat neighbourhood, relative gap about λ1/λ2). The
+  // slack covers rounding: det's six triple products (≤ 64 ε s³ with s the largest |c_ab|), m2's
+  // minors (≤ 64 ε s², added to the divisor), and computeDirect's own error on λ1: a few ε·s, up
+  // to a few √ε·s (√ε ≈ 1.5·10⁻⁸) when λ1 ≈ λ2 (the cubic's double root, where its angle is
+  // ill-conditioned), for which 10⁻⁷·s is left (there det / m2 is also ≈ λ1 / 3 below λ1). Not
+  // positive: 0. Flat neighbourhoods have λ1 ≫ 10⁻⁷·s unless they are noise-free to 10⁻⁴ of
+  // their extent.
+  const Eigen::Matrix3d c = LocalCovariance(m);
+  const double s = c.cwiseAbs().maxCoeff();
+  const double minor01 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1);
+  const double minor02 = c(0, 0) * c(2, 2) - c(0, 2) * c(0, 2);
+  const double minor12 = c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
+  const double det = c(0, 0) * minor12 - c(0, 1) * (c(0, 1) * c(2, 2) - c(1, 2) * c(0, 2)) +
+                     c(0, 2) * (c(0, 1) * c(1, 2) - c(1, 1) * c(0, 2));
+  constexpr double kRounding = 64.0 * std::numeric_limits<double>::epsilon();
+  const double det_low = det - kRounding * s * s * s;
+  const double m2_high = minor01 + minor02 + minor12 + kRounding * s * s;
+  const double trace = c(0, 0) + c(1, 1) + c(2, 2);
+  if (!(det_low > 0.0) || !(m2_high > 0.0) || !(trace > 0.0)) return 0.0;
+  const double bound = det_low / m2_high - 1e-7 * s;
+  return std::isfinite(bound) && bound > 0.0 ? bound : 0.0;
 }
 
 std::vector<std::uint32_t> NeighborTable(const PointCloud& cloud, std::size_t k, float radius) {

@@ -83,7 +83,8 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
     if (cells.enabled()) {
       for (std::uint32_t c : cells.FlatOrder()) grow_from(cells.FirstInlier(c));
     } else if (!cloud.organized()) {
-      for (std::uint32_t i : detail::FlattestFirst(cloud, for_each_neighbor)) grow_from(i);
+      detail::ForEachFlattestFirst(
+          cloud, for_each_neighbor, [&](std::uint32_t i) { return labels[i] == 0 && !tried[i]; }, grow_from);
     }
   }
   // The points still free after the flat seeds, in random order (one pass over the labels

@@ -119,6 +119,9 @@ class LocalMoments {
 };
 /// λ1 of the covariance of `m`, formed as PlaneAccumulator::Covariance forms it.
 double LowestEigenvalue(const LocalMoments& m);
+/// A lower bound of LowestEigenvalue(m) (det / the sum of the principal 2×2 minors, less a
+/// rounding slack), >= 0, without the eigen solve: tight for flat neighbourhoods.
+double LowestEigenvalueLowerBound(const LocalMoments& m);
 
 /// For each valid point the k nearest other points within `radius` (row of k entries, padded
 /// with kNoNeighbor, ties by index). Invalid points get empty rows. A finite radius uses the sorted
@@ -225,6 +228,21 @@ struct TableNeighbors {
   }
 };
 
+namespace flattest_detail {
+/// A point's moments for its flattest-first score: itself (q = 0, as PlaneAccumulator(p_i).Add(p_i)
+/// did) and its neighbours, origin at p_i.
+template <class ForEachNeighbor>
+LocalMoments Moments(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor, std::uint32_t i) {
+  const Eigen::Vector3f& pi = cloud.points[i];
+  LocalMoments local(pi);
+  local.Add(pi);
+  for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j]); });
+  return local;
+}
+inline bool Valid(const Eigen::Vector3f& p) { return p.x() * 0.0f + p.y() * 0.0f + p.z() * 0.0f == 0.0f; }
+inline std::uint32_t FloatBits(double score) { return std::bit_cast<std::uint32_t>(static_cast<float>(score)); }
+}  // namespace flattest_detail
+
 /// Valid points ordered by the plane MSE of themselves and their neighbours, lowest first
 /// (points with fewer than 2 neighbours are left out).
 template <class ForEachNeighbor>
@@ -234,18 +252,59 @@ std::vector<std::uint32_t> FlattestFirst(const PointCloud& cloud, const ForEachN
   scores.reserve(cloud.size());
   order.reserve(cloud.size());
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f& pi = cloud.points[i];
-    if (!(pi.x() * 0.0f + pi.y() * 0.0f + pi.z() * 0.0f == 0.0f)) continue;  // cloud.IsValid(i), inline
-    // Origin at p_i, p_i itself counted (q = 0), as PlaneAccumulator(p_i).Add(p_i) did.
-    LocalMoments local(pi);
-    local.Add(pi);
-    for_each_neighbor(i, [&](std::uint32_t j) { local.Add(cloud.points[j]); });
+    if (!flattest_detail::Valid(cloud.points[i])) continue;  // cloud.IsValid(i), inline
+    const LocalMoments local = flattest_detail::Moments(cloud, for_each_neighbor, i);
     if (local.count() < 3) continue;
-    scores.push_back(std::bit_cast<std::uint32_t>(static_cast<float>(LowestEigenvalue(local))));
+    scores.push_back(flattest_detail::FloatBits(LowestEigenvalue(local)));
     order.push_back(i);
   }
   search::StableSortByKey(scores, order);  // equal scores keep index order, as sorting the pairs did
   return order;
+}
+
+/// Calls visit(i) for the points of FlattestFirst's list in its order, skipping those with
+/// !is_free(i) when they come up; a point that is not free must stay so (a grown or tried seed).
+/// The same calls as `for (i : FlattestFirst(...)) if (is_free(i)) visit(i)`, but λ1 is solved
+/// only for points still free when their lower bound (LowestEigenvalueLowerBound) comes up:
+/// the list is sorted on the bounds, and a point's exact (λ1, index) key waits in a small heap
+/// until no later bound can precede it. Once the first regions have grown most points are taken
+/// before their turn, and their eigen solves are skipped.
+template <class ForEachNeighbor, class IsFree, class Visit>
+void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor, IsFree&& is_free,
+                          Visit&& visit) {
+  std::vector<std::uint64_t> bounds;  // the float bits of λ1's lower bound
+  std::vector<std::uint32_t> order;
+  bounds.reserve(cloud.size());
+  order.reserve(cloud.size());
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    if (!flattest_detail::Valid(cloud.points[i])) continue;
+    const LocalMoments local = flattest_detail::Moments(cloud, for_each_neighbor, i);
+    if (local.count() < 3) continue;
+    bounds.push_back(flattest_detail::FloatBits(LowestEigenvalueLowerBound(local)));
+    order.push_back(i);
+  }
+  search::StableSortByKey(bounds, order);
+  // (λ1 bits << 32 | index): ordered as FlattestFirst orders (score, then index); min-heap.
+  std::vector<std::uint64_t> ready;
+  const auto later = [](std::uint64_t a, std::uint64_t b) { return a > b; };
+  const auto emit_below = [&](std::uint64_t limit) {
+    while (!ready.empty() && ready.front() < limit) {
+      std::pop_heap(ready.begin(), ready.end(), later);
+      const auto i = static_cast<std::uint32_t>(ready.back());
+      ready.pop_back();
+      if (is_free(i)) visit(i);
+    }
+  };
+  for (std::size_t t = 0; t < order.size(); ++t) {
+    const std::uint32_t i = order[t];
+    // Every point after t has (score, index) >= (its bound, index) >= (bound_t, i).
+    emit_below(bounds[t] << 32 | i);
+    if (!is_free(i)) continue;
+    const double score = LowestEigenvalue(flattest_detail::Moments(cloud, for_each_neighbor, i));
+    ready.push_back(static_cast<std::uint64_t>(flattest_detail::FloatBits(score)) << 32 | i);
+    std::push_heap(ready.begin(), ready.end(), later);
+  }
+  emit_below(~std::uint64_t{0});
 }
 
 }  // namespace facet::detail
