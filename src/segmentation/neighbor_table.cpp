@@ -56,8 +56,8 @@ double LowestEigenvalueLowerBound(const LocalMoments& m) {
   const double dxx = n * sq[0] - sum[0] * sum[0], dyy = n * sq[1] - sum[1] * sum[1];
   const double dzz = n * sq[2] - sum[2] * sum[2], dxy = n * sq[3] - sum[0] * sum[1];
   const double dyz = n * sq[4] - sum[1] * sum[2], dxz = n * sq[5] - sum[0] * sum[2];
-  const double s = std::max({std::abs(dxx), std::abs(dyy), std::abs(dzz), std::abs(dxy), std::abs(dyz),
-                             std::abs(dxz)});
+  const double s =
+      std::max({std::abs(dxx), std::abs(dyy), std::abs(dzz), std::abs(dxy), std::abs(dyz), std::abs(dxz)});
   const double minor_xy = dxx * dyy - dxy * dxy;
   const double minor_xz = dxx * dzz - dxz * dxz;
   const double minor_yz = dyy * dzz - dyz * dyz;

@@ -1,14 +1,14 @@
 // The unorganized flattest-first seed order (src/segmentation/detail/neighborhoods.hpp): λ1's
 // lower bound never exceeds the solved λ1, and the lazy order (eigen solves only for points still
 // free at their turn) makes the same calls as the eagerly sorted list.
-#include "../../src/segmentation/detail/neighborhoods.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
+
+#include "../../src/segmentation/detail/neighborhoods.hpp"
 
 namespace facet::detail {
 namespace {
@@ -21,13 +21,15 @@ LocalMoments MomentsOf(const std::vector<Eigen::Vector3f>& q) {
 
 // Nine points around `centre`: spread (a, b, c) along three random orthogonal axes, so the exact
 // eigenvalues are about a², b², c² (a plane for c << a, b; a line for b, c << a; a blob for all equal).
-std::vector<Eigen::Vector3f> Patch(std::mt19937& rng, const Eigen::Vector3f& centre, float a, float b, float c) {
+std::vector<Eigen::Vector3f> Patch(std::mt19937& rng, const Eigen::Vector3f& centre, float a, float b,
+                                   float c) {
   std::normal_distribution<float> g(0.0f, 1.0f);
   Eigen::Matrix3f axes =
       Eigen::Quaternionf(Eigen::Vector4f(g(rng), g(rng), g(rng), g(rng)).normalized()).toRotationMatrix();
   std::vector<Eigen::Vector3f> q;
   for (int t = 0; t < 9; ++t)
-    q.push_back(centre + axes.col(0) * (a * g(rng)) + axes.col(1) * (b * g(rng)) + axes.col(2) * (c * g(rng)));
+    q.push_back(centre + axes.col(0) * (a * g(rng)) + axes.col(1) * (b * g(rng)) +
+                axes.col(2) * (c * g(rng)));
   return q;
 }
 
@@ -48,7 +50,8 @@ TEST(FlattestFirstBound, NeverAboveTheSolvedEigenvalue) {
     const double exact = LowestEigenvalue(m);
     ASSERT_GE(bound, 0.0);
     ASSERT_LE(static_cast<float>(bound), static_cast<float>(exact))
-        << "trial " << trial << " a " << a << " b " << b << " c " << c << " bound " << bound << " λ1 " << exact;
+        << "trial " << trial << " a " << a << " b " << b << " c " << c << " bound " << bound << " λ1 "
+        << exact;
     // A flat patch near the origin (thickness 10⁻² of the width): the bound is within 5 %.
     if (centre.isZero() && b == a && c == b * 1e-2f && a > 1e-4f) {
       ++flat;
@@ -69,7 +72,7 @@ TEST(FlattestFirstBound, NeverAboveTheSolvedEigenvalueAtRepeatedEigenvalues) {
     const Eigen::Matrix3f axes =
         Eigen::Quaternionf(Eigen::Vector4f(g(rng), g(rng), g(rng), g(rng)).normalized()).toRotationMatrix();
     const float a = 0.01f, r = std::pow(10.0f, log_ratio(rng));
-    const float b = trial % 3 == 0 ? a : a * r;   // λ2 = λ3, or λ1 = λ2 below
+    const float b = trial % 3 == 0 ? a : a * r;  // λ2 = λ3, or λ1 = λ2 below
     const float c = trial % 3 == 1 ? a * r : b;  // (trial % 3 == 2: all three equal when b = a)
     const Eigen::Vector3f centre(g(rng), g(rng), g(rng));
     std::vector<Eigen::Vector3f> q{centre};
@@ -102,9 +105,15 @@ PointCloud NoisyPlanes(std::uint32_t seed) {
   for (int i = 0; i < 6000; ++i) {
     const float x = u(rng), y = u(rng);
     switch (i % 3) {
-      case 0: cloud.points.emplace_back(x, y, noise(rng)); break;
-      case 1: cloud.points.emplace_back(x, noise(rng) + 0.2f * x, y); break;
-      default: cloud.points.emplace_back(std::round(x * 20.0f) / 20.0f, y, 1.0f); break;  // duplicates
+      case 0:
+        cloud.points.emplace_back(x, y, noise(rng));
+        break;
+      case 1:
+        cloud.points.emplace_back(x, noise(rng) + 0.2f * x, y);
+        break;
+      default:
+        cloud.points.emplace_back(std::round(x * 20.0f) / 20.0f, y, 1.0f);
+        break;  // duplicates
     }
     if (i % 97 == 0) cloud.points.back().x() = std::numeric_limits<float>::quiet_NaN();
   }
@@ -123,8 +132,8 @@ TEST(FlattestFirstOrder, LazyOrderMakesTheEagerListsCalls) {
 
     // Everything free: the whole list, in its order.
     std::vector<std::uint32_t> lazy;
-    ForEachFlattestFirst(cloud, neighbors, [](std::uint32_t) { return true; },
-                         [&](std::uint32_t i) { lazy.push_back(i); });
+    ForEachFlattestFirst(
+        cloud, neighbors, [](std::uint32_t) { return true; }, [&](std::uint32_t i) { lazy.push_back(i); });
     EXPECT_EQ(lazy, eager);
 
     // Each visit takes the point and its neighbours (as a grown region would): the same visits.
@@ -143,9 +152,8 @@ TEST(FlattestFirstOrder, LazyOrderMakesTheEagerListsCalls) {
       for (std::uint32_t i : eager)
         if (is_free(i)) visit(i);
     });
-    const auto lazy_visits = run([&](auto&& is_free, auto&& visit) {
-      ForEachFlattestFirst(cloud, neighbors, is_free, visit);
-    });
+    const auto lazy_visits =
+        run([&](auto&& is_free, auto&& visit) { ForEachFlattestFirst(cloud, neighbors, is_free, visit); });
     EXPECT_GT(eager_visits.size(), 100u);
     EXPECT_EQ(lazy_visits, eager_visits);
   }
@@ -156,12 +164,14 @@ TEST(FlattestFirstOrder, EmptyAndAllInvalidClouds) {
   std::vector<std::uint32_t> table;
   const TableNeighbors neighbors{&table, 8};
   int visits = 0;
-  ForEachFlattestFirst(cloud, neighbors, [](std::uint32_t) { return true; }, [&](std::uint32_t) { ++visits; });
+  ForEachFlattestFirst(
+      cloud, neighbors, [](std::uint32_t) { return true; }, [&](std::uint32_t) { ++visits; });
   EXPECT_EQ(visits, 0);
   cloud = PointCloud::Unorganized(10);
   for (auto& p : cloud.points) p.x() = std::numeric_limits<float>::quiet_NaN();
   table = NeighborTable(cloud, 8, 0.05f);
-  ForEachFlattestFirst(cloud, neighbors, [](std::uint32_t) { return true; }, [&](std::uint32_t) { ++visits; });
+  ForEachFlattestFirst(
+      cloud, neighbors, [](std::uint32_t) { return true; }, [&](std::uint32_t) { ++visits; });
   EXPECT_EQ(visits, 0);
 }
 

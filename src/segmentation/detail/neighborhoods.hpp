@@ -240,7 +240,9 @@ LocalMoments Moments(const PointCloud& cloud, const ForEachNeighbor& for_each_ne
   return local;
 }
 inline bool Valid(const Eigen::Vector3f& p) { return p.x() * 0.0f + p.y() * 0.0f + p.z() * 0.0f == 0.0f; }
-inline std::uint32_t FloatBits(double score) { return std::bit_cast<std::uint32_t>(static_cast<float>(score)); }
+inline std::uint32_t FloatBits(double score) {
+  return std::bit_cast<std::uint32_t>(static_cast<float>(score));
+}
 }  // namespace flattest_detail
 
 /// Valid points ordered by the plane MSE of themselves and their neighbours, lowest first
