@@ -18,9 +18,6 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
 
 namespace facet::search {
 
@@ -42,13 +39,7 @@ namespace {
 /// touch, 32 of 2 MiB with the advice.
 void ReserveRows(std::vector<std::uint32_t>& rows, std::size_t size) {
   rows.reserve(size);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const auto begin = reinterpret_cast<std::uintptr_t>(rows.data());
-  const std::uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t hi = (begin + size * sizeof(std::uint32_t)) & ~(kHuge - 1);
-  if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-#endif
+  AdviseHugePages(rows.data(), size * sizeof(std::uint32_t));
 }
 
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
@@ -188,21 +179,29 @@ struct SortedGrid {
   std::vector<std::uint64_t> cell_keys;    ///< ascending
   std::vector<std::uint32_t> cell_begin;   ///< cells + 1 offsets into the sorted points
 
-  SortedGrid(const std::vector<Eigen::Vector3f>& points, std::vector<std::uint32_t> valid, const GridFrame& f)
-      : frame(f) {  // `valid` by value: sorted in place
-    std::vector<std::uint64_t> keys(valid.size());
+  SortedGrid(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint32_t>& valid_points,
+             const GridFrame& f)
+      : frame(f) {
+    // The buffers on huge pages (AdviseHugePages): at 2·10⁶ points they are ~100 MiB, and their
+    // 4 KiB page faults showed in the profile.
+    std::vector<std::uint32_t> valid;
+    AssignOnHugePages(valid, valid_points.size(), std::uint32_t{0});
+    std::copy(valid_points.begin(), valid_points.end(), valid.begin());
+    std::vector<std::uint64_t> keys;
+    AssignOnHugePages(keys, valid.size(), std::uint64_t{0});
     for (std::size_t i = 0; i < valid.size(); ++i) keys[i] = frame.KeyOf(points[valid[i]]);
     StableSortByKey(keys, valid);
-    original = std::move(valid);
+    AssignOnHugePages(original, valid.size() + kPad, std::uint32_t{0});  // kPad zeros past the end
+    std::copy(valid.begin(), valid.end(), original.begin());
+    count = valid.size();
     // kPad zeros past the end: four-wide loads of a row's last points stay inside the arrays.
-    x.assign(original.size() + kPad, 0.0f), y.assign(original.size() + kPad, 0.0f),
-        z.assign(original.size() + kPad, 0.0f);
-    count = original.size();
+    AssignOnHugePages(x, count + kPad, 0.0f);
+    AssignOnHugePages(y, count + kPad, 0.0f);
+    AssignOnHugePages(z, count + kPad, 0.0f);
     for (std::size_t i = 0; i < count; ++i) {
       const Eigen::Vector3f& p = points[original[i]];
       x[i] = p.x(), y[i] = p.y(), z[i] = p.z();
     }
-    original.resize(count + kPad, 0);
     for (std::size_t i = 0; i < keys.size(); ++i) {
       if (i == 0 || keys[i] != keys[i - 1]) {
         cell_keys.push_back(keys[i]);

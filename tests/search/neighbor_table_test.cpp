@@ -204,5 +204,47 @@ TEST(StableSortByKey, MatchesStableSort) {
   EXPECT_THROW(StableSortByKey(keys, values), std::invalid_argument);
 }
 
+// The passes cover only the bits below the highest varying one, in digits of equal width: every
+// varying width 1..64 (and so every digit width and pass count), under shared high bits, shared
+// low bits and both, with repeats; all keys equal and one key leave the order as it is.
+TEST(StableSortByKey, MatchesStableSortForEveryVaryingWidth) {
+  std::mt19937_64 rng(5);
+  for (int bits = 1; bits <= 64; ++bits)
+    for (const std::uint64_t high : {std::uint64_t{0}, ~std::uint64_t{0}, std::uint64_t{0x5A5A5A5A5A5A5A5A}})
+      for (const int low_shift : {0, 3}) {
+        if (bits + low_shift > 64) continue;
+        const std::uint64_t span = bits == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
+        const std::uint64_t varying = span << low_shift;
+        std::vector<std::uint64_t> keys(700);
+        std::vector<std::uint32_t> values(keys.size());
+        for (std::size_t i = 0; i < keys.size(); ++i) {
+          // Few distinct values for some widths (repeats), all of the span for others.
+          const std::uint64_t r = bits % 3 == 0 ? rng() % 5 * (span / 4) : rng();
+          keys[i] = (high & ~varying) | ((r << low_shift) & varying);
+          values[i] = static_cast<std::uint32_t>(keys.size() - i);
+        }
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> expected;
+        for (std::size_t i = 0; i < keys.size(); ++i) expected.emplace_back(keys[i], values[i]);
+        std::stable_sort(expected.begin(), expected.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+        StableSortByKey(keys, values);
+        for (std::size_t i = 0; i < keys.size(); ++i) {
+          ASSERT_EQ(keys[i], expected[i].first) << bits << " " << low_shift << " " << i;
+          ASSERT_EQ(values[i], expected[i].second) << bits << " " << low_shift << " " << i;
+        }
+      }
+  std::vector<std::uint64_t> same(50, 0xFFFF0000FFFF0000u);
+  std::vector<std::uint32_t> values(50);
+  for (std::uint32_t i = 0; i < 50; ++i) values[i] = 50 - i;
+  const std::vector<std::uint32_t> before = values;
+  StableSortByKey(same, values);
+  EXPECT_EQ(values, before);
+  std::vector<std::uint64_t> one{7};
+  std::vector<std::uint32_t> one_value{3};
+  StableSortByKey(one, one_value);
+  EXPECT_EQ(one[0], 7u);
+  EXPECT_EQ(one_value[0], 3u);
+}
+
 }  // namespace
 }  // namespace facet::search

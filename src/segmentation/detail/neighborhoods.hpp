@@ -278,6 +278,8 @@ void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_ea
   std::vector<std::uint32_t> order;
   bounds.reserve(cloud.size());
   order.reserve(cloud.size());
+  search::AdviseHugePages(bounds.data(), cloud.size() * sizeof(std::uint64_t));  // before the first write
+  search::AdviseHugePages(order.data(), cloud.size() * sizeof(std::uint32_t));
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!flattest_detail::Valid(cloud.points[i])) continue;
     const LocalMoments local = flattest_detail::Moments(cloud, for_each_neighbor, i);
