@@ -525,6 +525,7 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   table.neighbors.assign(cloud.size() * config.k, kNoNeighbor);
   std::vector<std::uint32_t> valid;
   valid.reserve(cloud.size());
+  AdviseHugePages(valid.data(), cloud.size() * sizeof(std::uint32_t));  // before the first write
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& q = cloud.points[i];
