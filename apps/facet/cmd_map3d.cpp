@@ -111,9 +111,7 @@ CommandOutput RunMap3d(const Map3dOptions& o) {
   s << "map3d " << o.input << ": " << scans.scans.size() << " poses, " << sweep.cloud.height << " upward scans ("
     << sweep.cloud.CountValid() << " points) -> " << model.planes.size() << " planes, "
     << model.statistics.polygons << " polygons, " << model.statistics.triangles << " triangles -> " << o.output;
-  if (reduction.reduction)
-    s << "\n  raw mesh " << reduction.raw_triangles << " triangles, " << reduction.unapproximated_triangles
-      << " not in a modelled plane: reduction " << *reduction.reduction << " (seed 001: 1 - (polygons + those) / raw)";
+  if (const std::string line = pipeline::ReductionSummary(reduction); !line.empty()) s << "\n  " << line;
   if (sweep.dropped_time + sweep.dropped_shape > 0)
     s << "\n  warning: " << sweep.dropped_time + sweep.dropped_shape
       << " upward scan(s) dropped (outside the poses' time span or another beam count)";

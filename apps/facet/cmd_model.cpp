@@ -110,10 +110,7 @@ CommandOutput RunModel(const ModelOptions& o) {
     << "  compression rate " << s.compression_rate << " (1 - 3*triangles/" << s.input_points << " points), rms "
     << s.rms_distance_m * 1000.0 << " mm, max " << s.max_distance_m * 1000.0 << " mm over " << s.modelled_points
     << " points\n";
-  if (model.reduction.reduction)
-    m << "  raw mesh " << model.reduction.raw_triangles << " triangles, " << model.reduction.unapproximated_triangles
-      << " not in a modelled plane: reduction " << *model.reduction.reduction
-      << " (seed 001: 1 - (polygons + those) / raw)\n";
+  if (const std::string line = pipeline::ReductionSummary(model.reduction); !line.empty()) m << "  " << line << "\n";
   m << "  " << time_ms << " ms (segmentation " << segmentation_ms << " ms), wrote " << o.output;
   if (!o.polygons_path.empty()) m << " and " << o.polygons_path;
   out.summary = m.str();

@@ -119,9 +119,7 @@ CommandOutput RunMapModel(const MapModelOptions& o) {
     << " merged polygons (" << merged.merged_groups << " groups of several), " << vertices << " vertices, "
     << mesh.triangles.size() << " triangles\n  compression rate " << compression << ", rms " << rms * 1000.0
     << " mm over " << d.size() << " points\n  ";
-  if (reduction.reduction)
-    m << "raw meshes " << reduction.raw_triangles << " triangles, " << reduction.unapproximated_triangles
-      << " not in a modelled plane: reduction " << *reduction.reduction << "\n  ";
+  if (const std::string line = pipeline::ReductionSummary(reduction); !line.empty()) m << line << "\n  ";
   m << time_ms << " ms (merge " << merge_ms << " ms), wrote " << o.output;
   if (!o.polygons_path.empty()) m << " and " << o.polygons_path;
   out.summary = m.str();

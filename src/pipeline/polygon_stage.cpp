@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <map>
+#include <sstream>
 
 #include "facet/polygon/raw_mesh.hpp"
 
@@ -66,6 +67,14 @@ nlohmann::json ReductionJson(const polygon::MeshReduction& reduction) {
   return {{"raw_triangles", reduction.raw_triangles},
           {"unapproximated_triangles", reduction.unapproximated_triangles},
           {"reduction", reduction.reduction ? nlohmann::json(*reduction.reduction) : nlohmann::json(nullptr)}};
+}
+
+std::string ReductionSummary(const polygon::MeshReduction& reduction) {
+  if (!reduction.reduction) return {};
+  std::ostringstream m;
+  m << "raw mesh " << reduction.raw_triangles << " triangles, " << reduction.unapproximated_triangles
+    << " not in a modelled plane: reduction " << *reduction.reduction << " (seed 001: 1 - (polygons + those) / raw)";
+  return m.str();
 }
 
 }  // namespace facet::pipeline

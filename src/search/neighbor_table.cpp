@@ -13,6 +13,7 @@
 
 #include "facet/core/validate.hpp"
 #include "facet/search/kd_tree.hpp"
+#include "facet/search/huge_pages.hpp"
 #include "facet/search/radix_sort.hpp"
 
 #if defined(__SSE2__)

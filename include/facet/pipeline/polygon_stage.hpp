@@ -2,6 +2,7 @@
 /// \file The polygon stage shared by `facet model` and `facet run`: optional merging of coplanar
 /// regions, outlines, the triangulated model mesh and its statistics.
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "facet/core/mesh.hpp"
@@ -49,6 +50,10 @@ nlohmann::json ModelJson(const PolygonStageResult& result);
 /// {"raw_triangles","unapproximated_triangles","reduction"} of seed 001's reduction (null when
 /// there are no raw triangles).
 nlohmann::json ReductionJson(const polygon::MeshReduction& reduction);
+
+/// One line of seed 001's reduction for a person ("raw mesh N triangles, M not in a modelled
+/// plane: reduction R ..."), without a newline; empty when there is no reduction.
+std::string ReductionSummary(const polygon::MeshReduction& reduction);
 nlohmann::json ModelJson(const PolygonStageResult& result);
 
 }  // namespace facet::pipeline

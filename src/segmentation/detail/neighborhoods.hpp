@@ -14,6 +14,7 @@
 
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
+#include "facet/search/huge_pages.hpp"
 #include "facet/search/radix_sort.hpp"
 
 namespace facet::detail {
