@@ -74,6 +74,17 @@ struct GridFrame {
   std::uint64_t KeyOf(const Eigen::Vector3f& p) const {
     return Key(Index(Coord(p.x(), 0), nx), Index(Coord(p.y(), 1), ny), Index(Coord(p.z(), 2), nz));
   }
+  /// Distance [m] from a point at cell coordinates (cx, cy, cz) in cell (ix, iy, iz) to the faces
+  /// of the block of cells within `ring` of it; a face past the occupied cells does not count.
+  double Bound(const std::array<double, 3>& c, const std::array<std::int64_t, 3>& i, std::int64_t ring) const {
+    const std::array<std::int64_t, 3> n{nx, ny, nz};
+    double b = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (i[a] - ring > 1) b = std::min(b, c[a] - static_cast<double>(i[a] - ring));
+      if (i[a] + ring < n[a] - 2) b = std::min(b, static_cast<double>(i[a] + ring + 1) - c[a]);
+    }
+    return b * h * (1.0 - 1e-6);  // a hair inside: rounding of the cell coordinates
+  }
 };
 
 /// Points per cell of side h as seen from a random point (Σc²/Σc), estimated on an evenly
@@ -228,18 +239,6 @@ struct SortedGrid {
       for (std::uint32_t t = 0; t < m; ++t)
         if (d2[t] <= best.Limit() && d2[t] < r2 && j0 + t != self) best.Offer(d2[t], original[j0 + t]);
     }
-  }
-
-  /// Distance [m] from a point at cell coordinates (cx, cy, cz) in cell (ix, iy, iz) to the faces
-  /// of the block of cells within `ring` of it; a face past the occupied cells does not count.
-  double Bound(const std::array<double, 3>& c, const std::array<std::int64_t, 3>& i, std::int64_t ring) const {
-    const std::array<std::int64_t, 3> n{frame.nx, frame.ny, frame.nz};
-    double b = std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-      if (i[a] - ring > 1) b = std::min(b, c[a] - static_cast<double>(i[a] - ring));
-      if (i[a] + ring < n[a] - 2) b = std::min(b, static_cast<double>(i[a] + ring + 1) - c[a]);
-    }
-    return b * frame.h * (1.0 - 1e-6);  // a hair inside: rounding of the cell coordinates
   }
 
   /// The search of one point over the block of cells within `ring`. Rows within `cursors`' reach
@@ -482,17 +481,46 @@ bool Settled(const SortedGrid& grid, std::uint32_t s, const std::array<std::int6
              double radius, const TopK& best) {
   const std::array<double, 3> coord{grid.frame.Coord(grid.x[s], 0), grid.frame.Coord(grid.y[s], 1),
                                     grid.frame.Coord(grid.z[s], 2)};
-  const double b = grid.Bound(coord, idx, ring);
+  const double b = grid.frame.Bound(coord, idx, ring);
   return b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b);
 }
 
-/// The share of an evenly strided sample of ~1000 points whose 3×3×3 block does not settle
-/// (rows found by binary search): the check that the occupancy estimate chose a usable h.
-double SampleWidenedShare(const SortedGrid& grid, double radius, float r2, TopK& best, Block& block) {
+/// The widened search of sorted point s (its 3×3×3 block did not settle): with k found, the k-th
+/// distance so far bounds the answer's, and a block reaching that far settles it; without, the
+/// block doubles (a sparse place: its neighbours are near or none). Leaves the exact answer in
+/// `best`; returns the points scanned.
+std::size_t Widen(const SortedGrid& grid, std::uint32_t s, const std::array<std::int64_t, 3>& idx,
+                  std::int64_t ring_max, double radius, float r2, TopK& best, RowCursors& cursors) {
+  std::size_t scanned = 0;
+  for (std::int64_t ring = 1; ring < ring_max;) {
+    const std::int64_t reach =
+        best.Full() ? static_cast<std::int64_t>(std::sqrt(static_cast<double>(best.Worst())) * grid.frame.inv_h) + 1
+                    : 2 * ring;
+    ring = std::min(std::max(reach, ring + 1), ring_max);
+    best.Clear();
+    scanned += grid.ScanRing(s, idx, ring, r2, best, cursors);
+    if (Settled(grid, s, idx, ring, radius, best)) break;
+  }
+  return scanned;
+}
+
+/// A sample point of the cell-size check: its position and its exact k-th nearest squared
+/// distance within the radius (+inf when fewer than k are within it).
+struct KthSample {
+  std::array<float, 3> p{};
+  float kth_d2 = std::numeric_limits<float>::infinity();
+};
+
+/// The exact k-th neighbour distance of an evenly strided sample of ~1000 sorted points (in sorted
+/// order). The k-th distance decides for any cell side whether the point's 3×3×3 block settles
+/// (WidenedShare), so the check needs no grid per trial side.
+std::vector<KthSample> SampleKth(const SortedGrid& grid, double radius, float r2, TopK& best, Block& block) {
   const std::size_t n = grid.count;
   const std::size_t stride = std::max<std::size_t>(1, n / 1000);
-  std::size_t tried = 0, widened = 0;
-  for (std::size_t s = stride / 2; s < n; s += stride, ++tried) {
+  const auto ring_max = static_cast<std::int64_t>(std::ceil(radius / grid.frame.h)) + 1;
+  RowCursors no_cursors(0);  // every widened row by binary search (a thousand points)
+  std::vector<KthSample> sample;
+  for (std::size_t s = stride / 2; s < n; s += stride) {
     const auto c = static_cast<std::size_t>(
         std::upper_bound(grid.cell_begin.begin(), grid.cell_begin.end(), static_cast<std::uint32_t>(s)) -
         grid.cell_begin.begin() - 1);
@@ -507,11 +535,32 @@ double SampleWidenedShare(const SortedGrid& grid, double radius, float r2, TopK&
       begin[r] = grid.cell_begin[static_cast<std::size_t>(a - grid.cell_keys.begin())];
       end[r] = grid.cell_begin[static_cast<std::size_t>(b - grid.cell_keys.begin())];
     }
+    const auto self = static_cast<std::uint32_t>(s);
+    const std::array<std::int64_t, 3> idx = CellIndex(grid.frame, key);
     block.Gather(grid, begin, end);
-    block.Search(grid, static_cast<std::uint32_t>(s), std::nextafter(r2, 0.0f), r2, best);
-    if (!Settled(grid, static_cast<std::uint32_t>(s), CellIndex(grid.frame, key), 1, radius, best)) ++widened;
+    block.Search(grid, self, std::nextafter(r2, 0.0f), r2, best);
+    if (!Settled(grid, self, idx, 1, radius, best)) Widen(grid, self, idx, ring_max, radius, r2, best, no_cursors);
+    sample.push_back({{grid.x[s], grid.y[s], grid.z[s]},
+                      best.Full() ? best.Worst() : std::numeric_limits<float>::infinity()});
   }
-  return tried == 0 ? 0.0 : static_cast<double>(widened) / static_cast<double>(tried);
+  return sample;
+}
+
+/// The share of the sample whose 3×3×3 block in a grid of this frame would not settle (Settled):
+/// the block then holds every point within b, its distance to the block's faces, so it settles
+/// exactly when b >= radius or the k-th distance is below b.
+double WidenedShare(const std::vector<KthSample>& sample, const GridFrame& frame, double radius) {
+  if (sample.empty()) return 0.0;
+  const std::array<std::int64_t, 3> n{frame.nx, frame.ny, frame.nz};
+  std::size_t widened = 0;
+  for (const KthSample& q : sample) {
+    std::array<double, 3> c{};
+    std::array<std::int64_t, 3> i{};
+    for (int a = 0; a < 3; ++a) c[a] = frame.Coord(q.p[a], a), i[a] = GridFrame::Index(c[a], n[a]);
+    const double b = frame.Bound(c, i, 1);
+    if (!(b >= radius || static_cast<double>(q.kth_d2) < b * b)) ++widened;
+  }
+  return static_cast<double>(widened) / static_cast<double>(sample.size());
 }
 
 }  // namespace
@@ -545,12 +594,18 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   TopK best(config.k);
   Block block;
   // Occupancy does not see anisotropy (scan lines, a noisy slab): when more than 5 % of a sample
-  // would need the widened search, the cells grow by 1.4× (at most four times, never past δ).
+  // would need the widened search, the cells grow by 1.4× (at most four times, never past δ). The
+  // sample's k-th distances come from the first grid and decide every trial side (WidenedShare),
+  // so the grid is sorted again only once, for the side chosen.
   std::optional<SortedGrid> built;
-  for (int attempt = 0;; ++attempt) {
-    built.emplace(cloud.points, valid, GridFrame(lo, hi, h));
-    if (attempt == 4 || h >= radius || SampleWidenedShare(*built, radius, r2, best, block) <= 0.05) break;
-    h = std::min(radius, 1.4 * h);
+  built.emplace(cloud.points, valid, GridFrame(lo, hi, h));
+  if (h < radius) {
+    const std::vector<KthSample> sample = SampleKth(*built, radius, r2, best, block);
+    double chosen = h;
+    for (int attempt = 0; attempt < 4 && chosen < radius && WidenedShare(sample, GridFrame(lo, hi, chosen), radius) > 0.05;
+         ++attempt)
+      chosen = std::min(radius, 1.4 * chosen);
+    if (chosen != h) built.emplace(cloud.points, valid, GridFrame(lo, hi, chosen));
   }
   const SortedGrid& grid = *built;
   table.cell_size_m = static_cast<float>(grid.frame.h);
@@ -598,19 +653,8 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
       }
       b = b * grid.frame.h * (1.0 - 1e-6);  // as Grid.Bound: a hair inside
       if (!(b >= radius || (best.Full() && static_cast<double>(best.Worst()) < b * b))) {
-        auto settled = [&](std::int64_t ring) { return Settled(grid, s, idx, ring, radius, best); };
         ++table.widened;
-        // With k found, the k-th distance so far bounds the answer's: a block reaching that far
-        // settles it. Without, the block doubles (a sparse place: its neighbours are near or none).
-        for (std::int64_t ring = 1; ring < ring_max;) {
-          const std::int64_t reach =
-              best.Full() ? static_cast<std::int64_t>(std::sqrt(static_cast<double>(best.Worst())) * grid.frame.inv_h) + 1
-                          : 2 * ring;
-          ring = std::min(std::max(reach, ring + 1), ring_max);
-          best.Clear();
-          table.candidates += grid.ScanRing(s, idx, ring, r2, best, row_cursors);
-          if (settled(ring)) break;
-        }
+        table.candidates += Widen(grid, s, idx, ring_max, radius, r2, best, row_cursors);
       }
       std::uint32_t* row = table.neighbors.data() + static_cast<std::size_t>(grid.original[s]) * config.k;
       for (std::size_t t = 0; t < best.size(); ++t) row[t] = best[t];
