@@ -96,7 +96,10 @@ double PointsPerCell(const std::vector<Eigen::Vector3f>& points, const std::vect
   std::vector<std::uint64_t> keys;
   keys.reserve(valid.size() / stride + 1);
   for (std::size_t i = 0; i < valid.size(); i += stride) keys.push_back(frame.KeyOf(points[valid[i]]));
-  std::sort(keys.begin(), keys.end());
+  // Equal keys side by side: the radix sort over the varying bits (std::sort's compares were ~2 %
+  // of a 228 k-point run's instructions, five trial sides of 32 k keys each).
+  std::vector<std::uint32_t> unused(keys.size(), 0);
+  StableSortByKey(keys, unused);
   double pairs = 0.0;
   for (std::size_t a = 0; a < keys.size();) {
     std::size_t b = a;
