@@ -84,7 +84,11 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
       for (std::uint32_t c : cells.FlatOrder()) grow_from(cells.FirstInlier(c));
     } else if (!cloud.organized()) {
       detail::ForEachFlattestFirst(
-          cloud, for_each_neighbor, [&](std::uint32_t i) { return labels[i] == 0 && !tried[i]; }, grow_from);
+          cloud, for_each_neighbor, [&](std::uint32_t i) { return labels[i] == 0 && !tried[i]; }, grow_from,
+          [&](std::uint32_t i) {
+            detail::PrefetchLine(&labels[i]);
+            detail::PrefetchLine(&tried[i]);
+          });
     }
   }
   // The points still free after the flat seeds, in random order (one pass over the labels

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <random>
+#include <utility>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -271,10 +272,13 @@ std::vector<std::uint32_t> FlattestFirst(const PointCloud& cloud, const ForEachN
 /// only for points still free when their lower bound (LowestEigenvalueLowerBound) comes up:
 /// the list is sorted on the bounds, and a point's exact (λ1, index) key waits in a small heap
 /// until no later bound can precede it. Once the first regions have grown most points are taken
-/// before their turn, and their eigen solves are skipped.
-template <class ForEachNeighbor, class IsFree, class Visit>
+/// before their turn, and their eigen solves are skipped. `prefetch(i)` (a hint, no effect on
+/// the calls) is called kFreeAhead entries before point i's turn: the list is in score order, so
+/// the state that is_free reads for it is scattered over the cloud and would miss the cache.
+template <class ForEachNeighbor, class IsFree, class Visit, class Prefetch>
 void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor, IsFree&& is_free,
-                          Visit&& visit) {
+                          Visit&& visit, Prefetch&& prefetch) {
+  constexpr std::size_t kFreeAhead = 16;
   std::vector<std::uint64_t> bounds;  // the float bits of λ1's lower bound
   std::vector<std::uint32_t> order;
   bounds.reserve(cloud.size());
@@ -301,6 +305,7 @@ void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_ea
     }
   };
   for (std::size_t t = 0; t < order.size(); ++t) {
+    if (t + kFreeAhead < order.size()) prefetch(order[t + kFreeAhead]);
     const std::uint32_t i = order[t];
     // Every point after t has (score, index) >= (its bound, index) >= (bound_t, i).
     emit_below(bounds[t] << 32 | i);
@@ -310,6 +315,13 @@ void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_ea
     std::push_heap(ready.begin(), ready.end(), later);
   }
   emit_below(~std::uint64_t{0});
+}
+/// The same without prefetch hints.
+template <class ForEachNeighbor, class IsFree, class Visit>
+void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_each_neighbor, IsFree&& is_free,
+                          Visit&& visit) {
+  ForEachFlattestFirst(cloud, for_each_neighbor, std::forward<IsFree>(is_free), std::forward<Visit>(visit),
+                       [](std::uint32_t) {});
 }
 
 }  // namespace facet::detail
