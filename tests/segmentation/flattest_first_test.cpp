@@ -156,6 +156,24 @@ TEST(FlattestFirstOrder, LazyOrderMakesTheEagerListsCalls) {
         run([&](auto&& is_free, auto&& visit) { ForEachFlattestFirst(cloud, neighbors, is_free, visit); });
     EXPECT_GT(eager_visits.size(), 100u);
     EXPECT_EQ(lazy_visits, eager_visits);
+
+    // With prefetch hints (what the grower passes): the same visits; each listed point but the
+    // first few is hinted once, ahead of its turn.
+    std::vector<std::uint32_t> hinted;
+    const auto hinted_visits = run([&](auto&& is_free, auto&& visit) {
+      ForEachFlattestFirst(cloud, neighbors, is_free, visit, [&](std::uint32_t i) { hinted.push_back(i); });
+    });
+    EXPECT_EQ(hinted_visits, eager_visits);
+    ASSERT_LT(hinted.size(), eager.size());
+    EXPECT_GE(hinted.size() + 16, eager.size());
+    std::vector<std::uint8_t> listed(cloud.size(), 0), seen(cloud.size(), 0);
+    for (std::uint32_t i : eager) listed[i] = 1;
+    for (std::uint32_t i : hinted) {
+      ASSERT_LT(i, cloud.size());
+      EXPECT_TRUE(listed[i]) << "hint for a point not in the list: " << i;
+      EXPECT_FALSE(seen[i]) << "second hint for point " << i;
+      seen[i] = 1;
+    }
   }
 }
 
