@@ -58,7 +58,13 @@ std::size_t RefineBoundariesOnce(const std::vector<Eigen::Vector3f>& points, std
       const std::uint32_t li = labels[i];
       if (!is_plane(li)) continue;
       const std::uint32_t* row = table + static_cast<std::size_t>(i) * k;
-      for (std::size_t t = 0; t < k && row[t] != kNoNeighbor; ++t) {
+      // Most rows list only points of their own label: one OR over the row finds them (no j > i
+      // mask per entry), and only the others are walked for their pairs.
+      std::size_t m = 0;
+      std::uint32_t differ = 0;
+      for (; m < k && row[m] != kNoNeighbor; ++m) differ |= labels[row[m]] ^ li;
+      if (differ == 0) continue;
+      for (std::size_t t = 0; t < m; ++t) {
         const std::uint32_t j = row[t];
         const std::uint32_t forward = 0u - static_cast<std::uint32_t>(j > i);  // all ones when j > i
         if (((labels[j] ^ li) & forward) != 0) seed_pair(i, j);
