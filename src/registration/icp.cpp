@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "facet/search/kd_tree.hpp"
 #include "gicp_steps.hpp"
 #include "pose_cycle.hpp"
+#include "projective.hpp"
 #include "robust.hpp"
 #include "voxel_planes.hpp"
 
@@ -85,13 +87,14 @@ constexpr std::size_t kSymmetryProbeIterations = 30;       ///< symmetry check: 
 /// (5000). The far phase was 60 % of the check's instructions with all 1000.
 constexpr std::size_t kSymmetryProbeFarPoints = 200;
 
-// The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
-// so the result is deterministic).
-std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) {
+// The valid points (float or double), or the centroid of each occupied voxel (in order of first
+// occurrence, so the result is deterministic).
+template <class Points>
+std::vector<Eigen::Vector3d> ReducePoints(const Points& points, double voxel) {
   std::vector<Eigen::Vector3d> out;
   if (voxel <= 0.0) {
-    for (const auto& p : cloud.points)
-      if (p.allFinite()) out.push_back(p.cast<double>());
+    for (const auto& p : points)
+      if (p.allFinite()) out.push_back(p.template cast<double>());
     return out;
   }
   struct Acc {
@@ -99,11 +102,11 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
     std::size_t n = 0;
   };
   std::vector<Acc> acc;
-  detail::CellIndex slot(cloud.points.size() / 2);
+  detail::CellIndex slot(points.size() / 2);
   const double inv_voxel = 1.0 / voxel;
-  for (const auto& p : cloud.points) {
+  for (const auto& p : points) {
     if (!p.allFinite()) continue;
-    const Eigen::Vector3d q = p.cast<double>();
+    const Eigen::Vector3d q = p.template cast<double>();
     const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, inv_voxel)));
     if (s == acc.size()) acc.emplace_back();
     acc[s].sum += q;
@@ -113,6 +116,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   for (const Acc& a : acc) out.push_back(a.sum / static_cast<double>(a.n));
   return out;
 }
+std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) { return ReducePoints(cloud.points, voxel); }
 
 // At most `most` of `points`, every n-th: deterministic, spread like the reduction's order.
 std::vector<Eigen::Vector3d> EveryNth(const std::vector<Eigen::Vector3d>& points, std::size_t most) {
@@ -202,7 +206,27 @@ struct Matcher {
   std::unique_ptr<search::KdTree> tree;
   NormalEstimate normals;
   std::optional<detail::VoxelPlanes> planes;
+  /// kProjective: the target's image; the kd-tree holds the far phase's cell centroids, each with
+  /// its nearest pixel (-1: none).
+  std::optional<detail::ProjectiveTarget> projective;
+  std::vector<std::ptrdiff_t> anchor_pixel;
 };
+
+// kProjective's target and its far-phase anchors: the centroids of `target_points` per cell of
+// plane_cell_voxels × `scale` (kVoxelPlanes' finest cell), each with its nearest pixel.
+void BuildProjective(Matcher& m, const PointCloud& target, const detail::Pinhole& pinhole,
+                     const std::vector<Eigen::Vector3d>& target_points, double scale, const IcpConfig& config) {
+  m.projective.emplace(target, pinhole, scale, config.normal_neighbors);
+  double d2 = 0.0;
+  for (const Eigen::Vector3d& a : ReducePoints(target_points, config.plane_cell_voxels * scale)) {
+    const std::ptrdiff_t pixel = m.projective->Nearest(a, std::numeric_limits<double>::infinity(), d2);
+    if (pixel < 0 || !m.projective->Plane(static_cast<std::size_t>(pixel)).normal.allFinite()) continue;
+    m.tgt.points.push_back(a.cast<float>());
+    m.anchor_pixel.push_back(pixel);
+  }
+  m.tgt.width = static_cast<std::uint32_t>(m.tgt.points.size());
+  if (m.tgt.points.size() >= 6) m.tree = std::make_unique<search::KdTree>(m.tgt);
+}
 
 // The voxel planes of `target_points` with their anchors' kd-tree; empty `planes` when the target
 // holds fewer than 6 planar cells.
@@ -238,8 +262,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   std::vector<Pair>& pairs = o.pairs;
   search::Neighbor nb;
   std::vector<double> distances, abs_r, weights;
-  // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
-  bool far = m.use_planes;
+  // kVoxelPlanes, kProjective far from the solution: nearest cell centroids for a subset (IcpTargetSearch).
+  const bool projective = m.projective.has_value();
+  bool far = m.use_planes || projective;
   // kVoxelPlanes once settled on the pyramid: a last phase that solves without the pairs whose plane
   // came from a coarser cell and is thicker than the typical finest plane (such a plane averages over
   // an edge or a corner of the room: 7.4 mm → 0.95 mm on the inverse SR-3000 pair); coarser planes as
@@ -262,11 +287,26 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         if (!m.tree->NearestWithin(pw.cast<float>(), static_cast<float>(limit_sq), nb) ||
             !(static_cast<double>(nb.squared_distance) <= limit_sq))
           continue;
+        if (projective) {  // the patch plane of the centroid's pixel
+          const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(m.anchor_pixel[nb.index]));
+          pairs.push_back({p, pw, pp.centroid, pp.normal, std::sqrt(nb.squared_distance), 1.0,
+                           pp.normal.cast<double>().dot(pw - pp.centroid)});
+          continue;
+        }
         const Eigen::Vector3d& q = m.planes->anchors()[nb.index];
         const detail::PlaneMatch pm = m.planes->Find(q);
         if (pm.plane == nullptr) continue;
         pairs.push_back({p, pw, q, pm.plane->normal, std::sqrt(nb.squared_distance), 1.0,
                          pm.plane->normal.cast<double>().dot(pw - q)});
+        continue;
+      }
+      if (projective) {  // the nearest pixel around the projection, its patch's plane
+        double d2 = 0.0;
+        const std::ptrdiff_t pixel = m.projective->Nearest(pw, limit_sq, d2);
+        if (pixel < 0) continue;
+        const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(pixel));
+        if (!pp.normal.allFinite()) continue;
+        pairs.push_back({p, pw, pp.centroid, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - pp.centroid)});
         continue;
       }
       if (m.use_planes) {
@@ -361,9 +401,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       if (h.valid) next = h.T_target_source;
     }
     const Pose3 step = next * T.Inverse();
-    // kVoxelPlanes: the cell assignment is discontinuous, so near the solution the pose can cycle
-    // between a few poses as points change cells (detail::PoseCycle).
-    const bool cycled = m.use_planes && !far && recent.Returns(next, config);
+    // kVoxelPlanes, kProjective: the cell (pixel) assignment is discontinuous, so near the solution the
+    // pose can cycle between a few poses as points change cells or pixels (detail::PoseCycle).
+    const bool cycled = (m.use_planes || projective) && !far && recent.Returns(next, config);
     recent.Push(T);
     T = next;
     if (median_distance < 0.0) {
@@ -478,12 +518,23 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   }
   source.CheckConsistent();
   target.CheckConsistent();
+  const bool projective = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kProjective;
+  detail::PinholeFit pinhole;
+  if (projective) {
+    // IcpTargetSearch::kProjective: the target's pinhole, else the kd-tree search.
+    pinhole = detail::FitPinhole(target);
+    if (!pinhole.ok) {
+      IcpConfig exact = config;
+      exact.target_search = IcpTargetSearch::kKdTree;
+      return AlignIcp(source, target, initial, exact);
+    }
+  }
   IcpResult r;
   r.T_target_source = initial;
-  r.target_search =
-      config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
-          ? IcpTargetSearch::kVoxelPlanes
-          : IcpTargetSearch::kKdTree;
+  r.target_search = projective ? IcpTargetSearch::kProjective
+                    : config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
+                        ? IcpTargetSearch::kVoxelPlanes
+                        : IcpTargetSearch::kKdTree;
   double voxel = config.source_voxel_m;
   std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
@@ -542,6 +593,19 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
+  } else if (projective) {
+    if (!(plane_scale > 0.0)) {
+      r.status = IcpStatus::kTooFewPoints;
+      r.reason = "the source points all coincide; ICP needs an extent";
+      return r;
+    }
+    BuildProjective(matcher, target, pinhole.pinhole, target_points, plane_scale, config);
+    if (matcher.tree == nullptr) {
+      r.status = IcpStatus::kDegenerate;
+      r.reason = "only " + std::to_string(matcher.tgt.points.size()) +
+                 " cells of the target have a pixel patch with a plane (points on a line, or too sparse)";
+      return r;
+    }
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());
@@ -551,7 +615,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     matcher.normals = EstimateNormals(matcher.tgt, *matcher.tree, config.normal_neighbors);
   }
   const std::vector<Eigen::Vector3d> src_far =
-      matcher.use_planes ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
+      matcher.use_planes || projective ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
   auto run = [&](const Pose3& start) {
     return plane_to_plane ? FromGicp(detail::IterateGicp(*gicp_target, *gicp_source, start, config))
                           : Iterate(matcher, src, src_far, start, config);

@@ -46,6 +46,18 @@ enum class IcpTargetSearch : std::uint8_t {
   /// result costs the voxel planes' run, any other the kd-tree's too; IcpResult::target_search says
   /// which search gave it.
   kAuto,
+  /// Projective data association (KinectFusion, Newcombe et al. 2011 §3.5) for an organized target:
+  /// a central pinhole (fx, fy, cx, cy) is fitted to the target's valid pixels in its sensor frame
+  /// (least squares on u = fx·x/z + cx, v = fy·y/z + cy); a source point's partner is the nearest
+  /// valid pixel within the distance limit among the 3×3 around its projection, with the plane
+  /// (centroid, normal) of a pixel patch about √normal_neighbors reduction voxels wide at that
+  /// pixel's depth (the extent of the kd-tree search's k-NN normals; summed-area tables, O(1) a
+  /// pixel, on first use). Until the pose settles to 1 mm / 0.06° per iteration, the partner is
+  /// instead the nearest centroid of the target per cell of plane_cell_voxels (kd-tree), with the
+  /// patch plane of its nearest pixel, for coarse_match_points of the source (as kVoxelPlanes).
+  /// A target that is not organized, or whose pinhole fit leaves more than 0.5 px RMS, is aligned
+  /// with kKdTree instead (IcpResult::target_search says which search gave the result).
+  kProjective,
 };
 
 enum class RobustKernel : std::uint8_t {
@@ -151,13 +163,13 @@ struct IcpResult {
   /// alternative minimum found ±90° away (the replaced result's when it was replaced); 0: not checked.
   double fit_share = 0.0;
   double alternative_fit_share = 0.0;
-  /// The search that produced this result: kVoxelPlanes or kKdTree (never kAuto); kKdTree for
-  /// point to point and plane to plane.
+  /// The search that produced this result: kVoxelPlanes, kProjective or kKdTree (never kAuto);
+  /// kKdTree for point to point and plane to plane, and for kProjective on a target it refused.
   IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
 };
 
 /// Aligns `source` to `target` starting from `initial` (T_target_source). Invalid (NaN) points
-/// are ignored; organization is ignored.
+/// are ignored; organization is ignored except by IcpTargetSearch::kProjective (the target's).
 IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pose3& initial = {},
                    const IcpConfig& config = {});
 

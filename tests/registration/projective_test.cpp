@@ -1,0 +1,141 @@
+// The projective target search of point-to-plane ICP (IcpTargetSearch::kProjective): the pinhole
+// fit against the simulator's intrinsics, ICP on the simulated SR-3000 room pair forward and
+// inverse from perturbed starts, the targets it refuses (not organized, not a pinhole image) and
+// bad input (NaN pixels, no overlap, one plane).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "facet/registration/icp.hpp"
+#include "facet/sensor/sensors.hpp"
+#include "projective.hpp"
+#include "room_pair.hpp"
+
+namespace facet::registration {
+namespace {
+
+IcpConfig Projective() {
+  IcpConfig c;
+  c.target_search = IcpTargetSearch::kProjective;
+  return c;
+}
+
+double ProjDeg(double rad) { return rad * 180.0 / M_PI; }
+
+TEST(ProjectiveSearch, PinholeFitRecoversTheSimulatorsIntrinsics) {
+  const PairFixture f = RoomPair();
+  ASSERT_TRUE(f.target.intrinsics.has_value());
+  const detail::PinholeFit fit = detail::FitPinhole(f.target);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  const CameraIntrinsics& k = *f.target.intrinsics;
+  EXPECT_NEAR(fit.pinhole.fx, k.fx, 1e-3 * k.fx);
+  EXPECT_NEAR(fit.pinhole.fy, k.fy, 1e-3 * k.fy);
+  EXPECT_NEAR(fit.pinhole.cx, k.cx, 0.05);
+  EXPECT_NEAR(fit.pinhole.cy, k.cy, 0.05);
+  EXPECT_LT(fit.pinhole.rms_px, 0.01);
+}
+
+TEST(ProjectiveSearch, RoomPairForwardAndInverseFromPerturbedStarts) {
+  const PairFixture f = RoomPair();
+  for (const bool inverse : {false, true}) {
+    const PointCloud& source = inverse ? f.target : f.source;
+    const PointCloud& target = inverse ? f.source : f.target;
+    const Pose3 truth = inverse ? f.truth.Inverse() : f.truth;
+    int k = 0;
+    for (const auto& [angle_deg, shift] : std::vector<std::pair<double, double>>{{0, 0}, {10, 0.2}, {20, 0.3}, {30, 0.5}}) {
+      SCOPED_TRACE(std::string(inverse ? "inverse " : "forward ") + std::to_string(angle_deg) + " deg " +
+                   std::to_string(shift) + " m");
+      IcpConfig config = Projective();
+      config.max_iterations = 50;
+      config.max_correspondence_m = std::max(0.5, 2.0 * shift + 0.05 * angle_deg);
+      const Pose3 start = Perturbation(angle_deg * M_PI / 180.0, shift, 100 + k++) * truth;
+      const IcpResult r = AlignIcp(source, target, start, config);
+      EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+      EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+      const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
+      const double err_deg = ProjDeg(RotationAngleBetween(r.T_target_source, truth));
+      std::printf("projective %s %g deg %g m: %s %.3f cm %.4f deg, %zu iterations\n", inverse ? "inverse" : "forward",
+                  angle_deg, shift, ToString(r.status).c_str(), 100 * err_m, err_deg, r.iterations);
+      EXPECT_LT(err_m, 0.02);
+      EXPECT_LT(err_deg, 0.5);
+    }
+  }
+}
+
+TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
+  const PairFixture f = RoomPair();
+  PointCloud flat = f.target;
+  flat.width = static_cast<std::uint32_t>(flat.size());
+  flat.height = 1;
+  const detail::PinholeFit fit = detail::FitPinhole(flat);
+  EXPECT_FALSE(fit.ok);
+  EXPECT_NE(fit.reason.find("not organized"), std::string::npos) << fit.reason;
+  const IcpResult r = AlignIcp(f.source, flat, Pose3(), Projective());
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kKdTree);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+}
+
+TEST(ProjectiveSearch, TargetThatIsNotAPinholeImageFallsBack) {
+  // The same points with the columns in a shuffled order: organized, but no central projection
+  // maps them to their pixels.
+  const PairFixture f = RoomPair();
+  PointCloud shuffled = f.target;
+  std::vector<std::uint32_t> order(shuffled.width);
+  for (std::uint32_t u = 0; u < shuffled.width; ++u) order[u] = u;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
+  for (std::uint32_t v = 0; v < shuffled.height; ++v)
+    for (std::uint32_t u = 0; u < shuffled.width; ++u)
+      shuffled.points[shuffled.Index(u, v)] = f.target.At(order[u], v);
+  const detail::PinholeFit fit = detail::FitPinhole(shuffled);
+  EXPECT_FALSE(fit.ok);
+  EXPECT_GT(fit.pinhole.rms_px, detail::kMaxPinholeRmsPx);
+  EXPECT_NE(fit.reason.find("px RMS"), std::string::npos) << fit.reason;
+  const IcpResult r = AlignIcp(f.source, shuffled, Pose3(), Projective());
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kKdTree);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+}
+
+TEST(ProjectiveSearch, NanPixelsAreSkipped) {
+  // A third of the target's pixels invalid (every third one, and a whole band of rows).
+  const PairFixture f = RoomPair();
+  PointCloud holes = f.target;
+  const Eigen::Vector3f nan = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < holes.size(); i += 3) holes.points[i] = nan;
+  for (std::uint32_t v = holes.height / 3; v < holes.height / 3 + 10; ++v)
+    for (std::uint32_t u = 0; u < holes.width; ++u) holes.points[holes.Index(u, v)] = nan;
+  const IcpResult r = AlignIcp(f.source, holes, Pose3(), Projective());
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+  EXPECT_LT(ProjDeg(RotationAngleBetween(r.T_target_source, f.truth)), 0.5);
+  // Every pixel invalid: too few points, not a crash.
+  PointCloud none = f.target;
+  std::fill(none.points.begin(), none.points.end(), nan);
+  const IcpResult empty = AlignIcp(f.source, none, Pose3(), Projective());
+  EXPECT_EQ(empty.status, IcpStatus::kTooFewPoints);
+  EXPECT_FALSE(empty.converged);
+}
+
+TEST(ProjectiveSearch, NoOverlapAndOnePlaneAreReported) {
+  const PairFixture f = RoomPair();
+  // The source 20 m behind the camera: nothing projects into the image.
+  const IcpResult away = AlignIcp(f.source, f.target, Pose3(Eigen::Quaterniond::Identity(), {0, 0, -20}), Projective());
+  EXPECT_EQ(away.target_search, IcpTargetSearch::kProjective);
+  EXPECT_EQ(away.status, IcpStatus::kNoOverlap) << away.reason;
+  EXPECT_FALSE(away.reason.empty());
+  // A camera facing one wall: an organized image of a single plane, the sideways motion free.
+  const int n = 60;
+  PointCloud wall = PointCloud::Organized(n, n);
+  for (int v = 0; v < n; ++v)
+    for (int u = 0; u < n; ++u)
+      wall.points[wall.Index(u, v)] = Eigen::Vector3f(0.02f * static_cast<float>(u - 30), 0.02f * static_cast<float>(v - 30), 2.0f);
+  const IcpResult flat = AlignIcp(wall, wall, Pose3(Eigen::Quaterniond::Identity(), {0.05, 0.02, 0.01}), Projective());
+  EXPECT_EQ(flat.target_search, IcpTargetSearch::kProjective);
+  EXPECT_EQ(flat.status, IcpStatus::kDegenerate) << flat.reason;
+}
+
+}  // namespace
+}  // namespace facet::registration
