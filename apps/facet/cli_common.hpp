@@ -104,11 +104,24 @@ inline RegistrationMethod RegistrationMethodOption(const std::string& command, c
 /// `--search` of register and odometry: how point-to-plane ICP finds its partners.
 inline constexpr const char* kIcpSearchHelp =
     "point-to-plane partners: kd-tree (default; nearest point, k-NN normals), voxel-planes (the target's cell "
-    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin) or auto (voxel-planes, "
-    "and kd-tree from the start again when that does not converge; docs/registration.md)";
-/// Sets `config`'s target search from `--search` (kd-tree, voxel-planes, auto; voxel-planes also caps the
-/// matched source points at 5000, the setting of bench/registration; auto is IcpTargetSearch::kAuto,
-/// whose planes take IcpConfig::auto_plane_points). UsageError otherwise.
+    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin), auto (voxel-planes, "
+    "and kd-tree from the start again when that does not converge) or projective (an organized target: the nearest "
+    "pixel around each point's projection through a pinhole fitted to the target, the plane of its pixel patch; a "
+    "target that is not organized or not a pinhole image is aligned with kd-tree; docs/registration.md)";
+/// The `--search` name of the search that gave a result (IcpResult::target_search).
+inline const char* IcpSearchName(registration::IcpTargetSearch search) {
+  switch (search) {
+    case registration::IcpTargetSearch::kVoxelPlanes: return "voxel-planes";
+    case registration::IcpTargetSearch::kKdTree: return "kd-tree";
+    case registration::IcpTargetSearch::kAuto: return "auto";
+    case registration::IcpTargetSearch::kProjective: return "projective";
+  }
+  return "kd-tree";
+}
+/// Sets `config`'s target search from `--search` (kd-tree, voxel-planes, auto, projective; voxel-planes also
+/// caps the matched source points at 5000, the setting of bench/registration; auto is IcpTargetSearch::kAuto,
+/// whose planes take IcpConfig::auto_plane_points; projective is IcpTargetSearch::kProjective on every
+/// source point). UsageError otherwise.
 inline void ApplyIcpSearchOption(const std::string& command, const std::string& search,
                                  registration::IcpConfig& config) {
   if (search == "voxel-planes") {
@@ -118,8 +131,10 @@ inline void ApplyIcpSearchOption(const std::string& command, const std::string& 
     config.target_search = registration::IcpTargetSearch::kAuto;
   } else if (search == "kd-tree") {
     config.target_search = registration::IcpTargetSearch::kKdTree;
+  } else if (search == "projective") {
+    config.target_search = registration::IcpTargetSearch::kProjective;
   } else {
-    throw UsageError(command + ": --search wants kd-tree, voxel-planes or auto, got '" + search + "'");
+    throw UsageError(command + ": --search wants kd-tree, voxel-planes, auto or projective, got '" + search + "'");
   }
 }
 

@@ -108,6 +108,7 @@ CommandOutput RunRegister(const RegisterOptions& o) {
                    {"final_limit_m", r.final_limit_m},
                    {"fit_share", r.fit_share},
                    {"alternative_fit_share", r.alternative_fit_share},
+                   {"target_search", IcpSearchName(r.target_search)},
                    {"time_ms", time_ms}});
   std::ostringstream s;
   s << PoseLine(r.T_target_source) << "  " << registration::ToString(r.status)

@@ -114,32 +114,45 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
   return {r.T_target_source, CpuMs() - t0, true, registration::ToString(r.status)};
 }
 
-// fast: point to plane on the target's voxel planes, at most 5000 source points per iteration.
-// unchecked: without the symmetry check (IcpConfig::symmetry_check), to show what it costs.
-// automatic: IcpTargetSearch::kAuto (the voxel planes, and the kd-tree again when they do not converge).
-// The kd-tree row is IcpConfig's default search, the one `facet register` uses without --search.
-Method FacetIcp(registration::IcpMetric metric, bool fast = false, bool unchecked = false,
-                bool automatic = false) {
-  const char* name = automatic ? "facet point-to-plane, auto (voxel planes, else kd-tree)"
-                     : fast    ? (unchecked ? "facet point-to-plane, voxel planes, no symmetry check"
-                                            : "facet point-to-plane, voxel planes")
+// The point-to-plane target searches of the Facet rows. kVoxelPlanes: the target's voxel planes, at
+// most 5000 source points per iteration; kUnchecked: the same without the symmetry check
+// (IcpConfig::symmetry_check), to show what it costs; kAuto: IcpTargetSearch::kAuto (the voxel
+// planes, and the kd-tree again when they do not converge); kProjective: IcpTargetSearch::kProjective
+// at the default settings otherwise (every source point); kProjective5000: the same on at most 5000
+// source points, as the voxel-plane row. The kd-tree row is IcpConfig's default search, the one
+// `facet register` uses without --search.
+enum class Search { kKdTree, kVoxelPlanes, kUnchecked, kAuto, kProjective, kProjective5000 };
+
+Method FacetIcp(registration::IcpMetric metric, Search search = Search::kKdTree) {
+  const char* name = search == Search::kAuto          ? "facet point-to-plane, auto (voxel planes, else kd-tree)"
+                     : search == Search::kVoxelPlanes ? "facet point-to-plane, voxel planes"
+                     : search == Search::kUnchecked   ? "facet point-to-plane, voxel planes, no symmetry check"
+                     : search == Search::kProjective  ? "facet point-to-plane, projective"
+                     : search == Search::kProjective5000 ? "facet point-to-plane, projective, 5000 points"
                      : metric == registration::IcpMetric::kPointToPlane ? "facet point-to-plane, kd-tree"
                      : metric == registration::IcpMetric::kPlaneToPlane
                          ? "facet generalized ICP (plane to plane), kd-tree"
                          : "facet point-to-point (Horn)";
-  return {name, [metric, fast, unchecked, automatic](const BenchPair& p) {
+  return {name, [metric, search](const BenchPair& p) {
             return TimedIcp([&] {
               registration::IcpConfig c;
               c.metric = metric;
-              c.symmetry_check = !unchecked;
-              if (fast) {
-                c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
-                c.max_match_points = 5000;
-              } else if (automatic) {
-                c.target_search = registration::IcpTargetSearch::kAuto;
-              } else {
-                c.target_search =
-                    registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
+              c.symmetry_check = search != Search::kUnchecked;
+              switch (search) {
+                case Search::kVoxelPlanes:
+                case Search::kUnchecked:
+                  c.target_search = registration::IcpTargetSearch::kVoxelPlanes;
+                  c.max_match_points = 5000;
+                  break;
+                case Search::kAuto: c.target_search = registration::IcpTargetSearch::kAuto; break;
+                case Search::kProjective: c.target_search = registration::IcpTargetSearch::kProjective; break;
+                case Search::kProjective5000:
+                  c.target_search = registration::IcpTargetSearch::kProjective;
+                  c.max_match_points = 5000;
+                  break;
+                case Search::kKdTree:
+                  c.target_search = registration::IcpTargetSearch::kKdTree;  // the exact search, whatever the default
+                  break;
               }
               c.source_voxel_m = 0.0;  // already reduced, as for the peers
               c.max_correspondence_m = kLimit;
@@ -221,10 +234,12 @@ Method Open3dIcp(const char* name, int kind) {
 
 std::vector<Method> Methods() {
   std::vector<Method> m;
-  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true));
-  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, true, true));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, Search::kVoxelPlanes));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, Search::kUnchecked));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane));
-  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, false, false, true));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, Search::kAuto));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, Search::kProjective));
+  m.push_back(FacetIcp(registration::IcpMetric::kPointToPlane, Search::kProjective5000));
   m.push_back(FacetIcp(registration::IcpMetric::kPointToPoint));
   m.push_back(FacetIcp(registration::IcpMetric::kPlaneToPlane));
 #ifdef FACET_BENCH_WITH_PCL

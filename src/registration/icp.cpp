@@ -206,27 +206,10 @@ struct Matcher {
   std::unique_ptr<search::KdTree> tree;
   NormalEstimate normals;
   std::optional<detail::VoxelPlanes> planes;
-  /// kProjective: the target's image; the kd-tree holds the far phase's cell centroids, each with
-  /// its nearest pixel (-1: none).
+  /// kProjective: the target's image, the near phase's partners (the far phase and the symmetry
+  /// check run on `planes`, as kVoxelPlanes).
   std::optional<detail::ProjectiveTarget> projective;
-  std::vector<std::ptrdiff_t> anchor_pixel;
 };
-
-// kProjective's target and its far-phase anchors: the centroids of `target_points` per cell of
-// plane_cell_voxels × `scale` (kVoxelPlanes' finest cell), each with its nearest pixel.
-void BuildProjective(Matcher& m, const PointCloud& target, const detail::Pinhole& pinhole,
-                     const std::vector<Eigen::Vector3d>& target_points, double scale, const IcpConfig& config) {
-  m.projective.emplace(target, pinhole, scale, config.normal_neighbors);
-  double d2 = 0.0;
-  for (const Eigen::Vector3d& a : ReducePoints(target_points, config.plane_cell_voxels * scale)) {
-    const std::ptrdiff_t pixel = m.projective->Nearest(a, std::numeric_limits<double>::infinity(), d2);
-    if (pixel < 0 || !m.projective->Plane(static_cast<std::size_t>(pixel)).normal.allFinite()) continue;
-    m.tgt.points.push_back(a.cast<float>());
-    m.anchor_pixel.push_back(pixel);
-  }
-  m.tgt.width = static_cast<std::uint32_t>(m.tgt.points.size());
-  if (m.tgt.points.size() >= 6) m.tree = std::make_unique<search::KdTree>(m.tgt);
-}
 
 // The voxel planes of `target_points` with their anchors' kd-tree; empty `planes` when the target
 // holds fewer than 6 planar cells.
@@ -263,8 +246,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   search::Neighbor nb;
   std::vector<double> distances, abs_r, weights;
   // kVoxelPlanes, kProjective far from the solution: nearest cell centroids for a subset (IcpTargetSearch).
-  const bool projective = m.projective.has_value();
-  bool far = m.use_planes || projective;
+  // kProjective's near phase on its image; its symmetry-check probes stay on the planes.
+  const bool projective = m.projective.has_value() && !probe;
+  bool far = m.use_planes;
   // kVoxelPlanes once settled on the pyramid: a last phase that solves without the pairs whose plane
   // came from a coarser cell and is thicker than the typical finest plane (such a plane averages over
   // an edge or a corner of the room: 7.4 mm → 0.95 mm on the inverse SR-3000 pair); coarser planes as
@@ -287,12 +271,6 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         if (!m.tree->NearestWithin(pw.cast<float>(), static_cast<float>(limit_sq), nb) ||
             !(static_cast<double>(nb.squared_distance) <= limit_sq))
           continue;
-        if (projective) {  // the patch plane of the centroid's pixel
-          const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(m.anchor_pixel[nb.index]));
-          pairs.push_back({p, pw, pp.centroid, pp.normal, std::sqrt(nb.squared_distance), 1.0,
-                           pp.normal.cast<double>().dot(pw - pp.centroid)});
-          continue;
-        }
         const Eigen::Vector3d& q = m.planes->anchors()[nb.index];
         const detail::PlaneMatch pm = m.planes->Find(q);
         if (pm.plane == nullptr) continue;
@@ -306,7 +284,8 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         if (pixel < 0) continue;
         const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(pixel));
         if (!pp.normal.allFinite()) continue;
-        pairs.push_back({p, pw, pp.centroid, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - pp.centroid)});
+        const Eigen::Vector3d q = m.projective->Point(static_cast<std::size_t>(pixel));
+        pairs.push_back({p, pw, q, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - q)});
         continue;
       }
       if (m.use_planes) {
@@ -347,7 +326,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         for (Pair& pr : pairs) pr.prior = 1.0;
     }
     // On the planes |residual| is the pair distance, so one median serves the kernel and the spread.
-    const bool residual_is_distance = m.use_planes && !far;
+    const bool residual_is_distance = m.use_planes && !far && !projective;
     double median_distance = -1.0;  // < 0: not computed yet
     double k = config.kernel_scale_m;
     if (k == 0.0) {
@@ -427,7 +406,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     }
     if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled) {
       recent.Clear();
-      if (m.use_planes && !thin_only) {
+      if (m.use_planes && !projective && !thin_only) {
         thin_only = true;
         continue;
       }
@@ -580,7 +559,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  "needs 6 or more in each: points on a line?";
       return r;
     }
-  } else if (matcher.to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes) {
+  } else if (matcher.to_plane && (config.target_search == IcpTargetSearch::kVoxelPlanes || projective)) {
     if (!(plane_scale > 0.0)) {
       r.status = IcpStatus::kTooFewPoints;
       r.reason = "the source points all coincide; ICP needs an extent";
@@ -593,19 +572,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
-  } else if (projective) {
-    if (!(plane_scale > 0.0)) {
-      r.status = IcpStatus::kTooFewPoints;
-      r.reason = "the source points all coincide; ICP needs an extent";
-      return r;
-    }
-    BuildProjective(matcher, target, pinhole.pinhole, target_points, plane_scale, config);
-    if (matcher.tree == nullptr) {
-      r.status = IcpStatus::kDegenerate;
-      r.reason = "only " + std::to_string(matcher.tgt.points.size()) +
-                 " cells of the target have a pixel patch with a plane (points on a line, or too sparse)";
-      return r;
-    }
+    if (projective) matcher.projective.emplace(target, pinhole.pinhole, plane_scale, config.normal_neighbors);
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());
@@ -615,7 +582,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     matcher.normals = EstimateNormals(matcher.tgt, *matcher.tree, config.normal_neighbors);
   }
   const std::vector<Eigen::Vector3d> src_far =
-      matcher.use_planes || projective ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
+      matcher.use_planes ? EveryNth(src, config.coarse_match_points) : std::vector<Eigen::Vector3d>{};
   auto run = [&](const Pose3& start) {
     return plane_to_plane ? FromGicp(detail::IterateGicp(*gicp_target, *gicp_source, start, config))
                           : Iterate(matcher, src, src_far, start, config);
@@ -632,7 +599,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     r.final_limit_m = out.limit_m;
     // Of the last iteration's pairs; on the voxel planes with normals of normal_neighbors' support.
     r.conditioning = out.lost ? 0.0
-                              : Conditioning(out.pairs, matcher.use_planes ? &*matcher.planes : nullptr,
+                              : Conditioning(out.pairs, matcher.use_planes && !projective ? &*matcher.planes : nullptr,
                                              config.normal_neighbors);
     r.reason.clear();
     if (out.lost) {

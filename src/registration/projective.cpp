@@ -75,49 +75,8 @@ ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const Pinhole& pinh
   t_sensor_frame_ = S.translation;
   const double f = 0.5 * (std::abs(pinhole.fx) + std::abs(pinhole.fy));
   patch_px_m_ = 0.5 * std::sqrt(static_cast<double>(neighbors)) * patch_m * f;
-  for (const Eigen::Vector3f& p : target.points)
-    if (p.allFinite()) {
-      origin_ = p.cast<double>();
-      break;
-    }
-  // Summed-area table: entry (u, v) holds the moments of pixels [0, u) × [0, v).
-  const std::size_t W = static_cast<std::size_t>(width_) + 1;
-  table_.assign(W * (static_cast<std::size_t>(height_) + 1), PixelMoments{});
-  for (int v = 0; v < height_; ++v) {
-    PixelMoments row;
-    for (int u = 0; u < width_; ++u) {
-      const Eigen::Vector3f& p = target.points[static_cast<std::size_t>(v) * width_ + u];
-      if (p.allFinite()) {
-        const Eigen::Vector3d d = p.cast<double>() - origin_;
-        row.n += 1.0;
-        row.s += d;
-        row.xx += d.x() * d.x(), row.xy += d.x() * d.y(), row.xz += d.x() * d.z();
-        row.yy += d.y() * d.y(), row.yz += d.y() * d.z(), row.zz += d.z() * d.z();
-      }
-      const PixelMoments& up = table_[static_cast<std::size_t>(v) * W + u + 1];
-      PixelMoments& out = table_[static_cast<std::size_t>(v + 1) * W + u + 1];
-      out.n = up.n + row.n;
-      out.s = up.s + row.s;
-      out.xx = up.xx + row.xx, out.xy = up.xy + row.xy, out.xz = up.xz + row.xz;
-      out.yy = up.yy + row.yy, out.yz = up.yz + row.yz, out.zz = up.zz + row.zz;
-    }
-  }
   planes_.resize(target.points.size());
   done_.assign(target.points.size(), 0);
-}
-
-PixelMoments ProjectiveTarget::Box(int u0, int v0, int u1, int v1) const {
-  const std::size_t W = static_cast<std::size_t>(width_) + 1;
-  const PixelMoments& a = table_[static_cast<std::size_t>(v1 + 1) * W + u1 + 1];
-  const PixelMoments& b = table_[static_cast<std::size_t>(v0) * W + u1 + 1];
-  const PixelMoments& c = table_[static_cast<std::size_t>(v1 + 1) * W + u0];
-  const PixelMoments& d = table_[static_cast<std::size_t>(v0) * W + u0];
-  PixelMoments m;
-  m.n = a.n - b.n - c.n + d.n;
-  m.s = a.s - b.s - c.s + d.s;
-  m.xx = a.xx - b.xx - c.xx + d.xx, m.xy = a.xy - b.xy - c.xy + d.xy, m.xz = a.xz - b.xz - c.xz + d.xz;
-  m.yy = a.yy - b.yy - c.yy + d.yy, m.yz = a.yz - b.yz - c.yz + d.yz, m.zz = a.zz - b.zz - c.zz + d.zz;
-  return m;
 }
 
 std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const {
@@ -150,22 +109,39 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const Eigen::Vector3f& p = cloud_.points[index];
   if (!p.allFinite()) return out;
   const double z = (R_sensor_frame_ * p.cast<double>() + t_sensor_frame_).z();
-  constexpr int kMaxHalfWidth = 32;  // [px]: 65×65, a bound on a near pixel's patch
+  constexpr int kMaxHalfWidth = 16;  // [px]: 33×33, a bound on a near pixel's patch
   const int h = std::clamp(static_cast<int>(std::lround(patch_px_m_ / z)), 1, kMaxHalfWidth);
+  // The patch's pixels within the window's metric half-diagonal of the centre, in 3D: as a k-NN
+  // neighbourhood, a window over a depth edge keeps its own surface only (a window's moments mixed
+  // the box's face with the wall behind it, whose tilted normals pushed the SR-3000 pair 28 cm
+  // sideways, reported converged).
+  const float radius = static_cast<float>(1.41421356 * (h + 0.5) * z / (0.5 * (std::abs(pinhole_.fx) + std::abs(pinhole_.fy))));
+  const float radius_sq = radius * radius;
   const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
   const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
-  const PixelMoments m = Box(std::max(u - h, 0), std::max(v - h, 0), std::min(u + h, width_ - 1),
-                             std::min(v + h, height_ - 1));
+  PixelMoments m;
+  for (int vv = std::max(v - h, 0); vv <= std::min(v + h, height_ - 1); ++vv)
+    for (int uu = std::max(u - h, 0); uu <= std::min(u + h, width_ - 1); ++uu) {
+      const Eigen::Vector3f& q = cloud_.points[static_cast<std::size_t>(vv) * width_ + uu];
+      if (!((q - p).squaredNorm() <= radius_sq)) continue;  // also NaN
+      const Eigen::Vector3d d = (q - p).cast<double>();
+      m.n += 1.0;
+      m.s += d;
+      m.xx += d.x() * d.x(), m.xy += d.x() * d.y(), m.xz += d.x() * d.z();
+      m.yy += d.y() * d.y(), m.yz += d.y() * d.z(), m.zz += d.z() * d.z();
+    }
   if (m.n < 6.0) return out;
   const Eigen::Vector3d mean = m.s / m.n;
   Eigen::Matrix3d C;
   C << m.xx, m.xy, m.xz, m.xy, m.yy, m.yz, m.xz, m.yz, m.zz;
   C = C / m.n - mean * mean.transpose();
-  // The iterative solver, not computeDirect: a patch's normal variance is ~1e-3 of its in-plane one.
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
+  // The closed form (Eigen's computeDirect, in double): the iterative solver was 1 900 instructions a
+  // patch (callgrind, SR-3000 bench pair).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(C);
   const Eigen::Vector3d ev = es.eigenvalues();
   if (!(ev(1) > 1e-12 * std::max(ev(2), 1e-300)) || !es.eigenvectors().col(0).allFinite()) return out;  // collinear
-  out.centroid = origin_ + mean;
+  out.centroid = p.cast<double>() + mean;
   out.normal = es.eigenvectors().col(0).cast<float>().normalized();
   return out;
 }

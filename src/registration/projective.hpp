@@ -3,8 +3,8 @@
 // seen as a central pinhole image (KinectFusion's projective data association, Newcombe et al.
 // 2011 §3.5). A source point is projected into the target's image with a pinhole fitted to the
 // target's own pixels; its partner is the nearest valid pixel of a 3×3 window there, with the
-// plane (centroid, normal) of a pixel patch as wide as normal_neighbors reduction voxels, from
-// summed-area tables of the pixels' moments (O(1) a pixel, CAPE's sums of outer products).
+// plane (centroid, normal) of a pixel patch about √normal_neighbors reduction voxels wide, of the
+// patch's pixels within its half-diagonal in 3D (computed on first use, cached).
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -44,7 +44,7 @@ struct PixelPlane {
   Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
 };
 
-/// Zeroth, first and second moments of the pixels, offset by the cloud's first valid point.
+/// Zeroth, first and second moments of a patch's pixels, offset by its centre pixel.
 struct PixelMoments {
   double n = 0.0;
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
@@ -64,18 +64,15 @@ class ProjectiveTarget {
   /// The plane of pixel `index`'s patch (cached).
   const PixelPlane& Plane(std::size_t index) const;
   const Pinhole& pinhole() const { return pinhole_; }
+  Eigen::Vector3d Point(std::size_t index) const { return cloud_.points[index].cast<double>(); }
 
  private:
-  PixelMoments Box(int u0, int v0, int u1, int v1) const;  ///< pixels [u0, u1] × [v0, v1]
-
   const PointCloud& cloud_;
   Pinhole pinhole_;
   Eigen::Matrix3d R_sensor_frame_;  ///< frame → sensor
   Eigen::Vector3d t_sensor_frame_;
-  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double patch_px_m_ = 0.0;  ///< 0.5·√k·patch_m·f: a patch's half-width is this / z [px·m]
   int width_ = 0, height_ = 0;
-  std::vector<PixelMoments> table_;  ///< summed-area table, (width + 1) × (height + 1)
   mutable std::vector<PixelPlane> planes_;
   mutable std::vector<std::uint8_t> done_;
 };

@@ -52,6 +52,14 @@ TEST(OdometryCli, ChainsTheSimulatedWalkWithinACentimetre) {
   EXPECT_EQ(v["failed_pairs"], 0) << v.dump();
   EXPECT_LT(v["ate_rmse_m"].get<double>(), 0.02) << v.dump();
 
+  // --search projective (each target frame's image): every pair converges, the chain within the
+  // default's 1 cm.
+  const CliRun proj = RunFacet("odometry " + frames.string() + " -o " + poses.string() + " --search projective --json");
+  ASSERT_EQ(proj.exit_code, 0) << proj.err;
+  const nlohmann::json pj = nlohmann::json::parse(proj.out);
+  EXPECT_EQ(pj["failed_pairs"], 0) << pj.dump();
+  EXPECT_LT(pj["ate_rmse_m"].get<double>(), 0.01) << pj.dump();
+
   // --method gicp (generalized ICP): every pair converges, the chain within the default's bounds.
   const CliRun gicp = RunFacet("odometry " + frames.string() + " -o " + poses.string() + " --method gicp --json");
   ASSERT_EQ(gicp.exit_code, 0) << gicp.err;

@@ -48,14 +48,16 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     EXPECT_LT(TranslationDistanceBetween(got, truth), to_plane ? 0.02 : 0.05);
     EXPECT_LT(RotationAngleBetween(got, truth), to_plane ? 0.01 : 0.02);
   }
-  // The voxel-plane search, and auto (the planes, else the kd-tree), recover the same motion (the
-  // point-to-plane bounds above).
-  for (const char* search : {"voxel-planes", "auto"}) {
+  // The voxel-plane search, auto (the planes, else the kd-tree) and the projective search recover
+  // the same motion (the point-to-plane bounds above).
+  for (const char* search : {"voxel-planes", "auto", "projective"}) {
     SCOPED_TRACE(search);
     const CliRun fast = RunFacet("register " + source + " " + target + " --search " + search + " --json");
     ASSERT_EQ(fast.exit_code, 0) << fast.err;
     const nlohmann::json jf = nlohmann::json::parse(fast.out);
     EXPECT_TRUE(jf["converged"].get<bool>()) << jf.dump();
+    // The simulator's PCD keeps the image (WIDTH × HEIGHT, VIEWPOINT): the projective search runs.
+    if (std::string(search) == "projective") EXPECT_EQ(jf["target_search"], "projective") << jf.dump();
     const Pose3 got_fast(Eigen::Quaterniond(jf["quaternion"][3], jf["quaternion"][0], jf["quaternion"][1],
                                             jf["quaternion"][2]),
                          Eigen::Vector3d(jf["translation"][0], jf["translation"][1], jf["translation"][2]));

@@ -50,11 +50,11 @@ enum class IcpTargetSearch : std::uint8_t {
   /// a central pinhole (fx, fy, cx, cy) is fitted to the target's valid pixels in its sensor frame
   /// (least squares on u = fx·x/z + cx, v = fy·y/z + cy); a source point's partner is the nearest
   /// valid pixel within the distance limit among the 3×3 around its projection, with the plane
-  /// (centroid, normal) of a pixel patch about √normal_neighbors reduction voxels wide at that
-  /// pixel's depth (the extent of the kd-tree search's k-NN normals; summed-area tables, O(1) a
-  /// pixel, on first use). Until the pose settles to 1 mm / 0.06° per iteration, the partner is
-  /// instead the nearest centroid of the target per cell of plane_cell_voxels (kd-tree), with the
-  /// patch plane of its nearest pixel, for coarse_match_points of the source (as kVoxelPlanes).
+  /// (normal) of a pixel patch about √normal_neighbors reduction voxels wide at that pixel's depth,
+  /// of the patch's pixels within its half-diagonal in 3D (the extent of the kd-tree search's k-NN
+  /// normals; computed on first use; a window's moments across a depth edge mixed two surfaces). Far
+  /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
+  /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
   /// A target that is not organized, or whose pinhole fit leaves more than 0.5 px RMS, is aligned
   /// with kKdTree instead (IcpResult::target_search says which search gave the result).
   kProjective,
