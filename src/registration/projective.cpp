@@ -1,5 +1,6 @@
 #include "projective.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -15,8 +16,11 @@ PinholeFit FitPinhole(const PointCloud& cloud) {
   }
   const Pose3 S = cloud.sensor_pose.Inverse();
   const Eigen::Matrix3d R = S.rotation.toRotationMatrix();
-  // Normal equations of u = fx·a + cx (a = x/z) and v = fy·b + cy (b = y/z).
-  double n = 0, sa = 0, saa = 0, su = 0, sau = 0, sb = 0, sbb = 0, sv = 0, sbv = 0;
+  // Normal equations of u = fx·a + gx·a·r² + hx·a·r⁴ + cx (a = x/z, b = y/z, r² = a² + b²) and the
+  // same in v, b, fy, gy, hy, cy: linear in the coefficients.
+  Eigen::Matrix4d Au = Eigen::Matrix4d::Zero(), Av = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d bu = Eigen::Vector4d::Zero(), bv = Eigen::Vector4d::Zero();
+  double n = 0;
   for (std::uint32_t v = 0; v < cloud.height; ++v)
     for (std::uint32_t u = 0; u < cloud.width; ++u) {
       const Eigen::Vector3f& p = cloud.At(u, v);
@@ -26,38 +30,40 @@ PinholeFit FitPinhole(const PointCloud& cloud) {
         fit.reason = "a target pixel lies at z <= 0 in the sensor frame: not a pinhole image";
         return fit;
       }
-      const double a = q.x() / q.z(), b = q.y() / q.z();
+      const double a = q.x() / q.z(), b = q.y() / q.z(), r2 = a * a + b * b;
+      const Eigen::Vector4d pu(a, a * r2, a * r2 * r2, 1.0), pv(b, b * r2, b * r2 * r2, 1.0);
+      Au.noalias() += pu * pu.transpose();
+      Av.noalias() += pv * pv.transpose();
+      bu += u * pu;
+      bv += v * pv;
       n += 1;
-      sa += a, saa += a * a, su += u, sau += a * u;
-      sb += b, sbb += b * b, sv += v, sbv += b * v;
     }
   if (n < 6) {
     fit.reason = "the target has fewer than 6 valid pixels";
     return fit;
   }
-  const double da = n * saa - sa * sa, db = n * sbb - sb * sb;
-  if (!(da > 0.0) || !(db > 0.0)) {
+  const Eigen::Vector4d xu = Au.ldlt().solve(bu), xv = Av.ldlt().solve(bv);
+  if (!xu.allFinite() || !xv.allFinite()) {
     fit.reason = "the target's pixels span no image area";
     return fit;
   }
   Pinhole& k = fit.pinhole;
-  k.fx = (n * sau - sa * su) / da;
-  k.cx = (su - k.fx * sa) / n;
-  k.fy = (n * sbv - sb * sv) / db;
-  k.cy = (sv - k.fy * sb) / n;
+  k.fx = xu(0), k.gx = xu(1), k.hx = xu(2), k.cx = xu(3);
+  k.fy = xv(0), k.gy = xv(1), k.hy = xv(2), k.cy = xv(3);
   double sq = 0.0;
   for (std::uint32_t v = 0; v < cloud.height; ++v)
     for (std::uint32_t u = 0; u < cloud.width; ++u) {
       const Eigen::Vector3f& p = cloud.At(u, v);
       if (!p.allFinite()) continue;
       const Eigen::Vector3d q = R * p.cast<double>() + S.translation;
-      const double du = k.fx * q.x() / q.z() + k.cx - u, dv = k.fy * q.y() / q.z() + k.cy - v;
-      sq += du * du + dv * dv;
+      double pu = 0.0, pv = 0.0;
+      k.Project(q, pu, pv);
+      sq += (pu - u) * (pu - u) + (pv - v) * (pv - v);
     }
   k.rms_px = std::sqrt(sq / n);
   if (!(k.rms_px <= kMaxPinholeRmsPx) || !(std::abs(k.fx) > 0.0) || !(std::abs(k.fy) > 0.0)) {
     fit.reason = "the target's pixels fit a pinhole to " + std::to_string(k.rms_px) + " px RMS, more than " +
-                 std::to_string(kMaxPinholeRmsPx) + ": not a central projection";
+                 std::to_string(kMaxPinholeRmsPx) + ": not a central projection with radial distortion";
     return fit;
   }
   fit.ok = true;
@@ -73,8 +79,10 @@ ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const Pinhole& pinh
   const Pose3 S = target.sensor_pose.Inverse();
   R_sensor_frame_ = S.rotation.toRotationMatrix();
   t_sensor_frame_ = S.translation;
-  const double f = 0.5 * (std::abs(pinhole.fx) + std::abs(pinhole.fy));
-  patch_px_m_ = 0.5 * std::sqrt(static_cast<double>(neighbors)) * patch_m * f;
+  focal_px_ = 0.5 * (std::abs(pinhole.fx) + std::abs(pinhole.fy));
+  voxel_px_m_ = patch_m * focal_px_;
+  // The odd side nearest above √k: 5 for k = 20 (25 samples), 3 for k = 9.
+  side_ = 2 * static_cast<int>(std::ceil((std::sqrt(static_cast<double>(neighbors)) - 1.0) / 2.0)) + 1;
   planes_.resize(target.points.size());
   done_.assign(target.points.size(), 0);
 }
@@ -82,7 +90,8 @@ ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const Pinhole& pinh
 std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const {
   const Eigen::Vector3d q = R_sensor_frame_ * pw + t_sensor_frame_;
   if (!(q.z() > 0.0)) return -1;
-  const double fu = pinhole_.fx * q.x() / q.z() + pinhole_.cx, fv = pinhole_.fy * q.y() / q.z() + pinhole_.cy;
+  double fu = 0.0, fv = 0.0;
+  pinhole_.Project(q, fu, fv);
   // Beyond the image by more than the window (also NaN and huge values): no partner.
   if (!(fu > -1.5 && fu < width_ + 0.5 && fv > -1.5 && fv < height_ + 0.5)) return -1;
   const int uc = static_cast<int>(std::lround(fu)), vc = static_cast<int>(std::lround(fv));
@@ -109,19 +118,27 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const Eigen::Vector3f& p = cloud_.points[index];
   if (!p.allFinite()) return out;
   const double z = (R_sensor_frame_ * p.cast<double>() + t_sensor_frame_).z();
-  constexpr int kMaxHalfWidth = 16;  // [px]: 33×33, a bound on a near pixel's patch
-  const int h = std::clamp(static_cast<int>(std::lround(patch_px_m_ / z)), 1, kMaxHalfWidth);
-  // The patch's pixels within the window's metric half-diagonal of the centre, in 3D: as a k-NN
+  // side × side pixels `step` apart, step = one voxel at this depth (at least a pixel): about
+  // normal_neighbors samples a voxel apart, as the kd-tree's k nearest of the reduced cloud, at a
+  // fixed cost however dense the image (every pixel of the Kinect's 33×33 windows: 724 ms a call).
+  constexpr int kMaxStep = 64;  // [px]: a bound for pixels very near the camera
+  const int step = std::clamp(static_cast<int>(std::lround(voxel_px_m_ / z)), 1, kMaxStep);
+  const int half = (side_ - 1) / 2;
+  // The samples within the window's metric half-diagonal of the centre, in 3D: as a k-NN
   // neighbourhood, a window over a depth edge keeps its own surface only (a window's moments mixed
   // the box's face with the wall behind it, whose tilted normals pushed the SR-3000 pair 28 cm
   // sideways, reported converged).
-  const float radius = static_cast<float>(1.41421356 * (h + 0.5) * z / (0.5 * (std::abs(pinhole_.fx) + std::abs(pinhole_.fy))));
+  const float radius = static_cast<float>(1.41421356 * (half * step + 0.5) * z / focal_px_);
   const float radius_sq = radius * radius;
   const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
   const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
   PixelMoments m;
-  for (int vv = std::max(v - h, 0); vv <= std::min(v + h, height_ - 1); ++vv)
-    for (int uu = std::max(u - h, 0); uu <= std::min(u + h, width_ - 1); ++uu) {
+  for (int j = -half; j <= half; ++j) {
+    const int vv = v + j * step;
+    if (vv < 0 || vv >= height_) continue;
+    for (int i = -half; i <= half; ++i) {
+      const int uu = u + i * step;
+      if (uu < 0 || uu >= width_) continue;
       const Eigen::Vector3f& q = cloud_.points[static_cast<std::size_t>(vv) * width_ + uu];
       if (!((q - p).squaredNorm() <= radius_sq)) continue;  // also NaN
       const Eigen::Vector3d d = (q - p).cast<double>();
@@ -130,6 +147,7 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
       m.xx += d.x() * d.x(), m.xy += d.x() * d.y(), m.xz += d.x() * d.z();
       m.yy += d.y() * d.y(), m.yz += d.y() * d.z(), m.zz += d.z() * d.z();
     }
+  }
   if (m.n < 6.0) return out;
   const Eigen::Vector3d mean = m.s / m.n;
   Eigen::Matrix3d C;

@@ -3,8 +3,8 @@
 // seen as a central pinhole image (KinectFusion's projective data association, Newcombe et al.
 // 2011 §3.5). A source point is projected into the target's image with a pinhole fitted to the
 // target's own pixels; its partner is the nearest valid pixel of a 3×3 window there, with the
-// plane (centroid, normal) of a pixel patch about √normal_neighbors reduction voxels wide, of the
-// patch's pixels within its half-diagonal in 3D (computed on first use, cached).
+// plane (centroid, normal) of a patch of about normal_neighbors pixels a reduction voxel apart
+// (√k × √k), of those within its half-diagonal in 3D (computed on first use, cached).
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -16,10 +16,20 @@
 
 namespace facet::registration::detail {
 
-/// u = fx·x/z + cx, v = fy·y/z + cy in the cloud's sensor frame (u = column, v = row) [px].
+/// A central projection with radial distortion in the cloud's sensor frame (u = column, v = row):
+/// u = fx·a + gx·a·r² + hx·a·r⁴ + cx, v = fy·b + gy·b·r² + hy·b·r⁴ + cy, a = x/z, b = y/z,
+/// r² = a² + b² (Brown's k1, k2 as gx = fx·k1, hx = fx·k2, fitted per axis) [px]. A pinhole has
+/// g = h = 0; the SR4000's points, undistorted by its driver or not, fit a pinhole to 6 px RMS only.
 struct Pinhole {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  double gx = 0.0, hx = 0.0, gy = 0.0, hy = 0.0;
   double rms_px = 0.0;  ///< RMS of the fit's residuals over the valid pixels [px]
+  /// The pixel (u, v) of `q` (sensor frame, z > 0).
+  void Project(const Eigen::Vector3d& q, double& u, double& v) const {
+    const double a = q.x() / q.z(), b = q.y() / q.z(), r2 = a * a + b * b;
+    u = a * (fx + r2 * (gx + r2 * hx)) + cx;
+    v = b * (fy + r2 * (gy + r2 * hy)) + cy;
+  }
 };
 
 /// IcpTargetSearch::kProjective refuses a target whose pinhole fit leaves more than this RMS
@@ -32,7 +42,7 @@ struct PinholeFit {
   Pinhole pinhole;
   std::string reason;  ///< why not, when !ok
 };
-/// Least squares on the valid pixels (two 2×2 normal equations). Not ok: the cloud is not
+/// Least squares on the valid pixels (two 4×4 normal equations). Not ok: the cloud is not
 /// organized, has fewer than 6 valid pixels, a pixel at z <= 0 in its sensor frame, a singular fit,
 /// or rms_px > kMaxPinholeRmsPx.
 PinholeFit FitPinhole(const PointCloud& cloud);
@@ -54,8 +64,8 @@ struct PixelMoments {
 /// Not thread-safe: Plane() fills a per-pixel cache on first use (one AlignIcp call owns it).
 class ProjectiveTarget {
  public:
-  /// `patch_m` [m] > 0: the patch spans about √k of these at each pixel's depth (k = `neighbors`),
-  /// the extent of the kd-tree search's k-NN normals on the cloud reduced to that voxel.
+  /// `patch_m` [m] > 0: a patch's samples lie this far apart at each pixel's depth, √k × √k of them
+  /// (k = `neighbors`, odd side): the kd-tree search's k-NN normals on the cloud reduced to that voxel.
   ProjectiveTarget(const PointCloud& target, const Pinhole& pinhole, double patch_m, std::size_t neighbors);
 
   /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
@@ -71,7 +81,9 @@ class ProjectiveTarget {
   Pinhole pinhole_;
   Eigen::Matrix3d R_sensor_frame_;  ///< frame → sensor
   Eigen::Vector3d t_sensor_frame_;
-  double patch_px_m_ = 0.0;  ///< 0.5·√k·patch_m·f: a patch's half-width is this / z [px·m]
+  double focal_px_ = 0.0;    ///< (|fx| + |fy|) / 2 [px]
+  double voxel_px_m_ = 0.0;  ///< patch_m · focal_px_: a patch's sample step is this / z [px·m]
+  int side_ = 5;             ///< samples per patch side: the odd number at or above √neighbors
   int width_ = 0, height_ = 0;
   mutable std::vector<PixelPlane> planes_;
   mutable std::vector<std::uint8_t> done_;

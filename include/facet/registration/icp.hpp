@@ -48,14 +48,16 @@ enum class IcpTargetSearch : std::uint8_t {
   kAuto,
   /// Projective data association (KinectFusion, Newcombe et al. 2011 §3.5) for an organized target:
   /// a central pinhole (fx, fy, cx, cy) is fitted to the target's valid pixels in its sensor frame
-  /// (least squares on u = fx·x/z + cx, v = fy·y/z + cy); a source point's partner is the nearest
+  /// (least squares on u = fx·a + gx·a·r² + hx·a·r⁴ + cx, a = x/z, r² = a² + b², the same in v, b = y/z:
+  /// a pinhole with radial distortion, linear in its coefficients); a source point's partner is the nearest
   /// valid pixel within the distance limit among the 3×3 around its projection, with the plane
-  /// (normal) of a pixel patch about √normal_neighbors reduction voxels wide at that pixel's depth,
-  /// of the patch's pixels within its half-diagonal in 3D (the extent of the kd-tree search's k-NN
-  /// normals; computed on first use; a window's moments across a depth edge mixed two surfaces). Far
+  /// (normal) of a patch of √normal_neighbors × √normal_neighbors pixels one reduction voxel apart at
+  /// that pixel's depth (odd side: 5 × 5 for 20), of those within its half-diagonal in 3D (the
+  /// kd-tree search's k-NN normals; computed on first use; without the 3D test a window across a
+  /// depth edge mixed two surfaces). Far
   /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
   /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
-  /// A target that is not organized, or whose pinhole fit leaves more than 0.5 px RMS, is aligned
+  /// A target that is not organized, or whose fit leaves more than 0.5 px RMS, is aligned
   /// with kKdTree instead (IcpResult::target_search says which search gave the result).
   kProjective,
 };
