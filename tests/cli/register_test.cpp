@@ -57,7 +57,9 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     const nlohmann::json jf = nlohmann::json::parse(fast.out);
     EXPECT_TRUE(jf["converged"].get<bool>()) << jf.dump();
     // The simulator's PCD keeps the image (WIDTH × HEIGHT, VIEWPOINT): the projective search runs.
-    if (std::string(search) == "projective") EXPECT_EQ(jf["target_search"], "projective") << jf.dump();
+    if (std::string(search) == "projective") {
+      EXPECT_EQ(jf["target_search"], "projective") << jf.dump();
+    }
     const Pose3 got_fast(Eigen::Quaterniond(jf["quaternion"][3], jf["quaternion"][0], jf["quaternion"][1],
                                             jf["quaternion"][2]),
                          Eigen::Vector3d(jf["translation"][0], jf["translation"][1], jf["translation"][2]));
