@@ -572,7 +572,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
-    if (projective) matcher.projective.emplace(target, pinhole.pinhole, plane_scale, config.normal_neighbors);
+    if (projective) matcher.projective.emplace(target, pinhole, plane_scale, config.normal_neighbors);
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());

@@ -7,14 +7,17 @@
 
 namespace facet::registration::detail {
 
-PinholeFit FitPinhole(const PointCloud& cloud) {
+namespace {
+
+// FitPinhole in the frame `S` maps the points into (frame → camera).
+PinholeFit FitPinholeIn(const PointCloud& cloud, const Pose3& S) {
   PinholeFit fit;
+  fit.T_camera_frame = S;
   if (!cloud.organized() || cloud.width == 0 ||
       static_cast<std::size_t>(cloud.width) * cloud.height != cloud.points.size()) {
     fit.reason = "the target is not organized (height " + std::to_string(cloud.height) + ")";
     return fit;
   }
-  const Pose3 S = cloud.sensor_pose.Inverse();
   const Eigen::Matrix3d R = S.rotation.toRotationMatrix();
   // Normal equations of u = fx·a + gx·a·r² + hx·a·r⁴ + cx (a = x/z, b = y/z, r² = a² + b²) and the
   // same in v, b, fy, gy, hy, cy: linear in the coefficients.
@@ -70,16 +73,28 @@ PinholeFit FitPinhole(const PointCloud& cloud) {
   return fit;
 }
 
-ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const Pinhole& pinhole, double patch_m,
+}  // namespace
+
+PinholeFit FitPinhole(const PointCloud& cloud) {
+  const PinholeFit in_sensor = FitPinholeIn(cloud, cloud.sensor_pose.Inverse());
+  if (in_sensor.ok || cloud.sensor_pose.translation.norm() + cloud.sensor_pose.rotation.vec().norm() == 0.0)
+    return in_sensor;
+  // A VIEWPOINT that is not the camera's (the PCL tutorial's Kinect captures carry a half turn
+  // about x, which puts every pixel behind it): the cloud's own frame, when that is a pinhole image.
+  PinholeFit in_frame = FitPinholeIn(cloud, Pose3());
+  return in_frame.ok ? in_frame : in_sensor;
+}
+
+ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const PinholeFit& fit, double patch_m,
                                    std::size_t neighbors)
     : cloud_(target),
-      pinhole_(pinhole),
+      pinhole_(fit.pinhole),
       width_(static_cast<int>(target.width)),
       height_(static_cast<int>(target.height)) {
-  const Pose3 S = target.sensor_pose.Inverse();
+  const Pose3& S = fit.T_camera_frame;
   R_sensor_frame_ = S.rotation.toRotationMatrix();
   t_sensor_frame_ = S.translation;
-  focal_px_ = 0.5 * (std::abs(pinhole.fx) + std::abs(pinhole.fy));
+  focal_px_ = 0.5 * (std::abs(fit.pinhole.fx) + std::abs(fit.pinhole.fy));
   voxel_px_m_ = patch_m * focal_px_;
   // The odd side nearest above √k: 5 for k = 20 (25 samples), 3 for k = 9.
   side_ = 2 * static_cast<int>(std::ceil((std::sqrt(static_cast<double>(neighbors)) - 1.0) / 2.0)) + 1;

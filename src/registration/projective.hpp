@@ -19,7 +19,7 @@ namespace facet::registration::detail {
 /// A central projection with radial distortion in the cloud's sensor frame (u = column, v = row):
 /// u = fx·a + gx·a·r² + hx·a·r⁴ + cx, v = fy·b + gy·b·r² + hy·b·r⁴ + cy, a = x/z, b = y/z,
 /// r² = a² + b² (Brown's k1, k2 as gx = fx·k1, hx = fx·k2, fitted per axis) [px]. A pinhole has
-/// g = h = 0; the SR4000's points, undistorted by its driver or not, fit a pinhole to 6 px RMS only.
+/// g = h = 0. The SR4000's points fit a pinhole to 5.7–6.0 px RMS, this model to 1.3–1.5 px.
 struct Pinhole {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
   double gx = 0.0, hx = 0.0, gy = 0.0, hy = 0.0;
@@ -40,11 +40,15 @@ inline constexpr double kMaxPinholeRmsPx = 0.5;
 struct PinholeFit {
   bool ok = false;
   Pinhole pinhole;
+  Pose3 T_camera_frame;  ///< the cloud's frame into the frame of the fit (the sensor's, or identity)
   std::string reason;  ///< why not, when !ok
 };
 /// Least squares on the valid pixels (two 4×4 normal equations). Not ok: the cloud is not
 /// organized, has fewer than 6 valid pixels, a pixel at z <= 0 in its sensor frame, a singular fit,
 /// or rms_px > kMaxPinholeRmsPx.
+/// Fitted in the sensor frame (`sensor_pose`); when that fails and the pose is not the identity,
+/// in the cloud's own frame (a VIEWPOINT that is not the camera's), the sensor frame's reason kept
+/// when both fail.
 PinholeFit FitPinhole(const PointCloud& cloud);
 
 /// A pixel patch's plane: centroid (target frame) and unit normal (NaN: none, fewer than 6 valid
@@ -66,7 +70,7 @@ class ProjectiveTarget {
  public:
   /// `patch_m` [m] > 0: a patch's samples lie this far apart at each pixel's depth, √k × √k of them
   /// (k = `neighbors`, odd side): the kd-tree search's k-NN normals on the cloud reduced to that voxel.
-  ProjectiveTarget(const PointCloud& target, const Pinhole& pinhole, double patch_m, std::size_t neighbors);
+  ProjectiveTarget(const PointCloud& target, const PinholeFit& fit, double patch_m, std::size_t neighbors);
 
   /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
   /// sqrt(limit_sq); -1 when none (behind the camera, outside the image, all invalid or too far).

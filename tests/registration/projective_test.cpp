@@ -98,6 +98,21 @@ TEST(ProjectiveSearch, TargetThatIsNotAPinholeImageFallsBack) {
   EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
 }
 
+TEST(ProjectiveSearch, ViewpointThatIsNotTheCamerasFitsInTheCloudsFrame) {
+  // The PCL tutorial's Kinect captures: VIEWPOINT 0 0 0 0 1 0 0 (a half turn about x) over points
+  // given in the camera frame; in that "sensor frame" every pixel lies behind the camera.
+  PairFixture f = RoomPair();
+  f.target.sensor_pose = Pose3(Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0), Eigen::Vector3d::Zero());
+  const detail::PinholeFit fit = detail::FitPinhole(f.target);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_LT(fit.pinhole.rms_px, 0.01);
+  EXPECT_LT(fit.T_camera_frame.translation.norm() + fit.T_camera_frame.rotation.vec().norm(), 1e-12);
+  const IcpResult r = AlignIcp(f.source, f.target, Pose3(), Projective());
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+}
+
 TEST(ProjectiveSearch, NanPixelsAreSkipped) {
   // A third of the target's pixels invalid (every third one, and a whole band of rows).
   const PairFixture f = RoomPair();
