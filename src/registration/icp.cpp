@@ -5,7 +5,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -87,14 +86,13 @@ constexpr std::size_t kSymmetryProbeIterations = 30;       ///< symmetry check: 
 /// (5000). The far phase was 60 % of the check's instructions with all 1000.
 constexpr std::size_t kSymmetryProbeFarPoints = 200;
 
-// The valid points (float or double), or the centroid of each occupied voxel (in order of first
-// occurrence, so the result is deterministic).
-template <class Points>
-std::vector<Eigen::Vector3d> ReducePoints(const Points& points, double voxel) {
+// The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
+// so the result is deterministic).
+std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) {
   std::vector<Eigen::Vector3d> out;
   if (voxel <= 0.0) {
-    for (const auto& p : points)
-      if (p.allFinite()) out.push_back(p.template cast<double>());
+    for (const auto& p : cloud.points)
+      if (p.allFinite()) out.push_back(p.cast<double>());
     return out;
   }
   struct Acc {
@@ -102,11 +100,11 @@ std::vector<Eigen::Vector3d> ReducePoints(const Points& points, double voxel) {
     std::size_t n = 0;
   };
   std::vector<Acc> acc;
-  detail::CellIndex slot(points.size() / 2);
+  detail::CellIndex slot(cloud.points.size() / 2);
   const double inv_voxel = 1.0 / voxel;
-  for (const auto& p : points) {
+  for (const auto& p : cloud.points) {
     if (!p.allFinite()) continue;
-    const Eigen::Vector3d q = p.template cast<double>();
+    const Eigen::Vector3d q = p.cast<double>();
     const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, inv_voxel)));
     if (s == acc.size()) acc.emplace_back();
     acc[s].sum += q;
@@ -116,7 +114,6 @@ std::vector<Eigen::Vector3d> ReducePoints(const Points& points, double voxel) {
   for (const Acc& a : acc) out.push_back(a.sum / static_cast<double>(a.n));
   return out;
 }
-std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) { return ReducePoints(cloud.points, voxel); }
 
 // At most `most` of `points`, every n-th: deterministic, spread like the reduction's order.
 std::vector<Eigen::Vector3d> EveryNth(const std::vector<Eigen::Vector3d>& points, std::size_t most) {
