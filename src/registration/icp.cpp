@@ -15,6 +15,7 @@
 #include "facet/search/kd_tree.hpp"
 #include "gicp_steps.hpp"
 #include "pose_cycle.hpp"
+#include "projective.hpp"
 #include "robust.hpp"
 #include "voxel_planes.hpp"
 
@@ -202,6 +203,9 @@ struct Matcher {
   std::unique_ptr<search::KdTree> tree;
   NormalEstimate normals;
   std::optional<detail::VoxelPlanes> planes;
+  /// kProjective: the target's image, the near phase's partners (the far phase and the symmetry
+  /// check run on `planes`, as kVoxelPlanes).
+  std::optional<detail::ProjectiveTarget> projective;
 };
 
 // The voxel planes of `target_points` with their anchors' kd-tree; empty `planes` when the target
@@ -238,7 +242,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   std::vector<Pair>& pairs = o.pairs;
   search::Neighbor nb;
   std::vector<double> distances, abs_r, weights;
-  // kVoxelPlanes far from the solution: nearest plane centroids for a subset (IcpTargetSearch).
+  // kVoxelPlanes, kProjective far from the solution: nearest cell centroids for a subset (IcpTargetSearch).
+  // kProjective's near phase on its image; its symmetry-check probes stay on the planes.
+  const bool projective = m.projective.has_value() && !probe;
   bool far = m.use_planes;
   // kVoxelPlanes once settled on the pyramid: a last phase that solves without the pairs whose plane
   // came from a coarser cell and is thicker than the typical finest plane (such a plane averages over
@@ -267,6 +273,16 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         if (pm.plane == nullptr) continue;
         pairs.push_back({p, pw, q, pm.plane->normal, std::sqrt(nb.squared_distance), 1.0,
                          pm.plane->normal.cast<double>().dot(pw - q)});
+        continue;
+      }
+      if (projective) {  // the nearest pixel around the projection, its patch's plane
+        double d2 = 0.0;
+        const std::ptrdiff_t pixel = m.projective->Nearest(pw, limit_sq, d2);
+        if (pixel < 0) continue;
+        const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(pixel));
+        if (!pp.normal.allFinite()) continue;
+        const Eigen::Vector3d q = m.projective->Point(static_cast<std::size_t>(pixel));
+        pairs.push_back({p, pw, q, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - q)});
         continue;
       }
       if (m.use_planes) {
@@ -307,7 +323,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         for (Pair& pr : pairs) pr.prior = 1.0;
     }
     // On the planes |residual| is the pair distance, so one median serves the kernel and the spread.
-    const bool residual_is_distance = m.use_planes && !far;
+    const bool residual_is_distance = m.use_planes && !far && !projective;
     double median_distance = -1.0;  // < 0: not computed yet
     double k = config.kernel_scale_m;
     if (k == 0.0) {
@@ -361,9 +377,9 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       if (h.valid) next = h.T_target_source;
     }
     const Pose3 step = next * T.Inverse();
-    // kVoxelPlanes: the cell assignment is discontinuous, so near the solution the pose can cycle
-    // between a few poses as points change cells (detail::PoseCycle).
-    const bool cycled = m.use_planes && !far && recent.Returns(next, config);
+    // kVoxelPlanes, kProjective: the cell (pixel) assignment is discontinuous, so near the solution the
+    // pose can cycle between a few poses as points change cells or pixels (detail::PoseCycle).
+    const bool cycled = (m.use_planes || projective) && !far && recent.Returns(next, config);
     recent.Push(T);
     T = next;
     if (median_distance < 0.0) {
@@ -387,7 +403,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     }
     if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled) {
       recent.Clear();
-      if (m.use_planes && !thin_only) {
+      if (m.use_planes && !projective && !thin_only) {
         thin_only = true;
         continue;
       }
@@ -478,12 +494,23 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   }
   source.CheckConsistent();
   target.CheckConsistent();
+  const bool projective = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kProjective;
+  detail::PinholeFit pinhole;
+  if (projective) {
+    // IcpTargetSearch::kProjective: the target's pinhole, else the kd-tree search.
+    pinhole = detail::FitPinhole(target);
+    if (!pinhole.ok) {
+      IcpConfig exact = config;
+      exact.target_search = IcpTargetSearch::kKdTree;
+      return AlignIcp(source, target, initial, exact);
+    }
+  }
   IcpResult r;
   r.T_target_source = initial;
-  r.target_search =
-      config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
-          ? IcpTargetSearch::kVoxelPlanes
-          : IcpTargetSearch::kKdTree;
+  r.target_search = projective ? IcpTargetSearch::kProjective
+                    : config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kVoxelPlanes
+                        ? IcpTargetSearch::kVoxelPlanes
+                        : IcpTargetSearch::kKdTree;
   double voxel = config.source_voxel_m;
   std::vector<Eigen::Vector3d> src;
   if (voxel < 0.0) {
@@ -529,7 +556,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  "needs 6 or more in each: points on a line?";
       return r;
     }
-  } else if (matcher.to_plane && config.target_search == IcpTargetSearch::kVoxelPlanes) {
+  } else if (matcher.to_plane && (config.target_search == IcpTargetSearch::kVoxelPlanes || projective)) {
     if (!(plane_scale > 0.0)) {
       r.status = IcpStatus::kTooFewPoints;
       r.reason = "the source points all coincide; ICP needs an extent";
@@ -542,6 +569,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
+    if (projective) matcher.projective.emplace(target, pinhole, plane_scale, config.normal_neighbors);
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());
@@ -568,7 +596,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
     r.final_limit_m = out.limit_m;
     // Of the last iteration's pairs; on the voxel planes with normals of normal_neighbors' support.
     r.conditioning = out.lost ? 0.0
-                              : Conditioning(out.pairs, matcher.use_planes ? &*matcher.planes : nullptr,
+                              : Conditioning(out.pairs, matcher.use_planes && !projective ? &*matcher.planes : nullptr,
                                              config.normal_neighbors);
     r.reason.clear();
     if (out.lost) {
