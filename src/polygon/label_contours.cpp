@@ -3,6 +3,7 @@
 #include <array>
 #include <bit>
 #include <cstddef>
+#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -187,14 +188,68 @@ std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& la
   return rings;
 }
 
-CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height) {
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height,
+                             const SinglePixelDrop* drop) {
   const Grid grid(labels, width, height);
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
   CornerRings out;
   // Room for a vertex per four pixels up front (memory only; pages are touched as they fill):
   // noisy frames reach a vertex per eight pixels, and growing by doubling copied every vertex.
   out.vertices.reserve(std::size_t{width} * height / 4);
+  const std::size_t drop_labels = drop ? drop->labels.size() : 0;
+  if (drop) {
+    out.dropped.assign(drop_labels, 0);
+    out.dropped_island_box.assign(drop_labels, {std::numeric_limits<std::int32_t>::max(),
+                                                std::numeric_limits<std::int32_t>::max(),
+                                                std::numeric_limits<std::int32_t>::min(),
+                                                std::numeric_limits<std::int32_t>::min()});
+  }
+  const int w = grid.width(), h = grid.height();
+  // Single-pixel rings to drop instead of walking. The scan meets a ring first at its leftmost
+  // horizontal step of its top row: an isolated pixel F of the label from its left neighbour
+  // (k0 = 2), a one-pixel hole G from the label's pixel on its left (k0 = 0, F = G − 1), so each
+  // case is tested in its own branch only. The walk would mark bit k of F for each of its steps;
+  // the scan reads only bits 0 (G right of F) and 2 (G left of F), so those are marked as the
+  // walk marks them.
+  auto dropped_island = [&](std::uint32_t label, int fu, int fv) {
+    if (grid.At(fu + 1, fv) != label && grid.At(fu, fv - 1) != label && grid.At(fu, fv + 1) != label &&
+        drop->Below(label, fu, fv, false)) {  // F's left neighbour differs: the step from it
+      // F alone: the ring around its square; a corner where a diagonal neighbour carries the
+      // label is a saddle and moves 1/64 px towards F's centre (as in the walk below).
+      visited[static_cast<std::size_t>(fv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(fu)] |= 0xF;
+      constexpr int kHalf = kCornerScale / 2;
+      std::array<std::int32_t, 4>& box = out.dropped_island_box[label];
+      for (const int du : {-1, 1})
+        for (const int dv : {-1, 1}) {
+          const bool saddle = grid.At(fu + du, fv + dv) == label;
+          const std::int32_t x = kCornerScale * fu + du * kHalf - (saddle ? du : 0);
+          const std::int32_t y = kCornerScale * fv + dv * kHalf - (saddle ? dv : 0);
+          box = {std::min(box[0], x), std::min(box[1], y), std::max(box[2], x), std::max(box[3], y)};
+        }
+      ++out.dropped[label];
+      return true;
+    }
+    return false;
+  };
+  auto dropped_hole = [&](std::uint32_t label, int gu, int gv) {
+    if (gu + 1 >= w || gv < 1 || gv + 1 >= h) return false;  // gu >= 1: F = G − 1 is in the grid
+    const std::uint32_t* above = grid.Row(gv - 1) + gu;
+    const std::uint32_t* row = grid.Row(gv) + gu;
+    const std::uint32_t* below = grid.Row(gv + 1) + gu;
+    if (row[1] != label || above[0] != label || below[0] != label || above[-1] != label || above[1] != label ||
+        below[-1] != label || below[1] != label || !drop->Below(label, gu, gv, true))
+      return false;
+    const std::size_t g = static_cast<std::size_t>(gv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gu);
+    visited[g - 1] |= 1u;  // F = G − 1, G on its right
+    visited[g + 1] |= 4u;  // F = G + 1, G on its left
+    ++out.dropped[label];
+    return true;
+  };
   ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
+    // k0 = 0: F = (i0, j0), G = F + (1, 0); k0 = 2: F = (i0 + 1, j0 + 1), G = F − (1, 0).
+    if (label < drop_labels &&
+        (k0 == 0 ? dropped_hole(label, i0 + 1, j0) : dropped_island(label, i0 + 1, j0 + 1)))
+      return;
     CornerRing ring;
     ring.label = label;
     ring.first = static_cast<std::uint32_t>(out.vertices.size());

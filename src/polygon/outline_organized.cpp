@@ -244,6 +244,27 @@ class PlaneLifter {
     const double bound = s_ * s_ * std::abs(hu_.dot(hv_.cross(hn_))) / (w_min * w_min * w_min);
     return std::isfinite(bound) ? bound * (1.0 + 1e-9) : kNone;  // margin for rounding
   }
+  /// The single-pixel drop thresholds of this plane (SinglePixelDrop::Label, from the same
+  /// determinant as MaxAreaPerPixel, with a margin for rounding); never dropping without a
+  /// homography or for a zero area filter.
+  SinglePixelDrop::Label DropThresholds(double min_island_m2, double min_hole_m2) const {
+    SinglePixelDrop::Label l;
+    if (!homography_ || !(s_ != 0.0) || !std::isfinite(s_)) return l;
+    const double sign = s_ > 0.0 ? 1.0 : -1.0;
+    l.ax = sign * hn_.x();
+    l.ay = sign * hn_.y();
+    l.az = sign * hn_.z();
+    l.half = 0.5 * (std::abs(l.ax) + std::abs(l.ay)) * (1.0 + 1e-9) + 1e-12 * std::abs(l.az);
+    const double c = s_ * s_ * std::abs(hu_.dot(hv_.cross(hn_))) * (1.0 + 1e-6);
+    auto threshold = [c](double min_area) {
+      const double w = std::cbrt(c / min_area) * (1.0 + 1e-6);
+      return min_area > 0.0 && std::isfinite(w) && w > 0.0 ? w : std::numeric_limits<double>::infinity();
+    };
+    if (!std::isfinite(l.ax + l.ay + l.az + c)) return SinglePixelDrop::Label{};
+    l.island_w = threshold(min_island_m2);
+    l.hole_w = threshold(min_hole_m2);
+    return l;
+  }
   const RayField& rays() const { return rays_; }
 
  private:
@@ -300,13 +321,13 @@ bool CertainlyBelow(const CornerRings& traced, const CornerRing& ring, const Pla
 // rings: min_polygon_area_m2), which are marked skipped; false when a vertex cannot be lifted or
 // orientations disagree.
 bool LiftRings(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const PlaneLifter& lift,
-               const OutlineConfig& config, std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted,
-               RegionRings& out) {
+               const std::array<std::int32_t, 4>& dropped_box, const OutlineConfig& config,
+               std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionRings& out) {
   // Every ring lies in the bounding box of the region's outer rings: one bound of the area per
   // pixel over it lets most tiny rings (noise specks, dropouts) be skipped from their pixel area
-  // alone, without lifting their box (CertainlyBelow).
-  std::int32_t x0 = std::numeric_limits<std::int32_t>::max(), y0 = x0, x1 = std::numeric_limits<std::int32_t>::min(),
-               y1 = x1;
+  // alone, without lifting their box (CertainlyBelow). The box includes the single-pixel islands
+  // dropped while tracing (`dropped_box`), so it is the box of every outer ring of the region.
+  std::int32_t x0 = dropped_box[0], y0 = dropped_box[1], x1 = dropped_box[2], y1 = dropped_box[3];
   for (const std::uint32_t r : ring_ids) {
     const CornerRing& ring = traced.rings[r];
     if (!(ring.signed_area_px > 0.0)) continue;
@@ -601,7 +622,13 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
                  std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
   const PlaneLifter lift(rays, plane, frame);
-  if (!LiftRings(traced, ring_ids, lift, config, image, lifted, rr)) return false;
+  constexpr std::array<std::int32_t, 4> kNoBox{std::numeric_limits<std::int32_t>::max(),
+                                               std::numeric_limits<std::int32_t>::max(),
+                                               std::numeric_limits<std::int32_t>::min(),
+                                               std::numeric_limits<std::int32_t>::min()};
+  const std::array<std::int32_t, 4>& dropped_box =
+      region.plane_id < traced.dropped_island_box.size() ? traced.dropped_island_box[region.plane_id] : kNoBox;
+  if (!LiftRings(traced, ring_ids, lift, dropped_box, config, image, lifted, rr)) return false;
   // Smallest first: a hole belongs to the smallest outer ring around it. The keys are sorted as
   // (pixel area, ring) pairs (the same order as comparing through the rings, without the lookups).
   std::vector<std::pair<double, std::size_t>> keys;
@@ -659,7 +686,21 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
 void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                       const std::vector<Plane>& planes, const OutlineConfig& config,
                       std::vector<RegionOutline>& regions) {
-  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height);
+  const RayField rays(cloud);
+  // Single-pixel rings whose pixel square certainly lifts to less than their area filter
+  // (min_polygon_area_m2 for an isolated pixel, min_hole_area_m2 for a one-pixel hole) are dropped
+  // while tracing, never walked, lifted or sorted (SinglePixelDrop, bound at the pixel itself):
+  // they would be dropped by that filter later (skipped by LiftRings, or lifted and then below it).
+  // Noisy frames have thousands of them (the sim Kinect room: 1 994 of its 2 522 rings).
+  SinglePixelDrop drop;
+  drop.labels.resize(planes.size() + 1);
+  for (std::size_t k = 1; k <= planes.size(); ++k) {
+    if (regions[k - 1].status != OutlineStatus::kOk) continue;
+    const PlaneFrame frame = PlaneFrame::Of(planes[k - 1]);
+    const PlaneLifter lift(rays, planes[k - 1], frame);
+    drop.labels[k] = lift.DropThresholds(config.min_polygon_area_m2, config.min_hole_area_m2);
+  }
+  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height, &drop);
   std::vector<std::vector<std::uint32_t>> by_label(planes.size() + 1);
   for (std::uint32_t r = 0; r < traced.rings.size(); ++r) {
     if (traced.rings[r].label > planes.size())  // statistics given for other labels
@@ -668,10 +709,13 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
     by_label[traced.rings[r].label].push_back(r);
   }
   std::vector<Eigen::Vector2d> image(traced.vertices.size()), lifted(traced.vertices.size());
-  const RayField rays(cloud);
   for (std::size_t k = 1; k <= planes.size(); ++k) {
     RegionOutline& region = regions[k - 1];
-    if (by_label[k].empty() || region.status != OutlineStatus::kOk) continue;
+    if (region.status != OutlineStatus::kOk) continue;
+    if (by_label[k].empty()) {  // every ring (if any) dropped while tracing: all below the area filter
+      if (traced.dropped[k] > 0) region.status = OutlineStatus::kTooSmall;
+      continue;
+    }
     const Plane& plane = planes[k - 1];
     const PlaneFrame frame = PlaneFrame::Of(plane);
     if (!BuildRegion(traced, by_label[k], rays, plane, frame, config, image, lifted, region)) {

@@ -12,6 +12,8 @@
 // Rings keep F on their left (x = column, y = row, taken as a mathematical frame), so outer rings
 // have positive and hole rings negative signed area; rings are simple and mutually disjoint.
 #include <Eigen/Core>
+#include <array>
+#include <limits>
 #include <cstdint>
 #include <vector>
 
@@ -46,12 +48,38 @@ struct CornerRing {
   std::uint32_t first = 0, count = 0;  ///< vertices[first, first + count) of CornerRings
   double signed_area_px = 0.0;         ///< [px²] > 0 outer ring, < 0 hole
 };
+/// Single-pixel rings (an isolated pixel of a label, or one pixel of another label whose 8
+/// neighbours all carry the label) that are certainly below their area filters: recognised from
+/// the pixel and its neighbours when the scan reaches them, and then never walked or stored.
+/// Per label, the lift of image point x = (x, y, 1) onto the plane has Jacobian determinant
+/// c / w(x)³ with w affine (PlaneLifter::MaxAreaPerPixel), so a pixel's square lifts to at most
+/// c / w_min³ with w_min the smallest w over its corners (w signed so that in front of the sensor
+/// is positive): below `min_area` when w_min > ∛(c / min_area).
+struct SinglePixelDrop {
+  struct Label {
+    double ax = 0.0, ay = 0.0, az = 0.0;  ///< w(x) = ax·x + ay·y + az (in front: w > 0)
+    double half = 0.0;                    ///< ½(|ax| + |ay|): w(centre) − half = w_min over a pixel
+    double island_w = std::numeric_limits<double>::infinity();  ///< drop isolated pixels when w_min > this
+    double hole_w = std::numeric_limits<double>::infinity();    ///< drop one-pixel holes when w_min > this
+  };
+  std::vector<Label> labels;  ///< [label]; labels beyond its size are never dropped
+  /// Whether the square of pixel (u, v) lifts to less than the island (or hole) area filter.
+  bool Below(std::uint32_t label, int u, int v, bool hole) const {
+    const Label& l = labels[label];
+    return l.ax * u + l.ay * v + l.az - l.half > (hole ? l.hole_w : l.island_w);
+  }
+};
 struct CornerRings {
   std::vector<CornerVertex> vertices;  ///< every ring's vertices, ring after ring
   std::vector<CornerRing> rings;
+  /// Per label (when a SinglePixelDrop was given): how many rings were dropped, and the bounding
+  /// box (x0, y0, x1, y1) [1/kCornerScale px] of the dropped islands' corners (empty: x0 > x1).
+  std::vector<std::uint32_t> dropped;
+  std::vector<std::array<std::int32_t, 4>> dropped_island_box;
 };
 /// Every ring of every non-zero label as pixel-corner rings. `labels` has width·height entries.
-CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height);
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height,
+                             const SinglePixelDrop* drop = nullptr);
 
 /// Image position of a vertex (pixel centres at integer coordinates).
 Eigen::Vector2d ImagePosition(const ContourVertex& v, std::uint32_t width);
