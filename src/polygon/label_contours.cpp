@@ -272,6 +272,28 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     if (ring.count > 0)
       twice_area += static_cast<long long>(v[ring.count - 1].x) * v[0].y - static_cast<long long>(v[ring.count - 1].y) * v[0].x;
     ring.signed_area_px = static_cast<double>(twice_area) / (2.0 * kCornerScale * kCornerScale);
+    // A walked ring certainly below its filter (its pixel area times the lift's bound over its
+    // box) is not stored either; an outer ring's box still enters the region's box.
+    if (label < drop_labels && ring.count > 0) {
+      std::int32_t x0 = v[0].x, x1 = x0, y0 = v[0].y, y1 = y0;
+      for (std::uint32_t a = 1; a < ring.count; ++a) {
+        x0 = std::min(x0, v[a].x);
+        x1 = std::max(x1, v[a].x);
+        y0 = std::min(y0, v[a].y);
+        y1 = std::max(y1, v[a].y);
+      }
+      const bool hole = ring.signed_area_px < 0.0;
+      if (drop->Below(label, std::abs(ring.signed_area_px), x0 / double(kCornerScale), y0 / double(kCornerScale),
+                      x1 / double(kCornerScale), y1 / double(kCornerScale), hole)) {
+        if (!hole) {
+          std::array<std::int32_t, 4>& box = out.dropped_island_box[label];
+          box = {std::min(box[0], x0), std::min(box[1], y0), std::max(box[2], x1), std::max(box[3], y1)};
+        }
+        ++out.dropped[label];
+        out.vertices.resize(ring.first);
+        return;
+      }
+    }
     out.rings.push_back(ring);
   });
   return out;

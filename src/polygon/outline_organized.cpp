@@ -263,6 +263,12 @@ class PlaneLifter {
     if (!std::isfinite(l.ax + l.ay + l.az + c)) return SinglePixelDrop::Label{};
     l.island_w = threshold(min_island_m2);
     l.hole_w = threshold(min_hole_m2);
+    auto k = [c](double min_area) {
+      const double v = c / min_area * (1.0 + 1e-5);
+      return min_area > 0.0 && std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+    };
+    l.outer_k = k(std::min(min_island_m2, min_hole_m2));
+    l.hole_k = k(min_hole_m2);
     return l;
   }
   const RayField& rays() const { return rays_; }

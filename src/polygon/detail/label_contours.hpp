@@ -13,6 +13,7 @@
 // have positive and hole rings negative signed area; rings are simple and mutually disjoint.
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <cstdint>
 #include <vector>
@@ -61,12 +62,27 @@ struct SinglePixelDrop {
     double half = 0.0;                    ///< ½(|ax| + |ay|): w(centre) − half = w_min over a pixel
     double island_w = std::numeric_limits<double>::infinity();  ///< drop isolated pixels when w_min > this
     double hole_w = std::numeric_limits<double>::infinity();    ///< drop one-pixel holes when w_min > this
+    /// Any walked ring of A px² whose box has w_min: dropped when w_min > 0 and w_min³ > k·A, with
+    /// k = c / min_hole_area_m2 for holes and c / min(min_polygon_area_m2, min_hole_area_m2) for
+    /// outer rings (so every hole inside a dropped outer ring, smaller and in its box, goes too).
+    double outer_k = std::numeric_limits<double>::infinity(), hole_k = std::numeric_limits<double>::infinity();
   };
   std::vector<Label> labels;  ///< [label]; labels beyond its size are never dropped
   /// Whether the square of pixel (u, v) lifts to less than the island (or hole) area filter.
   bool Below(std::uint32_t label, int u, int v, bool hole) const {
     const Label& l = labels[label];
     return l.ax * u + l.ay * v + l.az - l.half > (hole ? l.hole_w : l.island_w);
+  }
+  /// Whether a walked ring of |area_px| px² within the image box [x0, x1]×[y0, y1] [px] certainly
+  /// lifts to less than its filter.
+  bool Below(std::uint32_t label, double area_px, double x0, double y0, double x1, double y1, bool hole) const {
+    const Label& l = labels[label];
+    // w_min over the box: w at its centre less half its extents along |∂w/∂x|, |∂w/∂y| (margins
+    // for rounding as in `half`).
+    const double w = l.ax * 0.5 * (x0 + x1) + l.ay * 0.5 * (y0 + y1) + l.az -
+                     0.5 * (std::abs(l.ax) * (x1 - x0) + std::abs(l.ay) * (y1 - y0)) * (1.0 + 1e-9) -
+                     1e-12 * std::abs(l.az);
+    return w > 0.0 && w * w * w > (hole ? l.hole_k : l.outer_k) * area_px;
   }
 };
 struct CornerRings {
