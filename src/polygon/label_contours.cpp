@@ -188,8 +188,8 @@ std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& la
   return rings;
 }
 
-CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height,
-                             const SinglePixelDrop* drop) {
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
+                             std::uint32_t height, const SinglePixelDrop* drop) {
   const Grid grid(labels, width, height);
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
   CornerRings out;
@@ -199,10 +199,9 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
   const std::size_t drop_labels = drop ? drop->labels.size() : 0;
   if (drop) {
     out.dropped.assign(drop_labels, 0);
-    out.dropped_island_box.assign(drop_labels, {std::numeric_limits<std::int32_t>::max(),
-                                                std::numeric_limits<std::int32_t>::max(),
-                                                std::numeric_limits<std::int32_t>::min(),
-                                                std::numeric_limits<std::int32_t>::min()});
+    out.dropped_island_box.assign(
+        drop_labels, {std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
+                      std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min()});
   }
   const int w = grid.width(), h = grid.height();
   // Single-pixel rings to drop instead of walking. The scan meets a ring first at its leftmost
@@ -216,7 +215,8 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
         drop->Below(label, fu, fv, false)) {  // F's left neighbour differs: the step from it
       // F alone: the ring around its square; a corner where a diagonal neighbour carries the
       // label is a saddle and moves 1/64 px towards F's centre (as in the walk below).
-      visited[static_cast<std::size_t>(fv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(fu)] |= 0xF;
+      visited[static_cast<std::size_t>(fv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(fu)] |=
+          0xF;
       constexpr int kHalf = kCornerScale / 2;
       std::array<std::int32_t, 4>& box = out.dropped_island_box[label];
       for (const int du : {-1, 1})
@@ -236,10 +236,11 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     const std::uint32_t* above = grid.Row(gv - 1) + gu;
     const std::uint32_t* row = grid.Row(gv) + gu;
     const std::uint32_t* below = grid.Row(gv + 1) + gu;
-    if (row[1] != label || above[0] != label || below[0] != label || above[-1] != label || above[1] != label ||
-        below[-1] != label || below[1] != label || !drop->Below(label, gu, gv, true))
+    if (row[1] != label || above[0] != label || below[0] != label || above[-1] != label ||
+        above[1] != label || below[-1] != label || below[1] != label || !drop->Below(label, gu, gv, true))
       return false;
-    const std::size_t g = static_cast<std::size_t>(gv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gu);
+    const std::size_t g =
+        static_cast<std::size_t>(gv) * static_cast<std::size_t>(w) + static_cast<std::size_t>(gu);
     visited[g - 1] |= 1u;  // F = G − 1, G on its right
     visited[g + 1] |= 4u;  // F = G + 1, G on its left
     ++out.dropped[label];
@@ -283,8 +284,9 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
         y1 = std::max(y1, v[a].y);
       }
       const bool hole = ring.signed_area_px < 0.0;
-      if (drop->Below(label, std::abs(ring.signed_area_px), x0 / double(kCornerScale), y0 / double(kCornerScale),
-                      x1 / double(kCornerScale), y1 / double(kCornerScale), hole)) {
+      if (drop->Below(label, std::abs(ring.signed_area_px), x0 / double(kCornerScale),
+                      y0 / double(kCornerScale), x1 / double(kCornerScale), y1 / double(kCornerScale),
+                      hole)) {
         if (!hole) {
           std::array<std::int32_t, 4>& box = out.dropped_island_box[label];
           box = {std::min(box[0], x0), std::min(box[1], y0), std::max(box[2], x1), std::max(box[3], y1)};

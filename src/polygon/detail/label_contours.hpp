@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace facet::polygon::detail {
@@ -65,7 +65,8 @@ struct SinglePixelDrop {
     /// Any walked ring of A px² whose box has w_min: dropped when w_min > 0 and w_min³ > k·A, with
     /// k = c / min_hole_area_m2 for holes and c / min(min_polygon_area_m2, min_hole_area_m2) for
     /// outer rings (so every hole inside a dropped outer ring, smaller and in its box, goes too).
-    double outer_k = std::numeric_limits<double>::infinity(), hole_k = std::numeric_limits<double>::infinity();
+    double outer_k = std::numeric_limits<double>::infinity(),
+           hole_k = std::numeric_limits<double>::infinity();
   };
   std::vector<Label> labels;  ///< [label]; labels beyond its size are never dropped
   /// Whether the square of pixel (u, v) lifts to less than the island (or hole) area filter.
@@ -75,7 +76,8 @@ struct SinglePixelDrop {
   }
   /// Whether a walked ring of |area_px| px² within the image box [x0, x1]×[y0, y1] [px] certainly
   /// lifts to less than its filter.
-  bool Below(std::uint32_t label, double area_px, double x0, double y0, double x1, double y1, bool hole) const {
+  bool Below(std::uint32_t label, double area_px, double x0, double y0, double x1, double y1,
+             bool hole) const {
     const Label& l = labels[label];
     // w_min over the box: w at its centre less half its extents along |∂w/∂x|, |∂w/∂y| (margins
     // for rounding as in `half`).
@@ -94,8 +96,8 @@ struct CornerRings {
   std::vector<std::array<std::int32_t, 4>> dropped_island_box;
 };
 /// Every ring of every non-zero label as pixel-corner rings. `labels` has width·height entries.
-CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width, std::uint32_t height,
-                             const SinglePixelDrop* drop = nullptr);
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
+                             std::uint32_t height, const SinglePixelDrop* drop = nullptr);
 
 /// Image position of a vertex (pixel centres at integer coordinates).
 Eigen::Vector2d ImagePosition(const ContourVertex& v, std::uint32_t width);
