@@ -16,11 +16,22 @@ function(facet_unity target)
   endif()
 endfunction()
 
+# The sanitizer build: AddressSanitizer and UndefinedBehaviorSanitizer, plus float-cast-overflow
+# (a NaN or out-of-range float converted to an integer: pixel and cell indices from coordinates),
+# which -fsanitize=undefined leaves out. UBSan's null, alignment and vptr checks are left out:
+# together they instrument nearly every load, store and member call, doubling the compiled code of
+# Eigen-heavy sources (the polygon library's first unity batch: 0.60 MB of text with ASan alone,
+# 1.14 MB with every UBSan check, 0.76 MB without these three) and with it the compile time, while
+# a null dereference still stops the run under ASan (its SEGV report), and misaligned scalar
+# access, undefined in C++, is handled by the x86-64 and ARM64 hardware we build for (a misaligned
+# aligned-SIMD access faults and is reported the same way).
+set(FACET_SANITIZE_FLAGS -fsanitize=address,undefined,float-cast-overflow
+  -fno-sanitize=null,alignment,vptr)
 function(facet_sanitize target)
   if(FACET_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-      -fno-sanitize-recover=undefined)
-    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    target_compile_options(${target} PRIVATE ${FACET_SANITIZE_FLAGS} -fno-omit-frame-pointer
+      -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE ${FACET_SANITIZE_FLAGS})
   endif()
 endfunction()
 
