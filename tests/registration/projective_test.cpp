@@ -23,6 +23,14 @@ IcpConfig Projective() {
 
 double ProjDeg(double rad) { return rad * 180.0 / M_PI; }
 
+/// A target the projective search refuses is aligned by the kd-tree search, and correctly.
+void ExpectKdTreeFallbackAligns(const PairFixture& f, const PointCloud& refused_target) {
+  const IcpResult r = AlignIcp(f.source, refused_target, Pose3(), Projective());
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kKdTree);
+  EXPECT_TRUE(r.converged) << r.reason;
+  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+}
+
 TEST(ProjectiveSearch, PinholeFitRecoversTheSimulatorsIntrinsics) {
   const PairFixture f = RoomPair();
   ASSERT_TRUE(f.target.intrinsics.has_value());
@@ -71,10 +79,7 @@ TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
   const detail::PinholeFit fit = detail::FitPinhole(flat);
   EXPECT_FALSE(fit.ok);
   EXPECT_NE(fit.reason.find("not organized"), std::string::npos) << fit.reason;
-  const IcpResult r = AlignIcp(f.source, flat, Pose3(), Projective());
-  EXPECT_EQ(r.target_search, IcpTargetSearch::kKdTree);
-  EXPECT_TRUE(r.converged) << r.reason;
-  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+  ExpectKdTreeFallbackAligns(f, flat);
 }
 
 TEST(ProjectiveSearch, TargetThatIsNotAPinholeImageFallsBack) {
@@ -92,10 +97,7 @@ TEST(ProjectiveSearch, TargetThatIsNotAPinholeImageFallsBack) {
   EXPECT_FALSE(fit.ok);
   EXPECT_GT(fit.pinhole.rms_px, detail::kMaxPinholeRmsPx);
   EXPECT_NE(fit.reason.find("px RMS"), std::string::npos) << fit.reason;
-  const IcpResult r = AlignIcp(f.source, shuffled, Pose3(), Projective());
-  EXPECT_EQ(r.target_search, IcpTargetSearch::kKdTree);
-  EXPECT_TRUE(r.converged) << r.reason;
-  EXPECT_LT(TranslationDistanceBetween(r.T_target_source, f.truth), 0.02);
+  ExpectKdTreeFallbackAligns(f, shuffled);
 }
 
 TEST(ProjectiveSearch, ViewpointThatIsNotTheCamerasFitsInTheCloudsFrame) {
