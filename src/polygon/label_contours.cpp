@@ -3,7 +3,6 @@
 #include <array>
 #include <bit>
 #include <cstddef>
-#include <limits>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -199,9 +198,7 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
   const std::size_t drop_labels = drop ? drop->labels.size() : 0;
   if (drop) {
     out.dropped.assign(drop_labels, 0);
-    out.dropped_island_box.assign(
-        drop_labels, {std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
-                      std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min()});
+    out.dropped_island_box.assign(drop_labels, kEmptyCornerBox);
   }
   const int w = grid.width(), h = grid.height();
   // Single-pixel rings to drop instead of walking. The scan meets a ring first at its leftmost

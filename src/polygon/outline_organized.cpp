@@ -628,12 +628,9 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
                  std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
   const PlaneLifter lift(rays, plane, frame);
-  constexpr std::array<std::int32_t, 4> kNoBox{
-      std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
-      std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min()};
   const std::array<std::int32_t, 4>& dropped_box = region.plane_id < traced.dropped_island_box.size()
                                                        ? traced.dropped_island_box[region.plane_id]
-                                                       : kNoBox;
+                                                       : kEmptyCornerBox;
   if (!LiftRings(traced, ring_ids, lift, dropped_box, config, image, lifted, rr)) return false;
   // Smallest first: a hole belongs to the smallest outer ring around it. The keys are sorted as
   // (pixel area, ring) pairs (the same order as comparing through the rings, without the lookups).

@@ -1,7 +1,6 @@
 #include "projective.hpp"
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -147,7 +146,9 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const float radius_sq = radius * radius;
   const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
   const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
-  PixelMoments m;
+  // Moments about the centre pixel, fitted as every plane of the library (PlaneAccumulator::Fit:
+  // the closed-form 3×3 solve, its collinearity test).
+  PlaneAccumulator m;
   for (int j = -half; j <= half; ++j) {
     const int vv = v + j * step;
     if (vv < 0 || vv >= height_) continue;
@@ -156,26 +157,13 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
       if (uu < 0 || uu >= width_) continue;
       const Eigen::Vector3f& q = cloud_.points[static_cast<std::size_t>(vv) * width_ + uu];
       if (!((q - p).squaredNorm() <= radius_sq)) continue;  // also NaN
-      const Eigen::Vector3d d = (q - p).cast<double>();
-      m.n += 1.0;
-      m.s += d;
-      m.xx += d.x() * d.x(), m.xy += d.x() * d.y(), m.xz += d.x() * d.z();
-      m.yy += d.y() * d.y(), m.yz += d.y() * d.z(), m.zz += d.z() * d.z();
+      m.Add((q - p).cast<double>());
     }
   }
-  if (m.n < 6.0) return out;
-  const Eigen::Vector3d mean = m.s / m.n;
-  Eigen::Matrix3d C;
-  C << m.xx, m.xy, m.xz, m.xy, m.yy, m.yz, m.xz, m.yz, m.zz;
-  C = C / m.n - mean * mean.transpose();
-  // The closed form (Eigen's computeDirect, in double): the iterative solver was 1 900 instructions a
-  // patch (callgrind, SR-3000 bench pair).
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(C);
-  const Eigen::Vector3d ev = es.eigenvalues();
-  if (!(ev(1) > 1e-12 * std::max(ev(2), 1e-300)) || !es.eigenvectors().col(0).allFinite()) return out;  // collinear
-  out.centroid = p.cast<double>() + mean;
-  out.normal = es.eigenvectors().col(0).cast<float>().normalized();
+  if (m.count() < 6) return out;
+  const PlaneFit fit = m.Fit();
+  if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
+  out.normal = fit.eigenvectors.col(0).cast<float>().normalized();
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
 
 namespace facet::registration::detail {
@@ -51,18 +52,10 @@ struct PinholeFit {
 /// when both fail.
 PinholeFit FitPinhole(const PointCloud& cloud);
 
-/// A pixel patch's plane: centroid (target frame) and unit normal (NaN: none, fewer than 6 valid
-/// pixels or collinear ones).
+/// A pixel patch's plane: its unit normal (NaN: none, fewer than 6 valid pixels or collinear
+/// ones). The pair's point is the pixel's own, so the patch's centroid is not kept.
 struct PixelPlane {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-};
-
-/// Zeroth, first and second moments of a patch's pixels, offset by its centre pixel.
-struct PixelMoments {
-  double n = 0.0;
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
 };
 
 /// Not thread-safe: Plane() fills a per-pixel cache on first use (one AlignIcp call owns it).

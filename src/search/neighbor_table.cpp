@@ -34,15 +34,6 @@ void Validate(const NeighborTableConfig& c) {
 
 namespace {
 
-/// Sizes the table's storage and advises the kernel to back it with transparent huge pages
-/// before the first write (Linux, THP in "madvise" mode; advice only, ignored where unsupported).
-/// The n·k row table of a 2·10⁶-point cloud is 64 MiB: 16 k page faults of 4 KiB each on first
-/// touch, 32 of 2 MiB with the advice.
-void ReserveRows(std::vector<std::uint32_t>& rows, std::size_t size) {
-  rows.reserve(size);
-  AdviseHugePages(rows.data(), size * sizeof(std::uint32_t));
-}
-
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
 // Widened rings up to this take their rows from cursors ((2·8 + 1)² of them).
 constexpr std::int64_t kCursorReach = 8;
@@ -574,11 +565,11 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
     throw std::invalid_argument("KNearestWithinRadius: cloud has 2^32-1 points or more");
   NeighborTable table;
   table.k = config.k;
-  ReserveRows(table.neighbors, cloud.size() * config.k);
-  table.neighbors.assign(cloud.size() * config.k, kNoNeighbor);
+  // The n·k row table of a 2·10⁶-point cloud is 64 MiB: 16 k page faults of 4 KiB each on first
+  // touch, 32 of 2 MiB on huge pages.
+  AssignOnHugePages(table.neighbors, cloud.size() * config.k, kNoNeighbor);
   std::vector<std::uint32_t> valid;
-  valid.reserve(cloud.size());
-  AdviseHugePages(valid.data(), cloud.size() * sizeof(std::uint32_t));  // before the first write
+  ReserveOnHugePages(valid, cloud.size());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& q = cloud.points[i];

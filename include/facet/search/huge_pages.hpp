@@ -12,13 +12,20 @@ namespace facet::search {
 /// and a 16 MiB buffer takes 8 faults of 2 MiB instead of 4 096 of 4 KiB.
 void AdviseHugePages(const void* data, std::size_t bytes);
 
+/// `v` (empty) with room for n elements, that storage advised onto huge pages before anything is
+/// written to it (see AdviseHugePages); fill it with push_back.
+template <class T>
+void ReserveOnHugePages(std::vector<T>& v, std::size_t n) {
+  v.clear();
+  v.reserve(n);
+  AdviseHugePages(v.data(), n * sizeof(T));
+}
+
 /// `v` (empty) resized to n copies of `value`, its storage advised onto huge pages before it is
 /// written (see AdviseHugePages).
 template <class T>
 void AssignOnHugePages(std::vector<T>& v, std::size_t n, const T& value) {
-  v.clear();
-  v.reserve(n);
-  AdviseHugePages(v.data(), n * sizeof(T));
+  ReserveOnHugePages(v, n);
   v.assign(n, value);
 }
 

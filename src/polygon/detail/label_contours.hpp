@@ -87,11 +87,16 @@ struct SinglePixelDrop {
     return w > 0.0 && w * w * w > (hole ? l.hole_k : l.outer_k) * area_px;
   }
 };
+/// A corner box (x0, y0, x1, y1) [1/kCornerScale px] holding nothing (x0 > x1): the start of a
+/// min / max accumulation.
+inline constexpr std::array<std::int32_t, 4> kEmptyCornerBox{
+    std::numeric_limits<std::int32_t>::max(), std::numeric_limits<std::int32_t>::max(),
+    std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::min()};
 struct CornerRings {
   std::vector<CornerVertex> vertices;  ///< every ring's vertices, ring after ring
   std::vector<CornerRing> rings;
   /// Per label (when a SinglePixelDrop was given): how many rings were dropped, and the bounding
-  /// box (x0, y0, x1, y1) [1/kCornerScale px] of the dropped islands' corners (empty: x0 > x1).
+  /// box (x0, y0, x1, y1) [1/kCornerScale px] of the dropped islands' corners (kEmptyCornerBox: none).
   std::vector<std::uint32_t> dropped;
   std::vector<std::array<std::int32_t, 4>> dropped_island_box;
 };

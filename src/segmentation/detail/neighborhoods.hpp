@@ -281,10 +281,8 @@ void ForEachFlattestFirst(const PointCloud& cloud, const ForEachNeighbor& for_ea
   constexpr std::size_t kFreeAhead = 16;
   std::vector<std::uint64_t> bounds;  // the float bits of λ1's lower bound
   std::vector<std::uint32_t> order;
-  bounds.reserve(cloud.size());
-  order.reserve(cloud.size());
-  search::AdviseHugePages(bounds.data(), cloud.size() * sizeof(std::uint64_t));  // before the first write
-  search::AdviseHugePages(order.data(), cloud.size() * sizeof(std::uint32_t));
+  search::ReserveOnHugePages(bounds, cloud.size());
+  search::ReserveOnHugePages(order, cloud.size());
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!flattest_detail::Valid(cloud.points[i])) continue;
     const LocalMoments local = flattest_detail::Moments(cloud, for_each_neighbor, i);
