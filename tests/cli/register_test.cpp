@@ -66,7 +66,12 @@ TEST(RegisterCli, RecoversTheSimulatedMotionAndReportsBadInput) {
     EXPECT_LT(TranslationDistanceBetween(got_fast, truth), 0.02);
     EXPECT_LT(RotationAngleBetween(got_fast, truth), 0.01);
   }
-  EXPECT_EQ(RunFacet("register " + source + " " + target + " --search nope").exit_code, 2);
+  {  // an unknown search: exit 2, the message names the flag, the value and every choice
+    const CliRun bad = RunFacet("register " + source + " " + target + " --search nope");
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_NE(bad.err.find("--search wants kd-tree, voxel-planes, auto or projective, got 'nope'"), std::string::npos)
+        << bad.err;
+  }
   // A start far off is reported, not hidden: 'converged' must not be true at a wrong pose.
   const CliRun far = RunFacet("register " + source + " " + target + " --init \"30 0 0 0 0 0 1\" --json");
   ASSERT_EQ(far.exit_code, 0) << far.err;
