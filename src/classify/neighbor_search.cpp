@@ -77,7 +77,11 @@ class KeyResults {
   }
   void SetBound(float bound) {
     bound_ = bound;
-    visit_ = std::nextafter(bound + bound * 0x1p-12f, std::numeric_limits<float>::infinity());
+    // std::nextafter(w, ∞) for the finite w >= 0 here (its bits + 1), without the library call.
+    const float w = bound + bound * 0x1p-12f;
+    visit_ = w < std::numeric_limits<float>::infinity()
+                 ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(w > 0.0f ? w : 0.0f) + 1u)
+                 : w;
   }
   std::vector<NeighborKey>& out_;
   const std::uint32_t* cloud_index_;

@@ -18,6 +18,7 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
     bound = static_cast<float>(r * r * (1.0 + 1e-5));
   }
   query_ = query;
+  summed_ = 1;  // sums about the new query
   Fetch(initial, bound);
   if (nn_.size() < initial && bound < kNoBound) Fetch(initial, kNoBound);
   hint_k_ = nn_.size() == initial ? initial : 0;
@@ -29,12 +30,13 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
 
 void Neighborhood::Fetch(std::size_t k, float max_squared) {
   k = std::min(k, cap_);
+  // The prefix sums stay valid when the new list starts with the summed neighbours: both lists are
+  // the smallest keys of one total order, so they agree up to an equal key at the same position.
+  const NeighborKey last_summed = summed_ > 1 ? nn_[summed_ - 2] : 0;
   index_.Nearest(query_, k, max_squared, nn_);
   // Fewer than asked: every point within the bound is here.
   complete_squared_ = nn_.size() < k ? max_squared : -1.0f;
-  // The earlier prefix sums stay valid (the same first neighbours, in the same order) but are
-  // recomputed: cheap, and the sums then never depend on the fetch history.
-  prefix_.resize(1);
+  if (summed_ > 1 && !(nn_.size() + 1 >= summed_ && nn_[summed_ - 2] == last_summed)) summed_ = 1;
 }
 
 std::size_t Neighborhood::Ensure(std::size_t k) {
@@ -59,13 +61,13 @@ double Neighborhood::Distance(std::size_t k) const {
   return std::sqrt(static_cast<double>(KeySquared(nn_[k - 1])));
 }
 
-const PlaneAccumulator& Neighborhood::Moments(std::size_t k) {
+const Neighborhood::Prefix& Neighborhood::Sums(std::size_t k) {
   // PlaneAccumulator::Add's sums about the query, in neighbour order.
   const Eigen::Vector3d origin = query_.cast<double>();
-  while (prefix_.size() <= k) {
-    const NeighborKey n = nn_[prefix_.size() - 1];
+  for (; summed_ <= k; ++summed_) {
+    const NeighborKey n = nn_[summed_ - 1];
     const Eigen::Vector3d q = cloud_.points[KeyIndex(n)].cast<double>() - origin;
-    Prefix p = prefix_.back();
+    Prefix p = prefix_[summed_ - 1];
     p.sum += q;
     p.xx += q.x() * q.x();
     p.xy += q.x() * q.y();
@@ -74,14 +76,16 @@ const PlaneAccumulator& Neighborhood::Moments(std::size_t k) {
     p.yz += q.y() * q.z();
     p.zz += q.z() * q.z();
     p.distance += std::sqrt(static_cast<double>(KeySquared(n)));
-    prefix_.push_back(p);
+    prefix_[summed_] = p;
   }
-  const Prefix& p = prefix_[k];
+  return prefix_[k];
+}
+
+PlaneAccumulator Neighborhood::Moments(std::size_t k) {
+  const Prefix& p = Sums(k);
   Eigen::Matrix3d sq;
   sq << p.xx, p.xy, p.xz, p.xy, p.yy, p.yz, p.xz, p.yz, p.zz;
-  moments_ = PlaneAccumulator::FromSums(origin, k, p.sum, sq);
-  mean_distance_ = k > 0 ? p.distance / static_cast<double>(k) : 0.0;
-  return moments_;
+  return PlaneAccumulator::FromSums(query_.cast<double>(), k, p.sum, sq);
 }
 
 }  // namespace facet::classify::detail

@@ -86,7 +86,7 @@ NoiseConstantsSystem BuildNoiseConstantsSystem(const PointCloud& cloud, const st
     const double s0 = hood.Distance(c.k0);
     if (!fit0.valid || !(s0 > 0)) continue;
     const double rho = c.k0 / (std::numbers::pi * s0 * s0);
-    const double mu = hood.MeanDistance();
+    const double mu = hood.Sums(c.k0).distance / c.k0;
     const double kappa = 2.0 * std::abs(fit0.plane.SignedDistance(p)) / (mu * mu);
     if (!(kappa > 0)) continue;
     // (a): the support whose normal is closest to the known one

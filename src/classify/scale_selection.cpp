@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
+#include "detail/symmetric_eigen3.hpp"
 #include "facet/core/validate.hpp"
 
 namespace facet::classify {
@@ -16,23 +17,48 @@ namespace {
 /// A flat neighbourhood has κ = 0 and r* = ∞; this floor [1/m] keeps r* finite (k is capped anyway).
 constexpr double kMinCurvature = 1e-9;
 
+/// One iteration's view of the neighbourhood of the k nearest: what eq. 18/20 read (the plane's
+/// normal for d, the mean distance μ, the radius for ρ) and its degeneracy. The eigen solve is the
+/// closed-form one (detail::SymmetricEigenvalues); the features at the chosen k come from
+/// PlaneAccumulator::Fit (Eigen's solver) once per point.
 struct Step {
   ScaleStatus status = ScaleStatus::kConverged;
-  PlaneFit fit;
-  double radius = 0.0;
+  double radius = 0.0;         ///< [m] distance to the k-th nearest
+  double plane_distance = 0.0; ///< [m] d: the query's distance to the fitted plane
+  double mean_distance = 0.0;  ///< [m] μ: mean distance of the k nearest to the query
 };
 
-/// One evaluation of the neighbourhood of the k nearest: the plane fit and its degeneracy.
+/// k rounded to the nearest integer, halves away from zero, for finite k >= 0 (std::lround's
+/// result, without its library call).
+std::size_t RoundCount(double k) {
+  const auto t = static_cast<std::size_t>(k);
+  return t + (k - static_cast<double>(t) >= 0.5 ? 1 : 0);
+}
+
 Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
   Step s;
-  const PlaneAccumulator& m = hood.Moments(k);
   s.radius = hood.Distance(k);
   if (!(s.radius > 0.0)) {
     s.status = ScaleStatus::kDuplicates;
     return s;
   }
-  s.fit = m.Fit();
-  if (!s.fit.valid) s.status = ScaleStatus::kCollinear;
+  // PlaneAccumulator's centroid and covariance, about the query (the query is the origin, so the
+  // query's offset from the centroid is −mean).
+  const detail::Neighborhood::Prefix& p = hood.Sums(k);
+  const double n = static_cast<double>(k);
+  const Eigen::Vector3d mean = p.sum / n;
+  const detail::Symmetric3 cov{p.xx / n - mean.x() * mean.x(), p.xy / n - mean.x() * mean.y(),
+                               p.xz / n - mean.x() * mean.z(), p.yy / n - mean.y() * mean.y(),
+                               p.yz / n - mean.y() * mean.z(), p.zz / n - mean.z() * mean.z()};
+  const Eigen::Vector3d lambda = detail::SymmetricEigenvalues(cov);
+  // PlaneAccumulator::Fit's collinearity test on the eigenvalues clamped at 0.
+  const double total = std::max(lambda(0), 0.0) + std::max(lambda(1), 0.0) + std::max(lambda(2), 0.0);
+  if (k < 3 || !(std::max(lambda(1), 0.0) > 1e-7 * std::max(total, 1e-300))) {
+    s.status = ScaleStatus::kCollinear;
+    return s;
+  }
+  s.plane_distance = std::abs(detail::SymmetricEigenvector(cov, lambda(0)).dot(mean));
+  s.mean_distance = p.distance / n;
   return s;
 }
 
@@ -52,9 +78,7 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
     out.status = ScaleStatus::kTooFewNeighbors;
     return out;
   }
-  const auto clamp_k = [&](double k) {
-    return std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(k)), c.k_min, hood.cap());
-  };
+  const auto clamp_k = [&](double k) { return std::clamp<std::size_t>(RoundCount(k), c.k_min, hood.cap()); };
   // One iteration's outcome depends only on its ki (the prefix moments and the count within r*
   // are functions of the neighbour set), so a ki met again, as in oscillations between two
   // sizes, is looked up instead of recomputed: the same numbers, fewer solves and counts.
@@ -68,9 +92,8 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const auto evaluate = [&](std::size_t kk) -> Visit& {
     for (std::size_t v = 0; v < visited; ++v)
       if (visits[v].k == kk) return visits[v];
-    Visit fresh{kk, Evaluate(hood, kk), -1.0};
     if (visited == visits.size()) visited = 0;  // more sizes than slots: start over (rare)
-    visits[visited] = fresh;
+    visits[visited] = Visit{kk, Evaluate(hood, kk), -1.0};
     return visits[visited++];
   };
   double k = static_cast<double>(c.k0);
@@ -85,10 +108,9 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
     step = visit.step;
     if (step.status != ScaleStatus::kConverged) break;
     if (visit.k_star < 0.0) {
-      hood.Moments(ki);  // MeanDistance() is of the current prefix
       const double rho = static_cast<double>(ki) / (std::numbers::pi * step.radius * step.radius);
-      const double d = std::abs(step.fit.plane.SignedDistance(pd));
-      const double mu = hood.MeanDistance();
+      const double d = step.plane_distance;
+      const double mu = step.mean_distance;
       const double kappa = std::max(2.0 * d / (mu * mu), kMinCurvature);  // κ = 2d/μ² (§3.1.4 c)
       const double r_star = OptimalRadius(c.d1, c.d2, c.epsilon, sigma, rho, kappa);  // eq. 18
       visit.k_star = static_cast<double>(hood.CountWithin(r_star));
@@ -108,9 +130,14 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   out.k = static_cast<std::uint32_t>(ki);
   out.radius_m = static_cast<float>(step.radius);
   if (!HasEigenvalues(out.status)) return out;
-  out.eigenvalues = step.fit.eigenvalues;
+  // The features and the normal at the chosen k: Eigen's solver, once per point. Its collinearity
+  // verdict can differ from the closed-form one's by rounding (an eigenvalue ratio at 1e-7);
+  // either says collinear, the status does.
+  const PlaneFit fit = hood.Moments(ki).Fit();
+  out.eigenvalues = fit.eigenvalues;
+  if (!fit.valid) out.status = ScaleStatus::kCollinear;
   if (out.status == ScaleStatus::kCollinear) return out;
-  Eigen::Vector3d n = step.fit.plane.normal;
+  Eigen::Vector3d n = fit.plane.normal;
   if (n.dot(cloud.sensor_pose.translation - pd) < 0.0) n = -n;
   out.normal = n.cast<float>();
   return out;

@@ -17,7 +17,7 @@ namespace facet::classify::detail {
 class Neighborhood {
  public:
   Neighborhood(const PointCloud& cloud, const NeighborSearch& index, std::size_t cap)
-      : cloud_(cloud), index_(index), cap_(std::min(cap, index.size())) {}
+      : cloud_(cloud), index_(index), cap_(std::min(cap, index.size())), prefix_(cap_ + 1) {}
 
   /// Starts over at a new query point with `initial` neighbours fetched. The previous query's
   /// result bounds the search (a hint for speed only: the result is the same in any order).
@@ -31,17 +31,19 @@ class Neighborhood {
   std::size_t CountWithin(double radius);
   /// Distance [m] to the k-th nearest (1-based, k <= cached()).
   double Distance(std::size_t k) const;
-  /// Moments of the k nearest about the query (1 <= k <= cached()); MeanDistance() is theirs.
-  const PlaneAccumulator& Moments(std::size_t k);
-  double MeanDistance() const { return mean_distance_; }
-
- private:
-  /// The sums of one prefix: Σ q, Σ q qᵀ (upper triangle: xx xy xz yy yz zz), Σ distance.
+  /// The sums of one prefix about the query q: Σ q, Σ q qᵀ (upper triangle: xx xy xz yy yz zz),
+  /// Σ distance.
   struct Prefix {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     double distance = 0;
   };
+  /// The sums of the k nearest about the query (0 <= k <= cached()).
+  const Prefix& Sums(std::size_t k);
+  /// Moments of the k nearest about the query (1 <= k <= cached()), for PlaneAccumulator::Fit.
+  PlaneAccumulator Moments(std::size_t k);
+
+ private:
   /// The min(k, cap) nearest within `max_squared` [m²].
   void Fetch(std::size_t k, float max_squared);
   const PointCloud& cloud_;
@@ -51,9 +53,8 @@ class Neighborhood {
   std::vector<NeighborKey> nn_;  ///< ascending
   /// Every point within this squared distance [m²] is in nn_ (−1: only those nearer than the last).
   float complete_squared_ = -1.0f;
-  std::vector<Prefix> prefix_;  ///< prefix_[i]: sums of the first i neighbours (prefix_[0] = 0)
-  PlaneAccumulator moments_;
-  double mean_distance_ = 0.0;
+  std::vector<Prefix> prefix_;  ///< prefix_[i]: sums of the first i neighbours (prefix_[0] = 0), cap + 1
+  std::size_t summed_ = 1;      ///< prefix_[0, summed_) are those of the current nn_
   std::size_t hint_k_ = 0;  ///< the last Reset found this many (0: no hint)
   Eigen::Vector3f hint_query_ = Eigen::Vector3f::Zero();
   double hint_distance_ = 0.0;  ///< [m] its hint_k_-th nearest
