@@ -36,14 +36,20 @@ Eigen::Vector3d SymmetricEigenvalues(const Symmetric3& a) {
 }
 
 Eigen::Vector3d SymmetricEigenvector(const Symmetric3& a, double lambda) {
-  // The rows of A − λI, scaled by their largest entry (the squared lengths below stay finite).
-  const double dx = a.xx - lambda, dy = a.yy - lambda, dz = a.zz - lambda;
-  const double s = std::max({std::abs(dx), std::abs(dy), std::abs(dz), std::abs(a.xy), std::abs(a.xz), std::abs(a.yz)});
-  if (!(s > 0.0)) return Eigen::Vector3d::UnitX();  // A = λI: every vector (or NaN input)
-  const double inv = 1.0 / s;
-  const Eigen::Vector3d r0 = Eigen::Vector3d(dx, a.xy, a.xz) * inv;
-  const Eigen::Vector3d r1 = Eigen::Vector3d(a.xy, dy, a.yz) * inv;
-  const Eigen::Vector3d r2 = Eigen::Vector3d(a.xz, a.yz, dz) * inv;
+  const Eigen::Vector3d r0(a.xx - lambda, a.xy, a.xz);
+  const Eigen::Vector3d r1(a.xy, a.yy - lambda, a.yz);
+  const Eigen::Vector3d r2(a.xz, a.yz, a.zz - lambda);
+  const double l0 = r0.squaredNorm(), l1 = r1.squaredNorm(), l2 = r2.squaredNorm();
+  const double rows = std::max({l0, l1, l2});
+  if (!(rows > 1e-140 && rows < 1e140)) {
+    // Far from 1 the products of squared lengths below under- or overflow: solve a − λI scaled by its
+    // largest entry (rare; covariances in m² are near 1e-4).
+    const double s = std::max({r0.cwiseAbs().maxCoeff(), r1.cwiseAbs().maxCoeff(), r2.cwiseAbs().maxCoeff()});
+    if (!(s > 0.0) || !std::isfinite(s)) return Eigen::Vector3d::UnitX();  // a = λI, or NaN / ∞
+    const double inv = 1.0 / s;
+    return SymmetricEigenvector({r0.x() * inv, r0.y() * inv, r0.z() * inv, r1.y() * inv, r1.z() * inv, r2.z() * inv},
+                                0.0);
+  }
   // Each cross product of two rows is orthogonal to the row space, so it spans the null space
   // when the rank is 2; the longest is the best conditioned. Its length is about
   // (λ2 − λ1)(λ3 − λ1) against rounding noise of eps·‖A‖²: below kRankTwo·‖A‖² the direction is
@@ -53,8 +59,6 @@ Eigen::Vector3d SymmetricEigenvector(const Symmetric3& a, double lambda) {
   constexpr double kRankTwo = 16.0 * 1.4901161193847656e-08;  // 16 √eps
   const Eigen::Vector3d c01 = r0.cross(r1), c02 = r0.cross(r2), c12 = r1.cross(r2);
   const double n01 = c01.squaredNorm(), n02 = c02.squaredNorm(), n12 = c12.squaredNorm();
-  const double l0 = r0.squaredNorm(), l1 = r1.squaredNorm(), l2 = r2.squaredNorm();
-  const double rows = std::max({l0, l1, l2});
   const double noise = kRankTwo * kRankTwo * rows * rows;
   if (n01 >= n02 && n01 >= n12 && n01 > noise) return c01 / std::sqrt(n01);
   if (n02 >= n12 && n02 > noise) return c02 / std::sqrt(n02);

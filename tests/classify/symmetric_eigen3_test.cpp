@@ -69,8 +69,9 @@ void ExpectMatches(const Eigen::Matrix3d& m, const char* what) {
   // A vector's residual grows with its tilt times the gap; the tilt is (λ error + eps‖A‖)/gap.
   EXPECT_LE((m * v - want(0) * v).norm(), 2.0 * lambda_tol + kSlack * kEps * norm) << what;
   if (gap1 > 1e-3 * norm) {
-    const double angle = std::acos(std::min(1.0, std::abs(v.dot(ref.eigenvectors().col(0)))));
-    EXPECT_LE(angle, (lambda_tol + kSlack * kEps * norm) / gap1 + 4e-8) << what;  // 4e-8: acos near 1
+    const Eigen::Vector3d u = ref.eigenvectors().col(0);
+    const double angle = std::atan2(v.cross(u).norm(), std::abs(v.dot(u)));  // accurate near 0, unlike acos
+    EXPECT_LE(angle, (lambda_tol + kSlack * kEps * norm) / gap1) << what;
   }
 }
 
