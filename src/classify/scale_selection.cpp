@@ -18,14 +18,16 @@ namespace {
 constexpr double kMinCurvature = 1e-9;
 
 /// One iteration's view of the neighbourhood of the k nearest: what eq. 18/20 read (the plane's
-/// normal for d, the mean distance μ, the radius for ρ) and its degeneracy. The eigen solve is the
-/// closed-form one (detail::SymmetricEigenvalues); the features at the chosen k come from
-/// PlaneAccumulator::Fit (Eigen's solver) once per point.
+/// normal for d, the mean distance μ, the radius for ρ), its degeneracy, and the features if it is
+/// the chosen one. The eigen solve is the closed-form one (detail::SymmetricEigenvalues; the
+/// eigenvector only when the iteration needs d).
 struct Step {
   ScaleStatus status = ScaleStatus::kConverged;
   double radius = 0.0;         ///< [m] distance to the k-th nearest
   double plane_distance = 0.0; ///< [m] d: the query's distance to the fitted plane
   double mean_distance = 0.0;  ///< [m] μ: mean distance of the k nearest to the query
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< [m²] ascending, clamped at 0 (as PlaneFit's)
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();       ///< unit, either orientation (not for collinear)
 };
 
 /// k rounded to the nearest integer, halves away from zero, for finite k >= 0 (std::lround's
@@ -51,13 +53,16 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
                                p.xz / n - mean.x() * mean.z(), p.yy / n - mean.y() * mean.y(),
                                p.yz / n - mean.y() * mean.z(), p.zz / n - mean.z() * mean.z()};
   const Eigen::Vector3d lambda = detail::SymmetricEigenvalues(cov);
-  // PlaneAccumulator::Fit's collinearity test on the eigenvalues clamped at 0.
-  const double total = std::max(lambda(0), 0.0) + std::max(lambda(1), 0.0) + std::max(lambda(2), 0.0);
-  if (k < 3 || !(std::max(lambda(1), 0.0) > 1e-7 * std::max(total, 1e-300))) {
+  s.eigenvalues = lambda.cwiseMax(0.0);
+  // PlaneAccumulator::Fit's collinearity test: computeDirect-like solvers are accurate to about
+  // √eps·λ3 near a double root (exactly collinear points), hence the relative threshold 1e-7.
+  const double total = s.eigenvalues.sum();
+  if (k < 3 || !(s.eigenvalues(1) > 1e-7 * std::max(total, 1e-300))) {
     s.status = ScaleStatus::kCollinear;
     return s;
   }
-  s.plane_distance = std::abs(detail::SymmetricEigenvector(cov, lambda(0)).dot(mean));
+  s.normal = detail::SymmetricEigenvector(cov, lambda(0));
+  s.plane_distance = std::abs(s.normal.dot(mean));
   s.mean_distance = p.distance / n;
   return s;
 }
@@ -130,14 +135,9 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   out.k = static_cast<std::uint32_t>(ki);
   out.radius_m = static_cast<float>(step.radius);
   if (!HasEigenvalues(out.status)) return out;
-  // The features and the normal at the chosen k: Eigen's solver, once per point. Its collinearity
-  // verdict can differ from the closed-form one's by rounding (an eigenvalue ratio at 1e-7);
-  // either says collinear, the status does.
-  const PlaneFit fit = hood.Moments(ki).Fit();
-  out.eigenvalues = fit.eigenvalues;
-  if (!fit.valid) out.status = ScaleStatus::kCollinear;
+  out.eigenvalues = step.eigenvalues;
   if (out.status == ScaleStatus::kCollinear) return out;
-  Eigen::Vector3d n = fit.plane.normal;
+  Eigen::Vector3d n = step.normal;
   if (n.dot(cloud.sensor_pose.translation - pd) < 0.0) n = -n;
   out.normal = n.cast<float>();
   return out;
