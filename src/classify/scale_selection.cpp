@@ -23,9 +23,9 @@ constexpr double kMinCurvature = 1e-9;
 /// eigenvector only when the iteration needs d).
 struct Step {
   ScaleStatus status = ScaleStatus::kConverged;
-  double radius = 0.0;         ///< [m] distance to the k-th nearest
-  double plane_distance = 0.0; ///< [m] d: the query's distance to the fitted plane
-  double mean_distance = 0.0;  ///< [m] μ: mean distance of the k nearest to the query
+  double radius = 0.0;          ///< [m] distance to the k-th nearest
+  double plane_distance = 0.0;  ///< [m] d: the query's distance to the fitted plane
+  double mean_distance = 0.0;   ///< [m] μ: mean distance of the k nearest to the query
   Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  ///< [m²] ascending, clamped at 0 (as PlaneFit's)
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();       ///< unit, either orientation (not for collinear)
 };

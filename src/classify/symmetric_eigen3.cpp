@@ -11,8 +11,8 @@ Eigen::Vector3d SymmetricEigenvalues(const Symmetric3& a) {
   // Scale by the largest entry (no overflow or underflow in the cubes below), then shift by the
   // mean eigenvalue q = tr/3: B = (A − qI)/p with p² = ‖A − qI‖²_F / 6 has eigenvalues 2 cos θ,
   // det(B)/2 = cos 3θ (Smith 1961).
-  const double s = std::max({std::abs(a.xx), std::abs(a.xy), std::abs(a.xz), std::abs(a.yy), std::abs(a.yz),
-                             std::abs(a.zz)});
+  const double s = std::max(
+      {std::abs(a.xx), std::abs(a.xy), std::abs(a.xz), std::abs(a.yy), std::abs(a.yz), std::abs(a.zz)});
   if (!(s > 0.0)) return Eigen::Vector3d::Constant(s == 0.0 ? 0.0 : s);  // zero matrix, or NaN
   const double inv = 1.0 / s;
   const double xx = a.xx * inv, xy = a.xy * inv, xz = a.xz * inv, yy = a.yy * inv, yz = a.yz * inv,
@@ -47,8 +47,8 @@ Eigen::Vector3d SymmetricEigenvector(const Symmetric3& a, double lambda) {
     const double s = std::max({r0.cwiseAbs().maxCoeff(), r1.cwiseAbs().maxCoeff(), r2.cwiseAbs().maxCoeff()});
     if (!(s > 0.0) || !std::isfinite(s)) return Eigen::Vector3d::UnitX();  // a = λI, or NaN / ∞
     const double inv = 1.0 / s;
-    return SymmetricEigenvector({r0.x() * inv, r0.y() * inv, r0.z() * inv, r1.y() * inv, r1.z() * inv, r2.z() * inv},
-                                0.0);
+    return SymmetricEigenvector(
+        {r0.x() * inv, r0.y() * inv, r0.z() * inv, r1.y() * inv, r1.z() * inv, r2.z() * inv}, 0.0);
   }
   // Each cross product of two rows is orthogonal to the row space, so it spans the null space
   // when the rank is 2; the longest is the best conditioned. Its length is about
@@ -67,10 +67,10 @@ Eigen::Vector3d SymmetricEigenvector(const Symmetric3& a, double lambda) {
   // row; the vector of that plane with the smallest Rayleigh quotient (a 2×2 eigen problem,
   // tan 2θ = 2b / (a − c)) is the eigenvector of the smaller of the two close eigenvalues.
   const Eigen::Vector3d& row = l0 >= l1 && l0 >= l2 ? r0 : (l1 >= l2 ? r1 : r2);
-  const Eigen::Vector3d axis = std::abs(row.x()) <= std::abs(row.y()) && std::abs(row.x()) <= std::abs(row.z())
-                                   ? Eigen::Vector3d::UnitX()
-                                   : (std::abs(row.y()) <= std::abs(row.z()) ? Eigen::Vector3d::UnitY()
-                                                                             : Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d axis =
+      std::abs(row.x()) <= std::abs(row.y()) && std::abs(row.x()) <= std::abs(row.z())
+          ? Eigen::Vector3d::UnitX()
+          : (std::abs(row.y()) <= std::abs(row.z()) ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ());
   const Eigen::Vector3d e1 = row.cross(axis).normalized(), e2 = row.normalized().cross(e1);
   // B = A − λI restricted to the plane: Bᵀ = B, so eᵢᵀ B eⱼ = (B eᵢ)·eⱼ with B eᵢ = (r0·eᵢ, r1·eᵢ, r2·eᵢ).
   const Eigen::Vector3d b1(r0.dot(e1), r1.dot(e1), r2.dot(e1)), b2(r0.dot(e2), r1.dot(e2), r2.dot(e2));

@@ -56,8 +56,8 @@ void ExpectMatches(const Eigen::Matrix3d& m, const char* what) {
       if (j != i) gap = std::min(gap, std::abs(want(i) - want(j)));
     const double condition = std::min(norm / std::max(gap, 1e-300), 1.0 / std::sqrt(kEps));
     const double tol = kSlack * kEps * norm * std::max(1.0, condition);
-    EXPECT_NEAR(got(i), want(i), tol) << what << ": eigenvalue " << i << " of " << want.transpose()
-                                      << ", condition " << condition;
+    EXPECT_NEAR(got(i), want(i), tol)
+        << what << ": eigenvalue " << i << " of " << want.transpose() << ", condition " << condition;
   }
   const Eigen::Vector3d v = SymmetricEigenvector(a, got(0));
   EXPECT_NEAR(v.norm(), 1.0, 8 * kEps) << what;
@@ -96,8 +96,9 @@ TEST(SymmetricEigen3, PlanarCollinearAndSpreadCovariancesOfEveryScale) {
       ExpectMatches(WithEigenvalues({1e-6 * l3 * u(rng), 0.3 * l3 * u(rng), l3}, rng), "plane");
       ExpectMatches(WithEigenvalues({1e-12 * l3 * u(rng), 1e-9 * l3, l3}, rng), "strip");
       ExpectMatches(WithEigenvalues({0.9 * l3, (0.9 + 0.1 * u(rng)) * l3, l3}, rng), "blob");
-      ExpectMatches(WithEigenvalues({std::pow(10.0, -12 * u(rng)) * l3, std::pow(10.0, -6 * u(rng)) * l3, l3}, rng),
-                    "decades");
+      ExpectMatches(
+          WithEigenvalues({std::pow(10.0, -12 * u(rng)) * l3, std::pow(10.0, -6 * u(rng)) * l3, l3}, rng),
+          "decades");
     }
   }
 }

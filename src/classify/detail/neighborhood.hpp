@@ -55,7 +55,7 @@ class Neighborhood {
   float complete_squared_ = -1.0f;
   std::vector<Prefix> prefix_;  ///< prefix_[i]: sums of the first i neighbours (prefix_[0] = 0), cap + 1
   std::size_t summed_ = 1;      ///< prefix_[0, summed_) are those of the current nn_
-  std::size_t hint_k_ = 0;  ///< the last Reset found this many (0: no hint)
+  std::size_t hint_k_ = 0;      ///< the last Reset found this many (0: no hint)
   Eigen::Vector3f hint_query_ = Eigen::Vector3f::Zero();
   double hint_distance_ = 0.0;  ///< [m] its hint_k_-th nearest
 };
