@@ -1,6 +1,7 @@
 // Seed 002 §3.1.5: the optimal support size per point (eq. 18) with damped updates (eq. 20).
 #include "facet/classify/scale_selection.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
-#include "detail/symmetric_eigen3.hpp"
 #include "facet/core/validate.hpp"
 
 namespace facet::classify {
@@ -19,8 +19,8 @@ constexpr double kMinCurvature = 1e-9;
 
 /// One iteration's view of the neighbourhood of the k nearest: what eq. 18/20 read (the plane's
 /// normal for d, the mean distance μ, the radius for ρ), its degeneracy, and the features if it is
-/// the chosen one. The eigen solve is the closed-form one (detail::SymmetricEigenvalues; the
-/// eigenvector only when the iteration needs d).
+/// the chosen one. The eigen solve is Eigen's closed-form `computeDirect` on the covariance built
+/// from the prefix sums (the same solver, and so the same bits, as PlaneAccumulator::Fit).
 struct Step {
   ScaleStatus status = ScaleStatus::kConverged;
   double radius = 0.0;          ///< [m] distance to the k-th nearest
@@ -49,19 +49,23 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
   const detail::Neighborhood::Prefix& p = hood.Sums(k);
   const double n = static_cast<double>(k);
   const Eigen::Vector3d mean = p.sum / n;
-  const detail::Symmetric3 cov{p.xx / n - mean.x() * mean.x(), p.xy / n - mean.x() * mean.y(),
-                               p.xz / n - mean.x() * mean.z(), p.yy / n - mean.y() * mean.y(),
-                               p.yz / n - mean.y() * mean.z(), p.zz / n - mean.z() * mean.z()};
-  const Eigen::Vector3d lambda = detail::SymmetricEigenvalues(cov);
+  const double xy = p.xy / n - mean.x() * mean.y(), xz = p.xz / n - mean.x() * mean.z(),
+               yz = p.yz / n - mean.y() * mean.z();
+  Eigen::Matrix3d cov;
+  cov << p.xx / n - mean.x() * mean.x(), xy, xz, xy, p.yy / n - mean.y() * mean.y(), yz, xz, yz,
+      p.zz / n - mean.z() * mean.z();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Eigen::Vector3d lambda = es.eigenvalues();
   s.eigenvalues = lambda.cwiseMax(0.0);
-  // PlaneAccumulator::Fit's collinearity test: computeDirect-like solvers are accurate to about
+  // PlaneAccumulator::Fit's collinearity test: computeDirect is accurate to about
   // √eps·λ3 near a double root (exactly collinear points), hence the relative threshold 1e-7.
   const double total = s.eigenvalues.sum();
   if (k < 3 || !(s.eigenvalues(1) > 1e-7 * std::max(total, 1e-300))) {
     s.status = ScaleStatus::kCollinear;
     return s;
   }
-  s.normal = detail::SymmetricEigenvector(cov, lambda(0));
+  s.normal = es.eigenvectors().col(0);
   s.plane_distance = std::abs(s.normal.dot(mean));
   s.mean_distance = p.distance / n;
   return s;
