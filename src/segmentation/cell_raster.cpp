@@ -124,7 +124,10 @@ std::uint32_t TakeReferences(const StripRow& r, std::uint32_t size, std::uint32_
 
 // Adds the current row to the column sums: moments about the references, pairs with the left and
 // the upper neighbour (into top_* on the cell row's first row). Branch-free: the vectoriser's loop.
-void AccumulateRow(Strip& s, int cur, std::uint32_t count, float delta_sq, bool first_row) {
+// Each column's sums are one lane's chain of IEEE additions and products (no reassociation, no
+// contraction: the baseline and AVX targets have no FMA), so the vector width does not change a bit.
+[[gnu::always_inline]] inline void AccumulateRowBody(Strip& s, int cur, std::uint32_t count, float delta_sq,
+                                                     bool first_row) {
   const StripRow& r = s.row[cur];
   const StripRow& up = s.row[1 - cur];
   float* up_pairs = first_row ? s.sum.top_pairs : s.sum.up_pairs;
@@ -153,6 +156,27 @@ void AccumulateRow(Strip& s, int cur, std::uint32_t count, float delta_sq, bool 
     up_near[u] += ax * ax + ay * ay + az * az < delta_sq ? pair : 0.0f;
   }
 }
+
+void AccumulateRowBaseline(Strip& s, int cur, std::uint32_t count, float delta_sq, bool first_row) {
+  AccumulateRowBody(s, cur, count, delta_sq, first_row);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// The same loop compiled for AVX (8 lanes instead of SSE2's 4: half the instructions), chosen at
+// run time where the CPU has it (RasterIsa::kAuto).
+[[gnu::target("avx")]] void AccumulateRowAvx(Strip& s, int cur, std::uint32_t count, float delta_sq,
+                                             bool first_row) {
+  AccumulateRowBody(s, cur, count, delta_sq, first_row);
+}
+bool UseAvx(RasterIsa isa) { return isa == RasterIsa::kAuto && __builtin_cpu_supports("avx"); }
+#else
+void AccumulateRowAvx(Strip& s, int cur, std::uint32_t count, float delta_sq, bool first_row) {
+  AccumulateRowBody(s, cur, count, delta_sq, first_row);
+}
+bool UseAvx(RasterIsa) { return false; }
+#endif
+
+using AccumulateRowFn = void (*)(Strip&, int, std::uint32_t, float, bool);
 
 float SumRange(const float* a, std::uint32_t u0, std::uint32_t u1) {
   float sum = 0.0f;
@@ -250,12 +274,13 @@ void ReduceStrip(const Strip& s, std::uint32_t size, std::uint32_t count, Raster
 }  // namespace
 
 std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_sq,
-                     CellGrowWorkspace::Buffers& b, std::vector<std::uint32_t>& labels) {
+                     CellGrowWorkspace::Buffers& b, std::vector<std::uint32_t>& labels, RasterIsa isa) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are read as packed x y z floats");
   b.sums.resize(L.count());
   labels.resize(cloud.size());
   const float* xyz = cloud.points.data()->data();
   const std::uint32_t strip = (kStrip / L.size) * L.size;  // whole cells (size <= 16)
+  const AccumulateRowFn accumulate_row = UseAvx(isa) ? AccumulateRowAvx : AccumulateRowBaseline;
   Strip s;
   for (std::uint32_t v0 = 0; v0 < L.height; v0 += L.size) {
     const std::uint32_t v1 = std::min(v0 + L.size, L.height);
@@ -278,7 +303,7 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
       for (std::uint32_t v = v0; v < v1; ++v) {
         SplitRow(xyz, L.width, v, u0, count, s.row[cur], labels.data());
         if (missing > 0) missing = TakeReferences(s.row[cur], L.size, count, has_ref, missing, s);
-        AccumulateRow(s, cur, count, delta_sq, v == v0);
+        accumulate_row(s, cur, count, delta_sq, v == v0);
         cur = 1 - cur;
       }
       ReduceStrip(s, L.size, count, cell_row + u0 / L.size);

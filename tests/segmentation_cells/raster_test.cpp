@@ -2,7 +2,9 @@
 // computation of the same sums, on frames with invalid pixels, partial cells and several strips.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "detail/cell_raster.hpp"
@@ -137,6 +139,43 @@ TEST(CellRaster, AllInvalidCellsAreEmpty) {
   for (auto& p : cloud.points) p = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
   cloud.points[5 * 20 + 13] = Eigen::Vector3f(1.0f, 2.0f, 3.0f);  // one valid pixel, in cell (1, 0) of 8 px
   ExpectRasterMatchesScalar(cloud, 8, 0.1f);
+}
+
+// The per-pixel loop runs with AVX where the CPU has it: every field of every cell must be the
+// baseline (SSE2) pass's bits, and the labels the same.
+TEST(CellRaster, RuntimeIsaGivesTheBaselineBits) {
+  const auto frame =
+      testing::Render(testing::RoomWithBox(0.65), 323, 241, 1.0, RangeNoiseModel::Kinect(), 0.05, 0.05, 7);
+  for (std::uint32_t size : {8u, 4u, 5u, 16u, 2u}) {
+    const detail::CellLayout L = detail::CellLayout::Of(frame.cloud.width, frame.cloud.height, size);
+    for (float delta : {0.1f, 0.01f}) {
+      CellGrowWorkspace baseline, chosen;
+      std::vector<std::uint32_t> baseline_labels, chosen_labels;
+      const std::size_t n0 = detail::SumCells(frame.cloud, L, delta * delta, baseline.buffers(),
+                                              baseline_labels, detail::RasterIsa::kBaseline);
+      const std::size_t n1 = detail::SumCells(frame.cloud, L, delta * delta, chosen.buffers(), chosen_labels,
+                                              detail::RasterIsa::kAuto);
+      EXPECT_EQ(n0, n1);
+      EXPECT_EQ(baseline_labels, chosen_labels);
+      for (std::uint32_t c = 0; c < L.count(); ++c) {
+        const detail::RasterSums& a = baseline.buffers().sums[c];
+        const detail::RasterSums& b = chosen.buffers().sums[c];
+        const float fa[13] = {a.ref.x(), a.ref.y(), a.ref.z(), a.n,   a.sx,  a.sy, a.sz,
+                              a.sxx,     a.sxy,     a.sxz,     a.syy, a.syz, a.szz};
+        const float fb[13] = {b.ref.x(), b.ref.y(), b.ref.z(), b.n,   b.sx,  b.sy, b.sz,
+                              b.sxx,     b.sxy,     b.sxz,     b.syy, b.syz, b.szz};
+        for (int k = 0; k < 13; ++k)
+          ASSERT_EQ(std::bit_cast<std::uint32_t>(fa[k]), std::bit_cast<std::uint32_t>(fb[k]))
+              << "field " << k << " of cell " << c << ", size " << size << ", delta " << delta;
+        ASSERT_EQ(a.inner_pairs, b.inner_pairs) << "cell " << c;
+        ASSERT_EQ(a.jumps, b.jumps) << "cell " << c;
+        ASSERT_EQ(a.left_pairs, b.left_pairs) << "cell " << c;
+        ASSERT_EQ(a.left_near, b.left_near) << "cell " << c;
+        ASSERT_EQ(a.top_pairs, b.top_pairs) << "cell " << c;
+        ASSERT_EQ(a.top_near, b.top_near) << "cell " << c;
+      }
+    }
+  }
 }
 
 }  // namespace

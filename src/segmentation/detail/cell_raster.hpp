@@ -18,7 +18,11 @@ namespace facet::detail {
 /// split into x, y, z and weight arrays (invalid pixels become zeros of weight 0), one branch-free
 /// loop adds every pixel's terms into sums per pixel column, which are reduced per cell at the
 /// end of the strip. Allocates nothing once b.sums has the grid's size (the scratch is on the stack).
-std::size_t SumCells(const PointCloud& cloud, const CellLayout& layout, float delta_sq, CellGrowWorkspace::Buffers& b,
-                     std::vector<std::uint32_t>& labels);
+/// `isa`: kAuto runs the per-pixel loop with AVX where the CPU has it (x86-64), kBaseline always
+/// at the baseline ISA (SSE2); both give the same bits (each column sum is one lane's IEEE chain).
+enum class RasterIsa { kAuto, kBaseline };
+std::size_t SumCells(const PointCloud& cloud, const CellLayout& layout, float delta_sq,
+                     CellGrowWorkspace::Buffers& b, std::vector<std::uint32_t>& labels,
+                     RasterIsa isa = RasterIsa::kAuto);
 
 }  // namespace facet::detail
