@@ -4,6 +4,10 @@
 #include <numeric>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "detail/region_grower.hpp"
 
 namespace facet::detail {
@@ -77,12 +81,35 @@ void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, cons
   }
   // Branch-free: new_id[0] is 0, an invalid point reads it too and is not counted.
   std::size_t invalid = 0, zero = 0;
-  for (auto& l : labels) {
+  auto relabel = [&](std::uint32_t& l) {
     const bool is_invalid = l == kInvalidLabel;
     l = new_id[is_invalid ? 0u : l];  // 0 for a dissolved region
     invalid += is_invalid;
     zero += l == 0;
+  };
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Labels come in runs (a region's pixels along a row): eight equal labels take one look-up and
+  // one pair of stores, the same values and counts as eight calls of relabel.
+  for (; i + 8 <= labels.size(); i += 8) {
+    auto* p = reinterpret_cast<__m128i*>(labels.data() + i);
+    const __m128i a = _mm_loadu_si128(p), b = _mm_loadu_si128(p + 1);
+    const __m128i first = _mm_shuffle_epi32(a, 0);
+    if (_mm_movemask_epi8(_mm_and_si128(_mm_cmpeq_epi32(a, first), _mm_cmpeq_epi32(b, first))) != 0xFFFF) {
+      for (std::size_t k = i; k < i + 8; ++k) relabel(labels[k]);
+      continue;
+    }
+    const std::uint32_t l = labels[i];
+    const bool is_invalid = l == kInvalidLabel;
+    const std::uint32_t mapped = new_id[is_invalid ? 0u : l];
+    const __m128i value = _mm_set1_epi32(static_cast<int>(mapped));
+    _mm_storeu_si128(p, value);
+    _mm_storeu_si128(p + 1, value);
+    invalid += is_invalid ? 8 : 0;
+    zero += mapped == 0 ? 8 : 0;
   }
+#endif
+  for (; i < labels.size(); ++i) relabel(labels[i]);
   const std::size_t unexplained = zero - invalid;
   for (auto& s : shared) s.plane_id = new_id[s.plane_id];
   std::erase_if(shared, [](const SharedPoint& s) { return s.plane_id == 0; });
