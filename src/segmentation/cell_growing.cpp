@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -51,6 +52,28 @@ Planarity PlanarityOf(const PlaneAccumulator& m, const Eigen::Matrix3d& covarian
   return p;
 }
 
+// Sorts keys (mse bits << 32 | cell, appended in ascending cell order) ascending: a stable LSD
+// radix sort over the four bytes of the mse bits (the cells stay ascending within equal mse, as
+// std::sort of the (mse, cell) pairs orders them); a byte that all keys share is skipped.
+void SortFlatOrder(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& scratch) {
+  const std::size_t n = keys.size();
+  std::uint32_t count[4][256] = {};
+  for (std::uint64_t k : keys)
+    for (int d = 0; d < 4; ++d) ++count[d][(k >> (32 + 8 * d)) & 0xFFu];
+  scratch.resize(n);
+  for (int d = 0; d < 4; ++d) {
+    std::uint32_t* c = count[d];
+    if (c[(keys.empty() ? 0 : keys[0] >> (32 + 8 * d)) & 0xFFu] == n) continue;
+    for (std::uint32_t total = 0, b = 0; b < 256; ++b) {
+      const std::uint32_t here = c[b];
+      c[b] = total;
+      total += here;
+    }
+    for (std::uint64_t k : keys) scratch[c[(k >> (32 + 8 * d)) & 0xFFu]++] = k;
+    keys.swap(scratch);
+  }
+}
+
 // Step 2: which cells are planar, and their statistics in double.
 void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buffers& b) {
   const std::uint32_t n_cells = L.count();
@@ -84,9 +107,11 @@ void FitCells(const CellLayout& L, const GrowRule& rule, CellGrowWorkspace::Buff
     p.sigma_sq = sigma * sigma;
     p.clean = s.jumps == 0;
     b.is_planar[c] = 1;
-    b.flat_order.emplace_back(static_cast<float>(fit.mse), c);
+    // + 0: a −0 mse orders as +0, as the float comparison of std::sort did (mse >= 0, not NaN).
+    const float key = static_cast<float>(fit.mse) + 0.0f;
+    b.flat_order.push_back(std::uint64_t{std::bit_cast<std::uint32_t>(key)} << 32 | c);
   }
-  std::sort(b.flat_order.begin(), b.flat_order.end());
+  SortFlatOrder(b.flat_order, b.flat_scratch);
 }
 
 // MeanSquaredDistance (merge.hpp) of a planar cell, from its stored centroid and covariance: the
@@ -126,7 +151,8 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
     if (cv > 0) offer(q - L.cols);
     if (cv + 1 < L.rows) offer(q + L.cols);
   };
-  for (const auto& [mse, seed] : b.flat_order) {
+  for (const std::uint64_t key : b.flat_order) {
+    const auto seed = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
     if (b.cell_region[seed] != 0 || b.seed_tried[seed]) continue;
     const auto id = static_cast<std::uint32_t>(b.regions.size() + 1);
     const PlanarCell& s = b.planar[seed];

@@ -63,7 +63,8 @@ struct CellGrowWorkspace::Buffers {
   std::vector<std::uint8_t> is_planar;                      ///< per cell
   std::vector<std::uint32_t> cell_region;                   ///< per cell: region id (1-based) or 0
   std::vector<std::uint8_t> seed_tried;                     ///< per cell
-  std::vector<std::pair<float, std::uint32_t>> flat_order;  ///< (mse, cell), ascending
+  std::vector<std::uint64_t> flat_order;    ///< planar cells: float mse bits << 32 | cell, ascending
+  std::vector<std::uint64_t> flat_scratch;  ///< the radix sort's second buffer
   std::vector<detail::CellEntry> heap;
   std::vector<std::uint32_t> region_cells;
   std::vector<detail::CellRegion> regions;
