@@ -78,6 +78,41 @@ inline void LabelFreePixels(std::uint32_t* row, std::uint32_t u0, std::uint32_t 
   for (; u < u1; ++u) row[u] = row[u] == 0 ? id : row[u];
 }
 
+// Pixels off the image border (the 8 neighbours exist): whether one of them has label `value`,
+// eight loads compared at once with SSE2 (three row loads that stay inside the image).
+inline bool AnyNeighborIs(const std::uint32_t* labels, std::uint32_t i, std::uint32_t width,
+                          std::uint32_t value) {
+#if defined(__SSE2__)
+  const __m128i x = _mm_set1_epi32(static_cast<int>(value));
+  auto eq = [&](const std::uint32_t* p) {
+    return _mm_movemask_ps(
+        _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), x)));
+  };
+  // Up: i − w − 1 .. i − w + 1 in lanes 0..2; middle: i − 1, i + 1 in lanes 0, 2; down:
+  // i + w − 1 .. i + w + 1 in lanes 1..3.
+  return ((eq(labels + i - width - 1) & 0x7) | (eq(labels + i - 1) & 0x5) |
+          (eq(labels + i + width - 2) & 0xE)) != 0;
+#else
+  const std::uint32_t* up = labels + i - width;
+  const std::uint32_t* down = labels + i + width;
+  return up[-1] == value || up[0] == value || up[1] == value || labels[i - 1] == value ||
+         labels[i + 1] == value || down[-1] == value || down[0] == value || down[1] == value;
+#endif
+}
+
+// The 8-neighbourhood in ImageNeighbors' order (the same visits), the callback inlined once for
+// pixels off the border.
+template <class F>
+inline void ForEachNeighbor(const ImageNeighbors& nb, std::uint32_t i, bool interior, F&& f) {
+  if (!interior) {
+    nb(i, f);
+    return;
+  }
+  const std::uint32_t w = nb.width;
+  const std::uint32_t offset[8] = {-w - 1, -w, -w + 1, 0u - 1u, 1u, w - 1, w, w + 1};  // modulo 2³²
+  for (std::uint32_t o : offset) f(i + o);
+}
+
 }  // namespace
 
 void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const GrowRule& rule,
@@ -141,10 +176,17 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   // the region that reaches them when within γ of its plane: non-planar cells in the middle of a
   // noisy surface).
   const ImageNeighbors neighbors{layout.width, layout.height};
+  const std::uint32_t width = layout.width, height = layout.height;
+  auto interior = [&](std::uint32_t i) {
+    const std::uint32_t u = i % width, v = i / width;
+    return u > 0 && v > 0 && u + 1 < width && v + 1 < height;
+  };
   auto joins = [&](std::uint32_t i) {
     const std::uint32_t want = b.tentative[i];
+    const bool inside = interior(i);
+    if (inside && !AnyNeighborIs(labels.data(), i, width, want)) return false;
     bool near = false;
-    neighbors(i, [&](std::uint32_t j) {
+    ForEachNeighbor(neighbors, i, inside, [&](std::uint32_t j) {
       near = near || (labels[j] == want && (points[j] - points[i]).squaredNorm() < rule.delta_sq);
     });
     return near;
@@ -161,7 +203,10 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     const std::uint32_t i = b.stack.back();
     b.stack.pop_back();
     const std::uint32_t l = labels[i];
-    neighbors(i, [&](std::uint32_t j) {
+    const bool inside = interior(i);
+    // No free neighbour: nothing below would change (labels only go from 0 to a region).
+    if (inside && !AnyNeighborIs(labels.data(), i, width, 0)) continue;
+    ForEachNeighbor(neighbors, i, inside, [&](std::uint32_t j) {
       if (labels[j] != 0) return;
       const std::uint32_t t = b.tentative[j];
       if (t != l && t != kUntested) return;
