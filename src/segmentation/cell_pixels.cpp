@@ -124,6 +124,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   b.tentative.assign(points.size(), kUntested);
   b.stack.clear();
   b.flooded.clear();
+  b.candidates.clear();
   auto gamma_at = [&](const Eigen::Vector3f& p) {
     return rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((p.cast<double>() - rule.sensor).norm())
                             : rule.gamma;
@@ -145,14 +146,18 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     }
     b.cell_mode[c] = kPerPixel;
     std::uint64_t own_count = 0;
+    const Plane* candidate[9];
+    for (int k = 0; k < n; ++k) candidate[k] = &planes[around[k]];
     layout.ForEachPixel(c, [&](std::uint32_t i) {
       if (labels[i] != 0) return;
       b.tentative[i] = 0;
       const Eigen::Vector3d p = points[i].cast<double>();
-      double best = std::numeric_limits<double>::infinity();
-      std::uint32_t best_region = 0;
-      for (int k = 0; k < n; ++k) {
-        const double d = std::abs(planes[around[k]].SignedDistance(p));
+      // The nearest plane, the first of equals (one candidate: its distance, unless not below ∞).
+      double best = std::abs(candidate[0]->SignedDistance(p));
+      std::uint32_t best_region = best < std::numeric_limits<double>::infinity() ? around[0] : 0u;
+      if (best_region == 0) best = std::numeric_limits<double>::infinity();
+      for (int k = 1; k < n; ++k) {
+        const double d = std::abs(candidate[k]->SignedDistance(p));
         if (d < best) {
           best = d;
           best_region = around[k];
@@ -164,6 +169,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
         ++own_count;
       } else {
         b.tentative[i] = best_region;
+        b.candidates.push_back(i);
       }
     });
     if (own != 0 && own_count == b.planar[c].moments.count()) {
@@ -191,13 +197,12 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     });
     return near;
   };
-  for (std::uint32_t c = 0; c < cells; ++c) {
-    if (b.cell_mode[c] != kPerPixel) continue;
-    layout.ForEachPixel(c, [&](std::uint32_t i) {
-      if (labels[i] != 0 || b.tentative[i] == 0 || !joins(i)) return;
-      labels[i] = b.tentative[i];
-      b.stack.push_back(i);
-    });
+  // The pixels given a tentative region above, in the same order (cells ascending, raster order in
+  // a cell): every other pixel of a kPerPixel cell is invalid, labelled or has tentative 0.
+  for (std::uint32_t i : b.candidates) {
+    if (labels[i] != 0 || !joins(i)) continue;
+    labels[i] = b.tentative[i];
+    b.stack.push_back(i);
   }
   while (!b.stack.empty()) {
     const std::uint32_t i = b.stack.back();

@@ -59,10 +59,10 @@ namespace facet {
 
 struct CellGrowWorkspace::Buffers {
   std::vector<detail::RasterSums> sums;
-  std::vector<detail::PlanarCell> planar;                   ///< index: cell (only planar cells are filled)
-  std::vector<std::uint8_t> is_planar;                      ///< per cell
-  std::vector<std::uint32_t> cell_region;                   ///< per cell: region id (1-based) or 0
-  std::vector<std::uint8_t> seed_tried;                     ///< per cell
+  std::vector<detail::PlanarCell> planar;   ///< index: cell (only planar cells are filled)
+  std::vector<std::uint8_t> is_planar;      ///< per cell
+  std::vector<std::uint32_t> cell_region;   ///< per cell: region id (1-based) or 0
+  std::vector<std::uint8_t> seed_tried;     ///< per cell
   std::vector<std::uint64_t> flat_order;    ///< planar cells: float mse bits << 32 | cell, ascending
   std::vector<std::uint64_t> flat_scratch;  ///< the radix sort's second buffer
   std::vector<detail::CellEntry> heap;
@@ -72,10 +72,11 @@ struct CellGrowWorkspace::Buffers {
   std::vector<PlaneAccumulator> region_moments;  ///< the regions' moments for Merge / Finalize
   std::vector<std::uint32_t> tentative;          ///< per pixel: nearest plane within γ, or 0
   std::vector<std::uint32_t> stack;
-  std::vector<std::uint8_t> cell_mode;  ///< per cell: see CellMode in cell_pixels.cpp
-  std::vector<std::uint32_t> flooded;   ///< pixels of cells next to no region labelled by the flood
-  std::vector<std::uint32_t> zone;      ///< per cell: nearest region (merge candidates)
-  std::vector<Plane> planes;            ///< region k's plane at index k (0 unused)
+  std::vector<std::uint8_t> cell_mode;    ///< per cell: see CellMode in cell_pixels.cpp
+  std::vector<std::uint32_t> flooded;     ///< pixels of cells next to no region labelled by the flood
+  std::vector<std::uint32_t> candidates;  ///< pixels with a tentative region of another cell (step 5)
+  std::vector<std::uint32_t> zone;        ///< per cell: nearest region (merge candidates)
+  std::vector<Plane> planes;              ///< region k's plane at index k (0 unused)
   detail::MergeScratch merge;
   detail::GrowerBuffers leftover_grower;     ///< the pixel grower of step 6
   std::vector<std::uint8_t> leftover_tried;  ///< per pixel (step 6)
