@@ -10,6 +10,9 @@
 #include <emmintrin.h>
 #include <xmmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include "detail/region_grower.hpp"
 
@@ -52,11 +55,12 @@ inline void SplitPixel(const float* p, StripRow& r, std::uint32_t k) {
 // pixel left of the image: weight 0) and, when `labels` is given, writes their labels. With SSE2,
 // four pixels at a time: three loads of the packed x y z floats, four shuffles to x, y and z
 // vectors, the same finiteness test and selections as SplitPixel (the same bits).
-void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint32_t u0, std::uint32_t count,
-              StripRow& r, std::uint32_t* labels) {
+// (Pixels before `u` are done: SplitRowAvx's eight at a time.)
+[[gnu::always_inline]] inline void SplitRowFrom(const float* xyz, std::uint32_t width, std::uint32_t v,
+                                                std::uint32_t u0, std::uint32_t count, StripRow& r,
+                                                std::uint32_t* labels, std::uint32_t u) {
   const std::size_t first = static_cast<std::size_t>(v) * width + u0;
   const float* p = xyz + 3 * first;
-  std::uint32_t u = 0;
 #if defined(__SSE2__)
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128i invalid = _mm_set1_epi32(static_cast<int>(kInvalidLabel));
@@ -89,6 +93,56 @@ void SplitRow(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint3
     SplitPixel(p - 3, r, 0);
   }
 }
+
+void SplitRowBaseline(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint32_t u0,
+                      std::uint32_t count, StripRow& r, std::uint32_t* labels) {
+  SplitRowFrom(xyz, width, v, u0, count, r, labels, 0);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// Floats 0..3 (of pixels 0–3) in the low and 12..15 (of pixels 4–7) in the high 128-bit lane.
+[[gnu::target("avx"), gnu::always_inline]] inline __m256 LoadHalves(const float* p) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(p)), _mm_loadu_ps(p + 12), 1);
+}
+
+// Eight pixels at a time with AVX: pixels 0–3 in the low and 4–7 in the high 128-bit lane, so
+// the in-lane shuffles are SplitRow's; the same finiteness test and selections (the same bits).
+[[gnu::target("avx")]] void SplitRowAvx(const float* xyz, std::uint32_t width, std::uint32_t v,
+                                        std::uint32_t u0, std::uint32_t count, StripRow& r,
+                                        std::uint32_t* labels) {
+  const std::size_t first = static_cast<std::size_t>(v) * width + u0;
+  const float* p = xyz + 3 * first;
+  const __m256 zero = _mm256_setzero_ps(), one = _mm256_set1_ps(1.0f);
+  const __m256 invalid = _mm256_castsi256_ps(_mm256_set1_epi32(static_cast<int>(kInvalidLabel)));
+  std::uint32_t u = 0;
+  for (; u + 8 <= count; u += 8) {
+    const __m256 a = LoadHalves(p + 3 * u), b = LoadHalves(p + 3 * u + 4), c = LoadHalves(p + 3 * u + 8);
+    const __m256 bc = _mm256_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
+    const __m256 ab = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
+    const __m256 x = _mm256_shuffle_ps(a, bc, _MM_SHUFFLE(2, 0, 3, 0));
+    const __m256 y = _mm256_shuffle_ps(ab, bc, _MM_SHUFFLE(3, 1, 2, 0));
+    const __m256 z = _mm256_shuffle_ps(ab, c, _MM_SHUFFLE(3, 0, 3, 1));
+    const __m256 ok = _mm256_cmp_ps(
+        _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(x, zero), _mm256_mul_ps(y, zero)), _mm256_mul_ps(z, zero)),
+        zero, _CMP_EQ_OQ);
+    _mm256_storeu_ps(r.x + u + 1, _mm256_and_ps(ok, x));
+    _mm256_storeu_ps(r.y + u + 1, _mm256_and_ps(ok, y));
+    _mm256_storeu_ps(r.z + u + 1, _mm256_and_ps(ok, z));
+    _mm256_storeu_ps(r.w + u + 1, _mm256_and_ps(ok, one));
+    if (labels != nullptr)
+      _mm256_storeu_ps(reinterpret_cast<float*>(labels + first + u), _mm256_andnot_ps(ok, invalid));
+  }
+  SplitRowFrom(xyz, width, v, u0, count, r, labels, u);
+}
+#else
+void SplitRowAvx(const float* xyz, std::uint32_t width, std::uint32_t v, std::uint32_t u0,
+                 std::uint32_t count, StripRow& r, std::uint32_t* labels) {
+  SplitRowFrom(xyz, width, v, u0, count, r, labels, 0);
+}
+#endif
+
+using SplitRowFn = void (*)(const float*, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t,
+                            StripRow&, std::uint32_t*);
 
 // The first valid pixel in [c0, c1) of the strip's row, or c1 (four weights at a time with SSE2).
 std::uint32_t FirstValid(const StripRow& r, std::uint32_t c0, std::uint32_t c1) {
@@ -280,7 +334,9 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
   labels.resize(cloud.size());
   const float* xyz = cloud.points.data()->data();
   const std::uint32_t strip = (kStrip / L.size) * L.size;  // whole cells (size <= 16)
-  const AccumulateRowFn accumulate_row = UseAvx(isa) ? AccumulateRowAvx : AccumulateRowBaseline;
+  const bool avx = UseAvx(isa);
+  const AccumulateRowFn accumulate_row = avx ? AccumulateRowAvx : AccumulateRowBaseline;
+  const SplitRowFn split_row = avx ? SplitRowAvx : SplitRowBaseline;
   Strip s;
   for (std::uint32_t v0 = 0; v0 < L.height; v0 += L.size) {
     const std::uint32_t v1 = std::min(v0 + L.size, L.height);
@@ -296,12 +352,12 @@ std::size_t SumCells(const PointCloud& cloud, const CellLayout& L, float delta_s
       int cur = 0;
       // The row above the cell row (its pixels' upper neighbours; weight 0 above the image).
       if (v0 > 0) {
-        SplitRow(xyz, L.width, v0 - 1, u0, count, s.row[1], nullptr);
+        split_row(xyz, L.width, v0 - 1, u0, count, s.row[1], nullptr);
       } else {
         std::fill_n(s.row[1].w, kStrip + 1, 0.0f);
       }
       for (std::uint32_t v = v0; v < v1; ++v) {
-        SplitRow(xyz, L.width, v, u0, count, s.row[cur], labels.data());
+        split_row(xyz, L.width, v, u0, count, s.row[cur], labels.data());
         if (missing > 0) missing = TakeReferences(s.row[cur], L.size, count, has_ref, missing, s);
         accumulate_row(s, cur, count, delta_sq, v == v0);
         cur = 1 - cur;
