@@ -14,6 +14,7 @@
 
 #include "detail/label_contours.hpp"
 #include "detail/outline_internal.hpp"
+#include "facet/core/camera_fit.hpp"
 #include "facet/polygon/simplify.hpp"
 
 namespace facet::polygon::detail {
@@ -26,19 +27,25 @@ class RayField {
  public:
   explicit RayField(const PointCloud& cloud)
       : cloud_(cloud), origin_(cloud.sensor_pose.translation), rotation_(cloud.sensor_pose.rotation.toRotationMatrix()) {
-    const auto& k = cloud.intrinsics;
-    if (k && k->width == cloud.width && k->height == cloud.height && k->fx > 0.0 && k->fy > 0.0) {
-      intrinsics_ = *k;
-      return;
-    }
-    intrinsics_ = FitPinhole(rotation_);
+    // The cloud's intrinsics, or a pinhole fitted to a grid of about 32×24 of its valid pixels
+    // (facet::FitCameraModel), accepted only when it reproduces every sample's pixel within
+    // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
     // Some files carry a sensor orientation their points were never rotated by (PCL grabber PCD
-    // files: VIEWPOINT with qx = 1, points in the camera frame). Only the rays from the origin
-    // matter, so a pinhole in the cloud's own axes that reproduces the points serves as well.
-    if (!intrinsics_ && !rotation_.isIdentity()) {
-      intrinsics_ = FitPinhole(Eigen::Matrix3d::Identity());
-      if (intrinsics_) rotation_ = Eigen::Matrix3d::Identity();
-    }
+    // files: VIEWPOINT with qx = 1, points in the camera frame); only the rays from the origin
+    // matter, so the fit may hold in the cloud's own axes. Else (lens distortion, resampled
+    // clouds) no model: the rays come from the points.
+    // Images under 8 pixels a side are not fitted (too few samples; their own intrinsics still serve).
+    constexpr double kPinholeFitPx = 0.05;
+    const bool tiny = cloud.width < 8 || cloud.height < 8;
+    const CameraFit fit = FitCameraModel(cloud, {.radial = false,
+                                                 .max_rms_px = std::numeric_limits<double>::infinity(),
+                                                 .max_abs_px = kPinholeFitPx,
+                                                 .grid_columns = 32,
+                                                 .grid_rows = 24,
+                                                 .min_samples = tiny ? std::numeric_limits<std::size_t>::max() : 16});
+    if (!fit.ok() || !(fit.intrinsics.fx > 0.0) || !(fit.intrinsics.fy > 0.0)) return;
+    intrinsics_ = fit.intrinsics;
+    rotation_ = fit.T_frame_camera.rotation.toRotationMatrix();
   }
   /// The camera model (given, or fitted to the points); nullopt: rays from the pixels' points.
   const std::optional<CameraIntrinsics>& intrinsics() const { return intrinsics_; }
@@ -85,60 +92,6 @@ class RayField {
     const double len = d.norm();
     if (!(len > 0.0)) return std::nullopt;
     return d / len;
-  }
-
-  // An organized cloud without intrinsics is often a pinhole back-projection (Kinect PCD files):
-  // fit u = fx·x/z + cx, v = fy·y/z + cy (sensor frame) by least squares to a grid of about 32×24
-  // of its valid points, and accept it only when it reproduces every sample's pixel within
-  // kPinholeFitPx (depth noise moves a back-projected point along its ray: x/z stays exact).
-  // Else (lens distortion, resampled clouds) nullopt: the rays come from the points.
-  std::optional<CameraIntrinsics> FitPinhole(const Eigen::Matrix3d& rotation) const {
-    constexpr double kPinholeFitPx = 0.05;
-    const std::uint32_t w = cloud_.width, h = cloud_.height;
-    if (w < 8 || h < 8 || cloud_.points.size() != std::size_t{w} * h) return std::nullopt;
-    const std::uint32_t su = std::max<std::uint32_t>(1, w / 32), sv = std::max<std::uint32_t>(1, h / 24);
-    struct Sample {
-      double u, v, x, y;
-    };
-    std::vector<Sample> samples;
-    const Eigen::Matrix3d rt = rotation.transpose();
-    for (std::uint32_t v = sv / 2; v < h; v += sv)
-      for (std::uint32_t u = su / 2; u < w; u += su) {
-        const std::size_t i = cloud_.Index(u, v);
-        if (!cloud_.IsValid(i)) continue;
-        const Eigen::Vector3d q = rt * (cloud_.points[i].cast<double>() - origin_);
-        if (!(q.z() > 0.0)) return std::nullopt;  // not a forward-looking camera
-        samples.push_back({double(u), double(v), q.x() / q.z(), q.y() / q.z()});
-      }
-    if (samples.size() < 16) return std::nullopt;
-    // One least-squares line per axis: pixel = f·ratio + c.
-    auto fit = [&](auto pixel, auto ratio, double& f, double& c) {
-      double mp = 0.0, mr = 0.0;
-      for (const Sample& s : samples) {
-        mp += pixel(s);
-        mr += ratio(s);
-      }
-      mp /= double(samples.size());
-      mr /= double(samples.size());
-      double srr = 0.0, srp = 0.0;
-      for (const Sample& s : samples) {
-        srr += (ratio(s) - mr) * (ratio(s) - mr);
-        srp += (ratio(s) - mr) * (pixel(s) - mp);
-      }
-      if (!(srr > 0.0)) return false;
-      f = srp / srr;
-      c = mp - f * mr;
-      if (!(f > 0.0) || !std::isfinite(f) || !std::isfinite(c)) return false;
-      for (const Sample& s : samples)
-        if (!(std::abs(f * ratio(s) + c - pixel(s)) <= kPinholeFitPx)) return false;
-      return true;
-    };
-    CameraIntrinsics k;
-    k.width = w;
-    k.height = h;
-    if (!fit([](const Sample& s) { return s.u; }, [](const Sample& s) { return s.x; }, k.fx, k.cx)) return std::nullopt;
-    if (!fit([](const Sample& s) { return s.v; }, [](const Sample& s) { return s.y; }, k.fy, k.cy)) return std::nullopt;
-    return k;
   }
 
   const PointCloud& cloud_;

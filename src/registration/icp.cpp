@@ -495,11 +495,11 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   source.CheckConsistent();
   target.CheckConsistent();
   const bool projective = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kProjective;
-  detail::PinholeFit pinhole;
+  CameraFit camera;
   if (projective) {
-    // IcpTargetSearch::kProjective: the target's pinhole, else the kd-tree search.
-    pinhole = detail::FitPinhole(target);
-    if (!pinhole.ok) {
+    // IcpTargetSearch::kProjective: the target's camera model, else the kd-tree search.
+    camera = detail::FitTargetCamera(target);
+    if (!camera.ok()) {
       IcpConfig exact = config;
       exact.target_search = IcpTargetSearch::kKdTree;
       return AlignIcp(source, target, initial, exact);
@@ -569,7 +569,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
-    if (projective) matcher.projective.emplace(target, pinhole, plane_scale, config.normal_neighbors);
+    if (projective) matcher.projective.emplace(target, camera, plane_scale, config.normal_neighbors);
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());

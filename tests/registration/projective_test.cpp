@@ -34,14 +34,24 @@ void ExpectKdTreeFallbackAligns(const PairFixture& f, const PointCloud& refused_
 TEST(ProjectiveSearch, PinholeFitRecoversTheSimulatorsIntrinsics) {
   const PairFixture f = RoomPair();
   ASSERT_TRUE(f.target.intrinsics.has_value());
-  const detail::PinholeFit fit = detail::FitPinhole(f.target);
-  ASSERT_TRUE(fit.ok) << fit.reason;
   const CameraIntrinsics& k = *f.target.intrinsics;
-  EXPECT_NEAR(fit.pinhole.fx, k.fx, 1e-3 * k.fx);
-  EXPECT_NEAR(fit.pinhole.fy, k.fy, 1e-3 * k.fy);
-  EXPECT_NEAR(fit.pinhole.cx, k.cx, 0.05);
-  EXPECT_NEAR(fit.pinhole.cy, k.cy, 0.05);
-  EXPECT_LT(fit.pinhole.rms_px, 0.01);
+  // The simulator's own intrinsics reproduce its pixels: used as given.
+  const CameraFit given = detail::FitTargetCamera(f.target);
+  ASSERT_TRUE(given.ok()) << given.reason;
+  EXPECT_EQ(given.status, CameraFitStatus::kGiven);
+  EXPECT_EQ(given.intrinsics.fx, k.fx);
+  EXPECT_LT(given.rms_px, 0.01);
+  // Without them, the fit returns them.
+  PointCloud bare = f.target;
+  bare.intrinsics.reset();
+  const CameraFit fit = detail::FitTargetCamera(bare);
+  ASSERT_TRUE(fit.ok()) << fit.reason;
+  EXPECT_EQ(fit.status, CameraFitStatus::kFitted);
+  EXPECT_NEAR(fit.intrinsics.fx, k.fx, 1e-3 * k.fx);
+  EXPECT_NEAR(fit.intrinsics.fy, k.fy, 1e-3 * k.fy);
+  EXPECT_NEAR(fit.intrinsics.cx, k.cx, 0.05);
+  EXPECT_NEAR(fit.intrinsics.cy, k.cy, 0.05);
+  EXPECT_LT(fit.rms_px, 0.01);
 }
 
 TEST(ProjectiveSearch, RoomPairForwardAndInverseFromPerturbedStarts) {
@@ -76,8 +86,8 @@ TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
   PointCloud flat = f.target;
   flat.width = static_cast<std::uint32_t>(flat.size());
   flat.height = 1;
-  const detail::PinholeFit fit = detail::FitPinhole(flat);
-  EXPECT_FALSE(fit.ok);
+  const CameraFit fit = detail::FitTargetCamera(flat);
+  EXPECT_EQ(fit.status, CameraFitStatus::kNotOrganized);
   EXPECT_NE(fit.reason.find("not organized"), std::string::npos) << fit.reason;
   ExpectKdTreeFallbackAligns(f, flat);
 }
@@ -93,9 +103,9 @@ TEST(ProjectiveSearch, TargetThatIsNotAPinholeImageFallsBack) {
   for (std::uint32_t v = 0; v < shuffled.height; ++v)
     for (std::uint32_t u = 0; u < shuffled.width; ++u)
       shuffled.points[shuffled.Index(u, v)] = f.target.At(order[u], v);
-  const detail::PinholeFit fit = detail::FitPinhole(shuffled);
-  EXPECT_FALSE(fit.ok);
-  EXPECT_GT(fit.pinhole.rms_px, detail::kMaxPinholeRmsPx);
+  const CameraFit fit = detail::FitTargetCamera(shuffled);
+  EXPECT_EQ(fit.status, CameraFitStatus::kResidualTooLarge);
+  EXPECT_GT(fit.rms_px, detail::kMaxPinholeRmsPx);
   EXPECT_NE(fit.reason.find("px RMS"), std::string::npos) << fit.reason;
   ExpectKdTreeFallbackAligns(f, shuffled);
 }
@@ -105,10 +115,10 @@ TEST(ProjectiveSearch, ViewpointThatIsNotTheCamerasFitsInTheCloudsFrame) {
   // given in the camera frame; in that "sensor frame" every pixel lies behind the camera.
   PairFixture f = RoomPair();
   f.target.sensor_pose = Pose3(Eigen::Quaterniond(0.0, 1.0, 0.0, 0.0), Eigen::Vector3d::Zero());
-  const detail::PinholeFit fit = detail::FitPinhole(f.target);
-  ASSERT_TRUE(fit.ok) << fit.reason;
-  EXPECT_LT(fit.pinhole.rms_px, 0.01);
-  EXPECT_LT(fit.T_camera_frame.translation.norm() + fit.T_camera_frame.rotation.vec().norm(), 1e-12);
+  const CameraFit fit = detail::FitTargetCamera(f.target);
+  ASSERT_TRUE(fit.ok()) << fit.reason;
+  EXPECT_LT(fit.rms_px, 0.01);
+  EXPECT_LT(fit.T_frame_camera.translation.norm() + fit.T_frame_camera.rotation.vec().norm(), 1e-12);
   const IcpResult r = AlignIcp(f.source, f.target, Pose3(), Projective());
   EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
   EXPECT_TRUE(r.converged) << r.reason;

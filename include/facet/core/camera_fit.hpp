@@ -1,0 +1,81 @@
+#pragma once
+/// \file The camera model of an organized cloud: the cloud's own intrinsics when they reproduce its
+/// pixels, else a central projection fitted to the pixels by linear least squares. With a = x/z,
+/// b = y/z, r² = a² + b² in the camera frame (x right, y down, z forward):
+///   u = fx·a + gx·a·r² + hx·a·r⁴ + cx,   v = fy·b + gy·b·r² + hy·b·r⁴ + cy   [px],
+/// a pinhole with Brown's radial k1, k2 per axis (gx = fx·k1, hx = fx·k2), linear in the
+/// coefficients; a pinhole has g = h = 0. Used by the polygon outlines (rays through pixel corners)
+/// and by projective ICP association (source points into the target's image).
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "facet/core/intrinsics.hpp"
+#include "facet/core/point_cloud.hpp"
+#include "facet/core/pose.hpp"
+
+namespace facet {
+
+struct CameraFitConfig {
+  bool radial = true;  ///< fit gx, hx, gy, hy (Brown's k1, k2 per axis); false: a pinhole (g = h = 0)
+  double max_rms_px = 0.5;  ///< [px], > 0 (may be +inf): refuse a model whose RMS reprojection error is above
+  double max_abs_px = std::numeric_limits<double>::infinity();  ///< [px], > 0: refuse when one sample's u or v error is above
+  std::uint32_t grid_columns = 0;  ///< about this many sample columns (step width / grid_columns); 0: every column
+  std::uint32_t grid_rows = 0;     ///< about this many sample rows (step height / grid_rows); 0: every row
+  std::size_t min_samples = 6;     ///< valid samples a fit needs, ≥ 5 (4 unknowns per axis); given intrinsics are checked on any ≥ 1
+  bool use_given = true;  ///< try `cloud.intrinsics` first (same size, fx, fy ≠ 0), kept when they pass the limits
+  bool try_own_axes = true;  ///< when the sensor frame fails and its rotation is not the identity, try the cloud's axes
+};
+
+/// Throws std::invalid_argument naming the field when a value is out of range.
+void Validate(const CameraFitConfig& config);
+
+enum class CameraFitStatus {
+  kGiven,              ///< the cloud's own intrinsics reproduce its pixels within the limits
+  kFitted,             ///< fitted to the pixels within the limits
+  kNotOrganized,       ///< height ≤ 1 or points.size() ≠ width · height
+  kTooFewSamples,      ///< no valid sample, or fewer than min_samples for a fit
+  kBehindCamera,       ///< a valid sample at z ≤ 0 in the camera frame: not a forward-looking camera
+  kSingular,           ///< the samples span no image area (normal equations singular, NaN coefficients)
+  kResidualTooLarge,   ///< the model leaves more than max_rms_px RMS or max_abs_px at a sample
+};
+const char* ToString(CameraFitStatus status);
+
+struct CameraFit {
+  CameraFitStatus status = CameraFitStatus::kNotOrganized;
+  /// width, height, fx, fy, cx, cy [px]; fx or fy < 0 for a mirrored image. With kGiven the
+  /// cloud's own (k1, k2 possibly non-zero, also expressed in gx…hy); with kFitted k's are zero.
+  CameraIntrinsics intrinsics;
+  double gx = 0.0, hx = 0.0, gy = 0.0, hy = 0.0;  ///< [px] radial terms per axis (above)
+  double rms_px = 0.0;   ///< RMS of the reprojection error over the samples, sqrt(mean(du² + dv²)) [px]
+  double max_px = 0.0;   ///< largest |du| or |dv| over the samples [px]
+  std::size_t samples = 0;  ///< valid samples used
+  /// The camera's pose in the cloud's frame: `sensor_pose`, or its origin with the cloud's axes
+  /// when the fit succeeded only there (a VIEWPOINT whose rotation the points never had).
+  Pose3 T_frame_camera;
+  std::string reason;  ///< why not, when !ok() (the sensor frame's, when both frames failed)
+  /// kGiven intrinsics with k3 or tangential terms: Project applies their full Brown model.
+  bool full_brown = false;
+
+  bool ok() const { return status == CameraFitStatus::kGiven || status == CameraFitStatus::kFitted; }
+  /// The pixel (u, v) of `q` in the camera frame (z > 0).
+  void Project(const Eigen::Vector3d& q, double& u, double& v) const {
+    if (full_brown) return ProjectBrown(q, u, v);
+    const double a = q.x() / q.z(), b = q.y() / q.z(), r2 = a * a + b * b;
+    u = a * (intrinsics.fx + r2 * (gx + r2 * hx)) + intrinsics.cx;
+    v = b * (intrinsics.fy + r2 * (gy + r2 * hy)) + intrinsics.cy;
+  }
+
+ private:
+  void ProjectBrown(const Eigen::Vector3d& q, double& u, double& v) const;
+};
+
+/// The camera model of `cloud` (see the file comment), fitted in the frame of `sensor_pose`: the
+/// cloud's intrinsics when `use_given` and they pass the limits (kGiven), else the fit (kFitted),
+/// else a status with its reason. Data problems are statuses, never exceptions; throws only for an
+/// invalid config. Cost: one pass over the samples to fit, one to measure the residuals.
+CameraFit FitCameraModel(const PointCloud& cloud, const CameraFitConfig& config = {});
+
+}  // namespace facet
