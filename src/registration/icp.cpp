@@ -496,10 +496,13 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   target.CheckConsistent();
   const bool projective = config.metric == IcpMetric::kPointToPlane && config.target_search == IcpTargetSearch::kProjective;
   CameraFit camera;
+  detail::RayTable ray_table;
   if (projective) {
-    // IcpTargetSearch::kProjective: the target's camera model, else the kd-tree search.
+    // IcpTargetSearch::kProjective: the target's camera model, or that model with a per-pixel ray
+    // table when the model alone leaves too much (a ToF camera's lens), else the kd-tree search.
     camera = detail::FitTargetCamera(target);
-    if (!camera.ok()) {
+    if (camera.status == CameraFitStatus::kResidualTooLarge) ray_table = detail::BuildRayTable(target, camera);
+    if (!camera.ok() && !ray_table.ok) {
       IcpConfig exact = config;
       exact.target_search = IcpTargetSearch::kKdTree;
       return AlignIcp(source, target, initial, exact);
@@ -569,7 +572,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
                  " cells of the target hold a plane (points on a line, or too sparse for plane_cell_voxels)";
       return r;
     }
-    if (projective) matcher.projective.emplace(target, camera, plane_scale, config.normal_neighbors);
+    if (projective) matcher.projective.emplace(target, camera, std::move(ray_table), plane_scale, config.normal_neighbors);
   } else {
     matcher.tgt.sensor_pose = target.sensor_pose;
     for (const Eigen::Vector3d& q : target_points) matcher.tgt.points.push_back(q.cast<float>());

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace facet::registration::detail {
 
@@ -10,10 +11,11 @@ CameraFit FitTargetCamera(const PointCloud& cloud) {
   return FitCameraModel(cloud, {.radial = true, .max_rms_px = kMaxPinholeRmsPx});
 }
 
-ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, double patch_m,
+ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
                                    std::size_t neighbors)
     : cloud_(target),
       camera_(fit),
+      table_(std::move(table)),
       width_(static_cast<int>(target.width)),
       height_(static_cast<int>(target.height)) {
   R_camera_frame_ = fit.T_frame_camera.rotation.toRotationMatrix().transpose();
@@ -31,6 +33,12 @@ std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit
   if (!(q.z() > 0.0)) return -1;
   double fu = 0.0, fv = 0.0;
   camera_.Project(q, fu, fv);
+  if (table_.ok) {
+    // The table's offsets at the model's pixel, then at the corrected one (RayTable).
+    const double reach = table_.reach_px + 1.5;
+    if (!(fu > -reach && fu < width_ - 1 + reach && fv > -reach && fv < height_ - 1 + reach)) return -1;
+    table_.Correct(width_, height_, fu, fv);
+  }
   // Beyond the image by more than the window (also NaN and huge values): no partner.
   if (!(fu > -1.5 && fu < width_ + 0.5 && fv > -1.5 && fv < height_ + 0.5)) return -1;
   const int uc = static_cast<int>(std::lround(fu)), vc = static_cast<int>(std::lround(fv));

@@ -6,6 +6,8 @@
 // plane (centroid, normal) of a patch of about normal_neighbors pixels a reduction voxel apart
 // (√k × √k), of those within its half-diagonal in 3D (computed on first use, cached).
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -29,6 +31,41 @@ inline constexpr double kMaxPinholeRmsPx = 0.5;
 /// pixel, at most kMaxPinholeRmsPx RMS; the cloud's own intrinsics when they pass that limit.
 CameraFit FitTargetCamera(const PointCloud& cloud);
 
+/// A per-pixel ray table of a target whose camera model does not reach kMaxPinholeRmsPx (the
+/// SR4000: 1.3–1.5 px RMS): for each pixel the offset [px] from the model's projection of the
+/// pixel's own point to the pixel itself, so that model(q) + offset(at model(q)) is the pixel whose
+/// ray passes nearest q — the lens's residual field, looked up twice (the second time at the
+/// corrected pixel). A lens's residual field is smooth: an offset more than
+/// kRayTableOutlierPx from the median of its 3×3 neighbours' is a garbage point's (a near-zero
+/// range, a flying pixel) and is replaced, as invalid pixels are, by the nearest kept one.
+struct RayTable {
+  bool ok = false;
+  std::vector<Eigen::Vector2f> offset;  ///< [px] per pixel (u, v), row-major; empty when !ok
+  float reach_px = 0.0f;                ///< the largest |offset| component [px]
+  double p90_px = 0.0;  ///< 90th percentile over the valid pixels of |own point's corrected pixel − pixel| [px]
+  std::size_t replaced = 0;  ///< valid pixels whose offset was replaced as inconsistent
+  std::string reason;        ///< why not, when !ok
+  /// Adds the offsets at (u, v), then at the corrected pixel, to the model's pixel (u, v); the
+  /// lookups clamped into the width × height image. (u, v) finite and within reach_px + 2 of it.
+  void Correct(int width, int height, double& u, double& v) const {
+    auto at = [&](double x, double y) -> const Eigen::Vector2f& {
+      const int cu = std::clamp(static_cast<int>(std::lround(x)), 0, width - 1);
+      const int cv = std::clamp(static_cast<int>(std::lround(y)), 0, height - 1);
+      return offset[static_cast<std::size_t>(cv) * static_cast<std::size_t>(width) + cu];
+    };
+    const Eigen::Vector2f& first = at(u, v);
+    const Eigen::Vector2f& second = at(u + first.x(), v + first.y());
+    u += second.x();
+    v += second.y();
+  }
+};
+/// [px]: an offset this far from its neighbours' median is not the lens's (one pixel: twice the
+/// 3×3 window's half-pixel rounding tolerance).
+inline constexpr double kRayTableOutlierPx = 1.0;
+/// The table of `target` over `camera` (any status with coefficients: kFitted or kResidualTooLarge);
+/// ok when 90 % of the valid pixels' own points land within kMaxPinholeRmsPx of their pixel.
+RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera);
+
 /// A pixel patch's plane: its unit normal (NaN: none, fewer than 6 valid pixels or collinear
 /// ones). The pair's point is the pixel's own, so the patch's centroid is not kept.
 struct PixelPlane {
@@ -40,7 +77,9 @@ class ProjectiveTarget {
  public:
   /// `patch_m` [m] > 0: a patch's samples lie this far apart at each pixel's depth, √k × √k of them
   /// (k = `neighbors`, odd side): the kd-tree search's k-NN normals on the cloud reduced to that voxel.
-  ProjectiveTarget(const PointCloud& target, const CameraFit& fit, double patch_m, std::size_t neighbors);
+  /// `table`: a ray table (BuildRayTable) when the camera model alone is not precise enough, else empty.
+  ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
+                   std::size_t neighbors);
 
   /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
   /// sqrt(limit_sq); -1 when none (behind the camera, outside the image, all invalid or too far).
@@ -53,6 +92,7 @@ class ProjectiveTarget {
  private:
   const PointCloud& cloud_;
   CameraFit camera_;
+  RayTable table_;  ///< ok: the model's pixel corrected by the table (twice)
   Eigen::Matrix3d R_camera_frame_;  ///< frame → camera: q = R·(p − origin)
   Eigen::Vector3d origin_;          ///< the camera's origin in the target's frame [m]
   double focal_px_ = 0.0;    ///< (|fx| + |fy|) / 2 [px]

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "facet/registration/icp.hpp"
@@ -144,6 +146,60 @@ TEST(ProjectiveSearch, NanPixelsAreSkipped) {
   const IcpResult empty = AlignIcp(f.source, none, Pose3(), Projective());
   EXPECT_EQ(empty.status, IcpStatus::kTooFewPoints);
   EXPECT_FALSE(empty.converged);
+}
+
+TEST(ProjectiveSearch, NonCentralTargetUsesARayTable) {
+  // An SR4000-like target: no central projection with radial terms maps its points to their
+  // pixels (the real frames: 1.3-1.5 px RMS). Each row of the simulated SR-3000 target is shifted
+  // sideways by round(2 sin(2 pi v / 36)) pixels (a smooth per-row calibration offset): the radial
+  // fit is refused, the per-pixel ray table makes the projection exact again.
+  const PairFixture f = RoomPair();
+  PointCloud warped = f.target;
+  warped.intrinsics.reset();
+  const Eigen::Vector3f nan = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  for (std::uint32_t v = 0; v < warped.height; ++v) {
+    const int shift = static_cast<int>(std::lround(2.0 * std::sin(2.0 * M_PI * v / 36.0)));
+    for (std::uint32_t u = 0; u < warped.width; ++u) {
+      const int from = static_cast<int>(u) + shift;
+      warped.points[warped.Index(u, v)] =
+          from >= 0 && from < static_cast<int>(warped.width) ? f.target.At(static_cast<std::uint32_t>(from), v) : nan;
+    }
+  }
+  const CameraFit fit = detail::FitTargetCamera(warped);
+  EXPECT_EQ(fit.status, CameraFitStatus::kResidualTooLarge);
+  EXPECT_GT(fit.rms_px, detail::kMaxPinholeRmsPx);
+  const detail::RayTable table = detail::BuildRayTable(warped, fit);
+  ASSERT_TRUE(table.ok) << table.reason;
+  EXPECT_LE(table.p90_px, detail::kMaxPinholeRmsPx);
+  EXPECT_EQ(table.offset.size(), warped.size());
+  // ICP onto the warped target, and from it (the source organized normally), both on the image.
+  for (const bool inverse : {false, true}) {
+    SCOPED_TRACE(inverse ? "inverse" : "forward");
+    const PointCloud& source = inverse ? warped : f.source;
+    const PointCloud& target = inverse ? f.source : warped;
+    const Pose3 truth = inverse ? f.truth.Inverse() : f.truth;
+    const IcpResult r = AlignIcp(source, target, Pose3(), Projective());
+    EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+    EXPECT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+    const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
+    const double err_deg = ProjDeg(RotationAngleBetween(r.T_target_source, truth));
+    std::printf("ray table %s: %s %.3f cm %.4f deg, %zu iterations (fit %.2f px RMS, table p90 %.3f px, %zu replaced)\n",
+                inverse ? "inverse" : "forward", ToString(r.status).c_str(), 100 * err_m, err_deg, r.iterations, fit.rms_px,
+                table.p90_px, table.replaced);
+    EXPECT_LT(err_m, 0.005);
+    EXPECT_LT(err_deg, 0.1);
+  }
+  // The columns shuffled: no smooth table either, the kd-tree aligns instead (TargetThatIsNotAPinholeImageFallsBack).
+  PointCloud shuffled = warped;
+  std::vector<std::uint32_t> order(shuffled.width);
+  for (std::uint32_t u = 0; u < shuffled.width; ++u) order[u] = u;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(5));
+  for (std::uint32_t v = 0; v < shuffled.height; ++v)
+    for (std::uint32_t u = 0; u < shuffled.width; ++u) shuffled.points[shuffled.Index(u, v)] = warped.At(order[u], v);
+  const detail::RayTable refused = detail::BuildRayTable(shuffled, detail::FitTargetCamera(shuffled));
+  EXPECT_FALSE(refused.ok);
+  EXPECT_TRUE(refused.offset.empty());
+  EXPECT_NE(refused.reason.find("ray table"), std::string::npos) << refused.reason;
 }
 
 TEST(ProjectiveSearch, NoOverlapAndOnePlaneAreReported) {
