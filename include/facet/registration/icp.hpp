@@ -47,9 +47,11 @@ enum class IcpTargetSearch : std::uint8_t {
   /// which search gave it.
   kAuto,
   /// Projective data association (KinectFusion, Newcombe et al. 2011 §3.5) for an organized target:
-  /// a central pinhole (fx, fy, cx, cy) is fitted to the target's valid pixels in its sensor frame
-  /// (least squares on u = fx·a + gx·a·r² + hx·a·r⁴ + cx, a = x/z, r² = a² + b², the same in v, b = y/z:
-  /// a pinhole with radial distortion, linear in its coefficients); a source point's partner is the nearest
+  /// the target's camera model (facet::FitCameraModel: its own intrinsics when they reproduce its
+  /// pixels within 0.5 px RMS, else least squares on u = fx·a + gx·a·r² + hx·a·r⁴ + cx, a = x/z,
+  /// r² = a² + b², the same in v, b = y/z: a pinhole with radial distortion, in its sensor frame);
+  /// when that model leaves more than 0.5 px RMS (real SR4000 frames: 0.6–1.5 px), a per-pixel ray
+  /// table of the model's residuals corrects each projection; a source point's partner is the nearest
   /// valid pixel within the distance limit among the 3×3 around its projection, with the plane
   /// (normal) of a patch of √normal_neighbors × √normal_neighbors pixels one reduction voxel apart at
   /// that pixel's depth (odd side: 5 × 5 for 20), of those within its half-diagonal in 3D (the
@@ -57,8 +59,8 @@ enum class IcpTargetSearch : std::uint8_t {
   /// depth edge mixed two surfaces). Far
   /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
   /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
-  /// A target that is not organized, or whose fit leaves more than 0.5 px RMS, is aligned
-  /// with kKdTree instead (IcpResult::target_search says which search gave the result).
+  /// A target that is not organized, or that neither the model nor the ray table maps to its pixels
+  /// (90 % within 0.5 px), is aligned with kKdTree instead (IcpResult::target_search says which).
   kProjective,
 };
 
