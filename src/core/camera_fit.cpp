@@ -49,7 +49,10 @@ bool FitAxis(const std::vector<Sample>& samples, bool radial, Pixel pixel, Ratio
   Eigen::Vector3d mr = Eigen::Vector3d::Zero();
   for (const Sample& s : samples) {
     mp += pixel(s);
-    if (radial) mr += regressors(s); else mr.x() += ratio(s);
+    if (radial)
+      mr += regressors(s);
+    else
+      mr.x() += ratio(s);
   }
   mp /= n;
   mr /= n;
@@ -95,8 +98,9 @@ void Measure(const std::vector<Sample>& samples, const CameraFitConfig& config, 
   fit.max_px = worst;
   if (!(fit.rms_px <= config.max_rms_px) || !(fit.max_px <= config.max_abs_px)) {
     fit.reason = "the pixels fit the camera model to " + std::to_string(fit.rms_px) + " px RMS (worst " +
-                 std::to_string(fit.max_px) + " px), more than the limits " + std::to_string(config.max_rms_px) +
-                 " / " + std::to_string(config.max_abs_px) + " px: not a central projection with " +
+                 std::to_string(fit.max_px) + " px), more than the limits " +
+                 std::to_string(config.max_rms_px) + " / " + std::to_string(config.max_abs_px) +
+                 " px: not a central projection with " +
                  (config.radial ? "radial distortion" : "no distortion");
     fit.status = CameraFitStatus::kResidualTooLarge;
   }
@@ -114,7 +118,8 @@ CameraFit FitIn(const PointCloud& cloud, const Pose3& T_frame_camera, const Came
   }
   auto too_few = [&] {
     fit.status = CameraFitStatus::kTooFewSamples;
-    fit.reason = std::to_string(samples.size()) + " valid samples, fewer than " + std::to_string(config.min_samples);
+    fit.reason =
+        std::to_string(samples.size()) + " valid samples, fewer than " + std::to_string(config.min_samples);
     return fit;
   };
   if (fit.status == CameraFitStatus::kTooFewSamples) return too_few();
@@ -135,10 +140,12 @@ CameraFit FitIn(const PointCloud& cloud, const Pose3& T_frame_camera, const Came
   fit.intrinsics.width = cloud.width;
   fit.intrinsics.height = cloud.height;
   CameraIntrinsics& k = fit.intrinsics;
-  if (!FitAxis(samples, config.radial, [](const Sample& s) { return s.u; }, [](const Sample& s) { return s.a; }, k.fx,
-               fit.gx, fit.hx, k.cx) ||
-      !FitAxis(samples, config.radial, [](const Sample& s) { return s.v; }, [](const Sample& s) { return s.b; }, k.fy,
-               fit.gy, fit.hy, k.cy)) {
+  if (!FitAxis(
+          samples, config.radial, [](const Sample& s) { return s.u; }, [](const Sample& s) { return s.a; },
+          k.fx, fit.gx, fit.hx, k.cx) ||
+      !FitAxis(
+          samples, config.radial, [](const Sample& s) { return s.v; }, [](const Sample& s) { return s.b; },
+          k.fy, fit.gy, fit.hy, k.cy)) {
     fit.status = CameraFitStatus::kSingular;
     fit.reason = "the pixels span no image area (singular fit)";
     return fit;
@@ -152,7 +159,8 @@ CameraFit FitIn(const PointCloud& cloud, const Pose3& T_frame_camera, const Came
 
 void Validate(const CameraFitConfig& config) {
   auto fail = [](const std::string& field, double value) {
-    throw std::invalid_argument("CameraFitConfig." + field + " = " + std::to_string(value) + " is out of range");
+    throw std::invalid_argument("CameraFitConfig." + field + " = " + std::to_string(value) +
+                                " is out of range");
   };
   if (!(config.max_rms_px > 0.0)) fail("max_rms_px", config.max_rms_px);
   if (!(config.max_abs_px > 0.0)) fail("max_abs_px", config.max_abs_px);
@@ -161,13 +169,20 @@ void Validate(const CameraFitConfig& config) {
 
 const char* ToString(CameraFitStatus status) {
   switch (status) {
-    case CameraFitStatus::kGiven: return "given";
-    case CameraFitStatus::kFitted: return "fitted";
-    case CameraFitStatus::kNotOrganized: return "not_organized";
-    case CameraFitStatus::kTooFewSamples: return "too_few_samples";
-    case CameraFitStatus::kBehindCamera: return "behind_camera";
-    case CameraFitStatus::kSingular: return "singular";
-    case CameraFitStatus::kResidualTooLarge: return "residual_too_large";
+    case CameraFitStatus::kGiven:
+      return "given";
+    case CameraFitStatus::kFitted:
+      return "fitted";
+    case CameraFitStatus::kNotOrganized:
+      return "not_organized";
+    case CameraFitStatus::kTooFewSamples:
+      return "too_few_samples";
+    case CameraFitStatus::kBehindCamera:
+      return "behind_camera";
+    case CameraFitStatus::kSingular:
+      return "singular";
+    case CameraFitStatus::kResidualTooLarge:
+      return "residual_too_large";
   }
   return "unknown";
 }

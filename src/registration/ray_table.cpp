@@ -12,7 +12,8 @@ namespace facet::registration::detail {
 RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera) {
   RayTable t;
   const int w = static_cast<int>(target.width), h = static_cast<int>(target.height);
-  if (!target.organized() || static_cast<std::size_t>(w) * static_cast<std::size_t>(h) != target.points.size()) {
+  if (!target.organized() ||
+      static_cast<std::size_t>(w) * static_cast<std::size_t>(h) != target.points.size()) {
     t.reason = "the target is not organized";
     return t;
   }
@@ -78,7 +79,8 @@ RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera) {
   // Every other pixel takes the offset of its nearest kept one (breadth first over 8-neighbours).
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t i = queue[head];
-    const int u = static_cast<int>(i % static_cast<std::size_t>(w)), v = static_cast<int>(i / static_cast<std::size_t>(w));
+    const int u = static_cast<int>(i % static_cast<std::size_t>(w)),
+              v = static_cast<int>(i / static_cast<std::size_t>(w));
     for (int dv = -1; dv <= 1; ++dv)
       for (int du = -1; du <= 1; ++du) {
         const int uu = u + du, vv = v + dv;
@@ -89,7 +91,8 @@ RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera) {
         queue.push_back(j);
       }
   }
-  for (const Eigen::Vector2f& o : t.offset) t.reach_px = std::max({t.reach_px, std::abs(o.x()), std::abs(o.y())});
+  for (const Eigen::Vector2f& o : t.offset)
+    t.reach_px = std::max({t.reach_px, std::abs(o.x()), std::abs(o.y())});
   // The check: every valid pixel's own point, through the model and the table, back to its pixel.
   std::vector<double> error;
   error.reserve(n);
@@ -115,8 +118,8 @@ RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera) {
   t.p90_px = error[static_cast<std::size_t>(k)];
   if (!(t.p90_px <= kMaxPinholeRmsPx)) {
     t.offset.clear();
-    t.reason = "the ray table returns 90 % of the pixels only within " + std::to_string(t.p90_px) + " px, more than " +
-               std::to_string(kMaxPinholeRmsPx) + ": not a central projection";
+    t.reason = "the ray table returns 90 % of the pixels only within " + std::to_string(t.p90_px) +
+               " px, more than " + std::to_string(kMaxPinholeRmsPx) + ": not a central projection";
     return t;
   }
   t.ok = true;

@@ -32,7 +32,8 @@ PointCloud CloudOfCamera(const CameraIntrinsics& k, bool with_intrinsics, std::u
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> depth(0.5, 6.0);
   for (std::uint32_t v = 0; v < k.height; ++v)
-    for (std::uint32_t u = 0; u < k.width; ++u) c.points[c.Index(u, v)] = k.BackProjectDepth(u, v, depth(rng)).cast<float>();
+    for (std::uint32_t u = 0; u < k.width; ++u)
+      c.points[c.Index(u, v)] = k.BackProjectDepth(u, v, depth(rng)).cast<float>();
   if (with_intrinsics) c.intrinsics = k;
   return c;
 }
@@ -87,7 +88,8 @@ TEST(FitCameraModel, RefusesANonCentralImageWithItsRms) {
   for (std::uint32_t u = 0; u < cloud.width; ++u) order[u] = u;
   std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
   for (std::uint32_t v = 0; v < cloud.height; ++v)
-    for (std::uint32_t u = 0; u < cloud.width; ++u) shuffled.points[shuffled.Index(u, v)] = cloud.At(order[u], v);
+    for (std::uint32_t u = 0; u < cloud.width; ++u)
+      shuffled.points[shuffled.Index(u, v)] = cloud.At(order[u], v);
   const CameraFit fit = FitCameraModel(shuffled);
   EXPECT_EQ(fit.status, CameraFitStatus::kResidualTooLarge);
   EXPECT_GT(fit.rms_px, 10.0);

@@ -200,6 +200,18 @@ TEST(ProjectiveSearch, NonCentralTargetUsesARayTable) {
   EXPECT_FALSE(refused.ok);
   EXPECT_TRUE(refused.offset.empty());
   EXPECT_NE(refused.reason.find("ray table"), std::string::npos) << refused.reason;
+  // No table for an unorganized target, nor without a model to correct.
+  PointCloud flat = warped;
+  flat.width = static_cast<std::uint32_t>(flat.size());
+  flat.height = 1;
+  EXPECT_FALSE(detail::BuildRayTable(flat, fit).ok);
+  PointCloud none = warped;
+  std::fill(none.points.begin(), none.points.end(), nan);
+  const CameraFit no_model = detail::FitTargetCamera(none);
+  EXPECT_EQ(no_model.status, CameraFitStatus::kTooFewSamples);
+  const detail::RayTable empty = detail::BuildRayTable(none, no_model);
+  EXPECT_FALSE(empty.ok);
+  EXPECT_FALSE(empty.reason.empty());
 }
 
 TEST(ProjectiveSearch, NoOverlapAndOnePlaneAreReported) {

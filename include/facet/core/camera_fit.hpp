@@ -19,27 +19,35 @@
 namespace facet {
 
 struct CameraFitConfig {
-  bool radial = true;  ///< fit gx, hx, gy, hy (Brown's k1, k2 per axis); false: a pinhole (g = h = 0)
-  double max_rms_px = 0.5;  ///< [px], > 0 (may be +inf): refuse a model whose RMS reprojection error is above
-  double max_abs_px = std::numeric_limits<double>::infinity();  ///< [px], > 0: refuse when one sample's u or v error is above
-  std::uint32_t grid_columns = 0;  ///< about this many sample columns (step width / grid_columns); 0: every column
-  std::uint32_t grid_rows = 0;     ///< about this many sample rows (step height / grid_rows); 0: every row
-  std::size_t min_samples = 6;     ///< valid samples a fit needs, ≥ 5 (4 unknowns per axis); given intrinsics are checked on any ≥ 1
-  bool use_given = true;  ///< try `cloud.intrinsics` first (same size, fx, fy ≠ 0), kept when they pass the limits
-  bool try_own_axes = true;  ///< when the sensor frame fails and its rotation is not the identity, try the cloud's axes
+  /// Fit gx, hx, gy, hy (Brown's k1, k2 per axis); false: a pinhole (g = h = 0).
+  bool radial = true;
+  /// [px], > 0 (may be +inf): refuse a model whose RMS reprojection error is above this.
+  double max_rms_px = 0.5;
+  /// [px], > 0: refuse a model when one sample's u or v error is above this.
+  double max_abs_px = std::numeric_limits<double>::infinity();
+  /// About this many sample columns (step width / grid_columns); 0: every column.
+  std::uint32_t grid_columns = 0;
+  /// About this many sample rows (step height / grid_rows); 0: every row.
+  std::uint32_t grid_rows = 0;
+  /// Valid samples a fit needs, ≥ 5 (4 unknowns per axis); given intrinsics are checked on any ≥ 1.
+  std::size_t min_samples = 6;
+  /// Try `cloud.intrinsics` first (same size, fx, fy ≠ 0), kept when they pass the limits.
+  bool use_given = true;
+  /// When the sensor frame fails and its rotation is not the identity, try the cloud's own axes.
+  bool try_own_axes = true;
 };
 
 /// Throws std::invalid_argument naming the field when a value is out of range.
 void Validate(const CameraFitConfig& config);
 
 enum class CameraFitStatus {
-  kGiven,              ///< the cloud's own intrinsics reproduce its pixels within the limits
-  kFitted,             ///< fitted to the pixels within the limits
-  kNotOrganized,       ///< height ≤ 1 or points.size() ≠ width · height
-  kTooFewSamples,      ///< no valid sample, or fewer than min_samples for a fit
-  kBehindCamera,       ///< a valid sample at z ≤ 0 in the camera frame: not a forward-looking camera
-  kSingular,           ///< the samples span no image area (normal equations singular, NaN coefficients)
-  kResidualTooLarge,   ///< the model leaves more than max_rms_px RMS or max_abs_px at a sample
+  kGiven,             ///< the cloud's own intrinsics reproduce its pixels within the limits
+  kFitted,            ///< fitted to the pixels within the limits
+  kNotOrganized,      ///< height ≤ 1 or points.size() ≠ width · height
+  kTooFewSamples,     ///< no valid sample, or fewer than min_samples for a fit
+  kBehindCamera,      ///< a valid sample at z ≤ 0 in the camera frame: not a forward-looking camera
+  kSingular,          ///< the samples span no image area (normal equations singular, NaN coefficients)
+  kResidualTooLarge,  ///< the model leaves more than max_rms_px RMS or max_abs_px at a sample
 };
 const char* ToString(CameraFitStatus status);
 
@@ -49,8 +57,8 @@ struct CameraFit {
   /// cloud's own (k1, k2 possibly non-zero, also expressed in gx…hy); with kFitted k's are zero.
   CameraIntrinsics intrinsics;
   double gx = 0.0, hx = 0.0, gy = 0.0, hy = 0.0;  ///< [px] radial terms per axis (above)
-  double rms_px = 0.0;   ///< RMS of the reprojection error over the samples, sqrt(mean(du² + dv²)) [px]
-  double max_px = 0.0;   ///< largest |du| or |dv| over the samples [px]
+  double rms_px = 0.0;      ///< RMS of the reprojection error over the samples, sqrt(mean(du² + dv²)) [px]
+  double max_px = 0.0;      ///< largest |du| or |dv| over the samples [px]
   std::size_t samples = 0;  ///< valid samples used
   /// The camera's pose in the cloud's frame: `sensor_pose`, or its origin with the cloud's axes
   /// when the fit succeeded only there (a VIEWPOINT whose rotation the points never had).
