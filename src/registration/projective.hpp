@@ -6,51 +6,65 @@
 // plane (centroid, normal) of a patch of about normal_neighbors pixels a reduction voxel apart
 // (√k × √k), of those within its half-diagonal in 3D (computed on first use, cached).
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "facet/core/camera_fit.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
 
 namespace facet::registration::detail {
 
-/// A central projection with radial distortion in the cloud's sensor frame (u = column, v = row):
-/// u = fx·a + gx·a·r² + hx·a·r⁴ + cx, v = fy·b + gy·b·r² + hy·b·r⁴ + cy, a = x/z, b = y/z,
-/// r² = a² + b² (Brown's k1, k2 as gx = fx·k1, hx = fx·k2, fitted per axis) [px]. A pinhole has
-/// g = h = 0. The SR4000's points fit a pinhole to 5.7–6.0 px RMS, this model to 1.3–1.5 px.
-struct Pinhole {
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
-  double gx = 0.0, hx = 0.0, gy = 0.0, hy = 0.0;
-  double rms_px = 0.0;  ///< RMS of the fit's residuals over the valid pixels [px]
-  /// The pixel (u, v) of `q` (sensor frame, z > 0).
-  void Project(const Eigen::Vector3d& q, double& u, double& v) const {
-    const double a = q.x() / q.z(), b = q.y() / q.z(), r2 = a * a + b * b;
-    u = a * (fx + r2 * (gx + r2 * hx)) + cx;
-    v = b * (fy + r2 * (gy + r2 * hy)) + cy;
-  }
-};
-
-/// IcpTargetSearch::kProjective refuses a target whose pinhole fit leaves more than this RMS
-/// residual [px]: half a pixel, the rounding error of the projection itself; beyond it the
+/// IcpTargetSearch::kProjective refuses a target whose camera model (facet::FitCameraModel: its
+/// own intrinsics, else a pinhole with Brown's k1, k2 per axis fitted to its pixels) leaves more than
+/// this RMS residual [px]: half a pixel, the rounding error of the projection itself; beyond it the
 /// projected pixel is not the one the point was seen in, and the 3×3 window no longer covers it.
+/// The SR4000's points fit a pinhole to 5.7–6.0 px RMS, the radial model to 1.3–1.5 px.
 inline constexpr double kMaxPinholeRmsPx = 0.5;
 
-struct PinholeFit {
+/// The target's camera model as kProjective uses it: FitCameraModel with the radial terms, every
+/// pixel, at most kMaxPinholeRmsPx RMS; the cloud's own intrinsics when they pass that limit.
+CameraFit FitTargetCamera(const PointCloud& cloud);
+
+/// A per-pixel ray table of a target whose camera model does not reach kMaxPinholeRmsPx (the
+/// SR4000: 1.3–1.5 px RMS): for each pixel the offset [px] from the model's projection of the
+/// pixel's own point to the pixel itself, so that model(q) + offset(at model(q)) is the pixel whose
+/// ray passes nearest q — the lens's residual field, looked up twice (the second time at the
+/// corrected pixel). A lens's residual field is smooth: an offset more than
+/// kRayTableOutlierPx from the median of its 3×3 neighbours' is a garbage point's (a near-zero
+/// range, a flying pixel) and is replaced, as invalid pixels are, by the nearest kept one.
+struct RayTable {
   bool ok = false;
-  Pinhole pinhole;
-  Pose3 T_camera_frame;  ///< the cloud's frame into the frame of the fit (the sensor's, or identity)
-  std::string reason;  ///< why not, when !ok
+  std::vector<Eigen::Vector2f> offset;  ///< [px] per pixel (u, v), row-major; empty when !ok
+  float reach_px = 0.0f;                ///< the largest |offset| component [px]
+  double p90_px = 0.0;  ///< 90th percentile over the valid pixels of |own point's corrected pixel − pixel| [px]
+  std::size_t replaced = 0;  ///< valid pixels whose offset was replaced as inconsistent
+  std::string reason;        ///< why not, when !ok
+  /// Adds the offsets at (u, v), then at the corrected pixel, to the model's pixel (u, v); the
+  /// lookups clamped into the width × height image. (u, v) finite and within reach_px + 2 of it.
+  void Correct(int width, int height, double& u, double& v) const {
+    auto at = [&](double x, double y) -> const Eigen::Vector2f& {
+      const int cu = std::clamp(static_cast<int>(std::lround(x)), 0, width - 1);
+      const int cv = std::clamp(static_cast<int>(std::lround(y)), 0, height - 1);
+      return offset[static_cast<std::size_t>(cv) * static_cast<std::size_t>(width) + cu];
+    };
+    const Eigen::Vector2f& first = at(u, v);
+    const Eigen::Vector2f& second = at(u + first.x(), v + first.y());
+    u += second.x();
+    v += second.y();
+  }
 };
-/// Least squares on the valid pixels (two 4×4 normal equations). Not ok: the cloud is not
-/// organized, has fewer than 6 valid pixels, a pixel at z <= 0 in its sensor frame, a singular fit,
-/// or rms_px > kMaxPinholeRmsPx.
-/// Fitted in the sensor frame (`sensor_pose`); when that fails and the pose is not the identity,
-/// in the cloud's own frame (a VIEWPOINT that is not the camera's), the sensor frame's reason kept
-/// when both fail.
-PinholeFit FitPinhole(const PointCloud& cloud);
+/// [px]: an offset this far from its neighbours' median is not the lens's (one pixel: twice the
+/// 3×3 window's half-pixel rounding tolerance).
+inline constexpr double kRayTableOutlierPx = 1.0;
+/// The table of `target` over `camera` (any status with coefficients: kFitted or kResidualTooLarge);
+/// ok when 90 % of the valid pixels' own points land within kMaxPinholeRmsPx of their pixel.
+RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera);
 
 /// A pixel patch's plane: its unit normal (NaN: none, fewer than 6 valid pixels or collinear
 /// ones). The pair's point is the pixel's own, so the patch's centroid is not kept.
@@ -63,21 +77,24 @@ class ProjectiveTarget {
  public:
   /// `patch_m` [m] > 0: a patch's samples lie this far apart at each pixel's depth, √k × √k of them
   /// (k = `neighbors`, odd side): the kd-tree search's k-NN normals on the cloud reduced to that voxel.
-  ProjectiveTarget(const PointCloud& target, const PinholeFit& fit, double patch_m, std::size_t neighbors);
+  /// `table`: a ray table (BuildRayTable) when the camera model alone is not precise enough, else empty.
+  ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
+                   std::size_t neighbors);
 
   /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
   /// sqrt(limit_sq); -1 when none (behind the camera, outside the image, all invalid or too far).
   std::ptrdiff_t Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const;
   /// The plane of pixel `index`'s patch (cached).
   const PixelPlane& Plane(std::size_t index) const;
-  const Pinhole& pinhole() const { return pinhole_; }
+  const CameraFit& camera() const { return camera_; }
   Eigen::Vector3d Point(std::size_t index) const { return cloud_.points[index].cast<double>(); }
 
  private:
   const PointCloud& cloud_;
-  Pinhole pinhole_;
-  Eigen::Matrix3d R_sensor_frame_;  ///< frame → sensor
-  Eigen::Vector3d t_sensor_frame_;
+  CameraFit camera_;
+  RayTable table_;  ///< ok: the model's pixel corrected by the table (twice)
+  Eigen::Matrix3d R_camera_frame_;  ///< frame → camera: q = R·(p − origin)
+  Eigen::Vector3d origin_;          ///< the camera's origin in the target's frame [m]
   double focal_px_ = 0.0;    ///< (|fx| + |fy|) / 2 [px]
   double voxel_px_m_ = 0.0;  ///< patch_m · focal_px_: a patch's sample step is this / z [px·m]
   int side_ = 5;             ///< samples per patch side: the odd number at or above √neighbors
