@@ -1,6 +1,7 @@
 // FitCameraModel: an exact pinhole, Brown's radial terms, a non-central image refused with its RMS,
 // unorganized and NaN-only clouds, NaN pixels skipped, the cloud's own intrinsics used (and wrong
-// ones not), pixels behind the camera, a rotated VIEWPOINT, the config's checks.
+// ones not), pixels behind the camera, a rotated VIEWPOINT, the cloud's own frame, the robust
+// trimming of garbage ranges, the config's checks.
 #include "facet/core/camera_fit.hpp"
 
 #include <gtest/gtest.h>
@@ -182,6 +183,74 @@ TEST(FitCameraModel, ConfigOutOfRangeNamesTheField) {
   expect_throw({.max_rms_px = std::numeric_limits<double>::quiet_NaN()}, "max_rms_px");
   expect_throw({.max_abs_px = -1.0}, "max_abs_px");
   expect_throw({.min_samples = 4}, "min_samples");
+  expect_throw({.radial = false, .min_samples = 2}, "min_samples");
+  EXPECT_EQ(FitCameraModel(cloud, {.radial = false, .min_samples = 3}).status, CameraFitStatus::kFitted);
+}
+
+/// A ToF export's garbage: every `step`-th pixel at 5 mm range with random x, y (far off its ray).
+std::size_t Spoil(PointCloud& cloud, std::size_t step, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> coord(-1.0f, 1.0f);
+  std::size_t spoiled = 0;
+  for (std::size_t i = 0; i < cloud.size(); i += step, ++spoiled)
+    cloud.points[i] = Eigen::Vector3f(coord(rng), coord(rng), 0.005f);
+  return spoiled;
+}
+
+TEST(FitCameraModel, RobustTrimsGarbageRanges) {
+  const CameraIntrinsics k = TestCamera(-0.12, 0.03);
+  PointCloud cloud = CloudOfCamera(k, false);
+  const std::size_t spoiled = Spoil(cloud, 40, 5);
+  // Least squares on every sample is decided by the garbage: refused.
+  const CameraFit plain = FitCameraModel(cloud);
+  EXPECT_FALSE(plain.ok());
+  EXPECT_EQ(plain.trimmed, 0u);
+  const CameraFit robust = FitCameraModel(cloud, {.robust = true});
+  ASSERT_EQ(robust.status, CameraFitStatus::kFitted) << robust.reason;
+  EXPECT_NEAR(robust.intrinsics.fx, k.fx, 1e-2);
+  EXPECT_NEAR(robust.intrinsics.cy, k.cy, 1e-2);
+  EXPECT_NEAR(robust.gx, k.fx * k.k1, 0.05);
+  EXPECT_NEAR(robust.gy, k.fy * k.k1, 0.05);
+  EXPECT_LT(robust.rms_px, 1e-3);
+  EXPECT_GE(robust.trimmed, spoiled);
+  EXPECT_LT(robust.trimmed, spoiled + cloud.size() / 100);
+  EXPECT_EQ(robust.samples + robust.trimmed, cloud.CountValid());
+  // The cloud's own intrinsics are measured on what a robust round keeps: used despite the garbage.
+  PointCloud with = cloud;
+  with.intrinsics = k;
+  EXPECT_EQ(FitCameraModel(with, {.robust = true}).status, CameraFitStatus::kGiven);
+  EXPECT_EQ(FitCameraModel(with).status, CameraFitStatus::kResidualTooLarge);
+  // Half the image garbage: more than 10 % off any model, no camera is claimed.
+  Spoil(cloud, 2, 6);
+  const CameraFit half = FitCameraModel(cloud, {.robust = true});
+  EXPECT_EQ(half.status, CameraFitStatus::kResidualTooLarge);
+  EXPECT_NE(half.reason.find("90 %"), std::string::npos) << half.reason;
+}
+
+TEST(FitCameraModel, RobustLeavesOutPixelsBehindTheCamera) {
+  const CameraIntrinsics k = TestCamera();
+  PointCloud cloud = CloudOfCamera(k, false);
+  std::size_t behind = 0;
+  for (std::size_t i = 7; i < cloud.size(); i += 101, ++behind) cloud.points[i].z() = -cloud.points[i].z();
+  EXPECT_EQ(FitCameraModel(cloud).status, CameraFitStatus::kBehindCamera);
+  const CameraFit robust = FitCameraModel(cloud, {.radial = false, .robust = true});
+  ASSERT_EQ(robust.status, CameraFitStatus::kFitted) << robust.reason;
+  EXPECT_EQ(robust.samples + robust.trimmed, cloud.CountValid() - behind);
+  EXPECT_NEAR(robust.intrinsics.fx, k.fx, 1e-3);
+  EXPECT_NEAR(robust.intrinsics.cx, k.cx, 1e-3);
+}
+
+TEST(FitCameraModel, TheCloudsOwnFrameIgnoresTheSensorPose) {
+  // A VIEWPOINT 30 cm beside the camera that took the points: no central projection about it.
+  const CameraIntrinsics k = TestCamera();
+  PointCloud cloud = CloudOfCamera(k, false);
+  cloud.sensor_pose = Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0.3, 0.0, 0.0));
+  EXPECT_EQ(FitCameraModel(cloud).status, CameraFitStatus::kResidualTooLarge);
+  const CameraFit own = FitCameraModel(cloud, {.use_sensor_pose = false});
+  ASSERT_EQ(own.status, CameraFitStatus::kFitted) << own.reason;
+  EXPECT_EQ(own.T_frame_camera.translation, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(own.intrinsics.fx, k.fx, 1e-3);
+  EXPECT_NEAR(own.intrinsics.cx, k.cx, 1e-3);
 }
 
 }  // namespace

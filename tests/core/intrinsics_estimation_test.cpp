@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "facet/core/camera_fit.hpp"
+
 namespace facet {
 namespace {
 
@@ -74,6 +76,24 @@ TEST(EstimatePinholeIntrinsics, RefusesCloudsThatAreNoPinholeImage) {
   EXPECT_FALSE(EstimatePinholeIntrinsics(c).has_value());
   EXPECT_FALSE(EstimatePinholeIntrinsics(PointCloud::Organized(40, 30)).has_value());  // all invalid
   EXPECT_FALSE(EstimatePinholeIntrinsics(PointCloud::Unorganized(500)).has_value());
+}
+
+TEST(EstimatePinholeIntrinsics, RefusesAMirroredImageThatFitCameraModelFits) {
+  CameraIntrinsics k;
+  k.width = 160;
+  k.height = 120;
+  k.fx = k.fy = 131.25;
+  k.cx = 79.2;
+  k.cy = 61.7;
+  const PointCloud c = FromCamera(k, 4);
+  PointCloud mirrored = c;
+  for (std::uint32_t v = 0; v < c.height; ++v)
+    for (std::uint32_t u = 0; u < c.width; ++u) mirrored.points[c.Index(u, v)] = c.At(c.width - 1 - u, v);
+  EXPECT_FALSE(EstimatePinholeIntrinsics(mirrored).has_value());
+  const CameraFit fit = FitCameraModel(mirrored, {.radial = false, .use_given = false, .robust = true});
+  ASSERT_EQ(fit.status, CameraFitStatus::kFitted) << fit.reason;
+  EXPECT_NEAR(fit.intrinsics.fx, -k.fx, 1e-3);
+  EXPECT_NEAR(fit.intrinsics.cx, double(k.width - 1) - k.cx, 1e-3);
 }
 
 }  // namespace
