@@ -52,12 +52,12 @@ struct CameraFitConfig {
 void Validate(const CameraFitConfig& config);
 
 enum class CameraFitStatus {
-  kGiven,             ///< the cloud's own intrinsics reproduce its pixels within the limits
-  kFitted,            ///< fitted to the pixels within the limits
-  kNotOrganized,      ///< height ≤ 1 or points.size() ≠ width · height
-  kTooFewSamples,     ///< no valid sample, or fewer than min_samples for a fit
-  kBehindCamera,      ///< a valid sample at z ≤ 0 in the camera frame: not a forward-looking camera
-  kSingular,          ///< the samples span no image area (normal equations singular, NaN coefficients)
+  kGiven,          ///< the cloud's own intrinsics reproduce its pixels within the limits
+  kFitted,         ///< fitted to the pixels within the limits
+  kNotOrganized,   ///< height ≤ 1 or points.size() ≠ width · height
+  kTooFewSamples,  ///< no valid sample, or fewer than min_samples for a fit
+  kBehindCamera,   ///< a valid sample at z ≤ 0 in the camera frame: not a forward-looking camera
+  kSingular,       ///< the samples span no image area (normal equations singular, NaN coefficients)
   /// the model leaves more than max_rms_px RMS or max_abs_px at a sample; with `robust`, also: a
   /// round keeps fewer than 90 % of the samples
   kResidualTooLarge,

@@ -12,14 +12,15 @@
 namespace facet {
 
 struct PinholeEstimationConfig {
-  double max_rms_px = 0.05;       ///< [px] accept the fit only when the RMS reprojection error per axis is below this, > 0
-  std::size_t min_points = 100;   ///< valid points with z > 0 needed, ≥ 3
+  /// [px] accept the fit only when the RMS reprojection error per axis is below this, > 0
+  double max_rms_px = 0.05;
+  std::size_t min_points = 100;  ///< valid points with z > 0 needed, ≥ 3
 };
 
 struct PinholeEstimate {
   CameraIntrinsics intrinsics;
-  double rms_px = 0.0;            ///< RMS reprojection error of the fit per axis, sqrt(mean(du² + dv²) / 2) [px]
-  std::size_t points = 0;         ///< points used (outliers of the projection left out, at most 10 %)
+  double rms_px = 0.0;     ///< RMS reprojection error of the fit per axis, sqrt(mean(du² + dv²) / 2) [px]
+  std::size_t points = 0;  ///< points used (outliers of the projection left out, at most 10 %)
 };
 
 /// The intrinsics of an organized cloud, or nullopt when it is unorganized, has too few valid
