@@ -1,6 +1,8 @@
 #include "detail/neighborhood.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <utility>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +28,28 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
     hint_query_ = query;
     hint_distance_ = Distance(initial);
   }
+}
+
+void Neighborhood::ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others) {
+  query_ = cloud_.points[self];
+  summed_ = 1;
+  complete_squared_ = -1.0f;  // a k-nearest list: complete only up to its last key
+  nn_.resize(others + 1);
+  nn_[0] = NeighborKey{self};  // squared distance +0
+  for (std::size_t t = 0; t < others; ++t) {
+    // nanoflann's L2_Simple_Adaptor: ((dx² + dy²) + dz²), d = query − point, in float (the
+    // table's distances are the same bits, so its order is this key order).
+    const Eigen::Vector3f& p = cloud_.points[row[t]];
+    const float dx = query_.x() - p.x(), dy = query_.y() - p.y(), dz = query_.z() - p.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    nn_[t + 1] = (static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d2)) << 32) | row[t];
+  }
+  // Self goes before the row's duplicates of higher index, after those of lower index (an
+  // insertion; the row itself is ascending).
+  for (std::size_t t = 1; t <= others && nn_[t] < nn_[t - 1]; ++t) std::swap(nn_[t], nn_[t - 1]);
+  hint_k_ = nn_.size();
+  hint_query_ = query_;
+  hint_distance_ = Distance(nn_.size());
 }
 
 void Neighborhood::Fetch(std::size_t k, float max_squared) {

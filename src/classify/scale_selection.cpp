@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
 #include "facet/core/validate.hpp"
+#include "facet/search/neighbor_table.hpp"
 
 namespace facet::classify {
 namespace {
@@ -35,6 +37,57 @@ struct Step {
 std::size_t RoundCount(double k) {
   const auto t = static_cast<std::size_t>(k);
   return t + (k - static_cast<double>(t) >= 0.5 ? 1 : 0);
+}
+
+/// The k0 nearest other points of every point from one grid search (search::KNearestWithinRadius),
+/// for the first neighbourhood of each query; a query whose row is not full (fewer than k0 within
+/// the radius) is searched in the tree instead. The rows' order is the tree search's key order
+/// ((squared distance bits, cloud index)), so results are the same with or without the table.
+struct FirstNeighbors {
+  search::NeighborTable table;  ///< empty: no table, every first search in the tree
+  /// Row of cloud point i when it is full, else nullptr.
+  const std::uint32_t* Row(std::size_t i) const {
+    if (table.k == 0) return nullptr;
+    const std::uint32_t* row = table.neighbors.data() + i * table.k;
+    return row[table.k - 1] != search::kNoNeighbor ? row : nullptr;
+  }
+};
+
+/// [-] quantile of the sampled k0-th neighbour distances taken as the table's radius: rows of
+/// points farther apart fall back to the tree. (Speed only: the results do not depend on it.)
+constexpr double kTableRadiusQuantile = 0.5;
+/// [queries] sampled for that quantile (evenly strided over the queries' leaf order).
+constexpr std::size_t kTableRadiusSample = 1024;
+
+/// The table for the first searches, or none where it cannot pay: it searches every valid point
+/// of the cloud, so it is built only when at least half of them are queried, and only for k0 <= 64
+/// (the table's limit). Its radius is a density estimate: the median distance to the k0-th
+/// nearest other point over a strided sample of the queries (tree searches).
+FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::NeighborSearch& index,
+                                   const std::vector<std::size_t>& queries, const std::vector<std::size_t>& order,
+                                   const ScaleSelectionConfig& c) {
+  FirstNeighbors first;
+  const std::size_t k = c.k0;
+  if (k > 64 || index.size() <= k || 2 * queries.size() < index.size()) return first;
+  std::vector<float> kth;
+  std::vector<detail::NeighborKey> nn;
+  const std::size_t stride = std::max<std::size_t>(1, order.size() / kTableRadiusSample);
+  for (std::size_t t = stride / 2; t < order.size(); t += stride) {
+    const std::size_t q = queries[order[t]];
+    if (!cloud.IsValid(q)) continue;
+    index.Nearest(cloud.points[q], k + 1, std::numeric_limits<float>::infinity(), nn);
+    if (nn.size() == k + 1) kth.push_back(detail::KeySquared(nn.back()));
+  }
+  if (kth.empty()) return first;
+  const auto at = kth.begin() + static_cast<std::ptrdiff_t>(kTableRadiusQuantile * static_cast<double>(kth.size() - 1));
+  std::nth_element(kth.begin(), at, kth.end());
+  const float radius = std::sqrt(*at) * (1.0f + 1e-6f);  // rows hold the points strictly within it
+  if (!(radius > 0.0f) || !std::isfinite(radius)) return first;  // duplicates everywhere: the tree
+  search::NeighborTableConfig table_config;
+  table_config.k = k;
+  table_config.radius_m = radius;
+  first.table = search::KNearestWithinRadius(cloud, table_config);
+  return first;
 }
 
 Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
@@ -72,7 +125,7 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
 }
 
 PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::size_t index,
-                     const ScaleSelectionConfig& c, std::vector<double>* history) {
+                     const ScaleSelectionConfig& c, const FirstNeighbors& first, std::vector<double>* history) {
   PointScale out;
   if (!cloud.IsValid(index)) return out;
   const Eigen::Vector3f& p = cloud.points[index];
@@ -82,7 +135,10 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const double sigma = NoiseSigma(c.noise, range);
   // k0 + 1 first (the query and k0 others): larger k are fetched on demand, and a first search
   // of 2·k0 cost more than the re-fetches it saved (bench/classify, ~8 %).
-  hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
+  if (const std::uint32_t* row = first.Row(index))
+    hood.ResetFromRow(static_cast<std::uint32_t>(index), row, first.table.k);
+  else
+    hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
   if (hood.cached() < c.k_min) {
     out.status = ScaleStatus::kTooFewNeighbors;
     return out;
@@ -216,10 +272,12 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
   // Queries in the index's leaf order (each result still goes to its query's slot): consecutive
   // queries are neighbours, so their searches read the same memory and the previous query bounds
   // the next one's first search (Neighborhood::Reset). Results do not depend on the order.
-  for (std::size_t q : LeafOrder(index, cloud.size(), queries)) {
+  const std::vector<std::size_t> order = LeafOrder(index, cloud.size(), queries);
+  const FirstNeighbors first = BuildFirstNeighbors(cloud, index, queries, order, config);
+  for (std::size_t q : order) {
     const bool last = q + 1 == queries.size();
     if (last && k_history != nullptr) k_history->clear();
-    r.points[q] = SelectOne(cloud, hood, queries[q], config, last ? k_history : nullptr);
+    r.points[q] = SelectOne(cloud, hood, queries[q], config, first, last ? k_history : nullptr);
   }
   for (const PointScale& p : r.points) {
     if (p.status == ScaleStatus::kConverged) ++r.converged;
