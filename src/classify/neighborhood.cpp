@@ -12,9 +12,9 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
   initial = std::min(initial, cap_);
   constexpr float kNoBound = std::numeric_limits<float>::infinity();
   float bound = kNoBound;
-  if (hint_k_ == initial && initial > 0) {
-    // The previous query's `initial` nearest lie within r + |query − previous| of this one, so
-    // its `initial`-th nearest does too (a margin of 1e-5 covers the float rounding of the
+  if (hint_k_ >= initial && initial > 0) {
+    // The previous query's hint_k_ >= `initial` nearest lie within r + |query − previous| of this
+    // one, so its `initial`-th nearest does too (a margin of 1e-5 covers the float rounding of the
     // distances). Only a hint: a bound too tight is noticed (fewer found) and searched again.
     const double r = hint_distance_ + (query - hint_query_).cast<double>().norm();
     bound = static_cast<float>(r * r * (1.0 + 1e-5));
@@ -30,10 +30,11 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
   }
 }
 
-void Neighborhood::ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others) {
+void Neighborhood::ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others,
+                                float complete_squared) {
   query_ = cloud_.points[self];
   summed_ = 1;
-  complete_squared_ = -1.0f;  // a k-nearest list: complete only up to its last key
+  complete_squared_ = complete_squared;
   nn_.resize(others + 1);
   nn_[0] = NeighborKey{self};  // squared distance +0
   for (std::size_t t = 0; t < others; ++t) {

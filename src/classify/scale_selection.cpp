@@ -39,19 +39,33 @@ std::size_t RoundCount(double k) {
   return t + (k - static_cast<double>(t) >= 0.5 ? 1 : 0);
 }
 
-/// The k0 nearest other points of every point from one grid search (search::KNearestWithinRadius),
-/// for the first neighbourhood of each query; a query whose row is not full (fewer than k0 within
-/// the radius) is searched in the tree instead. The rows' order is the tree search's key order
-/// ((squared distance bits, cloud index)), so results are the same with or without the table.
+/// The nearest other points of every point (up to kTableRow) within a radius, from one grid search
+/// (search::KNearestWithinRadius): the first neighbourhood of each query and, while they reach,
+/// its larger sizes and counts within r*. A query with fewer than k0 in its row is searched in the
+/// tree instead. The rows' order is the tree search's key order ((squared distance bits, cloud
+/// index)), so results are the same with or without the table.
 struct FirstNeighbors {
-  search::NeighborTable table;  ///< empty: no table, every first search in the tree
-  /// Row of cloud point i when it is full, else nullptr.
-  const std::uint32_t* Row(std::size_t i) const {
-    if (table.k == 0) return nullptr;
+  search::NeighborTable table;  ///< empty: no table, every search in the tree
+  std::size_t min_row = 0;      ///< rows shorter than this (k0) are not used
+  /// [m²] a row that is not full holds every point with a squared distance <= this
+  float complete_squared = -1.0f;
+  struct Row {
+    const std::uint32_t* indices = nullptr;  ///< nullptr: not usable
+    std::size_t size = 0;
+    float complete_squared = -1.0f;  ///< see Neighborhood::ResetFromRow
+  };
+  Row RowOf(std::size_t i) const {
+    if (table.k == 0) return {};
     const std::uint32_t* row = table.neighbors.data() + i * table.k;
-    return row[table.k - 1] != search::kNoNeighbor ? row : nullptr;
+    if (row[table.k - 1] != search::kNoNeighbor) return {row, table.k, -1.0f};
+    const auto size = static_cast<std::size_t>(std::find(row, row + table.k, search::kNoNeighbor) - row);
+    if (size < min_row) return {};
+    return {row, size, complete_squared};
   }
 };
+
+/// [points] other points per table row at most (search::NeighborTableConfig's limit is 64).
+constexpr std::size_t kTableRow = 31;
 
 /// [-] quantile of the sampled k0-th neighbour distances taken as the table's radius: rows of
 /// points farther apart fall back to the tree. (Speed only: the results do not depend on it.)
@@ -68,7 +82,9 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
                                    const ScaleSelectionConfig& c) {
   FirstNeighbors first;
   const std::size_t k = c.k0;
-  if (k > 64 || index.size() <= k || 2 * queries.size() < index.size()) return first;
+  // Row + self never more than the neighbourhood's cap (k_threshold, the indexed points).
+  const std::size_t row = std::min<std::size_t>({kTableRow, c.k_threshold - 1, index.size() - 1});
+  if (index.size() <= k || row < k || 2 * queries.size() < index.size()) return first;
   std::vector<float> kth;
   std::vector<detail::NeighborKey> nn;
   const std::size_t stride = std::max<std::size_t>(1, order.size() / kTableRadiusSample);
@@ -84,9 +100,12 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
   const float radius = std::sqrt(*at) * (1.0f + 1e-6f);  // rows hold the points strictly within it
   if (!(radius > 0.0f) || !std::isfinite(radius)) return first;  // duplicates everywhere: the tree
   search::NeighborTableConfig table_config;
-  table_config.k = k;
+  table_config.k = row;
   table_config.radius_m = radius;
   first.table = search::KNearestWithinRadius(cloud, table_config);
+  first.min_row = k;
+  // The table keeps d² <= the largest float below radius² (strictly within the radius).
+  first.complete_squared = std::nextafter(radius * radius, 0.0f);
   return first;
 }
 
@@ -135,8 +154,8 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const double sigma = NoiseSigma(c.noise, range);
   // k0 + 1 first (the query and k0 others): larger k are fetched on demand, and a first search
   // of 2·k0 cost more than the re-fetches it saved (bench/classify, ~8 %).
-  if (const std::uint32_t* row = first.Row(index))
-    hood.ResetFromRow(static_cast<std::uint32_t>(index), row, first.table.k);
+  if (const FirstNeighbors::Row row = first.RowOf(index); row.indices != nullptr)
+    hood.ResetFromRow(static_cast<std::uint32_t>(index), row.indices, row.size, row.complete_squared);
   else
     hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
   if (hood.cached() < c.k_min) {

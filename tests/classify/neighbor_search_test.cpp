@@ -138,5 +138,42 @@ TEST(SelectScales, ResultsDoNotDependOnTheQueryOrderOrOnTheOtherQueries) {
   EXPECT_GT(all.converged, c.size() / 2);
 }
 
+TEST(SelectScales, GridTableRowsGiveTheTreeSearchesResults) {
+  // With (nearly) every point queried, the first neighbours come from one grid table
+  // (search::KNearestWithinRadius) whose radius is the median k0-th distance: dense points get full
+  // rows, some rows hold every point within the radius but fewer than the row's length, the sparse
+  // half fall back to the tree. Calls with under half of the points queried use only the tree:
+  // the same bits at every point. Ties (a 1 cm lattice, exact duplicates) and NaN points included.
+  PointCloud c = LatticeCloud(3000, 13);
+  testing::AddScatter(c, 300, 3.0, 17, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));  // sparse: their k0-th neighbours lie beyond the radius
+  testing::AddPlane(c, 40, 0.005, 0.001, 19, Eigen::Vector3f(2.0f, 0.0f, 0.0f));  // dense
+  for (int i = 0; i < 20; ++i) c.points.push_back(c.points[100]);  // a stack of duplicates
+  testing::Finish(c);
+  ScaleSelectionConfig config;
+  config.assumed_range_m = 10.0;
+  const ScaleSelectionResult table = SelectScales(c, config);
+  std::vector<std::vector<std::size_t>> thirds(3);
+  for (std::size_t i = 0; i < c.size(); ++i) thirds[i % 3].push_back(i);
+  std::size_t compared = 0;
+  for (const std::vector<std::size_t>& part : thirds) {
+    const ScaleSelectionResult tree = SelectScales(c, part, config);
+    for (std::size_t t = 0; t < part.size(); ++t, ++compared) {
+      const PointScale& a = table.points[part[t]];
+      const PointScale& b = tree.points[t];
+      ASSERT_EQ(a.status, b.status) << part[t];
+      ASSERT_EQ(a.k, b.k) << part[t];
+      ASSERT_EQ(a.iterations, b.iterations) << part[t];
+      ASSERT_EQ(a.radius_m, b.radius_m) << part[t];
+      ASSERT_EQ(a.eigenvalues, b.eigenvalues) << part[t];
+      if (a.normal.allFinite() || b.normal.allFinite()) {
+        ASSERT_EQ(a.normal, b.normal) << part[t];
+      }
+    }
+  }
+  EXPECT_EQ(compared, c.size());
+  EXPECT_GT(table.converged, c.size() / 2);
+  EXPECT_GT(table.degenerate, 0u);  // the NaN points at least
+}
+
 }  // namespace
 }  // namespace facet::classify

@@ -22,11 +22,13 @@ class Neighborhood {
   /// Starts over at a new query point with `initial` neighbours fetched. The previous query's
   /// result bounds the search (a hint for speed only: the result is the same in any order).
   void Reset(const Eigen::Vector3f& query, std::size_t initial);
-  /// Starts over at cloud point `self` with its nearest neighbours taken from a full row of
-  /// search::KNearestWithinRadius (`others` cloud indices, the nearest other points in
-  /// (squared distance, index) order): self and the row are the others + 1 nearest, the same
-  /// list as Reset(point, others + 1) fetches (squared distances recomputed as the search's).
-  void ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others);
+  /// Starts over at cloud point `self` with its nearest neighbours taken from a row of
+  /// search::KNearestWithinRadius: `others` (< cap) cloud indices, the nearest other points in
+  /// (squared distance, index) order. With self they are the others + 1 nearest, the list
+  /// Reset(point, others + 1) fetches (squared distances recomputed as the search's). A row that
+  /// is not full holds every point strictly within the table's radius: pass that as
+  /// `complete_squared` [m²] (every point with a squared distance <= it is in the row), else −1.
+  void ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others, float complete_squared);
   /// Fetches at least min(k, cap) neighbours when there are that many; returns how many are cached.
   std::size_t Ensure(std::size_t k);
   std::size_t cached() const { return nn_.size(); }
