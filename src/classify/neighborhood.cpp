@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <bit>
-#include <utility>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace facet::classify::detail {
 

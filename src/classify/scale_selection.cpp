@@ -64,7 +64,9 @@ struct FirstNeighbors {
   }
 };
 
-/// [points] other points per table row at most (search::NeighborTableConfig's limit is 64).
+/// [points] other points per table row at most (search::NeighborTableConfig allows 64): rows serve
+/// the first k0 + 1 and the sizes and counts within r* they reach. (Speed only; measured on Oakland
+/// in docs/classification.md, round 7: 31 cost fewer instructions than 15 and 63.)
 constexpr std::size_t kTableRow = 31;
 
 /// [-] quantile of the sampled k0-th neighbour distances taken as the table's radius: rows of
@@ -74,12 +76,12 @@ constexpr double kTableRadiusQuantile = 0.5;
 constexpr std::size_t kTableRadiusSample = 1024;
 
 /// The table for the first searches, or none where it cannot pay: it searches every valid point
-/// of the cloud, so it is built only when at least half of them are queried, and only for k0 <= 64
-/// (the table's limit). Its radius is a density estimate: the median distance to the k0-th
+/// of the cloud, so it is built only when at least half of them are queried, and only for k0 <=
+/// kTableRow and k0 < k_threshold. Its radius is a density estimate: the median distance to the k0-th
 /// nearest other point over a strided sample of the queries (tree searches).
 FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::NeighborSearch& index,
-                                   const std::vector<std::size_t>& queries, const std::vector<std::size_t>& order,
-                                   const ScaleSelectionConfig& c) {
+                                   const std::vector<std::size_t>& queries,
+                                   const std::vector<std::size_t>& order, const ScaleSelectionConfig& c) {
   FirstNeighbors first;
   const std::size_t k = c.k0;
   // Row + self never more than the neighbourhood's cap (k_threshold, the indexed points).
@@ -95,9 +97,10 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
     if (nn.size() == k + 1) kth.push_back(detail::KeySquared(nn.back()));
   }
   if (kth.empty()) return first;
-  const auto at = kth.begin() + static_cast<std::ptrdiff_t>(kTableRadiusQuantile * static_cast<double>(kth.size() - 1));
+  const auto at =
+      kth.begin() + static_cast<std::ptrdiff_t>(kTableRadiusQuantile * static_cast<double>(kth.size() - 1));
   std::nth_element(kth.begin(), at, kth.end());
-  const float radius = std::sqrt(*at) * (1.0f + 1e-6f);  // rows hold the points strictly within it
+  const float radius = std::sqrt(*at) * (1.0f + 1e-6f);          // rows hold the points strictly within it
   if (!(radius > 0.0f) || !std::isfinite(radius)) return first;  // duplicates everywhere: the tree
   search::NeighborTableConfig table_config;
   table_config.k = row;
@@ -144,7 +147,8 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
 }
 
 PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::size_t index,
-                     const ScaleSelectionConfig& c, const FirstNeighbors& first, std::vector<double>* history) {
+                     const ScaleSelectionConfig& c, const FirstNeighbors& first,
+                     std::vector<double>* history) {
   PointScale out;
   if (!cloud.IsValid(index)) return out;
   const Eigen::Vector3f& p = cloud.points[index];

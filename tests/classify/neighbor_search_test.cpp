@@ -145,9 +145,10 @@ TEST(SelectScales, GridTableRowsGiveTheTreeSearchesResults) {
   // half fall back to the tree. Calls with under half of the points queried use only the tree:
   // the same bits at every point. Ties (a 1 cm lattice, exact duplicates) and NaN points included.
   PointCloud c = LatticeCloud(3000, 13);
-  testing::AddScatter(c, 300, 3.0, 17, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));  // sparse: their k0-th neighbours lie beyond the radius
+  // Sparse: their k0-th neighbours lie beyond the radius.
+  testing::AddScatter(c, 300, 3.0, 17, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));
   testing::AddPlane(c, 40, 0.005, 0.001, 19, Eigen::Vector3f(2.0f, 0.0f, 0.0f));  // dense
-  for (int i = 0; i < 20; ++i) c.points.push_back(c.points[100]);  // a stack of duplicates
+  for (int i = 0; i < 20; ++i) c.points.push_back(c.points[100]);                 // a stack of duplicates
   testing::Finish(c);
   ScaleSelectionConfig config;
   config.assumed_range_m = 10.0;
