@@ -87,6 +87,7 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
   // Row + self never more than the neighbourhood's cap (k_threshold, the indexed points).
   const std::size_t row = std::min<std::size_t>({kTableRow, c.k_threshold - 1, index.size() - 1});
   if (index.size() <= k || row < k || 2 * queries.size() < index.size()) return first;
+  if (cloud.size() >= std::numeric_limits<std::uint32_t>::max()) return first;  // beyond the table's indices
   std::vector<float> kth;
   std::vector<detail::NeighborKey> nn;
   const std::size_t stride = std::max<std::size_t>(1, order.size() / kTableRadiusSample);
