@@ -1,8 +1,10 @@
 #include "detail/neighborhood.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace facet::classify::detail {
 
@@ -10,9 +12,9 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
   initial = std::min(initial, cap_);
   constexpr float kNoBound = std::numeric_limits<float>::infinity();
   float bound = kNoBound;
-  if (hint_k_ == initial && initial > 0) {
-    // The previous query's `initial` nearest lie within r + |query − previous| of this one, so
-    // its `initial`-th nearest does too (a margin of 1e-5 covers the float rounding of the
+  if (hint_k_ >= initial && initial > 0) {
+    // The previous query's hint_k_ >= `initial` nearest lie within r + |query − previous| of this
+    // one, so its `initial`-th nearest does too (a margin of 1e-5 covers the float rounding of the
     // distances). Only a hint: a bound too tight is noticed (fewer found) and searched again.
     const double r = hint_distance_ + (query - hint_query_).cast<double>().norm();
     bound = static_cast<float>(r * r * (1.0 + 1e-5));
@@ -26,6 +28,29 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
     hint_query_ = query;
     hint_distance_ = Distance(initial);
   }
+}
+
+void Neighborhood::ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others,
+                                float complete_squared) {
+  query_ = cloud_.points[self];
+  summed_ = 1;
+  complete_squared_ = complete_squared;
+  nn_.resize(others + 1);
+  nn_[0] = NeighborKey{self};  // squared distance +0
+  for (std::size_t t = 0; t < others; ++t) {
+    // nanoflann's L2_Simple_Adaptor: ((dx² + dy²) + dz²), d = query − point, in float (the
+    // table's distances are the same bits, so its order is this key order).
+    const Eigen::Vector3f& p = cloud_.points[row[t]];
+    const float dx = query_.x() - p.x(), dy = query_.y() - p.y(), dz = query_.z() - p.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    nn_[t + 1] = (static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d2)) << 32) | row[t];
+  }
+  // Self goes before the row's duplicates of higher index, after those of lower index (an
+  // insertion; the row itself is ascending).
+  for (std::size_t t = 1; t <= others && nn_[t] < nn_[t - 1]; ++t) std::swap(nn_[t], nn_[t - 1]);
+  hint_k_ = nn_.size();
+  hint_query_ = query_;
+  hint_distance_ = Distance(nn_.size());
 }
 
 void Neighborhood::Fetch(std::size_t k, float max_squared) {
