@@ -357,7 +357,9 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     b.region_moments[k] = PlaneAccumulator(b.region_moments[k].Centroid());  // refilled from the labels
   }
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
-  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, labels, b);
+  std::size_t labelled = 0;  // each labelled pixel once (LabelCellPixels' moments)
+  for (const auto& m : b.region_moments) labelled += m.count();
+  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, valid - labelled, labels, b);
   result.shared.clear();
   detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
                    config.thresholds.theta, b.finalize, result);

@@ -14,24 +14,8 @@ namespace facet::detail {
 
 namespace {
 
-// Step 5b's scans over the labels (most pixels are labelled by then): how many are 0, and the
-// first 0 at or after i (labels.size() when none), four at a time with SSE2.
-std::size_t CountFree(const std::vector<std::uint32_t>& labels) {
-  std::size_t free = 0, i = 0;
-#if defined(__SSE2__)
-  const __m128i zero = _mm_setzero_si128();
-  __m128i count = zero;  // per lane < 2^30: clouds have fewer than 2^31 points
-  for (; i + 4 <= labels.size(); i += 4)
-    count = _mm_sub_epi32(
-        count, _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(labels.data() + i)), zero));
-  alignas(16) std::uint32_t lanes[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(lanes), count);
-  free = std::size_t{lanes[0]} + lanes[1] + lanes[2] + lanes[3];
-#endif
-  for (; i < labels.size(); ++i) free += labels[i] == 0;
-  return free;
-}
-
+// Step 5b's scan over the labels (most pixels are labelled by then): the first 0 at or after i
+// (labels.size() when none), four at a time with SSE2.
 std::uint32_t NextFree(const std::vector<std::uint32_t>& labels, std::uint32_t i) {
   const auto n = static_cast<std::uint32_t>(labels.size());
 #if defined(__SSE2__)
@@ -53,9 +37,9 @@ std::uint32_t NextFree(const std::vector<std::uint32_t>& labels, std::uint32_t i
 // angle: a strip a few pixels high) get no seed from the cells. If more than θ valid pixels are
 // left unlabelled, the pixel grower (seed 000's algorithm 1, the same RegionGrower) grows over
 // them, seeds in raster order; regions of more than θ pixels are added.
-void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta,
+void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::size_t free,
                    std::vector<std::uint32_t>& labels, CellGrowWorkspace::Buffers& b) {
-  if (CountFree(labels) <= theta) return;
+  if (free <= theta) return;
   auto& moments = b.region_moments;
   const CellGrid no_cells;
   RegionGrower grower(cloud.points, labels, rule, no_cells, std::move(b.leftover_grower));

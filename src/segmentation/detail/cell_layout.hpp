@@ -42,10 +42,11 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
                      const std::vector<Plane>& planes, CellGrowWorkspace::Buffers& b,
                      std::vector<std::uint32_t>& labels, std::vector<PlaneAccumulator>& moments);
 
-/// Step 6: if more than θ valid pixels are still unlabelled, the pixel grower (seed 000's
-/// algorithm 1, the same RegionGrower) grows over them, seeds in raster order; its regions of
-/// more than θ pixels are appended to b.region_moments and labelled in `labels`.
-void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta,
+/// Step 6: if more than θ valid pixels are still unlabelled (`free` of them: the valid pixels less
+/// the counts of b.region_moments, which step 5 fills with each labelled pixel once), the pixel
+/// grower (seed 000's algorithm 1, the same RegionGrower) grows over them, seeds in raster order;
+/// its regions of more than θ pixels are appended to b.region_moments and labelled in `labels`.
+void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t theta, std::size_t free,
                    std::vector<std::uint32_t>& labels, CellGrowWorkspace::Buffers& b);
 
 }  // namespace facet::detail
