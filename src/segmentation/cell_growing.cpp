@@ -260,6 +260,7 @@ void RefineCellRegions(const CellLayout& L, const std::vector<Plane>& planes, Ce
 // at most E + Σ deg²/2 pairs, sorted and unique.
 void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_t>& cell_region,
                              std::vector<std::uint32_t>& zone, std::vector<std::uint32_t>& queue,
+                             std::vector<std::uint32_t>& stamp, std::vector<std::uint32_t>& list,
                              std::vector<std::uint64_t>& pairs) {
   zone = cell_region;
   queue.clear();
@@ -303,13 +304,25 @@ void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_
   }
   for (std::uint32_t r = regions + 1; r > 0; --r) offset[r] = offset[r - 1];  // back to the starts
   offset[0] = 0;
-  const std::size_t direct = pairs.size();
-  for (std::uint32_t r = 1; r <= regions; ++r)
-    for (std::uint32_t i = offset[r]; i < offset[r + 1]; ++i)
-      for (std::uint32_t j = i + 1; j < offset[r + 1]; ++j) pair(queue[i], queue[j]);
-  if (pairs.size() == direct) return;
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  // Region by region (a ascending): its neighbours b > a and its neighbours' neighbours b > a,
+  // each once (a stamp per region), sorted: the same sorted unique list as sorting every pair.
+  pairs.clear();  // the zone-adjacent pairs are in the neighbour lists now
+  stamp.assign(regions + 1, 0);
+  for (std::uint32_t a = 1; a <= regions; ++a) {
+    list.clear();
+    auto take = [&](std::uint32_t b) {
+      if (b <= a || stamp[b] == a) return;
+      stamp[b] = a;
+      list.push_back(b);
+    };
+    for (std::uint32_t i = offset[a]; i < offset[a + 1]; ++i) {
+      const std::uint32_t r = queue[i];
+      take(r);
+      for (std::uint32_t j = offset[r]; j < offset[r + 1]; ++j) take(queue[j]);
+    }
+    std::sort(list.begin(), list.end());
+    for (std::uint32_t b : list) pairs.push_back(std::uint64_t{a} << 32 | b);
+  }
 }
 
 }  // namespace
@@ -345,7 +358,8 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   b.region_moments.clear();
   for (const auto& r : b.regions) b.region_moments.push_back(r.moments);
   if (config.merge_coplanar) {
-    detail::ZoneAdjacentRegionPairs(layout, b.cell_region, b.zone, b.stack, b.pairs);
+    detail::ZoneAdjacentRegionPairs(layout, b.cell_region, b.zone, b.stack, b.zone_stamp, b.zone_list,
+                                    b.pairs);
     detail::MergeRegionPairs(b.cell_region, b.region_moments, rule, b.pairs, b.merge);
   }
   auto& planes = b.planes;

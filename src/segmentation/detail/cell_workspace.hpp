@@ -76,6 +76,8 @@ struct CellGrowWorkspace::Buffers {
   std::vector<std::uint32_t> flooded;     ///< pixels of cells next to no region labelled by the flood
   std::vector<std::uint32_t> candidates;  ///< pixels with a tentative region of another cell (step 5)
   std::vector<std::uint32_t> zone;        ///< per cell: nearest region (merge candidates)
+  std::vector<std::uint32_t> zone_stamp;  ///< per region: the last region whose candidates took it
+  std::vector<std::uint32_t> zone_list;   ///< one region's candidate partners
   std::vector<Plane> planes;              ///< region k's plane at index k (0 unused)
   detail::MergeScratch merge;
   detail::GrowerBuffers leftover_grower;     ///< the pixel grower of step 6
