@@ -191,8 +191,11 @@ void GrowCells(const CellLayout& L, const GrowRule& rule, std::size_t theta, Cel
       propose(d);
     }
     // Regions far below θ pixels are dropped here (their cells stay free for other regions);
-    // the final size test (> θ, after the pixel labels) is Finalize's.
-    if (2 * r.moments.count() > theta) {
+    // the final size test (> θ, after the pixel labels) is Finalize's. A region of one cell is
+    // kept only when that cell is clean: a lone cell with δ jumps inside is no evidence of a plane
+    // (on noisy far walls such one-cell fragments took the pixels of the walls around them; with
+    // s² ≤ θ/2, as 4 px cells at θ = 100, one cell is below the size test anyway).
+    if (2 * r.moments.count() > theta && (b.region_cells.size() > 1 || s.clean)) {
       b.regions.push_back(r);
     } else {
       for (std::uint32_t c : b.region_cells) {

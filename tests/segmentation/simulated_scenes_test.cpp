@@ -89,6 +89,26 @@ TEST(SimulatedScenes, RoomKinectGrowing) {
         {"kinect"});
 }
 
+// The cell grower with the paper's thresholds on the Kinect room (the planes bench's frame): the
+// noisy far walls leave hundreds of one-cell fragments after growth (219 of 519 regions), none of
+// whose cells is clean; a one-cell region is kept only when its cell is clean, so they no longer
+// take the pixels of the walls around them. Of the six planes of at least 1 % of the image, five
+// are correct detections (four before: the back wall's strip, truth 18, at 0.794); the sixth, the
+// table top, is absorbed with the paper's fixed γ (0.03; 0.90 with the noise model).
+TEST(SimulatedScenes, RoomKinectCellsWithThePaperThresholds) {
+  const sensor::RoomConfig config;
+  const sensor::RayCaster caster(sensor::MakeRoom(config));
+  const PointCloud cloud = sensor::SimulateRangeCamera(caster, sensor::KinectCamera(),
+                                                       sensor::CameraPose(sensor::RoomPath(config, 3)[1]), 7);
+  GrowConfig grow;
+  grow.grow_cells = true;
+  const auto cells = GrowRegionsOrganized(cloud, grow);
+  ASSERT_EQ(cells.status, SegmentationStatus::kOk);
+  const auto overlaps = testing::BestOverlaps(Truth(cloud), cells, cloud.size() / 100);
+  ASSERT_EQ(overlaps.size(), 6u);
+  EXPECT_EQ(std::count_if(overlaps.begin(), overlaps.end(), [](double o) { return o >= 0.8; }), 5);
+}
+
 // RANSAC + ICP (noise-aware, `along_ray`) on the room over several noise draws (the test's seed 7 and
 // facet simulate --seed 1..5, frame 1). ToF: every plane of more than θ on every draw (CamCube
 // --seed 3 lost half the back wall before the changes of 2026-12-14). Kinect: before the
