@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "detail/moment_grid.hpp"
+#include "facet/core/plane_accumulator.hpp"
 #include "facet/search/radix_sort.hpp"
 #include "facet/core/validate.hpp"
 
@@ -66,7 +67,7 @@ void CheckCell(const RelativeCloud& rc, double cell_m) {
 }
 
 /// The status, eigenvalues and normal (not yet oriented) of a neighbourhood of `n` points with
-/// covariance `cov`: PlaneAccumulator::Fit's rules (collinear below λ2 = 1e-7 Σλ), one closed-form
+/// covariance `cov`: PlaneAccumulator::Fit's collinearity rule (SpansAPlane), one closed-form
 /// 3×3 solve (computeDirect).
 PointScale FitCovariance(double n, const Eigen::Matrix3d& cov, double radius_m, std::uint32_t k_min) {
   PointScale s;
@@ -86,7 +87,7 @@ PointScale FitCovariance(double n, const Eigen::Matrix3d& cov, double radius_m, 
     return s;
   }
   s.eigenvalues = ev;
-  const bool planar = ev(1) > 1e-7 * std::max(ev.sum(), 1e-300);
+  const bool planar = SpansAPlane(ev);
   s.status = planar ? ScaleStatus::kConverged : ScaleStatus::kCollinear;
   if (planar) s.normal = es.eigenvectors().col(0).normalized().cast<float>();
   return s;

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
+#include "facet/core/plane_accumulator.hpp"
 #include "facet/core/validate.hpp"
 #include "facet/search/neighbor_table.hpp"
 
@@ -134,10 +135,8 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
   es.computeDirect(cov);
   const Eigen::Vector3d lambda = es.eigenvalues();
   s.eigenvalues = lambda.cwiseMax(0.0);
-  // PlaneAccumulator::Fit's collinearity test: computeDirect is accurate to about
-  // √eps·λ3 near a double root (exactly collinear points), hence the relative threshold 1e-7.
-  const double total = s.eigenvalues.sum();
-  if (k < 3 || !(s.eigenvalues(1) > 1e-7 * std::max(total, 1e-300))) {
+  // PlaneAccumulator::Fit's collinearity rule (SpansAPlane).
+  if (k < 3 || !SpansAPlane(s.eigenvalues)) {
     s.status = ScaleStatus::kCollinear;
     return s;
   }

@@ -51,12 +51,8 @@ PlaneFit PlaneAccumulator::Fit() const {
   es.computeDirect(Covariance());
   fit.eigenvalues = es.eigenvalues().cwiseMax(0.0);
   fit.eigenvectors = es.eigenvectors();
+  if (!SpansAPlane(fit.eigenvalues)) return fit;  // collinear or coincident
   const double total = fit.eigenvalues.sum();
-  // Collinear or coincident points leave the plane undetermined (λ2 ≈ 0). computeDirect's
-  // eigenvalues near a double root are only accurate to about √eps·λ3 (exactly collinear points
-  // give λ2 ≈ 4e-9·λ3), hence the relative threshold 1e-7: a strip of aspect 1 : 3000 or thinner
-  // counts as a line.
-  if (!(fit.eigenvalues(1) > 1e-7 * std::max(total, 1e-300))) return fit;
   fit.plane = Plane::FromPointNormal(fit.centroid, fit.eigenvectors.col(0));
   fit.mse = fit.eigenvalues(0);
   fit.curvature = total > 0 ? fit.eigenvalues(0) / total : 0.0;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -109,6 +110,29 @@ TEST(PlaneAccumulator, AxisAlignedLineIsInvalidDespiteEigenSolverRounding) {
   for (int i = 0; i < 100; ++i)
     for (int j = 0; j < 2; ++j) thin.Add({i * 0.01, j * 0.01, 1.0});
   EXPECT_TRUE(thin.Fit().valid);
+}
+
+TEST(PlaneAccumulator, SpansAPlaneIsFitsRule) {
+  EXPECT_TRUE(SpansAPlane({0.0, 1.0, 1.0}));
+  EXPECT_FALSE(SpansAPlane({0.0, 0.0, 1.0}));  // a line
+  EXPECT_FALSE(SpansAPlane({0.0, 0.0, 0.0}));  // coincident points
+  EXPECT_FALSE(SpansAPlane({0.0, 1e-7, 1.0}));  // λ2 below 1e-7 of Σλ ...
+  EXPECT_TRUE(SpansAPlane({0.0, 2e-7, 1.0}));   // ... and above it
+  EXPECT_FALSE(SpansAPlane({0.0, 1e-301, 0.0}));  // the floor 1e-300 of Σλ
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(SpansAPlane({0.0, nan, 1.0}));
+  EXPECT_FALSE(SpansAPlane({nan, 1.0, 1.0}));  // a NaN sum
+  // Fit's validity is the predicate of its eigenvalues.
+  PlaneAccumulator square, line;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j) square.Add({i * 0.1, j * 0.1, 0.0});
+  for (int i = 0; i < 25; ++i) line.Add({i * 0.1, i * 0.2, 1.0});
+  for (const PlaneAccumulator* a : {&square, &line}) {
+    const PlaneFit fit = a->Fit();
+    EXPECT_EQ(fit.valid, SpansAPlane(fit.eigenvalues));
+  }
+  EXPECT_TRUE(square.Fit().valid);
+  EXPECT_FALSE(line.Fit().valid);
 }
 
 TEST(Plane, FromPointsRejectsCollinear) {

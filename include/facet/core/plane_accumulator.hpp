@@ -6,6 +6,7 @@
 /// coordinates) keep their accuracy when the origin is set near the data. Accumulators merge by
 /// addition (`+=`), also across different origins.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 
 #include "facet/core/plane.hpp"
@@ -22,6 +23,16 @@ struct PlaneFit {
   double curvature = 0.0;  ///< surface variation λ1 / (λ1+λ2+λ3) [-]
   bool valid = false;      ///< false with fewer than 3 points or a degenerate (collinear) set
 };
+
+/// Whether a point set with covariance eigenvalues `eigenvalues` [m²] (ascending, clamped at 0)
+/// spans a plane: λ2 > 1e-7 · max(λ1 + λ2 + λ3, 1e-300). Collinear or coincident points leave the
+/// plane undetermined (λ2 ≈ 0). Eigen's closed-form solver (`computeDirect`) is accurate only to
+/// about √eps·λ3 near a double root (exactly collinear points give λ2 ≈ 4e-9·λ3), hence the
+/// relative threshold 1e-7: a strip of aspect 1 : 3000 or thinner counts as a line. NaN eigenvalues
+/// give false. The one rule of PlaneAccumulator::Fit and of the classify module's scale selections.
+inline bool SpansAPlane(const Eigen::Vector3d& eigenvalues) {
+  return eigenvalues(1) > 1e-7 * std::max(eigenvalues.sum(), 1e-300);
+}
 
 class PlaneAccumulator {
  public:
