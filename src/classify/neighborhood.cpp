@@ -58,10 +58,24 @@ void Neighborhood::Fetch(std::size_t k, float max_squared) {
   // The prefix sums stay valid when the new list starts with the summed neighbours: both lists are
   // the smallest keys of one total order, so they agree up to an equal key at the same position.
   const NeighborKey last_summed = summed_ > 1 ? nn_[summed_ - 2] : 0;
-  index_.Nearest(query_, k, max_squared, nn_);
+  if (!FetchFromGrid(k, max_squared)) index_.Nearest(query_, k, max_squared, nn_);
   // Fewer than asked: every point within the bound is here.
   complete_squared_ = nn_.size() < k ? max_squared : -1.0f;
   if (summed_ > 1 && !(nn_.size() + 1 >= summed_ && nn_[summed_ - 2] == last_summed)) summed_ = 1;
+}
+
+bool Neighborhood::FetchFromGrid(std::size_t k, float max_squared) {
+  nn_.clear();
+  if (grid_ == nullptr || k == 0 || !std::isfinite(max_squared)) return false;
+  if (!grid_->Within(query_, max_squared, grid_rows_, nn_)) return false;
+  // Every indexed point within the bound, keyed as NeighborSearch's (the same squared-distance
+  // bits, the same cloud indices): its k smallest keys are the tree search's answer.
+  if (nn_.size() > k) {
+    std::nth_element(nn_.begin(), nn_.begin() + static_cast<std::ptrdiff_t>(k - 1), nn_.end());
+    nn_.resize(k);
+  }
+  std::sort(nn_.begin(), nn_.end());
+  return true;
 }
 
 std::size_t Neighborhood::Ensure(std::size_t k) {

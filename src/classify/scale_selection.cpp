@@ -7,12 +7,14 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "detail/neighborhood.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/validate.hpp"
 #include "facet/search/neighbor_table.hpp"
+#include "facet/search/radius_grid.hpp"
 
 namespace facet::classify {
 namespace {
@@ -47,6 +49,8 @@ std::size_t RoundCount(double k) {
 /// index)), so results are the same with or without the table.
 struct FirstNeighbors {
   search::NeighborTable table;  ///< empty: no table, every search in the tree
+  /// The gathers within r* (Neighborhood::CountWithin) that need few rows of its cells; empty: the tree
+  std::optional<search::RadiusGrid> grid;
   std::size_t min_row = 0;      ///< rows shorter than this (k0) are not used
   /// [m²] a row that is not full holds every point with a squared distance <= this
   float complete_squared = -1.0f;
@@ -75,6 +79,16 @@ constexpr std::size_t kTableRow = 31;
 constexpr double kTableRadiusQuantile = 0.5;
 /// [queries] sampled for that quantile (evenly strided over the queries' leaf order).
 constexpr std::size_t kTableRadiusSample = 1024;
+
+/// [-] the cell side of the grid for the gathers within r* (search::RadiusGrid), in table cells
+/// (the table's side is chosen for ~12 points per cell at its radius; gathers reach ~4× as many
+/// points). Speed only: measured on Oakland in docs/classification.md, round 8 (1, 1.5, 2, 2.5, 3:
+/// 2 cost the fewest instructions).
+constexpr double kGatherCellPerTableCell = 2.0;
+/// [rows] of grid cells a gather may scan (a 6×6 square of rows, each a key range); gathers that
+/// need more (sparse places, r* far beyond the density) go to the tree, which prunes a capped
+/// gather better than a cube of cells. Speed only (round 8: 9–100 measured, 25–49 within 0.3 %).
+constexpr std::size_t kGatherRows = 36;
 
 /// The table for the first searches, or none where it cannot pay: it searches every valid point
 /// of the cloud, so it is built only when at least half of them are queried, and only for k0 <=
@@ -108,6 +122,7 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
   table_config.k = row;
   table_config.radius_m = radius;
   first.table = search::KNearestWithinRadius(cloud, table_config);
+  if (first.table.cell_size_m > 0.0f) first.grid.emplace(cloud, kGatherCellPerTableCell * first.table.cell_size_m);
   first.min_row = k;
   // The table keeps d² <= the largest float below radius² (strictly within the radius).
   first.complete_squared = std::nextafter(radius * radius, 0.0f);
@@ -297,6 +312,7 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
   // the next one's first search (Neighborhood::Reset). Results do not depend on the order.
   const std::vector<std::size_t> order = LeafOrder(index, cloud.size(), queries);
   const FirstNeighbors first = BuildFirstNeighbors(cloud, index, queries, order, config);
+  if (first.grid) hood.UseGrid(&*first.grid, kGatherRows);
   for (std::size_t q : order) {
     const bool last = q + 1 == queries.size();
     if (last && k_history != nullptr) k_history->clear();

@@ -2,6 +2,7 @@
 // with our result set) against a brute-force oracle, and the scale selection's independence of the query
 // order.
 #include "../../src/classify/detail/neighbor_search.hpp"
+#include "../../src/classify/detail/neighborhood.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <random>
 
 #include "facet/classify/scale_selection.hpp"
+#include "facet/search/radius_grid.hpp"
 #include "synthetic_clouds.hpp"
 
 namespace facet::classify {
@@ -136,6 +138,41 @@ TEST(SelectScales, ResultsDoNotDependOnTheQueryOrderOrOnTheOtherQueries) {
   }
   EXPECT_GT(checked, 70u);
   EXPECT_GT(all.converged, c.size() / 2);
+}
+
+TEST(Neighborhood, GridSearchesGiveTheTreesLists) {
+  // The same neighbourhoods with the bounded searches from a search::RadiusGrid (several cell
+  // sizes and row limits, so some searches are refused and go to the tree) and from the tree
+  // alone: the same counts within every radius, distances and prefix sums.
+  const PointCloud c = LatticeCloud(2500, 23);
+  const detail::NeighborSearch index(c);
+  constexpr std::size_t kCap = 300;
+  std::size_t counted = 0;
+  for (const double cell : {0.01, 0.04, 0.3}) {
+    const search::RadiusGrid grid(c, cell);
+    for (const std::size_t rows : {std::size_t{1}, std::size_t{36}, std::size_t{10000}}) {
+      detail::Neighborhood tree_only(c, index, kCap), with_grid(c, index, kCap);
+      with_grid.UseGrid(&grid, rows);
+      for (std::size_t i = 0; i < c.size(); i += 29) {
+        if (!c.IsValid(i)) continue;
+        tree_only.Reset(c.points[i], 16);
+        with_grid.Reset(c.points[i], 16);
+        ASSERT_EQ(tree_only.cached(), with_grid.cached()) << i;
+        for (const double r : {0.005, 0.02, 0.031, 0.05, 0.08, 0.2, 1e9}) {
+          const std::size_t n = tree_only.CountWithin(r);
+          ASSERT_EQ(with_grid.CountWithin(r), n) << "point " << i << " radius " << r << " cell " << cell;
+          ASSERT_EQ(tree_only.cached(), with_grid.cached()) << i;
+          for (std::size_t k = 1; k <= tree_only.cached(); ++k)
+            ASSERT_EQ(tree_only.Distance(k), with_grid.Distance(k)) << i << " " << k;
+          const std::size_t k = tree_only.cached();
+          ASSERT_EQ(tree_only.Sums(k).sum, with_grid.Sums(k).sum) << i;
+          ASSERT_EQ(tree_only.Sums(k).zz, with_grid.Sums(k).zz) << i;
+          ++counted;
+        }
+      }
+    }
+  }
+  EXPECT_GT(counted, 3000u);
 }
 
 TEST(SelectScales, GridTableRowsGiveTheTreeSearchesResults) {

@@ -10,6 +10,7 @@
 
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/point_cloud.hpp"
+#include "facet/search/radius_grid.hpp"
 #include "neighbor_search.hpp"
 
 namespace facet::classify::detail {
@@ -29,6 +30,11 @@ class Neighborhood {
   /// is not full holds every point strictly within the table's radius: pass that as
   /// `complete_squared` [m²] (every point with a squared distance <= it is in the row), else −1.
   void ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others, float complete_squared);
+  /// Searches with a finite bound (CountWithin's gathers within r*, Reset's search bounded by the
+  /// previous query) from `grid` (not owned, indexing the same cloud; nullptr: the tree only) when
+  /// they need at most `max_rows` rows of its cells, else from the tree. Speed only: the grid
+  /// returns every point within the bound with the tree's keys, so the lists are the same.
+  void UseGrid(const search::RadiusGrid* grid, std::size_t max_rows) { grid_ = grid, grid_rows_ = max_rows; }
   /// Fetches at least min(k, cap) neighbours when there are that many; returns how many are cached.
   std::size_t Ensure(std::size_t k);
   std::size_t cached() const { return nn_.size(); }
@@ -51,8 +57,11 @@ class Neighborhood {
   PlaneAccumulator Moments(std::size_t k);
 
  private:
-  /// The min(k, cap) nearest within `max_squared` [m²].
+  /// The min(k, cap) nearest within `max_squared` [m²] (from the grid where it takes the bound).
   void Fetch(std::size_t k, float max_squared);
+  /// Fetch(k, max_squared)'s list from the grid into nn_; false (nn_ cleared) where it has no grid
+  /// or refuses the bound (infinite, or more rows than grid_rows_).
+  bool FetchFromGrid(std::size_t k, float max_squared);
   const PointCloud& cloud_;
   const NeighborSearch& index_;
   std::size_t cap_;
@@ -65,6 +74,8 @@ class Neighborhood {
   std::size_t hint_k_ = 0;      ///< the last Reset found this many (0: no hint)
   Eigen::Vector3f hint_query_ = Eigen::Vector3f::Zero();
   double hint_distance_ = 0.0;  ///< [m] its hint_k_-th nearest
+  const search::RadiusGrid* grid_ = nullptr;  ///< see UseGrid
+  std::size_t grid_rows_ = 0;                 ///< [rows] a grid search may scan
 };
 
 }  // namespace facet::classify::detail
