@@ -38,10 +38,9 @@ detail::SortedGrid BuildRadiusGrid(const PointCloud& cloud, double cell_m) {
   valid.reserve(cloud.size());
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f& q = cloud.points[i];
     if (!cloud.IsValid(i)) continue;
     valid.push_back(static_cast<std::uint32_t>(i));
-    const Eigen::Vector3d p = q.cast<double>();
+    const Eigen::Vector3d p = cloud.points[i].cast<double>();
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   }
   if (valid.empty()) lo = hi = Eigen::Vector3d::Zero();
@@ -76,8 +75,9 @@ bool RadiusGrid::Within(const Eigen::Vector3f& query, float max_squared, std::si
   const detail::GridFrame& f = g.frame;
   if (!(max_squared >= 0.0f) || !std::isfinite(max_squared) || !query.allFinite() || max_rows == 0) return false;
   if (g.count == 0) return true;
-  // The cells within `ring` of the query's cell hold every point within ring·h of it (its cell
-  // coordinate is in [i, i + 1)); a hair more covers the rounding of the cell coordinates.
+  // A point within the radius has, per axis, a cell coordinate within radius / h of the query's
+  // (a point's cell is the floor of its coordinate); the radius widened by a hair covers the
+  // rounding of the float squared distance and of the cell coordinates.
   const double radius = std::sqrt(static_cast<double>(max_squared)) * (1.0 + 1e-6);
   const std::array<std::int64_t, 3> n{f.nx, f.ny, f.nz};
   std::array<std::int64_t, 3> lo{}, hi{};

@@ -17,8 +17,8 @@ class RadiusGrid {
  public:
   /// The valid points of `cloud` in cells of side `cell_m` [m] (finite, > 0; raised where the
   /// cloud's extent would need more than 2^20 cells per axis). Throws std::invalid_argument for a
-  /// bad cell size or a cloud of 2^32-1 points or more. `cloud` must outlive nothing: the grid
-  /// copies the coordinates.
+  /// bad cell size or a cloud of 2^32-1 points or more. The grid copies the coordinates (the cloud
+  /// need not outlive it). Memory O(points). Const queries may run from several threads.
   RadiusGrid(const PointCloud& cloud, double cell_m);
   ~RadiusGrid();
   RadiusGrid(RadiusGrid&&) noexcept;
@@ -31,8 +31,8 @@ class RadiusGrid {
   /// to `query`, d² = ((dx² + dy²) + dz²) in float with d = query − p (nanoflann's
   /// L2_Simple_Adaptor, so the same bits as its searches); key = (float bits of d²) · 2³² + cloud
   /// index, in no particular order. Returns false, and appends nothing, when the rows of cells the
-  /// radius needs are more than `max_rows` (>= 1), or for a NaN query or bound or an infinite
-  /// bound.
+  /// radius needs (the (y, z) square of cells within the radius) are more than `max_rows` or more
+  /// than 256, or for a NaN query, a NaN, negative or infinite bound or max_rows = 0.
   bool Within(const Eigen::Vector3f& query, float max_squared, std::size_t max_rows,
               std::vector<std::uint64_t>& keys) const;
 
