@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -85,6 +86,11 @@ constexpr std::size_t kSymmetryProbeIterations = 30;       ///< symmetry check: 
 /// each): a fifth, as the main run's far phase takes coarse_match_points (1000) of max_match_points
 /// (5000). The far phase was 60 % of the check's instructions with all 1000.
 constexpr std::size_t kSymmetryProbeFarPoints = 200;
+/// kProjective's near phase is settled once a Gauss–Newton step lowers χ² (in units of the residual
+/// variance) by less than this [-]: a change of χ² much below 1 is not statistically meaningful
+/// (Press et al., Numerical Recipes, 3rd ed., §15.5.2, who suggest stopping at 0.01–0.1 absolute);
+/// the step is then under 0.32 standard deviations of the pose.
+constexpr double kMinChi2Decrease = 0.1;
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -341,10 +347,15 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     }
     o.rmse_m = std::sqrt(sq / static_cast<double>(pairs.size()));
     Pose3 next = T;
+    // kProjective's near phase: the step's size against the pose's own noise (below).
+    double step_sq_sigmas = std::numeric_limits<double>::infinity();
     if (m.to_plane) {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      double sum_w = 0.0, sum_wr2 = 0.0;
       for (std::size_t i = 0; i < pairs.size(); ++i) {
+        sum_w += weights[i];
+        sum_wr2 += weights[i] * pairs[i].residual * pairs[i].residual;
         const Eigen::Vector3d n = pairs[i].n.cast<double>();
         Eigen::Matrix<double, 6, 1> J;
         J << pairs[i].p_world.cross(n), n;
@@ -357,6 +368,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       }
       Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
       if (!x.allFinite()) break;  // singular: the conditioning test reports it
+      // The Gauss–Newton step's predicted decrease of χ² = Σ w r² / σ² (σ² the weighted residual
+      // variance): xᵀHx / σ², also the step's squared Mahalanobis length under the pose's
+      // covariance σ²·H⁻¹.
+      if (projective && !far && sum_w > 0.0 && sum_wr2 > 0.0)
+        step_sq_sigmas = x.dot(H.selfadjointView<Eigen::Upper>() * x) / (sum_wr2 / sum_w);
       // Trust region: far from the solution the linearisation (small angles, closest points as
       // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
       const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
@@ -401,7 +417,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       o.settled = true;
       break;
     }
-    if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled) {
+    // kProjective: also settled once a step lowers χ² by less than kMinChi2Decrease (its pixels
+    // then switch at random: the simulated Kinect pair moved 0.02–0.1 mm a step for 20 iterations
+    // more, σ ≈ 4 cm over 80 k pairs, before the tolerances stopped it).
+    const bool within_noise = step_sq_sigmas < kMinChi2Decrease;
+    if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled || within_noise) {
       recent.Clear();
       if (m.use_planes && !projective && !thin_only) {
         thin_only = true;

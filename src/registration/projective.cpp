@@ -45,6 +45,17 @@ std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit
   std::ptrdiff_t best = -1;
   double best_sq = limit_sq;
   const Eigen::Vector3f pf = pw.cast<float>();
+  if (uc >= 0 && uc < width_ && vc >= 0 && vc < height_) {
+    // A noisy patch: the projected pixel itself (Nearest's comment); the window where it misses.
+    const std::size_t i = static_cast<std::size_t>(vc) * width_ + uc;
+    if (Plane(i).noisy) {
+      const double d2 = static_cast<double>((cloud_.points[i] - pf).squaredNorm());
+      if (d2 <= best_sq) {
+        distance_sq = d2;
+        return static_cast<std::ptrdiff_t>(i);
+      }
+    }
+  }
   for (int v = std::max(vc - 1, 0); v <= std::min(vc + 1, height_ - 1); ++v)
     for (int u = std::max(uc - 1, 0); u <= std::min(uc + 1, width_ - 1); ++u) {
       const std::size_t i = static_cast<std::size_t>(v) * width_ + u;
@@ -97,6 +108,9 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const PlaneFit fit = m.Fit();
   if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
   out.normal = fit.eigenvectors.col(0).cast<float>().normalized();
+  // √λ1 against half the footprint z / f of one pixel (PixelPlane::noisy).
+  const double footprint = z / focal_px_;
+  out.noisy = fit.eigenvalues(0) > 0.25 * footprint * footprint;
   return out;
 }
 

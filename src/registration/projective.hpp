@@ -70,6 +70,9 @@ RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera);
 /// ones). The pair's point is the pixel's own, so the patch's centroid is not kept.
 struct PixelPlane {
   Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  /// The patch's RMS distance to its plane (√λ1) exceeds half the pixel's footprint (depth / focal):
+  /// the depth noise, not the sampling, decides which of the 3×3 pixels is nearest in 3D.
+  bool noisy = false;
 };
 
 /// Not thread-safe: Plane() fills a per-pixel cache on first use (one AlignIcp call owns it).
@@ -81,8 +84,17 @@ class ProjectiveTarget {
   ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
                    std::size_t neighbors);
 
-  /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
-  /// sqrt(limit_sq); -1 when none (behind the camera, outside the image, all invalid or too far).
+  /// `pw`'s partner (target frame), within sqrt(limit_sq): the pixel it projects to when that
+  /// pixel's patch is noisy (PixelPlane::noisy), else the valid pixel nearest in 3D among the 3×3
+  /// around the projection (also when the projected pixel is invalid, too far or has no plane);
+  /// -1 when none (behind the camera, outside the image, all invalid or too far).
+  ///
+  /// Why not always the nearest in 3D: where the depth noise σ is larger than the pixels' spacing,
+  /// the nearest of 9 noisy pixels is the one whose noise happens to bring it closest to `pw`, so
+  /// the residual hardly depends on the pose and each step is a fraction of the error (the
+  /// simulated Kinect pair, σ ≈ 4 cm at 5 m against 1 cm pixels: steps ×0.9 an iteration,
+  /// converged at 89). The projected pixel is chosen by `pw`'s direction alone (as KinectFusion's
+  /// projective association, Newcombe et al. 2011 §3.5): its noise is independent of the pose.
   std::ptrdiff_t Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const;
   /// The plane of pixel `index`'s patch (cached).
   const PixelPlane& Plane(std::size_t index) const;
