@@ -41,7 +41,7 @@ std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit
   }
   // Beyond the image by more than the window (also NaN and huge values): no partner.
   if (!(fu > -1.5 && fu < width_ + 0.5 && fv > -1.5 && fv < height_ + 0.5)) return -1;
-  const int uc = static_cast<int>(std::lround(fu)), vc = static_cast<int>(std::lround(fv));
+  const int uc = RoundToPixel(fu), vc = RoundToPixel(fv);
   std::ptrdiff_t best = -1;
   double best_sq = limit_sq;
   const Eigen::Vector3f pf = pw.cast<float>();

@@ -31,6 +31,14 @@ inline constexpr double kMaxPinholeRmsPx = 0.5;
 /// pixel, at most kMaxPinholeRmsPx RMS; the cloud's own intrinsics when they pass that limit.
 CameraFit FitTargetCamera(const PointCloud& cloud);
 
+/// std::lround(x) for finite |x| < 2³¹ (the same integer, halves away from zero), inline: the
+/// library call was 5 % of the simulated Kinect pair's instructions (3 a source point and iteration).
+inline int RoundToPixel(double x) {
+  const int t = static_cast<int>(x);  // toward zero; x − t is exact (a double's fraction)
+  const double d = x - t;
+  return d >= 0.5 ? t + 1 : d <= -0.5 ? t - 1 : t;
+}
+
 /// A per-pixel ray table of a target whose camera model does not reach kMaxPinholeRmsPx (the
 /// SR4000: 1.3–1.5 px RMS): for each pixel the offset [px] from the model's projection of the
 /// pixel's own point to the pixel itself, so that model(q) + offset(at model(q)) is the pixel whose
@@ -49,8 +57,8 @@ struct RayTable {
   /// lookups clamped into the width × height image. (u, v) finite and within reach_px + 2 of it.
   void Correct(int width, int height, double& u, double& v) const {
     auto at = [&](double x, double y) -> const Eigen::Vector2f& {
-      const int cu = std::clamp(static_cast<int>(std::lround(x)), 0, width - 1);
-      const int cv = std::clamp(static_cast<int>(std::lround(y)), 0, height - 1);
+      const int cu = std::clamp(RoundToPixel(x), 0, width - 1);
+      const int cv = std::clamp(RoundToPixel(y), 0, height - 1);
       return offset[static_cast<std::size_t>(cv) * static_cast<std::size_t>(width) + cu];
     };
     const Eigen::Vector2f& first = at(u, v);

@@ -10,7 +10,9 @@
 #include <random>
 
 #include "facet/registration/icp.hpp"
+#include "facet/sensor/scenes.hpp"
 #include "facet/sensor/sensors.hpp"
+#include "facet/sensor/simulate.hpp"
 #include "projective.hpp"
 #include "room_pair.hpp"
 
@@ -81,6 +83,38 @@ TEST(ProjectiveSearch, RoomPairForwardAndInverseFromPerturbedStarts) {
       EXPECT_LT(err_deg, 0.5);
     }
   }
+}
+
+// The simulated Kinect room at half resolution (σ ≈ 4 cm at the far wall, 2 cm pixels there), library
+// defaults, the bench's 50 iterations: the near phase must not crawl. With the nearest of the 3×3
+// pixels in 3D as every partner (f8f60b9) its steps shrank ×0.9 an iteration: max_iterations at 50
+// (0.33 cm), converged at 56 when allowed 100; with the projected pixel where the patch is noisy,
+// converged at 27 (0.42 cm; over six simulator seeds 0.08–0.42 cm in 26–31 iterations, against
+// 0.20–0.47 cm in 42–93).
+TEST(ProjectiveSearch, NoisyKinectPairConvergesWithinTheBenchsIterations) {
+  sensor::RangeCameraConfig kinect = sensor::KinectCamera();
+  kinect.width /= 2;
+  kinect.height /= 2;
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const auto path = sensor::RoomPath(room, 12);
+  const Pose3 T_world_target = sensor::CameraPose(path[3]), T_world_source = sensor::CameraPose(path[5]);
+  const PointCloud target = sensor::SimulateRangeCamera(caster, kinect, T_world_target, 11);
+  const PointCloud source = sensor::SimulateRangeCamera(caster, kinect, T_world_source, 12);
+  const Pose3 truth = T_world_target.Inverse() * T_world_source;
+  IcpConfig config = Projective();
+  config.max_iterations = 50;
+  const IcpResult r = AlignIcp(source, target, Pose3(), config);
+  const double err_m = TranslationDistanceBetween(r.T_target_source, truth);
+  const double err_deg = ProjDeg(RotationAngleBetween(r.T_target_source, truth));
+  std::printf("projective kinect half resolution: %s %.3f cm %.4f deg, %zu iterations\n", ToString(r.status).c_str(),
+              100 * err_m, err_deg, r.iterations);
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+  ASSERT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  // The ToF cameras' bound of IcpSensorPairs (1 cm / 0.2°), tighter than the Kinect's 2.5 cm / 0.4°
+  // there (the kd-tree search, from a 20° / 0.3 m start).
+  EXPECT_LT(err_m, 0.01);
+  EXPECT_LT(err_deg, 0.2);
 }
 
 TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
