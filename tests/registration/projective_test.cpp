@@ -89,8 +89,8 @@ TEST(ProjectiveSearch, RoomPairForwardAndInverseFromPerturbedStarts) {
 // defaults, the bench's 50 iterations: the near phase must not crawl. With the nearest of the 3×3
 // pixels in 3D as every partner (f8f60b9) its steps shrank ×0.9 an iteration: max_iterations at 50
 // (0.33 cm), converged at 56 when allowed 100; with the projected pixel where the patch is noisy,
-// converged at 27 (0.42 cm; over six simulator seeds 0.08–0.42 cm in 26–31 iterations, against
-// 0.20–0.47 cm in 42–93).
+// converged at 27 (0.42 cm; over six simulator seeds, allowed 100 iterations: 0.08–0.42 cm in 26–31
+// iterations, against 0.20–0.47 cm in 42–93).
 TEST(ProjectiveSearch, NoisyKinectPairConvergesWithinTheBenchsIterations) {
   sensor::RangeCameraConfig kinect = sensor::KinectCamera();
   kinect.width /= 2;

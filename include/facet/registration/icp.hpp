@@ -51,12 +51,15 @@ enum class IcpTargetSearch : std::uint8_t {
   /// pixels within 0.5 px RMS, else least squares on u = fx·a + gx·a·r² + hx·a·r⁴ + cx, a = x/z,
   /// r² = a² + b², the same in v, b = y/z: a pinhole with radial distortion, in its sensor frame);
   /// when that model leaves more than 0.5 px RMS (real SR4000 frames: 0.6–1.5 px), a per-pixel ray
-  /// table of the model's residuals corrects each projection; a source point's partner is the nearest
-  /// valid pixel within the distance limit among the 3×3 around its projection, with the plane
+  /// table of the model's residuals corrects each projection; a source point's partner is, within
+  /// the distance limit, the pixel it projects to where that pixel's patch is noisier than half a
+  /// pixel's footprint (√λ1 > depth / 2f: a Kinect's far wall), else the nearest valid pixel in 3D
+  /// among the 3×3 around its projection, with the plane
   /// (normal) of a patch of √normal_neighbors × √normal_neighbors pixels one reduction voxel apart at
   /// that pixel's depth (odd side: 5 × 5 for 20), of those within its half-diagonal in 3D (the
   /// kd-tree search's k-NN normals; computed on first use; without the 3D test a window across a
-  /// depth edge mixed two surfaces). Far
+  /// depth edge mixed two surfaces). Its near phase is also settled once a step lowers χ² (in units
+  /// of the residuals' variance) by less than 0.1. Far
   /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
   /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
   /// A target that is not organized, or that neither the model nor the ray table maps to its pixels
