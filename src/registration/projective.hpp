@@ -31,6 +31,14 @@ inline constexpr double kMaxPinholeRmsPx = 0.5;
 /// pixel, at most kMaxPinholeRmsPx RMS; the cloud's own intrinsics when they pass that limit.
 CameraFit FitTargetCamera(const PointCloud& cloud);
 
+/// std::lround(x) for finite |x| < 2³¹ (the same integer, halves away from zero), inline: the
+/// library call was 5 % of the simulated Kinect pair's instructions (3 a source point and iteration).
+inline int RoundToPixel(double x) {
+  const int t = static_cast<int>(x);  // toward zero; x − t is exact (a double's fraction)
+  const double d = x - t;
+  return d >= 0.5 ? t + 1 : d <= -0.5 ? t - 1 : t;
+}
+
 /// A per-pixel ray table of a target whose camera model does not reach kMaxPinholeRmsPx (the
 /// SR4000: 1.3–1.5 px RMS): for each pixel the offset [px] from the model's projection of the
 /// pixel's own point to the pixel itself, so that model(q) + offset(at model(q)) is the pixel whose
@@ -49,8 +57,8 @@ struct RayTable {
   /// lookups clamped into the width × height image. (u, v) finite and within reach_px + 2 of it.
   void Correct(int width, int height, double& u, double& v) const {
     auto at = [&](double x, double y) -> const Eigen::Vector2f& {
-      const int cu = std::clamp(static_cast<int>(std::lround(x)), 0, width - 1);
-      const int cv = std::clamp(static_cast<int>(std::lround(y)), 0, height - 1);
+      const int cu = std::clamp(RoundToPixel(x), 0, width - 1);
+      const int cv = std::clamp(RoundToPixel(y), 0, height - 1);
       return offset[static_cast<std::size_t>(cv) * static_cast<std::size_t>(width) + cu];
     };
     const Eigen::Vector2f& first = at(u, v);
@@ -70,6 +78,9 @@ RayTable BuildRayTable(const PointCloud& target, const CameraFit& camera);
 /// ones). The pair's point is the pixel's own, so the patch's centroid is not kept.
 struct PixelPlane {
   Eigen::Vector3f normal = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  /// The patch's RMS distance to its plane (√λ1) exceeds half the pixel's footprint (depth / focal):
+  /// the depth noise, not the sampling, decides which of the 3×3 pixels is nearest in 3D.
+  bool noisy = false;
 };
 
 /// Not thread-safe: Plane() fills a per-pixel cache on first use (one AlignIcp call owns it).
@@ -81,8 +92,17 @@ class ProjectiveTarget {
   ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
                    std::size_t neighbors);
 
-  /// The valid pixel nearest to `pw` (target frame) among the 3×3 around its projection, within
-  /// sqrt(limit_sq); -1 when none (behind the camera, outside the image, all invalid or too far).
+  /// `pw`'s partner (target frame), within sqrt(limit_sq): the pixel it projects to when that
+  /// pixel's patch is noisy (PixelPlane::noisy), else the valid pixel nearest in 3D among the 3×3
+  /// around the projection (also when the projected pixel is invalid, too far or has no plane);
+  /// -1 when none (behind the camera, outside the image, all invalid or too far).
+  ///
+  /// Why not always the nearest in 3D: where the depth noise σ is larger than the pixels' spacing,
+  /// the nearest of 9 noisy pixels is the one whose noise happens to bring it closest to `pw`, so
+  /// the residual hardly depends on the pose and each step is a fraction of the error (the
+  /// simulated Kinect pair, σ ≈ 4 cm at 5 m against 1 cm pixels: steps ×0.9 an iteration,
+  /// converged at 89). The projected pixel is chosen by `pw`'s direction alone (as KinectFusion's
+  /// projective association, Newcombe et al. 2011 §3.5): its noise is independent of the pose.
   std::ptrdiff_t Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const;
   /// The plane of pixel `index`'s patch (cached).
   const PixelPlane& Plane(std::size_t index) const;
