@@ -4,6 +4,10 @@
 #include <cmath>
 #include <utility>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace facet::polygon {
 namespace {
 
@@ -17,23 +21,20 @@ double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   return std::abs(ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x())) / std::sqrt(len2);
 }
 
-// The farthest vertex of piece (first, last) from its chord segment (last may be n: wraps),
-// by squared distance (the same order as the distances, no root); the first one on ties.
-void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, std::size_t& worst_k,
-                     double& worst) {
-  const std::size_t n = ring.size();
-  const Eigen::Vector2d a = ring[i % n];
-  const Eigen::Vector2d ab = ring[j % n] - a;
-  const double len2 = ab.squaredNorm();
-  const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
-  worst = -1.0;
-  worst_k = i;
-  // Interior vertices k < j <= n never wrap. Scalar arithmetic on the coordinates (the same
-  // products and sums as the vector expressions, whose two terms commute exactly): no lane
-  // shuffles per vertex.
-  const double ax = a.x(), ay = a.y(), bx = ab.x(), by = ab.y();
-  const Eigen::Vector2d* p = ring.data();
-  for (std::size_t k = i + 1; k < j; ++k) {
+// The chord of a piece: its start a, its direction ab (to the end) and |ab|², 1 / |ab|² (0 for
+// a point chord).
+struct Chord {
+  double ax, ay, bx, by, len2, inv_len2;
+};
+
+// Vertices [k, j) of the scalar loop, continuing the running farthest (worst, worst_k): the squared
+// distance by three cases, the first on ties (strictly greater replaces).
+void FarthestScalar(const Eigen::Vector2d* p, std::size_t k, std::size_t j, const Chord& c, std::size_t& worst_k,
+                    double& worst) {
+  // Scalar arithmetic on the coordinates (the same products and sums as the vector expressions,
+  // whose two terms commute exactly): no lane shuffles per vertex.
+  const double ax = c.ax, ay = c.ay, bx = c.bx, by = c.by, len2 = c.len2, inv_len2 = c.inv_len2;
+  for (; k < j; ++k) {
     const double px = p[k].x() - ax, py = p[k].y() - ay;
     const double t = px * bx + py * by;
     double d2;
@@ -53,14 +54,162 @@ void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::
   }
 }
 
+// Lane maxima (each the first of its lane on ties, lanes visiting ascending indices) to the
+// piece's: the largest, the lowest index among equal largest ones, so the first of the whole
+// sequence. Lanes that never replaced hold (−1, i).
+void ReduceLanes(const double* best, const double* best_k, int lanes, std::size_t& worst_k, double& worst) {
+  for (int l = 0; l < lanes; ++l) {
+    const auto k = static_cast<std::size_t>(best_k[l]);
+    if (best[l] > worst || (best[l] == worst && k < worst_k)) {
+      worst = best[l];
+      worst_k = k;
+    }
+  }
+}
+
+// Pieces with fewer interior vertices take the scalar loop (the lanes' set-up and reduction cost
+// more than they save there).
+constexpr std::size_t kMinVectorVertices = 8;
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// Bitwise select m ? a : b (m all ones or all zeros per lane). No blendv: GCC 12 lowers
+// _mm256_blendv_pd on a compare mask to scalar code for plain AVX.
+[[gnu::always_inline]] inline __m128d Select2(__m128d m, __m128d a, __m128d b) {
+  return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
+}
+
+// Two vertices per step at baseline SSE2; the same operations per lane as FarthestScalar, the
+// three cases computed in every lane and selected by the same (ordered) comparisons.
+void FarthestSse2(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const Chord& c, std::size_t& worst_k,
+                  double& worst) {
+  const __m128d ax = _mm_set1_pd(c.ax), ay = _mm_set1_pd(c.ay), bx = _mm_set1_pd(c.bx), by = _mm_set1_pd(c.by);
+  const __m128d len2 = _mm_set1_pd(c.len2), inv_len2 = _mm_set1_pd(c.inv_len2), zero = _mm_setzero_pd();
+  const __m128d point = _mm_cmpeq_pd(len2, zero);
+  const __m128d two = _mm_set1_pd(2.0);
+  __m128d best = _mm_set1_pd(-1.0), best_k = _mm_set1_pd(static_cast<double>(i));
+  std::size_t k = i + 1;
+  __m128d kv = _mm_setr_pd(static_cast<double>(k), static_cast<double>(k + 1));
+  for (; k + 2 <= j; k += 2) {
+    const __m128d v0 = _mm_loadu_pd(p[k].data()), v1 = _mm_loadu_pd(p[k + 1].data());
+    const __m128d px = _mm_sub_pd(_mm_unpacklo_pd(v0, v1), ax), py = _mm_sub_pd(_mm_unpackhi_pd(v0, v1), ay);
+    const __m128d t = _mm_add_pd(_mm_mul_pd(px, bx), _mm_mul_pd(py, by));
+    const __m128d d_a = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
+    const __m128d qx = _mm_sub_pd(px, bx), qy = _mm_sub_pd(py, by);
+    const __m128d d_b = _mm_add_pd(_mm_mul_pd(qx, qx), _mm_mul_pd(qy, qy));
+    const __m128d cross = _mm_sub_pd(_mm_mul_pd(bx, py), _mm_mul_pd(by, px));
+    const __m128d d_c = _mm_mul_pd(_mm_mul_pd(cross, cross), inv_len2);
+    const __m128d before = _mm_or_pd(_mm_cmple_pd(t, zero), point);
+    const __m128d d2 = Select2(before, d_a, Select2(_mm_cmpge_pd(t, len2), d_b, d_c));
+    const __m128d gt = _mm_cmpgt_pd(d2, best);
+    best = Select2(gt, d2, best);
+    best_k = Select2(gt, kv, best_k);
+    kv = _mm_add_pd(kv, two);
+  }
+  alignas(16) double b[2], bk[2];
+  _mm_store_pd(b, best);
+  _mm_store_pd(bk, best_k);
+  ReduceLanes(b, bk, 2, worst_k, worst);
+  FarthestScalar(p, k, j, c, worst_k, worst);
+}
+
+[[gnu::target("avx"), gnu::always_inline]] inline __m256d Select4(__m256d m, __m256d a, __m256d b) {
+  return _mm256_or_pd(_mm256_and_pd(m, a), _mm256_andnot_pd(m, b));
+}
+
+// Four vertices per step with AVX (no FMA: each lane's d² has the scalar bits). Vertices k..k+3
+// load as (x0 y0 x1 y1), (x2 y2 x3 y3); the in-lane unpacks give the lanes vertices k, k+2, k+1,
+// k+3, which the index vector follows.
+[[gnu::target("avx")]] void FarthestAvx(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const Chord& c,
+                                        std::size_t& worst_k, double& worst) {
+  const __m256d ax = _mm256_set1_pd(c.ax), ay = _mm256_set1_pd(c.ay);
+  const __m256d bx = _mm256_set1_pd(c.bx), by = _mm256_set1_pd(c.by);
+  const __m256d len2 = _mm256_set1_pd(c.len2), inv_len2 = _mm256_set1_pd(c.inv_len2);
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d point = _mm256_cmp_pd(len2, zero, _CMP_EQ_OQ);
+  const __m256d four = _mm256_set1_pd(4.0);
+  __m256d best = _mm256_set1_pd(-1.0), best_k = _mm256_set1_pd(static_cast<double>(i));
+  std::size_t k = i + 1;
+  const auto kd = static_cast<double>(k);
+  __m256d kv = _mm256_setr_pd(kd, kd + 2.0, kd + 1.0, kd + 3.0);
+  for (; k + 4 <= j; k += 4) {
+    const __m256d v0 = _mm256_loadu_pd(p[k].data()), v1 = _mm256_loadu_pd(p[k + 2].data());
+    const __m256d px = _mm256_sub_pd(_mm256_unpacklo_pd(v0, v1), ax);
+    const __m256d py = _mm256_sub_pd(_mm256_unpackhi_pd(v0, v1), ay);
+    const __m256d t = _mm256_add_pd(_mm256_mul_pd(px, bx), _mm256_mul_pd(py, by));
+    const __m256d d_a = _mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py));
+    const __m256d qx = _mm256_sub_pd(px, bx), qy = _mm256_sub_pd(py, by);
+    const __m256d d_b = _mm256_add_pd(_mm256_mul_pd(qx, qx), _mm256_mul_pd(qy, qy));
+    const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(bx, py), _mm256_mul_pd(by, px));
+    const __m256d d_c = _mm256_mul_pd(_mm256_mul_pd(cross, cross), inv_len2);
+    const __m256d before = _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), point);
+    const __m256d after = _mm256_cmp_pd(t, len2, _CMP_GE_OQ);
+    const __m256d d2 = Select4(before, d_a, Select4(after, d_b, d_c));
+    const __m256d gt = _mm256_cmp_pd(d2, best, _CMP_GT_OQ);
+    best = Select4(gt, d2, best);
+    best_k = Select4(gt, kv, best_k);
+    kv = _mm256_add_pd(kv, four);
+  }
+  alignas(32) double b[4], bk[4];
+  _mm256_store_pd(b, best);
+  _mm256_store_pd(bk, best_k);
+  // Clean upper halves before the baseline (legacy SSE) code that follows: GCC 12 tail-calls the
+  // scalar loop below without its own vzeroupper, and dirty upper halves slow every later SSE
+  // instruction of the process (measured: +30 % thread CPU on all ten bench frames).
+  _mm256_zeroupper();
+  ReduceLanes(b, bk, 4, worst_k, worst);
+  FarthestScalar(p, k, j, c, worst_k, worst);
+}
+
+ChordIsa Resolve(ChordIsa isa) {
+  if (isa == ChordIsa::kAuto || isa == ChordIsa::kAvx)
+    return __builtin_cpu_supports("avx") ? ChordIsa::kAvx : ChordIsa::kSse2;
+  return isa;
+}
+#else
+ChordIsa Resolve(ChordIsa) { return ChordIsa::kScalar; }
+#endif
+
+// Resolved isa (never kAuto).
+FarthestVertex Farthest(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, ChordIsa isa) {
+  const std::size_t n = ring.size();
+  FarthestVertex out{i, -1.0};
+  if (n == 0 || j <= i + 1) return out;
+  const Eigen::Vector2d a = ring[i % n];
+  const Eigen::Vector2d ab = ring[j % n] - a;
+  const double len2 = ab.squaredNorm();
+  const Chord c{a.x(), a.y(), ab.x(), ab.y(), len2, len2 > 0.0 ? 1.0 / len2 : 0.0};
+  // Interior vertices k < j <= n never wrap.
+  const Eigen::Vector2d* p = ring.data();
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (j - i - 1 >= kMinVectorVertices) {
+    if (isa == ChordIsa::kAvx) {
+      FarthestAvx(p, i, j, c, out.index, out.d2);
+      return out;
+    }
+    if (isa == ChordIsa::kSse2) {
+      FarthestSse2(p, i, j, c, out.index, out.d2);
+      return out;
+    }
+  }
+#endif
+  FarthestScalar(p, i + 1, j, c, out.index, out.d2);
+  return out;
+}
+
 }  // namespace
 
-RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring) : ring_(ring) {}
+FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, ChordIsa isa) {
+  return Farthest(ring, i, j, Resolve(isa));
+}
+
+RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring) : ring_(ring), isa_(Resolve(ChordIsa::kAuto)) {}
 
 void RingSimplifier::Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const {
   if (last <= first + 1) return;  // no vertex between: nothing to split
   Piece p{first, last};
-  FarthestInPiece(ring_, first, last, p.worst_k, p.worst_d2);
+  const FarthestVertex f = Farthest(ring_, first, last, isa_);
+  p.worst_k = f.index;
+  p.worst_d2 = f.d2;
   to.push_back(p);
 }
 

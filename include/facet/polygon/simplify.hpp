@@ -14,6 +14,24 @@ Ring2 SimplifyRing(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m);
 
+/// Instruction set of FarthestFromChord. kAuto: AVX where the CPU has it (checked at run time),
+/// else SSE2 on x86-64, else scalar. The others force one (kAvx falls back to SSE2 on a CPU
+/// without AVX; kSse2 and kAvx to scalar off x86-64). Every choice gives the same bits: the
+/// per-vertex arithmetic is the scalar one (no fused multiply-add), only the order of the
+/// comparisons differs, and ties go to the lowest index.
+enum class ChordIsa { kAuto, kScalar, kSse2, kAvx };
+
+/// Douglas–Peucker's step on piece (i, j) of a closed ring (i < j <= n; j == n stands for vertex 0):
+/// the interior vertex i < k < j farthest from the chord segment ring[i]–ring[j mod n].
+struct FarthestVertex {
+  std::size_t index = 0;  ///< the farthest vertex, the first on ties; i when none is interior
+  double d2 = -1.0;       ///< its squared distance to the segment (m²); −1 when none is interior
+};
+/// The squared distance is to the nearest point of the segment: to ring[i] where the projection
+/// falls before it (or the chord is a point), to ring[j] where it falls after it, else to the line.
+FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j,
+                                 ChordIsa isa = ChordIsa::kAuto);
+
 /// Douglas–Peucker on one closed ring at non-increasing tolerances: Indices(τ) returns exactly
 /// SimplifyRingIndices(ring, τ). Each piece's farthest vertex does not depend on τ, so the
 /// recursion at a smaller τ refines the one at a larger τ: a call continues from the pieces the
@@ -40,6 +58,7 @@ class RingSimplifier {
   void Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const;
 
   std::span<const Eigen::Vector2d> ring_;
+  ChordIsa isa_ = ChordIsa::kAuto;  ///< resolved once per ring (the run-time CPU check)
   std::size_t far_ = 0;
   double tol2_ = 0.0;  ///< the previous call's squared tolerance (−1: keep every vertex)
   bool started_ = false;
