@@ -54,78 +54,26 @@ void FarthestScalar(const Eigen::Vector2d* p, std::size_t k, std::size_t j, cons
   }
 }
 
-// Lane maxima (each the first of its lane on ties, lanes visiting ascending indices) to the
-// piece's: the largest, the lowest index among equal largest ones, so the first of the whole
-// sequence. Lanes that never replaced hold (−1, i).
-void ReduceLanes(const double* best, const double* best_k, int lanes, std::size_t& worst_k, double& worst) {
-  for (int l = 0; l < lanes; ++l) {
-    const auto k = static_cast<std::size_t>(best_k[l]);
-    if (best[l] > worst || (best[l] == worst && k < worst_k)) {
-      worst = best[l];
-      worst_k = k;
-    }
-  }
-}
-
-// Pieces with fewer interior vertices take the scalar loop (the lanes' set-up and reduction cost
-// more than they save there).
-constexpr std::size_t kMinVectorVertices = 8;
+// Pieces with fewer interior vertices than one AVX step take the scalar loop (thresholds 4, 8 and
+// 16 measured within 0.5 % of each other in instructions on the bench frames).
+constexpr std::size_t kMinVectorVertices = 4;
 
 #if defined(__x86_64__) && defined(__GNUC__)
 // Bitwise select m ? a : b (m all ones or all zeros per lane). No blendv: GCC 12 lowers
 // _mm256_blendv_pd on a compare mask to scalar code for plain AVX.
-[[gnu::always_inline]] inline __m128d Select2(__m128d m, __m128d a, __m128d b) {
-  return _mm_or_pd(_mm_and_pd(m, a), _mm_andnot_pd(m, b));
-}
-
-// Two vertices per step at baseline SSE2; the same operations per lane as FarthestScalar, the
-// three cases computed in every lane and selected by the same (ordered) comparisons.
-void FarthestSse2(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const Chord& c, std::size_t& worst_k,
-                  double& worst) {
-  const __m128d ax = _mm_set1_pd(c.ax), ay = _mm_set1_pd(c.ay), bx = _mm_set1_pd(c.bx), by = _mm_set1_pd(c.by);
-  const __m128d len2 = _mm_set1_pd(c.len2), inv_len2 = _mm_set1_pd(c.inv_len2), zero = _mm_setzero_pd();
-  const __m128d point = _mm_cmpeq_pd(len2, zero);
-  const __m128d two = _mm_set1_pd(2.0);
-  __m128d best = _mm_set1_pd(-1.0), best_k = _mm_set1_pd(static_cast<double>(i));
-  std::size_t k = i + 1;
-  __m128d kv = _mm_setr_pd(static_cast<double>(k), static_cast<double>(k + 1));
-  for (; k + 2 <= j; k += 2) {
-    const __m128d v0 = _mm_loadu_pd(p[k].data()), v1 = _mm_loadu_pd(p[k + 1].data());
-    const __m128d px = _mm_sub_pd(_mm_unpacklo_pd(v0, v1), ax), py = _mm_sub_pd(_mm_unpackhi_pd(v0, v1), ay);
-    const __m128d t = _mm_add_pd(_mm_mul_pd(px, bx), _mm_mul_pd(py, by));
-    const __m128d d_a = _mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py));
-    const __m128d qx = _mm_sub_pd(px, bx), qy = _mm_sub_pd(py, by);
-    const __m128d d_b = _mm_add_pd(_mm_mul_pd(qx, qx), _mm_mul_pd(qy, qy));
-    const __m128d cross = _mm_sub_pd(_mm_mul_pd(bx, py), _mm_mul_pd(by, px));
-    const __m128d d_c = _mm_mul_pd(_mm_mul_pd(cross, cross), inv_len2);
-    const __m128d before = _mm_or_pd(_mm_cmple_pd(t, zero), point);
-    const __m128d d2 = Select2(before, d_a, Select2(_mm_cmpge_pd(t, len2), d_b, d_c));
-    const __m128d gt = _mm_cmpgt_pd(d2, best);
-    best = Select2(gt, d2, best);
-    best_k = Select2(gt, kv, best_k);
-    kv = _mm_add_pd(kv, two);
-  }
-  alignas(16) double b[2], bk[2];
-  _mm_store_pd(b, best);
-  _mm_store_pd(bk, best_k);
-  ReduceLanes(b, bk, 2, worst_k, worst);
-  FarthestScalar(p, k, j, c, worst_k, worst);
-}
-
 [[gnu::target("avx"), gnu::always_inline]] inline __m256d Select4(__m256d m, __m256d a, __m256d b) {
   return _mm256_or_pd(_mm256_and_pd(m, a), _mm256_andnot_pd(m, b));
 }
 
 // Four vertices per step with AVX (no FMA: each lane's d² has the scalar bits). Vertices k..k+3
 // load as (x0 y0 x1 y1), (x2 y2 x3 y3); the in-lane unpacks give the lanes vertices k, k+2, k+1,
-// k+3, which the index vector follows.
+// k+3, which the index vector follows. Only for chords of positive length (a point chord takes
+// the scalar loop), so "before the start" is t <= 0 alone.
 [[gnu::target("avx")]] void FarthestAvx(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const Chord& c,
                                         std::size_t& worst_k, double& worst) {
   const __m256d ax = _mm256_set1_pd(c.ax), ay = _mm256_set1_pd(c.ay);
   const __m256d bx = _mm256_set1_pd(c.bx), by = _mm256_set1_pd(c.by);
   const __m256d len2 = _mm256_set1_pd(c.len2), inv_len2 = _mm256_set1_pd(c.inv_len2);
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d point = _mm256_cmp_pd(len2, zero, _CMP_EQ_OQ);
   const __m256d four = _mm256_set1_pd(4.0);
   __m256d best = _mm256_set1_pd(-1.0), best_k = _mm256_set1_pd(static_cast<double>(i));
   std::size_t k = i + 1;
@@ -141,29 +89,33 @@ void FarthestSse2(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const 
     const __m256d d_b = _mm256_add_pd(_mm256_mul_pd(qx, qx), _mm256_mul_pd(qy, qy));
     const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(bx, py), _mm256_mul_pd(by, px));
     const __m256d d_c = _mm256_mul_pd(_mm256_mul_pd(cross, cross), inv_len2);
-    const __m256d before = _mm256_or_pd(_mm256_cmp_pd(t, zero, _CMP_LE_OQ), point);
+    const __m256d before = _mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_LE_OQ);
     const __m256d after = _mm256_cmp_pd(t, len2, _CMP_GE_OQ);
     const __m256d d2 = Select4(before, d_a, Select4(after, d_b, d_c));
+    // vmaxpd(d2, best) is d2 > best ? d2 : best (best on NaN), the select on gt in one step.
     const __m256d gt = _mm256_cmp_pd(d2, best, _CMP_GT_OQ);
-    best = Select4(gt, d2, best);
+    best = _mm256_max_pd(d2, best);
     best_k = Select4(gt, kv, best_k);
     kv = _mm256_add_pd(kv, four);
   }
-  alignas(32) double b[4], bk[4];
-  _mm256_store_pd(b, best);
-  _mm256_store_pd(bk, best_k);
+  // The lanes' largest (never NaN: a lane only takes a d² greater than its best), then the lowest
+  // index among the lanes holding it: each lane holds its first, so that is the first overall.
+  __m256d m = _mm256_max_pd(best, _mm256_permute2f128_pd(best, best, 1));
+  m = _mm256_max_pd(m, _mm256_permute_pd(m, 5));
+  __m256d idx = Select4(_mm256_cmp_pd(best, m, _CMP_EQ_OQ), best_k, _mm256_set1_pd(HUGE_VAL));
+  idx = _mm256_min_pd(idx, _mm256_permute2f128_pd(idx, idx, 1));
+  idx = _mm256_min_pd(idx, _mm256_permute_pd(idx, 5));
+  worst = _mm256_cvtsd_f64(m);
+  worst_k = static_cast<std::size_t>(_mm256_cvtsd_f64(idx));
   // Clean upper halves before the baseline (legacy SSE) code that follows: GCC 12 tail-calls the
   // scalar loop below without its own vzeroupper, and dirty upper halves slow every later SSE
   // instruction of the process (measured: +30 % thread CPU on all ten bench frames).
   _mm256_zeroupper();
-  ReduceLanes(b, bk, 4, worst_k, worst);
   FarthestScalar(p, k, j, c, worst_k, worst);
 }
 
 ChordIsa Resolve(ChordIsa isa) {
-  if (isa == ChordIsa::kAuto || isa == ChordIsa::kAvx)
-    return __builtin_cpu_supports("avx") ? ChordIsa::kAvx : ChordIsa::kSse2;
-  return isa;
+  return isa != ChordIsa::kScalar && __builtin_cpu_supports("avx") ? ChordIsa::kAvx : ChordIsa::kScalar;
 }
 #else
 ChordIsa Resolve(ChordIsa) { return ChordIsa::kScalar; }
@@ -181,13 +133,9 @@ FarthestVertex Farthest(std::span<const Eigen::Vector2d> ring, std::size_t i, st
   // Interior vertices k < j <= n never wrap.
   const Eigen::Vector2d* p = ring.data();
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (j - i - 1 >= kMinVectorVertices) {
+  if (j - i - 1 >= kMinVectorVertices && len2 > 0.0) {
     if (isa == ChordIsa::kAvx) {
       FarthestAvx(p, i, j, c, out.index, out.d2);
-      return out;
-    }
-    if (isa == ChordIsa::kSse2) {
-      FarthestSse2(p, i, j, c, out.index, out.d2);
       return out;
     }
   }

@@ -1,5 +1,5 @@
-// Douglas–Peucker's farthest-vertex step: the SSE2 and AVX versions against the scalar one, bit
-// for bit, and all of them against the first-on-ties rule vertex by vertex.
+// Douglas–Peucker's farthest-vertex step: the AVX version against the scalar one, bit for bit,
+// and both against the first-on-ties rule vertex by vertex.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -29,20 +29,17 @@ struct PieceCounts {
   std::size_t pieces = 0, long_pieces = 0, tied = 0, tied_long = 0, wrapped = 0;
 };
 
-// Every piece (i, j) of `ring` in `pieces`: the three instruction sets agree to the bit, and the
+// Every piece (i, j) of `ring` in `pieces`: the instruction sets agree to the bit, and the
 // index is the first vertex whose distance is the largest.
 void CheckPieces(std::span<const Eigen::Vector2d> ring, const std::vector<std::pair<std::size_t, std::size_t>>& pieces,
                  PieceCounts& counts) {
   const std::size_t n = ring.size();
   for (const auto& [i, j] : pieces) {
     const FarthestVertex s = FarthestFromChord(ring, i, j, ChordIsa::kScalar);
-    const FarthestVertex s2 = FarthestFromChord(ring, i, j, ChordIsa::kSse2);
     const FarthestVertex av = FarthestFromChord(ring, i, j, ChordIsa::kAvx);
     const FarthestVertex au = FarthestFromChord(ring, i, j, ChordIsa::kAuto);
-    ASSERT_EQ(s2.index, s.index) << "piece " << i << ", " << j << " of " << n;
     ASSERT_EQ(av.index, s.index) << "piece " << i << ", " << j << " of " << n;
     ASSERT_EQ(au.index, s.index) << "piece " << i << ", " << j << " of " << n;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(s2.d2), std::bit_cast<std::uint64_t>(s.d2));
     ASSERT_EQ(std::bit_cast<std::uint64_t>(av.d2), std::bit_cast<std::uint64_t>(s.d2));
     ASSERT_EQ(std::bit_cast<std::uint64_t>(au.d2), std::bit_cast<std::uint64_t>(s.d2));
     if (j <= i + 1) {
@@ -139,7 +136,7 @@ TEST(FarthestFromChord, DegeneratePieces) {
   // A point chord, all vertices equal (every one ties: the first wins), no interior vertex, an
   // empty ring.
   std::vector<Eigen::Vector2d> ring(37, Eigen::Vector2d(1.5, -2.0));
-  for (const ChordIsa isa : {ChordIsa::kScalar, ChordIsa::kSse2, ChordIsa::kAvx, ChordIsa::kAuto}) {
+  for (const ChordIsa isa : {ChordIsa::kScalar, ChordIsa::kAvx, ChordIsa::kAuto}) {
     const FarthestVertex f = FarthestFromChord(ring, 0, ring.size(), isa);
     EXPECT_EQ(f.index, 1u);
     EXPECT_EQ(f.d2, 0.0);
@@ -148,14 +145,27 @@ TEST(FarthestFromChord, DegeneratePieces) {
     EXPECT_EQ(none.d2, -1.0);
     EXPECT_EQ(FarthestFromChord({}, 0, 0, isa).index, 0u);
   }
-  // A point chord with the vertices around it: the farthest from the point, the last lane's
-  // vertex of a block of four (k = 4 of 1..10).
+  // A point chord with the vertices around it: the farthest from the point, the first of two.
   std::vector<Eigen::Vector2d> star(12, Eigen::Vector2d(0.0, 0.0));
   for (std::size_t k = 1; k < 11; ++k) star[k] = {0.1 * static_cast<double>(k % 5), 0.0};
-  for (const ChordIsa isa : {ChordIsa::kScalar, ChordIsa::kSse2, ChordIsa::kAvx}) {
+  for (const ChordIsa isa : {ChordIsa::kScalar, ChordIsa::kAvx}) {
     const FarthestVertex f = FarthestFromChord(star, 0, 11, isa);
     EXPECT_EQ(f.index, 4u);
-    EXPECT_DOUBLE_EQ(f.d2, 0.16);
+    EXPECT_EQ(f.d2, 0.4 * 0.4);
+  }
+}
+
+TEST(FarthestFromChord, TiesAcrossLanesGoToTheLowestIndex) {
+  // Vertices 6 and 7 at the largest distance (and 20, in the scalar tail): AVX holds 6 in its third
+  // lane and 7 in its second (lanes k, k+2, k+1, k+3); the answer is 6 for all.
+  std::vector<Eigen::Vector2d> ring;
+  ring.emplace_back(0.0, 0.0);
+  for (int k = 1; k <= 20; ++k) ring.emplace_back(4.0 * k, k == 6 || k == 7 || k == 20 ? 3.0 : 1.0);
+  ring.emplace_back(100.0, 0.0);
+  for (const ChordIsa isa : {ChordIsa::kScalar, ChordIsa::kAvx, ChordIsa::kAuto}) {
+    const FarthestVertex f = FarthestFromChord(ring, 0, 21, isa);
+    EXPECT_EQ(f.index, 6u);
+    EXPECT_EQ(f.d2, 9.0);
   }
 }
 

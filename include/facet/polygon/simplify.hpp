@@ -14,12 +14,12 @@ Ring2 SimplifyRing(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(const Ring2& ring, double tolerance_m);
 std::vector<std::size_t> SimplifyRingIndices(std::span<const Eigen::Vector2d> ring, double tolerance_m);
 
-/// Instruction set of FarthestFromChord. kAuto: AVX where the CPU has it (checked at run time),
-/// else SSE2 on x86-64, else scalar. The others force one (kAvx falls back to SSE2 on a CPU
-/// without AVX; kSse2 and kAvx to scalar off x86-64). Every choice gives the same bits: the
-/// per-vertex arithmetic is the scalar one (no fused multiply-add), only the order of the
-/// comparisons differs, and ties go to the lowest index.
-enum class ChordIsa { kAuto, kScalar, kSse2, kAvx };
+/// Instruction set of FarthestFromChord. kAuto and kAvx: AVX where the CPU has it (checked at run
+/// time), else scalar; kScalar forces the scalar loop. Both give the same bits: each lane's
+/// arithmetic is the scalar one (no fused multiply-add), only the order of the comparisons differs,
+/// and ties go to the lowest index. (Baseline SSE2, two vertices per step, was measured slower
+/// than the scalar loop: +2.5 % instructions on the bench frames; docs/polygons.md.)
+enum class ChordIsa { kAuto, kScalar, kAvx };
 
 /// Douglas–Peucker's step on piece (i, j) of a closed ring (i < j <= n; j == n stands for vertex 0):
 /// the interior vertex i < k < j farthest from the chord segment ring[i]–ring[j mod n].
