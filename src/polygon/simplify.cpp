@@ -2,6 +2,8 @@
 #include "facet/polygon/simplify.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -29,8 +31,8 @@ struct Chord {
 
 // Vertices [k, j) of the scalar loop, continuing the running farthest (worst, worst_k): the squared
 // distance by three cases, the first on ties (strictly greater replaces).
-void FarthestScalar(const Eigen::Vector2d* p, std::size_t k, std::size_t j, const Chord& c, std::size_t& worst_k,
-                    double& worst) {
+void FarthestScalar(const Eigen::Vector2d* p, std::size_t k, std::size_t j, const Chord& c,
+                    std::size_t& worst_k, double& worst) {
   // Scalar arithmetic on the coordinates (the same products and sums as the vector expressions,
   // whose two terms commute exactly): no lane shuffles per vertex.
   const double ax = c.ax, ay = c.ay, bx = c.bx, by = c.by, len2 = c.len2, inv_len2 = c.inv_len2;
@@ -69,8 +71,8 @@ constexpr std::size_t kMinVectorVertices = 4;
 // load as (x0 y0 x1 y1), (x2 y2 x3 y3); the in-lane unpacks give the lanes vertices k, k+2, k+1,
 // k+3, which the index vector follows. Only for chords of positive length (a point chord takes
 // the scalar loop), so "before the start" is t <= 0 alone.
-[[gnu::target("avx")]] void FarthestAvx(const Eigen::Vector2d* p, std::size_t i, std::size_t j, const Chord& c,
-                                        std::size_t& worst_k, double& worst) {
+[[gnu::target("avx")]] void FarthestAvx(const Eigen::Vector2d* p, std::size_t i, std::size_t j,
+                                        const Chord& c, std::size_t& worst_k, double& worst) {
   const __m256d ax = _mm256_set1_pd(c.ax), ay = _mm256_set1_pd(c.ay);
   const __m256d bx = _mm256_set1_pd(c.bx), by = _mm256_set1_pd(c.by);
   const __m256d len2 = _mm256_set1_pd(c.len2), inv_len2 = _mm256_set1_pd(c.inv_len2);
@@ -146,11 +148,16 @@ FarthestVertex Farthest(std::span<const Eigen::Vector2d> ring, std::size_t i, st
 
 }  // namespace
 
-FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, ChordIsa isa) {
+FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j,
+                                 ChordIsa isa) {
+  if (j > ring.size())
+    throw std::invalid_argument("FarthestFromChord: j = " + std::to_string(j) + " is past the ring's " +
+                                std::to_string(ring.size()) + " vertices");
   return Farthest(ring, i, j, Resolve(isa));
 }
 
-RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring) : ring_(ring), isa_(Resolve(ChordIsa::kAuto)) {}
+RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring)
+    : ring_(ring), isa_(Resolve(ChordIsa::kAuto)) {}
 
 void RingSimplifier::Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const {
   if (last <= first + 1) return;  // no vertex between: nothing to split

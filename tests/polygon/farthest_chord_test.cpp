@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <random>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "facet/polygon/simplify.hpp"
@@ -31,8 +32,8 @@ struct PieceCounts {
 
 // Every piece (i, j) of `ring` in `pieces`: the instruction sets agree to the bit, and the
 // index is the first vertex whose distance is the largest.
-void CheckPieces(std::span<const Eigen::Vector2d> ring, const std::vector<std::pair<std::size_t, std::size_t>>& pieces,
-                 PieceCounts& counts) {
+void CheckPieces(std::span<const Eigen::Vector2d> ring,
+                 const std::vector<std::pair<std::size_t, std::size_t>>& pieces, PieceCounts& counts) {
   const std::size_t n = ring.size();
   for (const auto& [i, j] : pieces) {
     const FarthestVertex s = FarthestFromChord(ring, i, j, ChordIsa::kScalar);
@@ -117,7 +118,7 @@ TEST(FarthestFromChord, VectorVersionsEqualTheScalarOneOnStaircaseRingsWithTies)
     int x = 0, y = 0;
     const int steps = 4 + trial % 40;
     const int run = trial % 3 == 0 ? 1 : step(rng);  // regular ones: every stair alike
-    for (int k = 0; k < steps; ++k) {  // up and right, then back along a straight line
+    for (int k = 0; k < steps; ++k) {                // up and right, then back along a straight line
       x += run;
       ring.emplace_back(x, y);
       y += trial % 3 == 0 ? 1 : step(rng);
@@ -144,6 +145,8 @@ TEST(FarthestFromChord, DegeneratePieces) {
     EXPECT_EQ(none.index, 4u);
     EXPECT_EQ(none.d2, -1.0);
     EXPECT_EQ(FarthestFromChord({}, 0, 0, isa).index, 0u);
+    EXPECT_EQ(FarthestFromChord(ring, 30, 2, isa).index, 30u);  // j before i: no interior vertex
+    EXPECT_THROW(FarthestFromChord(ring, 0, ring.size() + 1, isa), std::invalid_argument);
   }
   // A point chord with the vertices around it: the farthest from the point, the first of two.
   std::vector<Eigen::Vector2d> star(12, Eigen::Vector2d(0.0, 0.0));

@@ -29,6 +29,7 @@ struct FarthestVertex {
 };
 /// The squared distance is to the nearest point of the segment: to ring[i] where the projection
 /// falls before it (or the chord is a point), to ring[j] where it falls after it, else to the line.
+/// Throws std::invalid_argument naming j when j > ring.size(); j <= i + 1 has no interior vertex.
 FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j,
                                  ChordIsa isa = ChordIsa::kAuto);
 
