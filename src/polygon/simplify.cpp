@@ -2,7 +2,13 @@
 #include "facet/polygon/simplify.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace facet::polygon {
 namespace {
@@ -17,23 +23,20 @@ double DistanceToChord(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const
   return std::abs(ab.x() * (p.y() - a.y()) - ab.y() * (p.x() - a.x())) / std::sqrt(len2);
 }
 
-// The farthest vertex of piece (first, last) from its chord segment (last may be n: wraps),
-// by squared distance (the same order as the distances, no root); the first one on ties.
-void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, std::size_t& worst_k,
-                     double& worst) {
-  const std::size_t n = ring.size();
-  const Eigen::Vector2d a = ring[i % n];
-  const Eigen::Vector2d ab = ring[j % n] - a;
-  const double len2 = ab.squaredNorm();
-  const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
-  worst = -1.0;
-  worst_k = i;
-  // Interior vertices k < j <= n never wrap. Scalar arithmetic on the coordinates (the same
-  // products and sums as the vector expressions, whose two terms commute exactly): no lane
-  // shuffles per vertex.
-  const double ax = a.x(), ay = a.y(), bx = ab.x(), by = ab.y();
-  const Eigen::Vector2d* p = ring.data();
-  for (std::size_t k = i + 1; k < j; ++k) {
+// The chord of a piece: its start a, its direction ab (to the end) and |ab|², 1 / |ab|² (0 for
+// a point chord).
+struct Chord {
+  double ax, ay, bx, by, len2, inv_len2;
+};
+
+// Vertices [k, j) of the scalar loop, continuing the running farthest (worst, worst_k): the squared
+// distance by three cases, the first on ties (strictly greater replaces).
+void FarthestScalar(const Eigen::Vector2d* p, std::size_t k, std::size_t j, const Chord& c,
+                    std::size_t& worst_k, double& worst) {
+  // Scalar arithmetic on the coordinates (the same products and sums as the vector expressions,
+  // whose two terms commute exactly): no lane shuffles per vertex.
+  const double ax = c.ax, ay = c.ay, bx = c.bx, by = c.by, len2 = c.len2, inv_len2 = c.inv_len2;
+  for (; k < j; ++k) {
     const double px = p[k].x() - ax, py = p[k].y() - ay;
     const double t = px * bx + py * by;
     double d2;
@@ -53,14 +56,115 @@ void FarthestInPiece(std::span<const Eigen::Vector2d> ring, std::size_t i, std::
   }
 }
 
+// Pieces with fewer interior vertices than one AVX step take the scalar loop (thresholds 4, 8 and
+// 16 measured within 0.5 % of each other in instructions on the bench frames).
+constexpr std::size_t kMinVectorVertices = 4;
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// Bitwise select m ? a : b (m all ones or all zeros per lane). No blendv: GCC 12 lowers
+// _mm256_blendv_pd on a compare mask to scalar code for plain AVX.
+[[gnu::target("avx"), gnu::always_inline]] inline __m256d Select4(__m256d m, __m256d a, __m256d b) {
+  return _mm256_or_pd(_mm256_and_pd(m, a), _mm256_andnot_pd(m, b));
+}
+
+// Four vertices per step with AVX (no FMA: each lane's d² has the scalar bits). Vertices k..k+3
+// load as (x0 y0 x1 y1), (x2 y2 x3 y3); the in-lane unpacks give the lanes vertices k, k+2, k+1,
+// k+3, which the index vector follows. Only for chords of positive length (a point chord takes
+// the scalar loop), so "before the start" is t <= 0 alone.
+[[gnu::target("avx")]] void FarthestAvx(const Eigen::Vector2d* p, std::size_t i, std::size_t j,
+                                        const Chord& c, std::size_t& worst_k, double& worst) {
+  const __m256d ax = _mm256_set1_pd(c.ax), ay = _mm256_set1_pd(c.ay);
+  const __m256d bx = _mm256_set1_pd(c.bx), by = _mm256_set1_pd(c.by);
+  const __m256d len2 = _mm256_set1_pd(c.len2), inv_len2 = _mm256_set1_pd(c.inv_len2);
+  const __m256d four = _mm256_set1_pd(4.0);
+  __m256d best = _mm256_set1_pd(-1.0), best_k = _mm256_set1_pd(static_cast<double>(i));
+  std::size_t k = i + 1;
+  const auto kd = static_cast<double>(k);
+  __m256d kv = _mm256_setr_pd(kd, kd + 2.0, kd + 1.0, kd + 3.0);
+  for (; k + 4 <= j; k += 4) {
+    const __m256d v0 = _mm256_loadu_pd(p[k].data()), v1 = _mm256_loadu_pd(p[k + 2].data());
+    const __m256d px = _mm256_sub_pd(_mm256_unpacklo_pd(v0, v1), ax);
+    const __m256d py = _mm256_sub_pd(_mm256_unpackhi_pd(v0, v1), ay);
+    const __m256d t = _mm256_add_pd(_mm256_mul_pd(px, bx), _mm256_mul_pd(py, by));
+    const __m256d d_a = _mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py));
+    const __m256d qx = _mm256_sub_pd(px, bx), qy = _mm256_sub_pd(py, by);
+    const __m256d d_b = _mm256_add_pd(_mm256_mul_pd(qx, qx), _mm256_mul_pd(qy, qy));
+    const __m256d cross = _mm256_sub_pd(_mm256_mul_pd(bx, py), _mm256_mul_pd(by, px));
+    const __m256d d_c = _mm256_mul_pd(_mm256_mul_pd(cross, cross), inv_len2);
+    const __m256d before = _mm256_cmp_pd(t, _mm256_setzero_pd(), _CMP_LE_OQ);
+    const __m256d after = _mm256_cmp_pd(t, len2, _CMP_GE_OQ);
+    const __m256d d2 = Select4(before, d_a, Select4(after, d_b, d_c));
+    // vmaxpd(d2, best) is d2 > best ? d2 : best (best on NaN), the select on gt in one step.
+    const __m256d gt = _mm256_cmp_pd(d2, best, _CMP_GT_OQ);
+    best = _mm256_max_pd(d2, best);
+    best_k = Select4(gt, kv, best_k);
+    kv = _mm256_add_pd(kv, four);
+  }
+  // The lanes' largest (never NaN: a lane only takes a d² greater than its best), then the lowest
+  // index among the lanes holding it: each lane holds its first, so that is the first overall.
+  __m256d m = _mm256_max_pd(best, _mm256_permute2f128_pd(best, best, 1));
+  m = _mm256_max_pd(m, _mm256_permute_pd(m, 5));
+  __m256d idx = Select4(_mm256_cmp_pd(best, m, _CMP_EQ_OQ), best_k, _mm256_set1_pd(HUGE_VAL));
+  idx = _mm256_min_pd(idx, _mm256_permute2f128_pd(idx, idx, 1));
+  idx = _mm256_min_pd(idx, _mm256_permute_pd(idx, 5));
+  worst = _mm256_cvtsd_f64(m);
+  worst_k = static_cast<std::size_t>(_mm256_cvtsd_f64(idx));
+  // Clean upper halves before the baseline (legacy SSE) code that follows: GCC 12 tail-calls the
+  // scalar loop below without its own vzeroupper, and dirty upper halves slow every later SSE
+  // instruction of the process (measured: +30 % thread CPU on all ten bench frames).
+  _mm256_zeroupper();
+  FarthestScalar(p, k, j, c, worst_k, worst);
+}
+
+ChordIsa Resolve(ChordIsa isa) {
+  return isa != ChordIsa::kScalar && __builtin_cpu_supports("avx") ? ChordIsa::kAvx : ChordIsa::kScalar;
+}
+#else
+ChordIsa Resolve(ChordIsa) { return ChordIsa::kScalar; }
+#endif
+
+// Resolved isa (never kAuto).
+FarthestVertex Farthest(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j, ChordIsa isa) {
+  const std::size_t n = ring.size();
+  FarthestVertex out{i, -1.0};
+  if (n == 0 || j <= i + 1) return out;
+  const Eigen::Vector2d a = ring[i % n];
+  const Eigen::Vector2d ab = ring[j % n] - a;
+  const double len2 = ab.squaredNorm();
+  const Chord c{a.x(), a.y(), ab.x(), ab.y(), len2, len2 > 0.0 ? 1.0 / len2 : 0.0};
+  // Interior vertices k < j <= n never wrap.
+  const Eigen::Vector2d* p = ring.data();
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (j - i - 1 >= kMinVectorVertices && len2 > 0.0) {
+    if (isa == ChordIsa::kAvx) {
+      FarthestAvx(p, i, j, c, out.index, out.d2);
+      return out;
+    }
+  }
+#endif
+  FarthestScalar(p, i + 1, j, c, out.index, out.d2);
+  return out;
+}
+
 }  // namespace
 
-RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring) : ring_(ring) {}
+FarthestVertex FarthestFromChord(std::span<const Eigen::Vector2d> ring, std::size_t i, std::size_t j,
+                                 ChordIsa isa) {
+  if (j > ring.size())
+    throw std::invalid_argument("FarthestFromChord: j = " + std::to_string(j) + " is past the ring's " +
+                                std::to_string(ring.size()) + " vertices");
+  return Farthest(ring, i, j, Resolve(isa));
+}
+
+RingSimplifier::RingSimplifier(std::span<const Eigen::Vector2d> ring)
+    : ring_(ring), isa_(Resolve(ChordIsa::kAuto)) {}
 
 void RingSimplifier::Push(std::size_t first, std::size_t last, std::vector<Piece>& to) const {
   if (last <= first + 1) return;  // no vertex between: nothing to split
   Piece p{first, last};
-  FarthestInPiece(ring_, first, last, p.worst_k, p.worst_d2);
+  const FarthestVertex f = Farthest(ring_, first, last, isa_);
+  p.worst_k = f.index;
+  p.worst_d2 = f.d2;
   to.push_back(p);
 }
 
