@@ -118,7 +118,10 @@ TEST(PlaneAccumulator, SpansAPlaneIsFitsRule) {
   EXPECT_FALSE(SpansAPlane({0.0, 0.0, 0.0}));  // coincident points
   EXPECT_FALSE(SpansAPlane({0.0, 1e-7, 1.0}));  // λ2 below 1e-7 of Σλ ...
   EXPECT_TRUE(SpansAPlane({0.0, 2e-7, 1.0}));   // ... and above it
-  EXPECT_FALSE(SpansAPlane({0.0, 1e-301, 0.0}));  // the floor 1e-300 of Σλ
+  // The floor 1e-300 of Σλ: λ2 = 5e-308 is above 1e-7 · Σλ (a subnormal 5e-315) but not above
+  // 1e-7 · 1e-300.
+  EXPECT_FALSE(SpansAPlane({0.0, 5e-308, 0.0}));
+  EXPECT_TRUE(SpansAPlane({0.0, 2e-307, 0.0}));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(SpansAPlane({0.0, nan, 1.0}));
   EXPECT_FALSE(SpansAPlane({nan, 1.0, 1.0}));  // a NaN sum
