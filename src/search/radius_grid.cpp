@@ -138,17 +138,7 @@ bool RadiusGrid::Within(const Eigen::Vector3f& query, float max_squared, std::si
       const auto mask = static_cast<unsigned>(_mm_movemask_ps(_mm_cmple_ps(d, vl))) &
                         ((1u << std::min(e - j, 4u)) - 1u);
       if (mask == 0) continue;
-      const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(original + j));
-      const __m128i k01 = _mm_unpacklo_epi32(o, _mm_castps_si128(d));
-      const __m128i k23 = _mm_unpackhi_epi32(o, _mm_castps_si128(d));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + kept), k01);
-      kept += mask & 1u;
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + kept), _mm_unpackhi_epi64(k01, k01));
-      kept += (mask >> 1) & 1u;
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + kept), k23);
-      kept += (mask >> 2) & 1u;
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(out + kept), _mm_unpackhi_epi64(k23, k23));
-      kept += (mask >> 3) & 1u;
+      detail::StoreKeptKeys(_mm_loadu_si128(reinterpret_cast<const __m128i*>(original + j)), d, mask, out, kept);
     }
   }
 #else

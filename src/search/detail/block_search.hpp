@@ -126,17 +126,7 @@ class Block {
         // Most candidates are beyond the limit, so groups without survivors are skipped; in the
         // others all four packed keys (distance bits above the cloud index, as TopK::Pack) are
         // stored and the count advances by the kept lanes, with no loop over the lanes.
-        const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(original + j));
-        const __m128i k01 = _mm_unpacklo_epi32(o, _mm_castps_si128(d));
-        const __m128i k23 = _mm_unpackhi_epi32(o, _mm_castps_si128(d));
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), k01);
-        n += mask & 1u;
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), _mm_unpackhi_epi64(k01, k01));
-        n += (mask >> 1) & 1u;
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), k23);
-        n += (mask >> 2) & 1u;
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(keys + n), _mm_unpackhi_epi64(k23, k23));
-        n += (mask >> 3) & 1u;
+        StoreKeptKeys(_mm_loadu_si128(reinterpret_cast<const __m128i*>(original + j)), d, mask, keys, n);
       }
     }
 #else

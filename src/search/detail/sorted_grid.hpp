@@ -15,6 +15,10 @@
 #include "facet/search/huge_pages.hpp"
 #include "facet/search/radix_sort.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace facet::search::detail {
 
 constexpr std::int64_t kMaxCellsPerAxis = std::int64_t{1} << 20;  // product of three stays < 2^63
@@ -220,5 +224,24 @@ inline std::array<std::int64_t, 3> CellIndex(const GridFrame& f, std::uint64_t k
   const auto k = static_cast<std::int64_t>(key);
   return {k % f.nx, (k / f.nx) % f.ny, k / (f.nx * f.ny)};
 }
+
+#if defined(__SSE2__)
+/// Stores the packed keys (the bits of d² above the cloud index, as TopK::Pack) of four candidates,
+/// `d` their squared distances and `original` their cloud indices, at out[n], out[n + 1], … and
+/// advances n by the lanes set in `mask` (bit l: lane l is kept): a compaction without a loop over
+/// the lanes. `out` must have room for four keys past n.
+inline void StoreKeptKeys(__m128i original, __m128 d, unsigned mask, std::uint64_t* out, std::size_t& n) {
+  const __m128i k01 = _mm_unpacklo_epi32(original, _mm_castps_si128(d));
+  const __m128i k23 = _mm_unpackhi_epi32(original, _mm_castps_si128(d));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out + n), k01);
+  n += mask & 1u;
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out + n), _mm_unpackhi_epi64(k01, k01));
+  n += (mask >> 1) & 1u;
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out + n), k23);
+  n += (mask >> 2) & 1u;
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(out + n), _mm_unpackhi_epi64(k23, k23));
+  n += (mask >> 3) & 1u;
+}
+#endif
 
 }  // namespace facet::search::detail
