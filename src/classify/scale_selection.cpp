@@ -10,11 +10,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "detail/first_neighbors.hpp"
 #include "detail/neighborhood.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/validate.hpp"
-#include "facet/search/neighbor_table.hpp"
-#include "facet/search/radius_grid.hpp"
 
 namespace facet::classify {
 namespace {
@@ -42,92 +41,10 @@ std::size_t RoundCount(double k) {
   return t + (k - static_cast<double>(t) >= 0.5 ? 1 : 0);
 }
 
-/// The nearest other points of every point (up to kTableRow) within a radius, from one grid search
-/// (search::KNearestWithinRadius): the first neighbourhood of each query and, while they reach,
-/// its larger sizes and counts within r*. A query with fewer than k0 in its row is searched in the
-/// tree instead. The rows' order is the tree search's key order ((squared distance bits, cloud
-/// index)), so results are the same with or without the table.
-struct FirstNeighbors {
-  search::NeighborTable table;  ///< empty: no table, every search in the tree
-  /// The gathers within r* (Neighborhood::CountWithin) that need few rows of its cells; empty: the tree
-  std::optional<search::RadiusGrid> grid;
-  std::size_t min_row = 0;      ///< rows shorter than this (k0) are not used
-  /// [m²] a row that is not full holds every point with a squared distance <= this
-  float complete_squared = -1.0f;
-  struct Row {
-    const std::uint32_t* indices = nullptr;  ///< nullptr: not usable
-    std::size_t size = 0;
-    float complete_squared = -1.0f;  ///< see Neighborhood::ResetFromRow
-  };
-  Row RowOf(std::size_t i) const {
-    if (table.k == 0) return {};
-    const std::uint32_t* row = table.neighbors.data() + i * table.k;
-    if (row[table.k - 1] != search::kNoNeighbor) return {row, table.k, -1.0f};
-    const auto size = static_cast<std::size_t>(std::find(row, row + table.k, search::kNoNeighbor) - row);
-    if (size < min_row) return {};
-    return {row, size, complete_squared};
-  }
-};
-
-/// [points] other points per table row at most (search::NeighborTableConfig allows 64): rows serve
-/// the first k0 + 1 and the sizes and counts within r* they reach. (Speed only; measured on Oakland
-/// in docs/classification.md, round 7: 31 cost fewer instructions than 15 and 63.)
-constexpr std::size_t kTableRow = 31;
-
-/// [-] quantile of the sampled k0-th neighbour distances taken as the table's radius: rows of
-/// points farther apart fall back to the tree. (Speed only: the results do not depend on it.)
-constexpr double kTableRadiusQuantile = 0.5;
-/// [queries] sampled for that quantile (evenly strided over the queries' leaf order).
-constexpr std::size_t kTableRadiusSample = 1024;
-
-/// [-] the cell side of the grid for the gathers within r* (search::RadiusGrid), in table cells
-/// (the table's side is chosen for ~12 points per cell at its radius; gathers reach ~4× as many
-/// points). Speed only: measured on Oakland in docs/classification.md, round 8 (1, 1.5, 2, 2.5, 3:
-/// 2 cost the fewest instructions).
-constexpr double kGatherCellPerTableCell = 2.0;
-/// [rows] of grid cells a gather may scan (a 6×6 square of rows, each a key range); gathers that
-/// need more (sparse places, r* far beyond the density) go to the tree, which prunes a capped
-/// gather better than a cube of cells. Speed only (round 8: 9–100 measured, 25–49 within 0.3 %).
-constexpr std::size_t kGatherRows = 36;
-
-/// The table for the first searches, or none where it cannot pay: it searches every valid point
-/// of the cloud, so it is built only when at least half of them are queried, and only for k0 <=
-/// kTableRow and k0 < k_threshold. Its radius is a density estimate: the median distance to the k0-th
-/// nearest other point over a strided sample of the queries (tree searches).
-FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::NeighborSearch& index,
-                                   const std::vector<std::size_t>& queries,
-                                   const std::vector<std::size_t>& order, const ScaleSelectionConfig& c) {
-  FirstNeighbors first;
-  const std::size_t k = c.k0;
-  // Row + self never more than the neighbourhood's cap (k_threshold, the indexed points).
-  const std::size_t row = std::min<std::size_t>({kTableRow, c.k_threshold - 1, index.size() - 1});
-  if (index.size() <= k || row < k || 2 * queries.size() < index.size()) return first;
-  if (cloud.size() >= std::numeric_limits<std::uint32_t>::max()) return first;  // beyond the table's indices
-  std::vector<float> kth;
-  std::vector<detail::NeighborKey> nn;
-  const std::size_t stride = std::max<std::size_t>(1, order.size() / kTableRadiusSample);
-  for (std::size_t t = stride / 2; t < order.size(); t += stride) {
-    const std::size_t q = queries[order[t]];
-    if (!cloud.IsValid(q)) continue;
-    index.Nearest(cloud.points[q], k + 1, std::numeric_limits<float>::infinity(), nn);
-    if (nn.size() == k + 1) kth.push_back(detail::KeySquared(nn.back()));
-  }
-  if (kth.empty()) return first;
-  const auto at =
-      kth.begin() + static_cast<std::ptrdiff_t>(kTableRadiusQuantile * static_cast<double>(kth.size() - 1));
-  std::nth_element(kth.begin(), at, kth.end());
-  const float radius = std::sqrt(*at) * (1.0f + 1e-6f);          // rows hold the points strictly within it
-  if (!(radius > 0.0f) || !std::isfinite(radius)) return first;  // duplicates everywhere: the tree
-  search::NeighborTableConfig table_config;
-  table_config.k = row;
-  table_config.radius_m = radius;
-  first.table = search::KNearestWithinRadius(cloud, table_config);
-  if (first.table.cell_size_m > 0.0f) first.grid.emplace(cloud, kGatherCellPerTableCell * first.table.cell_size_m);
-  first.min_row = k;
-  // The table keeps d² <= the largest float below radius² (strictly within the radius).
-  first.complete_squared = std::nextafter(radius * radius, 0.0f);
-  return first;
-}
+using detail::BuildFirstNeighbors;
+using detail::FirstNeighbors;
+using detail::kGatherRows;
+using detail::LeafOrder;
 
 Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
   Step s;
@@ -239,21 +156,6 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   if (n.dot(cloud.sensor_pose.translation - pd) < 0.0) n = -n;
   out.normal = n.cast<float>();
   return out;
-}
-
-/// Positions into `queries`, sorted (stably) by the leaf rank of their point; points outside the
-/// index (invalid) last. A counting sort: O(cloud size + queries).
-std::vector<std::size_t> LeafOrder(const detail::NeighborSearch& index, std::size_t cloud_size,
-                                   const std::vector<std::size_t>& queries) {
-  const std::vector<std::uint32_t> leaf = index.LeafOrder();
-  std::vector<std::size_t> rank(cloud_size, leaf.size());
-  for (std::size_t i = 0; i < leaf.size(); ++i) rank[leaf[i]] = i;
-  std::vector<std::size_t> start(leaf.size() + 2, 0);
-  for (std::size_t q : queries) ++start[rank[q] + 1];
-  for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
-  std::vector<std::size_t> order(queries.size());
-  for (std::size_t q = 0; q < queries.size(); ++q) order[start[rank[queries[q]]]++] = q;
-  return order;
 }
 
 }  // namespace
