@@ -2,17 +2,12 @@
 // (detail/first_neighbors.hpp).
 #include "detail/first_neighbors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "detail/neighborhood.hpp"
-
 namespace facet::classify::detail {
 
-/// The table for the first searches, or none where it cannot pay: it searches every valid point
-/// of the cloud, so it is built only when at least half of them are queried, and only for k0 <=
-/// kTableRow and k0 < k_threshold. Its radius is a density estimate: the median distance to the k0-th
-/// nearest other point over a strided sample of the queries (tree searches).
 FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::NeighborSearch& index,
                                    const std::vector<std::size_t>& queries,
                                    const std::vector<std::size_t>& order, const ScaleSelectionConfig& c) {
@@ -48,8 +43,6 @@ FirstNeighbors BuildFirstNeighbors(const PointCloud& cloud, const detail::Neighb
   return first;
 }
 
-/// Positions into `queries`, sorted (stably) by the leaf rank of their point; points outside the
-/// index (invalid) last. A counting sort: O(cloud size + queries).
 std::vector<std::size_t> LeafOrder(const detail::NeighborSearch& index, std::size_t cloud_size,
                                    const std::vector<std::size_t>& queries) {
   const std::vector<std::uint32_t> leaf = index.LeafOrder();

@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 
 #include "detail/first_neighbors.hpp"

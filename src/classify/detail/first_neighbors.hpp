@@ -43,7 +43,6 @@ struct FirstNeighbors {
   }
 };
 
-
 /// [points] other points per table row at most (search::NeighborTableConfig allows 64): rows serve
 /// the first k0 + 1 and the sizes and counts within r* they reach. (Speed only; measured on Oakland
 /// in docs/classification.md, round 7: 31 cost fewer instructions than 15 and 63.)
