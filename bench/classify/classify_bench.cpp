@@ -5,7 +5,10 @@
 // 0.1…2 m), grid against exact, the exact one on every 50th point only (it is slow). Rounds
 // interleaved, medians. Pin it for stable numbers:
 //   taskset -c 0 facet_bench_classify [--out DIR] [--rounds N] [--k 15] [--only PART] [--file NAME]
+//     [--warm-start]
 // --only grid|grid2|exact|joint|pcl runs one column (for callgrind: the others read 0).
+// --warm-start: the exact scale selection with ScaleSelectionConfig::warm_start (the grid
+// path ignores it).
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -109,6 +112,8 @@ int main(int argc, char** argv) {
   app.add_option("--only", only, "one column: grid, grid2, exact, joint or pcl (default all)")
       ->check(CLI::IsMember({"all", "grid", "grid2", "exact", "joint", "pcl"}));
   app.add_option("--file", only_file, "one Oakland file (default: part2_ac and part2_ai)");
+  bool warm_start = false;
+  app.add_flag("--warm-start", warm_start, "ScaleSelectionConfig::warm_start (default: the paper's cold start)");
   CLI11_PARSE(app, argc, argv);
   const std::filesystem::path dir =
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "oakland-3d-cvpr09/Data/cmu_oakland_data";
@@ -124,6 +129,7 @@ int main(int argc, char** argv) {
     const PointCloud cloud = io::ReadOakland(dir / name);
     classify::ScaleSelectionConfig config;
     config.assumed_range_m = 10.0;
+    config.warm_start = warm_start;
     double mean_k = 0.0;
     if (run("exact")) {
       for (const auto& p : classify::SelectScales(cloud, config).points) mean_k += p.k;

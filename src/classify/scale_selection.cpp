@@ -76,8 +76,14 @@ Step Evaluate(detail::Neighborhood& hood, std::size_t k) {
   return s;
 }
 
+/// The previous query's outcome, for ScaleSelectionConfig::warm_start.
+struct WarmStart {
+  std::size_t k = 0;  ///< its chosen k; 0: none (cold start at k0)
+  Eigen::Vector3f point = Eigen::Vector3f::Zero();
+};
+
 PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::size_t index,
-                     const ScaleSelectionConfig& c, const FirstNeighbors& first,
+                     const ScaleSelectionConfig& c, const FirstNeighbors& first, const WarmStart& warm,
                      std::vector<double>* history) {
   PointScale out;
   if (!cloud.IsValid(index)) return out;
@@ -115,6 +121,14 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
     return visits[visited++];
   };
   double k = static_cast<double>(c.k0);
+  if (warm.k > 0) {
+    // The previous query is a neighbour when it is among this one's k0 + 1 nearest (the list holds
+    // the query itself first). Its k, limited to the neighbours at hand (the first search's list),
+    // is the start: a warm start never costs a search of its own.
+    const std::size_t first_k = std::min<std::size_t>(static_cast<std::size_t>(c.k0) + 1, hood.cached());
+    if ((warm.point - p).cast<double>().norm() <= hood.Distance(first_k))
+      k = static_cast<double>(std::min(warm.k, hood.cached()));
+  }
   std::size_t ki = clamp_k(k);
   out.status = ScaleStatus::kMaxIterations;
   Step step;
@@ -213,10 +227,16 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
   const std::vector<std::size_t> order = LeafOrder(index, cloud.size(), queries);
   const FirstNeighbors first = BuildFirstNeighbors(cloud, index, queries, order, config);
   if (first.grid) hood.UseGrid(&*first.grid, kGatherRows);
+  WarmStart warm;
   for (std::size_t q : order) {
     const bool last = q + 1 == queries.size();
     if (last && k_history != nullptr) k_history->clear();
-    r.points[q] = SelectOne(cloud, hood, queries[q], config, first, last ? k_history : nullptr);
+    const PointScale& s = r.points[q] =
+        SelectOne(cloud, hood, queries[q], config, first, warm, last ? k_history : nullptr);
+    if (!config.warm_start) continue;
+    const bool has_k = s.status == ScaleStatus::kConverged || s.status == ScaleStatus::kMaxIterations;
+    warm.k = has_k ? s.k : 0;
+    warm.point = cloud.points[queries[q]];
   }
   for (const PointScale& p : r.points) {
     if (p.status == ScaleStatus::kConverged) ++r.converged;

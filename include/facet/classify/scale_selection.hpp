@@ -32,6 +32,18 @@ struct ScaleSelectionConfig {
   std::uint32_t max_count = 10;     ///< [iterations], >= 1 (seed 002: 10, 20 for sparse aerial data)
   double gamma = 0.5;               ///< [-], in (0, 1]: weight of the new k in eq. 20 (1 = undamped)
   std::uint32_t k_min = 6;          ///< [points], >= 3: smallest neighbourhood (ours, not the paper's)
+  /// Start a query's iteration (eq. 20) from the chosen k of the query processed before it instead
+  /// of k0, when that point lies no farther than the query's (k0 + 1)-th nearest and its iteration
+  /// ended with a k (converged or max_iterations); the start is limited to the neighbours the
+  /// first search fetched (k0 + 1, or a grid table row of up to 32), so it costs no search.
+  /// Queries are processed in the search tree's leaf order, so the previous one is usually a
+  /// spatial neighbour, with a similar density and curvature: the damped update has less far to
+  /// go. Ours, not the paper's; speed only, not the same results: a point's scale then depends on
+  /// which other points are queried (deterministic for a given cloud and set of queries, in any
+  /// order of a list without repeats). Measured on Oakland in docs/classification.md ("Scale
+  /// iterations, round 9"). false: the paper's cold start at k0, each point independent of the
+  /// other queries. The grid path (GridSelectScales) ignores it.
+  bool warm_start = false;
   /// [m], >= 0: range used for σn when > 0; when 0, the range is the distance from the cloud's
   /// sensor origin (sensor_pose), which only means something for clouds in the sensor's frame.
   double assumed_range_m = 0.0;
