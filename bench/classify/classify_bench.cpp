@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "grid", "grid2", "exact", "joint", "pcl"}));
   app.add_option("--file", only_file, "one Oakland file (default: part2_ac and part2_ai)");
   bool warm_start = false;
-  app.add_flag("--warm-start", warm_start, "ScaleSelectionConfig::warm_start (default: the paper's cold start)");
+  app.add_flag("--warm-start", warm_start,
+               "ScaleSelectionConfig::warm_start (default: the paper's cold start)");
   CLI11_PARSE(app, argc, argv);
   const std::filesystem::path dir =
       std::filesystem::path(FACET_SHARED_DATA_DIR) / "oakland-3d-cvpr09/Data/cmu_oakland_data";
