@@ -328,6 +328,32 @@ void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_
   }
 }
 
+// The merge candidates of the leftover grower's regions (ids > cell_regions), which step 6 grows
+// after step 4's merge (a part of a surface the cells missed: the floor between a table's legs):
+// a leftover region and any region before it, when the smaller one's pixels lie within γ (RMS,
+// at its centroid) of the larger one's plane: step 3's test for a cell joining a region, on the
+// parts (γ at the part's centroid in noise-aware mode). Without it the ε test alone joins parallel
+// surfaces side by side that one tilted plane threads (ε = 10⁻³ m² is 3 cm RMS: two horizontal
+// faces 15 cm apart in height on the simulated laser room). The merge then applies its ε rules.
+void LeftoverMergePairs(const GrowRule& rule, std::uint32_t cell_regions, CellGrowWorkspace::Buffers& b) {
+  const auto& moments = b.region_moments;
+  const auto regions = static_cast<std::uint32_t>(moments.size());
+  auto& planes = b.planes;
+  planes.resize(regions + 1);
+  for (std::uint32_t k = 1; k <= regions; ++k) planes[k] = moments[k - 1].Fit().plane;
+  b.pairs.clear();
+  for (std::uint32_t l = cell_regions + 1; l <= regions; ++l)
+    for (std::uint32_t a = 1; a < l; ++a) {
+      const bool l_smaller = moments[l - 1].count() <= moments[a - 1].count();
+      const PlaneAccumulator& part = l_smaller ? moments[l - 1] : moments[a - 1];
+      const Plane& plane = planes[l_smaller ? a : l];
+      const double gamma =
+          rule.noise_aware ? rule.k_gamma * rule.noise.Sigma((part.Centroid() - rule.sensor).norm()) : rule.gamma;
+      if (MeanSquaredDistance(part, plane) < gamma * gamma) b.pairs.push_back(std::uint64_t{a} << 32 | l);
+    }
+  std::sort(b.pairs.begin(), b.pairs.end());
+}
+
 }  // namespace
 }  // namespace detail
 
@@ -376,7 +402,12 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   detail::LabelCellPixels(cloud, layout, rule, planes, b, labels, b.region_moments);
   std::size_t labelled = 0;  // each labelled pixel once (LabelCellPixels' moments)
   for (const auto& m : b.region_moments) labelled += m.count();
+  const auto cell_regions = static_cast<std::uint32_t>(b.region_moments.size());
   detail::GrowLeftovers(cloud, rule, config.thresholds.theta, valid - labelled, labels, b);
+  if (config.merge_coplanar && b.region_moments.size() > cell_regions) {
+    detail::LeftoverMergePairs(rule, cell_regions, b);
+    detail::MergeRegionPairs(labels, b.region_moments, rule, b.pairs, b.merge);
+  }
   result.shared.clear();
   detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
                    config.thresholds.theta, b.finalize, result);

@@ -109,6 +109,46 @@ TEST(SimulatedScenes, RoomKinectCellsWithThePaperThresholds) {
   EXPECT_EQ(std::count_if(overlaps.begin(), overlaps.end(), [](double o) { return o >= 0.8; }), 5);
 }
 
+// The cell grower with 8 px cells (the paper's thresholds) on the room of the planes bench's
+// 176×144 SR-3000 frame and its 361×181 tilted-laser frame. The pixels the cells miss are grown
+// by the pixel grower after the cells' coplanar merge (step 6); its regions are then offered to the
+// same merge. SR-3000: the floor between the table's legs (254 floor pixels) was such a region
+// and stayed apart, so the floor's best overlap was 0.928 (0.986 with 4 px cells); now the floor
+// is one region. Laser: a leftover region offered to every region lets the ε test alone join two
+// horizontal faces 15 cm apart in height (one tilted plane threads them within ε = 10⁻³ m²):
+// truth 12 fell from 0.946 to 0.800; only parts within γ of the other part's plane are offered.
+TEST(SimulatedScenes, RoomCellsOf8PxMergeTheLeftoverParts) {
+  const sensor::RoomConfig config;
+  const sensor::RayCaster caster(sensor::MakeRoom(config));
+  const Pose3 pose = sensor::CameraPose(sensor::RoomPath(config, 3)[1]);
+  GrowConfig grow;
+  grow.grow_cells = true;
+  grow.grow_cell_size_px = 8;
+  {
+    const PointCloud cloud = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), pose, 7);
+    const auto truth = Truth(cloud);
+    const auto cells = GrowRegionsOrganized(cloud, grow);
+    ASSERT_EQ(cells.status, SegmentationStatus::kOk);
+    const std::size_t floor_points = static_cast<std::size_t>(std::count(truth.begin(), truth.end(), 1u));
+    ASSERT_GT(floor_points, cloud.size() / 100);
+    const auto overlaps = testing::BestOverlaps(truth, cells, cloud.size() / 100);
+    ASSERT_EQ(overlaps.size(), 5u);
+    EXPECT_GE(overlaps[0], 0.95) << "the floor (truth 1)";
+    for (double o : overlaps) EXPECT_GE(o, 0.8);
+  }
+  {
+    sensor::Laser3DConfig laser;
+    laser.scan.density = 2;  // 361 beams × 181 tilt rows, as the bench
+    const PointCloud cloud = sensor::SimulateLaser3D(caster, laser, sensor::RoomPath(config, 3)[1], 7);
+    const auto truth = Truth(cloud);
+    const auto cells = GrowRegionsOrganized(cloud, grow);
+    ASSERT_EQ(cells.status, SegmentationStatus::kOk);
+    const auto overlaps = testing::BestOverlaps(truth, cells, cloud.size() / 100);
+    ASSERT_EQ(overlaps.size(), 6u);
+    for (double o : overlaps) EXPECT_GE(o, 0.9);
+  }
+}
+
 // RANSAC + ICP (noise-aware, `along_ray`) on the room over several noise draws (the test's seed 7 and
 // facet simulate --seed 1..5, frame 1). ToF: every plane of more than θ on every draw (CamCube
 // --seed 3 lost half the back wall before the changes of 2026-12-14). Kinect: before the

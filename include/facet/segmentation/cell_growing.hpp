@@ -29,7 +29,9 @@
 ///    cells: it takes the nearest plane within γ, if it is δ-connected (8-neighbourhood) to a pixel
 ///    of that region (a flood from the labelled pixels, which also enters cells next to no region).
 /// 6. More than θ valid pixels still unlabelled: the pixel grower grows over them (surfaces too
-///    thin to hold a planar cell).
+///    thin to hold a planar cell). Each of its regions is then offered to step 4's coplanar merge
+///    with every region before it whose plane the smaller part's pixels lie within γ of (RMS): a
+///    part of a surface the cells missed, as the floor between a table's legs, joins that surface.
 /// 7. Regions of at most θ pixels are dissolved (Finalize, as in the pixel grower).
 ///
 /// Not done on this path: the pixel grower's nearest-plane refinement of single points, the
