@@ -338,9 +338,9 @@ void ZoneAdjacentRegionPairs(const CellLayout& L, const std::vector<std::uint32_
 void LeftoverMergePairs(const GrowRule& rule, std::uint32_t cell_regions, CellGrowWorkspace::Buffers& b) {
   const auto& moments = b.region_moments;
   const auto regions = static_cast<std::uint32_t>(moments.size());
-  auto& planes = b.planes;
+  auto& planes = b.planes;  // the cell regions' planes of step 5 are there already
   planes.resize(regions + 1);
-  for (std::uint32_t k = 1; k <= regions; ++k) planes[k] = moments[k - 1].Fit().plane;
+  for (std::uint32_t k = cell_regions + 1; k <= regions; ++k) planes[k] = moments[k - 1].Fit().plane;
   b.pairs.clear();
   for (std::uint32_t l = cell_regions + 1; l <= regions; ++l)
     for (std::uint32_t a = 1; a < l; ++a) {
@@ -403,14 +403,20 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   std::size_t labelled = 0;  // each labelled pixel once (LabelCellPixels' moments)
   for (const auto& m : b.region_moments) labelled += m.count();
   const auto cell_regions = static_cast<std::uint32_t>(b.region_moments.size());
+  bool merged = false;
   detail::GrowLeftovers(cloud, rule, config.thresholds.theta, valid - labelled, labels, b);
   if (config.merge_coplanar && b.region_moments.size() > cell_regions) {
     detail::LeftoverMergePairs(rule, cell_regions, b);
-    detail::MergeRegionPairs(labels, b.region_moments, rule, b.pairs, b.merge);
+    // The merge relabels a list of the region ids, not the pixels; Finalize reads the pixels'
+    // labels through it (one pass over the image instead of two).
+    b.label_regions.resize(b.region_moments.size());
+    for (std::uint32_t k = 0; k < b.label_regions.size(); ++k) b.label_regions[k] = k + 1;
+    detail::MergeRegionPairs(b.label_regions, b.region_moments, rule, b.pairs, b.merge);
+    merged = b.region_moments.size() < b.label_regions.size();
   }
   result.shared.clear();
   detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
-                   config.thresholds.theta, b.finalize, result);
+                   config.thresholds.theta, b.finalize, result, merged ? &b.label_regions : nullptr);
 }
 
 SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config,

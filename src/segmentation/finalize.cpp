@@ -62,7 +62,8 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
 }
 
 void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, const std::vector<PlaneAccumulator>& regions,
-              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& r) {
+              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& r,
+              const std::vector<std::uint32_t>* label_regions) {
   const Eigen::Vector3d viewpoint = SensorOrigin(cloud);
   auto& order = scratch.order;
   order.clear();
@@ -78,6 +79,12 @@ void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, cons
   for (std::uint32_t rank = 0; rank < order.size(); ++rank) {
     new_id[order[rank] + 1] = rank + 1;
     r.planes.push_back(DescribePlane(regions[order[rank]], viewpoint));
+  }
+  if (label_regions != nullptr) {  // label l -> region (*label_regions)[l − 1] -> its new id
+    auto& composed = scratch.composed;
+    composed.assign(label_regions->size() + 1, 0);
+    for (std::size_t l = 1; l < composed.size(); ++l) composed[l] = new_id[(*label_regions)[l - 1]];
+    new_id.swap(composed);
   }
   // Branch-free: new_id[0] is 0, an invalid point reads it too and is not counted.
   std::size_t invalid = 0, zero = 0;

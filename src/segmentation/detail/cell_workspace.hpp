@@ -82,6 +82,7 @@ struct CellGrowWorkspace::Buffers {
   detail::MergeScratch merge;
   detail::GrowerBuffers leftover_grower;     ///< the pixel grower of step 6
   std::vector<std::uint8_t> leftover_tried;  ///< per pixel (step 6)
+  std::vector<std::uint32_t> label_regions;  ///< per label id after step 6: its region after the leftover merge
   detail::FinalizeScratch finalize;
 };
 

@@ -28,11 +28,15 @@ SegmentationResult Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&
 
 /// Scratch of Finalize, kept across frames by callers that allocate nothing in steady state.
 struct FinalizeScratch {
-  std::vector<std::uint32_t> order, new_id;
+  std::vector<std::uint32_t> order, new_id, composed;
 };
 /// The same into `out`, whose plane list keeps its capacity (no allocation once it is large enough).
+/// `label_regions`, when given: a label l of `labels` and of `shared` (1..label_regions->size())
+/// names region (*label_regions)[l − 1] (1-based) instead of region l, as when MergeRegionPairs
+/// relabelled that list instead of the labels: the same result as relabelling `labels` first.
 void Finalize(const PointCloud& cloud, std::vector<std::uint32_t>&& labels, const std::vector<PlaneAccumulator>& regions,
-              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& out);
+              std::vector<SharedPoint>&& shared, std::size_t theta, FinalizeScratch& scratch, SegmentationResult& out,
+              const std::vector<std::uint32_t>* label_regions = nullptr);
 
 /// Whether all three coordinates are finite, branch-free: x·0 is NaN exactly for NaN and ±inf.
 inline bool IsFinitePoint(const Eigen::Vector3f& p) {
