@@ -47,10 +47,45 @@ void GrowLeftovers(const PointCloud& cloud, const GrowRule& rule, std::size_t th
   auto& tried = b.leftover_tried;
   tried.assign(labels.size(), 0);
   const auto n = static_cast<std::uint32_t>(labels.size());
+  // A region grows over free pixels only, from a pixel to an 8-neighbour closer than δ (the
+  // grower's own test, on the same floats): it cannot leave the seed's δ-connected component of
+  // free pixels. A seed whose component has at most θ pixels cannot grow a region of more than θ
+  // and is skipped (labels only turn from free to a region, so components only shrink while the
+  // loop runs): the same regions, without the growth of seeds that end below θ (the grazing strips
+  // and outlier specks the cells left). A flood from each seed not yet classified stops at θ + 1
+  // pixels or at a pixel already known to lie in a large component, so each free pixel is visited
+  // about once.
+  enum : std::uint8_t { kUnknown = 0, kSmall = 1, kLarge = 2, kVisiting = 3 };
+  auto& reach = b.leftover_reach;
+  reach.assign(labels.size(), kUnknown);
+  auto& visited = b.leftover_visited;
+  auto component_is_small = [&](std::uint32_t seed) {
+    if (reach[seed] != kUnknown) return reach[seed] == kSmall;
+    visited.assign(1, seed);
+    reach[seed] = kVisiting;
+    bool large = false;
+    for (std::size_t head = 0; head < visited.size() && !large; ++head) {
+      const std::uint32_t q = visited[head];
+      const Eigen::Vector3f& p = cloud.points[q];
+      neighbors(q, [&](std::uint32_t j) {
+        if (large || labels[j] != 0 || reach[j] == kVisiting || reach[j] == kSmall) return;
+        if (!((cloud.points[j] - p).squaredNorm() < rule.delta_sq)) return;
+        if (reach[j] == kLarge) {
+          large = true;
+          return;
+        }
+        reach[j] = kVisiting;
+        visited.push_back(j);
+      });
+      large = large || visited.size() > theta;
+    }
+    for (std::uint32_t q : visited) reach[q] = large ? kLarge : kSmall;
+    return !large;
+  };
   for (std::uint32_t i = 0; i < n; ++i) {
     i = NextFree(labels, i);
     if (i == n) break;
-    if (tried[i]) continue;
+    if (tried[i] || component_is_small(i)) continue;
     if (grower.Grow(i, neighbors) > theta && grower.moments().Fit().valid) {
       moments.push_back(grower.moments());
       const auto id = static_cast<std::uint32_t>(moments.size());

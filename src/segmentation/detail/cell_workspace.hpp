@@ -82,6 +82,8 @@ struct CellGrowWorkspace::Buffers {
   detail::MergeScratch merge;
   detail::GrowerBuffers leftover_grower;     ///< the pixel grower of step 6
   std::vector<std::uint8_t> leftover_tried;  ///< per pixel (step 6)
+  std::vector<std::uint8_t> leftover_reach;     ///< per pixel: its free δ-component small / large (step 6)
+  std::vector<std::uint32_t> leftover_visited;  ///< one flood's pixels (step 6)
   std::vector<std::uint32_t> label_regions;  ///< per label id after step 6: its region after the leftover merge
   detail::FinalizeScratch finalize;
 };
