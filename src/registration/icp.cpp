@@ -91,6 +91,11 @@ constexpr std::size_t kSymmetryProbeFarPoints = 200;
 /// (Press et al., Numerical Recipes, 3rd ed., §15.5.2, who suggest stopping at 0.01–0.1 absolute);
 /// the step is then under 0.32 standard deviations of the pose.
 constexpr double kMinChi2Decrease = 0.1;
+/// kProjective's near phase is also settled when the pose comes back to within one standard
+/// deviation (a squared Mahalanobis length under σ²·H⁻¹ below this [-]) of one of its last four
+/// poses: over those iterations it moved by less than its own uncertainty (Δχ² = 1, the 68 %
+/// interval of one parameter, Numerical Recipes §15.6).
+constexpr double kMaxReturnSqSigmas = 1.0;
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -349,6 +354,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     Pose3 next = T;
     // kProjective's near phase: the step's size against the pose's own noise (below).
     double step_sq_sigmas = std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // H / σ² (kProjective near)
     if (m.to_plane) {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -371,8 +377,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       // The Gauss–Newton step's predicted decrease of χ² = Σ w r² / σ² (σ² the weighted residual
       // variance): xᵀHx / σ², also the step's squared Mahalanobis length under the pose's
       // covariance σ²·H⁻¹.
-      if (projective && !far && sum_w > 0.0 && sum_wr2 > 0.0)
-        step_sq_sigmas = x.dot(H.selfadjointView<Eigen::Upper>() * x) / (sum_wr2 / sum_w);
+      if (projective && !far && sum_w > 0.0 && sum_wr2 > 0.0) {
+        information = H.selfadjointView<Eigen::Upper>();
+        information /= sum_wr2 / sum_w;
+        step_sq_sigmas = x.dot(information * x);
+      }
       // Trust region: far from the solution the linearisation (small angles, closest points as
       // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
       const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
@@ -395,7 +404,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     const Pose3 step = next * T.Inverse();
     // kVoxelPlanes, kProjective: the cell (pixel) assignment is discontinuous, so near the solution the
     // pose can cycle between a few poses as points change cells or pixels (detail::PoseCycle).
-    const bool cycled = (m.use_planes || projective) && !far && recent.Returns(next, config);
+    // kProjective: also a return to within a standard deviation of the pose (its pixels then switch
+    // back and forth: the SR-3000 loop-closure pair dithered 0.1–0.4 mm a step for 70 iterations).
+    const bool cycled = (m.use_planes || projective) && !far &&
+                        (recent.Returns(next, config) ||
+                         (projective && recent.ReturnsWithin(next, information, kMaxReturnSqSigmas)));
     recent.Push(T);
     T = next;
     if (median_distance < 0.0) {

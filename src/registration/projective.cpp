@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace facet::registration::detail {
@@ -82,14 +83,33 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   constexpr int kMaxStep = 64;  // [px]: a bound for pixels very near the camera
   const int step = std::clamp(static_cast<int>(std::lround(voxel_px_m_ / z)), 1, kMaxStep);
   const int half = (side_ - 1) / 2;
+  const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
+  const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
   // The samples within the window's metric half-diagonal of the centre, in 3D: as a k-NN
   // neighbourhood, a window over a depth edge keeps its own surface only (a window's moments mixed
   // the box's face with the wall behind it, whose tilted normals pushed the SR-3000 pair 28 cm
   // sideways, reported converged).
-  const float radius = static_cast<float>(1.41421356 * (half * step + 0.5) * z / focal_px_);
+  // On a surface seen obliquely, samples `step` pixels apart lie farther apart in 3D than the
+  // fronto-parallel z·step / f: measured per axis, to the nearer of the two samples beside the
+  // centre (the far one may be across a depth edge), at least the fronto-parallel spacing and at
+  // most kMaxStretch times it.
+  const double pixel_m = z / focal_px_;
+  const double fronto = step * pixel_m;
+  auto spacing = [&](int du, int dv) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int sign : {-1, 1}) {
+      const int uu = u + sign * du, vv = v + sign * dv;
+      if (uu < 0 || uu >= width_ || vv < 0 || vv >= height_) continue;
+      const double d = static_cast<double>((cloud_.points[static_cast<std::size_t>(vv) * width_ + uu] - p).norm());
+      if (d < best) best = d;  // false for NaN
+    }
+    return std::isfinite(best) ? std::clamp(best, fronto, kMaxStretch * fronto) : fronto;
+  };
+  const double su = spacing(step, 0), sv = spacing(0, step);
+  // The corner sample's distance on that plane, with half a pixel for the rounding of each axis.
+  const double ru = half * su + 0.5 * pixel_m, rv = half * sv + 0.5 * pixel_m;
+  const float radius = static_cast<float>(std::sqrt(ru * ru + rv * rv));
   const float radius_sq = radius * radius;
-  const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
-  const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
   // Moments about the centre pixel, fitted as every plane of the library (PlaneAccumulator::Fit:
   // the closed-form 3×3 solve, its collinearity test).
   PlaneAccumulator m;

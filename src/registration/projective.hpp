@@ -83,6 +83,11 @@ struct PixelPlane {
   bool noisy = false;
 };
 
+/// A patch's sample spacing on a surface seen obliquely, at most this multiple of the fronto-parallel
+/// spacing [-]: 1 / cos 75° (surfaces seen at up to 75° from their normal). It bounds the patch's
+/// ball where both samples beside the centre lie across depth edges (a thin object in front).
+inline constexpr double kMaxStretch = 3.8637;
+
 /// Not thread-safe: Plane() fills a per-pixel cache on first use (one AlignIcp call owns it).
 class ProjectiveTarget {
  public:

@@ -117,6 +117,34 @@ TEST(ProjectiveSearch, NoisyKinectPairConvergesWithinTheBenchsIterations) {
   EXPECT_LT(err_deg, 0.2);
 }
 
+// Two SR-3000 frames of the room from the same pose (other noise draws), started 1 cm / 0.5° off:
+// the floor, the ceiling and the side walls are seen obliquely, so their pixels lie farther apart in
+// 3D than a fronto-parallel patch allows. When a patch's ball took the fronto-parallel spacing only,
+// 40 % of the patches had fewer than 6 samples and no plane: 0.61 of the source matched (the
+// kd-tree 0.94), and the pose dithered 0.1–0.4 mm a step to max_iterations (the last frame of
+// GlobalConsistency.LoopClosuresPullADriftingWalkBack against its first).
+TEST(ProjectiveSearch, ObliqueSurfacesKeepTheirPatchPlanesAndTheDitherSettles) {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const Pose3 pose = sensor::CameraPose(sensor::RoomPath(room, 8)[0]);
+  const PointCloud target = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), pose, 31);
+  const PointCloud source = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), pose, 32);
+  const Pose3 start(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY())),
+                    Eigen::Vector3d(0.01, 0.0, 0.0));
+  IcpConfig config = Projective();
+  config.max_source_points = 4000;  // the loop-closure test's setting: a coarser voxel, wider patches
+  const IcpResult r = AlignIcp(source, target, start, config);
+  std::printf("projective same pose: %s %.3f mm %.4f deg, %zu iterations, overlap %.3f\n", ToString(r.status).c_str(),
+              1e3 * r.T_target_source.translation.norm(), ProjDeg(RotationAngleBetween(r.T_target_source, Pose3())),
+              r.iterations, r.overlap);
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+  ASSERT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  EXPECT_GT(r.overlap, 0.85);
+  EXPECT_LT(r.iterations, 40u);
+  EXPECT_LT(r.T_target_source.translation.norm(), 0.003);
+  EXPECT_LT(ProjDeg(RotationAngleBetween(r.T_target_source, Pose3())), 0.05);
+}
+
 TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
   const PairFixture f = RoomPair();
   PointCloud flat = f.target;
