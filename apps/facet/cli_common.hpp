@@ -103,11 +103,11 @@ inline RegistrationMethod RegistrationMethodOption(const std::string& command, c
 
 /// `--search` of register and odometry: how point-to-plane ICP finds its partners.
 inline constexpr const char* kIcpSearchHelp =
-    "point-to-plane partners: kd-tree (default; nearest point, k-NN normals), voxel-planes (the target's cell "
-    "planes, one hash probe per point, at most 5000 source points: much faster, smaller basin), auto (voxel-planes, "
-    "and kd-tree from the start again when that does not converge) or projective (an organized target: the nearest "
-    "pixel around each point's projection through a pinhole fitted to the target, the plane of its pixel patch; a "
-    "target that is not organized or not a pinhole image is aligned with kd-tree; docs/registration.md)";
+    "point-to-plane partners: projective (default; an organized target: the nearest pixel around each point's "
+    "projection through a pinhole fitted to the target, the plane of its pixel patch; a target that is not organized "
+    "or not a pinhole image is aligned with kd-tree), kd-tree (nearest point, k-NN normals), voxel-planes (the "
+    "target's cell planes, one hash probe per point, at most 5000 source points: much faster, smaller basin) or auto "
+    "(voxel-planes, and kd-tree from the start again when that does not converge); docs/registration.md";
 /// The `--search` name of the search that gave a result (IcpResult::target_search).
 inline const char* IcpSearchName(registration::IcpTargetSearch search) {
   switch (search) {

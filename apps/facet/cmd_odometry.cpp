@@ -24,7 +24,7 @@ namespace {
 struct OdometryOptions {
   std::string dir, output;
   std::string method = "point-to-plane";
-  std::string search = "kd-tree";
+  std::string search = "projective";
   FeatureOptions features;
   bool global = false;
   bool json = false;

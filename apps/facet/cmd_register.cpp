@@ -16,7 +16,7 @@ struct RegisterOptions {
   std::string source, target;
   std::string method = "point-to-plane";
   std::string init;
-  std::string search = "kd-tree";
+  std::string search = "projective";
   std::optional<double> max_distance, voxel;
   std::optional<std::size_t> max_iterations;
   FeatureOptions features;

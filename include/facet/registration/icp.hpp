@@ -112,7 +112,10 @@ struct IcpConfig {
   /// [-], > 0: the alignment is degenerate when the smallest eigenvalue of the scaled 6×6 normal
   /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
   double degeneracy_ratio = 1e-2;
-  IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
+  /// kProjective (the default since session 16): organized targets whose camera model maps their
+  /// pixels (range images: ToF, Kinect, simulated) are matched in their image; any other target
+  /// (unorganized, a laser scan grid) falls back to kKdTree, as IcpResult::target_search reports.
+  IcpTargetSearch target_search = IcpTargetSearch::kProjective;
   /// [points], >= 6: kAuto's source points on the voxel planes (every n-th; also capped by
   /// max_match_points when that is set). 5000: the setting of `--search voxel-planes` and the bench.
   std::size_t auto_plane_points = 5000;
