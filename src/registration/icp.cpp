@@ -18,6 +18,7 @@
 #include "pose_cycle.hpp"
 #include "projective.hpp"
 #include "robust.hpp"
+#include "source_levels.hpp"
 #include "voxel_planes.hpp"
 
 namespace facet::registration {
@@ -70,6 +71,8 @@ void Validate(const IcpConfig& c) {
   RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
   RequireConfig(kName, c.auto_plane_points >= 6, "auto_plane_points",
                 static_cast<double>(c.auto_plane_points), ">= 6");
+  RequireConfig(kName, c.projective_levels >= 1 && c.projective_levels <= 8, "projective_levels",
+                static_cast<double>(c.projective_levels), "in 1..8");
   RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
                 static_cast<double>(c.max_match_points), "0 or >= 6");
   RequireConfig(kName, c.gicp_epsilon > 0.0 && c.gicp_epsilon < 1.0, "gicp_epsilon", c.gicp_epsilon, "in (0, 1)");
@@ -259,12 +262,15 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   // real pair dithering at 0.95 cm instead of converging at 0.76 cm). The dropped pairs still count
   // for the overlap and the conditioning.
   bool thin_only = false;
+  // kProjective's near phase, coarse to fine (detail::SourceLevels): `level` > 0 on a subsample.
+  const detail::SourceLevels levels(src, projective ? config.projective_levels : 1, config.coarse_match_points);
+  std::size_t level = levels.coarsest();
   detail::PoseCycle recent(4);  // the poses before the last 4 steps
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
     pairs.clear();
     const double limit_sq = limit * limit;
-    const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
+    const std::vector<Eigen::Vector3d>& active = far ? src_far : levels.at(level);
     o.active_points = active.size();
     const Eigen::Matrix3d R = T.rotation.toRotationMatrix();  // one matrix per iteration, not a quaternion per point
     for (const Eigen::Vector3d& p : active) {
@@ -420,9 +426,13 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     // kProjective: also settled once a step lowers χ² by less than kMinChi2Decrease (its pixels
     // then switch at random: the simulated Kinect pair moved 0.02–0.1 mm a step for 20 iterations
     // more, σ ≈ 4 cm over 80 k pairs, before the tolerances stopped it).
-    const bool within_noise = step_sq_sigmas < kMinChi2Decrease;
+    const bool within_noise = step_sq_sigmas < (level > 0 ? detail::kCoarseLevelChi2 : kMinChi2Decrease);
     if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled || within_noise) {
       recent.Clear();
+      if (level > 0) {  // settled on a coarse level: go on one level finer (only level 0 settles)
+        --level;
+        continue;
+      }
       if (m.use_planes && !projective && !thin_only) {
         thin_only = true;
         continue;

@@ -118,6 +118,14 @@ struct IcpConfig {
   double plane_cell_voxels = 3.0;
   std::size_t plane_min_points = 5;  ///< [points], >= 3: kVoxelPlanes' least points for a cell's plane
   std::size_t coarse_match_points = 1000;  ///< [points], >= 6: kVoxelPlanes' source points while far (see there)
+  /// [levels], 1..8: kProjective's near phase runs coarse to fine over this many source levels, as
+  /// KinectFusion's projective ICP (Newcombe et al. 2011 §3.5: 3 levels). Level l is every 4^l-th
+  /// (reduced) source point, kept only while it holds coarse_match_points; the phase starts on the
+  /// coarsest and moves one level finer each time a level settles (tolerances, cycle or χ² stop:
+  /// a step within that level's noise); only the full level settles the run, and its last
+  /// iteration gives inliers, overlap, RMSE and conditioning. IcpResult::iterations counts every
+  /// level's iterations. 1: every near iteration on all points.
+  std::size_t projective_levels = 3;
   /// [points], 0 or >= 6: the iterations use at most this many of the reduced source points
   /// (every n-th, in the reduction's deterministic order); 0 = all.
   std::size_t max_match_points = 0;
@@ -156,6 +164,8 @@ struct IcpResult {
   bool converged = false;    ///< status == kConverged
   IcpStatus status = IcpStatus::kTooFewPoints;
   std::string reason;        ///< one line for a person when not converged
+  /// Solves of the returned run: far phase, every level of kProjective's near phase (projective_levels)
+  /// and the final phase together (not the symmetry check's probes).
   std::size_t iterations = 0;
   std::size_t source_points = 0;     ///< valid (reduced) source points matched each iteration
   std::size_t inliers = 0;           ///< pairs within the final limit
