@@ -8,11 +8,20 @@
 namespace facet::registration::detail {
 
 CameraFit FitTargetCamera(const PointCloud& cloud) {
+  if (cloud.intrinsics) {
+    // Given intrinsics are checked on a grid (kGivenCheckColumns × kGivenCheckRows): measuring them
+    // at every pixel was 44 M instructions of a 307 k-pixel Kinect call (5.8 %).
+    const CameraFit given = FitCameraModel(cloud, {.radial = true,
+                                                   .max_rms_px = kMaxPinholeRmsPx,
+                                                   .grid_columns = kGivenCheckColumns,
+                                                   .grid_rows = kGivenCheckRows});
+    if (given.status == CameraFitStatus::kGiven) return given;
+  }
   return FitCameraModel(cloud, {.radial = true, .max_rms_px = kMaxPinholeRmsPx});
 }
 
-ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
-                                   std::size_t neighbors)
+ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table,
+                                   double patch_m, std::size_t neighbors)
     : cloud_(target),
       camera_(fit),
       table_(std::move(table)),
@@ -28,7 +37,8 @@ ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fi
   done_.assign(target.points.size(), 0);
 }
 
-std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const {
+std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq,
+                                         double& distance_sq) const {
   const Eigen::Vector3d q = R_camera_frame_ * (pw - origin_);
   if (!(q.z() > 0.0)) return -1;
   double fu = 0.0, fv = 0.0;

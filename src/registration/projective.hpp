@@ -27,8 +27,15 @@ namespace facet::registration::detail {
 /// The SR4000's points fit a pinhole to 5.7–6.0 px RMS, the radial model to 1.3–1.5 px.
 inline constexpr double kMaxPinholeRmsPx = 0.5;
 
-/// The target's camera model as kProjective uses it: FitCameraModel with the radial terms, every
-/// pixel, at most kMaxPinholeRmsPx RMS; the cloud's own intrinsics when they pass that limit.
+/// The grid on which a target's own intrinsics are checked [samples per row, per column]: an RMS
+/// over n ≈ 4800 samples has a relative standard error of 1/√(2n) ≈ 1 %, so the 0.5 px limit
+/// decides as on every pixel except within about 1 % of it.
+inline constexpr std::uint32_t kGivenCheckColumns = 80;
+inline constexpr std::uint32_t kGivenCheckRows = 60;
+
+/// The target's camera model as kProjective uses it: the cloud's own intrinsics when they reproduce
+/// the kGivenCheckColumns × kGivenCheckRows grid of its pixels within kMaxPinholeRmsPx RMS; else
+/// FitCameraModel with the radial terms on every pixel, at most kMaxPinholeRmsPx RMS.
 CameraFit FitTargetCamera(const PointCloud& cloud);
 
 /// std::lround(x) for finite |x| < 2³¹ (the same integer, halves away from zero), inline: the
@@ -50,7 +57,8 @@ struct RayTable {
   bool ok = false;
   std::vector<Eigen::Vector2f> offset;  ///< [px] per pixel (u, v), row-major; empty when !ok
   float reach_px = 0.0f;                ///< the largest |offset| component [px]
-  double p90_px = 0.0;  ///< 90th percentile over the valid pixels of |own point's corrected pixel − pixel| [px]
+  double p90_px =
+      0.0;  ///< 90th percentile over the valid pixels of |own point's corrected pixel − pixel| [px]
   std::size_t replaced = 0;  ///< valid pixels whose offset was replaced as inconsistent
   std::string reason;        ///< why not, when !ok
   /// Adds the offsets at (u, v), then at the corrected pixel, to the model's pixel (u, v); the
@@ -112,12 +120,12 @@ class ProjectiveTarget {
  private:
   const PointCloud& cloud_;
   CameraFit camera_;
-  RayTable table_;  ///< ok: the model's pixel corrected by the table (twice)
+  RayTable table_;                  ///< ok: the model's pixel corrected by the table (twice)
   Eigen::Matrix3d R_camera_frame_;  ///< frame → camera: q = R·(p − origin)
   Eigen::Vector3d origin_;          ///< the camera's origin in the target's frame [m]
-  double focal_px_ = 0.0;    ///< (|fx| + |fy|) / 2 [px]
-  double voxel_px_m_ = 0.0;  ///< patch_m · focal_px_: a patch's sample step is this / z [px·m]
-  int side_ = 5;             ///< samples per patch side: the odd number at or above √neighbors
+  double focal_px_ = 0.0;           ///< (|fx| + |fy|) / 2 [px]
+  double voxel_px_m_ = 0.0;         ///< patch_m · focal_px_: a patch's sample step is this / z [px·m]
+  int side_ = 5;                    ///< samples per patch side: the odd number at or above √neighbors
   int width_ = 0, height_ = 0;
   mutable std::vector<PixelPlane> planes_;
   mutable std::vector<std::uint8_t> done_;

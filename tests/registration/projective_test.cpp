@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "facet/registration/icp.hpp"
 #include "facet/sensor/scenes.hpp"
@@ -115,6 +117,50 @@ TEST(ProjectiveSearch, NoisyKinectPairConvergesWithinTheBenchsIterations) {
   // there (the kd-tree search, from a 20° / 0.3 m start).
   EXPECT_LT(err_m, 0.01);
   EXPECT_LT(err_deg, 0.2);
+}
+
+// Coarse to fine (IcpConfig::projective_levels, detail::SourceLevels) against every near iteration on
+// all points, the SR-3000 room pair forward and inverse from the identity: both converge, and their
+// poses agree within 3 standard errors of the fine level's translation (RMSE / √inliers per axis;
+// the rotation's the same over the pairs' 1 m lever arm or more).
+TEST(ProjectiveSearch, CoarseToFineAgreesWithFullResolutionWithinTheNoise) {
+  const PairFixture f = RoomPair();
+  for (const bool inverse : {false, true}) {
+    SCOPED_TRACE(inverse ? "inverse" : "forward");
+    const PointCloud& source = inverse ? f.target : f.source;
+    const PointCloud& target = inverse ? f.source : f.target;
+    const Pose3 truth = inverse ? f.truth.Inverse() : f.truth;
+    IcpConfig full = Projective();
+    full.projective_levels = 1;
+    const IcpResult a = AlignIcp(source, target, Pose3(), full);
+    const IcpResult b = AlignIcp(source, target, Pose3(), Projective());
+    ASSERT_TRUE(a.converged) << a.reason;
+    ASSERT_TRUE(b.converged) << b.reason;
+    EXPECT_EQ(b.target_search, IcpTargetSearch::kProjective);
+    // The result's numbers are the full level's: every source point matched in the last iteration.
+    EXPECT_EQ(b.source_points, a.source_points);
+    EXPECT_NEAR(static_cast<double>(b.inliers), static_cast<double>(a.inliers), 0.01 * static_cast<double>(a.inliers));
+    const double sigma_m = a.rmse_m / std::sqrt(static_cast<double>(a.inliers));
+    const double dt = TranslationDistanceBetween(a.T_target_source, b.T_target_source);
+    const double dr = RotationAngleBetween(a.T_target_source, b.T_target_source);
+    std::printf("projective %s: full %.4f cm %zu iterations, coarse to fine %.4f cm %zu iterations; apart %.4f mm "
+                "%.5f deg, sigma %.4f mm\n",
+                inverse ? "inverse" : "forward", 100 * TranslationDistanceBetween(a.T_target_source, truth), a.iterations,
+                100 * TranslationDistanceBetween(b.T_target_source, truth), b.iterations, 1e3 * dt, ProjDeg(dr),
+                1e3 * sigma_m);
+    EXPECT_LT(dt, 3.0 * std::sqrt(3.0) * sigma_m);
+    EXPECT_LT(dr, 3.0 * std::sqrt(3.0) * sigma_m / 1.0);
+  }
+  IcpConfig bad = Projective();
+  for (const std::size_t levels : {std::size_t{0}, std::size_t{9}}) {
+    bad.projective_levels = levels;
+    try {
+      Validate(bad);
+      ADD_FAILURE() << "projective_levels = " << levels << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("projective_levels"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {
