@@ -101,19 +101,29 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
   const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
   // Moments about the centre pixel, fitted as every plane of the library (PlaneAccumulator::Fit:
-  // the closed-form 3×3 solve, its collinearity test).
-  PlaneAccumulator m;
+  // the closed-form 3×3 solve, its collinearity test). The sums are those PlaneAccumulator::Add
+  // forms, in the same order (so the same bits), with the 6 distinct products of the symmetric
+  // Σ d dᵀ instead of 9, and the columns clipped to the image once per patch instead of per sample.
+  const int i_lo = std::max(-half, -(u / step)), i_hi = std::min(half, (width_ - 1 - u) / step);
+  std::uint64_t n = 0;
+  double sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
   for (int j = -half; j <= half; ++j) {
     const int vv = v + j * step;
     if (vv < 0 || vv >= height_) continue;
-    for (int i = -half; i <= half; ++i) {
-      const int uu = u + i * step;
-      if (uu < 0 || uu >= width_) continue;
-      const Eigen::Vector3f& q = cloud_.points[static_cast<std::size_t>(vv) * width_ + uu];
-      if (!((q - p).squaredNorm() <= radius_sq)) continue;  // also NaN
-      m.Add((q - p).cast<double>());
+    const Eigen::Vector3f* row = cloud_.points.data() + static_cast<std::size_t>(vv) * width_ + u;
+    for (int i = i_lo; i <= i_hi; ++i) {
+      const Eigen::Vector3f d = row[i * step] - p;
+      if (!(d.squaredNorm() <= radius_sq)) continue;  // also NaN
+      const double dx = d.x(), dy = d.y(), dz = d.z();
+      ++n;
+      sx += dx, sy += dy, sz += dz;
+      sxx += dx * dx, sxy += dx * dy, sxz += dx * dz, syy += dy * dy, syz += dy * dz, szz += dz * dz;
     }
   }
+  Eigen::Matrix3d sum_sq;
+  sum_sq << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  const PlaneAccumulator m =
+      PlaneAccumulator::FromSums(Eigen::Vector3d::Zero(), n, Eigen::Vector3d(sx, sy, sz), sum_sq);
   if (m.count() < 6) return out;
   const PlaneFit fit = m.Fit();
   if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
