@@ -58,8 +58,9 @@ enum class IcpTargetSearch : std::uint8_t {
   /// (normal) of a patch of √normal_neighbors × √normal_neighbors pixels one reduction voxel apart at
   /// that pixel's depth (odd side: 5 × 5 for 20), of those within its half-diagonal in 3D (the
   /// kd-tree search's k-NN normals; computed on first use; without the 3D test a window across a
-  /// depth edge mixed two surfaces). Its near phase is also settled once a step lowers χ² (in units
-  /// of the residuals' variance) by less than 0.1. Far
+  /// depth edge mixed two surfaces). Its near phase runs coarse to fine over projective_levels source
+  /// levels, and is also settled once a step on all points lowers χ² (in units of the residuals'
+  /// variance) by less than 0.1. Far
   /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
   /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
   /// A target that is not organized, or that neither the model nor the ray table maps to its pixels
