@@ -4,9 +4,9 @@
 /// fine). Level 0 is every (reduced) source point; level l + 1 keeps every kSourceLevelStride-th
 /// point of level l, as an image pyramid halves both axes. The near phase starts on the coarsest
 /// level and moves one level finer whenever the phase would have settled there (the tolerances, a
-/// cycle, or the χ² stop: a step within that level's own noise, which is kSourceLevelStride× a
-/// level's χ² for the same step, so a coarse level stops at a proportionally larger step); only
-/// level 0 settles the run. The target (its pixels, patch planes and their cache) is the same on
+/// cycle, or the χ² stop at kCoarseLevelChi2: a step within that level's own noise; the normal
+/// matrix grows with the points, so a level's χ² for a given step is 1/kSourceLevelStride of the
+/// next finer level's, and a coarse level stops at a larger step); only level 0 settles the run. The target (its pixels, patch planes and their cache) is the same on
 /// every level, so the coarse iterations' planes are the fine ones.
 #include <Eigen/Core>
 #include <cstddef>
