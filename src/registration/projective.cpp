@@ -9,11 +9,20 @@
 namespace facet::registration::detail {
 
 CameraFit FitTargetCamera(const PointCloud& cloud) {
+  if (cloud.intrinsics) {
+    // Given intrinsics are checked on a grid (kGivenCheckColumns × kGivenCheckRows): measuring them
+    // at every pixel was 44 M instructions of a 307 k-pixel Kinect call (5.8 %).
+    const CameraFit given = FitCameraModel(cloud, {.radial = true,
+                                                   .max_rms_px = kMaxPinholeRmsPx,
+                                                   .grid_columns = kGivenCheckColumns,
+                                                   .grid_rows = kGivenCheckRows});
+    if (given.status == CameraFitStatus::kGiven) return given;
+  }
   return FitCameraModel(cloud, {.radial = true, .max_rms_px = kMaxPinholeRmsPx});
 }
 
-ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table, double patch_m,
-                                   std::size_t neighbors)
+ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fit, RayTable table,
+                                   double patch_m, std::size_t neighbors)
     : cloud_(target),
       camera_(fit),
       table_(std::move(table)),
@@ -29,7 +38,8 @@ ProjectiveTarget::ProjectiveTarget(const PointCloud& target, const CameraFit& fi
   done_.assign(target.points.size(), 0);
 }
 
-std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const {
+std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit_sq,
+                                         double& distance_sq) const {
   const Eigen::Vector3d q = R_camera_frame_ * (pw - origin_);
   if (!(q.z() > 0.0)) return -1;
   double fu = 0.0, fv = 0.0;
@@ -111,19 +121,29 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   const float radius = static_cast<float>(std::sqrt(ru * ru + rv * rv));
   const float radius_sq = radius * radius;
   // Moments about the centre pixel, fitted as every plane of the library (PlaneAccumulator::Fit:
-  // the closed-form 3×3 solve, its collinearity test).
-  PlaneAccumulator m;
+  // the closed-form 3×3 solve, its collinearity test). The sums are those PlaneAccumulator::Add
+  // forms, in the same order (so the same bits), with the 6 distinct products of the symmetric
+  // Σ d dᵀ instead of 9, and the columns clipped to the image once per patch instead of per sample.
+  const int i_lo = std::max(-half, -(u / step)), i_hi = std::min(half, (width_ - 1 - u) / step);
+  std::uint64_t n = 0;
+  double sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
   for (int j = -half; j <= half; ++j) {
     const int vv = v + j * step;
     if (vv < 0 || vv >= height_) continue;
-    for (int i = -half; i <= half; ++i) {
-      const int uu = u + i * step;
-      if (uu < 0 || uu >= width_) continue;
-      const Eigen::Vector3f& q = cloud_.points[static_cast<std::size_t>(vv) * width_ + uu];
-      if (!((q - p).squaredNorm() <= radius_sq)) continue;  // also NaN
-      m.Add((q - p).cast<double>());
+    const Eigen::Vector3f* row = cloud_.points.data() + static_cast<std::size_t>(vv) * width_ + u;
+    for (int i = i_lo; i <= i_hi; ++i) {
+      const Eigen::Vector3f d = row[i * step] - p;
+      if (!(d.squaredNorm() <= radius_sq)) continue;  // also NaN
+      const double dx = d.x(), dy = d.y(), dz = d.z();
+      ++n;
+      sx += dx, sy += dy, sz += dz;
+      sxx += dx * dx, sxy += dx * dy, sxz += dx * dz, syy += dy * dy, syz += dy * dz, szz += dz * dz;
     }
   }
+  Eigen::Matrix3d sum_sq;
+  sum_sq << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  const PlaneAccumulator m =
+      PlaneAccumulator::FromSums(Eigen::Vector3d::Zero(), n, Eigen::Vector3d(sx, sy, sz), sum_sq);
   if (m.count() < 6) return out;
   const PlaneFit fit = m.Fit();
   if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
