@@ -119,8 +119,9 @@ Run TimedIcp(const std::function<registration::IcpResult()>& f) {
 // (IcpConfig::symmetry_check), to show what it costs; kAuto: IcpTargetSearch::kAuto (the voxel
 // planes, and the kd-tree again when they do not converge); kProjective: IcpTargetSearch::kProjective
 // at the default settings otherwise (every source point); kProjective5000: the same on at most 5000
-// source points, as the voxel-plane row. The kd-tree row is IcpConfig's default search, the one
-// `facet register` uses without --search.
+// source points, as the voxel-plane row. The projective row is IcpConfig's default search (since
+// session 16), the one `facet register` uses without --search; the kd-tree row is the exact search
+// (and the default's fallback for targets that are not range images, as the LiDAR pair).
 enum class Search { kKdTree, kVoxelPlanes, kUnchecked, kAuto, kProjective, kProjective5000 };
 
 Method FacetIcp(registration::IcpMetric metric, Search search = Search::kKdTree) {
