@@ -18,6 +18,7 @@
 #include "pose_cycle.hpp"
 #include "projective.hpp"
 #include "robust.hpp"
+#include "source_levels.hpp"
 #include "voxel_planes.hpp"
 
 namespace facet::registration {
@@ -70,6 +71,8 @@ void Validate(const IcpConfig& c) {
   RequireConfig(kName, c.plane_min_points >= 3, "plane_min_points", static_cast<double>(c.plane_min_points), ">= 3");
   RequireConfig(kName, c.auto_plane_points >= 6, "auto_plane_points",
                 static_cast<double>(c.auto_plane_points), ">= 6");
+  RequireConfig(kName, c.projective_levels >= 1 && c.projective_levels <= 8, "projective_levels",
+                static_cast<double>(c.projective_levels), "in 1..8");
   RequireConfig(kName, c.max_match_points == 0 || c.max_match_points >= 6, "max_match_points",
                 static_cast<double>(c.max_match_points), "0 or >= 6");
   RequireConfig(kName, c.gicp_epsilon > 0.0 && c.gicp_epsilon < 1.0, "gicp_epsilon", c.gicp_epsilon, "in (0, 1)");
@@ -91,6 +94,11 @@ constexpr std::size_t kSymmetryProbeFarPoints = 200;
 /// (Press et al., Numerical Recipes, 3rd ed., §15.5.2, who suggest stopping at 0.01–0.1 absolute);
 /// the step is then under 0.32 standard deviations of the pose.
 constexpr double kMinChi2Decrease = 0.1;
+/// kProjective's near phase is also settled when the pose comes back to within one standard
+/// deviation (a squared Mahalanobis length under σ²·H⁻¹ below this [-]) of one of its last four
+/// poses: over those iterations it moved by less than its own uncertainty (Δχ² = 1, the 68 %
+/// interval of one parameter, Numerical Recipes §15.6).
+constexpr double kMaxReturnSqSigmas = 1.0;
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -259,12 +267,15 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
   // real pair dithering at 0.95 cm instead of converging at 0.76 cm). The dropped pairs still count
   // for the overlap and the conditioning.
   bool thin_only = false;
+  // kProjective's near phase, coarse to fine (detail::SourceLevels): `level` > 0 on a subsample.
+  const detail::SourceLevels levels(src, projective ? config.projective_levels : 1, config.coarse_match_points);
+  std::size_t level = levels.coarsest();
   detail::PoseCycle recent(4);  // the poses before the last 4 steps
   for (std::size_t it = 0; it < config.max_iterations; ++it) {
     o.iterations = it + 1;
     pairs.clear();
     const double limit_sq = limit * limit;
-    const std::vector<Eigen::Vector3d>& active = far ? src_far : src;
+    const std::vector<Eigen::Vector3d>& active = far ? src_far : levels.at(level);
     o.active_points = active.size();
     const Eigen::Matrix3d R = T.rotation.toRotationMatrix();  // one matrix per iteration, not a quaternion per point
     for (const Eigen::Vector3d& p : active) {
@@ -349,6 +360,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     Pose3 next = T;
     // kProjective's near phase: the step's size against the pose's own noise (below).
     double step_sq_sigmas = std::numeric_limits<double>::infinity();
+    Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // H / σ² (kProjective near)
     if (m.to_plane) {
       Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
@@ -371,8 +383,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
       // The Gauss–Newton step's predicted decrease of χ² = Σ w r² / σ² (σ² the weighted residual
       // variance): xᵀHx / σ², also the step's squared Mahalanobis length under the pose's
       // covariance σ²·H⁻¹.
-      if (projective && !far && sum_w > 0.0 && sum_wr2 > 0.0)
-        step_sq_sigmas = x.dot(H.selfadjointView<Eigen::Upper>() * x) / (sum_wr2 / sum_w);
+      if (projective && !far && sum_w > 0.0 && sum_wr2 > 0.0) {
+        information = H.selfadjointView<Eigen::Upper>();
+        information /= sum_wr2 / sum_w;
+        step_sq_sigmas = x.dot(information * x);
+      }
       // Trust region: far from the solution the linearisation (small angles, closest points as
       // fixed partners) overshoots; steps beyond 10° or the distance limit are shortened.
       const double scale = std::min({1.0, kMaxRotationStep / std::max(x.head<3>().norm(), 1e-300),
@@ -395,7 +410,11 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     const Pose3 step = next * T.Inverse();
     // kVoxelPlanes, kProjective: the cell (pixel) assignment is discontinuous, so near the solution the
     // pose can cycle between a few poses as points change cells or pixels (detail::PoseCycle).
-    const bool cycled = (m.use_planes || projective) && !far && recent.Returns(next, config);
+    // kProjective: also a return to within a standard deviation of the pose (its pixels then switch
+    // back and forth: the SR-3000 loop-closure pair dithered 0.1–0.4 mm a step for 70 iterations).
+    const bool cycled = (m.use_planes || projective) && !far &&
+                        (recent.Returns(next, config) ||
+                         (projective && recent.ReturnsWithin(next, information, kMaxReturnSqSigmas)));
     recent.Push(T);
     T = next;
     if (median_distance < 0.0) {
@@ -420,9 +439,13 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     // kProjective: also settled once a step lowers χ² by less than kMinChi2Decrease (its pixels
     // then switch at random: the simulated Kinect pair moved 0.02–0.1 mm a step for 20 iterations
     // more, σ ≈ 4 cm over 80 k pairs, before the tolerances stopped it).
-    const bool within_noise = step_sq_sigmas < kMinChi2Decrease;
+    const bool within_noise = step_sq_sigmas < (level > 0 ? detail::kCoarseLevelChi2 : kMinChi2Decrease);
     if ((moved < config.translation_tolerance_m && turned < config.rotation_tolerance_rad) || cycled || within_noise) {
       recent.Clear();
+      if (level > 0) {  // settled on a coarse level: go on one level finer (only level 0 settles)
+        --level;
+        continue;
+      }
       if (m.use_planes && !projective && !thin_only) {
         thin_only = true;
         continue;

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "facet/registration/icp.hpp"
 #include "facet/sensor/scenes.hpp"
@@ -115,6 +117,78 @@ TEST(ProjectiveSearch, NoisyKinectPairConvergesWithinTheBenchsIterations) {
   // there (the kd-tree search, from a 20° / 0.3 m start).
   EXPECT_LT(err_m, 0.01);
   EXPECT_LT(err_deg, 0.2);
+}
+
+// Two SR-3000 frames of the room from the same pose (other noise draws), started 1 cm / 0.5° off:
+// the floor, the ceiling and the side walls are seen obliquely, so their pixels lie farther apart in
+// 3D than a fronto-parallel patch allows. When a patch's ball took the fronto-parallel spacing only,
+// 40 % of the patches had fewer than 6 samples and no plane: 0.61 of the source matched (the
+// kd-tree 0.94), and the pose dithered 0.1–0.4 mm a step to max_iterations (the last frame of
+// GlobalConsistency.LoopClosuresPullADriftingWalkBack against its first).
+TEST(ProjectiveSearch, ObliqueSurfacesKeepTheirPatchPlanesAndTheDitherSettles) {
+  const sensor::RoomConfig room;
+  const sensor::RayCaster caster(sensor::MakeRoom(room));
+  const Pose3 pose = sensor::CameraPose(sensor::RoomPath(room, 8)[0]);
+  const PointCloud target = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), pose, 31);
+  const PointCloud source = sensor::SimulateRangeCamera(caster, sensor::Sr3000Camera(), pose, 32);
+  const Pose3 start(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI / 180.0, Eigen::Vector3d::UnitY())),
+                    Eigen::Vector3d(0.01, 0.0, 0.0));
+  IcpConfig config = Projective();
+  config.max_source_points = 4000;  // the loop-closure test's setting: a coarser voxel, wider patches
+  const IcpResult r = AlignIcp(source, target, start, config);
+  std::printf("projective same pose: %s %.3f mm %.4f deg, %zu iterations, overlap %.3f\n", ToString(r.status).c_str(),
+              1e3 * r.T_target_source.translation.norm(), ProjDeg(RotationAngleBetween(r.T_target_source, Pose3())),
+              r.iterations, r.overlap);
+  EXPECT_EQ(r.target_search, IcpTargetSearch::kProjective);
+  ASSERT_TRUE(r.converged) << ToString(r.status) << ": " << r.reason;
+  EXPECT_GT(r.overlap, 0.85);
+  EXPECT_LT(r.iterations, 40u);
+  EXPECT_LT(r.T_target_source.translation.norm(), 0.003);
+  EXPECT_LT(ProjDeg(RotationAngleBetween(r.T_target_source, Pose3())), 0.05);
+}
+
+// Coarse to fine (IcpConfig::projective_levels, detail::SourceLevels) against every near iteration on
+// all points, the SR-3000 room pair forward and inverse from the identity: both converge, and their
+// poses agree within 3 standard errors of the fine level's translation (RMSE / √inliers per axis;
+// the rotation's the same over the pairs' 1 m lever arm or more).
+TEST(ProjectiveSearch, CoarseToFineAgreesWithFullResolutionWithinTheNoise) {
+  const PairFixture f = RoomPair();
+  for (const bool inverse : {false, true}) {
+    SCOPED_TRACE(inverse ? "inverse" : "forward");
+    const PointCloud& source = inverse ? f.target : f.source;
+    const PointCloud& target = inverse ? f.source : f.target;
+    const Pose3 truth = inverse ? f.truth.Inverse() : f.truth;
+    IcpConfig full = Projective();
+    full.projective_levels = 1;
+    const IcpResult a = AlignIcp(source, target, Pose3(), full);
+    const IcpResult b = AlignIcp(source, target, Pose3(), Projective());
+    ASSERT_TRUE(a.converged) << a.reason;
+    ASSERT_TRUE(b.converged) << b.reason;
+    EXPECT_EQ(b.target_search, IcpTargetSearch::kProjective);
+    // The result's numbers are the full level's: every source point matched in the last iteration.
+    EXPECT_EQ(b.source_points, a.source_points);
+    EXPECT_NEAR(static_cast<double>(b.inliers), static_cast<double>(a.inliers), 0.01 * static_cast<double>(a.inliers));
+    const double sigma_m = a.rmse_m / std::sqrt(static_cast<double>(a.inliers));
+    const double dt = TranslationDistanceBetween(a.T_target_source, b.T_target_source);
+    const double dr = RotationAngleBetween(a.T_target_source, b.T_target_source);
+    std::printf("projective %s: full %.4f cm %zu iterations, coarse to fine %.4f cm %zu iterations; apart %.4f mm "
+                "%.5f deg, sigma %.4f mm\n",
+                inverse ? "inverse" : "forward", 100 * TranslationDistanceBetween(a.T_target_source, truth), a.iterations,
+                100 * TranslationDistanceBetween(b.T_target_source, truth), b.iterations, 1e3 * dt, ProjDeg(dr),
+                1e3 * sigma_m);
+    EXPECT_LT(dt, 3.0 * std::sqrt(3.0) * sigma_m);
+    EXPECT_LT(dr, 3.0 * std::sqrt(3.0) * sigma_m / 1.0);
+  }
+  IcpConfig bad = Projective();
+  for (const std::size_t levels : {std::size_t{0}, std::size_t{9}}) {
+    bad.projective_levels = levels;
+    try {
+      Validate(bad);
+      ADD_FAILURE() << "projective_levels = " << levels << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("projective_levels"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ProjectiveSearch, UnorganizedTargetFallsBackToTheKdTree) {

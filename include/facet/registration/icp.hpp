@@ -58,8 +58,12 @@ enum class IcpTargetSearch : std::uint8_t {
   /// (normal) of a patch of √normal_neighbors × √normal_neighbors pixels one reduction voxel apart at
   /// that pixel's depth (odd side: 5 × 5 for 20), of those within its half-diagonal in 3D (the
   /// kd-tree search's k-NN normals; computed on first use; without the 3D test a window across a
-  /// depth edge mixed two surfaces). Its near phase is also settled once a step lowers χ² (in units
-  /// of the residuals' variance) by less than 0.1. Far
+  /// depth edge mixed two surfaces), the half-diagonal measured with the samples' own spacing per
+  /// axis (to the nearer sample beside the centre, 1–3.86× the fronto-parallel spacing), so that
+  /// surfaces seen obliquely keep their planes. Its near phase runs coarse to fine over
+  /// projective_levels source levels, and is also settled once a step on all points lowers χ² (in
+  /// units of the residuals' variance) by less than 0.1, or when the pose comes back to within one
+  /// standard deviation (under σ²·H⁻¹) of one of its last four poses. Far
   /// from the solution, and for the symmetry check, it runs as kVoxelPlanes (their far phase: nearest
   /// planar cell centroid for coarse_match_points of the source, until settled to 1 mm / 0.06°).
   /// A target that is not organized, or that neither the model nor the ray table maps to its pixels
@@ -109,7 +113,10 @@ struct IcpConfig {
   /// [-], > 0: the alignment is degenerate when the smallest eigenvalue of the scaled 6×6 normal
   /// matrix is below this fraction of the largest (rotation scaled by the source's RMS radius).
   double degeneracy_ratio = 1e-2;
-  IcpTargetSearch target_search = IcpTargetSearch::kKdTree;
+  /// kProjective (the default since session 16): organized targets whose camera model maps their
+  /// pixels (range images: ToF, Kinect, simulated) are matched in their image; any other target
+  /// (unorganized, a laser scan grid) falls back to kKdTree, as IcpResult::target_search reports.
+  IcpTargetSearch target_search = IcpTargetSearch::kProjective;
   /// [points], >= 6: kAuto's source points on the voxel planes (every n-th; also capped by
   /// max_match_points when that is set). 5000: the setting of `--search voxel-planes` and the bench.
   std::size_t auto_plane_points = 5000;
@@ -118,6 +125,14 @@ struct IcpConfig {
   double plane_cell_voxels = 3.0;
   std::size_t plane_min_points = 5;  ///< [points], >= 3: kVoxelPlanes' least points for a cell's plane
   std::size_t coarse_match_points = 1000;  ///< [points], >= 6: kVoxelPlanes' source points while far (see there)
+  /// [levels], 1..8: kProjective's near phase runs coarse to fine over this many source levels, as
+  /// KinectFusion's projective ICP (Newcombe et al. 2011 §3.5: 3 levels). Level l is every 4^l-th
+  /// (reduced) source point, kept only while it holds coarse_match_points; the phase starts on the
+  /// coarsest and moves one level finer each time a level settles (tolerances, cycle or χ² stop:
+  /// a step within that level's noise); only the full level settles the run, and its last
+  /// iteration gives inliers, overlap, RMSE and conditioning. IcpResult::iterations counts every
+  /// level's iterations. 1: every near iteration on all points.
+  std::size_t projective_levels = 3;
   /// [points], 0 or >= 6: the iterations use at most this many of the reduced source points
   /// (every n-th, in the reduction's deterministic order); 0 = all.
   std::size_t max_match_points = 0;
@@ -156,6 +171,8 @@ struct IcpResult {
   bool converged = false;    ///< status == kConverged
   IcpStatus status = IcpStatus::kTooFewPoints;
   std::string reason;        ///< one line for a person when not converged
+  /// Solves of the returned run: far phase, every level of kProjective's near phase (projective_levels)
+  /// and the final phase together (not the symmetry check's probes).
   std::size_t iterations = 0;
   std::size_t source_points = 0;     ///< valid (reduced) source points matched each iteration
   std::size_t inliers = 0;           ///< pairs within the final limit
