@@ -60,11 +60,15 @@ class Extractor {
         if (AlongRay() && range > 0.0) ray_[i] = (ray / range).cast<float>();
       }
     }
-    BuildChunks();
+    if (Connected())
+      visit_.assign(cloud.size(), 0);
+    else
+      BuildChunks();
   }
 
   void TestSeed(std::uint32_t seed) {
     if (labels_[seed] != 0) return;
+    seed_ = seed;
     Neighbours(seed);
     const std::optional<Plane> hypothesis = PlaneThrough(seed);
     if (!hypothesis) return;
@@ -85,6 +89,7 @@ class Extractor {
     regions_.push_back(moments);
     const auto id = static_cast<std::uint32_t>(regions_.size());
     for (std::uint32_t j : inliers_) labels_[j] = id;
+    if (Connected()) return;  // the connected collection reads labels_, not remaining_
     std::erase_if(remaining_, [&](std::uint32_t j) { return labels_[j] != 0; });
     BuildChunks();
   }
@@ -115,6 +120,7 @@ class Extractor {
  private:
   Eigen::Vector3d Point(std::uint32_t i) const { return cloud_.points[i].cast<double>(); }
   bool AlongRay() const { return config_.noise_aware && config_.along_ray; }
+  bool Connected() const { return config_.noise_aware && config_.connected_collection; }
 
   // ε of point j for `plane`. Noise-aware: k·σ(r), or along the ray k·σ(r)·|n·u| (range noise
   // moves a point along its unit ray u, so its distance to a plane of normal n has σ(r)·|n·u|;
@@ -138,7 +144,14 @@ class Extractor {
   bool Refine(Plane& plane, bool along_ray) {
     // The slab along the ray is within the k·σ(r) slab: settle among the points it captured.
     if (along_ray) captured_.swap(inliers_);
-    auto collect = [&] { along_ray ? CollectAlongRay(plane) : CollectRemaining(plane); };
+    auto collect = [&] {
+      if (along_ray)
+        CollectAlongRay(plane);
+      else if (Connected())
+        CollectConnected(plane);
+      else
+        CollectRemaining(plane);
+    };
     collect();
     if (inliers_.size() <= config_.min_points) return false;
     for (std::size_t it = 0; it < config_.icp_iterations; ++it) {
@@ -310,6 +323,69 @@ class Extractor {
     inliers_.resize(n);
   }
 
+  // The bounded, connected collection (connected_collection): the free points within the k·σ(r)
+  // slab that are connected to the seed through such points, in breadth-first order from the
+  // seed (8-neighbourhood of the image, or the kd-tree neighbours). An unbounded plane through a
+  // curved surface (CAPE's tunnel wall) collects a band that fills its slab about uniformly and is
+  // rejected by the one-surface check after all ICP rounds, removing nothing, and every seed on
+  // the surface starts such a band (docs/planes.md, session 11). Here the growth stops where the
+  // collection stops being one plane under the noise model: as it grows by half (from the size
+  // limit on), its part so far is fitted and tested as the kept planes are (`OnePlane`); the
+  // first part that fails cuts the collection back to the last part that passed. A start on a
+  // curved surface so costs its local patch, and the patch (one plane within the noise) is kept.
+  // On a plane the growth does not stop: the collection is the plane's connected part of the slab.
+  void CollectConnected(const Plane& plane) {
+    inliers_.clear();
+    if (++stamp_ == 0) {  // wrapped: clear the marks once every 2^32 collections
+      std::fill(visit_.begin(), visit_.end(), 0u);
+      stamp_ = 1;
+    }
+    auto visit = [&](std::uint32_t j) {
+      if (labels_[j] != 0 || visit_[j] == stamp_) return;
+      visit_[j] = stamp_;
+      if (std::abs(plane.SignedDistance(Point(j))) < SlabTolerance(j)) inliers_.push_back(j);
+    };
+    visit(seed_);
+    if (inliers_.empty()) ForEachNeighbour(seed_, visit);  // the refit left the seed just outside ε
+    std::size_t passed = 0, check = config_.min_points + 1;
+    for (std::size_t head = 0; head < inliers_.size(); ++head) {
+      for (; inliers_.size() >= check; check += check / 2) {
+        if (!OnePlane(check)) {
+          inliers_.resize(passed);
+          return;
+        }
+        passed = check;
+      }
+      ForEachNeighbour(inliers_[head], visit);
+    }
+    if (inliers_.size() > passed && !OnePlane(inliers_.size())) inliers_.resize(passed);
+  }
+
+  // The first n collected points are one plane under the noise model: the mean (distance / σ(r))²
+  // to their least-squares plane is at most max_normalized_mse (the test a kept plane passes).
+  bool OnePlane(std::size_t n) const {
+    PlaneAccumulator moments(Point(inliers_.front()));
+    for (std::size_t k = 0; k < n; ++k) moments.Add(Point(inliers_[k]));
+    const PlaneFit fit = moments.Fit();
+    if (!fit.valid) return false;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = inliers_[k];
+      const double z = fit.plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / SlabTolerance(j);
+      sum += z * z;
+    }
+    return sum <= config_.max_normalized_mse * static_cast<double>(n);
+  }
+
+  // The points adjacent to i: its 8 image neighbours (organized) or its kd-tree neighbours.
+  template <class F>
+  void ForEachNeighbour(std::uint32_t i, F&& f) const {
+    if (cloud_.organized())
+      detail::ImageNeighbors{cloud_.width, cloud_.height}(i, f);
+    else
+      detail::TableNeighbors{&table_, config_.neighbors}(i, f);
+  }
+
   // Along the ray, among the points the slab captured (captured_). The tolerance is at most
   // k·σ(r), so most points fail the plain test before the ray is read.
   void CollectAlongRay(const Plane& plane) {
@@ -335,6 +411,9 @@ class Extractor {
   std::vector<std::uint32_t> window_;
   std::vector<std::uint32_t> captured_;
   std::vector<std::uint32_t> inliers_;
+  std::vector<std::uint32_t> visit_;  ///< connected_collection: stamp_ of the last collection that saw each point
+  std::uint32_t stamp_ = 0;
+  std::uint32_t seed_ = 0;            ///< the seed under test
   std::vector<PlaneAccumulator> regions_;
 };
 

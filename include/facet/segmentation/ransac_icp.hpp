@@ -61,6 +61,16 @@ struct RansacIcpConfig {
   /// Noise-aware mode: local refit, converged two-stage ICP with the slab along the ray, and the
   /// grower's boundary passes (above). Off: the noise-aware mode as before 2026-12-14 session 10.
   bool along_ray = false;
+  /// Noise-aware mode, the bounded, connected collection (beyond the paper; docs/planes.md
+  /// "RANSAC + ICP: a bounded, connected collection"): a hypothesis collects only the free points
+  /// within ε that are connected to the seed (8-neighbourhood of the range image; unorganized
+  /// clouds: the `neighbors` kd-tree neighbours), grown outward from the seed, and the growth stops
+  /// where the collection stops being one plane under the noise model (the `max_normalized_mse`
+  /// test on the grown part's own plane, checked as the part grows by half: the collection is cut
+  /// back to the last part that passed). On a curved surface a start then costs its local patch
+  /// instead of an unbounded slab, and the patch is kept as a plane. Off: unbounded planes, as in
+  /// the paper. Ignored in the fixed-ε mode (no noise model to say what one plane is).
+  bool connected_collection = true;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
