@@ -55,7 +55,7 @@ TEST(RansacIcpConnected, CurvedSurfaceComesOutAsPlanarPatches) {
   // An unbounded plane through the cylinder fills its ±3σ slab and fails the one-surface check;
   // the bounded collection keeps the patches that are one plane within the noise.
   EXPECT_GE(r.planes.size(), 3u);
-  EXPECT_LT(static_cast<double>(r.unexplained), 0.2 * static_cast<double>(valid));
+  EXPECT_LT(static_cast<double>(r.unexplained_count), 0.2 * static_cast<double>(valid));
   // Each patch is one plane under the noise model (what the collection's growth tests).
   std::map<std::uint32_t, std::pair<double, std::size_t>> z2;
   for (std::size_t i = 0; i < cloud.size(); ++i) {

@@ -70,7 +70,7 @@ struct RansacIcpConfig {
   /// back to the last part that passed). On a curved surface a start then costs its local patch
   /// instead of an unbounded slab, and the patch is kept as a plane. Off: unbounded planes, as in
   /// the paper. Ignored in the fixed-ε mode (no noise model to say what one plane is).
-  bool connected_collection = true;
+  bool connected_collection = false;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
