@@ -94,12 +94,12 @@ class Extractor {
     BuildChunks();
   }
 
-  // Noise-aware: unbounded planes hand the points near an intersection to whichever plane came
-  // first; the grower's boundary passes give each such point to the adjacent plane it fits best
+  // along_ray or connected_collection: planes hand the points near an intersection (within ε of
+  // both) to whichever plane came first; the grower's boundary passes give each such point to the adjacent plane it fits best
   // (distance / |n·u|), with the planes refitted. RANSAC has no δ: every neighbour counts, and
   // a point still moves only onto a plane within k·σ(r) of it.
   void RefineLabels() {
-    if (!AlongRay()) return;
+    if (!AlongRay() && !Connected()) return;
     detail::GrowRule rule;
     rule.delta_sq = std::numeric_limits<float>::infinity();
     rule.gamma = config_.epsilon_m;
@@ -120,7 +120,9 @@ class Extractor {
  private:
   Eigen::Vector3d Point(std::uint32_t i) const { return cloud_.points[i].cast<double>(); }
   bool AlongRay() const { return config_.noise_aware && config_.along_ray; }
-  bool Connected() const { return config_.noise_aware && config_.connected_collection; }
+  // along_ray keeps the unbounded slab: with both, the simulated Kinect room's table side face
+  // was lost (docs/planes.md).
+  bool Connected() const { return config_.noise_aware && config_.connected_collection && !config_.along_ray; }
 
   // ε of point j for `plane`. Noise-aware: k·σ(r), or along the ray k·σ(r)·|n·u| (range noise
   // moves a point along its unit ray u, so its distance to a plane of normal n has σ(r)·|n·u|;

@@ -5,8 +5,9 @@
 /// point-to-plane ICP (fit the plane to the collected points, collect again, repeat), and its
 /// points are marked and removed. This repeats until every point has been tested.
 ///
-/// Planes are unbounded, as in the paper: a plane collects every remaining point near it,
-/// wherever it lies. A local pre-check (most of the seed's neighbours within ε of the hypothesis)
+/// Planes are unbounded in the paper's mode: a plane collects every remaining point near it,
+/// wherever it lies. The noise-aware mode by default collects only the part connected to the
+/// seed and stops where it stops being one plane (`connected_collection`). A local pre-check (most of the seed's neighbours within ε of the hypothesis)
 /// skips the global collection for seeds that are evidently not on a plane.
 ///
 /// Noise-aware mode (beyond the paper), ε(p) = k·σ(r(p)); a plane is kept only if its inliers'
@@ -68,9 +69,12 @@ struct RansacIcpConfig {
   /// where the collection stops being one plane under the noise model (the `max_normalized_mse`
   /// test on the grown part's own plane, checked as the part grows by half: the collection is cut
   /// back to the last part that passed). On a curved surface a start then costs its local patch
-  /// instead of an unbounded slab, and the patch is kept as a plane. Off: unbounded planes, as in
-  /// the paper. Ignored in the fixed-ε mode (no noise model to say what one plane is).
-  bool connected_collection = false;
+  /// instead of an unbounded slab, and the patch is kept as a plane. After extraction the
+  /// grower's boundary passes give each point where two planes meet to the adjacent plane it fits
+  /// best (as with `along_ray`). Off: unbounded planes, as in the paper. Ignored in the fixed-ε
+  /// mode (no noise model to say what one plane is) and with `along_ray` (which keeps the
+  /// unbounded slab: with both, the simulated Kinect room lost its table's side face).
+  bool connected_collection = true;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
