@@ -10,6 +10,7 @@
 #include <string>
 
 #include "detail/finalize.hpp"
+#include "detail/merge.hpp"
 #include "detail/neighborhoods.hpp"
 #include "detail/refine.hpp"
 #include "detail/region_grower.hpp"
@@ -107,6 +108,14 @@ class Extractor {
     rule.noise = config_.noise;
     rule.k_gamma = config_.epsilon_sigmas;
     rule.sensor = sensor_;
+    if (Connected()) {
+      // A connected collection stops at whatever cuts its surface apart in the data (a table's legs
+      // and shadow on the floor), so one surface may come out as several planes: the grower's
+      // coplanar merge joins every pair whose union would pass the same one-surface check
+      // (ε = max_normalized_mse · σ(r)² at the union's centroid), best first.
+      rule.k_epsilon_sq = config_.max_normalized_mse;
+      detail::MergeCoplanarRegions(cloud_.points, labels_, regions_, rule, 0);
+    }
     if (cloud_.organized())
       detail::RefineRegions(cloud_, labels_, regions_, rule,
                             detail::ImageNeighbors{cloud_.width, cloud_.height});
