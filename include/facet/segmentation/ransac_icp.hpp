@@ -5,8 +5,9 @@
 /// point-to-plane ICP (fit the plane to the collected points, collect again, repeat), and its
 /// points are marked and removed. This repeats until every point has been tested.
 ///
-/// Planes are unbounded, as in the paper: a plane collects every remaining point near it,
-/// wherever it lies. A local pre-check (most of the seed's neighbours within ε of the hypothesis)
+/// Planes are unbounded in the paper's mode: a plane collects every remaining point near it,
+/// wherever it lies. The noise-aware mode by default collects only the part connected to the
+/// seed and stops where it stops being one plane (`connected_collection`). A local pre-check (most of the seed's neighbours within ε of the hypothesis)
 /// skips the global collection for seeds that are evidently not on a plane.
 ///
 /// Noise-aware mode (beyond the paper), ε(p) = k·σ(r(p)); a plane is kept only if its inliers'
@@ -61,6 +62,19 @@ struct RansacIcpConfig {
   /// Noise-aware mode: local refit, converged two-stage ICP with the slab along the ray, and the
   /// grower's boundary passes (above). Off: the noise-aware mode as before 2026-12-14 session 10.
   bool along_ray = false;
+  /// Noise-aware mode, the bounded, connected collection (beyond the paper; docs/planes.md
+  /// "RANSAC + ICP: a bounded, connected collection"): a hypothesis collects only the free points
+  /// within ε that are connected to the seed (8-neighbourhood of the range image; unorganized
+  /// clouds: the `neighbors` kd-tree neighbours), grown outward from the seed, and the growth stops
+  /// where the collection stops being one plane under the noise model (the `max_normalized_mse`
+  /// test on the grown part's own plane, checked as the part grows by half: the collection is cut
+  /// back to the last part that passed). On a curved surface a start then costs its local patch
+  /// instead of an unbounded slab, and the patch is kept as a plane. After extraction the
+  /// grower's boundary passes give each point where two planes meet to the adjacent plane it fits
+  /// best (as with `along_ray`). Off: unbounded planes, as in the paper. Ignored in the fixed-ε
+  /// mode (no noise model to say what one plane is) and with `along_ray` (which keeps the
+  /// unbounded slab: with both, the simulated Kinect room lost its table's side face).
+  bool connected_collection = true;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.
