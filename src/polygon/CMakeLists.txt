@@ -1,1 +1,1 @@
-facet_add_module(polygon DEPS facet::core facet::io facet::segmentation)
+facet_add_module(polygon DEPS facet::core facet::io facet::segmentation PRIVATE_DEPS TBB::tbb)

@@ -1,6 +1,10 @@
 // BuildModelMesh and PlaneColor (model.hpp).
+#include <array>
 #include <cmath>
+#include <vector>
 
+#include "detail/parallel.hpp"
+#include "facet/core/validate.hpp"
 #include "facet/polygon/model.hpp"
 #include "facet/polygon/triangulate.hpp"
 
@@ -26,23 +30,33 @@ std::uint32_t PlaneColor(std::uint32_t plane_id) {
 }
 
 TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config) {
+  RequireConfig("ModelMeshConfig", config.threads >= 0, "threads", config.threads, ">= 0");
+  // Each polygon's surface alone (one task each), then appended in polygon order.
+  struct Surface {
+    std::vector<Eigen::Vector2d> vertices;
+    std::vector<std::array<std::uint32_t, 3>> triangles;
+  };
+  std::vector<Surface> surfaces(polygons.size());
+  detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
+    detail::ForEachIndex(par, polygons.size(), [&](std::size_t i) {
+      if (config.surface == SurfaceKind::kQuadtree) {
+        QuadtreeSurface q = BuildQuadtreeSurface(polygons[i].polygon, config.quadtree);
+        surfaces[i] = {std::move(q.vertices), std::move(q.triangles)};
+      } else {
+        surfaces[i] = {FlattenVertices(polygons[i].polygon), Triangulate(polygons[i].polygon).triangles};
+      }
+    });
+  });
   TriangleMesh mesh;
-  auto add = [&](const PlanarPolygon& p, const std::vector<Eigen::Vector2d>& v2,
-                 const std::vector<std::array<std::uint32_t, 3>>& tris) {
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    const PlanarPolygon& p = polygons[i];
     const auto base = static_cast<std::uint32_t>(mesh.vertices.points.size());
-    for (const Eigen::Vector2d& uv : v2) mesh.vertices.points.push_back(p.frame.ToWorld(uv).cast<float>());
-    for (const auto& t : tris) {
+    for (const Eigen::Vector2d& uv : surfaces[i].vertices)
+      mesh.vertices.points.push_back(p.frame.ToWorld(uv).cast<float>());
+    for (const auto& t : surfaces[i].triangles) {
       mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
       mesh.triangle_labels.push_back(p.plane_id);
       mesh.triangle_rgba.push_back(PlaneColor(p.plane_id));
-    }
-  };
-  for (const PlanarPolygon& p : polygons) {
-    if (config.surface == SurfaceKind::kQuadtree) {
-      const QuadtreeSurface q = BuildQuadtreeSurface(p.polygon, config.quadtree);
-      add(p, q.vertices, q.triangles);
-    } else {
-      add(p, FlattenVertices(p.polygon), Triangulate(p.polygon).triangles);
     }
   }
   mesh.vertices.width = static_cast<std::uint32_t>(mesh.vertices.points.size());

@@ -58,6 +58,34 @@ void FromPointSet(const PointCloud& cloud, const std::vector<std::size_t>& idx, 
   for (Polygon2& p : polygons) region.polygons.push_back({label, plane, frame, std::move(p)});
 }
 
+// The regions that need their point sets (convex, unorganized, traced rings invalid), outlined
+// from them, one task per region when `par` allows.
+void OutlineFromPoints(const PointCloud& cloud, const std::vector<std::uint32_t>& usable,
+                       const std::vector<Plane>& planes, const std::vector<std::size_t>& count,
+                       const OutlineConfig& config, bool trace, const detail::Parallel& par,
+                       std::vector<RegionOutline>& regions) {
+  const std::size_t k_max = planes.size();
+  std::vector<char> wanted(k_max + 1, 0);
+  std::vector<std::size_t> labels;
+  for (std::size_t k = 1; k <= k_max; ++k) {
+    const RegionOutline& region = regions[k - 1];
+    wanted[k] = region.status == OutlineStatus::kOk && (!trace || region.used_grid_fallback) ? 1 : 0;
+    if (wanted[k]) labels.push_back(k);
+  }
+  if (labels.empty()) return;
+  std::vector<std::vector<std::size_t>> members(k_max + 1);
+  for (const std::size_t k : labels) members[k].reserve(count[k]);
+  for (std::size_t i = 0; i < usable.size(); ++i) {
+    if (usable[i] > k_max)  // statistics not of these labels
+      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(usable[i]) + " exceeds the planes");
+    if (wanted[usable[i]]) members[usable[i]].push_back(i);
+  }
+  detail::ForEachIndex(par, labels.size(), [&](std::size_t j) {
+    const std::size_t k = labels[j];
+    FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), regions[k - 1]);
+  });
+}
+
 }  // namespace
 
 void Validate(const OutlineConfig& c) {
@@ -74,6 +102,7 @@ void Validate(const OutlineConfig& c) {
   RequireConfig("OutlineConfig", c.min_hole_area_m2 >= 0.0, "min_hole_area_m2", c.min_hole_area_m2, ">= 0");
   RequireConfig("OutlineConfig", c.grid_cell_factor >= 1.0, "grid_cell_factor", c.grid_cell_factor, ">= 1");
   RequireConfig("OutlineConfig", c.grid_cell_m >= 0.0, "grid_cell_m", c.grid_cell_m, ">= 0");
+  RequireConfig("OutlineConfig", c.threads >= 0, "threads", c.threads, ">= 0");
   RequireConfig("OutlineConfig", c.max_grid_cells >= 16, "max_grid_cells",
                 static_cast<double>(c.max_grid_cells), ">= 16");
 }
@@ -239,27 +268,10 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
     else if (count[k] < 3) region.status = OutlineStatus::kTooFewPoints;
   }
   const bool trace = config.method == OutlineMethod::kConcave && cloud.organized();
-  if (trace) detail::OutlineOrganized(cloud, usable, planes, config, result.regions);
-  // The point sets of the regions that need them (convex, unorganized, traced rings invalid).
-  std::vector<char> wanted(k_max + 1, 0);
-  bool any = false;
-  for (std::size_t k = 1; k <= k_max; ++k) {
-    const RegionOutline& region = result.regions[k - 1];
-    wanted[k] = region.status == OutlineStatus::kOk && (!trace || region.used_grid_fallback) ? 1 : 0;
-    any = any || wanted[k];
-  }
-  if (!any) return result;
-  std::vector<std::vector<std::size_t>> members(k_max + 1);
-  for (std::size_t k = 1; k <= k_max; ++k)
-    if (wanted[k]) members[k].reserve(count[k]);
-  for (std::size_t i = 0; i < usable.size(); ++i) {
-    if (usable[i] > k_max)  // statistics not of these labels
-      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(usable[i]) + " exceeds the planes");
-    if (wanted[usable[i]]) members[usable[i]].push_back(i);
-  }
-  for (std::size_t k = 1; k <= k_max; ++k)
-    if (wanted[k])
-      FromPointSet(cloud, members[k], planes[k - 1], config, static_cast<std::uint32_t>(k), result.regions[k - 1]);
+  detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
+    if (trace) detail::OutlineOrganized(cloud, usable, planes, config, par, result.regions);
+    OutlineFromPoints(cloud, usable, planes, count, config, trace, par, result.regions);
+  });
   return result;
 }
 

@@ -15,6 +15,7 @@
 #include "detail/label_contours.hpp"
 #include "detail/lift_rings.hpp"
 #include "detail/outline_internal.hpp"
+#include "detail/parallel.hpp"
 #include "detail/plane_lifter.hpp"
 #include "facet/polygon/simplify.hpp"
 
@@ -245,9 +246,19 @@ double PartTolerance(const RegionRings& rr, const Part& part, double outer_area_
   return NoiseTolerancePixels(range, cos_incidence, footprint, config);
 }
 
-// The polygons of one region; false when its rings do not lift to valid polygons.
+// One part's simplification: its inputs, then its result (written by the task that runs it).
+struct PartJob {
+  const Part* part = nullptr;
+  double area = 0.0;       // [m²] traced area, holes subtracted
+  Polygon2 polygon;
+  double used = 0.0;       // τ used [px]
+  bool ok = false;
+};
+
+// The polygons of one region; false when its rings do not lift to valid polygons. The parts are
+// simplified as independent tasks (`par`) and gathered in the serial order.
 bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
-                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config,
+                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config, const Parallel& par,
                  std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
   const PlaneLifter lift(rays, plane, frame);
@@ -279,26 +290,32 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
         break;
       }
   }
-  // Each polygon with its area: the sort below compares areas, computed once each (the same
-  // comparisons as through Area, so the same order).
-  std::vector<std::pair<double, Polygon2>> polygons;
-  bool any = false;
+  const bool any = !parts.empty();
+  std::vector<PartJob> jobs;
   for (const Part& part : parts) {
-    any = true;
     if (rr.skipped[part.outer]) continue;
     double area = rr.plane_area[part.outer];
     for (const std::size_t h : part.holes) area -= rr.plane_area[h];
     if (area < config.min_polygon_area_m2) continue;
-    Polygon2 p;
-    double used = 0.0;
+    jobs.push_back({&part, area, {}, 0.0, false});
+  }
+  ForEachIndex(par, jobs.size(), [&](std::size_t j) {
+    PartJob& job = jobs[j];
     const double tolerance =
-        config.noise_tolerance ? PartTolerance(rr, part, traced.rings[ring_ids[part.outer]].signed_area_px, plane,
-                                               frame, rays.origin(), config)
+        config.noise_tolerance ? PartTolerance(rr, *job.part, traced.rings[ring_ids[job.part->outer]].signed_area_px,
+                                               plane, frame, rays.origin(), config)
                                : config.simplify_pixels;
-    if (!SimplifyPart(rr, part, area, tolerance, config, p, used)) return false;
-    region.tolerance = std::max(region.tolerance, used);
-    const double kept_area = Area(p);
-    polygons.emplace_back(kept_area, std::move(p));
+    job.ok = SimplifyPart(rr, *job.part, job.area, tolerance, config, job.polygon, job.used);
+  });
+  // Each polygon with its area: the sort below compares areas, computed once each (the same
+  // comparisons as through Area, so the same order).
+  std::vector<std::pair<double, Polygon2>> polygons;
+  polygons.reserve(jobs.size());
+  for (PartJob& job : jobs) {
+    if (!job.ok) return false;
+    region.tolerance = std::max(region.tolerance, job.used);
+    const double kept_area = Area(job.polygon);
+    polygons.emplace_back(kept_area, std::move(job.polygon));
   }
   std::sort(polygons.begin(), polygons.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (auto& entry : polygons)
@@ -310,7 +327,7 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
 }  // namespace
 
 void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
-                      const std::vector<Plane>& planes, const OutlineConfig& config,
+                      const std::vector<Plane>& planes, const OutlineConfig& config, const Parallel& par,
                       std::vector<RegionOutline>& regions) {
   const RayField rays(cloud);
   // Single-pixel rings whose pixel square certainly lifts to less than their area filter
@@ -334,7 +351,10 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
                                   " exceeds the " + std::to_string(planes.size()) + " planes");
     by_label[traced.rings[r].label].push_back(r);
   }
+  // Every ring belongs to one region and is lifted into its own slots of these frame-wide arrays,
+  // so the regions' tasks write disjoint elements; each writes only its own RegionOutline.
   std::vector<Eigen::Vector2d> image(traced.vertices.size()), lifted(traced.vertices.size());
+  std::vector<std::size_t> busy;  // labels with rings to outline
   for (std::size_t k = 1; k <= planes.size(); ++k) {
     RegionOutline& region = regions[k - 1];
     if (region.status != OutlineStatus::kOk) continue;
@@ -342,15 +362,20 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
       if (traced.dropped[k] > 0) region.status = OutlineStatus::kTooSmall;
       continue;
     }
+    busy.push_back(k);
+  }
+  ForEachIndex(par, busy.size(), [&](std::size_t b) {
+    const std::size_t k = busy[b];
+    RegionOutline& region = regions[k - 1];
     const Plane& plane = planes[k - 1];
     const PlaneFrame frame = PlaneFrame::Of(plane);
-    if (!BuildRegion(traced, by_label[k], rays, plane, frame, config, image, lifted, region)) {
+    if (!BuildRegion(traced, by_label[k], rays, plane, frame, config, par, image, lifted, region)) {
       region.polygons.clear();
       region.tolerance = 0.0;
       region.status = OutlineStatus::kOk;
       region.used_grid_fallback = true;
     }
-  }
+  });
 }
 
 }  // namespace facet::polygon::detail

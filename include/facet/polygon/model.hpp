@@ -25,6 +25,10 @@ enum class SurfaceKind : std::uint8_t {
 struct ModelMeshConfig {
   SurfaceKind surface = SurfaceKind::kPolygons;
   QuadtreeConfig quadtree;  ///< used with kQuadtree
+  /// [threads], >= 0: the polygons are triangulated as independent tasks, 1: serial on the calling
+  /// thread, 0: oneTBB's default (the caller's current task arena), N > 1: a task arena of N
+  /// (as OutlineConfig::threads). The mesh is bit-identical for every value.
+  int threads = 0;
 };
 
 /// A distinct, deterministic colour per plane id (0xAARRGGBB, opaque; id 0 grey).
@@ -32,7 +36,8 @@ std::uint32_t PlaneColor(std::uint32_t plane_id);
 
 /// One mesh of all polygons: vertices on their planes, triangles counter-clockwise seen from the
 /// plane normal, triangle_labels = plane id, triangle_rgba = PlaneColor(plane id). Polygons whose
-/// triangulation fails (never for valid polygons) contribute the triangles found.
+/// triangulation fails (never for valid polygons) contribute the triangles found. Throws
+/// std::invalid_argument when config.threads < 0.
 TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config = {});
 
 struct ModelStatistics {

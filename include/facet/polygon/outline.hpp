@@ -69,6 +69,14 @@ struct OutlineConfig {
   double grid_cell_factor = 1.5;      ///< [-], >= 1: unorganized grid cell in units of the point spacing
   double grid_cell_m = 0.0;           ///< [m], >= 0: fixed unorganized grid cell (0 = automatic)
   std::size_t max_grid_cells = 4'000'000;  ///< [cells], >= 16: the automatic cell grows to stay below
+  /// [threads], >= 0: threads for the per-region work (organized: lifting, simplification, repair
+  /// and validity of each region's parts; else each region's grid or convex outline; the label
+  /// grid's trace stays serial). 1: serial, on the calling thread only. 0: oneTBB's default, the
+  /// caller's current task arena (every core, or as many as an enclosing tbb::task_arena allows;
+  /// called from a caller's own parallel loop, its tasks join that loop's arena, no extra
+  /// threads). N > 1: a task arena of N for the call. Every value gives bit-identical output (each
+  /// region and part is computed alone and gathered in the serial order).
+  int threads = 0;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const OutlineConfig& config);

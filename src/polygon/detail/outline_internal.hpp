@@ -2,6 +2,7 @@
 // Shared steps of the outline methods (outline.hpp).
 #include <vector>
 
+#include "parallel.hpp"
 #include "facet/polygon/outline.hpp"
 
 namespace facet::polygon::detail {
@@ -39,9 +40,10 @@ FinishedPolygons FinishPolygons(std::vector<RawPolygon> raw, double rms_m, const
 
 /// Concave outlines of organized clouds for every region with a usable plane; regions whose
 /// traced rings do not lift to valid polygons are left with used_grid_fallback = true and no
-/// polygons, for the caller to outline from their points.
+/// polygons, for the caller to outline from their points. The trace is serial; the regions and
+/// their parts run as tasks when `par` allows (the same output).
 void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
-                      const std::vector<Plane>& planes, const OutlineConfig& config,
+                      const std::vector<Plane>& planes, const OutlineConfig& config, const Parallel& par,
                       std::vector<RegionOutline>& regions);
 
 }  // namespace facet::polygon::detail

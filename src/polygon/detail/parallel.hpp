@@ -1,0 +1,46 @@
+#pragma once
+// The polygon module's parallel loops (oneTBB; kept out of the public headers). Deterministic by
+// construction: every index writes only its own result slot, and the caller gathers the slots in
+// index order, so the output is the serial loop's for any thread count.
+#include <cstddef>
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/partitioner.h>
+#include <oneapi/tbb/task_arena.h>
+
+namespace facet::polygon::detail {
+
+// How a call runs its loops: `serial` = plain loops on the calling thread (no TBB at all).
+struct Parallel {
+  bool serial = true;
+};
+
+// Runs body(Parallel) with `threads` (OutlineConfig::threads, ModelMeshConfig::threads):
+// 1 → serial; 0 → in the caller's current task arena (its concurrency: TBB's default, or what a
+// caller's tbb::task_arena allows; serial when that is 1); N > 1 → in a local task_arena of N.
+template <class Body>
+void RunWithThreads(int threads, Body&& body) {
+  if (threads == 1) return body(Parallel{true});
+  if (threads <= 0) return body(Parallel{oneapi::tbb::this_task_arena::max_concurrency() <= 1});
+  oneapi::tbb::task_arena arena(threads);
+  arena.execute([&] { body(Parallel{false}); });
+}
+
+// fn(i) for every i in [0, n): in order when serial, else one task per index (the items are few
+// and of very uneven cost: a frame's regions, a region's parts, a frame's polygons).
+template <class Fn>
+void ForEachIndex(const Parallel& p, std::size_t n, Fn&& fn) {
+  if (p.serial || n < 2) {
+    for (std::size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  oneapi::tbb::parallel_for(
+      oneapi::tbb::blocked_range<std::size_t>(0, n, 1),
+      [&](const oneapi::tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) fn(i);
+      },
+      oneapi::tbb::simple_partitioner());
+}
+
+}  // namespace facet::polygon::detail
