@@ -5,7 +5,13 @@
 // Writes polygons.md and polygons.json.
 //
 //   facet_bench_polygons [--out DIR] [--rounds N] [--alpha M] [--only NAME] [--no-peer] [--simplify-px PX]
-//                        [--model-stats]
+//                        [--model-stats] [--threads N,M,...]
+//
+// --threads (default 1,2): the thread counts (OutlineConfig::threads and ModelMeshConfig::threads)
+// Facet runs with, one after the other in every round (interleaved); the first is the table's
+// "outlines+triangles" column, each gets its wall time, and every output hash must be the same
+// (the bench exits with 1 otherwise). Thread CPU is the calling thread's; process CPU is every
+// thread's (what the parallel run costs in all).
 //
 // --model-stats also prints, per frame (after the timed rounds, untimed), the model's total polygon
 // area, compression rate and point-to-model distances (ComputeModelStatistics): what a change of
@@ -47,11 +53,13 @@ double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 
 // This thread's CPU time [ms]: unlike the wall time, not inflated when another process shares the
 // core (a time slice of a few ms lands inside a call of a few ms in most rounds on a loaded machine).
-double ThreadCpuMs() {
+double CpuMs(clockid_t clock) {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(clock, &t);
   return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
+double ThreadCpuMs() { return CpuMs(CLOCK_THREAD_CPUTIME_ID); }
+double ProcessCpuMs() { return CpuMs(CLOCK_PROCESS_CPUTIME_ID); }
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -159,8 +167,13 @@ int Main(int argc, char** argv) {
   bool model_stats = false;
   app.add_flag("--model-stats", model_stats,
                "also print each frame's model area, compression and point-to-model error");
+  std::vector<int> thread_counts{1, 2};
+  app.add_option("--threads", thread_counts, "Facet's thread counts, interleaved in every round (0: TBB's default)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   const int rounds = options.rounds;
+  bool hashes_agree = true;
   std::ostringstream md;
   md << "| frame | planes | points in planes | Facet outlines+triangles ms | Facet region statistics ms | polygons | vertices | triangles |"
         " PCL ConcaveHull ms (α = " << alpha << " m) | PCL rings | PCL rings not simple | PCL ÷ Facet (both parts) |\n"
@@ -185,6 +198,9 @@ int Main(int argc, char** argv) {
     std::size_t points = 0;
     for (const Region& r : regions) points += r.points.size();
     std::vector<double> facet_ms, facet_cpu_ms, stats_ms, pcl_ms;
+    const std::size_t nt = thread_counts.size();
+    std::vector<std::vector<double>> wall_by(nt), cpu_by(nt), process_by(nt);
+    std::vector<std::uint64_t> hash_by(nt, 0);
     std::size_t polygons = 0, vertices = 0, triangles = 0;
     double tau_min = 0.0, tau_max = 0.0;  // [px] the regions' outline tolerances
     std::uint64_t hash = 0;
@@ -192,13 +208,34 @@ int Main(int argc, char** argv) {
     for (int round = 0; round <= rounds; ++round) {
       const auto ts = Clock::now();
       const polygon::RegionStatistics stats = polygon::ComputeRegionStatistics(frame.cloud, seg.labels, planes);
+      const auto t_stats = Clock::now();
+      for (std::size_t ti = nt; ti-- > 1;) {  // the other thread counts first, the table's last
+        outline.threads = thread_counts[ti];
+        polygon::ModelMeshConfig mesh_config;
+        mesh_config.threads = thread_counts[ti];
+        const auto w0 = Clock::now();
+        const double c0 = ThreadCpuMs(), p0 = ProcessCpuMs();
+        const polygon::OutlineResult o = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
+        const auto a = o.AllPolygons();
+        const TriangleMesh m = polygon::BuildModelMesh(a, mesh_config);
+        const double w = Ms(w0, Clock::now()), c = ThreadCpuMs() - c0, pc = ProcessCpuMs() - p0;
+        hash_by[ti] = OutputHash(a, m);
+        if (round > 0) {
+          wall_by[ti].push_back(w);
+          cpu_by[ti].push_back(c);
+          process_by[ti].push_back(pc);
+        }
+      }
+      outline.threads = thread_counts[0];
+      polygon::ModelMeshConfig mesh_config;
+      mesh_config.threads = thread_counts[0];
       const auto t0 = Clock::now();
-      const double c0 = ThreadCpuMs();
+      const double c0 = ThreadCpuMs(), p0 = ProcessCpuMs();
       const polygon::OutlineResult outlines = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
       const auto all = outlines.AllPolygons();
-      const TriangleMesh mesh = polygon::BuildModelMesh(all);
+      const TriangleMesh mesh = polygon::BuildModelMesh(all, mesh_config);
       const double t = Ms(t0, Clock::now());
-      const double cpu = ThreadCpuMs() - c0;
+      const double cpu = ThreadCpuMs() - c0, process_cpu = ProcessCpuMs() - p0;
       polygons = all.size();
       vertices = 0;
       for (const auto& p : all) {
@@ -207,6 +244,7 @@ int Main(int argc, char** argv) {
       }
       triangles = mesh.triangles.size();
       hash = OutputHash(all, mesh);
+      hash_by[0] = hash;
       tau_min = 1e300;
       tau_max = 0.0;
       for (const auto& r : outlines.regions)
@@ -223,7 +261,10 @@ int Main(int argc, char** argv) {
       if (round > 0) {
         facet_ms.push_back(t);
         facet_cpu_ms.push_back(cpu);
-        stats_ms.push_back(Ms(ts, t0));
+        stats_ms.push_back(Ms(ts, t_stats));
+        wall_by[0].push_back(t);
+        cpu_by[0].push_back(cpu);
+        process_by[0].push_back(process_cpu);
       }
     }
     if (model_stats) {
@@ -251,15 +292,29 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr,
                  "  outline tolerance %.2f-%.2f px, output hash %016llx, outlines+triangles thread CPU %.2f ms\n",
                  tau_min, tau_max, static_cast<unsigned long long>(hash), f_cpu);
+    nlohmann::json by_threads = nlohmann::json::array();
+    for (std::size_t ti = 0; ti < nt; ++ti) {
+      const bool same = hash_by[ti] == hash;
+      hashes_agree = hashes_agree && same;
+      std::fprintf(stderr, "  threads %d: wall %.3f ms, thread CPU %.3f ms, process CPU %.3f ms, hash %016llx%s\n",
+                   thread_counts[ti], Median(wall_by[ti]), Median(cpu_by[ti]), Median(process_by[ti]),
+                   static_cast<unsigned long long>(hash_by[ti]), same ? "" : "  DIFFERS");
+      char hex[17];
+      std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash_by[ti]));
+      by_threads.push_back({{"threads", thread_counts[ti]}, {"wall_ms", Median(wall_by[ti])},
+                            {"thread_cpu_ms", Median(cpu_by[ti])}, {"process_cpu_ms", Median(process_by[ti])},
+                            {"output_hash", hex}});
+    }
     json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
                     {"facet_ms", f}, {"facet_thread_cpu_ms", f_cpu}, {"facet_region_statistics_ms", st},
                     {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
                     {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
                     {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
-                    {"alpha_m", alpha}});
+                    {"alpha_m", alpha}, {"facet_by_threads", by_threads}});
   }
   WriteReport(options, "polygons", md.str(), json);
-  return 0;
+  if (!hashes_agree) std::fputs("output hashes differ between thread counts\n", stderr);
+  return hashes_agree ? 0 : 1;
 }
 
 }  // namespace

@@ -17,12 +17,15 @@ struct Parallel {
 };
 
 // Runs body(Parallel) with `threads` (OutlineConfig::threads, ModelMeshConfig::threads):
-// 1 → serial; 0 → in the caller's current task arena (its concurrency: TBB's default, or what a
-// caller's tbb::task_arena allows; serial when that is 1); N > 1 → in a local task_arena of N.
+// 1 → serial; 0, or the current arena's concurrency → in the caller's current task arena (TBB's
+// default, or what a caller's tbb::task_arena allows; serial when that is 1); another N > 1 → in a
+// task_arena of N made for the call. (Measured, session 16: TBB's workers join a fresh arena too
+// late to help a call of about a millisecond, so the current arena is used whenever it fits.)
 template <class Body>
 void RunWithThreads(int threads, Body&& body) {
   if (threads == 1) return body(Parallel{true});
-  if (threads <= 0) return body(Parallel{oneapi::tbb::this_task_arena::max_concurrency() <= 1});
+  const int current = oneapi::tbb::this_task_arena::max_concurrency();
+  if (threads <= 0 || threads == current) return body(Parallel{current <= 1});
   oneapi::tbb::task_arena arena(threads);
   arena.execute([&] { body(Parallel{false}); });
 }
