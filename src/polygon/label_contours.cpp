@@ -8,6 +8,7 @@
 #endif
 
 #include "detail/label_contours.hpp"
+#include "detail/parallel.hpp"
 
 namespace facet::polygon::detail {
 namespace {
@@ -47,13 +48,15 @@ struct Step {
   std::uint32_t pixel;
 };
 
-// Walks the ring through (i0, j0, k0), marking visited[F] bit k and calling on_step for every step.
+// Walks the ring through (i0, j0, k0), marking visited[F] bit k (kBanded: only for the pixels F
+// with index in [mark_begin, mark_end), a band's rows, see TraceBand) and calling on_step for every
+// step.
 // The cell's corner c0 = (i, j) is tracked as a linear index (c0 + offset[c] is corner c), so a
 // cell inside the grid reads its two corners without bounds checks; only cells on the grid's
 // border (i or j at −1 or at the last column/row) take the checked path.
-template <class OnStep>
+template <bool kBanded = false, class OnStep>
 void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::vector<std::uint8_t>& visited,
-          OnStep&& on_step) {
+          std::ptrdiff_t mark_begin, std::ptrdiff_t mark_end, OnStep&& on_step) {
   const std::uint32_t* labels = grid.Row(0);
   std::uint8_t* seen = visited.data();
   const std::ptrdiff_t w = grid.width();
@@ -64,7 +67,7 @@ void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::ve
   std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(j) * w + i;
   do {
     const std::ptrdiff_t f = c0 + offset[static_cast<std::size_t>(k)];
-    seen[f] = static_cast<std::uint8_t>(seen[f] | (1u << k));
+    if (!kBanded || (f >= mark_begin && f < mark_end)) seen[f] = static_cast<std::uint8_t>(seen[f] | (1u << k));
     const std::size_t k2 = static_cast<std::size_t>((k + 2) & 3), k3 = static_cast<std::size_t>((k + 3) & 3);
     bool b3, b2;
     if (static_cast<unsigned>(i) < last_i && static_cast<unsigned>(j) < last_j) {  // all four corners inside
@@ -118,14 +121,15 @@ bool PairsAllEqual16(const std::uint32_t* row) {
 #endif
 }
 
-// Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) once
-// and starts a walk at each unvisited one. start(label, i, j, k) walks one ring. Blocks of 8
-// pairs are compared at once and only their differing pairs visited (no branch per equal pair).
+// Every ring has a step between two horizontal neighbours: scans those pairs (−1 ≤ u < W) of rows
+// [v_begin, v_end) once and starts a walk at each unvisited one. start(label, i, j, k) walks one
+// ring. Blocks of 8 pairs are compared at once and only their differing pairs visited (no branch
+// per equal pair).
 template <class Start>
-void ScanRings(const Grid& grid, std::vector<std::uint8_t>& visited, Start&& start) {
+void ScanRings(const Grid& grid, int v_begin, int v_end, std::vector<std::uint8_t>& visited, Start&& start) {
   const int w = grid.width();
   constexpr int kBlock = 8;
-  for (int v = 0; v < grid.height(); ++v) {
+  for (int v = v_begin; v < v_end; ++v) {
     const std::uint32_t* row = grid.Row(v);
     const std::uint8_t* seen = visited.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(w);
     auto pair = [&](int u, std::uint32_t left, std::uint32_t right) {  // pixels u and u + 1 differ
@@ -162,12 +166,13 @@ std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& la
   const Grid grid(labels, width, height);
   std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
   std::vector<ContourRing> rings;
-  ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
+  const auto all = static_cast<std::ptrdiff_t>(visited.size());
+  ScanRings(grid, 0, grid.height(), visited, [&](std::uint32_t label, int i0, int j0, int k0) {
     ContourRing ring;
     ring.label = label;
     long long twice_area_x4 = 0;  // shoelace on doubled coordinates
     long long first_x = 0, first_y = 0, prev_x = 0, prev_y = 0;
-    Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
+    Walk(grid, label, i0, j0, k0, visited, 0, all, [&](const Step& s) {
       const int fu = s.i + kCornerDu[s.k], fv = s.j + kCornerDv[s.k];
       ring.vertices.push_back({s.pixel, static_cast<std::uint8_t>(s.k)});
       const long long x = 2LL * fu + kDirDu[s.k], y = 2LL * fv + kDirDv[s.k];
@@ -187,20 +192,27 @@ std::vector<ContourRing> TraceLabelContours(const std::vector<std::uint32_t>& la
   return rings;
 }
 
-CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
-                             std::uint32_t height, const SinglePixelDrop* drop) {
-  const Grid grid(labels, width, height);
-  std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
-  CornerRings out;
+namespace {
+
+// The rings whose first scan step (their leftmost horizontal step of their top row: where the
+// serial scan starts them) lies in rows [v0, v1), in the serial scan's order, each walked from
+// that step, so with its vertices in the serial order. `visited` is marked in those rows only (a
+// band's scan reads no other rows), so bands run at once on one array. A ring met in the band
+// that has a horizontal step above v0 started in an earlier band: it is walked (marking the band's
+// steps) and dropped.
+template <bool kBanded>
+void TraceBand(const Grid& grid, const SinglePixelDrop* drop, int v0, int v1, std::vector<std::uint8_t>& visited,
+               CornerRings& out) {
+  const int w = grid.width(), h = grid.height();
+  const auto band_begin = static_cast<std::ptrdiff_t>(v0) * w, band_end = static_cast<std::ptrdiff_t>(v1) * w;
   // Room for a vertex per four pixels up front (memory only; pages are touched as they fill):
   // noisy frames reach a vertex per eight pixels, and growing by doubling copied every vertex.
-  out.vertices.reserve(std::size_t{width} * height / 4);
+  out.vertices.reserve(static_cast<std::size_t>(band_end - band_begin) / 4);
   const std::size_t drop_labels = drop ? drop->labels.size() : 0;
   if (drop) {
     out.dropped.assign(drop_labels, 0);
     out.dropped_island_box.assign(drop_labels, kEmptyCornerBox);
   }
-  const int w = grid.width(), h = grid.height();
   // Single-pixel rings to drop instead of walking. The scan meets a ring first at its leftmost
   // horizontal step of its top row: an isolated pixel F of the label from its left neighbour
   // (k0 = 2), a one-pixel hole G from the label's pixel on its left (k0 = 0, F = G − 1), so each
@@ -243,7 +255,7 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     ++out.dropped[label];
     return true;
   };
-  ScanRings(grid, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
+  ScanRings(grid, v0, v1, visited, [&](std::uint32_t label, int i0, int j0, int k0) {
     // k0 = 0: F = (i0, j0), G = F + (1, 0); k0 = 2: F = (i0 + 1, j0 + 1), G = F − (1, 0).
     if (label < drop_labels &&
         (k0 == 0 ? dropped_hole(label, i0 + 1, j0) : dropped_island(label, i0 + 1, j0 + 1)))
@@ -251,7 +263,9 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     CornerRing ring;
     ring.label = label;
     ring.first = static_cast<std::uint32_t>(out.vertices.size());
-    Walk(grid, label, i0, j0, k0, visited, [&](const Step& s) {
+    bool earlier = false;  // a horizontal step (k = 0 or 2) above the band: started before it
+    Walk<kBanded>(grid, label, i0, j0, k0, visited, band_begin, band_end, [&](const Step& s) {
+      if constexpr (kBanded) earlier = earlier || ((s.k & 1) == 0 && static_cast<std::ptrdiff_t>(s.pixel) < band_begin);
       if (s.exit == ((s.k + 2) & 3)) return;  // straight on: no corner
       // The cell's centre is the pixel corner; at a saddle, 1/64 px towards F's centre.
       constexpr int kHalf = kCornerScale / 2;
@@ -262,6 +276,10 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
       }
       out.vertices.push_back(c);
     });
+    if (kBanded && earlier) {
+      out.vertices.resize(ring.first);
+      return;
+    }
     ring.count = static_cast<std::uint32_t>(out.vertices.size()) - ring.first;
     long long twice_area = 0;  // [px² / kCornerScale²]: shoelace, the closing edge (last, first) apart
     const CornerVertex* v = out.vertices.data() + ring.first;
@@ -295,6 +313,43 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
     }
     out.rings.push_back(ring);
   });
+}
+
+}  // namespace
+
+CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
+                             std::uint32_t height, const SinglePixelDrop* drop, std::size_t bands) {
+  const Grid grid(labels, width, height);
+  std::vector<std::uint8_t> visited(static_cast<std::size_t>(width) * height, 0);
+  const int h = grid.height();
+  const std::size_t b_count = std::clamp<std::size_t>(bands, 1, std::max<std::size_t>(height, 1));
+  if (b_count == 1) {
+    CornerRings out;
+    TraceBand<false>(grid, drop, 0, h, visited, out);
+    return out;
+  }
+  // Band b holds rows [b·H/B, (b+1)·H/B); the bands' rings, one after the other, are the serial
+  // scan's (its order is row by row).
+  const auto row = [&](std::size_t b) { return static_cast<int>(b * height / b_count); };
+  std::vector<CornerRings> part(b_count);
+  ForEachIndex(Parallel{false}, b_count, [&](std::size_t b) { TraceBand<true>(grid, drop, row(b), row(b + 1), visited, part[b]);
+  });
+  CornerRings out = std::move(part[0]);
+  for (std::size_t b = 1; b < b_count; ++b) {
+    const auto offset = static_cast<std::uint32_t>(out.vertices.size());
+    out.vertices.insert(out.vertices.end(), part[b].vertices.begin(), part[b].vertices.end());
+    for (CornerRing r : part[b].rings) {
+      r.first += offset;
+      out.rings.push_back(r);
+    }
+    for (std::size_t l = 0; l < out.dropped.size(); ++l) {
+      out.dropped[l] += part[b].dropped[l];
+      std::array<std::int32_t, 4>& box = out.dropped_island_box[l];
+      const std::array<std::int32_t, 4>& other = part[b].dropped_island_box[l];
+      box = {std::min(box[0], other[0]), std::min(box[1], other[1]), std::max(box[2], other[2]),
+             std::max(box[3], other[3])};
+    }
+  }
   return out;
 }
 

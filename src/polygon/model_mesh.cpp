@@ -29,13 +29,16 @@ std::uint32_t PlaneColor(std::uint32_t plane_id) {
   return 0xFF000000u | (byte(r) << 16) | (byte(g) << 8) | byte(b);
 }
 
-TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config) {
-  RequireConfig("ModelMeshConfig", config.threads >= 0, "threads", config.threads, ">= 0");
-  // Each polygon's surface alone (one task each), then appended in polygon order.
-  struct Surface {
-    std::vector<Eigen::Vector2d> vertices;
-    std::vector<std::array<std::uint32_t, 3>> triangles;
-  };
+namespace {
+
+struct Surface {
+  std::vector<Eigen::Vector2d> vertices;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
+// Each polygon's surface alone, one task each (a function apart, so that no lambda's name holds
+// BuildModelMesh: the profiles toggle on that name).
+std::vector<Surface> Surfaces(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config) {
   std::vector<Surface> surfaces(polygons.size());
   detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
     detail::ForEachIndex(par, polygons.size(), [&](std::size_t i) {
@@ -47,16 +50,34 @@ TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const Mo
       }
     });
   });
+  return surfaces;
+}
+
+}  // namespace
+
+TriangleMesh BuildModelMesh(const std::vector<PlanarPolygon>& polygons, const ModelMeshConfig& config) {
+  RequireConfig("ModelMeshConfig", config.threads >= 0, "threads", config.threads, ">= 0");
+  const std::vector<Surface> surfaces = Surfaces(polygons, config);  // appended in polygon order
   TriangleMesh mesh;
+  std::size_t vertex_count = 0, triangle_count = 0;
+  for (const Surface& s : surfaces) {
+    vertex_count += s.vertices.size();
+    triangle_count += s.triangles.size();
+  }
+  mesh.vertices.points.reserve(vertex_count);
+  mesh.triangles.reserve(triangle_count);
+  mesh.triangle_labels.reserve(triangle_count);
+  mesh.triangle_rgba.reserve(triangle_count);
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const PlanarPolygon& p = polygons[i];
     const auto base = static_cast<std::uint32_t>(mesh.vertices.points.size());
     for (const Eigen::Vector2d& uv : surfaces[i].vertices)
       mesh.vertices.points.push_back(p.frame.ToWorld(uv).cast<float>());
+    const std::uint32_t rgba = PlaneColor(p.plane_id);
     for (const auto& t : surfaces[i].triangles) {
       mesh.triangles.push_back({base + t[0], base + t[1], base + t[2]});
       mesh.triangle_labels.push_back(p.plane_id);
-      mesh.triangle_rgba.push_back(PlaneColor(p.plane_id));
+      mesh.triangle_rgba.push_back(rgba);
     }
   }
   mesh.vertices.width = static_cast<std::uint32_t>(mesh.vertices.points.size());

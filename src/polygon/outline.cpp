@@ -86,6 +86,17 @@ void OutlineFromPoints(const PointCloud& cloud, const std::vector<std::uint32_t>
   });
 }
 
+// Both methods with config.threads (a function apart, so that no lambda's name holds
+// ExtractOutlines: the profiles toggle on that name).
+void OutlineRegions(const PointCloud& cloud, const std::vector<std::uint32_t>& usable, const std::vector<Plane>& planes,
+                    const std::vector<std::size_t>& count, const OutlineConfig& config, bool trace,
+                    std::vector<RegionOutline>& regions) {
+  detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
+    if (trace) detail::OutlineOrganized(cloud, usable, planes, config, par, regions);
+    OutlineFromPoints(cloud, usable, planes, count, config, trace, par, regions);
+  });
+}
+
 }  // namespace
 
 void Validate(const OutlineConfig& c) {
@@ -268,10 +279,7 @@ OutlineResult ExtractOutlines(const PointCloud& cloud, const std::vector<std::ui
     else if (count[k] < 3) region.status = OutlineStatus::kTooFewPoints;
   }
   const bool trace = config.method == OutlineMethod::kConcave && cloud.organized();
-  detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
-    if (trace) detail::OutlineOrganized(cloud, usable, planes, config, par, result.regions);
-    OutlineFromPoints(cloud, usable, planes, count, config, trace, par, result.regions);
-  });
+  OutlineRegions(cloud, usable, planes, count, config, trace, result.regions);
   return result;
 }
 

@@ -343,7 +343,7 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
     const PlaneLifter lift(rays, planes[k - 1], frame);
     drop.labels[k] = lift.DropThresholds(config.min_polygon_area_m2, config.min_hole_area_m2);
   }
-  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height, &drop);
+  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height, &drop, TraceBands(par, cloud.height));
   std::vector<std::vector<std::uint32_t>> by_label(planes.size() + 1);
   for (std::uint32_t r = 0; r < traced.rings.size(); ++r) {
     if (traced.rings[r].label > planes.size())  // statistics given for other labels

@@ -101,8 +101,11 @@ struct CornerRings {
   std::vector<std::array<std::int32_t, 4>> dropped_island_box;
 };
 /// Every ring of every non-zero label as pixel-corner rings. `labels` has width·height entries.
+/// `bands` > 1: the rows are split into that many bands traced as parallel tasks (in the current
+/// task arena), each ring by the band where the serial scan starts it; the output is the serial
+/// one (bands = 1), the same rings in the same order with the same vertices.
 CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
-                             std::uint32_t height, const SinglePixelDrop* drop = nullptr);
+                             std::uint32_t height, const SinglePixelDrop* drop = nullptr, std::size_t bands = 1);
 
 /// Image position of a vertex (pixel centres at integer coordinates).
 Eigen::Vector2d ImagePosition(const ContourVertex& v, std::uint32_t width);

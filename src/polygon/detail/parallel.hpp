@@ -3,6 +3,7 @@
 // construction: every index writes only its own result slot, and the caller gathers the slots in
 // index order, so the output is the serial loop's for any thread count.
 #include <cstddef>
+#include <algorithm>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -28,6 +29,17 @@ void RunWithThreads(int threads, Body&& body) {
   if (threads <= 0 || threads == current) return body(Parallel{current <= 1});
   oneapi::tbb::task_arena arena(threads);
   arena.execute([&] { body(Parallel{false}); });
+}
+
+// How many row bands the label grid's trace is split into (TraceCornerRings): 1 when serial, else
+// the arena's concurrency, with bands of at least kMinBandRows rows (a ring that crosses a band's
+// top edge is walked again by that band and dropped there, so thin bands would repeat the long
+// rings' walks: +11 to +13 % instructions in all with 2 bands of 240 rows, session 16).
+inline std::size_t TraceBands(const Parallel& p, std::size_t height) {
+  constexpr std::size_t kMinBandRows = 64;
+  if (p.serial) return 1;
+  const auto workers = static_cast<std::size_t>(oneapi::tbb::this_task_arena::max_concurrency());
+  return std::max<std::size_t>(1, std::min(workers, height / kMinBandRows));
 }
 
 // fn(i) for every i in [0, n): in order when serial, else one task per index (the items are few
