@@ -6,3 +6,5 @@ if(meshoptimizer_FOUND)
   target_link_libraries(facet_polygon_tests PRIVATE meshoptimizer::meshoptimizer)
   target_compile_definitions(facet_polygon_tests PRIVATE FACET_HAVE_MESHOPTIMIZER=1)
 endif()
+# The parallel outlines' tests run inside their own task arenas and loops.
+target_link_libraries(facet_polygon_tests PRIVATE TBB::tbb)
