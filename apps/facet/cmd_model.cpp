@@ -26,6 +26,7 @@ struct ModelOptions {
   bool simplify_given = false;  // --simplify-px: a fixed τ instead of the sensor model's
   std::string noise = "none";   // --noise: as facet planes
   double merge_cell_m = polygon::MapMergeConfig{}.cell_m;
+  int threads = polygon::OutlineConfig{}.threads;  // --threads: outlines and triangulation
   bool merge = false;
   bool json = false;
 };
@@ -53,6 +54,8 @@ pipeline::PolygonStageConfig ModelStageConfig(const ModelOptions& o) {
   config.outline.simplify_pixels = o.simplify_px;
   if (o.simplify_given) config.outline.noise_tolerance = false;
   config.mesh.surface = o.surface == "quadtree" ? polygon::SurfaceKind::kQuadtree : polygon::SurfaceKind::kPolygons;
+  config.outline.threads = o.threads;
+  config.mesh.threads = o.threads;
   return config;
 }
 
@@ -143,6 +146,10 @@ void RegisterModel(CLI::App& app, Action& action) {
   sub->add_option("--merge-cell", o->merge_cell_m,
                   "folder: raster cell of the merged polygons' union [m] (default " + Number(o->merge_cell_m) + ")")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--threads", o->threads,
+                  "threads for the outlines and triangles (1: serial, 0: all cores; default " +
+                      std::to_string(o->threads) + "; the model is the same for every value)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--polygons", o->polygons_path, "also write the polygons as JSON");
   sub->add_option("--image-out", o->image_path,
                   "also write a PNG of the model seen by the input's camera (organized input)");

@@ -168,7 +168,8 @@ int Main(int argc, char** argv) {
   app.add_flag("--model-stats", model_stats,
                "also print each frame's model area, compression and point-to-model error");
   std::vector<int> thread_counts{1, 2};
-  app.add_option("--threads", thread_counts, "Facet's thread counts, interleaved in every round (0: TBB's default)")
+  app.add_option("--threads", thread_counts,
+                 "Facet's thread counts, interleaved in every round (0: TBB's default)")
       ->delimiter(',')
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
@@ -215,7 +216,8 @@ int Main(int argc, char** argv) {
         mesh_config.threads = thread_counts[ti];
         const auto w0 = Clock::now();
         const double c0 = ThreadCpuMs(), p0 = ProcessCpuMs();
-        const polygon::OutlineResult o = polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
+        const polygon::OutlineResult o =
+            polygon::ExtractOutlines(frame.cloud, seg.labels, planes, stats, outline);
         const auto a = o.AllPolygons();
         const TriangleMesh m = polygon::BuildModelMesh(a, mesh_config);
         const double w = Ms(w0, Clock::now()), c = ThreadCpuMs() - c0, pc = ProcessCpuMs() - p0;
@@ -296,21 +298,34 @@ int Main(int argc, char** argv) {
     for (std::size_t ti = 0; ti < nt; ++ti) {
       const bool same = hash_by[ti] == hash;
       hashes_agree = hashes_agree && same;
-      std::fprintf(stderr, "  threads %d: wall %.3f ms, thread CPU %.3f ms, process CPU %.3f ms, hash %016llx%s\n",
+      std::fprintf(stderr,
+                   "  threads %d: wall %.3f ms, thread CPU %.3f ms, process CPU %.3f ms, hash %016llx%s\n",
                    thread_counts[ti], Median(wall_by[ti]), Median(cpu_by[ti]), Median(process_by[ti]),
                    static_cast<unsigned long long>(hash_by[ti]), same ? "" : "  DIFFERS");
       char hex[17];
       std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash_by[ti]));
-      by_threads.push_back({{"threads", thread_counts[ti]}, {"wall_ms", Median(wall_by[ti])},
-                            {"thread_cpu_ms", Median(cpu_by[ti])}, {"process_cpu_ms", Median(process_by[ti])},
+      by_threads.push_back({{"threads", thread_counts[ti]},
+                            {"wall_ms", Median(wall_by[ti])},
+                            {"thread_cpu_ms", Median(cpu_by[ti])},
+                            {"process_cpu_ms", Median(process_by[ti])},
                             {"output_hash", hex}});
     }
-    json.push_back({{"frame", frame.name}, {"planes", seg.planes.size()}, {"points", points},
-                    {"facet_ms", f}, {"facet_thread_cpu_ms", f_cpu}, {"facet_region_statistics_ms", st},
-                    {"polygons", polygons}, {"vertices", vertices}, {"triangles", triangles},
-                    {"tolerance_px_min", tau_min}, {"tolerance_px_max", tau_max},
-                    {"pcl_concave_hull_ms", p}, {"pcl_rings", pcl.rings}, {"pcl_rings_not_simple", pcl.invalid_rings},
-                    {"alpha_m", alpha}, {"facet_by_threads", by_threads}});
+    json.push_back({{"frame", frame.name},
+                    {"planes", seg.planes.size()},
+                    {"points", points},
+                    {"facet_ms", f},
+                    {"facet_thread_cpu_ms", f_cpu},
+                    {"facet_region_statistics_ms", st},
+                    {"polygons", polygons},
+                    {"vertices", vertices},
+                    {"triangles", triangles},
+                    {"tolerance_px_min", tau_min},
+                    {"tolerance_px_max", tau_max},
+                    {"pcl_concave_hull_ms", p},
+                    {"pcl_rings", pcl.rings},
+                    {"pcl_rings_not_simple", pcl.invalid_rings},
+                    {"alpha_m", alpha},
+                    {"facet_by_threads", by_threads}});
   }
   WriteReport(options, "polygons", md.str(), json);
   if (!hashes_agree) std::fputs("output hashes differ between thread counts\n", stderr);

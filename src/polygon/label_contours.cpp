@@ -67,7 +67,8 @@ void Walk(const Grid& grid, std::uint32_t label, int i0, int j0, int k0, std::ve
   std::ptrdiff_t c0 = static_cast<std::ptrdiff_t>(j) * w + i;
   do {
     const std::ptrdiff_t f = c0 + offset[static_cast<std::size_t>(k)];
-    if (!kBanded || (f >= mark_begin && f < mark_end)) seen[f] = static_cast<std::uint8_t>(seen[f] | (1u << k));
+    if (!kBanded || (f >= mark_begin && f < mark_end))
+      seen[f] = static_cast<std::uint8_t>(seen[f] | (1u << k));
     const std::size_t k2 = static_cast<std::size_t>((k + 2) & 3), k3 = static_cast<std::size_t>((k + 3) & 3);
     bool b3, b2;
     if (static_cast<unsigned>(i) < last_i && static_cast<unsigned>(j) < last_j) {  // all four corners inside
@@ -201,8 +202,8 @@ namespace {
 // that has a horizontal step above v0 started in an earlier band: it is walked (marking the band's
 // steps) and dropped.
 template <bool kBanded>
-void TraceBand(const Grid& grid, const SinglePixelDrop* drop, int v0, int v1, std::vector<std::uint8_t>& visited,
-               CornerRings& out) {
+void TraceBand(const Grid& grid, const SinglePixelDrop* drop, int v0, int v1,
+               std::vector<std::uint8_t>& visited, CornerRings& out) {
   const int w = grid.width(), h = grid.height();
   const auto band_begin = static_cast<std::ptrdiff_t>(v0) * w, band_end = static_cast<std::ptrdiff_t>(v1) * w;
   // Room for a vertex per four pixels up front (memory only; pages are touched as they fill):
@@ -265,7 +266,8 @@ void TraceBand(const Grid& grid, const SinglePixelDrop* drop, int v0, int v1, st
     ring.first = static_cast<std::uint32_t>(out.vertices.size());
     bool earlier = false;  // a horizontal step (k = 0 or 2) above the band: started before it
     Walk<kBanded>(grid, label, i0, j0, k0, visited, band_begin, band_end, [&](const Step& s) {
-      if constexpr (kBanded) earlier = earlier || ((s.k & 1) == 0 && static_cast<std::ptrdiff_t>(s.pixel) < band_begin);
+      if constexpr (kBanded)
+        earlier = earlier || ((s.k & 1) == 0 && static_cast<std::ptrdiff_t>(s.pixel) < band_begin);
       if (s.exit == ((s.k + 2) & 3)) return;  // straight on: no corner
       // The cell's centre is the pixel corner; at a saddle, 1/64 px towards F's centre.
       constexpr int kHalf = kCornerScale / 2;
@@ -332,8 +334,8 @@ CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint
   // scan's (its order is row by row).
   const auto row = [&](std::size_t b) { return static_cast<int>(b * height / b_count); };
   std::vector<CornerRings> part(b_count);
-  ForEachIndex(Parallel{false}, b_count, [&](std::size_t b) { TraceBand<true>(grid, drop, row(b), row(b + 1), visited, part[b]);
-  });
+  ForEachIndex(Parallel{false}, b_count,
+               [&](std::size_t b) { TraceBand<true>(grid, drop, row(b), row(b + 1), visited, part[b]); });
   CornerRings out = std::move(part[0]);
   for (std::size_t b = 1; b < b_count; ++b) {
     const auto offset = static_cast<std::uint32_t>(out.vertices.size());

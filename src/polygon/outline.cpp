@@ -77,7 +77,8 @@ void OutlineFromPoints(const PointCloud& cloud, const std::vector<std::uint32_t>
   for (const std::size_t k : labels) members[k].reserve(count[k]);
   for (std::size_t i = 0; i < usable.size(); ++i) {
     if (usable[i] > k_max)  // statistics not of these labels
-      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(usable[i]) + " exceeds the planes");
+      throw std::invalid_argument("ExtractOutlines: label " + std::to_string(usable[i]) +
+                                  " exceeds the planes");
     if (wanted[usable[i]]) members[usable[i]].push_back(i);
   }
   detail::ForEachIndex(par, labels.size(), [&](std::size_t j) {
@@ -88,9 +89,9 @@ void OutlineFromPoints(const PointCloud& cloud, const std::vector<std::uint32_t>
 
 // Both methods with config.threads (a function apart, so that no lambda's name holds
 // ExtractOutlines: the profiles toggle on that name).
-void OutlineRegions(const PointCloud& cloud, const std::vector<std::uint32_t>& usable, const std::vector<Plane>& planes,
-                    const std::vector<std::size_t>& count, const OutlineConfig& config, bool trace,
-                    std::vector<RegionOutline>& regions) {
+void OutlineRegions(const PointCloud& cloud, const std::vector<std::uint32_t>& usable,
+                    const std::vector<Plane>& planes, const std::vector<std::size_t>& count,
+                    const OutlineConfig& config, bool trace, std::vector<RegionOutline>& regions) {
   detail::RunWithThreads(config.threads, [&](const detail::Parallel& par) {
     if (trace) detail::OutlineOrganized(cloud, usable, planes, config, par, regions);
     OutlineFromPoints(cloud, usable, planes, count, config, trace, par, regions);

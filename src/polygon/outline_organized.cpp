@@ -1,5 +1,6 @@
 // Concave outlines of organized clouds: the pixel-corner rings of the label grid lifted onto the
 // planes along the viewing rays (outline.hpp).
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,8 +10,6 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 #include "detail/label_contours.hpp"
 #include "detail/lift_rings.hpp"
@@ -249,17 +248,18 @@ double PartTolerance(const RegionRings& rr, const Part& part, double outer_area_
 // One part's simplification: its inputs, then its result (written by the task that runs it).
 struct PartJob {
   const Part* part = nullptr;
-  double area = 0.0;       // [m²] traced area, holes subtracted
+  double area = 0.0;  // [m²] traced area, holes subtracted
   Polygon2 polygon;
-  double used = 0.0;       // τ used [px]
+  double used = 0.0;  // τ used [px]
   bool ok = false;
 };
 
 // The polygons of one region; false when its rings do not lift to valid polygons. The parts are
 // simplified as independent tasks (`par`) and gathered in the serial order.
 bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ring_ids, const RayField& rays,
-                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config, const Parallel& par,
-                 std::vector<Eigen::Vector2d>& image, std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
+                 const Plane& plane, const PlaneFrame& frame, const OutlineConfig& config,
+                 const Parallel& par, std::vector<Eigen::Vector2d>& image,
+                 std::vector<Eigen::Vector2d>& lifted, RegionOutline& region) {
   RegionRings rr;
   const PlaneLifter lift(rays, plane, frame);
   const std::array<std::int32_t, 4>& dropped_box = region.plane_id < traced.dropped_island_box.size()
@@ -302,9 +302,10 @@ bool BuildRegion(const CornerRings& traced, const std::vector<std::uint32_t>& ri
   ForEachIndex(par, jobs.size(), [&](std::size_t j) {
     PartJob& job = jobs[j];
     const double tolerance =
-        config.noise_tolerance ? PartTolerance(rr, *job.part, traced.rings[ring_ids[job.part->outer]].signed_area_px,
-                                               plane, frame, rays.origin(), config)
-                               : config.simplify_pixels;
+        config.noise_tolerance
+            ? PartTolerance(rr, *job.part, traced.rings[ring_ids[job.part->outer]].signed_area_px, plane,
+                            frame, rays.origin(), config)
+            : config.simplify_pixels;
     job.ok = SimplifyPart(rr, *job.part, job.area, tolerance, config, job.polygon, job.used);
   });
   // Each polygon with its area: the sort below compares areas, computed once each (the same
@@ -343,7 +344,8 @@ void OutlineOrganized(const PointCloud& cloud, const std::vector<std::uint32_t>&
     const PlaneLifter lift(rays, planes[k - 1], frame);
     drop.labels[k] = lift.DropThresholds(config.min_polygon_area_m2, config.min_hole_area_m2);
   }
-  const CornerRings traced = TraceCornerRings(labels, cloud.width, cloud.height, &drop, TraceBands(par, cloud.height));
+  const CornerRings traced =
+      TraceCornerRings(labels, cloud.width, cloud.height, &drop, TraceBands(par, cloud.height));
   std::vector<std::vector<std::uint32_t>> by_label(planes.size() + 1);
   for (std::uint32_t r = 0; r < traced.rings.size(); ++r) {
     if (traced.rings[r].label > planes.size())  // statistics given for other labels

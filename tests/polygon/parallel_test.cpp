@@ -1,9 +1,9 @@
 // Parallel outlines (OutlineConfig::threads, ModelMeshConfig::threads) against the serial run,
 // bit for bit, on random and simulated label images; the trace's row bands against one band.
 #include <gtest/gtest.h>
-
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -32,8 +32,10 @@ void ExpectSameOutlines(const OutlineResult& a, const OutlineResult& b, const st
     ASSERT_EQ(x.polygons.size(), y.polygons.size()) << what << " region " << k;
     for (std::size_t p = 0; p < x.polygons.size(); ++p) {
       EXPECT_EQ(x.polygons[p].plane_id, y.polygons[p].plane_id) << what;
-      EXPECT_EQ(x.polygons[p].polygon.outer, y.polygons[p].polygon.outer) << what << " region " << k << " part " << p;
-      EXPECT_EQ(x.polygons[p].polygon.holes, y.polygons[p].polygon.holes) << what << " region " << k << " part " << p;
+      EXPECT_EQ(x.polygons[p].polygon.outer, y.polygons[p].polygon.outer)
+          << what << " region " << k << " part " << p;
+      EXPECT_EQ(x.polygons[p].polygon.holes, y.polygons[p].polygon.holes)
+          << what << " region " << k << " part " << p;
     }
   }
 }
@@ -50,6 +52,7 @@ void ExpectSameMeshes(const TriangleMesh& a, const TriangleMesh& b, const std::s
 std::size_t ExpectSameForEveryThreadCount(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                                           const std::vector<Plane>& planes, OutlineConfig config,
                                           const std::string& what) {
+  EXPECT_EQ(OutlineConfig{}.threads, 1);  // the default is serial
   config.threads = 1;
   const OutlineResult serial = ExtractOutlines(cloud, labels, planes, config);
   const TriangleMesh serial_mesh = BuildModelMesh(serial.AllPolygons(), {SurfaceKind::kPolygons, {}, 1});
@@ -58,8 +61,8 @@ std::size_t ExpectSameForEveryThreadCount(const PointCloud& cloud, const std::ve
     const std::string label = what + " threads " + std::to_string(threads);
     const OutlineResult parallel = ExtractOutlines(cloud, labels, planes, config);
     ExpectSameOutlines(serial, parallel, label);
-    ExpectSameMeshes(serial_mesh, BuildModelMesh(parallel.AllPolygons(), {SurfaceKind::kPolygons, {}, threads}),
-                     label);
+    ExpectSameMeshes(serial_mesh,
+                     BuildModelMesh(parallel.AllPolygons(), {SurfaceKind::kPolygons, {}, threads}), label);
   }
   return serial.AllPolygons().size();
 }
@@ -73,8 +76,8 @@ TEST(ParallelOutlines, RandomLabelImagesEqualTheSerialOnes) {
   for (int trial = 0; trial < 120; ++trial) {
     const std::uint32_t w = trial % 3 == 0 ? 160 : 90, h = trial % 3 == 0 ? 150 : 70;  // 150 rows: 2 bands
     const std::uint32_t labels_n = 2 + static_cast<std::uint32_t>(trial % 6);
-    const PointCloud cloud = testing::PlaneCloud(w, h, plane, trial % 2 == 0, trial % 4 < 2 ? 0.0 : 0.01, trial,
-                                                 trial % 4 == 3 ? 0.004 : 0.0);
+    const PointCloud cloud = testing::PlaneCloud(w, h, plane, trial % 2 == 0, trial % 4 < 2 ? 0.0 : 0.01,
+                                                 trial, trial % 4 == 3 ? 0.004 : 0.0);
     const auto labels = testing::RandomBlobs(w, h, labels_n, rng);
     OutlineConfig config;
     if (trial % 2 == 1) {  // every part and hole, down to single pixels
@@ -95,7 +98,8 @@ TEST(ParallelOutlines, SimulatedFramesEqualTheSerialOnes) {
   const sensor::RoomConfig room;
   const testing::GroundTruthFrame kinect =
       testing::Simulate(sensor::MakeRoom(room), sensor::RoomPath(room, 1)[0], sensor::KinectCamera());
-  EXPECT_GT(ExpectSameForEveryThreadCount(kinect.cloud, kinect.labels, kinect.planes, {}, "kinect room"), 10u);
+  EXPECT_GT(ExpectSameForEveryThreadCount(kinect.cloud, kinect.labels, kinect.planes, {}, "kinect room"),
+            10u);
   OutlineConfig convex;
   convex.method = OutlineMethod::kConvex;
   EXPECT_GT(ExpectSameForEveryThreadCount(kinect.cloud, kinect.labels, kinect.planes, convex, "convex"), 5u);
@@ -123,11 +127,15 @@ TEST(ParallelOutlines, InsideACallersArenaAndNestedLoops) {
   serial_config.threads = 1;
   const OutlineResult serial = ExtractOutlines(cloud, labels, planes, serial_config);
   ASSERT_FALSE(serial.AllPolygons().empty());
+  OutlineConfig tbb_default;
+  tbb_default.threads = 0;
   oneapi::tbb::task_arena one(1);
-  one.execute([&] { ExpectSameOutlines(serial, ExtractOutlines(cloud, labels, planes), "arena of 1"); });
+  one.execute(
+      [&] { ExpectSameOutlines(serial, ExtractOutlines(cloud, labels, planes, tbb_default), "arena of 1"); });
   std::vector<OutlineResult> results(8);
-  oneapi::tbb::parallel_for(std::size_t{0}, results.size(),
-                            [&](std::size_t i) { results[i] = ExtractOutlines(cloud, labels, planes); });
+  oneapi::tbb::parallel_for(std::size_t{0}, results.size(), [&](std::size_t i) {
+    results[i] = ExtractOutlines(cloud, labels, planes, tbb_default);
+  });
   for (const OutlineResult& r : results) ExpectSameOutlines(serial, r, "nested");
 }
 
@@ -136,7 +144,8 @@ TEST(ParallelOutlines, InsideACallersArenaAndNestedLoops) {
 TEST(ParallelOutlines, TraceBandsEqualOneBand) {
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 60; ++trial) {
-    const std::uint32_t w = 50 + 7 * static_cast<std::uint32_t>(trial % 5), h = 40 + 11 * static_cast<std::uint32_t>(trial % 4);
+    const std::uint32_t w = 50 + 7 * static_cast<std::uint32_t>(trial % 5),
+                        h = 40 + 11 * static_cast<std::uint32_t>(trial % 4);
     const auto labels = testing::RandomBlobs(w, h, 4, rng);
     detail::SinglePixelDrop drop;
     drop.labels.resize(5);
@@ -146,10 +155,12 @@ TEST(ParallelOutlines, TraceBandsEqualOneBand) {
       l.hole_w = 0.5;
       if (trial % 4 < 2) l.outer_k = l.hole_k = 0.05;  // and walked rings under 20 px²
     }
-    const detail::CornerRings one = detail::TraceCornerRings(labels, w, h, trial % 3 == 0 ? nullptr : &drop, 1);
+    const detail::CornerRings one =
+        detail::TraceCornerRings(labels, w, h, trial % 3 == 0 ? nullptr : &drop, 1);
     ASSERT_FALSE(one.rings.empty());
     for (const std::size_t bands : {2, 3, 5, 17, 1000}) {
-      const detail::CornerRings many = detail::TraceCornerRings(labels, w, h, trial % 3 == 0 ? nullptr : &drop, bands);
+      const detail::CornerRings many =
+          detail::TraceCornerRings(labels, w, h, trial % 3 == 0 ? nullptr : &drop, bands);
       ASSERT_EQ(one.rings.size(), many.rings.size()) << "trial " << trial << " bands " << bands;
       for (std::size_t r = 0; r < one.rings.size(); ++r) {
         EXPECT_EQ(one.rings[r].label, many.rings[r].label);

@@ -25,10 +25,10 @@ enum class SurfaceKind : std::uint8_t {
 struct ModelMeshConfig {
   SurfaceKind surface = SurfaceKind::kPolygons;
   QuadtreeConfig quadtree;  ///< used with kQuadtree
-  /// [threads], >= 0: the polygons are triangulated as independent tasks, 1: serial on the calling
-  /// thread, 0: oneTBB's default (the caller's current task arena), N > 1: a task arena of N
+  /// [threads], >= 0: threads triangulating the polygons (one task each): 1 (default): serial on
+  /// the calling thread; 0: oneTBB's default (the caller's current task arena); N > 1: N threads
   /// (as OutlineConfig::threads). The mesh is bit-identical for every value.
-  int threads = 0;
+  int threads = 1;
 };
 
 /// A distinct, deterministic colour per plane id (0xAARRGGBB, opaque; id 0 grey).

@@ -69,14 +69,16 @@ struct OutlineConfig {
   double grid_cell_factor = 1.5;      ///< [-], >= 1: unorganized grid cell in units of the point spacing
   double grid_cell_m = 0.0;           ///< [m], >= 0: fixed unorganized grid cell (0 = automatic)
   std::size_t max_grid_cells = 4'000'000;  ///< [cells], >= 16: the automatic cell grows to stay below
-  /// [threads], >= 0: threads for the per-region work (organized: lifting, simplification, repair
-  /// and validity of each region's parts; else each region's grid or convex outline; the label
-  /// grid's trace stays serial). 1: serial, on the calling thread only. 0: oneTBB's default, the
-  /// caller's current task arena (every core, or as many as an enclosing tbb::task_arena allows;
-  /// called from a caller's own parallel loop, its tasks join that loop's arena, no extra
-  /// threads). N > 1: a task arena of N for the call. Every value gives bit-identical output (each
-  /// region and part is computed alone and gathered in the serial order).
-  int threads = 0;
+  /// [threads], >= 0: threads for the outlines (organized: the label grid's trace in row bands, then
+  /// each region's lifting and each part's simplification, repair and validity; else each region's
+  /// grid or convex outline). 1 (default): serial, on the calling thread only, never competing with
+  /// the caller's own threads. 0: oneTBB's default, the caller's current task arena (every core,
+  /// or as many as an enclosing tbb::task_arena allows; called from a caller's own TBB loop, its
+  /// tasks join that loop's arena: no extra threads). N > 1: N threads (the current arena when its
+  /// concurrency is N, else a task arena made for the call, whose workers may join too late to help
+  /// a call of a millisecond: prefer 0 inside an arena of N). Every value gives bit-identical
+  /// output (each band, region and part is computed alone and gathered in the serial order).
+  int threads = 1;
 };
 /// Throws std::invalid_argument naming the field and value.
 void Validate(const OutlineConfig& config);

@@ -105,7 +105,8 @@ struct CornerRings {
 /// task arena), each ring by the band where the serial scan starts it; the output is the serial
 /// one (bands = 1), the same rings in the same order with the same vertices.
 CornerRings TraceCornerRings(const std::vector<std::uint32_t>& labels, std::uint32_t width,
-                             std::uint32_t height, const SinglePixelDrop* drop = nullptr, std::size_t bands = 1);
+                             std::uint32_t height, const SinglePixelDrop* drop = nullptr,
+                             std::size_t bands = 1);
 
 /// Image position of a vertex (pixel centres at integer coordinates).
 Eigen::Vector2d ImagePosition(const ContourVertex& v, std::uint32_t width);

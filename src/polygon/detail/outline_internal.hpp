@@ -2,8 +2,8 @@
 // Shared steps of the outline methods (outline.hpp).
 #include <vector>
 
-#include "parallel.hpp"
 #include "facet/polygon/outline.hpp"
+#include "parallel.hpp"
 
 namespace facet::polygon::detail {
 

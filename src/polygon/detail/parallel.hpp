@@ -2,13 +2,13 @@
 // The polygon module's parallel loops (oneTBB; kept out of the public headers). Deterministic by
 // construction: every index writes only its own result slot, and the caller gathers the slots in
 // index order, so the output is the serial loop's for any thread count.
-#include <cstddef>
-#include <algorithm>
-
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cstddef>
 
 namespace facet::polygon::detail {
 
