@@ -1,6 +1,5 @@
 // Concave outlines of organized clouds: the pixel-corner rings of the label grid lifted onto the
 // planes along the viewing rays (outline.hpp).
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 #include "detail/label_contours.hpp"
 #include "detail/lift_rings.hpp"

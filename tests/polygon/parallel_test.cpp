@@ -1,12 +1,14 @@
 // Parallel outlines (OutlineConfig::threads, ModelMeshConfig::threads) against the serial run,
 // bit for bit, on random and simulated label images; the trace's row bands against one band.
 #include <gtest/gtest.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/task_arena.h>
 
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include "../../src/polygon/detail/label_contours.hpp"
 #include "facet/polygon/model.hpp"
@@ -17,8 +19,7 @@
 namespace facet::polygon {
 namespace {
 
-// Every field of two outline results, doubles compared by value (== on the bits' numbers: equal
-// rings have equal vertices, not merely close ones).
+// Every field of two outline results, doubles compared with == (the same bits, not merely close).
 void ExpectSameOutlines(const OutlineResult& a, const OutlineResult& b, const std::string& what) {
   ASSERT_EQ(a.regions.size(), b.regions.size()) << what;
   for (std::size_t k = 0; k < a.regions.size(); ++k) {

@@ -2,13 +2,13 @@
 // The polygon module's parallel loops (oneTBB; kept out of the public headers). Deterministic by
 // construction: every index writes only its own result slot, and the caller gathers the slots in
 // index order, so the output is the serial loop's for any thread count.
+#include <algorithm>
+#include <cstddef>
+
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/task_arena.h>
-
-#include <algorithm>
-#include <cstddef>
 
 namespace facet::polygon::detail {
 
@@ -33,8 +33,9 @@ void RunWithThreads(int threads, Body&& body) {
 
 // How many row bands the label grid's trace is split into (TraceCornerRings): 1 when serial, else
 // the arena's concurrency, with bands of at least kMinBandRows rows (a ring that crosses a band's
-// top edge is walked again by that band and dropped there, so thin bands would repeat the long
-// rings' walks: +11 to +13 % instructions in all with 2 bands of 240 rows, session 16).
+// top edge is walked again by that band and dropped there, so thin bands repeat the long rings'
+// walks: with TBB's own cost, a 640×480 frame's parallel run took +11 to +13 % instructions in all
+// with 2 bands, +19 to +23 % with 4, session 16).
 inline std::size_t TraceBands(const Parallel& p, std::size_t height) {
   constexpr std::size_t kMinBandRows = 64;
   if (p.serial) return 1;
