@@ -9,6 +9,7 @@
 
 #include "facet/io/pcd.hpp"
 #include "facet/segmentation/ransac_icp.hpp"
+#include "mosd_table.hpp"
 #include "support/test_data.hpp"
 
 namespace facet {
@@ -76,39 +77,12 @@ TEST(RansacIcpConnected, DeterministicForAGivenSeed) {
   EXPECT_EQ(ExtractPlanesRansacIcp(cloud, config).labels, ExtractPlanesRansacIcp(cloud, config).labels);
 }
 
-// The mOSD table (labels 1..9) is one plane with >= 80 % overlap both ways and no object
-// (label / 10) has more than 25 % of its points on it, as tests/segmentation/mosd_test.cpp asks
-// of the grower.
+// The mOSD check the grower's tests make (mosd_table.hpp), on RANSAC + ICP's planes.
 void CheckMosdFrame(const std::filesystem::path& path) {
   SCOPED_TRACE(path.string());
   const PointCloud cloud = io::ReadPcd(path);
   ASSERT_EQ(cloud.labels.size(), cloud.size());
-  const SegmentationResult r = ExtractPlanesRansacIcp(cloud, KinectRansac(true));
-  ASSERT_EQ(r.status, SegmentationStatus::kOk);
-  std::map<std::uint32_t, std::size_t> on_table, plane_size, object, object_on_table;
-  std::size_t table = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (r.labels[i] != 0) ++plane_size[r.labels[i]];
-    if (cloud.labels[i] >= 1 && cloud.labels[i] <= 9) {
-      ++table;
-      if (r.labels[i] != 0) ++on_table[r.labels[i]];
-    }
-  }
-  ASSERT_GT(table, 0u);
-  std::uint32_t best = 0;
-  std::size_t overlap = 0;
-  for (const auto& [id, n] : on_table)
-    if (n > overlap) std::tie(best, overlap) = std::pair{id, n};
-  ASSERT_NE(best, 0u) << "no plane on the table";
-  EXPECT_GE(static_cast<double>(overlap) / static_cast<double>(table), 0.8) << "table recall";
-  EXPECT_GE(static_cast<double>(overlap) / static_cast<double>(plane_size[best]), 0.8) << "table precision";
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (cloud.labels[i] < 10) continue;
-    ++object[cloud.labels[i] / 10];
-    if (r.labels[i] == best) ++object_on_table[cloud.labels[i] / 10];
-  }
-  for (const auto& [k, n] : object)
-    EXPECT_LE(static_cast<double>(object_on_table[k]) / static_cast<double>(n), 0.25) << "object " << k << " merged";
+  test::ExpectTableFoundAndObjectsKeptApart(cloud, ExtractPlanesRansacIcp(cloud, KinectRansac(true)));
 }
 
 TEST(RansacIcpConnected, MosdAllFramesTableFoundAndObjectsKeptApart) {
