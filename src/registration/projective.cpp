@@ -149,8 +149,7 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
   out.normal = fit.eigenvectors.col(0).cast<float>().normalized();
   // √λ1 against half the footprint z / f of one pixel (PixelPlane::noisy).
-  const double footprint = z / focal_px_;
-  out.noisy = fit.eigenvalues(0) > 0.25 * footprint * footprint;
+  out.noisy = fit.eigenvalues(0) > 0.25 * pixel_m * pixel_m;
   return out;
 }
 

@@ -19,7 +19,7 @@ inline constexpr std::size_t kSourceLevelStride = 4;
 
 /// A coarse level is left once a step lowers χ² (in units of the residual variance) by less than
 /// this [-]: the step is then within one standard deviation of that level's estimate (Δχ² = 1 bounds
-/// a parameter's 68 % interval; Press et al., Numerical Recipes, 3rd ed., §15.6.5), which the level
+/// a parameter's 68 % interval; Press et al., Numerical Recipes, 3rd ed., §15.6), which the level
 /// cannot resolve. A coarse level cannot reach the full level's stop (0.1): where the depth noise
 /// exceeds the pixel spacing (the simulated Kinect pair), its steps dither with χ² 0.2–1.4 on 5 k
 /// points, as each step re-draws the pixels of the points it moves across a pixel border.

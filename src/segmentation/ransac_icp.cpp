@@ -237,9 +237,11 @@ class Extractor {
   }
 
   // The moments of the current collection (inliers_, not empty).
-  PlaneAccumulator InlierMoments() const {
+  // The moments of the first n inliers (all by default).
+  PlaneAccumulator InlierMoments(std::size_t n = std::numeric_limits<std::size_t>::max()) const {
     PlaneAccumulator moments(Point(inliers_.front()));
-    for (std::uint32_t j : inliers_) moments.Add(Point(j));
+    n = std::min(n, inliers_.size());
+    for (std::size_t k = 0; k < n; ++k) moments.Add(Point(inliers_[k]));
     return moments;
   }
 
@@ -247,13 +249,18 @@ class Extractor {
   // a point's distance to the plane): about 1 for one plane under the noise model, larger for a plane
   // bridging two surfaces (noise-aware mode; σ = ε / epsilon_sigmas).
   double NormalizedMse(const Plane& plane) const {
+    return NormalizedSquaredSum(plane, inliers_.size()) / static_cast<double>(inliers_.size());
+  }
+  // Σ (distance / σ_d)² over the first n inliers (NormalizedMse's sum).
+  double NormalizedSquaredSum(const Plane& plane, std::size_t n) const {
     double sum = 0.0;
-    for (std::uint32_t j : inliers_) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = inliers_[k];
       const double z =
           plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / Tolerance(plane, j, AlongRay());
       sum += z * z;
     }
-    return sum / static_cast<double>(inliers_.size());
+    return sum;
   }
   // The seed's free neighbours: pixels `pixel_step` away (organized) or its kd-tree neighbours.
   void Neighbours(std::uint32_t seed) {
@@ -374,18 +381,10 @@ class Extractor {
 
   // The first n collected points are one plane under the noise model: the mean (distance / σ(r))²
   // to their least-squares plane is at most max_normalized_mse (the test a kept plane passes).
+  // (Connected() excludes along_ray, so Tolerance is the slab's k·σ(r) here.)
   bool OnePlane(std::size_t n) const {
-    PlaneAccumulator moments(Point(inliers_.front()));
-    for (std::size_t k = 0; k < n; ++k) moments.Add(Point(inliers_[k]));
-    const PlaneFit fit = moments.Fit();
-    if (!fit.valid) return false;
-    double sum = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t j = inliers_[k];
-      const double z = fit.plane.SignedDistance(Point(j)) * config_.epsilon_sigmas / SlabTolerance(j);
-      sum += z * z;
-    }
-    return sum <= config_.max_normalized_mse * static_cast<double>(n);
+    const PlaneFit fit = InlierMoments(n).Fit();
+    return fit.valid && NormalizedSquaredSum(fit.plane, n) <= config_.max_normalized_mse * static_cast<double>(n);
   }
 
   // The points adjacent to i: its 8 image neighbours (organized) or its kd-tree neighbours.
