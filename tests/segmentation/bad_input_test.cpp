@@ -24,7 +24,14 @@ std::vector<std::pair<std::string, Segmenter>> AllMethods() {
            }},
           {"grow-unorganized", [](const PointCloud& c) { return GrowRegionsUnorganized(c, GrowConfig{}); }},
           {"grow-largest", [](const PointCloud& c) { return GrowLargestPlanes(c, GrowLargestConfig{}); }},
-          {"ransac-icp", [](const PointCloud& c) { return ExtractPlanesRansacIcp(c, RansacIcpConfig{}); }}};
+          {"ransac-icp", [](const PointCloud& c) { return ExtractPlanesRansacIcp(c, RansacIcpConfig{}); }},
+          // The noise-aware mode runs the bounded, connected collection (connected_collection).
+          {"ransac-icp-connected", [](const PointCloud& c) {
+             RansacIcpConfig r;
+             r.noise_aware = true;
+             r.noise = RangeNoiseModel::Kinect();
+             return ExtractPlanesRansacIcp(c, r);
+           }}};
 }
 
 void ExpectEmpty(const PointCloud& cloud, SegmentationStatus status) {

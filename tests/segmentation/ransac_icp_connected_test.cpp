@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -75,6 +76,34 @@ TEST(RansacIcpConnected, DeterministicForAGivenSeed) {
   RansacIcpConfig config = KinectRansac(true);
   config.seed = 7;
   EXPECT_EQ(ExtractPlanesRansacIcp(cloud, config).labels, ExtractPlanesRansacIcp(cloud, config).labels);
+}
+
+// Bad pixels in the collection's path: every 7th pixel NaN, a block of pixels duplicating one
+// point, the cylinder also as an unorganized cloud (the kd-tree neighbours). Each gives a status of
+// kOk, at least one plane, labels within the planes, and no invalid point labelled.
+TEST(RansacIcpConnected, NanHolesDuplicatesAndUnorganizedInput) {
+  PointCloud organized = Cylinder(5);
+  for (std::size_t i = 0; i < organized.size(); i += 7)
+    organized.points[i] = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+  for (std::uint32_t v = 50; v < 60; ++v)
+    for (std::uint32_t u = 70; u < 80; ++u)
+      organized.points[organized.Index(u, v)] = organized.points[organized.Index(75, 55) + 1];
+  PointCloud unorganized = organized;
+  unorganized.width = static_cast<std::uint32_t>(unorganized.size());
+  unorganized.height = 1;
+  for (const PointCloud* cloud : {&organized, &unorganized}) {
+    SCOPED_TRACE(cloud->organized() ? "organized" : "unorganized");
+    const SegmentationResult r = ExtractPlanesRansacIcp(*cloud, KinectRansac(true));
+    ASSERT_EQ(r.status, SegmentationStatus::kOk) << ToString(r.status);
+    ASSERT_EQ(r.labels.size(), cloud->size());
+    EXPECT_FALSE(r.planes.empty());
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      ASSERT_LE(r.labels[i], r.planes.size());
+      if (!cloud->IsValid(i)) {
+        EXPECT_EQ(r.labels[i], 0u) << "an invalid point labelled";
+      }
+    }
+  }
 }
 
 // The mOSD check the grower's tests make (mosd_table.hpp), on RANSAC + ICP's planes.
