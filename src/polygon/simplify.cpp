@@ -199,16 +199,17 @@ std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
   if (!started_ || tol2 > tol2_) Start();
   tol2_ = tol2;
   // Split every open piece whose farthest vertex is beyond τ, then its halves, and so on; the
-  // pieces within τ stay open for a smaller τ.
-  std::vector<Piece> stack;
-  stack.swap(open_);
-  while (!stack.empty()) {
-    const Piece p = stack.back();
-    stack.pop_back();
+  // pieces within τ stay open for a smaller τ. The work stack is a member: its buffer (and
+  // open_'s, swapped with it) is reused by the next call, not allocated again.
+  stack_.clear();
+  stack_.swap(open_);
+  while (!stack_.empty()) {
+    const Piece p = stack_.back();
+    stack_.pop_back();
     if (p.worst_d2 > tol2) {
       keep_[p.worst_k % n] = 1;
-      Push(p.first, p.worst_k, stack);
-      Push(p.worst_k, p.last, stack);
+      Push(p.first, p.worst_k, stack_);
+      Push(p.worst_k, p.last, stack_);
     } else {
       open_.push_back(p);
     }
@@ -227,6 +228,7 @@ std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
       }
     }
   }
+  out.reserve(kept + (third < n ? 1 : 0));
   for (std::size_t k = 0; k < n; ++k)
     if (keep_[k] || k == third) out.push_back(k);
   return out;

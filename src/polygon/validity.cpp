@@ -22,11 +22,35 @@ bool OnSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::
          c.y() <= std::max(a.y(), b.y());
 }
 
+// Edge `index` of ring `ring`, from a to b; `next` is the position (in the sweep's edge list) of
+// the ring's following edge, so adjacency is two comparisons.
 struct Edge {
   std::uint32_t ring = 0;
   std::uint32_t index = 0;
   std::uint32_t ring_size = 0;
+  std::uint32_t next = 0;
   Eigen::Vector2d a, b;
+};
+
+// The edges of the rings in order, their vertices' bounding box and the edges' L1 lengths per axis.
+struct EdgeList {
+  std::vector<Edge> edges;
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero(), length = Eigen::Vector2d::Zero();
+
+  // Appends ring `r` (at least one vertex).
+  void Add(const Ring2& ring, std::uint32_t r) {
+    const auto n = static_cast<std::uint32_t>(ring.size());
+    const auto base = static_cast<std::uint32_t>(edges.size());
+    if (base == 0) lo = hi = ring[0];
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& a = ring[i];
+      const Eigen::Vector2d& b = ring[i + 1 < n ? i + 1 : 0];
+      lo = lo.cwiseMin(a);
+      hi = hi.cwiseMax(a);
+      length += (b - a).cwiseAbs();
+      edges.push_back({r, i, n, base + (i + 1 < n ? i + 1 : 0), a, b});
+    }
+  }
 };
 
 // An edge's bounding box (x: the sweep's axis, y: the other), what the sweep reads for every
@@ -36,14 +60,12 @@ struct EdgeBox {
   std::uint32_t edge = 0;
 };
 
-bool Adjacent(const Edge& e, const Edge& f) {
-  if (e.ring != f.ring) return false;
-  return (e.index + 1) % e.ring_size == f.index || (f.index + 1) % f.ring_size == e.index;
-}
+// Edges at positions ie and jf of the list.
+bool Adjacent(const Edge& e, std::uint32_t ie, const Edge& f, std::uint32_t jf) { return e.next == jf || f.next == ie; }
 
 // Adjacent edges meet only in their shared vertex unless one folds back onto the other.
-bool AdjacentOverlap(const Edge& e, const Edge& f) {
-  const Edge& first = (e.index + 1) % e.ring_size == f.index ? e : f;
+bool AdjacentOverlap(const Edge& e, const Edge& f, std::uint32_t jf) {
+  const Edge& first = e.next == jf ? e : f;
   const Edge& second = &first == &e ? f : e;
   const Eigen::Vector2d& p = first.a;
   const Eigen::Vector2d& q = first.b;  // == second.a
@@ -89,26 +111,10 @@ namespace {
 // pair of edges that touch or cross where they should not (non-adjacent edges with a common point,
 // adjacent ones folding back); it returns false to stop the sweep.
 template <typename OnCrossing>
-void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing) {
-  std::size_t count = 0;
-  for (const Ring2* ring : rings) count += ring->size();
-  if (count == 0) return;
-  std::vector<Edge> edges;
-  edges.reserve(count);
-  Eigen::Vector2d lo = rings[0]->empty() ? Eigen::Vector2d::Zero() : (*rings[0])[0], hi = lo;
-  Eigen::Vector2d length = Eigen::Vector2d::Zero();
-  for (std::uint32_t r = 0; r < rings.size(); ++r) {
-    const Ring2& ring = *rings[r];
-    const auto n = static_cast<std::uint32_t>(ring.size());
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d& a = ring[i];
-      const Eigen::Vector2d& b = ring[i + 1 < n ? i + 1 : 0];
-      lo = lo.cwiseMin(a);
-      hi = hi.cwiseMax(a);
-      length += (b - a).cwiseAbs();
-      edges.push_back({r, i, n, a, b});
-    }
-  }
+void SweepEdges(const EdgeList& list, OnCrossing&& on_crossing) {
+  const std::vector<Edge>& edges = list.edges;
+  if (edges.empty()) return;
+  const Eigen::Vector2d &lo = list.lo, &hi = list.hi, &length = list.length;
   const Eigen::Vector2d extent = hi - lo;
   const int axis = length.x() * extent.y() <= length.y() * extent.x() ? 0 : 1, other = 1 - axis;
   // The edges are ordered by their interval's start: first by a bucket of it (about one edge per
@@ -163,9 +169,9 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
       const Edge& e = edges[be.edge];
       const Edge& f = edges[bf.edge];
       bool crossing = false;
-      if (Adjacent(e, f)) {
+      if (Adjacent(e, be.edge, f, bf.edge)) {
         if (e.ring_size == 3) continue;  // a triangle of non-zero area folds nowhere
-        crossing = AdjacentOverlap(e, f);
+        crossing = AdjacentOverlap(e, f, bf.edge);
       } else {
         crossing = SegmentsIntersect(e.a, e.b, f.a, f.b);
       }
@@ -174,21 +180,18 @@ void SweepEdges(const std::vector<const Ring2*>& rings, OnCrossing&& on_crossing
   }
 }
 
-// The outer ring, then the holes.
-std::vector<const Ring2*> Rings(const Polygon2& polygon) {
-  std::vector<const Ring2*> rings{&polygon.outer};
-  for (const Ring2& hole : polygon.holes) rings.push_back(&hole);
-  return rings;
-}
-
 }  // namespace
 
 std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
-  const std::vector<const Ring2*> rings = Rings(polygon);
-  for (const Ring2* ring : rings)
-    if (ring->size() < 2) return {};
+  if (polygon.outer.size() < 2) return {};
+  for (const Ring2& hole : polygon.holes)
+    if (hole.size() < 2) return {};
+  EdgeList list;
+  list.edges.reserve(VertexCount(polygon));
+  list.Add(polygon.outer, 0);
+  for (std::uint32_t k = 0; k < polygon.holes.size(); ++k) list.Add(polygon.holes[k], k + 1);
   std::vector<EdgeRef> out;
-  SweepEdges(rings, [&out](EdgeRef e, EdgeRef f) {
+  SweepEdges(list, [&out](EdgeRef e, EdgeRef f) {
     out.push_back(e);
     out.push_back(f);
     return true;
@@ -199,16 +202,21 @@ std::vector<EdgeRef> CrossingEdges(const Polygon2& polygon) {
 }
 
 PolygonDefect FindDefect(const Polygon2& polygon) {
-  const std::vector<const Ring2*> rings = Rings(polygon);
+  // Each ring's own defects in ring order, then the orientations, then crossings; the sweep's
+  // edge list is built while the rings are checked (one pass over the vertices).
+  EdgeList list;
+  list.edges.reserve(VertexCount(polygon));
   bool wrong_orientation = false;  // reported after every ring's own defects
-  for (std::size_t r = 0; r < rings.size(); ++r) {
+  for (std::size_t r = 0; r <= polygon.holes.size(); ++r) {
+    const Ring2& ring = r == 0 ? polygon.outer : polygon.holes[r - 1];
     double area = 0.0;
-    if (const PolygonDefect d = RingDefect(*rings[r], area); d != PolygonDefect::kNone) return d;
+    if (const PolygonDefect d = RingDefect(ring, area); d != PolygonDefect::kNone) return d;
     wrong_orientation = wrong_orientation || (r == 0 ? area <= 0.0 : area >= 0.0);
+    list.Add(ring, static_cast<std::uint32_t>(r));
   }
   if (wrong_orientation) return PolygonDefect::kWrongOrientation;
   bool crossing = false;
-  SweepEdges(rings, [&crossing](EdgeRef, EdgeRef) {
+  SweepEdges(list, [&crossing](EdgeRef, EdgeRef) {
     crossing = true;
     return false;
   });

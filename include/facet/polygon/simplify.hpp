@@ -64,7 +64,8 @@ class RingSimplifier {
   double tol2_ = 0.0;  ///< the previous call's squared tolerance (−1: keep every vertex)
   bool started_ = false;
   std::vector<char> keep_;
-  std::vector<Piece> open_;  ///< pieces with interior vertices not split so far
+  std::vector<Piece> open_;   ///< pieces with interior vertices not split so far
+  std::vector<Piece> stack_;  ///< Indices' work stack (empty between calls; kept for its buffer)
 };
 
 /// Removes vertices whose two edges are collinear within |cross| <= eps·|e1|·|e2| (also spikes).
