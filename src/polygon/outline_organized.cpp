@@ -57,19 +57,25 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   const std::size_t m = idx.size(), n = full.size();
   std::vector<Eigen::Vector2d> lines(2 * m);  // each edge's line: centre, then direction
   const std::span<Eigen::Vector2d> centre(lines.data(), m), dir(lines.data() + m, m);
+  // Indices wrap by comparison, not `%` (an integer division per use: tens of cycles each).
   for (std::size_t j = 0; j < m; ++j) {
-    const std::size_t a = idx[j], b = idx[(j + 1) % m] + (j + 1 == m ? n : 0);
-    // One pass of sums, relative to the first vertex (no cancellation at large coordinates).
+    const std::size_t a = idx[j], b = j + 1 == m ? idx[0] + n : idx[j + 1];
+    // One pass of sums, relative to the first vertex (no cancellation at large coordinates): the
+    // vertices a..b in order, in two runs when the edge wraps past vertex n − 1.
     const Eigen::Vector2d o = full[a];
     double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
-    for (std::size_t k = a; k <= b; ++k) {
-      const Eigen::Vector2d d = full[k < n ? k : k - n] - o;
-      sx += d.x();
-      sy += d.y();
-      sxx += d.x() * d.x();
-      sxy += d.x() * d.y();
-      syy += d.y() * d.y();
-    }
+    const auto add = [&](std::size_t from, std::size_t to) {  // vertices [from, to)
+      for (std::size_t k = from; k < to; ++k) {
+        const Eigen::Vector2d d = full[k] - o;
+        sx += d.x();
+        sy += d.y();
+        sxx += d.x() * d.x();
+        sxy += d.x() * d.y();
+        syy += d.y() * d.y();
+      }
+    };
+    add(a, std::min(b + 1, n));
+    if (b >= n) add(0, b + 1 - n);
     const double cnt = static_cast<double>(b - a + 1), mx = sx / cnt, my = sy / cnt;
     // Principal direction of the covariance [[p, q], [q, r]] without trigonometry: with
     // h = (p − r)/2 and s = √(h² + q²), (h + s, q) (or (q, s − h) when h < 0) is its eigenvector.
@@ -82,7 +88,7 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
   }
   Ring2 out(m);
   for (std::size_t j = 0; j < m; ++j) {
-    const std::size_t i = (j + m - 1) % m;  // line i ends at vertex j, line j starts there
+    const std::size_t i = j == 0 ? m - 1 : j - 1;  // line i ends at vertex j, line j starts there
     const Eigen::Vector2d& kept = full[idx[j]];
     out[j] = kept;
     const double det = dir[i].x() * dir[j].y() - dir[i].y() * dir[j].x();
@@ -90,7 +96,7 @@ Ring2 Refit(Span2 full, const std::vector<std::size_t>& idx, bool reverse) {
     const Eigen::Vector2d w = centre[j] - centre[i];
     const double t = (w.x() * dir[j].y() - w.y() * dir[j].x()) / det;
     const Eigen::Vector2d x = centre[i] + t * dir[i];
-    const double reach = 0.25 * std::min((full[idx[i]] - kept).norm(), (full[idx[(j + 1) % m]] - kept).norm());
+    const double reach = 0.25 * std::min((full[idx[i]] - kept).norm(), (full[idx[j + 1 == m ? 0 : j + 1]] - kept).norm());
     if ((x - kept).norm() <= reach) out[j] = x;
   }
   if (reverse) std::reverse(out.begin(), out.end());
@@ -109,7 +115,7 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
   for (int step = 0; step < 2; ++step) {
     double perimeter = 0.0;
     rings([&](Ring2& r) {
-      for (std::size_t i = 0; i < r.size(); ++i) perimeter += (r[(i + 1) % r.size()] - r[i]).norm();
+      for (std::size_t i = 0; i < r.size(); ++i) perimeter += (r[i + 1 == r.size() ? 0 : i + 1] - r[i]).norm();
     });
     if (!(perimeter > 0.0)) break;
     const double delta = (area - Area(p)) / perimeter;
@@ -117,7 +123,8 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
       const std::size_t n = r.size();
       Ring2 moved(n);
       for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector2d d1 = (r[i] - r[(i + n - 1) % n]).normalized(), d2 = (r[(i + 1) % n] - r[i]).normalized();
+        const Eigen::Vector2d d1 = (r[i] - r[i == 0 ? n - 1 : i - 1]).normalized(),
+                              d2 = (r[i + 1 == n ? 0 : i + 1] - r[i]).normalized();
         const Eigen::Vector2d r1(d1.y(), -d1.x()), r2(d2.y(), -d2.x());
         const double c = 1.0 + r1.dot(r2);
         moved[i] = c > 0.1 ? Eigen::Vector2d(r[i] + delta * (r1 + r2) / c) : r[i];

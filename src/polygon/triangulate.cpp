@@ -31,7 +31,7 @@ class Clipper {
   std::uint32_t AddRing(std::uint32_t first, std::uint32_t count) {
     const auto base = static_cast<std::uint32_t>(nodes_.size());
     for (std::uint32_t k = 0; k < count; ++k)
-      nodes_.push_back({first + k, base + (k + count - 1) % count, base + (k + 1) % count});
+      nodes_.push_back({first + k, base + (k == 0 ? count - 1 : k - 1), base + (k + 1 == count ? 0 : k + 1)});
     return base;
   }
 
