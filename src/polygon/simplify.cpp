@@ -128,8 +128,9 @@ FarthestVertex Farthest(std::span<const Eigen::Vector2d> ring, std::size_t i, st
   const std::size_t n = ring.size();
   FarthestVertex out{i, -1.0};
   if (n == 0 || j <= i + 1) return out;
-  const Eigen::Vector2d a = ring[i % n];
-  const Eigen::Vector2d ab = ring[j % n] - a;
+  // i < j - 1 < n here; j == n is vertex 0 (no `%`: an integer division per piece).
+  const Eigen::Vector2d a = ring[i];
+  const Eigen::Vector2d ab = ring[j == n ? 0 : j] - a;
   const double len2 = ab.squaredNorm();
   const Chord c{a.x(), a.y(), ab.x(), ab.y(), len2, len2 > 0.0 ? 1.0 / len2 : 0.0};
   // Interior vertices k < j <= n never wrap.
@@ -207,7 +208,7 @@ std::vector<std::size_t> RingSimplifier::Indices(double tolerance_m) {
     const Piece p = stack_.back();
     stack_.pop_back();
     if (p.worst_d2 > tol2) {
-      keep_[p.worst_k % n] = 1;
+      keep_[p.worst_k] = 1;  // an interior vertex: first < worst_k < last <= n
       Push(p.first, p.worst_k, stack_);
       Push(p.worst_k, p.last, stack_);
     } else {
@@ -241,7 +242,7 @@ bool RingSimplifier::Split(std::size_t first) {
     const Piece p = open_[i];
     open_[i] = open_.back();
     open_.pop_back();
-    keep_[p.worst_k % ring_.size()] = 1;
+    keep_[p.worst_k] = 1;
     Push(p.first, p.worst_k, open_);
     Push(p.worst_k, p.last, open_);
     return true;
