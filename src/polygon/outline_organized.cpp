@@ -112,24 +112,37 @@ Polygon2 CalibrateArea(Polygon2 p, double area) {
     fn(p.outer);
     for (Ring2& h : p.holes) fn(h);
   };
+  // Each edge's length and direction once per step (the values norm() and normalized() give: the
+  // same square root, the same division), not three square roots and two divisions per vertex.
+  std::vector<Eigen::Vector2d> unit;  // flat over the rings: edge i runs from vertex i to i + 1
+  unit.reserve(VertexCount(p));
   for (int step = 0; step < 2; ++step) {
     double perimeter = 0.0;
+    unit.clear();
     rings([&](Ring2& r) {
-      for (std::size_t i = 0; i < r.size(); ++i) perimeter += (r[i + 1 == r.size() ? 0 : i + 1] - r[i]).norm();
+      const std::size_t n = r.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector2d e = r[i + 1 == n ? 0 : i + 1] - r[i];
+        const double z = e.squaredNorm(), length = std::sqrt(z);
+        perimeter += length;
+        unit.push_back(z > 0.0 ? Eigen::Vector2d(e / length) : e);
+      }
     });
     if (!(perimeter > 0.0)) break;
     const double delta = (area - Area(p)) / perimeter;
+    std::size_t base = 0;
     rings([&](Ring2& r) {
       const std::size_t n = r.size();
       Ring2 moved(n);
       for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector2d d1 = (r[i] - r[i == 0 ? n - 1 : i - 1]).normalized(),
-                              d2 = (r[i + 1 == n ? 0 : i + 1] - r[i]).normalized();
+        const Eigen::Vector2d& d1 = unit[base + (i == 0 ? n - 1 : i - 1)];
+        const Eigen::Vector2d& d2 = unit[base + i];
         const Eigen::Vector2d r1(d1.y(), -d1.x()), r2(d2.y(), -d2.x());
         const double c = 1.0 + r1.dot(r2);
         moved[i] = c > 0.1 ? Eigen::Vector2d(r[i] + delta * (r1 + r2) / c) : r[i];
       }
       r = std::move(moved);
+      base += n;
     });
   }
   return p;
