@@ -35,7 +35,8 @@ struct Edge {
 // The edges of the rings in order, their vertices' bounding box and the edges' L1 lengths per axis.
 struct EdgeList {
   std::vector<Edge> edges;
-  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero(), length = Eigen::Vector2d::Zero();
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero(),
+                  length = Eigen::Vector2d::Zero();
 
   // Appends ring `r` (at least one vertex).
   void Add(const Ring2& ring, std::uint32_t r) {
@@ -61,7 +62,9 @@ struct EdgeBox {
 };
 
 // Edges at positions ie and jf of the list.
-bool Adjacent(const Edge& e, std::uint32_t ie, const Edge& f, std::uint32_t jf) { return e.next == jf || f.next == ie; }
+bool Adjacent(const Edge& e, std::uint32_t ie, const Edge& f, std::uint32_t jf) {
+  return e.next == jf || f.next == ie;
+}
 
 // Adjacent edges meet only in their shared vertex unless one folds back onto the other.
 bool AdjacentOverlap(const Edge& e, const Edge& f, std::uint32_t jf) {
