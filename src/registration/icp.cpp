@@ -100,13 +100,19 @@ constexpr double kMinChi2Decrease = 0.1;
 /// interval of one parameter, Numerical Recipes §15.6).
 constexpr double kMaxReturnSqSigmas = 1.0;
 
+// v.allFinite(), inline: GCC leaves Eigen's version an out-of-line call for a Vector3f (about 29
+// instructions; 14 M of a Kinect call in the projective matching loop alone, callgrind, session 17).
+inline bool AllFinite3(const Eigen::Vector3f& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
 std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel) {
   std::vector<Eigen::Vector3d> out;
   if (voxel <= 0.0) {
     for (const auto& p : cloud.points)
-      if (p.allFinite()) out.push_back(p.cast<double>());
+      if (AllFinite3(p)) out.push_back(p.cast<double>());
     return out;
   }
   struct Acc {
@@ -117,7 +123,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   detail::CellIndex slot(cloud.points.size() / 2);
   const double inv_voxel = 1.0 / voxel;
   for (const auto& p : cloud.points) {
-    if (!p.allFinite()) continue;
+    if (!AllFinite3(p)) continue;
     const Eigen::Vector3d q = p.cast<double>();
     const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, inv_voxel)));
     if (s == acc.size()) acc.emplace_back();
@@ -127,6 +133,15 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   out.reserve(acc.size());
   for (const Acc& a : acc) out.push_back(a.sum / static_cast<double>(a.n));
   return out;
+}
+
+// Whether `cloud` holds at least `n` valid points; stops at the n-th (PointCloud::CountValid, a call
+// per point over a Kinect target's 307 k pixels, was 19 M instructions, 2.6 % of the bench call).
+bool HasValidPoints(const PointCloud& cloud, std::size_t n) {
+  std::size_t found = 0;
+  for (const Eigen::Vector3f& p : cloud.points)
+    if (AllFinite3(p) && ++found >= n) return true;
+  return n == 0;
 }
 
 // At most `most` of `points`, every n-th: deterministic, spread like the reduction's order.
@@ -297,7 +312,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         const std::ptrdiff_t pixel = m.projective->Nearest(pw, limit_sq, d2);
         if (pixel < 0) continue;
         const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(pixel));
-        if (!pp.normal.allFinite()) continue;
+        if (!AllFinite3(pp.normal)) continue;
         const Eigen::Vector3d q = m.projective->Point(static_cast<std::size_t>(pixel));
         pairs.push_back({p, pw, q, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - q)});
         continue;
@@ -321,7 +336,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
           !(static_cast<double>(nb.squared_distance) <= limit_sq))
         continue;
       const Eigen::Vector3f& n = m.normals.normals[nb.index];
-      if (m.to_plane && !n.allFinite()) continue;
+      if (m.to_plane && !AllFinite3(n)) continue;
       const Eigen::Vector3d q = m.tgt.points[nb.index].cast<double>();
       const double distance = std::sqrt(nb.squared_distance);
       pairs.push_back({p, pw, q, n, distance, 1.0, m.to_plane ? n.cast<double>().dot(pw - q) : distance});
@@ -362,22 +377,44 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
     double step_sq_sigmas = std::numeric_limits<double>::infinity();
     Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();  // H / σ² (kProjective near)
     if (m.to_plane) {
-      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
       Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
       double sum_w = 0.0, sum_wr2 = 0.0;
+      // H = Σ (w J) Jᵀ, only its upper triangle (all that the solve and the information read), kept
+      // by diagonals: d_k(i) = Σ (w J)(i) · J(i + k), elementwise products of shifted segments in
+      // packets held in registers. Each entry is the product and sum the full outer product formed
+      // (H.noalias() += wJ Jᵀ, in the same order), so H keeps its bits; the outer product spilled its 36
+      // entries to memory every pair: 149 instructions a pair on the Kinect call (callgrind, session 17).
+      Eigen::Array<double, 6, 1> d0 = Eigen::Array<double, 6, 1>::Zero();
+      Eigen::Array<double, 5, 1> d1 = Eigen::Array<double, 5, 1>::Zero();
+      Eigen::Array<double, 4, 1> d2 = Eigen::Array<double, 4, 1>::Zero();
+      Eigen::Array<double, 3, 1> d3 = Eigen::Array<double, 3, 1>::Zero();
+      Eigen::Array<double, 2, 1> d4 = Eigen::Array<double, 2, 1>::Zero();
+      double d5 = 0.0;
       for (std::size_t i = 0; i < pairs.size(); ++i) {
         sum_w += weights[i];
         sum_wr2 += weights[i] * pairs[i].residual * pairs[i].residual;
         const Eigen::Vector3d n = pairs[i].n.cast<double>();
         Eigen::Matrix<double, 6, 1> J;
         J << pairs[i].p_world.cross(n), n;
-        // H += (w J) Jᵀ as a fixed-size outer product: column by column in packets, the same products
-        // as element by element (the upper triangle the solve reads is bit for bit the same), in ~80
-        // instructions a pair instead of ~185 for the scalar upper-triangle loop (callgrind, round 9).
-        const Eigen::Matrix<double, 6, 1> wJ = weights[i] * J;
-        H.noalias() += wJ * J.transpose();
+        const Eigen::Array<double, 6, 1> wJ = weights[i] * J.array();
+        const Eigen::Array<double, 6, 1> Ja = J.array();
+        d0 += wJ * Ja;
+        d1 += wJ.head<5>() * Ja.tail<5>();
+        d2 += wJ.head<4>() * Ja.tail<4>();
+        d3 += wJ.head<3>() * Ja.tail<3>();
+        d4 += wJ.head<2>() * Ja.tail<2>();
+        d5 += wJ(0) * Ja(5);
         g.noalias() += weights[i] * pairs[i].residual * J;
       }
+      Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+      for (int e = 0; e < 6; ++e) {
+        H(e, e) = d0(e);
+        if (e < 5) H(e, e + 1) = d1(e);
+        if (e < 4) H(e, e + 2) = d2(e);
+        if (e < 3) H(e, e + 3) = d3(e);
+        if (e < 2) H(e, e + 4) = d4(e);
+      }
+      H(0, 5) = d5;
       Eigen::Matrix<double, 6, 1> x = H.selfadjointView<Eigen::Upper>().ldlt().solve(-g);
       if (!x.allFinite()) break;  // singular: the conditioning test reports it
       // The Gauss–Newton step's predicted decrease of χ² = Σ w r² / σ² (σ² the weighted residual
@@ -573,7 +610,7 @@ IcpResult AlignIcp(const PointCloud& source, const PointCloud& target, const Pos
   }
   if (config.max_match_points > 0) src = EveryNth(src, config.max_match_points);
   r.source_points = src.size();
-  if (src.size() < 6 || target.CountValid() < 6) {
+  if (src.size() < 6 || !HasValidPoints(target, 6)) {
     r.status = IcpStatus::kTooFewPoints;
     r.reason = "source has " + std::to_string(src.size()) + " and target " + std::to_string(target.CountValid()) +
                " valid points; ICP needs 6 or more in each";

@@ -80,18 +80,19 @@ std::ptrdiff_t ProjectiveTarget::Nearest(const Eigen::Vector3d& pw, double limit
   return best;
 }
 
-const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
+void ProjectiveTarget::ComputePlane(std::size_t index) const {
   PixelPlane& out = planes_[index];
-  if (done_[index] != 0) return out;
   done_[index] = 1;
   const Eigen::Vector3f& p = cloud_.points[index];
-  if (!p.allFinite()) return out;
+  if (!p.allFinite()) return;
   const double z = (R_camera_frame_ * (p.cast<double>() - origin_)).z();
   // side × side pixels `step` apart, step = one voxel at this depth (at least a pixel): about
   // normal_neighbors samples a voxel apart, as the kd-tree's k nearest of the reduced cloud, at a
   // fixed cost however dense the image (every pixel of the Kinect's 33×33 windows: 724 ms a call).
   constexpr int kMaxStep = 64;  // [px]: a bound for pixels very near the camera
-  const int step = std::clamp(static_cast<int>(std::lround(voxel_px_m_ / z)), 1, kMaxStep);
+  // The ratio clamped before rounding (RoundToPixel, inline: std::lround is a library call); the same
+  // step as rounding first and clamping after.
+  const int step = RoundToPixel(std::clamp(voxel_px_m_ / z, 1.0, static_cast<double>(kMaxStep)));
   const int half = (side_ - 1) / 2;
   const int u = static_cast<int>(index % static_cast<std::size_t>(width_));
   const int v = static_cast<int>(index / static_cast<std::size_t>(width_));
@@ -124,9 +125,14 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
   // the closed-form 3×3 solve, its collinearity test). The sums are those PlaneAccumulator::Add
   // forms, in the same order (so the same bits), with the 6 distinct products of the symmetric
   // Σ d dᵀ instead of 9, and the columns clipped to the image once per patch instead of per sample.
+  // The products and sums run two lanes at a time (Eigen's packets): each lane is the scalar
+  // product and sum it was, in the same order, so the sums keep their bits.
   const int i_lo = std::max(-half, -(u / step)), i_hi = std::min(half, (width_ - 1 - u) / step);
   std::uint64_t n = 0;
-  double sx = 0.0, sy = 0.0, sz = 0.0, sxx = 0.0, sxy = 0.0, sxz = 0.0, syy = 0.0, syz = 0.0, szz = 0.0;
+  double sz = 0.0, sxy = 0.0, szz = 0.0;
+  Eigen::Array2d s_x_y = Eigen::Array2d::Zero();    // (Σ dx, Σ dy)
+  Eigen::Array2d s_xx_yy = Eigen::Array2d::Zero();  // (Σ dx dx, Σ dy dy)
+  Eigen::Array2d s_xz_yz = Eigen::Array2d::Zero();  // (Σ dx dz, Σ dy dz)
   for (int j = -half; j <= half; ++j) {
     const int vv = v + j * step;
     if (vv < 0 || vv >= height_) continue;
@@ -134,23 +140,27 @@ const PixelPlane& ProjectiveTarget::Plane(std::size_t index) const {
     for (int i = i_lo; i <= i_hi; ++i) {
       const Eigen::Vector3f d = row[i * step] - p;
       if (!(d.squaredNorm() <= radius_sq)) continue;  // also NaN
-      const double dx = d.x(), dy = d.y(), dz = d.z();
+      const Eigen::Array2d xy = d.head<2>().cast<double>().array();
+      const double dz = d.z();
       ++n;
-      sx += dx, sy += dy, sz += dz;
-      sxx += dx * dx, sxy += dx * dy, sxz += dx * dz, syy += dy * dy, syz += dy * dz, szz += dz * dz;
+      s_x_y += xy;
+      sz += dz;
+      s_xx_yy += xy * xy;
+      s_xz_yz += xy * dz;
+      sxy += xy(0) * xy(1);
+      szz += dz * dz;
     }
   }
   Eigen::Matrix3d sum_sq;
-  sum_sq << sxx, sxy, sxz, sxy, syy, syz, sxz, syz, szz;
+  sum_sq << s_xx_yy(0), sxy, s_xz_yz(0), sxy, s_xx_yy(1), s_xz_yz(1), s_xz_yz(0), s_xz_yz(1), szz;
   const PlaneAccumulator m =
-      PlaneAccumulator::FromSums(Eigen::Vector3d::Zero(), n, Eigen::Vector3d(sx, sy, sz), sum_sq);
-  if (m.count() < 6) return out;
+      PlaneAccumulator::FromSums(Eigen::Vector3d::Zero(), n, Eigen::Vector3d(s_x_y(0), s_x_y(1), sz), sum_sq);
+  if (m.count() < 6) return;
   const PlaneFit fit = m.Fit();
-  if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return out;  // collinear
+  if (!fit.valid || !fit.eigenvectors.col(0).allFinite()) return;  // collinear
   out.normal = fit.eigenvectors.col(0).cast<float>().normalized();
   // √λ1 against half the footprint z / f of one pixel (PixelPlane::noisy).
   out.noisy = fit.eigenvalues(0) > 0.25 * pixel_m * pixel_m;
-  return out;
 }
 
 }  // namespace facet::registration::detail

@@ -117,12 +117,19 @@ class ProjectiveTarget {
   /// converged at 89). The projected pixel is chosen by `pw`'s direction alone (as KinectFusion's
   /// projective association, Newcombe et al. 2011 §3.5): its noise is independent of the pose.
   std::ptrdiff_t Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const;
-  /// The plane of pixel `index`'s patch (cached).
-  const PixelPlane& Plane(std::size_t index) const;
+  /// The plane of pixel `index`'s patch (cached). Inline: most calls find it cached (a Kinect call
+  /// asks about 1.9 M times for 86 k planes), and the out-of-line function's frame cost 22
+  /// instructions a call.
+  const PixelPlane& Plane(std::size_t index) const {
+    if (done_[index] == 0) ComputePlane(index);
+    return planes_[index];
+  }
   const CameraFit& camera() const { return camera_; }
   Eigen::Vector3d Point(std::size_t index) const { return cloud_.points[index].cast<double>(); }
 
  private:
+  void ComputePlane(std::size_t index) const;  ///< fills planes_[index], sets done_[index]
+
   const PointCloud& cloud_;
   CameraFit camera_;
   RayTable table_;                  ///< ok: the model's pixel corrected by the table (twice)

@@ -84,6 +84,26 @@ TEST(Icp, LinesEmptyAndDisjointInputAreReported) {
   EXPECT_LT(n.T_target_source.translation.norm(), 1e-3);
 }
 
+// The target's count of valid points stops at the sixth (session 17); the boundary and the reason's
+// count hold: 5 valid among NaN pixels is too few, 6 is not.
+TEST(Icp, TargetNeedsSixValidPointsAmongItsNans) {
+  const PointCloud surface = SheetCloud(30, 0.05, false);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (const std::size_t valid : {std::size_t{5}, std::size_t{6}}) {
+    PointCloud target = surface;
+    for (std::size_t i = 0; i < target.points.size(); ++i)
+      if (i % 100 != 0 || i / 100 >= valid) target.points[i] = Eigen::Vector3f::Constant(nan);
+    ASSERT_EQ(target.CountValid(), valid);
+    const IcpResult r = AlignIcp(surface, target);
+    if (valid < 6) {
+      EXPECT_EQ(r.status, IcpStatus::kTooFewPoints);
+      EXPECT_NE(r.reason.find("target 5 valid points"), std::string::npos) << r.reason;
+    } else {
+      EXPECT_NE(r.status, IcpStatus::kTooFewPoints) << r.reason;
+    }
+  }
+}
+
 TEST(Icp, RejectsBadConfig) {
   IcpConfig c;
   c.max_correspondence_m = -1;
