@@ -100,7 +100,7 @@ constexpr double kMinChi2Decrease = 0.1;
 /// interval of one parameter, Numerical Recipes §15.6).
 constexpr double kMaxReturnSqSigmas = 1.0;
 
-// v.allFinite(), inline: GCC leaves Eigen's version an out-of-line call for a Vector3f (about 29
+// v.allFinite(), inline: GCC leaves Eigen's version an out-of-line call in the matching loop (about 29
 // instructions; 14 M of a Kinect call in the projective matching loop alone, callgrind, session 17).
 inline bool AllFinite3(const Eigen::Vector3f& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
@@ -112,7 +112,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   std::vector<Eigen::Vector3d> out;
   if (voxel <= 0.0) {
     for (const auto& p : cloud.points)
-      if (AllFinite3(p)) out.push_back(p.cast<double>());
+      if (p.allFinite()) out.push_back(p.cast<double>());
     return out;
   }
   struct Acc {
@@ -123,7 +123,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
   detail::CellIndex slot(cloud.points.size() / 2);
   const double inv_voxel = 1.0 / voxel;
   for (const auto& p : cloud.points) {
-    if (!AllFinite3(p)) continue;
+    if (!p.allFinite()) continue;
     const Eigen::Vector3d q = p.cast<double>();
     const std::uint32_t s = slot.Insert(detail::PackCell(detail::CellOf(q, inv_voxel)));
     if (s == acc.size()) acc.emplace_back();
