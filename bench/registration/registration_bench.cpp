@@ -269,7 +269,9 @@ int Main(int argc, char** argv) {
   CommonOptions options;
   AddCommonOptions(app, options);
   std::string only;
-  app.add_option("--only", only, "run only the methods whose name contains this text (e.g. facet, for profiling); NAME$: only the method named NAME");
+  app.add_option("--only", only,
+                 "run only the methods whose name contains this text (e.g. facet, for profiling); NAME$: "
+                 "only the method named NAME");
   std::string pair_filter;
   app.add_option("--pair", pair_filter, "run only the pairs whose name contains this text (SR-3000, Kinect, LiDAR)");
   CLI11_PARSE(app, argc, argv);
@@ -295,7 +297,9 @@ int Main(int argc, char** argv) {
   // --only NAME$: the method named exactly NAME (a name that is a prefix of another, for profiling one row).
   const bool exact = !only.empty() && only.back() == '$';
   if (exact) only.pop_back();
-  std::erase_if(methods, [&](const Method& m) { return exact ? m.name != only : m.name.find(only) == std::string::npos; });
+  std::erase_if(methods, [&](const Method& m) {
+    return exact ? m.name != only : m.name.find(only) == std::string::npos;
+  });
   if (methods.empty()) {
     std::fprintf(stderr, "no method name contains '%s'\n", only.c_str());
     return 2;

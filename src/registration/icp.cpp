@@ -136,7 +136,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
 }
 
 // Whether `cloud` holds at least `n` valid points; stops at the n-th (PointCloud::CountValid, a call
-// per point over a Kinect target's 307 k pixels, was 19 M instructions, 2.6 % of the bench call).
+// per point over a Kinect target's 307 k pixels, was 9.6 M instructions, 1.3 % of the bench call).
 bool HasValidPoints(const PointCloud& cloud, std::size_t n) {
   std::size_t found = 0;
   for (const Eigen::Vector3f& p : cloud.points)

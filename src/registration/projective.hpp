@@ -118,7 +118,7 @@ class ProjectiveTarget {
   /// projective association, Newcombe et al. 2011 §3.5): its noise is independent of the pose.
   std::ptrdiff_t Nearest(const Eigen::Vector3d& pw, double limit_sq, double& distance_sq) const;
   /// The plane of pixel `index`'s patch (cached). Inline: most calls find it cached (a Kinect call
-  /// asks about 1.9 M times for 86 k planes), and the out-of-line function's frame cost 22
+  /// asks about 0.95 M times for 86 k planes), and the out-of-line function's frame cost 22
   /// instructions a call.
   const PixelPlane& Plane(std::size_t index) const {
     if (done_[index] == 0) ComputePlane(index);
