@@ -41,11 +41,6 @@ PointCloud PointCloud::Organized(std::uint32_t width, std::uint32_t height) {
   return c;
 }
 
-bool PointCloud::IsValid(std::size_t i) const {
-  const Eigen::Vector3f& p = points[i];
-  return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-}
-
 std::size_t PointCloud::CountValid() const {
   std::size_t n = 0;
   for (std::size_t i = 0; i < size(); ++i) n += IsValid(i) ? 1 : 0;

@@ -8,6 +8,7 @@
 /// file carries) live in `extra`, which keeps their name, element type and count so that a
 /// read-write round trip preserves them.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -76,8 +77,11 @@ struct PointCloud {
   /// Index of pixel (u = column, v = row) of an organized cloud.
   std::size_t Index(std::uint32_t u, std::uint32_t v) const { return static_cast<std::size_t>(v) * width + u; }
   const Eigen::Vector3f& At(std::uint32_t u, std::uint32_t v) const { return points[Index(u, v)]; }
-  /// True when all three coordinates are finite.
-  bool IsValid(std::size_t i) const;
+  /// True when all three coordinates are finite (inline: every module's per-point loops call it).
+  bool IsValid(std::size_t i) const {
+    const Eigen::Vector3f& p = points[i];
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
+  }
   std::size_t CountValid() const;
   BoundingBox Bounds() const;
 
