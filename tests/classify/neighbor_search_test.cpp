@@ -175,12 +175,12 @@ TEST(Neighborhood, GridSearchesGiveTheTreesLists) {
   EXPECT_GT(counted, 3000u);
 }
 
-TEST(SelectScales, GridTableRowsGiveTheTreeSearchesResults) {
-  // With (nearly) every point queried, the first neighbours come from one grid table
-  // (search::KNearestWithinRadius) whose radius is the median k0-th distance: dense points get full
-  // rows, some rows hold every point within the radius but fewer than the row's length, the sparse
-  // half fall back to the tree. Calls with under half of the points queried use only the tree:
-  // the same bits at every point. Ties (a 1 cm lattice, exact duplicates) and NaN points included.
+TEST(SelectScales, BatchedAndGridSearchesGiveTheTreeSearchesResults) {
+  // With (nearly) every point queried, the searches come from leaf batches (detail::QueryBatch:
+  // the queries of one tree leaf share one candidate gather) and a search::RadiusGrid where they
+  // can prove the answer, else from the tree; the sparse points fall back to the tree. Calls with
+  // under half of the points queried use only the tree: the same bits at every point. Ties (a 1 cm
+  // lattice, exact duplicates) and NaN points included. (Rounds 7–9: the first-neighbour table.)
   PointCloud c = LatticeCloud(3000, 13);
   // Sparse: their k0-th neighbours lie beyond the radius.
   testing::AddScatter(c, 300, 3.0, 17, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));
