@@ -45,14 +45,15 @@ class QueryBatch {
   double offset_m() const { return offset_m_; }
 
   /// Candidates that can lie within `radius_m` [m] of a query `offset_m` [m] from the centre: they
-  /// are sorted by their distance to the centre, so these are a prefix, the first Reach(...) of them
-  /// (every candidate p with a float squared distance <= radius_m² to the query is in it).
+  /// are grouped in 16 equal-area shells of their distance to the centre, so these are a prefix
+  /// (whole shells, rounded up to a multiple of 4), the first Reach(...) of them: every candidate
+  /// p with a float squared distance <= radius_m² to the query is in it.
   std::size_t Reach(double radius_m, double offset_m) const;
 
-  /// Appends to `out` (room for `end` keys) the key of every candidate among the first `end` whose
+  /// Writes to out[0, n) (room for `end` keys) the key of every candidate among the first `end` whose
   /// float squared distance to `query` is <= max_squared [m²] (NeighborSearch's keys: float bits of
   /// ((dx² + dy²) + dz²), d = query − p, then the cloud index), in the candidates' order; returns
-  /// how many. Valid after SafeSquared.
+  /// n, how many. `end` is a Reach result. Valid after SafeSquared.
   std::size_t Within(const Eigen::Vector3f& query, float max_squared, std::size_t end,
                      NeighborKey* out) const;
 
