@@ -10,6 +10,7 @@
 
 #include "detail/cell_layout.hpp"
 #include "detail/cell_raster.hpp"
+#include "detail/cell_size.hpp"
 #include "detail/cell_workspace.hpp"
 #include "detail/finalize.hpp"
 #include "detail/merge.hpp"
@@ -371,19 +372,26 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
     throw std::invalid_argument("segmentation: clouds of 2^31 points or more are not supported");
   auto& b = workspace.buffers();
   const detail::GrowRule rule = detail::GrowRule::From(config.thresholds, false, detail::SensorOrigin(cloud));
-  const detail::CellLayout layout = detail::CellLayout::Of(
+  const std::size_t theta = config.thresholds.theta;
+  detail::CellLayout layout = detail::CellLayout::Of(
       cloud.width, cloud.height,
-      config.grow_cell_size_px != 0 ? config.grow_cell_size_px
-                                    : AutoCellSize(cloud.width, cloud.height, config.thresholds.theta));
+      config.grow_cell_size_px != 0 ? config.grow_cell_size_px : AutoCellSize(cloud.width, cloud.height, theta));
   std::vector<std::uint32_t> labels = std::move(result.labels);
-  const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
-  if (valid == 0 || valid <= config.thresholds.theta) {
+  std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
+  // The side from the frame (detail/cell_size.hpp): twice AutoCellSize's where the image still has
+  // enough cells of it and its δ jumps lie along curves (edges), not scattered over its surfaces.
+  if (config.grow_cell_size_px == 0 && detail::MayDoubleCellSide(cloud.width, cloud.height, theta, layout.size) &&
+      detail::CleanSharesAllowDoubling(detail::CountCleanCells(layout, b.sums))) {
+    layout = detail::CellLayout::Of(cloud.width, cloud.height, 2 * layout.size);
+    valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
+  }
+  if (valid == 0 || valid <= theta) {
     result = detail::EmptyResult(
         cloud, valid == 0 ? SegmentationStatus::kNoValidPoints : SegmentationStatus::kTooFewPoints);
     return;
   }
   detail::FitCells(layout, rule, b);
-  detail::GrowCells(layout, rule, config.thresholds.theta, b);
+  detail::GrowCells(layout, rule, theta, b);
   b.region_moments.clear();
   for (const auto& r : b.regions) b.region_moments.push_back(r.moments);
   if (config.merge_coplanar) {
@@ -404,7 +412,7 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   for (const auto& m : b.region_moments) labelled += m.count();
   const auto cell_regions = static_cast<std::uint32_t>(b.region_moments.size());
   bool merged = false;
-  detail::GrowLeftovers(cloud, rule, config.thresholds.theta, valid - labelled, labels, b);
+  detail::GrowLeftovers(cloud, rule, theta, valid - labelled, labels, b);
   if (config.merge_coplanar && b.region_moments.size() > cell_regions) {
     detail::LeftoverMergePairs(rule, cell_regions, b);
     // The merge relabels a list of the region ids, not the pixels; Finalize reads the pixels'
@@ -416,7 +424,7 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   }
   result.shared.clear();
   detail::Finalize(cloud, std::move(labels), b.region_moments, std::move(result.shared),
-                   config.thresholds.theta, b.finalize, result, merged ? &b.label_regions : nullptr);
+                   theta, b.finalize, result, merged ? &b.label_regions : nullptr);
 }
 
 SegmentationResult GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config,
