@@ -377,13 +377,15 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
       cloud.width, cloud.height,
       config.grow_cell_size_px != 0 ? config.grow_cell_size_px : AutoCellSize(cloud.width, cloud.height, theta));
   std::vector<std::uint32_t> labels = std::move(result.labels);
-  std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
+  const std::size_t valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   // The side from the frame (detail/cell_size.hpp): twice AutoCellSize's where the image still has
-  // enough cells of it and its δ jumps lie along curves (edges), not scattered over its surfaces.
+  // enough cells of it and its δ jumps lie along curves (edges), not scattered over its surfaces;
+  // the 2s sums are added up from the s sums (no second pass over the image).
   if (config.grow_cell_size_px == 0 && detail::MayDoubleCellSide(cloud.width, cloud.height, theta, layout.size) &&
       detail::CleanSharesAllowDoubling(detail::CountCleanCells(layout, b.sums))) {
+    detail::CoarsenCells(layout, b.sums, b.coarse_sums);
+    b.sums.assign(b.coarse_sums.begin(), b.coarse_sums.end());  // a copy: both keep their capacity
     layout = detail::CellLayout::Of(cloud.width, cloud.height, 2 * layout.size);
-    valid = detail::SumCells(cloud, layout, rule.delta_sq, b, labels);
   }
   if (valid == 0 || valid <= theta) {
     result = detail::EmptyResult(

@@ -50,6 +50,49 @@ TEST(CellSize, CoarseCleanShareEqualsARasterPassAtTwiceTheSide) {
   }
 }
 
+TEST(CellSize, CoarsenedSumsEqualARasterPassAtTwiceTheSide) {
+  // The same frame as above: partial cells, sub-cells without a valid pixel, several strips.
+  const auto frame = testing::Render(testing::RoomWithBox(0.65), 323, 241, kCellSizeHfov, RangeNoiseModel::Kinect(),
+                                     0.05, 0.05, 7);
+  for (std::uint32_t size : {2u, 4u, 8u}) {
+    SCOPED_TRACE(::testing::Message() << "side " << size);
+    const detail::CellLayout fine = detail::CellLayout::Of(frame.cloud.width, frame.cloud.height, size);
+    const detail::CellLayout twice = detail::CellLayout::Of(frame.cloud.width, frame.cloud.height, 2 * size);
+    CellGrowWorkspace a, b;
+    std::vector<std::uint32_t> labels;
+    detail::SumCells(frame.cloud, fine, 0.01f, a.buffers(), labels);
+    detail::SumCells(frame.cloud, twice, 0.01f, b.buffers(), labels);
+    std::vector<detail::RasterSums> coarse;
+    detail::CoarsenCells(fine, a.buffers().sums, coarse);
+    ASSERT_EQ(coarse.size(), twice.count());
+    for (std::uint32_t c = 0; c < twice.count(); ++c) {
+      const detail::RasterSums &got = coarse[c], &want = b.buffers().sums[c];
+      SCOPED_TRACE(::testing::Message() << "cell " << c);
+      ASSERT_EQ(got.n, want.n);
+      EXPECT_EQ(got.inner_pairs, want.inner_pairs);
+      EXPECT_EQ(got.jumps, want.jumps);
+      EXPECT_EQ(got.left_pairs, want.left_pairs);
+      EXPECT_EQ(got.left_near, want.left_near);
+      EXPECT_EQ(got.top_pairs, want.top_pairs);
+      EXPECT_EQ(got.top_near, want.top_near);
+      // The moments about one reference: got's moved to want's in double, then compared as the
+      // raster test compares float sums with double ones (1e-4 of the value, plus 1e-4).
+      const Eigen::Vector3d d = got.ref.cast<double>() - want.ref.cast<double>();
+      const Eigen::Vector3d sg(got.sx, got.sy, got.sz), sw(want.sx, want.sy, want.sz);
+      Eigen::Matrix3d qg, qw;
+      qg << got.sxx, got.sxy, got.sxz, got.sxy, got.syy, got.syz, got.sxz, got.syz, got.szz;
+      qw << want.sxx, want.sxy, want.sxz, want.sxy, want.syy, want.syz, want.sxz, want.syz, want.szz;
+      const double n = got.n;
+      const Eigen::Vector3d s_moved = sg + n * d;
+      const Eigen::Matrix3d q_moved = qg + d * sg.transpose() + sg * d.transpose() + n * d * d.transpose();
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(s_moved(r), sw(r), 1e-4 * (1.0 + std::abs(sw(r))));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(q_moved(r, k), qw(r, k), 1e-4 * (1.0 + std::abs(qw(r, k))));
+      }
+    }
+  }
+}
+
 TEST(CellSize, ScatteredOutliersKeepTheSideEdgesDoubleIt) {
   // A wall filling the view with 1 % outliers (uniform random depths): isolated δ jumps spoil a
   // cell by its area, c(8) = c(4)^4 in expectation (k = 4). The room's edges alone spoil the cells

@@ -41,5 +41,25 @@ TEST(CellGrowSteadyState, NoAllocationOnceTheWorkspaceIsWarm) {
   EXPECT_EQ(other.labels, first);
 }
 
+TEST(CellGrowSteadyState, NoAllocationWhenTheFramesTakeDifferentSides) {
+  // 176×144: the room alone takes 8 px cells (edges only), with 2 % outliers it keeps 4 px
+  // (cell_size.hpp); the buffers of both sides stay warm across the switch.
+  const auto edges = testing::Render(RoomWithBox(), 176, 144, 1.0, RangeNoiseModel::TimeOfFlight(), 0.0, 0.0, 2);
+  const auto outliers = testing::Render(RoomWithBox(), 176, 144, 1.0, RangeNoiseModel::TimeOfFlight(), 0.02, 0.01, 2);
+  GrowConfig config;
+  config.grow_cells = true;
+  CellGrowWorkspace workspace;
+  SegmentationResult result;
+  GrowRegionsCells(edges.cloud, config, workspace, result);
+  const std::vector<std::uint32_t> first = result.labels;
+  GrowRegionsCells(outliers.cloud, config, workspace, result);
+  const std::size_t before = testing::AllocationCount();
+  GrowRegionsCells(edges.cloud, config, workspace, result);
+  const bool same = result.labels == first;
+  GrowRegionsCells(outliers.cloud, config, workspace, result);
+  EXPECT_EQ(testing::AllocationCount() - before, 0u) << "allocations in two warm frames";
+  EXPECT_TRUE(same) << "a warm workspace changed the result";
+}
+
 }  // namespace
 }  // namespace facet

@@ -23,6 +23,14 @@ struct CleanCellShares {
 /// which the right and lower s cells hold as their left and top border pairs.
 CleanCellShares CountCleanCells(const CellLayout& fine, const std::vector<RasterSums>& sums);
 
+/// The raster sums of the grid of side 2s from those of `fine` (side s), without a second pass over
+/// the image: n, the pair counts and the jumps exactly (as CountCleanCells adds them up), the
+/// moments moved from each s cell's reference to the 2s cell's (its first s cell's with a valid
+/// pixel: sub-cells in raster order) and added, in float: p − r' = (p − r) + (r − r'), so
+/// Σ(p − r') = Σ(p − r) + n·d and Σ(p − r')(p − r')ᵀ = Σ(p − r)(p − r)ᵀ + d·Σ(p − r)ᵀ + Σ(p − r)·dᵀ +
+/// n·d·dᵀ for d = r − r'. The same sums as a raster pass at 2s up to float rounding (not its bits).
+void CoarsenCells(const CellLayout& fine, const std::vector<RasterSums>& sums, std::vector<RasterSums>& coarse);
+
 /// The geometric bound of the doubled side: 2s <= 8, (2s)² <= θ and at least 16 cells of 2s along
 /// the image's shorter side (half of AutoCellSize's 32: one doubling of its side).
 bool MayDoubleCellSide(std::uint32_t width, std::uint32_t height, std::size_t theta, std::uint32_t s);

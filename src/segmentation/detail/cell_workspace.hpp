@@ -59,6 +59,7 @@ namespace facet {
 
 struct CellGrowWorkspace::Buffers {
   std::vector<detail::RasterSums> sums;
+  std::vector<detail::RasterSums> coarse_sums;  ///< the sums of the doubled side (cell_size.hpp)
   std::vector<detail::PlanarCell> planar;   ///< index: cell (only planar cells are filled)
   std::vector<std::uint8_t> is_planar;      ///< per cell
   std::vector<std::uint32_t> cell_region;   ///< per cell: region id (1-based) or 0
