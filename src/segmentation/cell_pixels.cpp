@@ -1,9 +1,7 @@
 // The cell grower's per-pixel labels (step 5 of cell_growing.hpp): pixels of planar cells inside
 // a region take its label directly; the pixels of border and non-planar cells next to regions
 // take the nearest plane within γ when δ-connected to that region's pixels.
-#include <algorithm>
 #include <cmath>
-#include <cstddef>
 #include <limits>
 
 #if defined(__SSE2__)
@@ -123,9 +121,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
   const auto& points = cloud.points;
   const std::uint32_t cells = layout.count();
   b.cell_mode.assign(cells, kNoRegion);
-  // tentative[] is read only for free pixels: those of kPerPixel cells are written below, those of
-  // kNoRegion cells are set to kUntested there, and kDirect cells keep no free pixel.
-  b.tentative.resize(points.size());
+  b.tentative.assign(points.size(), kUntested);
   b.stack.clear();
   b.flooded.clear();
   b.candidates.clear();
@@ -138,12 +134,7 @@ void LabelCellPixels(const PointCloud& cloud, const CellLayout& layout, const Gr
     std::uint32_t around[9];
     bool all_own = false;
     const int n = RegionsAround(layout, b.cell_region, c, around, all_own);
-    if (n == 0) {
-      for (std::uint32_t v = layout.V0(c); v < layout.V1(c); ++v)
-        std::fill(b.tentative.begin() + static_cast<std::ptrdiff_t>(v * layout.width + layout.U0(c)),
-                  b.tentative.begin() + static_cast<std::ptrdiff_t>(v * layout.width + layout.U1(c)), kUntested);
-      continue;
-    }
+    if (n == 0) continue;
     const std::uint32_t own = b.cell_region[c];
     if (own != 0 && all_own && b.planar[c].clean) {
       b.cell_mode[c] = kDirect;
