@@ -5,7 +5,7 @@
 // Run it pinned to one core (`taskset -c 1`).
 //
 //   facet_bench_cells [--rounds N] [--calls N] [--only SUBSTRING] [--noise-aware] [--no-real]
-//                     [--cell-size PX]   (GrowConfig::grow_cell_size_px; 0: AutoCellSize)
+//                     [--cell-size PX]   (GrowConfig::grow_cell_size_px; 0: from the frame, cell_growing.hpp)
 //
 // For instruction counts, one warm-up call is made outside `MeasuredCall`; collect only that:
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*MeasuredCall*'

@@ -7,7 +7,8 @@
 ///    pixel; branch-free loops over structure-of-arrays rows that the compiler vectorises at the
 ///    baseline ISA) and tests δ between each pixel and its left and upper neighbour: a pair
 ///    inside a cell farther apart than δ is a depth discontinuity, pairs across a cell border
-///    count towards that border's δ-connectivity.
+///    count towards that border's δ-connectivity. At AutoCellSize's side s, the sums of the cells of
+///    2s are then added up from those of s where the frame allows the larger side (see AutoCellSize).
 /// 2. A cell is planar when at least half its pixels are valid, at most 1/8 of its inner pixel
 ///    pairs are δ apart (more: a depth discontinuity), its points define a plane (not collinear)
 ///    and its plane MSE is below ε (noise-aware: ε from σ at the cell's centroid range).
@@ -46,9 +47,14 @@
 
 namespace facet {
 
-/// The cell side [px] the cell grower uses when GrowConfig::grow_cell_size_px is 0: the largest
-/// of 8, 4, 2 with at least 32 cells along the image's shorter side and s² <= θ (a plane of about
-/// θ pixels then still holds whole cells). 640×480 → 8; 176×144, 204×204, 361×181 → 4.
+/// The geometric cell side [px] of the cell grower, where GrowConfig::grow_cell_size_px = 0 starts:
+/// the largest of 8, 4, 2 with at least 32 cells along the image's shorter side and s² <= θ (a
+/// plane of about θ pixels then still holds whole cells). 640×480 → 8; 176×144, 204×204,
+/// 361×181 → 4. The grower then takes 2s instead when 2s <= 8, (2s)² <= θ, the shorter side holds
+/// at least 16 cells of 2s, and the frame's δ jumps spoil cells as curves do, not as scattered
+/// pixels: with c(s) the share of s cells without a δ jump, c(2s) >= c(s)³ (outliers give
+/// c(2s) = c(s)⁴, object edges ≈ c(s)²; both shares from the raster pass at s). So 176×144,
+/// 204×204 and 361×181 frames take 8 px unless outliers or speckle are spread over their surfaces.
 std::uint32_t AutoCellSize(std::uint32_t width, std::uint32_t height, std::size_t theta);
 
 /// The buffers of the cell grower. Keep one (and the SegmentationResult) across frames of the

@@ -73,7 +73,9 @@ struct GrowConfig {
   /// facet/segmentation/cell_growing.hpp). seed_order, cell_size_px, refine_boundaries and
   /// share_intersection_points do not apply to it.
   bool grow_cells = false;
-  /// Cell side of the cell grower [px]: 0 = AutoCellSize(width, height, θ), else 2..16.
+  /// Cell side of the cell grower [px], 2..16, or 0: from the frame, AutoCellSize(width, height, θ)
+  /// or twice it where the image is large enough and its δ jumps lie along edges, not scattered
+  /// over its surfaces (facet/segmentation/cell_growing.hpp).
   std::uint32_t grow_cell_size_px = 0;
 };
 /// Throws std::invalid_argument naming the field and value.
