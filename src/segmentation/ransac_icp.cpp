@@ -10,6 +10,7 @@
 #include <string>
 
 #include "detail/finalize.hpp"
+#include "detail/local_offsets.hpp"
 #include "detail/merge.hpp"
 #include "detail/neighborhoods.hpp"
 #include "detail/refine.hpp"
@@ -36,6 +37,7 @@ void Validate(const RansacIcpConfig& c) {
     fail("max_normalized_mse", "finite and > 0", c.max_normalized_mse);
   if (c.local_fit_radius > 16) fail("local_fit_radius", "in 0..16", c.local_fit_radius);
   if (c.noise_aware) Validate(c.noise);
+  Validate(c.local_offsets);
 }
 
 namespace {
@@ -108,20 +110,35 @@ class Extractor {
     rule.noise = config_.noise;
     rule.k_gamma = config_.epsilon_sigmas;
     rule.sensor = sensor_;
+    auto passes = [&] {
+      if (Connected()) detail::MergeCoplanarRegions(cloud_.points, labels_, regions_, rule, 0);
+      if (cloud_.organized())
+        detail::RefineRegions(cloud_, labels_, regions_, rule,
+                              detail::ImageNeighbors{cloud_.width, cloud_.height});
+      else
+        detail::RefineRegions(cloud_, labels_, regions_, rule,
+                              detail::TableNeighbors{&table_, config_.neighbors});
+    };
     if (Connected()) {
       // A connected collection stops at whatever cuts its surface apart in the data (a table's legs
       // and shadow on the floor), so one surface may come out as several planes: the grower's
       // coplanar merge joins every pair whose union would pass the same one-surface check
       // (ε = max_normalized_mse · σ(r)² at the union's centroid), best first.
       rule.k_epsilon_sq = config_.max_normalized_mse;
-      detail::MergeCoplanarRegions(cloud_.points, labels_, regions_, rule, 0);
     }
-    if (cloud_.organized())
-      detail::RefineRegions(cloud_, labels_, regions_, rule,
-                            detail::ImageNeighbors{cloud_.width, cloud_.height});
-    else
-      detail::RefineRegions(cloud_, labels_, regions_, rule,
-                            detail::TableNeighbors{&table_, config_.neighbors});
+    passes();
+    // Parts of a plane offset from it (a table's faces under its top) are tested as seeds again.
+    detail::SplitLocalOffsets(
+        cloud_, labels_, regions_, rule, config_.local_offsets, config_.min_points,
+        [&](const std::vector<detail::ReleasedPoint>& released) {
+          if (!Connected()) {  // the unbounded slab collects from remaining_
+            remaining_.clear();
+            for (const detail::ReleasedPoint& r : released) remaining_.push_back(r.index);
+            BuildChunks();
+          }
+          for (const detail::ReleasedPoint& r : released) TestSeed(r.index);
+        },
+        passes);
   }
 
   const std::vector<PlaneAccumulator>& regions() const { return regions_; }

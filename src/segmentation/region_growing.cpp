@@ -9,6 +9,7 @@
 #include <string>
 
 #include "detail/finalize.hpp"
+#include "detail/local_offsets.hpp"
 #include "detail/merge.hpp"
 #include "detail/neighborhoods.hpp"
 #include "detail/thin_strips.hpp"
@@ -46,6 +47,7 @@ void Validate(const GrowConfig& config) {
   if (config.grow_cell_size_px == 1 || config.grow_cell_size_px > 16)
     throw std::invalid_argument("GrowConfig.grow_cell_size_px must be 0 or in 2..16, got " +
                                 std::to_string(config.grow_cell_size_px));
+  Validate(config.local_offsets);
 }
 
 namespace {
@@ -98,10 +100,22 @@ SegmentationResult GrowAll(const PointCloud& cloud, const GrowConfig& config,
     if (labels[i] == 0 && !tried[i]) free_points.push_back(i);
   std::mt19937_64 rng(config.seed);
   detail::ForEachInRandomOrder(free_points.size(), rng, [&](std::uint32_t k) { grow_from(free_points[k]); });
-  if (config.merge_coplanar && !config.share_intersection_points)
-    detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
-  if (config.refine_boundaries && !config.share_intersection_points)
-    detail::RefineRegions(cloud, labels, regions, rule, for_each_neighbor);
+  auto refine = [&] {
+    if (config.merge_coplanar && !config.share_intersection_points)
+      detail::MergeCoplanarRegions(cloud.points, labels, regions, rule, for_each_neighbor);
+    if (config.refine_boundaries && !config.share_intersection_points)
+      detail::RefineRegions(cloud, labels, regions, rule, for_each_neighbor);
+  };
+  refine();
+  // Noise-aware, organized: parts of a region offset from its plane are grown again on their own.
+  if (!config.share_intersection_points)
+    detail::SplitLocalOffsets(
+        cloud, labels, regions, rule, config.local_offsets, config.thresholds.theta,
+        [&](const std::vector<detail::ReleasedPoint>& released) {
+          for (const detail::ReleasedPoint& r : released) tried[r.index] = 0;
+          for (const detail::ReleasedPoint& r : released) grow_from(r.index);
+        },
+        refine);
   return detail::Finalize(cloud, std::move(labels), regions, std::move(shared), config.thresholds.theta);
 }
 

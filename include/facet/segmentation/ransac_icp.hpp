@@ -35,6 +35,7 @@
 
 #include "facet/core/point_cloud.hpp"
 #include "facet/segmentation/noise_model.hpp"
+#include "facet/segmentation/region_growing.hpp"
 #include "facet/segmentation/segmentation_result.hpp"
 
 namespace facet {
@@ -75,6 +76,11 @@ struct RansacIcpConfig {
   /// mode (no noise model to say what one plane is) and with `along_ray` (which keeps the
   /// unbounded slab: with both, the simulated Kinect room lost its table's side face).
   bool connected_collection = true;
+  /// Noise-aware mode with `connected_collection` or `along_ray`, organized clouds: after the
+  /// boundary passes, the local-offset test (LocalOffsetConfig, region_growing.hpp) with θ = the
+  /// size limit `min_points`; released parts are tested as seeds again (in their order), then the
+  /// coplanar merge and boundary passes run again.
+  LocalOffsetConfig local_offsets;
   std::uint64_t seed = 0;                                   ///< seeds the order in which points are tested
 };
 /// Throws std::invalid_argument naming the field and value.

@@ -36,6 +36,35 @@ struct GrowThresholds {
 };
 void Validate(const GrowThresholds& thresholds);
 
+/// Noise-aware mode, organized clouds: the local-offset test after growing (beyond seed 000;
+/// docs/planes.md, "Table faces, session 17"). A surface that lies within γ of a larger region's
+/// plane but is offset from it (a table's 3 cm faces under its top, seen at |n·u| ≈ 0.2) is taken
+/// whole by that region. Per pixel i of a region with plane n·x + d = 0, over the pixels j of the
+/// same region in its w×w window:
+///   Z_i = Σ s_j / (c · sqrt(Σ σ_j²)),  s_j = n·p_j + d,  σ_j = σ(r_j)·max(|n·u_j|, 0.1)
+/// (σ_j: the noise of a point's distance to the plane when range noise moves it along its unit ray
+/// u_j; c = median |s_j / σ_j| / 0.6745 over the region, its own robust scale in those units, so
+/// that a sensor noisier than its model is not flagged everywhere). Under one plane with
+/// independent noise Z_i ~ N(0, 1): noise averages out as 1/√n, a structural offset does not.
+/// |Z_i| > z_α·s_Z flags a pixel, with z_α = Φ⁻¹(1 − α/(2N)) (two-sided, Bonferroni over the N
+/// tested pixels) and s_Z = max(1, median |Z| / 0.6745) over all tested pixels of the frame, the
+/// empirical null (Efron 2004): real sensors' errors are correlated in space (Kinect frames:
+/// s_Z ≈ 4; simulated frames ≈ 1), and the test then only flags what stands out of the frame's
+/// own spread. Flagged pixels of one sign, connected (8-neighbourhood, within δ) in parts of more
+/// than θ points, are released and grown again into regions of their own; then the coplanar
+/// merge (a part that is the same plane joins back) and the boundary passes run, and the test is
+/// repeated (at most 3 rounds) while a round adds regions. Released points no new region takes
+/// go back to their region. Regions of at most 2θ points are not tested.
+struct LocalOffsetConfig {
+  /// Noise-aware mode only (the fixed mode is seed 000 as written). Off by default: on the
+  /// simulated rooms it lifts the table tops to 0.96–0.99 but the faces stay below 0.8, at up to
+  /// 2× the instructions on a frame where it splits (docs/planes.md, "Table faces, session 17").
+  bool enabled = false;
+  std::uint32_t window_px = 5;  ///< w [px], odd, 3..15: side of the window
+  double alpha = 0.05;          ///< α [-], in (0, 1): the chance of a false alarm anywhere in a frame
+};
+void Validate(const LocalOffsetConfig& config);
+
 /// Order in which start points (seeds) are tried.
 enum class SeedOrder : std::uint8_t {
   kRandom,         ///< seed 000: a random unassigned point
@@ -57,6 +86,9 @@ struct GrowConfig {
   /// surface cut apart by an object in front, or split where it curves slightly). Not applied
   /// with share_intersection_points.
   bool merge_coplanar = true;
+  /// Noise-aware mode, organized clouds, pixel grower: see LocalOffsetConfig. Not applied with
+  /// share_intersection_points.
+  LocalOffsetConfig local_offsets;
   std::uint64_t seed = 0;  ///< seeds the random choice of start points
   SeedOrder seed_order = SeedOrder::kFlattestFirst;
   /// Organized clouds only: side of the cells of the planarity pre-pass [px], 0 or 2..8. A cell is
