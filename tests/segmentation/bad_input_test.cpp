@@ -26,10 +26,27 @@ std::vector<std::pair<std::string, Segmenter>> AllMethods() {
           {"grow-largest", [](const PointCloud& c) { return GrowLargestPlanes(c, GrowLargestConfig{}); }},
           {"ransac-icp", [](const PointCloud& c) { return ExtractPlanesRansacIcp(c, RansacIcpConfig{}); }},
           // The noise-aware mode runs the bounded, connected collection (connected_collection).
-          {"ransac-icp-connected", [](const PointCloud& c) {
+          {"ransac-icp-connected",
+           [](const PointCloud& c) {
              RansacIcpConfig r;
              r.noise_aware = true;
              r.noise = RangeNoiseModel::Kinect();
+             return ExtractPlanesRansacIcp(c, r);
+           }},
+          // The noise-aware modes with the local-offset test on (LocalOffsetConfig).
+          {"grow-local-offsets",
+           [](const PointCloud& c) {
+             GrowConfig g;
+             g.thresholds.noise_aware = true;
+             g.thresholds.noise = RangeNoiseModel::Kinect();
+             g.local_offsets.enabled = true;
+             return GrowRegionsOrganized(c, g);
+           }},
+          {"ransac-icp-local-offsets", [](const PointCloud& c) {
+             RansacIcpConfig r;
+             r.noise_aware = true;
+             r.noise = RangeNoiseModel::Kinect();
+             r.local_offsets.enabled = true;
              return ExtractPlanesRansacIcp(c, r);
            }}};
 }
