@@ -25,6 +25,7 @@ struct PlanesOptions {
   std::string noise = "none";
   std::uint64_t seed = 0;
   bool cells = false;
+  bool local_offsets = false;
   std::string labels_out;
   std::string image_out;
   std::string planes_out;
@@ -47,6 +48,8 @@ pipeline::PlaneStageConfig StageConfig(const PlanesOptions& o) {
     c.ransac_icp.min_points = *o.theta;
   }
   c.grow.grow_cells = o.cells;
+  c.grow.local_offsets.enabled = o.local_offsets;
+  c.ransac_icp.local_offsets.enabled = o.local_offsets;
   c.seed = o.seed;
   return c;
 }
@@ -57,6 +60,11 @@ void CheckOptions(const PlanesOptions& o) {
   if (o.method == "ransac-icp" && (o.delta || o.gamma))
     throw UsageError("planes: --delta and --gamma do not apply to --method ransac-icp");
   if (o.cells && o.method != "grow") throw UsageError("planes: --cells applies to --method grow only");
+  if (o.local_offsets) {
+    if (o.method == "grow-largest" || o.cells)
+      throw UsageError("planes: --local-offsets applies to --method grow (pixels) and ransac-icp only");
+    if (o.noise == "none") throw UsageError("planes: --local-offsets needs a noise model (--noise auto|tof|kinect|laser)");
+  }
   NoiseSourceOption("planes", o.noise);
 }
 
@@ -139,6 +147,10 @@ void RegisterPlanes(CLI::App& app, Action& action) {
   sub->add_flag("--cells", o->cells,
                 "--method grow: grow over cells of the range image, the fast path (organized input; "
                 "docs/planes.md)");
+  sub->add_flag("--local-offsets", o->local_offsets,
+                "noise-aware mode, organized input: release and regrow pixels whose local mean residual is "
+                "off their plane beyond the noise (e.g. a table's edge faces taken by its top; off by "
+                "default, up to 2x the time; docs/planes.md, \"Table faces, session 17\")");
   sub->add_option("--seed", o->seed, "random seed (results are deterministic for a seed)");
   sub->add_option("--labels-out", o->labels_out,
                   "write x y z label (uint32, 0 = unexplained) as PCD, same layout as IN");

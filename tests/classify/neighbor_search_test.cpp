@@ -13,6 +13,7 @@
 
 #include "facet/classify/scale_selection.hpp"
 #include "facet/search/radius_grid.hpp"
+#include "neighbor_oracle.hpp"
 #include "synthetic_clouds.hpp"
 
 namespace facet::classify {
@@ -25,17 +26,7 @@ using detail::NeighborKey;
 /// Every valid point's key, sorted: the oracle's k nearest within the bound are its first ones.
 std::vector<NeighborKey> BruteForce(const PointCloud& c, const Eigen::Vector3f& q, std::size_t k,
                                     float bound) {
-  std::vector<NeighborKey> all;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    if (!c.IsValid(i)) continue;
-    const Eigen::Vector3f p = c.points[i];
-    const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
-    float d = dx * dx;
-    d += dy * dy;
-    d += dz * dz;
-    if (d <= bound) all.push_back((static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d)) << 32) | i);
-  }
-  std::sort(all.begin(), all.end());
+  std::vector<NeighborKey> all = testing::KeysWithin(c, q, bound);
   all.resize(std::min(all.size(), k));
   return all;
 }

@@ -13,28 +13,13 @@
 
 #include "../../src/classify/detail/neighbor_search.hpp"
 #include "../../src/classify/detail/neighborhood.hpp"
+#include "neighbor_oracle.hpp"
 #include "synthetic_clouds.hpp"
 
 namespace facet::classify {
 namespace {
 
 using detail::NeighborKey;
-
-/// Every valid point's key within `bound` (the tree's float formula), sorted.
-std::vector<NeighborKey> AllWithin(const PointCloud& c, const Eigen::Vector3f& q, float bound) {
-  std::vector<NeighborKey> all;
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    if (!c.IsValid(i)) continue;
-    const Eigen::Vector3f p = c.points[i];
-    const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
-    float d = dx * dx;
-    d += dy * dy;
-    d += dz * dz;
-    if (d <= bound) all.push_back((static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d)) << 32) | i);
-  }
-  std::sort(all.begin(), all.end());
-  return all;
-}
 
 /// Whole-centimetre lattice points (ties everywhere), a dense 1 mm patch, far scatter, a stack of
 /// duplicates and NaN points.
@@ -89,7 +74,7 @@ TEST(QueryBatch, HoldsEveryPointWithinItsSafeBoundAndWithinGivesTheirKeys) {
               const std::size_t reach = batch.Reach(std::sqrt(static_cast<double>(b)), batch.offset_m());
               got.resize(batch.Within(q, b, reach, got.data()));
               std::sort(got.begin(), got.end());
-              ASSERT_EQ(got, AllWithin(c, q, b))
+              ASSERT_EQ(got, testing::KeysWithin(c, q, b))
                   << "point " << leaf[u] << " bound " << b << " K " << candidates;
               ++checked;
             }
@@ -149,7 +134,7 @@ TEST(QueryBatch, WithinEqualsBruteForce) {
     for (const float bound : {0.0f, 1e-4f, 9e-4f, 0.04f, 100.0f}) {
       index.Within(q, bound, got);
       std::sort(got.begin(), got.end());
-      ASSERT_EQ(got, AllWithin(c, q, bound)) << i << " " << bound;
+      ASSERT_EQ(got, testing::KeysWithin(c, q, bound)) << i << " " << bound;
     }
   }
   const Eigen::Vector3f nan = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());

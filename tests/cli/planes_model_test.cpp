@@ -109,6 +109,17 @@ TEST_F(PlanesCli, BadOptionsAreUsageErrors) {
   EXPECT_NE(negative.out.find("delta"), std::string::npos) << negative.out;
 }
 
+TEST_F(PlanesCli, LocalOffsetsNeedANoiseModelAndThePixelOrRansacMethods) {
+  for (const char* method : {"grow", "ransac-icp"}) {
+    const CliRun run = RunFacet("planes " + Frame() + " --method " + method + " --noise tof --local-offsets --json");
+    ASSERT_EQ(run.exit_code, 0) << method << ": " << run.err;
+    EXPECT_GE(nlohmann::json::parse(run.out).at("planes").size(), 4u) << method;
+  }
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --local-offsets").exit_code, 2) << "the fixed thresholds have no noise";
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --noise tof --cells --local-offsets").exit_code, 2);
+  EXPECT_EQ(RunFacet("planes " + Frame() + " --noise tof --method grow-largest --local-offsets").exit_code, 2);
+}
+
 TEST_F(PlanesCli, ModelAndMesh) {
   const auto model = *dir_ / "model.ply", polygons = *dir_ / "polygons.json", mesh = *dir_ / "raw.ply";
   const nlohmann::json j = Json(RunFacet("model " + Frame() + " -o " + model.string() + " --polygons " +
