@@ -115,6 +115,14 @@ TEST_F(PlanesCli, LocalOffsetsNeedANoiseModelAndThePixelOrRansacMethods) {
     ASSERT_EQ(run.exit_code, 0) << method << ": " << run.err;
     EXPECT_GE(nlohmann::json::parse(run.out).at("planes").size(), 4u) << method;
   }
+  // The Kinect room's table top takes its edge faces without the test; with it they come apart.
+  const auto kinect = *dir_ / "kinect";
+  ASSERT_EQ(RunFacet("simulate --sensor kinect --scene room --seed 7 -o " + kinect.string()).exit_code, 0);
+  const std::string room = (kinect / "frame_000000.pcd").string();
+  const std::size_t without = Json(RunFacet("planes " + room + " --noise kinect --json")).at("planes").size();
+  const std::size_t with =
+      Json(RunFacet("planes " + room + " --noise kinect --local-offsets --json")).at("planes").size();
+  EXPECT_GT(with, without);
   EXPECT_EQ(RunFacet("planes " + Frame() + " --local-offsets").exit_code, 2) << "the fixed thresholds have no noise";
   EXPECT_EQ(RunFacet("planes " + Frame() + " --noise tof --cells --local-offsets").exit_code, 2);
   EXPECT_EQ(RunFacet("planes " + Frame() + " --noise tof --method grow-largest --local-offsets").exit_code, 2);
