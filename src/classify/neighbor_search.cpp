@@ -27,35 +27,6 @@ struct Points {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>, Points, 3,
                                                  std::uint32_t>;
 
-/// What nanoflann is told for an exact bound (see KeyResults): widened by 2^-12 relative and one
-/// float step (std::nextafter(w, ∞) for the finite w >= 0, its bits + 1, without the library call).
-float Widened(float bound) {
-  const float w = bound + bound * 0x1p-12f;
-  return w < std::numeric_limits<float>::infinity()
-             ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(w > 0.0f ? w : 0.0f) + 1u)
-             : w;
-}
-
-/// nanoflann's result-set contract for every key within a fixed bound (NeighborSearch::Within).
-class AllWithin {
- public:
-  AllWithin(std::vector<NeighborKey>& out, const std::uint32_t* cloud_index, float bound)
-      : out_(out), cloud_index_(cloud_index), bound_(bound), visit_(Widened(bound)) {}
-  std::size_t size() const { return out_.size(); }
-  bool full() const { return true; }
-  float worstDist() const { return visit_; }
-  bool addPoint(float d, std::uint32_t i) {
-    if (d <= bound_)
-      out_.push_back((static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d)) << 32) | cloud_index_[i]);
-    return true;
-  }
-
- private:
-  std::vector<NeighborKey>& out_;
-  const std::uint32_t* cloud_index_;
-  float bound_, visit_;
-};
-
 /// nanoflann's result-set contract (size, full, worstDist, addPoint) for the k nearest keys within
 /// a bound. Candidates with squared distance <= `bound` go to `out` unsorted; when 2k are there
 /// they are cut to the k nearest by nth_element and the k-th becomes the bound.
@@ -106,7 +77,11 @@ class KeyResults {
   }
   void SetBound(float bound) {
     bound_ = bound;
-    visit_ = Widened(bound);
+    // std::nextafter(w, ∞) for the finite w >= 0 here (its bits + 1), without the library call.
+    const float w = bound + bound * 0x1p-12f;
+    visit_ = w < std::numeric_limits<float>::infinity()
+                 ? std::bit_cast<float>(std::bit_cast<std::uint32_t>(w > 0.0f ? w : 0.0f) + 1u)
+                 : w;
   }
   std::vector<NeighborKey>& out_;
   const std::uint32_t* cloud_index_;
@@ -151,26 +126,6 @@ std::vector<std::uint32_t> NeighborSearch::LeafOrder() const {
   return order;
 }
 
-std::vector<std::uint32_t> NeighborSearch::LeafOf(std::size_t cloud_size) const {
-  std::vector<std::uint32_t> leaf(cloud_size, std::numeric_limits<std::uint32_t>::max());
-  if (!impl_->tree) return leaf;
-  std::uint32_t count = 0;
-  std::vector<const neighbor_search_detail::Tree::Node*> stack{impl_->tree->root_node};
-  while (!stack.empty()) {  // depth first, child1 first: the leaves in vAcc order
-    const auto* node = stack.back();
-    stack.pop_back();
-    if (node->child1 == nullptr && node->child2 == nullptr) {
-      for (std::size_t i = node->node_type.lr.left; i < node->node_type.lr.right; ++i)
-        leaf[impl_->cloud_index[impl_->tree->vAcc[i]]] = count;
-      ++count;
-      continue;
-    }
-    if (node->child2 != nullptr) stack.push_back(node->child2);
-    if (node->child1 != nullptr) stack.push_back(node->child1);
-  }
-  return leaf;
-}
-
 void NeighborSearch::Nearest(const Eigen::Vector3f& q, std::size_t k, float max_squared,
                              std::vector<NeighborKey>& out) const {
   out.clear();
@@ -179,14 +134,6 @@ void NeighborSearch::Nearest(const Eigen::Vector3f& q, std::size_t k, float max_
   neighbor_search_detail::KeyResults results(out, impl_->cloud_index.data(), k, max_squared);
   impl_->tree->findNeighbors(results, q.data(), nanoflann::SearchParams());
   results.Finish();
-}
-
-void NeighborSearch::Within(const Eigen::Vector3f& q, float max_squared,
-                            std::vector<NeighborKey>& out) const {
-  out.clear();
-  if (!impl_->tree || !q.allFinite() || !(max_squared >= 0.0f) || !std::isfinite(max_squared)) return;
-  neighbor_search_detail::AllWithin results(out, impl_->cloud_index.data(), max_squared);
-  impl_->tree->findNeighbors(results, q.data(), nanoflann::SearchParams());
 }
 
 }  // namespace facet::classify::detail

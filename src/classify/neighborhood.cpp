@@ -21,7 +21,6 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
   }
   query_ = query;
   summed_ = 1;  // sums about the new query
-  batch_ready_ = false;
   Fetch(initial, bound);
   if (nn_.size() < initial && bound < kNoBound) Fetch(initial, kNoBound);
   hint_k_ = nn_.size() == initial ? initial : 0;
@@ -31,13 +30,35 @@ void Neighborhood::Reset(const Eigen::Vector3f& query, std::size_t initial) {
   }
 }
 
+void Neighborhood::ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others,
+                                float complete_squared) {
+  query_ = cloud_.points[self];
+  summed_ = 1;
+  complete_squared_ = complete_squared;
+  nn_.resize(others + 1);
+  nn_[0] = NeighborKey{self};  // squared distance +0
+  for (std::size_t t = 0; t < others; ++t) {
+    // nanoflann's L2_Simple_Adaptor: ((dx² + dy²) + dz²), d = query − point, in float (the
+    // table's distances are the same bits, so its order is this key order).
+    const Eigen::Vector3f& p = cloud_.points[row[t]];
+    const float dx = query_.x() - p.x(), dy = query_.y() - p.y(), dz = query_.z() - p.z();
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    nn_[t + 1] = (static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d2)) << 32) | row[t];
+  }
+  // Self goes before the row's duplicates of higher index, after those of lower index (an
+  // insertion; the row itself is ascending).
+  for (std::size_t t = 1; t <= others && nn_[t] < nn_[t - 1]; ++t) std::swap(nn_[t], nn_[t - 1]);
+  hint_k_ = nn_.size();
+  hint_query_ = query_;
+  hint_distance_ = Distance(nn_.size());
+}
+
 void Neighborhood::Fetch(std::size_t k, float max_squared) {
   k = std::min(k, cap_);
   // The prefix sums stay valid when the new list starts with the summed neighbours: both lists are
   // the smallest keys of one total order, so they agree up to an equal key at the same position.
   const NeighborKey last_summed = summed_ > 1 ? nn_[summed_ - 2] : 0;
-  if (!FetchFromBatch(k, max_squared) && !FetchFromGrid(k, max_squared))
-    index_.Nearest(query_, k, max_squared, nn_);
+  if (!FetchFromGrid(k, max_squared)) index_.Nearest(query_, k, max_squared, nn_);
   // Fewer than asked: every point within the bound is here.
   complete_squared_ = nn_.size() < k ? max_squared : -1.0f;
   if (summed_ > 1 && !(nn_.size() + 1 >= summed_ && nn_[summed_ - 2] == last_summed)) summed_ = 1;
@@ -54,35 +75,6 @@ bool Neighborhood::FetchFromGrid(std::size_t k, float max_squared) {
     nn_.resize(k);
   }
   std::sort(nn_.begin(), nn_.end());
-  return true;
-}
-
-bool Neighborhood::FetchFromBatch(std::size_t k, float max_squared) {
-  nn_.clear();
-  if (batch_ == nullptr || k == 0 || !(max_squared >= 0.0f)) return false;
-  if (!batch_ready_) {
-    batch_ready_ = true;
-    batch_safe_ = batch_->SafeSquared(query_);
-    batch_offset_ = batch_->offset_m();
-  }
-  if (!(batch_safe_ >= 0.0f)) return false;
-  // Every indexed point with d² <= batch_safe_ is a candidate: the candidates within
-  // min(bound, batch_safe_) are the tree's, and their k smallest keys its answer when there are k of
-  // them (or when the bound itself is within batch_safe_, all of them).
-  const float bound = std::min(max_squared, batch_safe_);
-  // Only the candidates near enough to the batch's centre can be within the bound.
-  const std::size_t reach = batch_->Reach(std::sqrt(static_cast<double>(bound)), batch_offset_);
-  if (batch_pick_.size() < reach) batch_pick_.resize(reach);
-  std::size_t n = batch_->Within(query_, bound, reach, batch_pick_.data());
-  if (n < k && max_squared > batch_safe_) return false;
-  const auto first = batch_pick_.begin();
-  if (n > k) {
-    std::nth_element(first, first + static_cast<std::ptrdiff_t>(k - 1),
-                     first + static_cast<std::ptrdiff_t>(n));
-    n = k;
-  }
-  std::sort(first, first + static_cast<std::ptrdiff_t>(n));
-  nn_.assign(first, first + static_cast<std::ptrdiff_t>(n));
   return true;
 }
 

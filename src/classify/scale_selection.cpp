@@ -6,12 +6,10 @@
 #include <array>
 #include <cmath>
 #include <numbers>
-#include <optional>
 #include <stdexcept>
 
 #include "detail/first_neighbors.hpp"
 #include "detail/neighborhood.hpp"
-#include "detail/query_batch.hpp"
 #include "facet/core/plane_accumulator.hpp"
 #include "facet/core/validate.hpp"
 
@@ -41,7 +39,8 @@ std::size_t RoundCount(double k) {
   return t + (k - static_cast<double>(t) >= 0.5 ? 1 : 0);
 }
 
-using detail::BuildGatherGrid;
+using detail::BuildFirstNeighbors;
+using detail::FirstNeighbors;
 using detail::kGatherRows;
 using detail::LeafOrder;
 
@@ -84,7 +83,8 @@ struct WarmStart {
 };
 
 PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::size_t index,
-                     const ScaleSelectionConfig& c, const WarmStart& warm, std::vector<double>* history) {
+                     const ScaleSelectionConfig& c, const FirstNeighbors& first, const WarmStart& warm,
+                     std::vector<double>* history) {
   PointScale out;
   if (!cloud.IsValid(index)) return out;
   const Eigen::Vector3f& p = cloud.points[index];
@@ -94,7 +94,10 @@ PointScale SelectOne(const PointCloud& cloud, detail::Neighborhood& hood, std::s
   const double sigma = NoiseSigma(c.noise, range);
   // k0 + 1 first (the query and k0 others): larger k are fetched on demand, and a first search
   // of 2·k0 cost more than the re-fetches it saved (bench/classify, ~8 %).
-  hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
+  if (const FirstNeighbors::Row row = first.RowOf(index); row.indices != nullptr)
+    hood.ResetFromRow(static_cast<std::uint32_t>(index), row.indices, row.size, row.complete_squared);
+  else
+    hood.Reset(p, static_cast<std::size_t>(c.k0) + 1);
   if (hood.cached() < c.k_min) {
     out.status = ScaleStatus::kTooFewNeighbors;
     return out;
@@ -222,34 +225,14 @@ ScaleSelectionResult SelectScales(const PointCloud& cloud, const std::vector<std
   // queries are neighbours, so their searches read the same memory and the previous query bounds
   // the next one's first search (Neighborhood::Reset). Results do not depend on the order.
   const std::vector<std::size_t> order = LeafOrder(index, cloud.size(), queries);
-  const std::optional<search::RadiusGrid> grid = BuildGatherGrid(cloud, index, queries, order, config);
-  if (grid) hood.UseGrid(&*grid, kGatherRows);
-  // Where the queries are dense (the grid's rule), the queries of one tree leaf share one candidate
-  // gather (detail::QueryBatch); the valid queries come first in the leaf order.
-  std::vector<std::uint32_t> batch_points, batch_leaf;
-  if (grid) {
-    const std::vector<std::uint32_t> leaf_of = index.LeafOf(cloud.size());
-    for (std::size_t q : order)
-      if (cloud.IsValid(queries[q])) {
-        batch_points.push_back(static_cast<std::uint32_t>(queries[q]));
-        batch_leaf.push_back(leaf_of[queries[q]]);
-      }
-  }
-  detail::QueryBatch batch(cloud, index, detail::kBatchCandidates);
-  if (!batch_points.empty()) hood.UseBatch(&batch);
+  const FirstNeighbors first = BuildFirstNeighbors(cloud, index, queries, order, config);
+  if (first.grid) hood.UseGrid(&*first.grid, kGatherRows);
   WarmStart warm;
-  for (std::size_t t = 0; t < order.size(); ++t) {
-    const std::size_t q = order[t];
-    if (t < batch_points.size() && (t == 0 || batch_leaf[t] != batch_leaf[t - 1])) {
-      std::size_t end = t + 1;
-      while (end < batch_points.size() && batch_leaf[end] == batch_leaf[t]) ++end;
-      batch.Start(batch_points.data() + t, end - t);
-    }
-    if (t == batch_points.size()) hood.UseBatch(nullptr);
+  for (std::size_t q : order) {
     const bool last = q + 1 == queries.size();
     if (last && k_history != nullptr) k_history->clear();
     const PointScale& s = r.points[q] =
-        SelectOne(cloud, hood, queries[q], config, warm, last ? k_history : nullptr);
+        SelectOne(cloud, hood, queries[q], config, first, warm, last ? k_history : nullptr);
     if (!config.warm_start) continue;
     const bool has_k = s.status == ScaleStatus::kConverged || s.status == ScaleStatus::kMaxIterations;
     warm.k = has_k ? s.k : 0;

@@ -13,7 +13,6 @@
 
 #include "facet/classify/scale_selection.hpp"
 #include "facet/search/radius_grid.hpp"
-#include "neighbor_oracle.hpp"
 #include "synthetic_clouds.hpp"
 
 namespace facet::classify {
@@ -26,7 +25,17 @@ using detail::NeighborKey;
 /// Every valid point's key, sorted: the oracle's k nearest within the bound are its first ones.
 std::vector<NeighborKey> BruteForce(const PointCloud& c, const Eigen::Vector3f& q, std::size_t k,
                                     float bound) {
-  std::vector<NeighborKey> all = testing::KeysWithin(c, q, bound);
+  std::vector<NeighborKey> all;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (!c.IsValid(i)) continue;
+    const Eigen::Vector3f p = c.points[i];
+    const float dx = q.x() - p.x(), dy = q.y() - p.y(), dz = q.z() - p.z();
+    float d = dx * dx;
+    d += dy * dy;
+    d += dz * dz;
+    if (d <= bound) all.push_back((static_cast<NeighborKey>(std::bit_cast<std::uint32_t>(d)) << 32) | i);
+  }
+  std::sort(all.begin(), all.end());
   all.resize(std::min(all.size(), k));
   return all;
 }
@@ -166,12 +175,12 @@ TEST(Neighborhood, GridSearchesGiveTheTreesLists) {
   EXPECT_GT(counted, 3000u);
 }
 
-TEST(SelectScales, BatchedAndGridSearchesGiveTheTreeSearchesResults) {
-  // With (nearly) every point queried, the searches come from leaf batches (detail::QueryBatch:
-  // the queries of one tree leaf share one candidate gather) and a search::RadiusGrid where they
-  // can prove the answer, else from the tree; the sparse points fall back to the tree. Calls with
-  // under half of the points queried use only the tree: the same bits at every point. Ties (a 1 cm
-  // lattice, exact duplicates) and NaN points included. (Rounds 7–9: the first-neighbour table.)
+TEST(SelectScales, GridTableRowsGiveTheTreeSearchesResults) {
+  // With (nearly) every point queried, the first neighbours come from one grid table
+  // (search::KNearestWithinRadius) whose radius is the median k0-th distance: dense points get full
+  // rows, some rows hold every point within the radius but fewer than the row's length, the sparse
+  // half fall back to the tree. Calls with under half of the points queried use only the tree:
+  // the same bits at every point. Ties (a 1 cm lattice, exact duplicates) and NaN points included.
   PointCloud c = LatticeCloud(3000, 13);
   // Sparse: their k0-th neighbours lie beyond the radius.
   testing::AddScatter(c, 300, 3.0, 17, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));

@@ -35,7 +35,7 @@ struct ScaleSelectionConfig {
   /// Start a query's iteration (eq. 20) from the chosen k of the query processed before it instead
   /// of k0, when that point lies no farther than the query's (k0 + 1)-th nearest and its iteration
   /// ended with a k (converged or max_iterations); the start is limited to the neighbours the
-  /// first search fetched (k0 + 1), so it costs no search.
+  /// first search fetched (k0 + 1, or a grid table row of up to 32), so it costs no search.
   /// Queries are processed in the search tree's leaf order, so the previous one is usually a
   /// spatial neighbour, with a similar density and curvature: the damped update has less far to
   /// go. Ours, not the paper's; speed only, not the same results: a point's scale then depends on

@@ -44,19 +44,12 @@ class NeighborSearch {
   std::size_t size() const;
   /// Cloud indices of the indexed points in the tree's leaf order (spatially coherent).
   std::vector<std::uint32_t> LeafOrder() const;
-  /// Per cloud point (cloud_size entries), the number of its tree leaf, counted in the leaf order
-  /// (UINT32_MAX for points not indexed).
-  std::vector<std::uint32_t> LeafOf(std::size_t cloud_size) const;
 
   /// The min(k, size()) nearest points with squared distance <= max_squared [m²], ascending
   /// keys, into `out` (cleared first; its storage is reused). A NaN query, a NaN or negative
   /// bound or k = 0 give nothing.
   void Nearest(const Eigen::Vector3f& query, std::size_t k, float max_squared,
                std::vector<NeighborKey>& out) const;
-
-  /// Every indexed point with squared distance <= max_squared [m²] (finite), keys in no particular
-  /// order, into `out` (cleared first). A NaN query or a NaN, negative or infinite bound give nothing.
-  void Within(const Eigen::Vector3f& query, float max_squared, std::vector<NeighborKey>& out) const;
 
  private:
   struct Impl;

@@ -12,7 +12,6 @@
 #include "facet/core/point_cloud.hpp"
 #include "facet/search/radius_grid.hpp"
 #include "neighbor_search.hpp"
-#include "query_batch.hpp"
 
 namespace facet::classify::detail {
 
@@ -24,16 +23,18 @@ class Neighborhood {
   /// Starts over at a new query point with `initial` neighbours fetched. The previous query's
   /// result bounds the search (a hint for speed only: the result is the same in any order).
   void Reset(const Eigen::Vector3f& query, std::size_t initial);
+  /// Starts over at cloud point `self` with its nearest neighbours taken from a row of
+  /// search::KNearestWithinRadius: `others` (< cap) cloud indices, the nearest other points in
+  /// (squared distance, index) order. With self they are the others + 1 nearest, the list
+  /// Reset(point, others + 1) fetches (squared distances recomputed as the search's). A row that
+  /// is not full holds every point strictly within the table's radius: pass that as
+  /// `complete_squared` [m²] (every point with a squared distance <= it is in the row), else −1.
+  void ResetFromRow(std::uint32_t self, const std::uint32_t* row, std::size_t others, float complete_squared);
   /// Searches with a finite bound (CountWithin's gathers within r*, Reset's search bounded by the
   /// previous query) from `grid` (not owned, indexing the same cloud; nullptr: the tree only) when
   /// they need at most `max_rows` rows of its cells, else from the tree. Speed only: the grid
   /// returns every point within the bound with the tree's keys, so the lists are the same.
   void UseGrid(const search::RadiusGrid* grid, std::size_t max_rows) { grid_ = grid, grid_rows_ = max_rows; }
-  /// Searches of the next queries (until the next UseBatch) are answered from `batch`'s shared
-  /// candidates (not owned, over the same index; nullptr: none) where they provably hold the
-  /// answer, else from the grid or the tree. Call before Reset. Speed only: the
-  /// candidates carry the tree's keys, so the lists are the same.
-  void UseBatch(QueryBatch* batch) { batch_ = batch; }
   /// Fetches at least min(k, cap) neighbours when there are that many; returns how many are cached.
   std::size_t Ensure(std::size_t k);
   std::size_t cached() const { return nn_.size(); }
@@ -61,8 +62,6 @@ class Neighborhood {
   /// Fetch(k, max_squared)'s list from the grid into nn_; false (nn_ cleared) where it has no grid
   /// or refuses the bound (infinite, or more rows than grid_rows_).
   bool FetchFromGrid(std::size_t k, float max_squared);
-  /// The same from the batch's candidates; false (nn_ cleared) where they do not prove the answer.
-  bool FetchFromBatch(std::size_t k, float max_squared);
   const PointCloud& cloud_;
   const NeighborSearch& index_;
   std::size_t cap_;
@@ -74,14 +73,9 @@ class Neighborhood {
   std::size_t summed_ = 1;      ///< prefix_[0, summed_) are those of the current nn_
   std::size_t hint_k_ = 0;      ///< the last Reset found this many (0: no hint)
   Eigen::Vector3f hint_query_ = Eigen::Vector3f::Zero();
-  double hint_distance_ = 0.0;                ///< [m] its hint_k_-th nearest
+  double hint_distance_ = 0.0;  ///< [m] its hint_k_-th nearest
   const search::RadiusGrid* grid_ = nullptr;  ///< see UseGrid
   std::size_t grid_rows_ = 0;                 ///< [rows] a grid search may scan
-  QueryBatch* batch_ = nullptr;               ///< see UseBatch
-  bool batch_ready_ = false;                  ///< batch_safe_ and batch_offset_ are the current query's
-  float batch_safe_ = -1.0f;                  ///< [m²] QueryBatch::SafeSquared of the query
-  double batch_offset_ = 0.0;                 ///< [m] the query's distance to the batch's centre
-  std::vector<NeighborKey> batch_pick_;       ///< scratch: the candidates within a bound
 };
 
 }  // namespace facet::classify::detail
