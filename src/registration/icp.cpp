@@ -92,7 +92,11 @@ constexpr std::size_t kSymmetryProbeFarPoints = 200;
 /// kProjective's near phase is settled once a Gauss–Newton step lowers χ² (in units of the residual
 /// variance) by less than this [-]: a change of χ² much below 1 is not statistically meaningful
 /// (Press et al., Numerical Recipes, 3rd ed., §15.5.2, who suggest stopping at 0.01–0.1 absolute);
-/// the step is then under 0.32 standard deviations of the pose.
+/// the step is then under 0.32 standard deviations of the pose. The coarse levels' 1
+/// (detail::kCoarseLevelChi2) was measured here and not kept (docs/registration.md, "Session 17, round
+/// 2"): one to three iterations fewer, but the stop bounds the last step, not the distance still to
+/// go: the room pair's full-resolution and coarse-to-fine poses end 1.8–2.4 σ apart instead of
+/// 0.7–1.8 σ, and the real SR4000 static pairs come out worse in 8 of 9 (mean 1.34 → 1.39 mm).
 constexpr double kMinChi2Decrease = 0.1;
 /// kProjective's near phase is also settled when the pose comes back to within one standard
 /// deviation (a squared Mahalanobis length under σ²·H⁻¹ below this [-]) of one of its last four
