@@ -383,8 +383,9 @@ void GrowRegionsCells(const PointCloud& cloud, const GrowConfig& config, CellGro
   // the 2s sums are added up from the s sums (no second pass over the image).
   if (config.grow_cell_size_px == 0 && detail::MayDoubleCellSide(cloud.width, cloud.height, theta, layout.size) &&
       detail::CleanSharesAllowDoubling(detail::CountCleanCells(layout, b.sums))) {
+    b.coarse_sums.reserve(b.sums.size());  // both buffers keep the fine grid's capacity across the swap
     detail::CoarsenCells(layout, b.sums, b.coarse_sums);
-    b.sums.assign(b.coarse_sums.begin(), b.coarse_sums.end());  // a copy: both keep their capacity
+    b.sums.swap(b.coarse_sums);
     layout = detail::CellLayout::Of(cloud.width, cloud.height, 2 * layout.size);
   }
   if (valid == 0 || valid <= theta) {
