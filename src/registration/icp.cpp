@@ -104,11 +104,6 @@ constexpr double kMinChi2Decrease = 0.1;
 /// interval of one parameter, Numerical Recipes §15.6).
 constexpr double kMaxReturnSqSigmas = 1.0;
 
-// v.allFinite(), inline: GCC leaves Eigen's version an out-of-line call in the matching loop (about 29
-// instructions; 14 M of a Kinect call in the projective matching loop alone, callgrind, session 17).
-inline bool AllFinite3(const Eigen::Vector3f& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 
 // The valid source points, or the centroid of each occupied voxel (in order of first occurrence,
 // so the result is deterministic).
@@ -144,7 +139,7 @@ std::vector<Eigen::Vector3d> ReduceSource(const PointCloud& cloud, double voxel)
 bool HasValidPoints(const PointCloud& cloud, std::size_t n) {
   std::size_t found = 0;
   for (const Eigen::Vector3f& p : cloud.points)
-    if (AllFinite3(p) && ++found >= n) return true;
+    if (IsFinite(p) && ++found >= n) return true;
   return n == 0;
 }
 
@@ -316,7 +311,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
         const std::ptrdiff_t pixel = m.projective->Nearest(pw, limit_sq, d2);
         if (pixel < 0) continue;
         const detail::PixelPlane& pp = m.projective->Plane(static_cast<std::size_t>(pixel));
-        if (!AllFinite3(pp.normal)) continue;
+        if (!IsFinite(pp.normal)) continue;
         const Eigen::Vector3d q = m.projective->Point(static_cast<std::size_t>(pixel));
         pairs.push_back({p, pw, q, pp.normal, std::sqrt(d2), 1.0, pp.normal.cast<double>().dot(pw - q)});
         continue;
@@ -340,7 +335,7 @@ Outcome Iterate(const Matcher& m, const std::vector<Eigen::Vector3d>& src, const
           !(static_cast<double>(nb.squared_distance) <= limit_sq))
         continue;
       const Eigen::Vector3f& n = m.normals.normals[nb.index];
-      if (m.to_plane && !AllFinite3(n)) continue;
+      if (m.to_plane && !IsFinite(n)) continue;
       const Eigen::Vector3d q = m.tgt.points[nb.index].cast<double>();
       const double distance = std::sqrt(nb.squared_distance);
       pairs.push_back({p, pw, q, n, distance, 1.0, m.to_plane ? n.cast<double>().dot(pw - q) : distance});

@@ -53,8 +53,7 @@ NeighborTable KNearestWithinRadius(const PointCloud& cloud, const NeighborTableC
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& q = cloud.points[i];
-    if (!(std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z())))
-      continue;  // cloud.IsValid(i)
+    if (!IsFinite(q)) continue;
     valid.push_back(static_cast<std::uint32_t>(i));
     const Eigen::Vector3d p = q.cast<double>();
     lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);

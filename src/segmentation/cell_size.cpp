@@ -71,6 +71,17 @@ struct CoarseMoments {
 #endif
 };
 
+// Adds s cell (a, b) of a 2×2 block (a: column, b: row within it) to the 2s cell's inner pixel pairs
+// and δ jumps: its own, plus the pairs across the block's inner borders, which the right (a = 1) and
+// lower (b = 1) s cells hold as their left and top border pairs.
+inline void AddBlockPairs(const RasterSums& s, std::uint32_t a, std::uint32_t b, std::uint32_t& pairs,
+                          std::uint32_t& jumps) {
+  pairs += s.inner_pairs;
+  jumps += s.jumps;
+  if (a == 1) pairs += s.left_pairs, jumps += s.left_pairs - s.left_near;  // left/right border
+  if (b == 1) pairs += s.top_pairs, jumps += s.top_pairs - s.top_near;     // upper/lower border
+}
+
 }  // namespace
 
 CleanCellShares CountCleanCells(const CellLayout& fine, const std::vector<RasterSums>& sums) {
@@ -87,11 +98,7 @@ CleanCellShares CountCleanCells(const CellLayout& fine, const std::vector<Raster
         for (std::uint32_t a = 0; a < 2; ++a) {
           const std::uint32_t u = 2 * cu + a, v = 2 * cv + b;
           if (u >= fine.cols || v >= fine.rows) continue;
-          const RasterSums& s = sums[v * fine.cols + u];
-          pairs += s.inner_pairs;
-          jumps += s.jumps;
-          if (a == 1) pairs += s.left_pairs, jumps += s.left_pairs - s.left_near;  // left/right border
-          if (b == 1) pairs += s.top_pairs, jumps += s.top_pairs - s.top_near;     // upper/lower border
+          AddBlockPairs(sums[v * fine.cols + u], a, b, pairs, jumps);
         }
       coarse_held += pairs > 0 ? 1u : 0u;
       coarse_spoilt += jumps > 0 ? 1u : 0u;
@@ -117,10 +124,7 @@ void CoarsenCells(const CellLayout& fine, const std::vector<RasterSums>& sums,
           const std::uint32_t u = 2 * cu + a, v = 2 * cv + b;
           if (u >= fine.cols || v >= fine.rows) continue;
           const RasterSums& s = sums[v * fine.cols + u];
-          c.inner_pairs += s.inner_pairs;
-          c.jumps += s.jumps;
-          if (a == 1) c.inner_pairs += s.left_pairs, c.jumps += s.left_pairs - s.left_near;
-          if (b == 1) c.inner_pairs += s.top_pairs, c.jumps += s.top_pairs - s.top_near;
+          AddBlockPairs(s, a, b, c.inner_pairs, c.jumps);
           if (a == 0) {  // the 2s cell's left border
             c.left_pairs = static_cast<std::uint16_t>(c.left_pairs + s.left_pairs);
             c.left_near = static_cast<std::uint16_t>(c.left_near + s.left_near);

@@ -37,6 +37,8 @@ double BonferroniQuantile(double alpha, std::size_t n) {
 
 namespace {
 
+constexpr double kMedianAbsNormal = 0.6744897501960817;  // Φ⁻¹(3/4): median |Z| of N(0, 1)
+
 // Per pixel of a tested region: s = signed residual to its plane [m], var = σ_j² [m²].
 struct OffsetResiduals {
   std::vector<float> s, var;
@@ -47,7 +49,6 @@ struct OffsetResiduals {
 void FillResiduals(const PointCloud& cloud, const std::vector<std::uint32_t>& labels,
                    const std::vector<PlaneAccumulator>& regions, const std::vector<Plane>& planes,
                    const std::vector<std::uint8_t>& tested, const GrowRule& rule, OffsetResiduals& out) {
-  constexpr double kMadToSigma = 0.6744897501960817;  // Φ⁻¹(3/4): median |Z| of N(0, 1)
   const std::size_t n = cloud.size();
   out.s.assign(n, 0.0f);
   out.var.assign(n, 0.0f);
@@ -79,13 +80,12 @@ void FillResiduals(const PointCloud& cloud, const std::vector<std::uint32_t>& la
     auto* e = t.data() + start[k + 1];
     auto* mid = b + (e - b) / 2;
     std::nth_element(b, mid, e);
-    out.scale[k] = static_cast<double>(*mid) / kMadToSigma;
+    out.scale[k] = static_cast<double>(*mid) / kMedianAbsNormal;
   }
 }
 
 // median |value| / Φ⁻¹(3/4) over the finite values (0: none): σ for N(0, σ²) data.
 double RobustSpread(const std::vector<float>& value) {
-  constexpr double kMedianAbsNormal = 0.6744897501960817;  // Φ⁻¹(3/4)
   std::vector<float> a;
   for (float x : value)
     if (std::isfinite(x)) a.push_back(std::abs(x));

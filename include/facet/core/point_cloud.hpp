@@ -49,6 +49,12 @@ struct BoundingBox {
   }
 };
 
+/// All three coordinates finite: a point's validity (PointCloud::IsValid), and a normal's. Inline:
+/// Eigen's allFinite() stays an out-of-line call in hot loops under GCC (about 29 instructions).
+inline bool IsFinite(const Eigen::Vector3f& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
 struct PointCloud {
   std::vector<Eigen::Vector3f> points;  ///< [m], in frame `frame_id`; NaN = invalid
   std::uint32_t width = 0;              ///< points per row (== size() when unorganized)
@@ -77,11 +83,8 @@ struct PointCloud {
   /// Index of pixel (u = column, v = row) of an organized cloud.
   std::size_t Index(std::uint32_t u, std::uint32_t v) const { return static_cast<std::size_t>(v) * width + u; }
   const Eigen::Vector3f& At(std::uint32_t u, std::uint32_t v) const { return points[Index(u, v)]; }
-  /// True when all three coordinates are finite (inline: every module's per-point loops call it).
-  bool IsValid(std::size_t i) const {
-    const Eigen::Vector3f& p = points[i];
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z());
-  }
+  /// True when all three coordinates are finite (IsFinite; inline: every module's per-point loops call it).
+  bool IsValid(std::size_t i) const { return IsFinite(points[i]); }
   std::size_t CountValid() const;
   BoundingBox Bounds() const;
 
